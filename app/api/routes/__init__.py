@@ -1,0 +1,1 @@
+"""API routers, each mounted by ``app.main.create_app``."""
