@@ -6,7 +6,8 @@ A flexor and an extensor MTU, active elements only, act on a viscoelastic hinge
     J_hat theta'' = mu_c (F_fl r_fl + mu_m F_ext r_ext) - eta_j (theta - theta_rest)
                     - theta' - gamma sin(theta - theta_g),
     F_i = sigma(A_i) [eta_a (L_t,i - L_i) - L_i']              (eq. 4.13 with A.11's sigma),
-    L_ext = 1 + cos(theta) - cos(theta_rest),  L_fl = 1 - cos(theta) + cos(theta_rest),
+    L_ext = 1 + cos(theta) - cos(theta_rest),  L_fl = 1 - cos(theta) + cos(theta_rest)
+    (see sim.mtu for this choice of length origin),
     r_ext = -sin(theta),  r_fl = sin(theta).
 
 Dimensional equation (eq. 4.7), CGS: J theta'' = sum_i F_i r_i - kappa_j (theta - theta_rest)
@@ -22,8 +23,7 @@ import numpy as np
 from numba import njit
 
 from sim.joint import JointCommon
-from sim.mtu import (MTUParams, active_force, active_force_hat, extensor_length_hat,
-                     flexor_length_hat, length_offsets)
+from sim.mtu import MTUParams, active_force, active_force_hat, length_offsets
 from sim.params import Validated, param
 
 
@@ -63,15 +63,17 @@ def effective_eta_a(eta_a, eta_a_eff, mu_m):
 
 @njit(cache=True)
 def torque_hat(theta, omega, a_fl, a_ext, eta_a, eta_j, mu_c, mu_m, gamma, lmin_ratio,
-               theta_rest, off_ext, off_fl, grav_zero):
-    """Nondimensional net torque of eq. 4.14 (scaled by beta_j / tau)."""
+               theta_rest, off_ext, off_fl, cos_g, sin_g):
+    """Nondimensional net torque of eq. 4.14 (scaled by beta_j / tau).
+
+    ``cos_g``, ``sin_g`` are cos and sin of the gravity-zero angle theta_g, so that
+    sin(theta - theta_g) costs no extra transcendental call in the engine's inner loop."""
     s = math.sin(theta)
-    L_ext = extensor_length_hat(theta, off_ext)
-    L_fl = flexor_length_hat(theta, off_fl)
-    F_ext = active_force_hat(a_ext, eta_a, lmin_ratio, L_ext, -s * omega)
-    F_fl = active_force_hat(a_fl, eta_a, lmin_ratio, L_fl, s * omega)
-    return (mu_c * (F_fl * s + mu_m * F_ext * (-s)) - eta_j * (theta - theta_rest) - omega
-            - gamma * math.sin(theta - grav_zero))
+    c = math.cos(theta)
+    F_ext = active_force_hat(a_ext, eta_a, lmin_ratio, off_ext + c, -s * omega)
+    F_fl = active_force_hat(a_fl, eta_a, lmin_ratio, off_fl - c, s * omega)
+    return (mu_c * (F_fl * s - mu_m * F_ext * s) - eta_j * (theta - theta_rest) - omega
+            - gamma * (s * cos_g - c * sin_g))
 
 
 def stiffness_bound(p) -> tuple[float, float]:

@@ -55,7 +55,7 @@ SCHEMES = {"rk4": 0, "euler": 1}
 N_P = 19
 
 H_MAX_DEFAULT = 2e-3
-SAFETY_DEFAULT = 0.5
+SAFETY_DEFAULT = 1.0
 
 
 @njit(cache=True)
@@ -96,15 +96,14 @@ def _activation(kind, s, t, samp_t, samp_a, idx):
 
 
 @njit(cache=True)
-def _accel(model, p, s, kind, samp_t, samp_a, idx, t, th, om):
-    a_fl, a_ext = _activation(kind, s, t, samp_t, samp_a, idx)
+def _accel(model, p, cos_g, sin_g, a_fl, a_ext, th, om):
     if model == MODEL_SINGLE:
         T = single_mtu.torque_hat(th, om, a_ext, p[P_ETA_A], p[P_ETA_P], p[P_MU_J], p[P_GAMMA],
-                                  p[P_LMIN], p[P_OFF_EXT], p[P_GRAV0])
+                                  p[P_LMIN], p[P_OFF_EXT], cos_g, sin_g)
     else:
         T = antagonistic.torque_hat(th, om, a_fl, a_ext, p[P_ETA_A], p[P_ETA_J], p[P_MU_C],
                                     p[P_MU_M], p[P_GAMMA], p[P_LMIN], p[P_TH_REST], p[P_OFF_EXT],
-                                    p[P_OFF_FL], p[P_GRAV0])
+                                    p[P_OFF_FL], cos_g, sin_g)
     return T / p[P_J]
 
 
@@ -112,27 +111,32 @@ def _accel(model, p, s, kind, samp_t, samp_a, idx, t, th, om):
 def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, out_th, out_om):
     th = p[P_TH0]
     om = p[P_OM0]
+    cos_g = math.cos(p[P_GRAV0])
+    sin_g = math.sin(p[P_GRAV0])
     out_th[0] = th
     out_om[0] = om
     t = 0.0
+    f0, e0 = _activation(kind, s, t, samp_t, samp_a, idx)
     for i in range(n_out):
         for _ in range(n_sub):
+            # Activation at the start, middle and end of the step; the end is the next start.
+            f1, e1 = _activation(kind, s, t + h, samp_t, samp_a, idx)
             if scheme == 0:
-                k1v = _accel(model, p, s, kind, samp_t, samp_a, idx, t, th, om)
-                k2v = _accel(model, p, s, kind, samp_t, samp_a, idx, t + 0.5 * h,
-                             th + 0.5 * h * om, om + 0.5 * h * k1v)
+                fm, em = _activation(kind, s, t + 0.5 * h, samp_t, samp_a, idx)
+                k1v = _accel(model, p, cos_g, sin_g, f0, e0, th, om)
                 om2 = om + 0.5 * h * k1v
-                k3v = _accel(model, p, s, kind, samp_t, samp_a, idx, t + 0.5 * h,
-                             th + 0.5 * h * om2, om + 0.5 * h * k2v)
+                k2v = _accel(model, p, cos_g, sin_g, fm, em, th + 0.5 * h * om, om2)
                 om3 = om + 0.5 * h * k2v
+                k3v = _accel(model, p, cos_g, sin_g, fm, em, th + 0.5 * h * om2, om3)
                 om4 = om + h * k3v
-                k4v = _accel(model, p, s, kind, samp_t, samp_a, idx, t + h, th + h * om3, om4)
+                k4v = _accel(model, p, cos_g, sin_g, f1, e1, th + h * om3, om4)
                 th = th + h / 6.0 * (om + 2.0 * om2 + 2.0 * om3 + om4)
                 om = om + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
             else:
-                acc = _accel(model, p, s, kind, samp_t, samp_a, idx, t, th, om)
+                acc = _accel(model, p, cos_g, sin_g, f0, e0, th, om)
                 th = th + h * om
                 om = om + h * acc
+            f0, e0 = f1, e1
             # Range-of-motion stops are perfectly inelastic.
             if th < p[P_TH_LO]:
                 th = p[P_TH_LO]

@@ -105,21 +105,30 @@ def tau_relax(t, theta, reference, *, start: str = "initial", mode: str = "first
     return out, flags
 
 
-def window_mask(t, start) -> np.ndarray:
-    """Boolean (B, T) mask of samples at or after ``start`` (scalar or per cell)."""
-    start = np.atleast_1d(np.asarray(start, dtype=float))
-    return t[None, :] >= start[:, None] - 1e-12
+def _window(t, th, t0, t1=None):
+    """Samples of ``th`` with t0 <= t <= t1 (scalar or per-cell bounds); outside is NaN. With
+    scalar bounds this is a slice, not a copy."""
+    t1 = t[-1] if t1 is None else t1
+    if np.ndim(t0) == 0 and np.ndim(t1) == 0:
+        i0 = int(np.searchsorted(t, t0 - 1e-12, side="left"))
+        i1 = int(np.searchsorted(t, t1 + 1e-12, side="right"))
+        return th[:, i0:i1]
+    t0 = np.atleast_1d(np.asarray(t0, dtype=float))[:, None]
+    t1 = np.atleast_1d(np.asarray(t1, dtype=float))[:, None]
+    m = (t[None, :] >= t0 - 1e-12) & (t[None, :] <= t1 + 1e-12)
+    return np.where(m, th, np.nan)
+
+
+def _p2p_in(t, th, t0, t1=None):
+    w = _window(t, th, t0, t1)
+    hi, lo = _refined_extreme(w, 1.0)[0], _refined_extreme(w, -1.0)[0]
+    return np.degrees(hi), np.degrees(lo)
 
 
 def extremes(t, theta, start=0.0) -> tuple[np.ndarray, np.ndarray]:
-    """(theta_ext, theta_fl) [deg]: largest and smallest angle at or after ``start``."""
-    th = _batch(theta)
-    m = window_mask(t, start)
-    m = np.broadcast_to(m, th.shape)
-    masked = np.where(m, th, np.nan)
-    hi = _refined_extreme(masked, 1.0)[0]
-    lo = _refined_extreme(masked, -1.0)[0]
-    return np.degrees(hi), np.degrees(lo)
+    """(theta_ext, theta_fl) [deg]: largest and smallest angle at or after ``start``
+    (scalar or per cell)."""
+    return _p2p_in(t, _batch(theta), start)
 
 
 def theta_p2p(t, theta, period, *, cycles: int = 2, rtol: float = 0.01, atol_deg: float = 0.05):
@@ -132,26 +141,20 @@ def theta_p2p(t, theta, period, *, cycles: int = 2, rtol: float = 0.01, atol_deg
     Returns (p2p, theta_ext, theta_fl, flags).
     """
     th = _batch(theta)
-    period = np.broadcast_to(np.asarray(period, dtype=float), (th.shape[0],))
+    period = np.asarray(period, dtype=float)
+    if np.ndim(period) and np.all(period == period.flat[0]):
+        period = float(period.flat[0])  # one period for all cells: windows are slices
     t_end = t[-1]
-    start = t_end - cycles * period
-    ext, fl = extremes(t, th, start)
+    ext, fl = _p2p_in(t, th, t_end - cycles * period)
     p2p = ext - fl
-    flags = np.where(np.isnan(p2p) | (start < t[0] - 1e-12), UNDEFINED, OK)
-    last_ext, last_fl = extremes(t, th, t_end - period)
-    prev = _window_p2p(t, th, t_end - 2 * period, t_end - period)
-    last = last_ext - last_fl
+    too_short = np.broadcast_to(t_end - cycles * period < t[0] - 1e-12, p2p.shape)
+    flags = np.where(np.isnan(p2p) | too_short, UNDEFINED, OK)
+    last_hi, last_lo = _p2p_in(t, th, t_end - period)
+    prev_hi, prev_lo = _p2p_in(t, th, t_end - 2 * period, t_end - period)
+    last, prev = last_hi - last_lo, prev_hi - prev_lo
     changed = np.abs(last - prev) > np.maximum(rtol * np.abs(last), atol_deg)
     flags = np.where((flags == OK) & changed & np.isfinite(prev), NOT_PERIODIC, flags)
     return p2p, ext, fl, flags
-
-
-def _window_p2p(t, th, t0, t1):
-    t0 = np.atleast_1d(t0)[:, None]
-    t1 = np.atleast_1d(t1)[:, None]
-    m = (t[None, :] >= t0 - 1e-12) & (t[None, :] <= t1 + 1e-12)
-    masked = np.where(m, th, np.nan)
-    return np.degrees(_refined_extreme(masked, 1.0)[0] - _refined_extreme(masked, -1.0)[0])
 
 
 def rmse(t, theta, t_ref, theta_ref_deg) -> np.ndarray:

@@ -20,8 +20,7 @@ import numpy as np
 from numba import njit
 
 from sim.joint import JointCommon
-from sim.mtu import (MTUParams, active_force_hat, extensor_length_hat, length_offsets,
-                     passive_force_hat, total_force)
+from sim.mtu import MTUParams, active_force_hat, length_offsets, passive_force_hat, total_force
 from sim.params import Validated, param
 
 
@@ -53,13 +52,15 @@ class SingleMTUParams(JointCommon):
 
 
 @njit(cache=True)
-def torque_hat(theta, omega, a_ext, eta_a, eta_p, mu_j, gamma, lmin_ratio, off_ext, grav_zero):
-    """Nondimensional net torque of eq. 4.11 (scaled by L_0^2 beta_p / tau)."""
-    L = extensor_length_hat(theta, off_ext)
-    r = -math.sin(theta)
-    Ldot = r * omega
+def torque_hat(theta, omega, a_ext, eta_a, eta_p, mu_j, gamma, lmin_ratio, off_ext, cos_g, sin_g):
+    """Nondimensional net torque of eq. 4.11 (scaled by L_0^2 beta_p / tau); ``cos_g``,
+    ``sin_g`` are cos and sin of the gravity-zero angle theta_g."""
+    s = math.sin(theta)
+    c = math.cos(theta)
+    L = off_ext + c
+    Ldot = -s * omega
     F = mu_j * active_force_hat(a_ext, eta_a, lmin_ratio, L, Ldot) + passive_force_hat(eta_p, L, Ldot)
-    return F * r - gamma * math.sin(theta - grav_zero)
+    return -F * s - gamma * (s * cos_g - c * sin_g)
 
 
 def stiffness_bound(p) -> tuple[float, float]:

@@ -1,0 +1,170 @@
+"""The model registry: one entry per runnable joint model, with a uniform ``run``.
+
+The CLI (and later the HTTP API) talk to models only through this module: names,
+parameter descriptions and a ``run(name, params, stimulus, duration)`` that returns a
+plain result (time, angle, velocity, activations, flags, the parameters used).
+
+Models: ``single_mtu`` and ``antagonistic`` (nondimensional, JIT engine; time in tau),
+``single_mtu_dimensional`` and ``antagonistic_dimensional`` (CGS, numpy reference
+integrator; time in s). Dimensional parameters are flat names (``kappa_max``,
+``beta_max_fl``, ...) mapped onto the nested dataclasses here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from sim import engine
+from sim.antagonistic import AntagonisticParams, AntagonisticPhysical
+from sim.joint import JointCommon
+from sim.mtu import MTUParams
+from sim.params import ParameterError, ParamInfo, check_batch, infos
+from sim.reference import simulate_dimensional
+from sim.single_mtu import SingleMTUParams, SingleMTUPhysical
+from sim.stimuli import STIMULI, Stimulus, activation_of
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    name: str
+    description: str
+    time_unit: str
+    params: dict[str, ParamInfo]
+    run: Callable
+
+
+def _prefixed(cls, prefix: str, suffix: str) -> dict[str, ParamInfo]:
+    return {f"{k}{suffix}": dataclasses.replace(v, name=f"{k}{suffix}")
+            for k, v in infos(cls).items()}
+
+
+SINGLE_DIM_PARAMS = {**infos(JointCommon), **infos(MTUParams),
+                     **{k: v for k, v in infos(SingleMTUPhysical).items()}}
+ANTAG_DIM_PARAMS = {**infos(JointCommon), **_prefixed(MTUParams, "", "_fl"),
+                    **_prefixed(MTUParams, "", "_ext"), **infos(AntagonisticPhysical)}
+for _k in ("kappa_p_fl", "beta_p_fl", "kappa_p_ext", "beta_p_ext", "lmin_ratio_fl", "lmin_ratio_ext"):
+    ANTAG_DIM_PARAMS.pop(_k)  # active elements only; one L_min/L_0 from the joint
+
+
+def _split(params: dict, allowed: dict) -> tuple[dict, dict]:
+    numeric = {k: v for k, v in params.items() if k != "length_convention"}
+    for name, value in numeric.items():
+        if name not in allowed:
+            raise ParameterError(name, f"unknown parameter; known: {', '.join(sorted(allowed))}")
+        if np.ndim(value) != 0:
+            raise ParameterError(name, "dimensional models take scalar parameters")
+    from sim.params import check_value
+    for name, value in numeric.items():
+        check_value(allowed[name], value)
+    joint_names = set(infos(JointCommon))
+    joint = {k: float(v) for k, v in numeric.items() if k in joint_names}
+    if "length_convention" in params:
+        joint["length_convention"] = params["length_convention"]
+    rest = {k: float(v) for k, v in numeric.items() if k not in joint_names}
+    return joint, rest
+
+
+def _result(t, theta, omega, flags, stimulus, params, duration, time_unit):
+    a_fl, a_ext = activation_of(stimulus, t, duration)
+    return {"t": t, "theta": theta, "omega": omega, "a_fl": a_fl, "a_ext": a_ext,
+            "flags": flags, "params": params, "time_unit": time_unit}
+
+
+def _run_nondim(model: str):
+    def run(params: dict, stimulus: Stimulus, duration: float, *, dt_out: float = 1e-3,
+            scheme: str = "rk4", h_max: float | None = None):
+        tr = engine.simulate_batch(model, params, stimulus, duration, dt_out=dt_out, scheme=scheme,
+                                   h_max=h_max)
+        used = {k: (v[0] if isinstance(v, np.ndarray) else v) for k, v in tr.params.items()}
+        return _result(tr.t, tr.theta[0], tr.omega[0], int(tr.flags[0]), stimulus, used, duration, "tau")
+    return run
+
+
+def _dimensional_flags(theta, joint: JointCommon) -> int:
+    if not np.all(np.isfinite(theta)):
+        return engine.NONFINITE
+    deg = np.degrees(theta)
+    if deg.min() < joint.valid_min_deg or deg.max() > joint.valid_max_deg:
+        return engine.UNBOUNDED
+    return engine.OK
+
+
+def _run_single_dimensional(params: dict, stimulus: Stimulus, duration: float, *,
+                            dt_out: float = 1e-3, substeps: int = 20, **_):
+    joint_kw, rest = _split(params, SINGLE_DIM_PARAMS)
+    joint = JointCommon(**joint_kw)
+    mus_names = set(infos(MTUParams))
+    muscle = MTUParams(**{k: v for k, v in rest.items() if k in mus_names})
+    q = SingleMTUPhysical(muscle=muscle, **{k: v for k, v in rest.items() if k not in mus_names})
+    t, th, om = simulate_dimensional(q, joint, stimulus, duration, dt_out, substeps)
+    used = {**joint.as_dict(), **muscle.as_dict(), "m": q.m, "l": q.l, "J": q.J, "g": q.g}
+    return _result(t, th, om, _dimensional_flags(th, joint), stimulus, used, duration, "s")
+
+
+def _run_antagonistic_dimensional(params: dict, stimulus: Stimulus, duration: float, *,
+                                  dt_out: float = 1e-3, substeps: int = 20, **_):
+    joint_kw, rest = _split(params, ANTAG_DIM_PARAMS)
+    joint = JointCommon(**joint_kw)
+    lmin = joint.lmin_ratio
+    muscles = {}
+    for side in ("fl", "ext"):
+        kw = {k[: -len(side) - 1]: v for k, v in rest.items() if k.endswith("_" + side)}
+        muscles[side] = MTUParams(lmin_ratio=lmin, **kw)
+    others = {k: v for k, v in rest.items() if not (k.endswith("_fl") or k.endswith("_ext"))}
+    q = AntagonisticPhysical(flexor=muscles["fl"], extensor=muscles["ext"], **others)
+    t, th, om = simulate_dimensional(q, joint, stimulus, duration, dt_out, substeps)
+    used = {**joint.as_dict(), "kappa_j": q.kappa_j, "beta_j": q.beta_j, "m": q.m, "l": q.l,
+            "J": q.J, "g": q.g}
+    for side, mus in muscles.items():
+        used.update({f"{k}_{side}": v for k, v in mus.as_dict().items()
+                     if k in ("kappa_max", "beta_max", "L0")})
+    return _result(t, th, om, _dimensional_flags(th, joint), stimulus, used, duration, "s")
+
+
+MODELS: dict[str, ModelSpec] = {
+    "single_mtu": ModelSpec("single_mtu", "single-MTU joint, nondimensional (eqs. 4.8-4.12)",
+                            "tau", infos(SingleMTUParams), _run_nondim("single_mtu")),
+    "antagonistic": ModelSpec("antagonistic", "antagonistic-MTU joint, nondimensional (eqs. 4.13-4.15)",
+                              "tau", infos(AntagonisticParams), _run_nondim("antagonistic")),
+    "single_mtu_dimensional": ModelSpec("single_mtu_dimensional",
+                                        "single-MTU joint, CGS (eqs. 4.1-4.5)", "s",
+                                        SINGLE_DIM_PARAMS, _run_single_dimensional),
+    "antagonistic_dimensional": ModelSpec("antagonistic_dimensional",
+                                          "antagonistic-MTU joint, CGS (eqs. 4.1, 4.6-4.7)", "s",
+                                          ANTAG_DIM_PARAMS, _run_antagonistic_dimensional),
+}
+
+
+def get(name: str) -> ModelSpec:
+    if name not in MODELS:
+        raise ParameterError("model", f"unknown model {name!r}; known: {', '.join(MODELS)}")
+    return MODELS[name]
+
+
+def make_stimulus(kind: str, values: dict) -> Stimulus:
+    """Build a stimulus of ``kind`` from name -> value (strings allowed for enums)."""
+    if kind not in STIMULI:
+        raise ParameterError("stimulus", f"unknown stimulus {kind!r}; known: {', '.join(STIMULI)}")
+    cls = STIMULI[kind]
+    names = {f.name for f in dataclasses.fields(cls)}
+    for k in values:
+        if k not in names:
+            raise ParameterError(k, f"unknown parameter of stimulus {kind!r}; known: "
+                                    f"{', '.join(sorted(names - {'activation'})) or 'none'}")
+    return cls(**values)
+
+
+def stimulus_params(kind: str) -> dict[str, ParamInfo]:
+    return infos(STIMULI[kind])
+
+
+def run(name: str, params: dict, stimulus: Stimulus, duration: float, **options) -> dict:
+    """Run one trajectory of model ``name``; see the module docstring for the result."""
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise ParameterError("duration", "must be a positive finite number")
+    return get(name).run(params, stimulus, duration, **options)

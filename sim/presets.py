@@ -1,0 +1,75 @@
+"""Sweep presets: every regime map of chapter 6, as data.
+
+Axis ranges: the thesis draws its maps on log axes with dashed lines at 1 but prints
+no ranges; we span two decades either side of 1 (eta_a from 0.1 to 10^4 so that the
+star at eta_a = 1000 of Fig. 6.4 is inside). Durations give at least a few periods of
+the slowest drive before the last two, over which theta_p2p is measured. The choices
+are listed in docs/model.md ("Sweep presets").
+"""
+
+from __future__ import annotations
+
+from sim.sweeps import Axis, SweepSpec
+
+N = 64  # default cells per axis
+REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0}  # chapter 6 reference point
+SINE = {"kind": "sine", "f_hat": 1.0, "amplitude": 1.0}
+
+
+def _log(name, start, stop, n=N):
+    return Axis(name=name, start=start, stop=stop, count=n, scale="log")
+
+
+def _passive(fig: str, gamma: float, theta0: float, n: int = 48) -> SweepSpec:
+    direction = "flexion from 140°" if theta0 > 90 else "extension from 40°"
+    return SweepSpec(
+        title=f"Fig. {fig}: τ_relax over η_j × Ĵ, γ = {gamma:g}, passive {direction}",
+        model="antagonistic", metric="tau_relax",
+        fixed={**REF, "gamma": gamma, "theta0_deg": theta0},
+        axes=(_log("eta_j", 1e-2, 1e2, n), _log("J_hat", 1e-2, 1e2, n)),
+        stimulus={"kind": "none"}, duration=100.0, dt_out=5e-3, h_max=5e-3,
+        metric_options={"reference": "equilibrium", "start": "initial", "mode": "first"})
+
+
+def _p2p(title, fixed, axes, duration, stimulus=None) -> SweepSpec:
+    return SweepSpec(title=title, model="antagonistic", metric="theta_p2p", fixed={**REF, **fixed},
+                     axes=axes, stimulus={**SINE, **(stimulus or {})}, duration=duration,
+                     dt_out=5e-3, h_max=5e-3, metric_options={"cycles": 2})
+
+
+def _build() -> dict[str, SweepSpec]:
+    p = {}
+    for g in (0.1, 1.0, 100.0):
+        tag = f"{g:g}"
+        p[f"fig6_2_gamma{tag}"] = _passive("6.2", g, 140.0)
+        p[f"fig6_3_gamma{tag}"] = _passive("6.3", g, 40.0)
+    p["fig6_4B"] = _p2p("Fig. 6.4B: θ_p2p over η_a × η_j (f̂ = 1)", {},
+                        (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0)
+    p["fig6_4C"] = _p2p("Fig. 6.4C: θ_p2p over η_a × f̂ (η_j = 1)", {"eta_j": 1.0},
+                        (_log("eta_a", 1e-1, 1e4), _log("f_hat", 1e-1, 1e1)), 30.0)
+    p["fig6_4D"] = _p2p("Fig. 6.4D: θ_p2p over η_j × f̂ (η_a = 1000)", {"eta_a": 1000.0},
+                        (_log("eta_j", 1e-2, 1e2), _log("f_hat", 1e-1, 1e1)), 30.0)
+    for mu_c in (0.5, 5.0, 50.0):
+        p[f"fig6_5_mu_c{mu_c:g}"] = _p2p(f"Fig. 6.5: θ_p2p over η_a × η_j, μ_c = {mu_c:g}",
+                                          {"mu_c": mu_c},
+                                          (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0)
+    for g in (1.0, 100.0):
+        p[f"fig6_6A_gamma{g:g}"] = _p2p(
+            f"Fig. 6.6A: θ_p2p over μ_m × f̂, η_a^eff = 1000, γ = {g:g} (η_j = 1)",
+            {"eta_a_eff": 1000.0, "eta_j": 1.0, "gamma": g},
+            (_log("mu_m", 1e-1, 1e1), _log("f_hat", 1e-1, 1e1)), 30.0)
+        p[f"fig6_6B_gamma{g:g}"] = _p2p(
+            f"Fig. 6.6B: θ_p2p over μ_m × η_j, η_a^eff = 1000, γ = {g:g} (f̂ = 1)",
+            {"eta_a_eff": 1000.0, "gamma": g},
+            (_log("mu_m", 1e-1, 1e1), _log("eta_j", 1e-2, 1e2)), 5.0)
+    return p
+
+
+PRESETS: dict[str, SweepSpec] = _build()
+
+
+def get(name: str) -> SweepSpec:
+    from sim.params import ParameterError
+    if name not in PRESETS:
+        raise ParameterError("preset", f"unknown preset {name!r}; known: {', '.join(PRESETS)}")
+    return PRESETS[name]
