@@ -1,0 +1,196 @@
+"""Command line: ``python -m sim {presets,simulate,sweep,reproduce}``.
+
+Errors in names or values exit with status 2 and one line naming the parameter.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from sim import models, presets, sweeps
+from sim.activation import ActivationParams
+from sim.engine import FLAG_NAMES
+from sim.params import ParameterError, infos
+
+ENUMS = {"length_convention", "target", "shape"}
+BOOLS = {"adaptive"}
+
+
+def _parse_sets(pairs: list[str]) -> dict:
+    out = {}
+    for pair in pairs:
+        name, sep, value = pair.partition("=")
+        if not sep or not name:
+            raise ParameterError(pair, "expected NAME=VALUE")
+        if name in ENUMS:
+            out[name] = value
+        elif name in BOOLS:
+            if value.lower() not in ("true", "false", "1", "0"):
+                raise ParameterError(name, "must be true or false")
+            out[name] = value.lower() in ("true", "1")
+        else:
+            try:
+                out[name] = float(value)
+            except ValueError:
+                raise ParameterError(name, f"must be a number, got {value!r}") from None
+    return out
+
+
+def _build_stimulus(kind: str, values: dict):
+    stim_names = set(models.stimulus_params(kind)) | {"target", "shape"}
+    act_names = set(infos(ActivationParams)) | {"adaptive"}
+    stim = {k: v for k, v in values.items() if k in stim_names}
+    if kind == "spikes":
+        act = {k: v for k, v in values.items() if k in act_names}
+        stim["activation"] = ActivationParams(**{"adaptive": True, **ActivationParams.table_5_3().as_dict(),
+                                                 **act})
+    return models.make_stimulus(kind, stim), set(stim) | (act_names if kind == "spikes" else set())
+
+
+def _jsonable(v):
+    if isinstance(v, np.ndarray):
+        return [None if not math.isfinite(x) else x for x in v.tolist()]
+    if isinstance(v, float) and not math.isfinite(v):
+        return None if math.isnan(v) else ("inf" if v > 0 else "-inf")
+    if isinstance(v, (np.floating, np.integer)):
+        return _jsonable(v.item())
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    return v
+
+
+def cmd_simulate(a) -> int:
+    values = _parse_sets(a.set or [])
+    stim, used = _build_stimulus(a.stimulus, values)
+    params = {k: v for k, v in values.items() if k not in used}
+    spec = models.get(a.model)
+    for name in params:
+        if name not in spec.params and name != "length_convention":
+            raise ParameterError(name, f"unknown parameter of model {a.model} or stimulus {a.stimulus}")
+    options = {"dt_out": a.dt_out}
+    if a.scheme and spec.time_unit == "tau":
+        options["scheme"] = a.scheme
+    r = models.run(a.model, params, stim, a.duration, **options)
+    theta_deg = np.degrees(r["theta"])
+    omega_deg = np.degrees(r["omega"])
+    if a.format == "csv":
+        print(f"# model={a.model} stimulus={a.stimulus} time_unit={r['time_unit']} flag={FLAG_NAMES[r['flags']].split(':')[0]}")
+        print("t,theta_deg,omega_deg,a_fl,a_ext")
+        for row in zip(r["t"], theta_deg, omega_deg, r["a_fl"], r["a_ext"]):
+            print(",".join(f"{x:.9g}" for x in row))
+        return 0
+    stim_dict = {k: v for k, v in stim.__dict__.items() if k != "activation"}
+    if a.stimulus == "spikes":
+        stim_dict["activation"] = stim.activation.as_dict()
+    out = {"model": a.model, "stimulus": {"kind": a.stimulus, **stim_dict}, "duration": a.duration,
+           "time_unit": r["time_unit"], "flag": r["flags"], "flag_name": FLAG_NAMES[r["flags"]].split(":")[0],
+           "params": r["params"], "t": r["t"], "theta_deg": theta_deg, "omega_deg": omega_deg,
+           "a_fl": r["a_fl"], "a_ext": r["a_ext"]}
+    json.dump(_jsonable(out), sys.stdout)
+    sys.stdout.write("\n")
+    return 0
+
+
+def _progress(done: int, total: int) -> None:
+    width = 40
+    fill = int(width * done / max(total, 1))
+    sys.stderr.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} cells")
+    if done >= total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def cmd_sweep(a) -> int:
+    if a.spec in presets.PRESETS:
+        spec = presets.get(a.spec)
+    else:
+        path = Path(a.spec)
+        if not path.is_file():
+            raise ParameterError("spec", f"neither a preset nor a file: {a.spec!r} "
+                                         f"(presets: python -m sim presets)")
+        spec = sweeps.SweepSpec.from_dict(json.loads(path.read_text()))
+    if a.count:
+        import dataclasses
+        spec = dataclasses.replace(spec, axes=tuple(dataclasses.replace(ax, count=a.count)
+                                                    for ax in spec.axes))
+    result = sweeps.run_sweep(spec, progress=None if a.quiet else _progress)
+    if a.out:
+        result.save(a.out)
+        sys.stderr.write(f"wrote {a.out} ({result.elapsed_s:.2f} s)\n")
+    else:
+        json.dump(result.to_json(), sys.stdout)
+        sys.stdout.write("\n")
+    return 0
+
+
+def cmd_presets(a) -> int:
+    for name, spec in presets.PRESETS.items():
+        axes = " x ".join(f"{ax.name}[{ax.start:g}..{ax.stop:g},{ax.count},{ax.scale}]" for ax in spec.axes)
+        print(f"{name:20s} {spec.metric:11s} {axes}  {spec.title}")
+    return 0
+
+
+def cmd_reproduce(a) -> int:
+    from sim import reproduce
+    text = reproduce.report(small=a.small)
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.out).write_text(text)
+    sys.stderr.write(f"wrote {a.out}\n")
+    return 0
+
+
+def _param_help() -> str:
+    lines = ["parameters (--set NAME=VALUE), by model:"]
+    for name, spec in models.MODELS.items():
+        lines.append(f"  {name} ({spec.description}; time in {spec.time_unit}):")
+        for p in spec.params.values():
+            lines.append(f"    {p.name:18s} {p.symbol:8s} [{p.unit}] default {p.default:g}  {p.doc}")
+        lines.append("    length_convention  rest|printed (default rest)")
+    lines.append("stimulus parameters:")
+    for kind in models.STIMULI:
+        ps = models.stimulus_params(kind)
+        extra = {"pulse": " target=ext|fl", "sine": " shape=offset|rectified",
+                 "spikes": " plus activation: " + ", ".join(infos(ActivationParams)) + ", adaptive"}.get(kind, "")
+        desc = ", ".join(f"{p.name} [{p.unit}] ={p.default:g}" for p in ps.values())
+        lines.append(f"  {kind}: {desc or '(none)'}{extra}")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sim", description="Insect joint models of the thesis.",
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_param_help())
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("presets", help="list sweep presets")
+    s = sub.add_parser("simulate", help="print one trajectory", epilog=_param_help(),
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    s.add_argument("model", choices=list(models.MODELS))
+    s.add_argument("--stimulus", default="none", choices=list(models.STIMULI))
+    s.add_argument("--set", action="append", metavar="NAME=VALUE")
+    s.add_argument("--duration", type=float, default=1.0, help="in tau (nondimensional) or s (dimensional)")
+    s.add_argument("--dt-out", type=float, default=1e-3, help="output interval")
+    s.add_argument("--scheme", choices=["rk4", "euler"], default=None)
+    s.add_argument("--format", choices=["json", "csv"], default="json")
+    w = sub.add_parser("sweep", help="compute a regime map")
+    w.add_argument("spec", help="preset name or JSON spec file")
+    w.add_argument("--out", help="write .npz or .json here instead of JSON on stdout")
+    w.add_argument("--count", type=int, help="cells per axis (overrides the preset)")
+    w.add_argument("--quiet", action="store_true", help="no progress bar")
+    r = sub.add_parser("reproduce", help="write the reproduction report")
+    r.add_argument("--out", default="docs/reproduction.md")
+    r.add_argument("--small", action="store_true", help="coarse grids (for tests)")
+    a = ap.parse_args(argv)
+    try:
+        return {"presets": cmd_presets, "simulate": cmd_simulate, "sweep": cmd_sweep,
+                "reproduce": cmd_reproduce}[a.cmd](a)
+    except ParameterError as e:
+        sys.stderr.write(f"error: {e}\n")
+        return 2
+    except (ValueError, TypeError) as e:
+        sys.stderr.write(f"error: {str(e).splitlines()[0]}\n")
+        return 2
