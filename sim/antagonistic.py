@@ -61,7 +61,7 @@ def effective_eta_a(eta_a, eta_a_eff, mu_m):
     return np.where(eta_a_eff > 0.0, 2.0 * eta_a_eff / (1.0 + np.asarray(mu_m, dtype=float)), eta_a)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def torque_hat(theta, omega, a_fl, a_ext, eta_a, eta_j, mu_c, mu_m, gamma, lmin_ratio,
                theta_rest, off_ext, off_fl, cos_g, sin_g):
     """Nondimensional net torque of eq. 4.14 (scaled by beta_j / tau).

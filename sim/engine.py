@@ -58,7 +58,7 @@ H_MAX_DEFAULT = 2e-3
 SAFETY_DEFAULT = 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _activation(kind, s, t, samp_t, samp_a, idx):
     """(A_fl, A_ext) at time t for one cell."""
     if kind == KIND_NONE:
@@ -95,7 +95,7 @@ def _activation(kind, s, t, samp_t, samp_a, idx):
             (1 - w) * samp_a[idx, j, 1] + w * samp_a[idx, j + 1, 1])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _accel(model, p, cos_g, sin_g, a_fl, a_ext, th, om):
     if model == MODEL_SINGLE:
         T = single_mtu.torque_hat(th, om, a_ext, p[P_ETA_A], p[P_ETA_P], p[P_MU_J], p[P_GAMMA],
@@ -107,7 +107,7 @@ def _accel(model, p, cos_g, sin_g, a_fl, a_ext, th, om):
     return T / p[P_J]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, out_th, out_om):
     th = p[P_TH0]
     om = p[P_OM0]
@@ -163,7 +163,7 @@ def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, o
     return OK
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _integrate(model, P, S, kind, samp_t, samp_a, n_out, n_sub, h, scheme, out_th, out_om, flags):
     for b in prange(P.shape[0]):
         idx = 0

@@ -35,7 +35,7 @@ LMIN_RATIO_DEFAULT = 0.5
 LENGTH_CONVENTIONS = ("rest", "printed")
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sigma(a):
     """Clip an activation to [0, 1] (the piecewise-linear sigma of section 4.2)."""
     if a <= 0.0:
@@ -45,13 +45,13 @@ def sigma(a):
     return a
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def tension_length_hat(a, lmin_ratio):
     """Nondimensional activation-dependent tension length L_t / L_0 (appendix A.1.1)."""
     return 1.0 - sigma(a) * (1.0 - lmin_ratio)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def active_force_hat(a, eta_a, lmin_ratio, L_hat, Ldot_hat):
     """Nondimensional active force, eq. A.4 / A.11 (= eq. 4.13 with the sigma(A_m) factor).
 
@@ -63,20 +63,20 @@ def active_force_hat(a, eta_a, lmin_ratio, L_hat, Ldot_hat):
     return s * (eta_a * (tension_length_hat(a, lmin_ratio) - L_hat) - Ldot_hat)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def passive_force_hat(eta_p, L_hat, Ldot_hat):
     """Nondimensional passive force, eq. 4.9 / A.5, scaled by L_0 beta_p / tau."""
     return eta_p * (1.0 - L_hat) - Ldot_hat
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def extensor_length_hat(theta, length_offset):
     """L_hat^ext = length_offset + cos(theta); ``length_offset`` is 1 - cos(theta_rest) (rest
     convention) or 0 (printed)."""
     return length_offset + math.cos(theta)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def flexor_length_hat(theta, length_offset):
     """L_hat^fl = length_offset - cos(theta); offset 1 + cos(theta_rest) or 0 (printed)."""
     return length_offset - math.cos(theta)

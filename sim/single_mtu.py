@@ -51,7 +51,7 @@ class SingleMTUParams(JointCommon):
         return cls.table_5_1(**{"eta_p": 0.05, **overrides})
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def torque_hat(theta, omega, a_ext, eta_a, eta_p, mu_j, gamma, lmin_ratio, off_ext, cos_g, sin_g):
     """Nondimensional net torque of eq. 4.11 (scaled by L_0^2 beta_p / tau); ``cos_g``,
     ``sin_g`` are cos and sin of the gravity-zero angle theta_g."""

@@ -1,0 +1,125 @@
+"""Benchmark: the Fig. 6.4B map (64 x 64, 5 time units) by the engine, by the thesis's
+method, and against a converged reference. ``python -m sim.bench [--out docs/benchmarks.md]``.
+
+* engine: :func:`sim.sweeps.run_sweep` on the preset (RK4, per-cell stable step, both cores);
+* thesis's method: one trajectory at a time, plain Python, explicit Euler at 1e-4 tau
+  (0.1 ms with tau = 1 s), timed on a random sample of cells and extrapolated to the map;
+* converged reference: the engine with h_max = 1e-4 and safety 0.05 on a sample of cells.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import glob
+import os
+import platform
+import time
+
+import numba
+import numpy as np
+
+from sim import __version__, engine, metrics, presets, sweeps
+from sim.antagonistic import AntagonisticParams
+from sim.reference import euler_antagonistic
+
+
+def _machine() -> str:
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return (f"{cpu}, {os.cpu_count()} logical cores, numba threads {numba.get_num_threads()}; "
+            f"Python {platform.python_version()}, numpy {np.__version__}, numba {numba.__version__}")
+
+
+def run(n: int = 64, duration: float = 5.0, n_thesis: int = 6, n_ref: int = 48, seed: int = 0) -> dict:
+    spec = presets.get("fig6_4B")
+    spec = dataclasses.replace(spec, duration=duration,
+                               axes=tuple(dataclasses.replace(a, count=n) for a in spec.axes))
+    cache_dir = os.path.join(os.path.dirname(engine.__file__), "__pycache__")
+    cached = bool(glob.glob(os.path.join(cache_dir, "engine._integrate*.nbi")))
+    t0 = time.perf_counter()
+    sweeps.run_sweep(dataclasses.replace(spec, axes=tuple(dataclasses.replace(a, count=2) for a in spec.axes)))
+    first_call = time.perf_counter() - t0
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        result = sweeps.run_sweep(spec)
+        times.append(time.perf_counter() - t0)
+    t_engine = min(times)
+
+    rng = np.random.default_rng(seed)
+    grid = spec.grid()
+    f_hat = spec.stimulus["f_hat"]
+    sample = rng.choice(spec.n_cells, n_thesis, replace=False)
+    t0 = time.perf_counter()
+    thesis_p2p = []
+    for c in sample:
+        p = AntagonisticParams(**{**spec.fixed, "eta_a": grid["eta_a"][c], "eta_j": grid["eta_j"][c]})
+        th = np.asarray(euler_antagonistic(p, f_hat, duration, dt=1e-4))
+        t = np.arange(th.size) * 1e-4
+        thesis_p2p.append(metrics.theta_p2p(t, th, 1.0 / f_hat)[0][0])
+    t_thesis_cell = (time.perf_counter() - t0) / n_thesis
+    t_thesis = t_thesis_cell * spec.n_cells
+
+    ref_cells = rng.choice(spec.n_cells, n_ref, replace=False)
+    params, stim = spec.cell_inputs(ref_cells)
+    tr = engine.simulate_batch(spec.model, params, stim, duration, dt_out=1e-3, h_max=1e-4, safety=0.05)
+    ref, ref_flags = sweeps.evaluate_metric(dataclasses.replace(spec, dt_out=1e-3), tr, stim)
+    ours = result.values.ravel()[ref_cells]
+    ok = np.isfinite(ref) & np.isfinite(ours)
+    err = float(np.max(np.abs(ours[ok] - ref[ok]))) if ok.any() else float("nan")
+    tr2 = engine.simulate_batch(spec.model, spec.cell_inputs(sample)[0], stim, duration, dt_out=1e-3,
+                                h_max=1e-4, safety=0.05)
+    ref_thesis, _ = sweeps.evaluate_metric(dataclasses.replace(spec, dt_out=1e-3), tr2, stim)
+    thesis_err = float(np.nanmax(np.abs(np.asarray(thesis_p2p) - ref_thesis)))
+    return {"cells": spec.n_cells, "shape": spec.shape, "duration": duration, "cache_before": cached,
+            "first_call_s": first_call, "engine_s": t_engine, "engine_runs_s": times,
+            "thesis_cell_s": t_thesis_cell, "thesis_s": t_thesis, "ratio": t_thesis / t_engine,
+            "max_err_deg": err, "n_ref": int(ok.sum()), "thesis_max_err_deg": thesis_err,
+            "n_thesis": n_thesis, "finite_cells": int(np.isfinite(result.values).sum()),
+            "machine": _machine(), "version": __version__}
+
+
+def format_report(r: dict) -> str:
+    return "\n".join([
+        f"Fig. 6.4B map, {r['shape'][0]} x {r['shape'][1]} cells, {r['duration']:g} time units "
+        f"(sim {r['version']})",
+        f"machine: {r['machine']}",
+        f"JIT: first call {r['first_call_s']:.2f} s "
+        f"({'loaded from the on-disk cache' if r['cache_before'] else 'compiled, now cached on disk'})",
+        f"engine (RK4, per-cell step, whole map incl. metric): {r['engine_s']:.3f} s "
+        f"(best of {len(r['engine_runs_s'])}: " + ", ".join(f"{x:.3f}" for x in r['engine_runs_s']) + ")",
+        f"thesis's method (plain Python explicit Euler, 1e-4): {r['thesis_cell_s']*1e3:.1f} ms per cell "
+        f"on {r['n_thesis']} sampled cells -> {r['thesis_s']:.1f} s for the map (extrapolated)",
+        f"ratio thesis / engine: {r['ratio']:.0f}x",
+        f"largest |theta_p2p error| vs converged reference (RK4 h=1e-4, {r['n_ref']} sampled cells): "
+        f"{r['max_err_deg']:.2e} deg",
+        f"largest |theta_p2p error| of the thesis's method on its sampled cells: {r['thesis_max_err_deg']:.2e} deg",
+        f"finite cells: {r['finite_cells']} of {r['cells']}",
+    ])
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sim.bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=64)
+    ap.add_argument("--out", help="also write this Markdown file (e.g. docs/benchmarks.md)")
+    a = ap.parse_args(argv)
+    text = format_report(run(n=a.n))
+    print(text)
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write("# Benchmarks\n\nOutput of `python -m sim.bench --out docs/benchmarks.md`:\n\n```\n"
+                    + text + "\n```\n\nTargets (issue 2): whole map <= 0.5 s after warm-up, >= 500x the "
+                    "thesis's method, theta_p2p within 0.05 deg of the converged reference.\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
