@@ -1,0 +1,18 @@
+"""A coarse Fig. 6.4B regime map: peak-to-peak excursion over eta_a x eta_j under anti-phase sines.
+
+Runs the preset on a 12 x 12 grid and prints the map's corners.
+"""
+
+import dataclasses
+
+from sim import presets, sweeps
+
+spec = presets.get("fig6_4B")
+spec = dataclasses.replace(spec, axes=tuple(dataclasses.replace(a, count=12) for a in spec.axes))
+result = sweeps.run_sweep(spec)
+v = result.values
+print(f"{spec.title}: {v.shape[0]} x {v.shape[1]} cells in {result.elapsed_s:.2f} s")
+print(f"low eta_a, low eta_j:   {v[0, 0]:6.2f} deg")
+print(f"high eta_a, low eta_j:  {v[-1, 0]:6.2f} deg")
+print(f"low eta_a, high eta_j:  {v[0, -1]:6.2f} deg")
+print(f"high eta_a, high eta_j: {v[-1, -1]:6.2f} deg")
