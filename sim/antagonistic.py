@@ -51,8 +51,10 @@ class AntagonisticParams(JointCommon):
 
     @classmethod
     def chapter_6_reference(cls, **overrides) -> "AntagonisticParams":
-        """The chapter 6 reference point: gamma = 1, J_hat = 0.1, mu_c = 1, mu_j = mu_c = 1, mu_m = 1."""
-        return cls(**{"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, **overrides})
+        """The chapter 6 reference point: gamma = 1, J_hat = 0.1, mu_c = 1, mu_m = 1, with gravity
+        restoring the joint to rest (theta_g = 90 deg, as chapter 6 describes it)."""
+        return cls(**{"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0,
+                      **overrides})
 
 
 def effective_eta_a(eta_a, eta_a_eff, mu_m):

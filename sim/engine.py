@@ -163,6 +163,17 @@ def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, o
     return OK
 
 
+@njit(cache=True, error_model="numpy")
+def static_torque(model, P, theta):
+    """Net torque per cell at angle ``theta`` [rad] with no activation and no velocity, divided
+    by J_hat (the passive restoring acceleration)."""
+    out = np.empty(P.shape[0])
+    for b in range(P.shape[0]):
+        g = P[b, P_GRAV0]
+        out[b] = _accel(model, P[b], math.cos(g), math.sin(g), 0.0, 0.0, theta[b], 0.0)
+    return out
+
+
 @njit(parallel=True, cache=True, error_model="numpy")
 def _integrate(model, P, S, kind, samp_t, samp_a, n_out, n_sub, h, scheme, out_th, out_om, flags):
     for b in prange(P.shape[0]):

@@ -7,8 +7,9 @@ stiffness in dyn/cm, damping in dyn s/cm, time in s. Nondimensional lengths are 
 by the resting length L_0 and time by the characteristic time tau.
 
 Geometry (section 4.2): the thesis prints L_m^ext = cos(theta), L_m^fl = -cos(theta) for
-the *nondimensional* lengths. Read literally the passive spring is then stretched at rest
-(f_p = eta_p at theta = 90 deg), so the joint would not rest at theta_rest. We therefore
+the *nondimensional* lengths. Read literally the passive spring is then compressed at rest
+(L_hat = 0 < 1, f_p = eta_p at theta = 90 deg) and drives the joint towards 0 deg, so the
+joint would not rest at theta_rest. We therefore
 measure length from the resting length: L_hat^ext = 1 + cos(theta) - cos(theta_rest),
 L_hat^fl = 1 - cos(theta) + cos(theta_rest). The moment arms r = dL/dtheta are unchanged
 (r_ext = -sin(theta), r_fl = sin(theta)). The printed form is kept as the option

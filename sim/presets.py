@@ -1,10 +1,12 @@
 """Sweep presets: every regime map of chapter 6, as data.
 
 Axis ranges: the thesis draws its maps on log axes with dashed lines at 1 but prints
-no ranges; we span two decades either side of 1 (eta_a from 0.1 to 10^4 so that the
-star at eta_a = 1000 of Fig. 6.4 is inside). Durations give at least a few periods of
-the slowest drive before the last two, over which theta_p2p is measured. The choices
-are listed in docs/model.md ("Sweep presets").
+no ranges. eta_j and J_hat span two decades either side of 1, f_hat and mu_m one decade,
+eta_a 0.1 to 10^4 so that the star at eta_a = 1000 of Fig. 6.4 is inside. theta_p2p is
+measured over the last two periods of the drive; with 30 time units the slowest drive
+(f_hat = 0.1) has one period of transient before them, the f_hat = 1 maps (5 time units)
+three. Cells that have not settled keep their value and are flagged not_periodic. The
+choices are listed in docs/model.md ("Sweep presets").
 """
 
 from __future__ import annotations
@@ -12,7 +14,10 @@ from __future__ import annotations
 from sim.sweeps import Axis, SweepSpec
 
 N = 64  # default cells per axis
-REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0}  # chapter 6 reference point
+# Chapter 6 reference point. Chapter 6 describes gravity as a torque *restoring* the joint to
+# rest that makes passive flexion and extension identical (section 6.2.1), which holds only
+# when the gravity torque vanishes at theta_rest: theta_g = 90 deg (docs/model.md, gravity).
+REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0}
 SINE = {"kind": "sine", "f_hat": 1.0, "amplitude": 1.0}
 
 

@@ -168,31 +168,26 @@ class SweepResult:
 
 
 def passive_equilibrium(model: str, full: dict) -> np.ndarray:
-    """Angle [rad] where the passive torque (no activation, no velocity) vanishes, found by
-    bisection between theta_rest and the gravity-free angle theta_g; theta_rest if gravity
-    is off. Per cell, from the full parameter arrays of :func:`engine.pack_params`."""
-    rest = np.radians(full["theta_rest_deg"])
-    g0 = np.radians(full["gravity_zero_deg"])
-    gamma = full["gamma"]
+    """Angle [rad] where the passive torque (no activation, no velocity) vanishes, per cell.
 
-    def torque(th):
-        grav = -gamma * np.sin(th - g0)
-        if model == "antagonistic":
-            return -full["eta_j"] * (th - rest) + grav
-        # single MTU: passive MTU force on the lever, "rest" length convention
-        return full["eta_p"] * (np.cos(th) - np.cos(rest)) * np.sin(th) + grav
-
+    Found by bisection between theta_rest and the gravity-free angle theta_g, where the
+    passive elements and gravity pull in opposite directions; theta_rest when gravity is
+    off or vanishes at rest. ``full`` are the per-cell arrays of :func:`engine.pack_params`."""
+    P, _ = engine.pack_params(model, full, len(full["gamma"]))
+    model_id = engine.MODELS[model][0]
+    rest = P[:, engine.P_TH_REST]
+    g0 = P[:, engine.P_GRAV0]
     lo = np.where(g0 < rest, g0 + 1e-9, rest)
     hi = np.where(g0 < rest, rest, g0 - 1e-9)
-    f_lo = torque(lo)
+    f_lo = engine.static_torque(model_id, P, lo)
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        f_mid = torque(mid)
+        f_mid = engine.static_torque(model_id, P, mid)
         same = np.sign(f_mid) == np.sign(f_lo)
         lo = np.where(same, mid, lo)
         f_lo = np.where(same, f_mid, f_lo)
         hi = np.where(same, hi, mid)
-    return np.where(gamma > 0, 0.5 * (lo + hi), rest)
+    return np.where((full["gamma"] > 0) & (g0 != rest), 0.5 * (lo + hi), rest)
 
 
 def evaluate_metric(spec: SweepSpec, tr: engine.Trajectories, stimulus) -> tuple[np.ndarray, np.ndarray]:
