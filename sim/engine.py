@@ -59,6 +59,14 @@ SAFETY_DEFAULT = 1.0
 
 
 @njit(cache=True, error_model="numpy")
+def _sine_split(amp, shape, x):
+    """(A_fl, A_ext) of the anti-phase sine with sin(phase) = x (see _activation)."""
+    if shape == 0.0:
+        return 0.5 * amp * (1.0 - x), 0.5 * amp * (1.0 + x)
+    return amp * max(-x, 0.0), amp * max(x, 0.0)
+
+
+@njit(cache=True, error_model="numpy")
 def _activation(kind, s, t, samp_t, samp_a, idx):
     """(A_fl, A_ext) at time t for one cell."""
     if kind == KIND_NONE:
@@ -78,9 +86,7 @@ def _activation(kind, s, t, samp_t, samp_a, idx):
         if t < s[S_ONSET]:
             return 0.0, 0.0
         x = math.sin(2.0 * math.pi * s[S_FREQ] * (t - s[S_ONSET]) + s[S_PHASE])
-        if s[S_SHAPE] == 0.0:
-            return 0.5 * s[S_AMP] * (1.0 - x), 0.5 * s[S_AMP] * (1.0 + x)
-        return s[S_AMP] * max(-x, 0.0), s[S_AMP] * max(x, 0.0)
+        return _sine_split(s[S_AMP], s[S_SHAPE], x)
     # sampled: linear interpolation, zero outside
     n = samp_t.shape[0]
     if t < samp_t[0] or t > samp_t[n - 1]:
@@ -117,12 +123,26 @@ def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, o
     out_om[0] = om
     t = 0.0
     f0, e0 = _activation(kind, s, t, samp_t, samp_a, idx)
+    # A sine that starts at t = 0 is advanced by rotation (angle addition) instead of a sin()
+    # call per half step; it is re-synchronised exactly at every output sample.
+    rotate = kind == KIND_SINE and s[S_ONSET] == 0.0
+    w = 2.0 * math.pi * s[S_FREQ]
+    ch, sh = math.cos(0.5 * w * h), math.sin(0.5 * w * h)
     for i in range(n_out):
+        if rotate:
+            sx = math.sin(w * t + s[S_PHASE])
+            cx = math.cos(w * t + s[S_PHASE])
         for _ in range(n_sub):
             # Activation at the start, middle and end of the step; the end is the next start.
-            f1, e1 = _activation(kind, s, t + h, samp_t, samp_a, idx)
-            if scheme == 0:
+            if rotate:
+                sm, cm = sx * ch + cx * sh, cx * ch - sx * sh
+                sx, cx = sm * ch + cm * sh, cm * ch - sm * sh
+                f1, e1 = _sine_split(s[S_AMP], s[S_SHAPE], sx)
+                fm, em = _sine_split(s[S_AMP], s[S_SHAPE], sm)
+            else:
+                f1, e1 = _activation(kind, s, t + h, samp_t, samp_a, idx)
                 fm, em = _activation(kind, s, t + 0.5 * h, samp_t, samp_a, idx)
+            if scheme == 0:
                 k1v = _accel(model, p, cos_g, sin_g, f0, e0, th, om)
                 om2 = om + 0.5 * h * k1v
                 k2v = _accel(model, p, cos_g, sin_g, fm, em, th + 0.5 * h * om, om2)
