@@ -38,15 +38,17 @@ class ModelSpec:
     run: Callable
 
 
-def _prefixed(cls, prefix: str, suffix: str) -> dict[str, ParamInfo]:
-    return {f"{k}{suffix}": dataclasses.replace(v, name=f"{k}{suffix}")
-            for k, v in infos(cls).items()}
+def _muscle_infos(muscle: MTUParams, suffix: str = "") -> dict[str, ParamInfo]:
+    """The MTU's parameters under flat names, with this joint's muscle as their defaults."""
+    return {f"{k}{suffix}": dataclasses.replace(v, name=f"{k}{suffix}", default=getattr(muscle, k))
+            for k, v in infos(MTUParams).items()}
 
 
-SINGLE_DIM_PARAMS = {**infos(JointCommon), **infos(MTUParams),
-                     **{k: v for k, v in infos(SingleMTUPhysical).items()}}
-ANTAG_DIM_PARAMS = {**infos(JointCommon), **_prefixed(MTUParams, "", "_fl"),
-                    **_prefixed(MTUParams, "", "_ext"), **infos(AntagonisticPhysical)}
+_SINGLE = SingleMTUPhysical()
+_ANTAG = AntagonisticPhysical()
+SINGLE_DIM_PARAMS = {**infos(JointCommon), **_muscle_infos(_SINGLE.muscle), **infos(SingleMTUPhysical)}
+ANTAG_DIM_PARAMS = {**infos(JointCommon), **_muscle_infos(_ANTAG.flexor, "_fl"),
+                    **_muscle_infos(_ANTAG.extensor, "_ext"), **infos(AntagonisticPhysical)}
 for _k in ("kappa_p_fl", "beta_p_fl", "kappa_p_ext", "beta_p_ext", "lmin_ratio_fl", "lmin_ratio_ext"):
     ANTAG_DIM_PARAMS.pop(_k)  # active elements only; one L_min/L_0 from the joint
 
@@ -99,7 +101,7 @@ def _run_single_dimensional(params: dict, stimulus: Stimulus, duration: float, *
     joint_kw, rest = _split(params, SINGLE_DIM_PARAMS)
     joint = JointCommon(**joint_kw)
     mus_names = set(infos(MTUParams))
-    muscle = MTUParams(**{k: v for k, v in rest.items() if k in mus_names})
+    muscle = dataclasses.replace(_SINGLE.muscle, **{k: v for k, v in rest.items() if k in mus_names})
     q = SingleMTUPhysical(muscle=muscle, **{k: v for k, v in rest.items() if k not in mus_names})
     t, th, om = simulate_dimensional(q, joint, stimulus, duration, dt_out, substeps)
     used = {**joint.as_dict(), **muscle.as_dict(), "m": q.m, "l": q.l, "J": q.J, "g": q.g}
@@ -114,7 +116,8 @@ def _run_antagonistic_dimensional(params: dict, stimulus: Stimulus, duration: fl
     muscles = {}
     for side in ("fl", "ext"):
         kw = {k[: -len(side) - 1]: v for k, v in rest.items() if k.endswith("_" + side)}
-        muscles[side] = MTUParams(lmin_ratio=lmin, **kw)
+        default = _ANTAG.flexor if side == "fl" else _ANTAG.extensor
+        muscles[side] = dataclasses.replace(default, lmin_ratio=lmin, **kw)
     others = {k: v for k, v in rest.items() if not (k.endswith("_fl") or k.endswith("_ext"))}
     q = AntagonisticPhysical(flexor=muscles["fl"], extensor=muscles["ext"], **others)
     t, th, om = simulate_dimensional(q, joint, stimulus, duration, dt_out, substeps)

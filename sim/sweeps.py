@@ -180,6 +180,9 @@ def passive_equilibrium(model: str, full: dict) -> np.ndarray:
     lo = np.where(g0 < rest, g0 + 1e-9, rest)
     hi = np.where(g0 < rest, rest, g0 - 1e-9)
     f_lo = engine.static_torque(model_id, P, lo)
+    # Without a sign change the passive elements cannot hold the joint against gravity
+    # (e.g. eta_j = 0): it settles where gravity vanishes.
+    holds = np.sign(f_lo) != np.sign(engine.static_torque(model_id, P, hi))
     for _ in range(60):
         mid = 0.5 * (lo + hi)
         f_mid = engine.static_torque(model_id, P, mid)
@@ -187,7 +190,8 @@ def passive_equilibrium(model: str, full: dict) -> np.ndarray:
         lo = np.where(same, mid, lo)
         f_lo = np.where(same, f_mid, f_lo)
         hi = np.where(same, hi, mid)
-    return np.where((full["gamma"] > 0) & (g0 != rest), 0.5 * (lo + hi), rest)
+    eq = np.where(holds, 0.5 * (lo + hi), g0)
+    return np.where((full["gamma"] > 0) & (g0 != rest), eq, rest)
 
 
 def evaluate_metric(spec: SweepSpec, tr: engine.Trajectories, stimulus) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,132 @@
+"""Parameter sweeps and the chapter 6 presets."""
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+
+from sim import engine, metrics, sweeps
+from sim.params import ParameterError
+from sim.presets import PRESETS
+from sim.stimuli import NoStimulus, Sine
+from sim.sweeps import Axis, SweepSpec, run_sweep
+
+REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0}
+
+
+def tiny_spec(**kw):
+    return SweepSpec(model="antagonistic", metric="theta_p2p", fixed=REF,
+                     axes=(Axis(name="eta_a", start=1.0, stop=1000.0, count=4),
+                           Axis(name="f_hat", start=0.5, stop=2.0, count=3)),
+                     stimulus={"kind": "sine", "amplitude": 1.0}, duration=4.0, dt_out=2e-3, **kw)
+
+
+def reduced(name, n=3, duration=None):
+    spec = PRESETS[name]
+    axes = tuple(dataclasses.replace(a, count=n) for a in spec.axes)
+    return dataclasses.replace(spec, axes=axes, duration=duration or spec.duration)
+
+
+def test_tiny_sweep_shape_and_cell_value():
+    """A 4 x 3 sweep returns a 4 x 3 grid whose cells equal a direct simulate_batch + theta_p2p."""
+    spec = tiny_spec()
+    calls = []
+    res = run_sweep(spec, chunk=5, progress=lambda done, total: calls.append((done, total)))
+    assert res.values.shape == res.flags.shape == (4, 3)
+    assert calls[-1] == (12, 12) and len(calls) == 3
+    np.testing.assert_allclose(res.axes["eta_a"], [1.0, 10.0, 100.0, 1000.0])
+    i, j = 2, 1
+    eta_a, f_hat = res.axes["eta_a"][i], res.axes["f_hat"][j]
+    tr = engine.simulate_batch("antagonistic", {**REF, "eta_a": eta_a}, Sine(f_hat=f_hat), spec.duration,
+                               dt_out=spec.dt_out)
+    p2p, _, _, flags = metrics.theta_p2p(tr.t, tr.theta, 1.0 / f_hat)
+    assert res.flags[i, j] == flags[0]
+    assert res.values[i, j] == pytest.approx(p2p[0], rel=1e-12)
+    assert np.all(np.isfinite(res.values))
+
+
+def test_sweep_result_serialises():
+    """A result round-trips through JSON and its spec through to_dict/from_dict."""
+    res = run_sweep(tiny_spec(), cells=np.array([0, 5]))
+    assert np.isfinite(res.values.flat[5]) and np.isnan(res.values.flat[1])
+    assert res.flags.flat[1] == engine.UNDEFINED
+    d = json.loads(json.dumps(res.to_json()))
+    assert d["values"][0][1] is None
+    assert SweepSpec.from_dict(d["spec"]) == res.spec
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_preset_validates(name):
+    """Every chapter 6 preset is a valid spec (rebuilding it from its dict re-validates it)."""
+    spec = PRESETS[name]
+    assert SweepSpec.from_dict(spec.to_dict()) == spec
+    assert spec.n_cells == int(np.prod([a.count for a in spec.axes]))
+
+
+@pytest.mark.parametrize("name,duration", [("fig6_4B", 4.0), ("fig6_2_gamma1", 20.0)])
+def test_reduced_presets_run(name, duration):
+    """3 x 3 copies of Fig. 6.4B and Fig. 6.2D run and give finite values in most cells."""
+    res = run_sweep(reduced(name, 3, duration))
+    assert res.values.shape == (3, 3)
+    assert np.count_nonzero(np.isfinite(res.values)) >= 6
+    assert np.all(np.isfinite(res.values) == np.isin(res.flags, (engine.OK, engine.NOT_PERIODIC)))
+
+
+@pytest.mark.parametrize("gamma", ["0.1", "1", "100"])
+def test_passive_flexion_and_extension_relax_alike(gamma):
+    """Sec. 6.2.1: passive flexion from 140 deg and extension from 40 deg give one tau_relax map, for every gamma."""
+    flex = run_sweep(reduced(f"fig6_2_gamma{gamma}", 3, 20.0))
+    ext = run_sweep(reduced(f"fig6_3_gamma{gamma}", 3, 20.0))
+    assert np.count_nonzero(np.isfinite(flex.values)) >= 6, flex.flags
+    np.testing.assert_allclose(flex.values, ext.values, rtol=1e-6)
+
+
+def test_passive_equilibrium_is_where_passive_run_settles():
+    """The 'equilibrium' reference is where a passive run settles: eta_j (theta - theta_rest) = -gamma sin theta."""
+    p = {"gamma": [0.0, 0.1, 1.0, 3.0], "eta_j": [1.0, 1.0, 2.0, 5.0], "J_hat": 0.1, "theta0_deg": 140.0}
+    tr = engine.simulate_batch("antagonistic", p, NoStimulus(), 40.0, dt_out=1e-2)
+    eq = sweeps.passive_equilibrium("antagonistic", tr.params)
+    np.testing.assert_allclose(tr.theta[:, -1], eq, atol=1e-7)
+    residual = -tr.params["eta_j"] * (eq - math.pi / 2) - tr.params["gamma"] * np.sin(eq)
+    np.testing.assert_allclose(residual, 0.0, atol=1e-9)
+
+
+def test_passive_equilibrium_without_joint_spring_is_gravity_zero():
+    """With eta_j = 0 only gravity acts, so the passive equilibrium is theta_g, where a long passive run settles."""
+    p = {"gamma": 1.0, "eta_j": 0.0, "J_hat": 0.1, "theta0_deg": 140.0, "gravity_zero_deg": [0.0, 30.0]}
+    tr = engine.simulate_batch("antagonistic", p, NoStimulus(), 60.0, dt_out=1e-2)
+    np.testing.assert_allclose(tr.theta_deg[:, -1], [0.0, 30.0], atol=1e-6)
+    eq = sweeps.passive_equilibrium("antagonistic", tr.params)
+    np.testing.assert_allclose(np.degrees(eq), [0.0, 30.0], atol=1e-6)
+
+
+def test_single_mtu_passive_equilibrium():
+    """Single MTU (theta_rest = 90, theta_g = 0): eta_p cos(theta) sin(theta) = gamma sin(theta) where it settles."""
+    p = {"gamma": [0.4, 1.0], "eta_p": [3.0, 2.0], "J_hat": 1e-2, "theta0_deg": 90.0}
+    tr = engine.simulate_batch("single_mtu", p, NoStimulus(), 30.0, dt_out=1e-2)
+    eq = sweeps.passive_equilibrium("single_mtu", tr.params)
+    np.testing.assert_allclose(tr.theta[:, -1], eq, atol=1e-6)
+    np.testing.assert_allclose(eq, np.arccos(np.array([0.4, 1.0]) / [3.0, 2.0]), atol=1e-9)
+
+
+def test_invalid_specs_raise_named_error():
+    """Unknown metrics, axes that are no parameter, bad axis ranges and p2p without a sine are refused."""
+    cases = [
+        (dict(metric="wobble"), "metric"),
+        (dict(axes=(Axis(name="colour", start=1, stop=2, count=2),)), "axes.colour"),
+        (dict(metric="theta_p2p", stimulus={"kind": "none"}), "metric"),
+        (dict(model="hexapod"), "model"),
+        (dict(fixed={**REF, "eta_a": -1.0}), "eta_a"),
+    ]
+    base = dict(model="antagonistic", metric="tau_relax", fixed=REF,
+                axes=(Axis(name="eta_j", start=0.1, stop=10, count=2),), stimulus={"kind": "none"})
+    for change, field in cases:
+        with pytest.raises(ParameterError) as e:
+            SweepSpec(**{**base, **change})
+        assert e.value.field == field
+    with pytest.raises(ParameterError):
+        Axis(name="eta_j", start=0.0, stop=1.0, count=3, scale="log")
+    with pytest.raises(ParameterError):
+        Axis(name="eta_j", start=1.0, stop=2.0, count=0)
