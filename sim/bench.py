@@ -14,6 +14,9 @@ import dataclasses
 import glob
 import os
 import platform
+import subprocess
+import sys
+import tempfile
 import time
 
 import numba
@@ -38,7 +41,22 @@ def _machine() -> str:
             f"Python {platform.python_version()}, numpy {np.__version__}, numba {numba.__version__}")
 
 
-def run(n: int = 64, duration: float = 5.0, n_thesis: int = 6, n_ref: int = 48, seed: int = 0) -> dict:
+def cold_compile_seconds() -> float:
+    """JIT compile time of the engine and metrics, measured in a fresh interpreter with an
+    empty numba cache directory (what a user pays once, before the on-disk cache exists)."""
+    code = ("import time; t = time.perf_counter(); import dataclasses; "
+            "from sim import presets, sweeps; s = presets.get('fig6_4B'); "
+            "s = dataclasses.replace(s, axes=tuple(dataclasses.replace(a, count=2) for a in s.axes)); "
+            "sweeps.run_sweep(s); print(time.perf_counter() - t)")
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                             check=True, timeout=600)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def run(n: int = 64, duration: float = 5.0, n_thesis: int = 6, n_ref: int = 48, seed: int = 0,
+        cold: bool = True) -> dict:
     spec = presets.get("fig6_4B")
     spec = dataclasses.replace(spec, duration=duration,
                                axes=tuple(dataclasses.replace(a, count=n) for a in spec.axes))
@@ -79,7 +97,8 @@ def run(n: int = 64, duration: float = 5.0, n_thesis: int = 6, n_ref: int = 48, 
                                 h_max=1e-4, safety=0.05)
     ref_thesis, _ = sweeps.evaluate_metric(dataclasses.replace(spec, dt_out=1e-3), tr2, stim)
     thesis_err = float(np.nanmax(np.abs(np.asarray(thesis_p2p) - ref_thesis)))
-    return {"cells": spec.n_cells, "shape": spec.shape, "duration": duration, "cache_before": cached,
+    compile_s = cold_compile_seconds() if cold else float("nan")
+    return {"cells": spec.n_cells, "compile_s": compile_s, "shape": spec.shape, "duration": duration, "cache_before": cached,
             "first_call_s": first_call, "engine_s": t_engine, "engine_runs_s": times,
             "thesis_cell_s": t_thesis_cell, "thesis_s": t_thesis, "ratio": t_thesis / t_engine,
             "max_err_deg": err, "n_ref": int(ok.sum()), "thesis_max_err_deg": thesis_err,
@@ -92,7 +111,8 @@ def format_report(r: dict) -> str:
         f"Fig. 6.4B map, {r['shape'][0]} x {r['shape'][1]} cells, {r['duration']:g} time units "
         f"(sim {r['version']})",
         f"machine: {r['machine']}",
-        f"JIT: first call {r['first_call_s']:.2f} s "
+        f"JIT compile, cold cache (fresh interpreter, empty NUMBA_CACHE_DIR): {r['compile_s']:.2f} s",
+        f"JIT first call in this run: {r['first_call_s']:.2f} s "
         f"({'loaded from the on-disk cache' if r['cache_before'] else 'compiled, now cached on disk'})",
         f"engine (RK4, per-cell step, whole map incl. metric): {r['engine_s']:.3f} s "
         f"(best of {len(r['engine_runs_s'])}: " + ", ".join(f"{x:.3f}" for x in r['engine_runs_s']) + ")",
@@ -106,18 +126,34 @@ def format_report(r: dict) -> str:
     ])
 
 
+def preset_times() -> str:
+    """Wall time of every sweep preset at its default grid (one run each, warm JIT)."""
+    rows = ["| preset | cells | seconds | valid cells |", "| --- | --- | --- | --- |"]
+    for name, spec in presets.PRESETS.items():
+        t0 = time.perf_counter()
+        r = sweeps.run_sweep(spec)
+        rows.append(f"| {name} | {spec.n_cells} | {time.perf_counter() - t0:.2f} | "
+                    f"{int(np.isfinite(r.values).sum())} |")
+    return "\n".join(rows)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sim.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=64)
     ap.add_argument("--out", help="also write this Markdown file (e.g. docs/benchmarks.md)")
+    ap.add_argument("--presets", action="store_true", help="also time every sweep preset")
     a = ap.parse_args(argv)
     text = format_report(run(n=a.n))
     print(text)
+    table = preset_times() if a.presets else ""
+    if table:
+        print(table)
     if a.out:
         with open(a.out, "w") as f:
-            f.write("# Benchmarks\n\nOutput of `python -m sim.bench --out docs/benchmarks.md`:\n\n```\n"
-                    + text + "\n```\n\nTargets (issue 2): whole map <= 0.5 s after warm-up, >= 500x the "
-                    "thesis's method, theta_p2p within 0.05 deg of the converged reference.\n")
+            f.write("# Benchmarks\n\nOutput of `python -m sim.bench --presets --out docs/benchmarks.md`:\n\n```\n"
+                    + text + "\n```\n\nMachine: the project's 2-core development machine (no GPU). Targets (issue 2): whole map <= 0.5 s after warm-up, >= 500x the "
+                    "thesis's method, theta_p2p within 0.05 deg of the converged reference.\n"
+                    + (f"\n## Every sweep preset (`--presets`)\n\n{table}\n" if table else ""))
     return 0
 
 

@@ -155,6 +155,13 @@ def report(small: bool = False) -> str:
             inside = "inside" if 1.0 <= b <= 10.0 else "outside"
             L.append(_row([f"best η_j under asymmetry μ_m = {mu_m:g}, γ = {g:g} (Fig. 6.6B/D)",
                            "1 < η_j < 10", f"η_j = {b:.3g}", f"{inside} the thesis's range"]))
+    spec = presets.get("fig6_6B_gamma1")
+    spec = dataclasses.replace(spec, axes=(sweeps.Axis(name="mu_m", start=0.1, stop=10.0, count=3),
+                                           sweeps.Axis(name="eta_j", start=1.0, stop=1.0, count=1)))
+    p2p = sweeps.run_sweep(spec).values[:, 0]
+    L.append(_row(["θ_p2p falls as μ_m leaves 1 (Fig. 6.6, η_a^eff = 1000, η_j = 1, f̂ = 1, γ = 1)",
+                   "largest at μ_m = 1", f"{p2p[0]:.1f}° / {p2p[1]:.1f}° / {p2p[2]:.1f}° at μ_m = 0.1 / 1 / 10",
+                   "falls" if p2p[1] > max(p2p[0], p2p[2]) else "does not fall"]))
     L += ["", f"Grids of {n} cells along η_j, log spaced (0.01 to 10⁴ for the boundary, 0.01 to 100 "
           "for the optimum). The chapter 6 maps themselves are the sweep presets "
           "(`python -m sim presets`).", "",
@@ -163,7 +170,9 @@ def report(small: bool = False) -> str:
           "η_a ≈ 10; at large η_a each muscle drives the joint to its own length-equilibrium "
           "(θ = arccos(±(L_min/L_0 − 1)), 60° and 120° for L_min/L_0 = 0.5), θ_p2p saturates at "
           "about 60° and the passive joint barely matters up to η_j = 100. Under asymmetry we find "
-          "the largest excursion at the smallest η_j, not in 1 < η_j < 10. We report these as they "
+          "the largest excursion at the smallest η_j, not in 1 < η_j < 10, and asymmetry does not "
+          "shrink the excursion: with η_a^eff = 1000 even the weaker muscle (η_a ≥ 180) reaches its "
+          "own length-equilibrium. We report these as they "
           "come; reconciling them needs the thesis's implementation details (amplitude of the "
           "sinusoid, L_min/L_0) that the text does not give.", "",
           "## Not reproduced here", "",

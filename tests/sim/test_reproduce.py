@@ -35,7 +35,7 @@ def test_gaps_are_stated_not_hidden(report):
 
 def test_benchmark_runs_and_is_accurate():
     """The benchmark's engine agrees with the converged reference well within 0.05 deg."""
-    r = bench.run(n=6, n_thesis=1, n_ref=8)
+    r = bench.run(n=6, n_thesis=1, n_ref=8, cold=False)
     assert r["cells"] == 36 and r["finite_cells"] == 36
     assert r["max_err_deg"] < 0.05
     assert r["ratio"] > 1
