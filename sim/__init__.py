@@ -7,3 +7,18 @@ Levels: :mod:`sim.mtu` (muscle-tendon unit), :mod:`sim.activation` (spikes to ac
 """
 
 __version__ = "0.1.0"
+
+
+def code_version() -> str:
+    """Package version, plus the git commit when running from a checkout (for provenance)."""
+    import subprocess
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    try:
+        out = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+                             capture_output=True, text=True, timeout=5)
+        commit = out.stdout.strip() if out.returncode == 0 else ""
+    except (OSError, subprocess.SubprocessError):
+        commit = ""
+    return f"{__version__}+{commit}" if commit else __version__

@@ -18,7 +18,7 @@ from typing import Callable, Literal
 
 import numpy as np
 
-from sim import __version__, engine, metrics, models
+from sim import code_version, engine, metrics, models
 from sim.engine import OK, UNDEFINED
 from sim.params import ParameterError
 
@@ -147,7 +147,7 @@ class SweepResult:
     flags: np.ndarray
     axes: dict[str, np.ndarray]
     unit: str
-    code_version: str = __version__
+    code_version: str = field(default_factory=code_version)
     elapsed_s: float = 0.0
 
     def to_json(self) -> dict:
@@ -156,6 +156,23 @@ class SweepResult:
                 "axes": {k: v.tolist() for k, v in self.axes.items()},
                 "values": np.where(np.isfinite(self.values), self.values, None).tolist(),
                 "flags": self.flags.tolist(), "flag_names": engine.FLAG_NAMES}
+
+    @classmethod
+    def load(cls, path: str) -> "SweepResult":
+        """Read a result written by :meth:`save` (.npz or .json)."""
+        if str(path).endswith(".json"):
+            with open(path) as f:
+                d = json.load(f)
+            values = np.array([[np.nan if x is None else x for x in row] if isinstance(row, list)
+                               else (np.nan if row is None else row) for row in d["values"]], dtype=float)
+            return cls(spec=SweepSpec.from_dict(d["spec"]), values=values,
+                       flags=np.asarray(d["flags"], dtype=np.int64),
+                       axes={k: np.asarray(v) for k, v in d["axes"].items()}, unit=d["unit"],
+                       code_version=d["code_version"], elapsed_s=d["elapsed_s"])
+        with np.load(path) as z:
+            axes = {k[5:]: z[k] for k in z.files if k.startswith("axis_")}
+            return cls(spec=SweepSpec.from_dict(json.loads(str(z["spec"]))), values=z["values"],
+                       flags=z["flags"], axes=axes, unit=str(z["unit"]), code_version=str(z["code_version"]))
 
     def save(self, path: str) -> None:
         if str(path).endswith(".json"):

@@ -130,3 +130,23 @@ def test_invalid_specs_raise_named_error():
         Axis(name="eta_j", start=0.0, stop=1.0, count=3, scale="log")
     with pytest.raises(ParameterError):
         Axis(name="eta_j", start=1.0, stop=2.0, count=0)
+
+
+def test_result_round_trips_through_npz_and_json(tmp_path):
+    """A saved sweep reloads with the same values, flags, axes, spec and code version."""
+    import numpy as np
+    from sim.sweeps import Axis, SweepResult, SweepSpec, run_sweep
+
+    spec = SweepSpec(model="antagonistic", metric="tau_relax", fixed={"gamma": 0.0, "theta0_deg": 140.0},
+                     axes=(Axis(name="eta_j", start=0.5, stop=5.0, count=3),
+                           Axis(name="J_hat", start=0.05, stop=0.2, count=2, scale="linear")),
+                     duration=20.0, dt_out=5e-3)
+    r = run_sweep(spec)
+    assert "+" in r.code_version or r.code_version.count(".") == 2
+    for name in ("r.npz", "r.json"):
+        r.save(str(tmp_path / name))
+        back = SweepResult.load(str(tmp_path / name))
+        np.testing.assert_allclose(back.values, r.values)
+        np.testing.assert_array_equal(back.flags, r.flags)
+        np.testing.assert_allclose(back.axes["J_hat"], r.axes["J_hat"])
+        assert back.spec == r.spec and back.code_version == r.code_version
