@@ -23,9 +23,9 @@ def simulate_dimensional(q, joint: JointCommon, stimulus: Stimulus, duration_s: 
                          dt_out_s: float, substeps: int = 10):
     """Integrate a physical joint (:class:`SingleMTUPhysical` or :class:`AntagonisticPhysical`).
 
-    ``joint`` gives the rest angle, initial state (omega0 read as rad/s) and length
-    convention; stimulus times are seconds. Returns (t [s], theta [rad], omega [rad/s]).
-    Range-of-motion stops are not applied here.
+    ``joint`` gives the rest angle, initial state (omega0 read as rad/s), length convention
+    and range-of-motion stops (perfectly inelastic, applied after every step as in the
+    engine); stimulus times are seconds. Returns (t [s], theta [rad], omega [rad/s]).
     """
     n_out = int(round(duration_s / dt_out_s))
     h = dt_out_s / substeps
@@ -39,6 +39,7 @@ def simulate_dimensional(q, joint: JointCommon, stimulus: Stimulus, duration_s: 
             return antagonistic.torque_physical(q, joint, th, om, a_fl[k2], a_ext[k2]) / q.J
     th = math.radians(joint.theta0_deg)
     om = joint.omega0
+    lo, hi = math.radians(joint.theta_min_deg), math.radians(joint.theta_max_deg)
     out_th = np.empty(n_out + 1)
     out_om = np.empty(n_out + 1)
     out_th[0], out_om[0] = th, om
@@ -51,6 +52,10 @@ def simulate_dimensional(q, joint: JointCommon, stimulus: Stimulus, duration_s: 
             a4 = accel(k2 + 2, th + h * (om + 0.5 * h * a2), om + h * a3)
             th += h / 6.0 * (om + 2 * (om + 0.5 * h * a1) + 2 * (om + 0.5 * h * a2) + (om + h * a3))
             om += h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+            if th < lo:
+                th, om = lo, max(om, 0.0)
+            elif th > hi:
+                th, om = hi, min(om, 0.0)
         out_th[i + 1], out_om[i + 1] = th, om
     return np.arange(n_out + 1) * dt_out_s, out_th, out_om
 

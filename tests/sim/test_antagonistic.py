@@ -137,3 +137,24 @@ def test_mtu_action_is_bounded_by_tension_lengths():
     assert flags[0] == engine.OK
     assert ext[0] == pytest.approx(120.0, abs=0.1)
     assert fl[0] == pytest.approx(60.0, abs=0.1)
+
+
+def test_range_of_motion_stop_holds_in_both_forms():
+    """A strong extensor drive against a 100 deg stop: both the engine and the dimensional
+    reference stay at or below the stop and agree."""
+    import numpy as np
+    from sim import engine
+    from sim.antagonistic import AntagonisticParams
+    from sim.groups import antagonistic_physical
+    from sim.reference import simulate_dimensional
+    from sim.stimuli import Pulses
+
+    p = AntagonisticParams(eta_a=200.0, eta_j=1.0, gamma=0.0, theta_max_deg=100.0)
+    stim = Pulses(width=0.5, count=1)
+    tr = engine.simulate_batch("antagonistic", p.as_dict(), stim, 1.0, dt_out=1e-2)
+    assert np.degrees(tr.theta.max()) <= 100.0 + 1e-9
+    assert np.degrees(tr.theta[0, 30]) == pytest.approx(100.0)  # pinned at the stop while driven
+    q = antagonistic_physical(p)
+    _, th, _ = simulate_dimensional(q, p, stim, 1.0, 1e-2, substeps=int(round(1e-2 / tr.steps[0])))
+    assert np.degrees(th.max()) <= 100.0 + 1e-9
+    np.testing.assert_allclose(th, tr.theta[0], atol=1e-6)
