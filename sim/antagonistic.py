@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from sim.joint import JointCommon
+from sim.joint import DistalLink, JointCommon
 from sim.mtu import MTUParams, active_force, active_force_hat, length_offsets
-from sim.params import Validated, param
+from sim.params import param
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -87,7 +87,7 @@ def stiffness_bound(p) -> tuple[float, float]:
 # --- dimensional form (eq. 4.7) ---
 
 @dataclass(frozen=True, kw_only=True)
-class AntagonisticPhysical(Validated):
+class AntagonisticPhysical(DistalLink):
     """Physical antagonistic joint, CGS: two active MTUs on a viscoelastic hinge."""
 
     flexor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0)
@@ -95,16 +95,6 @@ class AntagonisticPhysical(Validated):
     kappa_j: float = param(84.0, symbol="κ_j", unit="dyn cm/rad", lo=0.0, doc="joint rotational stiffness")
     beta_j: float = param(84.0, symbol="β_j", unit="dyn cm s/rad", lo=0.0, lo_open=True,
                           doc="joint rotational damping")
-    m: float = param(0.0149, symbol="m", unit="g", lo=0.0, doc="distal link mass")
-    l: float = param(2.28, symbol="l", unit="cm", lo=0.0, lo_open=True, doc="distal link length")
-    J: float = param(math.nan, symbol="J", unit="g cm^2", lo=0.0, lo_open=True,
-                     doc="moment of inertia about the joint; NaN means m l^2 / 3")
-    g: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
-
-    def __post_init__(self):
-        if math.isnan(self.J):
-            object.__setattr__(self, "J", self.m * self.l ** 2 / 3.0)
-        super().__post_init__()
 
 
 def torque_physical(q: AntagonisticPhysical, joint: JointCommon, theta, omega, a_fl, a_ext):

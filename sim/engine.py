@@ -22,7 +22,6 @@ Flags (per cell, never raised): see :data:`FLAG_NAMES`.
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field
 
 import numba

@@ -45,3 +45,20 @@ class JointCommon(Validated):
             raise ParameterError("length_convention", f"must be one of {LENGTH_CONVENTIONS}")
         if self.theta_min_deg >= self.theta_max_deg:
             raise ParameterError("theta_min_deg", "must be below theta_max_deg")
+
+
+@dataclass(frozen=True, kw_only=True)
+class DistalLink(Validated):
+    """The moving segment of a dimensional joint (CGS): a uniform rod about one end.
+    Defaults: the locust tibia of section 4.6.1."""
+
+    m: float = param(0.0149, symbol="m", unit="g", lo=0.0, doc="distal link mass (locust tibia 14.9 mg)")
+    l: float = param(2.28, symbol="l", unit="cm", lo=0.0, lo_open=True, doc="distal link length")
+    J: float = param(math.nan, symbol="J", unit="g cm^2", lo=0.0, lo_open=True,
+                     doc="moment of inertia about the joint; NaN means m l^2 / 3 (uniform rod)")
+    g: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
+
+    def __post_init__(self):
+        if math.isnan(self.J):
+            object.__setattr__(self, "J", self.m * self.l ** 2 / 3.0)
+        super().__post_init__()

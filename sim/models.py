@@ -23,7 +23,7 @@ from sim import engine
 from sim.antagonistic import AntagonisticParams, AntagonisticPhysical
 from sim.joint import JointCommon
 from sim.mtu import MTUParams
-from sim.params import ParameterError, ParamInfo, check_batch, infos
+from sim.params import ParameterError, ParamInfo, infos
 from sim.reference import simulate_dimensional
 from sim.single_mtu import SingleMTUParams, SingleMTUPhysical
 from sim.stimuli import STIMULI, Stimulus, activation_of

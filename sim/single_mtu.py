@@ -19,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from sim.joint import JointCommon
+from sim.joint import DistalLink, JointCommon
 from sim.mtu import MTUParams, active_force_hat, length_offsets, passive_force_hat, total_force
-from sim.params import Validated, param
+from sim.params import param
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -71,20 +71,10 @@ def stiffness_bound(p) -> tuple[float, float]:
 # --- dimensional form (eq. 4.5) ---
 
 @dataclass(frozen=True, kw_only=True)
-class SingleMTUPhysical(Validated):
+class SingleMTUPhysical(DistalLink):
     """Physical single-MTU joint, CGS. Defaults: locust tibia (sec. 4.6.1) and extensor."""
 
     muscle: MTUParams = MTUParams(kappa_max=1320.0, beta_max=20.0, kappa_p=15.0, beta_p=5.0)
-    m: float = param(0.0149, symbol="m", unit="g", lo=0.0, doc="distal link mass (locust tibia 14.9 mg)")
-    l: float = param(2.28, symbol="l", unit="cm", lo=0.0, lo_open=True, doc="distal link length")
-    J: float = param(math.nan, symbol="J", unit="g cm^2", lo=0.0, lo_open=True, allow_inf=False,
-                     doc="moment of inertia about the joint; NaN means m l^2 / 3 (uniform rod)")
-    g: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
-
-    def __post_init__(self):
-        if math.isnan(self.J):
-            object.__setattr__(self, "J", self.m * self.l ** 2 / 3.0)
-        super().__post_init__()
 
 
 def torque_physical(q: SingleMTUPhysical, joint: JointCommon, theta, omega, a_ext):
