@@ -63,3 +63,206 @@ class LocustFeTi(Validated):
         """Table 5.4's dimensionless groups (eta_pass, mu_j, gamma, J_hat)."""
         return physics_joint_groups(self.kappa_pass, self.beta_pass, unit="mN mm", m=self.tibia_mass,
                                     l=self.tibia_length, L0=self.L0, beta_max=self.beta_max, tau=self.tau)
+
+
+# --- level 3: the MuJoCo femur-tibia joint (sections 4.6.1, 5.3.2-5.3.3) ---
+
+import math as _math  # noqa: E402  (kept next to the MuJoCo part that uses it)
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+from sim.mtu import active_force_hat  # noqa: E402
+from sim.stimuli import Pulses, Spikes, Stimulus, activation_of  # noqa: E402
+
+#: The Ache and Matheson protocols (section 5.2.2): (number of spikes, rate in Hz).
+PROTOCOLS = {"single_spike": (1, 20.0), "spikes_5_at_7_5hz": (5, 7.5), "spikes_5_at_20hz": (5, 20.0)}
+DRIVES = ("pulse", "activation")
+
+
+def protocol(name: str, drive: str = "activation", activation: ActivationParams | None = None,
+             onset_s: float = 0.0) -> Stimulus:
+    """An Ache-Matheson protocol as a stimulus: ``drive="pulse"`` gives 3 ms square pulses at
+    A_m = 1 (section 5.3.1), ``"activation"`` spikes through eqs. 4.19-4.21 (section 5.3.3)."""
+    from sim.params import ParameterError
+    if name not in PROTOCOLS:
+        raise ParameterError("stimulus", f"unknown protocol {name!r}; known: {', '.join(PROTOCOLS)}")
+    if drive not in DRIVES:
+        raise ParameterError("drive", f"must be one of {DRIVES}")
+    count, rate = PROTOCOLS[name]
+    if drive == "pulse":
+        return Pulses(amplitude=1.0, width=0.003, count=count, rate=rate, onset=onset_s)
+    return Spikes(count=count, rate=rate, onset=onset_s,
+                  activation=activation or ActivationParams.table_5_3(adaptive=True))
+
+
+@dataclass(frozen=True, kw_only=True)
+class PhysicsJointOptions(Validated):
+    """How the MuJoCo joint is built and stepped (CGS)."""
+
+    timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,
+                            doc="MuJoCo time step (sec. 4.6.1: 1 ms, semi-implicit Euler)")
+    gravity: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravity along -z")
+    tibia_radius: float = param(0.05, symbol="r_tibia", unit="cm", lo=0.0, lo_open=True,
+                                doc="capsule radius of the tibia (geometry only; mass is fixed)")
+    theta_rest_deg: float = param(90.0, symbol="θ_rest", unit="deg", lo=0.0, hi=180.0,
+                                  doc="rest angle: tibia hanging perpendicular to the femur")
+    theta_min_deg: float = param(10.0, symbol="θ_min", unit="deg", lo=0.0, hi=180.0,
+                                 doc="full flexion (sec. 5.2.1); theta_max - theta_min = 150 deg")
+    theta_max_deg: float = param(160.0, symbol="θ_max", unit="deg", lo=0.0, hi=180.0,
+                                 doc="full extension (sec. 5.2.1)")
+    theta0_deg: float = param(90.0, symbol="θ_0", unit="deg", lo=0.0, hi=180.0,
+                              doc="initial angle (sec. 4.6.1: at rest, 90 deg)")
+    lmin_ratio: float = param(0.5, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
+                              doc="shortest extensor length at full activation over L_0")
+    mtu: bool = True
+
+
+def build_spec(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> mujoco.MjSpec:
+    """The joint as an MjSpec: a fixed horizontal femur along -x, a tibia capsule hanging along
+    -z at rest, a hinge about -y (positive = extension) with passive stiffness and damping,
+    and one torque motor. The hinge coordinate q is theta - theta_rest [rad]."""
+    spec = mujoco.MjSpec()
+    spec.modelname = "locust_feti"
+    spec.compiler.degree = False
+    spec.option.timestep = o.timestep
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    spec.option.gravity = [0.0, 0.0, -o.gravity]
+    r, l = o.tibia_radius, p.tibia_length
+    femur = spec.worldbody.add_body(name="femur")
+    femur.add_geom(name="femur", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[1.5 * r, 0, 0],
+                   fromto=[-l, 0, 0, -1.5 * r, 0, 0], mass=0.0, contype=0, conaffinity=0,
+                   rgba=[0.55, 0.6, 0.7, 1.0])
+    tibia = femur.add_body(name="tibia")
+    rest = _math.radians(o.theta_rest_deg)
+    tibia.add_joint(name="FeTi", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, -1, 0],
+                    range=[_math.radians(o.theta_min_deg) - rest, _math.radians(o.theta_max_deg) - rest],
+                    limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                    stiffness=[p.kappa_pass_cgs, 0, 0], damping=p.beta_pass_cgs, springref=0.0,
+                    solref_limit=[2.0 * o.timestep, 1.0])  # stiff stops: the muscle is strong
+    # The capsule spans exactly [0, l] from the joint: its caps are inside the segment.
+    tibia.add_geom(name="tibia", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0, 0],
+                   fromto=[0, 0, -r, 0, 0, -(l - r)], mass=p.tibia_mass, contype=0, conaffinity=0,
+                   rgba=[0.85, 0.45, 0.2, 1.0])
+    spec.worldbody.add_geom(name="joint_marker", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[2 * r, 0, 0],
+                            contype=0, conaffinity=0, rgba=[0.8, 0.1, 0.1, 1.0])
+    spec.add_actuator(name="extensor", target="FeTi", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    return spec
+
+
+def compile_model(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> mujoco.MjModel:
+    return build_spec(p, o).compile()
+
+
+def to_mjcf(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> str:
+    """The joint as MJCF text."""
+    return build_spec(p, o).to_xml()
+
+
+def extensor_torque(p: LocustFeTi, theta: float, omega: float, a: float, lmin_ratio: float,
+                    theta_rest: float) -> float:
+    """Physical extensor torque [dyn cm] at angle ``theta`` [rad], rate ``omega`` [rad/s] and
+    activation ``a``: eq. 4.16 (T_in_hat = F_ext_hat r_ext_hat, F from eq. 4.13 with sigma)
+    converted by eq. 4.17 (times L_0^2 beta_max / tau)."""
+    s = _math.sin(theta)
+    L = 1.0 + _math.cos(theta) - _math.cos(theta_rest)
+    F = active_force_hat(a, p.eta_a, lmin_ratio, L, -s * omega * p.tau)
+    return F * (-s) * p.torque_scale
+
+
+def extensor_damping(p: LocustFeTi, theta: float, a: float) -> float:
+    """The velocity part of :func:`extensor_torque`, as a rotational damping [dyn cm s/rad]:
+    -dT/domega = sigma(A) sin^2(theta) L_0^2 beta_max (the -dL/dt term of eq. 4.13)."""
+    s = _math.sin(theta)
+    return min(max(a, 0.0), 1.0) * s * s * p.L0 ** 2 * p.beta_max
+
+
+@dataclass
+class PhysicsRun:
+    """A run of the physics joint: ``t`` [s], ``theta`` [rad], ``omega`` [rad/s], activation
+    ``a`` [1], extensor torque [dyn cm] (eq. 4.17, viscous part included), ``warnings`` (MuJoCo warning counters) and an optional
+    replay."""
+
+    t: np.ndarray
+    theta: np.ndarray
+    omega: np.ndarray
+    a: np.ndarray
+    torque: np.ndarray
+    warnings: int
+    replay: dict | None = None
+
+
+def static_geometry(m: mujoco.MjModel) -> dict:
+    """Every geom once: type name, size, body, local pos and wxyz quat, rgba (for viewers)."""
+    types = [mujoco.mjtGeom(int(t)).name.replace("mjGEOM_", "").lower() for t in m.geom_type]
+    return {"geom_type": np.array(types), "geom_size": m.geom_size.astype(np.float32),
+            "geom_body": m.geom_bodyid.astype(np.int16), "geom_pos": m.geom_pos.astype(np.float32),
+            "geom_quat": m.geom_quat.astype(np.float32), "geom_rgba": m.geom_rgba.astype(np.float32),
+            "body_names": np.array([m.body(i).name for i in range(m.nbody)])}
+
+
+def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, duration: float = 1.0,
+             o: PhysicsJointOptions = PhysicsJointOptions(), *, replay_fps: float | None = None,
+             model: mujoco.MjModel | None = None) -> PhysicsRun:
+    """Step the MuJoCo joint for ``duration`` [s] under ``stimulus`` (times in s; default one
+    3 ms pulse). Each step the extensor torque is computed from the current state and applied
+    to the motor. With ``replay_fps`` the tibia pose is recorded at that frame rate."""
+    stimulus = stimulus if stimulus is not None else protocol("single_spike", "pulse")
+    m = model if model is not None else compile_model(p, o)
+    d = mujoco.MjData(m)
+    rest = _math.radians(o.theta_rest_deg)
+    d.qpos[0] = _math.radians(o.theta0_deg) - rest
+    mujoco.mj_forward(m, d)
+    n = int(round(duration / m.opt.timestep))
+    t = np.arange(n + 1) * m.opt.timestep
+    _, a_ext = activation_of(stimulus, t, duration)
+    if not o.mtu:
+        a_ext = np.zeros_like(a_ext)
+    theta = np.empty(n + 1)
+    omega = np.empty(n + 1)
+    torque = np.zeros(n + 1)
+    frames = []
+    stride = max(1, int(round(1.0 / (replay_fps * m.opt.timestep)))) if replay_fps else 0
+    tibia = m.body("tibia").id
+    lmin = o.lmin_ratio
+    beta0 = float(m.dof_damping[0])
+    for i in range(n + 1):
+        th, om = d.qpos[0] + rest, d.qvel[0]
+        theta[i], omega[i] = th, om
+        if stride and i % stride == 0:
+            frames.append((d.time, *d.xpos[tibia], *d.xquat[tibia], th))
+        if i == n:
+            break
+        if a_ext[i] > 0.0:
+            # The MTU's viscous term is handed to MuJoCo as joint damping, which its Euler
+            # integrator treats implicitly; applied explicitly through the motor it would be
+            # unstable at 1 ms (rate L_0^2 beta_max / J = 3300/s). The motor gets the rest.
+            c = extensor_damping(p, th, a_ext[i])
+            tq = extensor_torque(p, th, om, a_ext[i], lmin, rest) + c * om
+            m.dof_damping[0] = beta0 + c
+            torque[i] = tq - c * om
+        else:
+            tq = 0.0
+            m.dof_damping[0] = beta0
+        d.ctrl[0] = tq
+        mujoco.mj_step(m, d)
+    m.dof_damping[0] = beta0
+    warnings = int(sum(w.number for w in d.warning))
+    rep = None
+    if stride:
+        f = np.asarray(frames, dtype=np.float32)
+        rep = {**static_geometry(m), "fps": np.float32(replay_fps), "t": f[:, 0],
+               "body": np.array(["tibia"]), "pos": f[:, 1:4][:, None, :], "quat": f[:, 4:8][:, None, :],
+               "theta_deg": np.degrees(f[:, 8])}
+    return PhysicsRun(t=t, theta=theta, omega=omega, a=a_ext, torque=torque, warnings=warnings, replay=rep)
+
+
+def save_replay(replay: dict, path: str) -> None:
+    """Write a replay (static geometry once, then per frame body poses and the angle) as a
+    compressed .npz of float32 arrays."""
+    np.savez_compressed(path, **replay)
+
+
+def load_replay(path: str) -> dict:
+    with np.load(path, allow_pickle=False) as z:
+        return {k: z[k] for k in z.files}
