@@ -35,8 +35,6 @@ class LocustFeTi(Validated):
     beta_max: float = param(20.0, symbol="β_max^ext", unit="dyn s/cm", lo=0.0, lo_open=True,
                             doc="extensor maximal damping (sec. 4.6.1)")
     tau: float = param(1.0, symbol="τ", unit="s", lo=0.0, lo_open=True, doc="characteristic time")
-    range_of_motion_deg: float = param(150.0, symbol="ROM", unit="deg", lo=0.0, hi=360.0,
-                                       doc="FeTi range of motion (sec. 4.6.1)")
     activation: ActivationParams = field(default_factory=lambda: ActivationParams.table_5_3(adaptive=True))
 
     @classmethod
@@ -266,3 +264,60 @@ def save_replay(replay: dict, path: str) -> None:
 def load_replay(path: str) -> dict:
     with np.load(path, allow_pickle=False) as z:
         return {k: z[k] for k in z.files}
+
+
+# --- flat parameter names (CLI, sweeps, HTTP) and per-run metrics ---
+
+def parameter_infos() -> dict:
+    """Every numeric parameter of the physics joint under its flat name: the joint
+    (LocustFeTi), the MuJoCo build (PhysicsJointOptions) and the activation model."""
+    from sim.params import infos
+    return {**infos(LocustFeTi), **infos(PhysicsJointOptions), **infos(ActivationParams)}
+
+
+def from_flat(values: dict) -> tuple[LocustFeTi, PhysicsJointOptions]:
+    """Build the joint and its options from flat names (see :func:`parameter_infos`);
+    ``adaptive`` (bool) switches the adaptive deactivation, ``mtu`` (bool) the muscle."""
+    import dataclasses as _dc
+
+    from sim.params import ParameterError, check_value, infos
+    known = parameter_infos()
+    for k, v in values.items():
+        if k in ("adaptive", "mtu"):
+            continue
+        if k not in known:
+            raise ParameterError(k, f"unknown parameter of locust_joint; known: {', '.join(sorted(known))}")
+        check_value(known[k], v)
+    pick = lambda cls: {k: float(v) for k, v in values.items() if k in infos(cls)}  # noqa: E731
+    act = _dc.replace(ActivationParams.table_5_3(adaptive=bool(values.get("adaptive", True))),
+                      **pick(ActivationParams))
+    joint = LocustFeTi(**pick(LocustFeTi), activation=act)
+    opts = PhysicsJointOptions(**pick(PhysicsJointOptions), mtu=bool(values.get("mtu", True)))
+    if opts.theta_min_deg >= opts.theta_max_deg:
+        raise ParameterError("theta_min_deg", "must be below theta_max_deg")
+    return joint, opts
+
+
+def run_metrics(run: PhysicsRun, o: PhysicsJointOptions, trace=None) -> dict:
+    """theta_peak [deg], peak_velocity [deg/s], tau_relax [s] (from the peak to 1/e of the
+    peak deviation from the initial angle, section 5.3.1), theta_final [deg] and, with a
+    reference ``trace`` (t [s], theta [deg]), rmse [deg] (eq. 5.1)."""
+    from sim import metrics
+    out = {"theta_peak": float(metrics.theta_peak(run.t, run.theta)[0]),
+           "peak_velocity": float(metrics.peak_velocity(run.t, run.omega)[0]),
+           "theta_final": float(_math.degrees(run.theta[-1]))}
+    tau, _ = metrics.tau_relax(run.t, run.theta, _math.radians(o.theta0_deg), start="peak")
+    out["tau_relax"] = float(tau[0])
+    if trace is not None:
+        out["rmse"] = float(metrics.rmse(run.t, run.theta, trace[0], trace[1])[0])
+    return out
+
+
+def run_cells(cells: list[dict], protocol_name: str, drive: str, duration: float, trace=None) -> list[dict]:
+    """Metrics of one physics run per flat parameter set (a sweep worker's job)."""
+    out = []
+    for values in cells:
+        joint, opts = from_flat(values)
+        run = simulate(joint, protocol(protocol_name, drive, joint.activation), duration, opts)
+        out.append(run_metrics(run, opts, trace))
+    return out

@@ -1,4 +1,4 @@
-"""Sweep presets: every regime map of chapter 6, as data.
+"""Sweep presets: every regime map of chapters 5 and 6, as data.
 
 Axis ranges: the thesis draws its maps on log axes with dashed lines at 1 but prints
 no ranges. eta_j and J_hat span two decades either side of 1, f_hat and mu_m one decade,
@@ -67,6 +67,36 @@ def _build() -> dict[str, SweepSpec]:
             f"Fig. 6.6B: θ_p2p over μ_m × η_j, η_a^eff = 1000, γ = {g:g} (f̂ = 1)",
             {"eta_a_eff": 1000.0, "gamma": g},
             (_log("mu_m", 1e-1, 1e1), _log("eta_j", 1e-2, 1e2)), 5.0)
+    p.update(_chapter_5())
+    return p
+
+
+#: The experimental single-spike peak of Table 5.2 [deg], the default target of the
+#: equal-peak contour of the chapter 5 maps.
+TARGET_PEAK_DEG = 121.62
+
+
+def _physics(title, fixed, axes, drive, adaptive=False) -> SweepSpec:
+    return SweepSpec(title=title, model="locust_joint", metric="theta_peak",
+                     fixed={"adaptive": adaptive, **fixed}, axes=axes,
+                     stimulus={"kind": "protocol", "name": "single_spike", "drive": drive},
+                     duration=1.0, metric_options={"target_peak_deg": TARGET_PEAK_DEG})
+
+
+def _chapter_5() -> dict[str, SweepSpec]:
+    """The MuJoCo locust joint maps. Sections 5.3.2-5.3.3 discuss kappa_pass over 1e-4 to 1e1
+    and beyond, and beta_pass around 0.1 to 1 (mN mm/rad, mN mm s/rad); g_a is held at 1
+    for the activation sweeps (sec. 5.3.3). 40 x 40 and 24 x 24 cells by default."""
+    passive = (_log("kappa_pass", 1e-4, 1e2, 40), _log("beta_pass", 1e-3, 1e1, 40))
+    p = {"fig5_5": _physics("Fig. 5.5: θ_peak over κ_pass × β_pass, 3 ms square pulse (MuJoCo joint)",
+                            {}, passive, "pulse"),
+         "fig5_9": _physics("Fig. 5.9: θ_peak over κ_pass × β_pass, activation model (MuJoCo joint)",
+                            {}, passive, "activation")}
+    for C_a in (175.0, 210.0, 250.0):
+        p[f"fig5_8_Ca{C_a:g}"] = _physics(
+            f"Fig. 5.8: θ_peak over τ_s × g_u, C_a = {C_a:g}, g_a = 1 (MuJoCo joint)",
+            {"C_a": C_a, "g_a": 1.0},
+            (_log("tau_s", 1.0, 30.0, 24), _log("g_u", 1.0, 50.0, 24)), "activation")
     return p
 
 

@@ -23,10 +23,12 @@ from sim.engine import OK, UNDEFINED
 from sim.params import ParameterError
 
 METRICS = ("theta_peak", "peak_velocity", "tau_relax", "theta_p2p", "theta_ext", "theta_fl",
-           "theta_final")
+           "theta_final", "rmse")
 METRIC_UNITS = {"theta_peak": "deg", "peak_velocity": "deg/τ", "tau_relax": "τ", "theta_p2p": "deg",
-                "theta_ext": "deg", "theta_fl": "deg", "theta_final": "deg"}
-SWEEP_MODELS = ("single_mtu", "antagonistic")
+                "theta_ext": "deg", "theta_fl": "deg", "theta_final": "deg", "rmse": "deg"}
+ENGINE_MODELS = ("single_mtu", "antagonistic")
+PHYSICS_METRICS = ("theta_peak", "peak_velocity", "tau_relax", "theta_final", "rmse")
+SWEEP_MODELS = ENGINE_MODELS + ("locust_joint",)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -82,6 +84,11 @@ class SweepSpec:
         names = [a.name for a in self.axes]
         if len(set(names)) != len(names):
             raise ParameterError("axes", "axis names must differ")
+        if self.metric == "rmse" and self.trace() is None:
+            raise ParameterError("metric_options.trace", "rmse needs a reference trace {t, theta_deg}")
+        if self.model == "locust_joint":
+            self._validate_physics(names)
+            return
         kind = self.stimulus.get("kind", "none")
         known = set(models.get(self.model).params) | set(models.stimulus_params(kind)
                                                           if kind in models.STIMULI else {})
@@ -92,6 +99,30 @@ class SweepSpec:
             raise ParameterError("metric", "theta_p2p needs the sine stimulus (it is measured per period)")
         # Build once to validate fixed parameters and stimulus early.
         self.cell_inputs(np.zeros(0, dtype=int))
+
+    def _validate_physics(self, names):
+        from sim import locust
+        if self.metric not in PHYSICS_METRICS:
+            raise ParameterError("metric", f"locust_joint sweeps measure {PHYSICS_METRICS}")
+        if self.stimulus.get("kind") != "protocol":
+            raise ParameterError("stimulus.kind", "locust_joint sweeps take {'kind': 'protocol', 'name', 'drive'}")
+        locust.protocol(self.stimulus.get("name", "single_spike"), self.stimulus.get("drive", "activation"))
+        known = locust.parameter_infos()
+        for n in names:
+            if n not in known:
+                raise ParameterError(f"axes.{n}", "not a parameter of locust_joint")
+        locust.from_flat({**self.fixed, **{a.name: a.start for a in self.axes}})
+
+    def trace(self):
+        """The reference trace (t [s or tau], theta [deg]) of metric_options, if any."""
+        tr = self.metric_options.get("trace")
+        if tr is None:
+            return None
+        t = np.asarray(tr.get("t", ()), dtype=float)
+        th = np.asarray(tr.get("theta_deg", ()), dtype=float)
+        if t.ndim != 1 or t.shape != th.shape or t.size < 2 or not np.all(np.diff(t) > 0):
+            raise ParameterError("metric_options.trace", "needs equal-length t (increasing) and theta_deg")
+        return t, th
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -140,7 +171,8 @@ class SweepSpec:
 
 @dataclass
 class SweepResult:
-    """Per-cell ``values`` (shape = spec.shape, NaN where undefined) and integer ``flags``."""
+    """Per-cell ``values`` (shape = spec.shape, NaN where undefined) and integer ``flags``;
+    ``extra`` holds the other metrics where a run yields several (physics joint)."""
 
     spec: SweepSpec
     values: np.ndarray
@@ -149,13 +181,41 @@ class SweepResult:
     unit: str
     code_version: str = field(default_factory=code_version)
     elapsed_s: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    def iso_line(self, level: float, of: str | None = None) -> list[tuple[float, float]]:
+        """Points (x, y) where metric ``of`` (default: the sweep's metric) crosses ``level``, by
+        linear interpolation along both grid directions (in log space on log axes). For a
+        two-axis map; x is the first axis. E.g. equal peak amplitude to a target peak."""
+        field_ = self.values if of in (None, self.spec.metric) else self.extra[of]
+        if len(self.spec.axes) != 2:
+            raise ValueError("iso lines need two axes")
+        ax = [a.values() for a in self.spec.axes]
+        tf = [np.log10 if a.scale == "log" else (lambda v: v) for a in self.spec.axes]
+        inv = [(lambda v: 10 ** v) if a.scale == "log" else (lambda v: v) for a in self.spec.axes]
+        u, v = tf[0](ax[0]), tf[1](ax[1])
+        z = field_ - level
+        pts = []
+        for i in range(len(u)):
+            for j in range(len(v)):
+                for di, dj in ((1, 0), (0, 1)):
+                    i2, j2 = i + di, j + dj
+                    if i2 >= len(u) or j2 >= len(v):
+                        continue
+                    a, b = z[i, j], z[i2, j2]
+                    if np.isfinite(a) and np.isfinite(b) and a != b and (a <= 0 < b or b <= 0 < a):
+                        w = a / (a - b)
+                        pts.append((float(inv[0](u[i] + w * (u[i2] - u[i]))),
+                                    float(inv[1](v[j] + w * (v[j2] - v[j])))))
+        return pts
 
     def to_json(self) -> dict:
         return {"spec": self.spec.to_dict(), "unit": self.unit, "code_version": self.code_version,
                 "elapsed_s": self.elapsed_s,
                 "axes": {k: v.tolist() for k, v in self.axes.items()},
                 "values": np.where(np.isfinite(self.values), self.values, None).tolist(),
-                "flags": self.flags.tolist(), "flag_names": engine.FLAG_NAMES}
+                "flags": self.flags.tolist(), "flag_names": engine.FLAG_NAMES,
+                "extra": {k: np.where(np.isfinite(v), v, None).tolist() for k, v in self.extra.items()}}
 
     @classmethod
     def load(cls, path: str) -> "SweepResult":
@@ -168,11 +228,14 @@ class SweepResult:
             return cls(spec=SweepSpec.from_dict(d["spec"]), values=values,
                        flags=np.asarray(d["flags"], dtype=np.int64),
                        axes={k: np.asarray(v) for k, v in d["axes"].items()}, unit=d["unit"],
-                       code_version=d["code_version"], elapsed_s=d["elapsed_s"])
+                       code_version=d["code_version"], elapsed_s=d["elapsed_s"],
+                       extra={k: np.array(v, dtype=float) for k, v in d.get("extra", {}).items()})
         with np.load(path) as z:
             axes = {k[5:]: z[k] for k in z.files if k.startswith("axis_")}
+            extra = {k[6:]: z[k] for k in z.files if k.startswith("extra_")}
             return cls(spec=SweepSpec.from_dict(json.loads(str(z["spec"]))), values=z["values"],
-                       flags=z["flags"], axes=axes, unit=str(z["unit"]), code_version=str(z["code_version"]))
+                       flags=z["flags"], axes=axes, unit=str(z["unit"]), code_version=str(z["code_version"]),
+                       extra=extra)
 
     def save(self, path: str) -> None:
         if str(path).endswith(".json"):
@@ -181,7 +244,8 @@ class SweepResult:
             return
         np.savez_compressed(path, values=self.values, flags=self.flags,
                             spec=json.dumps(self.spec.to_dict()), code_version=self.code_version,
-                            unit=self.unit, **{f"axis_{k}": v for k, v in self.axes.items()})
+                            unit=self.unit, **{f"axis_{k}": v for k, v in self.axes.items()},
+                            **{f"extra_{k}": v for k, v in self.extra.items()})
 
 
 def passive_equilibrium(model: str, full: dict) -> np.ndarray:
@@ -235,6 +299,8 @@ def evaluate_metric(spec: SweepSpec, tr: engine.Trajectories, stimulus) -> tuple
             raise ParameterError("metric_options.reference", "must be equilibrium, rest or initial")
         v, flags = metrics.tau_relax(tr.t, tr.theta, r, start=opts.get("start", "initial"),
                                      mode=opts.get("mode", "first"))
+    elif m == "rmse":
+        v = metrics.rmse(tr.t, tr.theta, *spec.trace())
     else:
         period = 1.0 / np.broadcast_to(np.asarray(stimulus.f_hat, dtype=float), (n,))
         p2p, ext, fl, flags = metrics.theta_p2p(tr.t, tr.theta, period, cycles=int(opts.get("cycles", 2)))
@@ -245,27 +311,83 @@ def evaluate_metric(spec: SweepSpec, tr: engine.Trajectories, stimulus) -> tuple
     return v, flags
 
 
+def _physics_chunk(spec_dict: dict, cells: list[int]) -> list[dict]:
+    """Worker: metrics of the physics joint for the given flat cell indices."""
+    from sim import locust
+    spec = SweepSpec.from_dict(spec_dict)
+    grid = spec.grid()
+    values = [{**spec.fixed, **{k: float(v[c]) for k, v in grid.items()}} for c in cells]
+    st = spec.stimulus
+    return locust.run_cells(values, st.get("name", "single_spike"), st.get("drive", "activation"),
+                            spec.duration, spec.trace())
+
+
+def _run_physics(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, progress):
+    """Cells of a locust_joint sweep, in chunks over ``workers`` processes (1: in process)."""
+    metrics_by_cell: dict[int, dict] = {}
+    chunks = [todo[i:i + chunk].tolist() for i in range(0, len(todo), chunk)]
+    done = 0
+    if workers <= 1:
+        for c in chunks:
+            for cell, m in zip(c, _physics_chunk(spec.to_dict(), c)):
+                metrics_by_cell[cell] = m
+            done += len(c)
+            if progress:
+                progress(done, len(todo))
+        return metrics_by_cell
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {pool.submit(_physics_chunk, spec.to_dict(), c): c for c in chunks}
+        for fut in as_completed(futures):
+            c = futures[fut]
+            for cell, m in zip(c, fut.result()):
+                metrics_by_cell[cell] = m
+            done += len(c)
+            if progress:
+                progress(done, len(todo))
+    return metrics_by_cell
+
+
 def run_sweep(spec: SweepSpec, *, chunk: int = 256,
               progress: Callable[[int, int], None] | None = None,
-              cells: np.ndarray | None = None) -> SweepResult:
+              cells: np.ndarray | None = None, workers: int | None = None) -> SweepResult:
     """Compute every cell of ``spec`` (or only ``cells``, flat indices; the others stay NaN
-    with flag UNDEFINED). ``progress(done, total)`` is called after each chunk."""
+    with flag UNDEFINED). ``progress(done, total)`` is called after each chunk. Engine models
+    use numba's threads; the physics joint runs its cells on ``workers`` processes
+    (default: every core)."""
     t0 = time.perf_counter()
     total = spec.n_cells
     todo = np.arange(total) if cells is None else np.asarray(cells, dtype=int)
     values = np.full(total, np.nan)
     flags = np.full(total, UNDEFINED, dtype=np.int64)
-    done = 0
-    for i in range(0, len(todo), chunk):
-        idx = todo[i:i + chunk]
-        params, stimulus = spec.cell_inputs(idx)
-        tr = engine.simulate_batch(spec.model, params, stimulus, spec.duration, dt_out=spec.dt_out,
-                                   scheme=spec.scheme, h_max=spec.h_max)
-        values[idx], flags[idx] = evaluate_metric(spec, tr, stimulus)
-        done += len(idx)
-        if progress:
-            progress(done, len(todo))
+    extra = {}
+    if spec.model == "locust_joint":
+        import os
+        workers = workers if workers is not None else (os.cpu_count() or 1)
+        per = max(1, min(chunk, -(-len(todo) // (4 * max(workers, 1)))))
+        got = _run_physics(spec, todo, per, workers, progress)
+        extra = {m: np.full(total, np.nan) for m in PHYSICS_METRICS if m != "rmse" or spec.trace() is not None}
+        for cell, m in got.items():
+            for k, v in m.items():
+                extra[k][cell] = v
+        values = extra[spec.metric].copy()
+        flags[todo] = np.where(np.isfinite(values[todo]), OK, UNDEFINED)
+        extra = {k: v.reshape(spec.shape) for k, v in extra.items() if k != spec.metric}
+    else:
+        done = 0
+        for i in range(0, len(todo), chunk):
+            idx = todo[i:i + chunk]
+            params, stimulus = spec.cell_inputs(idx)
+            tr = engine.simulate_batch(spec.model, params, stimulus, spec.duration, dt_out=spec.dt_out,
+                                       scheme=spec.scheme, h_max=spec.h_max)
+            values[idx], flags[idx] = evaluate_metric(spec, tr, stimulus)
+            done += len(idx)
+            if progress:
+                progress(done, len(todo))
     axes = {a.name: a.values() for a in spec.axes}
+    unit = "s" if spec.model == "locust_joint" and spec.metric == "tau_relax" else METRIC_UNITS[spec.metric]
+    if spec.model == "locust_joint" and spec.metric == "peak_velocity":
+        unit = "deg/s"
     return SweepResult(spec=spec, values=values.reshape(spec.shape), flags=flags.reshape(spec.shape),
-                       axes=axes, unit=METRIC_UNITS[spec.metric],
-                       elapsed_s=time.perf_counter() - t0)
+                       axes=axes, unit=unit, elapsed_s=time.perf_counter() - t0, extra=extra)
