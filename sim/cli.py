@@ -18,8 +18,8 @@ from sim.activation import ActivationParams
 from sim.engine import FLAG_NAMES
 from sim.params import ParameterError, infos
 
-ENUMS = {"length_convention", "target", "shape"}
-BOOLS = {"adaptive"}
+ENUMS = {"length_convention", "target", "shape", "drive"}
+BOOLS = {"adaptive", "mtu"}
 
 
 def _parse_sets(pairs: list[str]) -> dict:
@@ -43,6 +43,10 @@ def _parse_sets(pairs: list[str]) -> dict:
 
 
 def _build_stimulus(kind: str, values: dict):
+    from sim import locust
+    if kind in locust.PROTOCOLS:
+        drive = values.get("drive", "activation")
+        return locust.Protocol(protocol=kind, drive=drive), {"drive"}
     stim_names = set(models.stimulus_params(kind)) | {"target", "shape"}
     act_names = set(infos(ActivationParams)) | {"adaptive"}
     stim = {k: v for k, v in values.items() if k in stim_names}
@@ -76,7 +80,14 @@ def cmd_simulate(a) -> int:
     options = {"dt_out": a.dt_out}
     if a.scheme and spec.time_unit == "tau":
         options["scheme"] = a.scheme
+    if a.replay:
+        if a.model != "locust_joint":
+            raise ParameterError("replay", "replays are recorded for the physics joint (locust_joint)")
+        options["replay_fps"] = a.fps
     r = models.run(a.model, params, stim, a.duration, **options)
+    if a.replay:
+        from sim import locust
+        locust.save_replay(r["replay"], a.replay)
     theta_deg = np.degrees(r["theta"])
     omega_deg = np.degrees(r["omega"])
     if a.format == "csv":
@@ -86,12 +97,16 @@ def cmd_simulate(a) -> int:
             print(",".join(f"{x:.9g}" for x in row))
         return 0
     stim_dict = {k: v for k, v in stim.__dict__.items() if k != "activation"}
+    if "mujoco_warnings" in r:
+        extra = {"mujoco_warnings": r["mujoco_warnings"], "torque_dyn_cm": r["torque"]}
+    else:
+        extra = {}
     if a.stimulus == "spikes":
         stim_dict["activation"] = stim.activation.as_dict()
     out = {"model": a.model, "stimulus": {"kind": a.stimulus, **stim_dict}, "duration": a.duration,
            "time_unit": r["time_unit"], "flag": r["flags"], "flag_name": FLAG_NAMES[r["flags"]].split(":")[0],
            "params": r["params"], "t": r["t"], "theta_deg": theta_deg, "omega_deg": omega_deg,
-           "a_fl": r["a_fl"], "a_ext": r["a_ext"]}
+           "a_fl": r["a_fl"], "a_ext": r["a_ext"], **extra}
     json.dump(_jsonable(out), sys.stdout)
     sys.stdout.write("\n")
     return 0
@@ -170,12 +185,16 @@ def main(argv=None) -> int:
     s = sub.add_parser("simulate", help="print one trajectory", epilog=_param_help(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     s.add_argument("model", choices=list(models.MODELS))
-    s.add_argument("--stimulus", default="none", choices=list(models.STIMULI))
+    from sim import locust
+    s.add_argument("--stimulus", default="none", choices=list(models.STIMULI) + list(locust.PROTOCOLS),
+                   help="for locust_joint also the protocols; --set drive=pulse|activation")
     s.add_argument("--set", action="append", metavar="NAME=VALUE")
     s.add_argument("--duration", type=float, default=1.0, help="in tau (nondimensional) or s (dimensional)")
     s.add_argument("--dt-out", type=float, default=1e-3, help="output interval")
     s.add_argument("--scheme", choices=["rk4", "euler"], default=None)
     s.add_argument("--format", choices=["json", "csv"], default="json")
+    s.add_argument("--replay", metavar="FILE", help="locust_joint: write a replay (.npz) here")
+    s.add_argument("--fps", type=float, default=30.0, help="replay frame rate")
     w = sub.add_parser("sweep", help="compute a regime map")
     w.add_argument("spec", help="preset name or JSON spec file")
     w.add_argument("--out", help="write .npz or .json here instead of JSON on stdout")

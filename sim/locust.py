@@ -78,6 +78,22 @@ PROTOCOLS = {"single_spike": (1, 20.0), "spikes_5_at_7_5hz": (5, 7.5), "spikes_5
 DRIVES = ("pulse", "activation")
 
 
+@dataclass(frozen=True, kw_only=True)
+class Protocol:
+    """An Ache-Matheson protocol by name, resolved against the joint's activation parameters
+    when the run starts (see :func:`protocol`)."""
+
+    protocol: str = "single_spike"
+    drive: str = "activation"
+    onset: float = 0.0
+
+    def __post_init__(self):
+        protocol(self.protocol, self.drive)  # validates name and drive
+
+    def resolve(self, activation: "ActivationParams") -> "Stimulus":
+        return protocol(self.protocol, self.drive, activation, self.onset)
+
+
 def protocol(name: str, drive: str = "activation", activation: ActivationParams | None = None,
              onset_s: float = 0.0) -> Stimulus:
     """An Ache-Matheson protocol as a stimulus: ``drive="pulse"`` gives 3 ms square pulses at
@@ -206,6 +222,8 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
     3 ms pulse). Each step the extensor torque is computed from the current state and applied
     to the motor. With ``replay_fps`` the tibia pose is recorded at that frame rate."""
     stimulus = stimulus if stimulus is not None else protocol("single_spike", "pulse")
+    if isinstance(stimulus, Protocol):
+        stimulus = stimulus.resolve(p.activation)
     m = model if model is not None else compile_model(p, o)
     d = mujoco.MjData(m)
     rest = _math.radians(o.theta_rest_deg)

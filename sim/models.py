@@ -129,6 +129,26 @@ def _run_antagonistic_dimensional(params: dict, stimulus: Stimulus, duration: fl
     return _result(t, th, om, _dimensional_flags(th, joint), stimulus, used, duration, "s")
 
 
+def _run_locust(params: dict, stimulus, duration: float, *, replay_fps: float | None = None, **_):
+    from sim import locust
+    joint, opts = locust.from_flat(params)
+    run = locust.simulate(joint, stimulus, duration, opts, replay_fps=replay_fps)
+    flag = engine.OK if np.all(np.isfinite(run.theta)) else engine.NONFINITE
+    used = {**{k: v for k, v in joint.as_dict().items() if k != "activation"},
+            **joint.activation.as_dict(), **opts.as_dict()}
+    out = {"t": run.t, "theta": run.theta, "omega": run.omega, "a_fl": np.zeros_like(run.a),
+           "a_ext": run.a, "torque": run.torque, "flags": flag, "params": used, "time_unit": "s",
+           "mujoco_warnings": run.warnings}
+    if run.replay is not None:
+        out["replay"] = run.replay
+    return out
+
+
+def _locust_infos():
+    from sim import locust
+    return locust.parameter_infos()
+
+
 MODELS: dict[str, ModelSpec] = {
     "single_mtu": ModelSpec("single_mtu", "single-MTU joint, nondimensional (eqs. 4.8-4.12)",
                             "tau", infos(SingleMTUParams), _run_nondim("single_mtu")),
@@ -140,6 +160,9 @@ MODELS: dict[str, ModelSpec] = {
     "antagonistic_dimensional": ModelSpec("antagonistic_dimensional",
                                           "antagonistic-MTU joint, CGS (eqs. 4.1, 4.6-4.7)", "s",
                                           ANTAG_DIM_PARAMS, _run_antagonistic_dimensional),
+    "locust_joint": ModelSpec("locust_joint",
+                              "MuJoCo locust femur-tibia joint driven by the extensor MTU (sec. 4.6, 5.3)",
+                              "s", _locust_infos(), _run_locust),
 }
 
 
