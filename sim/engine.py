@@ -15,6 +15,11 @@ Schemes
 ``"euler"``
     Explicit Euler at a fixed step (the thesis's method, 0.1 ms = 1e-4 tau with tau = 1 s).
     No stability control: cells that blow up are flagged, as they would in the thesis.
+``"imex"``
+    Semi-implicit Euler at a fixed step (default 1e-4) with the viscous torque taken
+    implicitly (the torque is affine in the velocity). First order, but stable however
+    small J_hat is; made for the heavily overdamped single-MTU fits (J_hat down to 1e-5),
+    where RK4 needs steps of 1e-6. Agreement with RK4 is tested.
 
 Flags (per cell, never raised): see :data:`FLAG_NAMES`.
 """
@@ -46,7 +51,7 @@ FLAG_NAMES = {
 MODEL_SINGLE, MODEL_ANTAGONISTIC = 0, 1
 MODELS = {"single_mtu": (MODEL_SINGLE, single_mtu.SingleMTUParams),
           "antagonistic": (MODEL_ANTAGONISTIC, antagonistic.AntagonisticParams)}
-SCHEMES = {"rk4": 0, "euler": 1}
+SCHEMES = {"rk4": 0, "euler": 1, "imex": 2}
 
 # Kernel parameter vector layout (a superset of both models' groups).
 (P_ETA_A, P_ETA_P, P_MU_J, P_ETA_J, P_MU_C, P_MU_M, P_GAMMA, P_J, P_LMIN, P_TH_REST, P_TH0, P_OM0,
@@ -151,10 +156,17 @@ def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, o
                 k4v = _accel(model, p, cos_g, sin_g, f1, e1, th + h * om3, om4)
                 th = th + h / 6.0 * (om + 2.0 * om2 + 2.0 * om3 + om4)
                 om = om + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
-            else:
+            elif scheme == 1:
                 acc = _accel(model, p, cos_g, sin_g, f0, e0, th, om)
                 th = th + h * om
                 om = om + h * acc
+            else:
+                # Semi-implicit Euler with the viscous term implicit: the torque is affine in
+                # the velocity, T = T0 - c omega, so c follows from two evaluations.
+                a0 = _accel(model, p, cos_g, sin_g, f1, e1, th, 0.0)
+                c = a0 - _accel(model, p, cos_g, sin_g, f1, e1, th, 1.0)
+                om = (om + h * a0) / (1.0 + h * c)
+                th = th + h * om
             f0, e0 = f1, e1
             # Range-of-motion stops are perfectly inelastic.
             if th < p[P_TH_LO]:
@@ -285,7 +297,7 @@ def step_sizes(model: str, full: dict, S: np.ndarray, kind: int, samp_t: np.ndar
                dt_out: float, scheme: str, h_max: float, safety: float) -> tuple[np.ndarray, np.ndarray]:
     """Per-cell (substeps per output interval, step) for ``scheme``."""
     n = S.shape[0]
-    if scheme == "euler":
+    if scheme in ("euler", "imex"):
         n_sub = max(1, int(round(dt_out / h_max)))
         return np.full(n, n_sub, dtype=np.int64), np.full(n, dt_out / n_sub)
     bound = single_mtu.stiffness_bound if model == "single_mtu" else antagonistic.stiffness_bound
