@@ -246,6 +246,7 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
         th, om = d.qpos[0] + rest, d.qvel[0]
         theta[i], omega[i] = th, om
         if stride and i % stride == 0:
+            mujoco.mj_kinematics(m, d)  # poses of the current qpos (mj_step leaves them one step old)
             frames.append((d.time, *d.xpos[tibia], *d.xquat[tibia], th))
         if i == n:
             break

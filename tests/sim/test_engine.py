@@ -165,3 +165,22 @@ def test_invalid_run_settings_raise_named_error():
     with pytest.raises(ParameterError) as e:
         Sine(f_hat=0.0)
     assert e.value.field == "f_hat"
+
+
+def test_imex_converges_to_rk4_at_first_order():
+    """The semi-implicit scheme converges to RK4 at first order under a smooth drive, and stays
+    stable for J_hat = 1e-5 at the thesis's 1e-4 step, where explicit Euler blows up."""
+    from sim.stimuli import Sine
+    p = {"J_hat": 1e-3, "eta_p": 3.0, "gamma": 0.4}
+    ref = engine.simulate_batch("single_mtu", p, Sine(f_hat=2.0, amplitude=0.8), 1.0, dt_out=1e-3)
+    errs = []
+    for h in (2e-4, 1e-4, 5e-5):
+        im = engine.simulate_batch("single_mtu", p, Sine(f_hat=2.0, amplitude=0.8), 1.0, dt_out=1e-3,
+                                   scheme="imex", h_max=h)
+        errs.append(np.abs(im.theta - ref.theta).max())
+    assert errs[0] > errs[1] > errs[2]
+    assert 1.6 < errs[0] / errs[1] < 2.5 and 1.6 < errs[1] / errs[2] < 2.5
+    stiff = {"J_hat": 1e-5, "mu_j": 20.0}
+    im = engine.simulate_batch("single_mtu", stiff, Sine(f_hat=2.0), 0.5, scheme="imex", h_max=1e-4)
+    eu = engine.simulate_batch("single_mtu", stiff, Sine(f_hat=2.0), 0.5, scheme="euler", h_max=1e-4)
+    assert im.flags[0] == engine.OK and eu.flags[0] != engine.OK

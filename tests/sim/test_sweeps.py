@@ -150,3 +150,48 @@ def test_result_round_trips_through_npz_and_json(tmp_path):
         np.testing.assert_array_equal(back.flags, r.flags)
         np.testing.assert_allclose(back.axes["J_hat"], r.axes["J_hat"])
         assert back.spec == r.spec and back.code_version == r.code_version
+
+
+def test_physics_joint_sweep_in_parallel_equals_serial_and_has_iso_line():
+    """A small (kappa_pass, beta_pass) map of the MuJoCo joint gives the same values on two
+    processes as on one, carries the other metrics, and its equal-peak line passes between
+    cells on either side of the target."""
+    import dataclasses
+
+    import numpy as np
+    from sim import presets
+    from sim.sweeps import Axis, run_sweep
+
+    spec = dataclasses.replace(presets.get("fig5_5"), duration=0.4,
+                               axes=(Axis(name="kappa_pass", start=1e-2, stop=1e2, count=3),
+                                     Axis(name="beta_pass", start=1e-1, stop=1e2, count=4)))
+    par = run_sweep(spec, workers=2)
+    ser = run_sweep(spec, workers=1)
+    np.testing.assert_allclose(par.values, ser.values)
+    assert set(par.extra) == {"peak_velocity", "tau_relax", "theta_final"}
+    assert np.all(np.isfinite(par.values))
+    # strong damping suppresses the extension (sec. 5.3.2)
+    assert np.all(par.values[:, -1] < par.values[:, 0])
+    level = float(np.median(par.values))
+    pts = par.iso_line(level)
+    assert pts and all(1e-2 <= x <= 1e2 and 1e-1 <= y <= 1e2 for x, y in pts)
+
+
+def test_physics_sweep_validates_its_spec():
+    """Unknown axes, engine-only metrics and non-protocol stimuli are refused."""
+    import dataclasses
+
+    import pytest
+    from sim import presets
+    from sim.params import ParameterError
+    from sim.sweeps import Axis
+
+    base = presets.get("fig5_5")
+    with pytest.raises(ParameterError, match="axes.eta_j"):
+        dataclasses.replace(base, axes=(Axis(name="eta_j", start=1, stop=2, count=2),))
+    with pytest.raises(ParameterError, match="metric"):
+        dataclasses.replace(base, metric="theta_p2p")
+    with pytest.raises(ParameterError, match="stimulus"):
+        dataclasses.replace(base, stimulus={"kind": "sine"})
+    with pytest.raises(ParameterError, match="trace"):
+        dataclasses.replace(base, metric="rmse")
