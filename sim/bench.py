@@ -137,20 +137,57 @@ def preset_times() -> str:
     return "\n".join(rows)
 
 
+def physics_rows() -> str:
+    """The MuJoCo locust joint: steps per second and real-time factor of one run on one core,
+    and the 40 x 40 (kappa_pass, beta_pass) map (Fig. 5.9 preset, activation drive) on every
+    core against one."""
+    from sim import locust
+    p, o = locust.LocustFeTi.table_5_3(), locust.PhysicsJointOptions()
+    m = locust.compile_model(p, o)
+    locust.simulate(p, locust.protocol("single_spike"), 0.05, o, model=m)
+    t0 = time.perf_counter()
+    locust.simulate(p, locust.protocol("single_spike"), 10.0, o, model=m)
+    el = time.perf_counter() - t0
+    steps = 10.0 / o.timestep
+    spec = presets.get("fig5_9")
+    cores = os.cpu_count() or 1
+    t0 = time.perf_counter()
+    sweeps.run_sweep(dataclasses.replace(spec, axes=tuple(dataclasses.replace(a, count=2) for a in spec.axes)),
+                     workers=cores)
+    t_start = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    par = sweeps.run_sweep(spec, workers=cores)
+    t_par = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ser = sweeps.run_sweep(spec, workers=1)
+    t_ser = time.perf_counter() - t0
+    same = bool(np.allclose(par.values, ser.values, equal_nan=True))
+    return "\n".join([
+        f"physics joint (MuJoCo {__import__('mujoco').__version__}, 1 ms step, extensor MTU each step, one core): "
+        f"{steps / el:,.0f} steps/s, real-time factor {10.0 / el:.0f}x",
+        f"Fig. 5.9 map {spec.shape[0]} x {spec.shape[1]} cells (1 s each): {t_par:.2f} s on {cores} worker "
+        f"processes (pool started beforehand, {t_start:.1f} s), {t_ser:.2f} s in one process; "
+        f"speed-up {t_ser / t_par:.2f}x; identical values: {same}",
+    ])
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sim.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=64)
     ap.add_argument("--out", help="also write this Markdown file (e.g. docs/benchmarks.md)")
     ap.add_argument("--presets", action="store_true", help="also time every sweep preset")
+    ap.add_argument("--physics", action="store_true", help="also time the MuJoCo joint and its map")
     a = ap.parse_args(argv)
     text = format_report(run(n=a.n))
+    if a.physics:
+        text += "\n" + physics_rows()
     print(text)
     table = preset_times() if a.presets else ""
     if table:
         print(table)
     if a.out:
         with open(a.out, "w") as f:
-            f.write("# Benchmarks\n\nOutput of `python -m sim.bench --presets --out docs/benchmarks.md`:\n\n```\n"
+            f.write("# Benchmarks\n\nOutput of `python -m sim.bench --physics --presets --out docs/benchmarks.md`:\n\n```\n"
                     + text + "\n```\n\nMachine: the project's 2-core development machine (no GPU). Targets (issue 2): whole map <= 0.5 s after warm-up, >= 500x the "
                     "thesis's method, theta_p2p within 0.05 deg of the converged reference.\n"
                     + (f"\n## Every sweep preset (`--presets`)\n\n{table}\n" if table else ""))

@@ -335,8 +335,17 @@ def run_metrics(run: PhysicsRun, o: PhysicsJointOptions, trace=None) -> dict:
 def run_cells(cells: list[dict], protocol_name: str, drive: str, duration: float, trace=None) -> list[dict]:
     """Metrics of one physics run per flat parameter set (a sweep worker's job)."""
     out = []
+    models: dict = {}
     for values in cells:
         joint, opts = from_flat(values)
-        run = simulate(joint, protocol(protocol_name, drive, joint.activation), duration, opts)
+        # Cells of a (kappa_pass, beta_pass) map share their geometry: compile once, then set
+        # the joint's stiffness and damping in place.
+        key = (opts, joint.tibia_length, joint.tibia_mass)
+        if key not in models:
+            models[key] = compile_model(joint, opts)
+        m = models[key]
+        m.jnt_stiffness[0] = joint.kappa_pass_cgs
+        m.dof_damping[0] = joint.beta_pass_cgs
+        run = simulate(joint, protocol(protocol_name, drive, joint.activation), duration, opts, model=m)
         out.append(run_metrics(run, opts, trace))
     return out

@@ -335,18 +335,35 @@ def _run_physics(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, pr
             if progress:
                 progress(done, len(todo))
         return metrics_by_cell
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = {pool.submit(_physics_chunk, spec.to_dict(), c): c for c in chunks}
-        for fut in as_completed(futures):
-            c = futures[fut]
-            for cell, m in zip(c, fut.result()):
-                metrics_by_cell[cell] = m
-            done += len(c)
-            if progress:
-                progress(done, len(todo))
+    from concurrent.futures import as_completed
+    pool = process_pool(workers)
+    futures = {pool.submit(_physics_chunk, spec.to_dict(), c): c for c in chunks}
+    for fut in as_completed(futures):
+        c = futures[fut]
+        for cell, m in zip(c, fut.result()):
+            metrics_by_cell[cell] = m
+        done += len(c)
+        if progress:
+            progress(done, len(todo))
     return metrics_by_cell
+
+
+_POOLS: dict = {}
+
+
+def process_pool(workers: int):
+    """A process pool of ``workers`` spawned interpreters, kept for later sweeps so that each
+    sweep does not pay the workers' start-up (imports, JIT cache loading) again."""
+    import atexit
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    pool = _POOLS.get(workers)
+    if pool is None or getattr(pool, "_broken", False):
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+        _POOLS[workers] = pool
+        if len(_POOLS) == 1:
+            atexit.register(lambda: [p.shutdown(wait=False, cancel_futures=True) for p in _POOLS.values()])
+    return pool
 
 
 def run_sweep(spec: SweepSpec, *, chunk: int = 256,
@@ -365,7 +382,7 @@ def run_sweep(spec: SweepSpec, *, chunk: int = 256,
     if spec.model == "locust_joint":
         import os
         workers = workers if workers is not None else (os.cpu_count() or 1)
-        per = max(1, min(chunk, -(-len(todo) // (4 * max(workers, 1)))))
+        per = max(1, min(chunk, -(-len(todo) // (16 * max(workers, 1)))))
         got = _run_physics(spec, todo, per, workers, progress)
         extra = {m: np.full(total, np.nan) for m in PHYSICS_METRICS if m != "rmse" or spec.trace() is not None}
         for cell, m in got.items():
