@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from sim.joint import DistalLink, JointCommon
-from sim.mtu import MTUParams, active_force, active_force_hat, length_offsets
+from sim.mtu import FAST_MATH as _FAST, MTUParams, active_force, active_force_hat, length_offsets
 from sim.params import param
 
 
@@ -63,7 +63,7 @@ def effective_eta_a(eta_a, eta_a_eff, mu_m):
     return np.where(eta_a_eff > 0.0, 2.0 * eta_a_eff / (1.0 + np.asarray(mu_m, dtype=float)), eta_a)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def torque_hat(theta, omega, a_fl, a_ext, eta_a, eta_j, mu_c, mu_m, gamma, lmin_ratio,
                theta_rest, off_ext, off_fl, cos_g, sin_g):
     """Nondimensional net torque of eq. 4.14 (scaled by beta_j / tau).

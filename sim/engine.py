@@ -34,7 +34,7 @@ import numpy as np
 from numba import njit, prange
 
 from sim import antagonistic, single_mtu
-from sim.mtu import length_offsets
+from sim.mtu import FAST_MATH as _FAST, length_offsets
 from sim.params import ParameterError, check_batch
 from sim.stimuli import (KIND_NONE, KIND_PULSES, KIND_SAMPLED, KIND_SINE, S_AMP, S_COUNT, S_FREQ,
                          S_ONSET, S_PHASE, S_SHAPE, S_TARGET, S_WIDTH, Stimulus, kernel_inputs)
@@ -62,7 +62,7 @@ H_MAX_DEFAULT = 2e-3
 SAFETY_DEFAULT = 1.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _sine_split(amp, shape, x):
     """(A_fl, A_ext) of the anti-phase sine with sin(phase) = x (see _activation)."""
     if shape == 0.0:
@@ -70,7 +70,7 @@ def _sine_split(amp, shape, x):
     return amp * max(-x, 0.0), amp * max(x, 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _activation(kind, s, t, samp_t, samp_a, idx):
     """(A_fl, A_ext) at time t for one cell."""
     if kind == KIND_NONE:
@@ -105,7 +105,7 @@ def _activation(kind, s, t, samp_t, samp_a, idx):
             (1 - w) * samp_a[idx, j, 1] + w * samp_a[idx, j + 1, 1])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _accel(model, p, cos_g, sin_g, a_fl, a_ext, th, om):
     if model == MODEL_SINGLE:
         T = single_mtu.torque_hat(th, om, a_ext, p[P_ETA_A], p[P_ETA_P], p[P_MU_J], p[P_GAMMA],
@@ -117,7 +117,7 @@ def _accel(model, p, cos_g, sin_g, a_fl, a_ext, th, om):
     return T / p[P_J]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, out_th, out_om):
     th = p[P_TH0]
     om = p[P_OM0]
@@ -194,7 +194,7 @@ def _run_cell(model, p, s, kind, samp_t, samp_a, idx, n_out, n_sub, h, scheme, o
     return OK
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def static_torque(model, P, theta):
     """Net torque per cell at angle ``theta`` [rad] with no activation and no velocity, divided
     by J_hat (the passive restoring acceleration)."""
@@ -205,7 +205,7 @@ def static_torque(model, P, theta):
     return out
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", fastmath=_FAST)
 def _integrate(model, P, S, kind, samp_t, samp_a, n_out, n_sub, h, scheme, out_th, out_om, flags):
     for b in prange(P.shape[0]):
         idx = 0

@@ -27,6 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+#: Floating-point licences for the JIT kernels: fused multiply-add, reassociation and
+#: reciprocals, but no assumption that NaN or infinity never occur (the engine flags them).
+FAST_MATH = {"contract", "arcp", "reassoc", "nsz"}
+
 from sim.params import Validated, param
 
 #: L_min / L_0 is not given in the thesis. 0.5 is the classical shortest length of a
@@ -36,7 +40,7 @@ LMIN_RATIO_DEFAULT = 0.5
 LENGTH_CONVENTIONS = ("rest", "printed")
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST_MATH)
 def sigma(a):
     """Clip an activation to [0, 1] (the piecewise-linear sigma of section 4.2)."""
     if a <= 0.0:
@@ -46,13 +50,13 @@ def sigma(a):
     return a
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST_MATH)
 def tension_length_hat(a, lmin_ratio):
     """Nondimensional activation-dependent tension length L_t / L_0 (appendix A.1.1)."""
     return 1.0 - sigma(a) * (1.0 - lmin_ratio)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST_MATH)
 def active_force_hat(a, eta_a, lmin_ratio, L_hat, Ldot_hat):
     """Nondimensional active force, eq. A.4 / A.11 (= eq. 4.13 with the sigma(A_m) factor).
 
@@ -64,20 +68,20 @@ def active_force_hat(a, eta_a, lmin_ratio, L_hat, Ldot_hat):
     return s * (eta_a * (tension_length_hat(a, lmin_ratio) - L_hat) - Ldot_hat)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST_MATH)
 def passive_force_hat(eta_p, L_hat, Ldot_hat):
     """Nondimensional passive force, eq. 4.9 / A.5, scaled by L_0 beta_p / tau."""
     return eta_p * (1.0 - L_hat) - Ldot_hat
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST_MATH)
 def extensor_length_hat(theta, length_offset):
     """L_hat^ext = length_offset + cos(theta); ``length_offset`` is 1 - cos(theta_rest) (rest
     convention) or 0 (printed)."""
     return length_offset + math.cos(theta)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FAST_MATH)
 def flexor_length_hat(theta, length_offset):
     """L_hat^fl = length_offset - cos(theta); offset 1 + cos(theta_rest) or 0 (printed)."""
     return length_offset - math.cos(theta)

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from sim.joint import DistalLink, JointCommon
-from sim.mtu import MTUParams, active_force_hat, length_offsets, passive_force_hat, total_force
+from sim.mtu import FAST_MATH as _FAST, MTUParams, active_force_hat, length_offsets, passive_force_hat, total_force
 from sim.params import param
 
 
@@ -51,7 +51,7 @@ class SingleMTUParams(JointCommon):
         return cls.table_5_1(**{"eta_p": 0.05, **overrides})
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def torque_hat(theta, omega, a_ext, eta_a, eta_p, mu_j, gamma, lmin_ratio, off_ext, cos_g, sin_g):
     """Nondimensional net torque of eq. 4.11 (scaled by L_0^2 beta_p / tau); ``cos_g``,
     ``sin_g`` are cos and sin of the gravity-zero angle theta_g."""
