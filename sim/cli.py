@@ -1,4 +1,4 @@
-"""Command line: ``python -m sim {presets,simulate,sweep,reproduce}``.
+"""Command line: ``python -m sim {presets,simulate,sweep,fit,reproduce}``.
 
 Errors in names or values exit with status 2 and one line naming the parameter.
 """
@@ -130,10 +130,15 @@ def cmd_sweep(a) -> int:
             raise ParameterError("spec", f"neither a preset nor a file: {a.spec!r} "
                                          f"(presets: python -m sim presets)")
         spec = sweeps.SweepSpec.from_dict(json.loads(path.read_text()))
+    import dataclasses
     if a.count:
-        import dataclasses
         spec = dataclasses.replace(spec, axes=tuple(dataclasses.replace(ax, count=a.count)
                                                     for ax in spec.axes))
+    if a.trace:
+        from sim.calibration import load_trace_csv
+        tr = load_trace_csv(Path(a.trace).read_bytes())
+        spec = dataclasses.replace(spec, metric="rmse", metric_options={
+            **spec.metric_options, "trace": {"t": tr.t.tolist(), "theta_deg": tr.theta_deg.tolist()}})
     result = sweeps.run_sweep(spec, progress=None if a.quiet else _progress)
     if a.out:
         result.save(a.out)
@@ -141,6 +146,21 @@ def cmd_sweep(a) -> int:
     else:
         json.dump(result.to_json(), sys.stdout)
         sys.stdout.write("\n")
+    return 0
+
+
+def cmd_fit(a) -> int:
+    from sim import calibration
+    tr = calibration.load_trace_csv(Path(a.trace).read_bytes())
+    stim = models.make_stimulus("pulse", {"width": a.width, "count": a.count, "rate": a.rate})
+    fixed = _parse_sets(a.set or [])
+    fit = calibration.fit_single_mtu(tr, stim, fixed=fixed, seed=a.seed, ensemble=a.ensemble,
+                                     maxiter=a.maxiter)
+    json.dump(_jsonable({"params": fit.params, "sse_deg2": fit.sse, "rmse_deg": fit.rmse,
+                         "evaluations": fit.nfev,
+                         "members": [{"seed": s, "params": p, "sse_deg2": e} for s, p, e in fit.members]}),
+              sys.stdout)
+    sys.stdout.write("\n")
     return 0
 
 
@@ -200,13 +220,23 @@ def main(argv=None) -> int:
     w.add_argument("--out", help="write .npz or .json here instead of JSON on stdout")
     w.add_argument("--count", type=int, help="cells per axis (overrides the preset)")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
+    w.add_argument("--trace", metavar="CSV", help="map the RMSE (eq. 5.1) against this trace (time s, angle deg)")
+    f = sub.add_parser("fit", help="fit the single-MTU groups to a trace (differential evolution, sec. 5.3.1)")
+    f.add_argument("trace", metavar="CSV", help="time [s], angle [deg]")
+    f.add_argument("--width", type=float, default=0.003, help="square pulse length [s] (3 ms)")
+    f.add_argument("--count", type=float, default=1, help="number of pulses")
+    f.add_argument("--rate", type=float, default=20.0, help="pulse rate [Hz]")
+    f.add_argument("--seed", type=int, default=0)
+    f.add_argument("--ensemble", type=int, default=1, help="independent runs; the best is kept")
+    f.add_argument("--maxiter", type=int, default=1000)
+    f.add_argument("--set", action="append", metavar="NAME=VALUE", help="hold a parameter fixed")
     r = sub.add_parser("reproduce", help="write the reproduction report")
     r.add_argument("--out", default="docs/reproduction.md")
     r.add_argument("--small", action="store_true", help="coarse grids (for tests)")
     a = ap.parse_args(argv)
     try:
         return {"presets": cmd_presets, "simulate": cmd_simulate, "sweep": cmd_sweep,
-                "reproduce": cmd_reproduce}[a.cmd](a)
+                "reproduce": cmd_reproduce, "fit": cmd_fit}[a.cmd](a)
     except ParameterError as e:
         sys.stderr.write(f"error: {e}\n")
         return 2

@@ -154,6 +154,25 @@ class SweepSpec:
             engine.pack_params(self.model, params, 1)
         return params, stimulus
 
+    def cell_request(self, index: int | tuple[int, ...]) -> dict:
+        """The single run behind one cell (flat index or one index per axis), as
+        {model, params, stimulus, duration, options}: what a click on a map re-simulates or
+        replays (options: the integration settings, so the re-run is the same computation)."""
+        flat = int(np.ravel_multi_index(index, self.shape)) if isinstance(index, tuple) else int(index)
+        if not 0 <= flat < self.n_cells:
+            raise ParameterError("cell", f"must be in 0..{self.n_cells - 1}")
+        point = {k: float(v[flat]) for k, v in self.grid().items()}
+        stimulus = dict(self.stimulus)
+        params = dict(self.fixed)
+        stim_names = (set(models.stimulus_params(stimulus.get("kind", "none")))
+                      if self.model in ENGINE_MODELS else set())
+        for k, v in point.items():
+            (stimulus if k in stim_names else params)[k] = v
+        options = ({"dt_out": self.dt_out, "scheme": self.scheme, "h_max": self.h_max}
+                   if self.model in ENGINE_MODELS else {})
+        return {"model": self.model, "params": params, "stimulus": stimulus, "duration": self.duration,
+                "options": options}
+
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)
         d["axes"] = [dataclasses.asdict(a) for a in self.axes]
@@ -210,7 +229,14 @@ class SweepResult:
         return pts
 
     def to_json(self) -> dict:
-        return {"spec": self.spec.to_dict(), "unit": self.unit, "code_version": self.code_version,
+        target = self.spec.metric_options.get("target_peak_deg")
+        iso = {}
+        if target is not None and len(self.spec.axes) == 2:
+            peak = "theta_peak" if self.spec.metric == "theta_peak" or "theta_peak" in self.extra else None
+            if peak:
+                iso = {"iso_line": {"metric": "theta_peak", "level": target,
+                                    "points": self.iso_line(target, of=peak)}}
+        return {**iso, "spec": self.spec.to_dict(), "unit": self.unit, "code_version": self.code_version,
                 "elapsed_s": self.elapsed_s,
                 "axes": {k: v.tolist() for k, v in self.axes.items()},
                 "values": np.where(np.isfinite(self.values), self.values, None).tolist(),

@@ -84,3 +84,38 @@ def test_sweep_from_spec_file(tmp_path):
     out = json.loads(sim("sweep", str(f), "--quiet").stdout)
     tau = np.array(out["values"], dtype=float)
     assert np.all(np.diff(tau) < 0)  # stiffer joints relax faster
+
+
+def test_locust_joint_simulate_with_replay(tmp_path):
+    """The physics joint runs from the CLI with a protocol, a drive and a replay file."""
+    rep = tmp_path / "r.npz"
+    p = sim("simulate", "locust_joint", "--stimulus", "spikes_5_at_20hz", "--set", "drive=pulse",
+            "--set", "kappa_pass=0.01", "--duration", "0.5", "--replay", str(rep), "--fps", "20")
+    out = json.loads(p.stdout)
+    assert out["mujoco_warnings"] == 0 and out["time_unit"] == "s"
+    assert max(out["theta_deg"]) > 100 and out["params"]["kappa_pass"] == 0.01
+    assert np.load(rep)["t"].size == 11
+
+
+def test_fit_and_rmse_map_from_a_trace_file(tmp_path):
+    """`fit` recovers the parameters of a noise-free model trace; `sweep --trace` maps the RMSE."""
+    from sim import calibration
+    from sim.stimuli import Pulses
+    truth = {"eta_a": 50.0, "eta_p": 4.0, "mu_j": 3.0, "gamma": 0.3, "J_hat": 2e-3}
+    t = np.arange(0, 0.5, 2e-3)
+    th = calibration.simulate_at(t, truth, Pulses(width=0.03))[0]
+    f = tmp_path / "trace.csv"
+    np.savetxt(f, np.c_[t, th], delimiter=",", header="time_s,angle_deg", comments="")
+    fit = json.loads(sim("fit", str(f), "--width", "0.03", "--maxiter", "300", "--seed", "2").stdout)
+    for k, v in truth.items():
+        assert fit["params"][k] == pytest.approx(v, rel=0.02), k
+    out = json.loads(sim("sweep", "fig6_4B", "--count", "2", "--quiet", "--trace", str(f)).stdout)
+    assert out["spec"]["metric"] == "rmse" and out["unit"] == "deg"
+    assert all(v is not None and v > 0 for row in out["values"] for v in row)
+
+
+def test_bad_trace_file_exits_2(tmp_path):
+    f = tmp_path / "bad.csv"
+    f.write_text("0,90\n0,91\n")
+    p = sim("fit", str(f), check=False)
+    assert p.returncode == 2 and "increasing" in p.stderr

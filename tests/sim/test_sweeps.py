@@ -195,3 +195,23 @@ def test_physics_sweep_validates_its_spec():
         dataclasses.replace(base, stimulus={"kind": "sine"})
     with pytest.raises(ParameterError, match="trace"):
         dataclasses.replace(base, metric="rmse")
+
+
+def test_cell_request_reruns_the_cell():
+    """cell_request gives the exact run behind a map cell: re-running it reproduces the value."""
+    import dataclasses
+
+    import numpy as np
+    from sim import metrics, models, presets
+    from sim.sweeps import run_sweep
+
+    spec = presets.get("fig6_4C")
+    spec = dataclasses.replace(spec, duration=10.0,
+                               axes=tuple(dataclasses.replace(a, count=3) for a in spec.axes))
+    r = run_sweep(spec)
+    req = spec.cell_request((2, 1))
+    assert req["stimulus"]["f_hat"] == r.axes["f_hat"][1] and req["params"]["eta_a"] == r.axes["eta_a"][2]
+    stim = models.make_stimulus(req["stimulus"]["kind"], {k: v for k, v in req["stimulus"].items() if k != "kind"})
+    run = models.run(req["model"], req["params"], stim, req["duration"], **req["options"])
+    p2p = metrics.theta_p2p(run["t"], run["theta"], 1.0 / req["stimulus"]["f_hat"])[0][0]
+    assert abs(p2p - r.values[2, 1]) < 1e-9
