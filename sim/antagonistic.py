@@ -64,6 +64,17 @@ def effective_eta_a(eta_a, eta_a_eff, mu_m):
 
 
 @njit(cache=True, error_model="numpy", fastmath=_FAST)
+def mtu_pair_torque_hat(theta, omega, a_fl, a_ext, eta_a, mu_m, lmin_ratio, off_ext, off_fl):
+    """Nondimensional torque of the two MTUs, F_fl r_fl + mu_m F_ext r_ext (T_in_hat of eq. 4.18),
+    at angle ``theta`` [rad] and rate ``omega`` [rad/tau]."""
+    s = math.sin(theta)
+    c = math.cos(theta)
+    F_ext = active_force_hat(a_ext, eta_a, lmin_ratio, off_ext + c, -s * omega)
+    F_fl = active_force_hat(a_fl, eta_a, lmin_ratio, off_fl - c, s * omega)
+    return F_fl * s - mu_m * F_ext * s
+
+
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def torque_hat(theta, omega, a_fl, a_ext, eta_a, eta_j, mu_c, mu_m, gamma, lmin_ratio,
                theta_rest, off_ext, off_fl, cos_g, sin_g):
     """Nondimensional net torque of eq. 4.14 (scaled by beta_j / tau).
@@ -72,10 +83,24 @@ def torque_hat(theta, omega, a_fl, a_ext, eta_a, eta_j, mu_c, mu_m, gamma, lmin_
     sin(theta - theta_g) costs no extra transcendental call in the engine's inner loop."""
     s = math.sin(theta)
     c = math.cos(theta)
-    F_ext = active_force_hat(a_ext, eta_a, lmin_ratio, off_ext + c, -s * omega)
-    F_fl = active_force_hat(a_fl, eta_a, lmin_ratio, off_fl - c, s * omega)
-    return (mu_c * (F_fl * s - mu_m * F_ext * s) - eta_j * (theta - theta_rest) - omega
-            - gamma * (s * cos_g - c * sin_g))
+    T_mtu = mtu_pair_torque_hat(theta, omega, a_fl, a_ext, eta_a, mu_m, lmin_ratio, off_ext, off_fl)
+    return mu_c * T_mtu - eta_j * (theta - theta_rest) - omega - gamma * (s * cos_g - c * sin_g)
+
+
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
+def mtu_pair_torques(theta, omega, a_fl, a_ext, eta_a, mu_m, lmin_ratio):
+    """For arrays of joints (MTU angle theta = 90 deg + joint angle [rad], rate [rad/tau]):
+    the MTU-pair torque split as T = T0 - c omega, returning (T0, c), both nondimensional.
+    Used by multi-joint models that hand the viscous part c to an implicit integrator."""
+    n = theta.shape[0]
+    T0 = np.empty(n)
+    c = np.empty(n)
+    for i in range(n):
+        t0 = mtu_pair_torque_hat(theta[i], 0.0, a_fl[i], a_ext[i], eta_a[i], mu_m[i], lmin_ratio, 1.0, 1.0)
+        t1 = mtu_pair_torque_hat(theta[i], 1.0, a_fl[i], a_ext[i], eta_a[i], mu_m[i], lmin_ratio, 1.0, 1.0)
+        T0[i] = t0
+        c[i] = t0 - t1
+    return T0, c
 
 
 def stiffness_bound(p) -> tuple[float, float]:

@@ -1,0 +1,149 @@
+"""Whole-body beetle runs (level 4): body + terrain + MTU actuation + controller.
+
+Each joint carries an antagonistic MTU pair (nondimensional, eq. 4.18: T_phys = T_in_hat
+S_m, with eta_a per joint, default 100); as in the physics joint (sec. 4.6) the MTUs'
+viscous part is handed to MuJoCo as joint damping, treated implicitly by its Euler
+integrator. A PD controller per joint sets the activations (sim.controllers).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from sim.antagonistic import mtu_pair_torques
+from sim.beetle_body import JOINTS, LEGS, PAIRS, S_M, BeetleParams, compile_model
+from sim.controllers import PDMuscleController, TripodGait
+from sim.params import ParameterError
+
+
+@dataclass
+class BeetleRun:
+    """A run: times [s]; joint angles and targets [deg] (T, 6, 3); activations (T, 6, 3, 2)
+    (flexor-side, extensor-side); stance (T, 6) booleans; thorax and abdomen centre paths [cm];
+    metrics; MuJoCo warnings; optional replay."""
+
+    t: np.ndarray
+    q_deg: np.ndarray
+    target_deg: np.ndarray
+    activation: np.ndarray
+    stance: np.ndarray
+    path: np.ndarray
+    abdomen_path: np.ndarray
+    metrics: dict
+    warnings: int
+    replay: dict | None = None
+
+
+def _foot_contacts(m: mujoco.MjModel, d: mujoco.MjData, tibia_geoms: np.ndarray, ground: set) -> np.ndarray:
+    on = np.zeros(len(LEGS), dtype=bool)
+    for i in range(d.ncon):
+        c = d.contact[i]
+        g1, g2 = c.geom1, c.geom2
+        for k, g in enumerate(tibia_geoms):
+            if (g1 == g and g2 in ground) or (g2 == g and g1 in ground):
+                on[k] = True
+    return on
+
+
+def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodGait(),
+             controller: PDMuscleController = PDMuscleController(), duration: float = 10.0, *,
+             terrain=None, eta_a: float = 100.0, record_every: int = 10, replay_fps: float | None = None,
+             activation_profile=None) -> BeetleRun:
+    """Run the beetle for ``duration`` [s]. ``gait=None`` with no ``activation_profile``: no
+    activation (passive standing, sec. 7.2.1). ``activation_profile(t) -> (6, 3, 2)`` drives
+    the muscles open-loop instead of the PD controller (fixed-body mode, sec. 7.2.2)."""
+    if not (math.isfinite(duration) and 0 < duration <= 600):
+        raise ParameterError("duration", "must be in (0, 600] s")
+    m = compile_model(p, terrain)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    jids = np.array([m.joint(f"{leg}_{j}").id for leg in LEGS for j in JOINTS])
+    qadr = m.jnt_qposadr[jids]
+    vadr = m.jnt_dofadr[jids]
+    aids = np.array([m.actuator(f"{leg}_{j}").id for leg in LEGS for j in JOINTS])
+    S = np.array([S_M[PAIRS[int(leg[1]) - 1]][j] for leg in LEGS for j in JOINTS])
+    beta0 = m.dof_damping[vadr].copy()
+    eta = np.full(len(jids), float(eta_a))
+    mu_m = np.ones(len(jids))
+    kp, kd = controller.gains()
+    act = np.zeros((2, len(jids)))
+    tibia_geoms = np.array([m.geom(f"{leg}_tibia").id for leg in LEGS])
+    ground = {g for g in range(m.ngeom) if m.geom_bodyid[g] == 0}
+    thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
+    n = int(round(duration / m.opt.timestep))
+    nrec = n // record_every + 1
+    t_rec = np.zeros(nrec)
+    q_rec = np.zeros((nrec, 6, 3))
+    tg_rec = np.zeros((nrec, 6, 3))
+    a_rec = np.zeros((nrec, 6, 3, 2))
+    st_rec = np.zeros((nrec, 6), dtype=bool)
+    path = np.zeros((nrec, 3))
+    apath = np.zeros((nrec, 3))
+    frames = []
+    stride = max(1, int(round(1.0 / (replay_fps * m.opt.timestep)))) if replay_fps else 0
+    k = 0
+    for i in range(n + 1):
+        q = d.qpos[qadr]
+        qd = d.qvel[vadr]
+        target = gait.targets(d.time).ravel() if gait is not None else np.zeros(len(jids))
+        if activation_profile is not None:
+            prof = np.asarray(activation_profile(d.time), dtype=float).reshape(len(jids), 2)
+            act[0], act[1] = prof[:, 0], prof[:, 1]
+        elif gait is not None:
+            controller.step(act, q, qd, target, m.opt.timestep, kp, kd)
+        if i % record_every == 0:
+            t_rec[k] = d.time
+            q_rec[k] = np.degrees(q).reshape(6, 3)
+            tg_rec[k] = np.degrees(target).reshape(6, 3)
+            a_rec[k] = np.stack([act[0], act[1]], axis=-1).reshape(6, 3, 2)
+            st_rec[k] = _foot_contacts(m, d, tibia_geoms, ground)
+            path[k] = d.xipos[thorax]
+            apath[k] = d.xipos[abdomen]
+            k += 1
+        if stride and i % stride == 0:
+            mujoco.mj_kinematics(m, d)
+            frames.append((d.time, d.xpos[1:].copy(), d.xquat[1:].copy()))
+        if i == n:
+            break
+        # tau = 1 s: the nondimensional rate equals the physical one [rad/s].
+        T0, c = mtu_pair_torques(np.pi / 2 + q, qd, act[0], act[1], eta, mu_m, 0.5)
+        m.dof_damping[vadr] = beta0 + c * S
+        d.ctrl[aids] = T0 * S
+        mujoco.mj_step(m, d)
+    warnings = int(sum(w.number for w in d.warning))
+    metrics = _metrics(t_rec, q_rec, tg_rec, path, apath, p)
+    replay = None
+    if stride:
+        replay = _replay(m, frames)
+    return BeetleRun(t=t_rec, q_deg=q_rec, target_deg=tg_rec, activation=a_rec, stance=st_rec, path=path,
+                     abdomen_path=apath, metrics=metrics, warnings=warnings, replay=replay)
+
+
+def _metrics(t, q, tg, path, apath, p: BeetleParams) -> dict:
+    from sim.beetle_body import total_mass
+    steady = t >= min(t[-1] / 2, 2.0)  # steady state: after the first 2 s (or half the run)
+    rh = LEGS.index("R3")
+    err = q[steady, rh, 1] - tg[steady, rh, 1]
+    p2p_t = np.ptp(tg[steady, rh, 1]) if steady.any() else float("nan")
+    p2p = np.ptp(q[steady, rh, 1]) if steady.any() else float("nan")
+    dt = np.diff(t)
+    v = np.linalg.norm(np.diff(apath[:, :2], axis=0), axis=1) / np.where(dt > 0, dt, np.nan)
+    return {"total_mass_g": total_mass(p), "forward_distance_cm": float(path[-1, 0] - path[0, 0]),
+            "mean_speed_cm_s": float(np.nanmean(v)) if v.size else 0.0,
+            "cfe_rmse_deg": float(np.sqrt(np.mean(err ** 2))) if err.size else float("nan"),
+            "p2p_ratio": float(p2p / p2p_t) if p2p_t > 0 else float("nan"),
+            "min_thorax_height_cm": float(path[:, 2].min()),
+            "lateral_drift_cm": float(path[-1, 1] - path[0, 1])}
+
+
+def _replay(m: mujoco.MjModel, frames) -> dict:
+    from sim.locust import static_geometry
+    t = np.array([f[0] for f in frames], dtype=np.float32)
+    return {**static_geometry(m), "fps": np.float32(1.0 / np.median(np.diff(t))) if len(t) > 1 else np.float32(0),
+            "t": t, "body": np.array([m.body(i).name for i in range(1, m.nbody)]),
+            "pos": np.stack([f[1] for f in frames]).astype(np.float32),
+            "quat": np.stack([f[2] for f in frames]).astype(np.float32)}
