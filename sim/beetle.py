@@ -83,6 +83,7 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
     st_rec = np.zeros((nrec, 6), dtype=bool)
     path = np.zeros((nrec, 3))
     apath = np.zeros((nrec, 3))
+    up_rec = np.zeros((nrec, 3))
     frames = []
     stride = max(1, int(round(1.0 / (replay_fps * m.opt.timestep)))) if replay_fps else 0
     k = 0
@@ -103,6 +104,7 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
             st_rec[k] = _foot_contacts(m, d, tibia_geoms, ground)
             path[k] = d.xipos[thorax]
             apath[k] = d.xipos[abdomen]
+            up_rec[k] = d.xmat[thorax].reshape(3, 3)[:, 2]  # the body's z axis in the world
             k += 1
         if stride and i % stride == 0:
             mujoco.mj_kinematics(m, d)
@@ -115,7 +117,7 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
         d.ctrl[aids] = T0 * S
         mujoco.mj_step(m, d)
     warnings = int(sum(w.number for w in d.warning))
-    metrics = _metrics(t_rec, q_rec, tg_rec, path, apath, p)
+    metrics = _metrics(t_rec, q_rec, tg_rec, path, apath, p, up_rec)
     replay = None
     if stride:
         replay = _replay(m, frames)
@@ -123,7 +125,7 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
                      abdomen_path=apath, metrics=metrics, warnings=warnings, replay=replay)
 
 
-def _metrics(t, q, tg, path, apath, p: BeetleParams) -> dict:
+def _metrics(t, q, tg, path, apath, p: BeetleParams, up=None) -> dict:
     from sim.beetle_body import total_mass
     steady = t >= min(t[-1] / 2, 2.0)  # steady state: after the first 2 s (or half the run)
     rh = LEGS.index("R3")
@@ -137,6 +139,7 @@ def _metrics(t, q, tg, path, apath, p: BeetleParams) -> dict:
             "cfe_rmse_deg": float(np.sqrt(np.mean(err ** 2))) if err.size else float("nan"),
             "p2p_ratio": float(p2p / p2p_t) if p2p_t > 0 else float("nan"),
             "min_thorax_height_cm": float(path[:, 2].min()),
+            "max_tilt_deg": float(np.degrees(np.arccos(np.clip(up[:, 2], -1, 1))).max()) if up is not None else float("nan"),
             "lateral_drift_cm": float(path[-1, 1] - path[0, 1])}
 
 
@@ -147,3 +150,45 @@ def _replay(m: mujoco.MjModel, frames) -> dict:
             "t": t, "body": np.array([m.body(i).name for i in range(1, m.nbody)]),
             "pos": np.stack([f[1] for f in frames]).astype(np.float32),
             "quat": np.stack([f[2] for f in frames]).astype(np.float32)}
+
+
+# --- flat parameters (CLI and HTTP) ---
+
+MODES = ("free", "fixed")
+
+
+def parameter_infos() -> dict:
+    """Every numeric parameter of a beetle run under its flat name."""
+    from sim.params import infos
+    from sim.terrain import UnevenBoxes
+    out = {**infos(BeetleParams), **infos(TripodGait), **infos(PDMuscleController)}
+    out.update({f"terrain_{k}": v for k, v in infos(UnevenBoxes).items()})
+    from sim.params import ParamInfo
+    out["eta_a"] = ParamInfo(name="eta_a", symbol="η_a", unit="1", default=100.0, lo=0.0, hi=1e5,
+                             doc="active stiffness-to-damping ratio of every MTU (sec. 7: 100)")
+    return out
+
+
+def run_flat(values: dict, duration: float, *, replay_fps: float | None = None) -> BeetleRun:
+    """A beetle run from flat names; ``terrain`` = flat|uneven and ``mode`` = free|fixed are
+    strings, terrain box options are ``terrain_<name>``."""
+    from sim.params import check_value, infos
+    from sim.terrain import TERRAINS, UnevenBoxes
+    values = dict(values)
+    terrain_kind = values.pop("terrain", "flat")
+    mode = values.pop("mode", "free")
+    if terrain_kind not in TERRAINS:
+        raise ParameterError("terrain", f"must be one of {tuple(TERRAINS)}")
+    if mode not in MODES:
+        raise ParameterError("mode", f"must be one of {MODES}")
+    known = parameter_infos()
+    for k, v in values.items():
+        if k not in known:
+            raise ParameterError(k, f"unknown parameter of beetle; known: {', '.join(sorted(known))}")
+        check_value(known[k], v)
+    pick = lambda cls: {k: float(v) for k, v in values.items() if k in infos(cls)}  # noqa: E731
+    body = BeetleParams(**pick(BeetleParams), fixed_body=(mode == "fixed"))
+    terrain = (UnevenBoxes(**{k[8:]: float(v) for k, v in values.items() if k.startswith("terrain_")})
+               if terrain_kind == "uneven" else None)
+    return simulate(body, TripodGait(**pick(TripodGait)), PDMuscleController(**pick(PDMuscleController)),
+                    duration, terrain=terrain, eta_a=float(values.get("eta_a", 100.0)), replay_fps=replay_fps)

@@ -103,6 +103,8 @@ class BeetleParams(Validated):
                                  doc="multiplies every Table 7.1 stiffness and damping")
     armature: float = param(0.0, symbol="I_a", unit="g cm^2", lo=0.0,
                             doc="added joint inertia (0: the thesis has none)")
+    noslip_iterations: float = param(3, symbol="n_noslip", unit="1", lo=0, hi=100,
+                                     doc="no-slip solver iterations (sec. 4.7: 3)")
     fixed_body: bool = False
     lock_thc: bool = False
 
@@ -157,17 +159,16 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
     o.integrator = mujoco.mjtIntegrator.mjINT_EULER
     o.gravity = [0.0, 0.0, -981.0]
     o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    o.noslip_iterations = 3
+    o.noslip_iterations = int(p.noslip_iterations)
     friction = [p.friction, 0.005, 0.0001]
     solref = [p.contact_timeconst, 1.0]
     world = spec.worldbody
     if terrain is None:
-        world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[20, 20, 0.1],
-                       contype=1, conaffinity=2, condim=6, friction=friction, solref=solref,
-                       rgba=[0.82, 0.78, 0.7, 1])
-    else:
-        terrain(world, friction=friction, solref=solref)
-    z0 = p.stand_height + 0.005
+        from sim.terrain import Flat
+        terrain = Flat()
+    terrain(world, friction=friction, solref=solref)
+    # Start above the highest ground under the body (uneven ground), then settle.
+    z0 = p.stand_height + 0.005 + getattr(terrain, "h_max", 0.0)
     body = world.add_body(name="thorax", pos=[0, 0, z0])
     if p.fixed_body:
         body.pos = [0, 0, z0 + 0.5]

@@ -18,7 +18,7 @@ from sim.activation import ActivationParams
 from sim.engine import FLAG_NAMES
 from sim.params import ParameterError, infos
 
-ENUMS = {"length_convention", "target", "shape", "drive"}
+ENUMS = {"length_convention", "target", "shape", "drive", "terrain", "mode"}
 BOOLS = {"adaptive", "mtu"}
 
 
@@ -75,16 +75,18 @@ def cmd_simulate(a) -> int:
     params = {k: v for k, v in values.items() if k not in used}
     spec = models.get(a.model)
     for name in params:
-        if name not in spec.params and name != "length_convention":
+        if name not in spec.params and name not in ("length_convention", "terrain", "mode", "adaptive", "mtu"):
             raise ParameterError(name, f"unknown parameter of model {a.model} or stimulus {a.stimulus}")
     options = {"dt_out": a.dt_out}
     if a.scheme and spec.time_unit == "tau":
         options["scheme"] = a.scheme
     if a.replay:
-        if a.model != "locust_joint":
-            raise ParameterError("replay", "replays are recorded for the physics joint (locust_joint)")
+        if a.model not in ("locust_joint", "beetle"):
+            raise ParameterError("replay", "replays are recorded for locust_joint and beetle")
         options["replay_fps"] = a.fps
     r = models.run(a.model, params, stim, a.duration, **options)
+    if a.model == "beetle":
+        return _print_beetle(a, r)
     if a.replay:
         from sim import locust
         locust.save_replay(r["replay"], a.replay)
@@ -107,6 +109,27 @@ def cmd_simulate(a) -> int:
            "time_unit": r["time_unit"], "flag": r["flags"], "flag_name": FLAG_NAMES[r["flags"]].split(":")[0],
            "params": r["params"], "t": r["t"], "theta_deg": theta_deg, "omega_deg": omega_deg,
            "a_fl": r["a_fl"], "a_ext": r["a_ext"], **extra}
+    json.dump(_jsonable(out), sys.stdout)
+    sys.stdout.write("\n")
+    return 0
+
+
+def _print_beetle(a, r) -> int:
+    from sim import locust
+    if a.replay:
+        locust.save_replay(r["replay"], a.replay)
+    if a.format == "csv":
+        legs = list(r["stance"])
+        print("t," + ",".join(f"stance_{leg}" for leg in legs) + ",x_cm,y_cm,z_cm")
+        for i, t in enumerate(r["t"]):
+            print(f"{t:.6g}," + ",".join(str(int(r['stance'][leg][i])) for leg in legs) + ","
+                  + ",".join(f"{x:.6g}" for x in r["path"][i]))
+        return 0
+    out = {"model": "beetle", "duration": a.duration, "time_unit": "s", "params": r["params"],
+           "metrics": r["metrics"], "mujoco_warnings": r["mujoco_warnings"], "t": r["t"],
+           "stance": {k: v.astype(bool).tolist() for k, v in r["stance"].items()},
+           "path_cm": r["path"].tolist(), "joint_deg": r["joint_deg"].tolist(),
+           "target_deg": r["target_deg"].tolist()}
     json.dump(_jsonable(out), sys.stdout)
     sys.stdout.write("\n")
     return 0

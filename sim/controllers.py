@@ -50,16 +50,18 @@ class TripodGait(Validated):
 
     def targets(self, t: float) -> np.ndarray:
         """(6 legs x 3 joints) target angles [rad] at time ``t`` [s], legs in LEGS order."""
-        out = np.zeros((len(LEGS), len(JOINTS)))
         ramp = 1.0 if self.ramp_s <= 0 else min(1.0, t / self.ramp_s)
-        for i, leg in enumerate(LEGS):
-            ph = 2 * math.pi * self.f_hz * t + TRIPOD_PHASE[leg]
-            out[i, 0] = ramp * math.radians(self.thc_amp_deg) * float(shaped_sine(ph, self.sharpness))
-            lift = float(shaped_sine(ph + math.pi / 2, self.sharpness))
-            cfe = self.cfe_lift_deg * max(lift, 0.0) + self.cfe_press_deg * min(lift, 0.0)
-            out[i, 1] = ramp * math.radians(cfe)
-            out[i, 2] = math.radians(self.feti_deg)
+        ph = 2 * math.pi * self.f_hz * t + _PHASES
+        out = np.empty((len(LEGS), len(JOINTS)))
+        out[:, 0] = ramp * math.radians(self.thc_amp_deg) * shaped_sine(ph, self.sharpness)
+        lift = shaped_sine(ph + math.pi / 2, self.sharpness)
+        out[:, 1] = ramp * np.radians(self.cfe_lift_deg * np.maximum(lift, 0.0)
+                                      + self.cfe_press_deg * np.minimum(lift, 0.0))
+        out[:, 2] = math.radians(self.feti_deg)
         return out
+
+
+_PHASES = np.array([TRIPOD_PHASE[leg] for leg in LEGS])
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -144,6 +144,25 @@ def _run_locust(params: dict, stimulus, duration: float, *, replay_fps: float | 
     return out
 
 
+def _run_beetle(params: dict, stimulus, duration: float, *, replay_fps: float | None = None, **_):
+    from sim import beetle
+    from sim.beetle_body import LEGS
+    run = beetle.run_flat(params, duration, replay_fps=replay_fps)
+    flag = engine.OK if np.all(np.isfinite(run.path)) else engine.NONFINITE
+    out = {"t": run.t, "theta": np.radians(run.q_deg.reshape(len(run.t), -1)), "flags": flag,
+           "params": dict(params), "time_unit": "s", "metrics": run.metrics, "mujoco_warnings": run.warnings,
+           "stance": {leg: run.stance[:, i] for i, leg in enumerate(LEGS)}, "path": run.path,
+           "joint_deg": run.q_deg, "target_deg": run.target_deg, "activation": run.activation}
+    if run.replay is not None:
+        out["replay"] = run.replay
+    return out
+
+
+def _beetle_infos():
+    from sim import beetle
+    return beetle.parameter_infos()
+
+
 def _locust_infos():
     from sim import locust
     return locust.parameter_infos()
@@ -163,6 +182,8 @@ MODELS: dict[str, ModelSpec] = {
     "locust_joint": ModelSpec("locust_joint",
                               "MuJoCo locust femur-tibia joint driven by the extensor MTU (sec. 4.6, 5.3)",
                               "s", _locust_infos(), _run_locust),
+    "beetle": ModelSpec("beetle", "MuJoCo dung beetle, 6 legs x 3 joints, antagonistic MTUs under PD "
+                        "control, tripod gait (sec. 4.7, 7)", "s", _beetle_infos(), _run_beetle),
 }
 
 
