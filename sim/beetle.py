@@ -38,14 +38,16 @@ class BeetleRun:
     replay: dict | None = None
 
 
-def _foot_contacts(m: mujoco.MjModel, d: mujoco.MjData, tibia_geoms: np.ndarray, ground: set) -> np.ndarray:
+def _foot_contacts(d: mujoco.MjData, leg_of_geom: np.ndarray, is_ground: np.ndarray) -> np.ndarray:
+    """Which legs' tibias touch the ground now. ``leg_of_geom[g]`` is the leg index of a tibia
+    geom (-1 otherwise), ``is_ground[g]`` marks ground geoms."""
     on = np.zeros(len(LEGS), dtype=bool)
-    for i in range(d.ncon):
-        c = d.contact[i]
-        g1, g2 = c.geom1, c.geom2
-        for k, g in enumerate(tibia_geoms):
-            if (g1 == g and g2 in ground) or (g2 == g and g1 in ground):
-                on[k] = True
+    if d.ncon == 0:
+        return on
+    g = d.contact.geom[: d.ncon]
+    a, b = g[:, 0], g[:, 1]
+    legs = np.concatenate([leg_of_geom[a][is_ground[b]], leg_of_geom[b][is_ground[a]]])
+    on[legs[legs >= 0]] = True
     return on
 
 
@@ -70,9 +72,13 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
     eta = np.full(len(jids), float(eta_a))
     mu_m = np.ones(len(jids))
     kp, kd = controller.gains()
+    h = m.opt.timestep
     act = np.zeros((2, len(jids)))
-    tibia_geoms = np.array([m.geom(f"{leg}_tibia").id for leg in LEGS])
-    ground = {g for g in range(m.ngeom) if m.geom_bodyid[g] == 0}
+    leg_of_geom = np.full(m.ngeom, -1)
+    for k_leg, leg in enumerate(LEGS):
+        leg_of_geom[m.geom(f"{leg}_tibia").id] = k_leg
+    is_ground = m.geom_bodyid == 0
+    touching = np.zeros(len(LEGS), dtype=bool)
     thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
     n = int(round(duration / m.opt.timestep))
     nrec = n // record_every + 1
@@ -92,16 +98,22 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
         qd = d.qvel[vadr]
         target = gait.targets(d.time).ravel() if gait is not None else np.zeros(len(jids))
         if activation_profile is not None:
-            prof = np.asarray(activation_profile(d.time), dtype=float).reshape(len(jids), 2)
-            act[0], act[1] = prof[:, 0], prof[:, 1]
+            # Prescribed activations pass through the same low-pass filter as the controller's:
+            # a muscle cannot switch within one 1 ms step.
+            prof = np.clip(np.asarray(activation_profile(d.time), dtype=float).reshape(len(jids), 2), 0.0, 1.0)
+            w = 1.0 if controller.tau_filter <= 0 else min(1.0, h / controller.tau_filter)
+            act[0] += w * (prof[:, 0] - act[0])
+            act[1] += w * (prof[:, 1] - act[1])
         elif gait is not None:
             controller.step(act, q, qd, target, m.opt.timestep, kp, kd)
+        touching |= _foot_contacts(d, leg_of_geom, is_ground)  # stance: any contact within a record interval
         if i % record_every == 0:
             t_rec[k] = d.time
             q_rec[k] = np.degrees(q).reshape(6, 3)
             tg_rec[k] = np.degrees(target).reshape(6, 3)
             a_rec[k] = np.stack([act[0], act[1]], axis=-1).reshape(6, 3, 2)
-            st_rec[k] = _foot_contacts(m, d, tibia_geoms, ground)
+            st_rec[k] = touching
+            touching = np.zeros(len(LEGS), dtype=bool)
             path[k] = d.xipos[thorax]
             apath[k] = d.xipos[abdomen]
             up_rec[k] = d.xmat[thorax].reshape(3, 3)[:, 2]  # the body's z axis in the world
@@ -112,8 +124,11 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
         if i == n:
             break
         # tau = 1 s: the nondimensional rate equals the physical one [rad/s].
-        T0, c = mtu_pair_torques(np.pi / 2 + q, qd, act[0], act[1], eta, mu_m, 0.5)
-        m.dof_damping[vadr] = beta0 + c * S
+        T0, c, kq = mtu_pair_torques(np.pi / 2 + q, qd, act[0], act[1], eta, mu_m, 0.5)
+        # The muscles' stiffness (up to S_m eta_a, thousands of dyn cm/rad on segments of
+        # 1e-4 g cm^2) is unstable explicitly at 1 ms; taken implicitly (backward Euler,
+        # q_next = q + h qdot_next) it adds h k to the implicitly integrated damping.
+        m.dof_damping[vadr] = beta0 + S * (c + h * np.maximum(kq, 0.0))
         d.ctrl[aids] = T0 * S
         mujoco.mj_step(m, d)
     warnings = int(sum(w.number for w in d.warning))
@@ -190,5 +205,6 @@ def run_flat(values: dict, duration: float, *, replay_fps: float | None = None) 
     body = BeetleParams(**pick(BeetleParams), fixed_body=(mode == "fixed"))
     terrain = (UnevenBoxes(**{k[8:]: float(v) for k, v in values.items() if k.startswith("terrain_")})
                if terrain_kind == "uneven" else None)
-    return simulate(body, TripodGait(**pick(TripodGait)), PDMuscleController(**pick(PDMuscleController)),
+    gait = TripodGait.uneven(**pick(TripodGait)) if terrain_kind == "uneven" else TripodGait(**pick(TripodGait))
+    return simulate(body, gait, PDMuscleController(**pick(PDMuscleController)),
                     duration, terrain=terrain, eta_a=float(values.get("eta_a", 100.0)), replay_fps=replay_fps)

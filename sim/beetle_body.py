@@ -83,7 +83,8 @@ class LegGeometry:
 
 GEOMETRY = {"front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=40.0),
             "middle": LegGeometry(attach=(-0.07, 0.20, -0.12), yaw_deg=-5.0),
-            "hind": LegGeometry(attach=(-0.22, 0.16, -0.12), yaw_deg=-40.0, coxa_down_deg=35.0)}
+            "hind": LegGeometry(attach=(-0.22, 0.16, -0.12), yaw_deg=-40.0, coxa_down_deg=35.0,
+                                femur_up_deg=40.0)}
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -48,6 +48,12 @@ class TripodGait(Validated):
     sharpness: float = param(1.5, symbol="k", unit="1", lo=0.0, hi=20.0, doc="tanh shaping of the sinusoids")
     ramp_s: float = param(0.5, symbol="t_ramp", unit="s", lo=0.0, doc="amplitudes ramp up over this time")
 
+    @classmethod
+    def uneven(cls, **overrides) -> "TripodGait":
+        """The gait we use on the uneven ground of sec. 7.2.3: feet lifted higher (40 deg) to
+        clear 0.35 cm blocks, longer strokes and firmer stance (docs/model.md, "Gait")."""
+        return cls(**{"cfe_lift_deg": 40.0, "thc_amp_deg": 25.0, "cfe_press_deg": 10.0, **overrides})
+
     def targets(self, t: float) -> np.ndarray:
         """(6 legs x 3 joints) target angles [rad] at time ``t`` [s], legs in LEGS order."""
         ramp = 1.0 if self.ramp_s <= 0 else min(1.0, t / self.ramp_s)
