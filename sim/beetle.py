@@ -147,8 +147,11 @@ def _metrics(t, q, tg, path, apath, p: BeetleParams, up=None) -> dict:
     err = q[steady, rh, 1] - tg[steady, rh, 1]
     p2p_t = np.ptp(tg[steady, rh, 1]) if steady.any() else float("nan")
     p2p = np.ptp(q[steady, rh, 1]) if steady.any() else float("nan")
-    dt = np.diff(t)
-    v = np.linalg.norm(np.diff(apath[:, :2], axis=0), axis=1) / np.where(dt > 0, dt, np.nan)
+    # Speed of the abdomen's centre in the horizontal plane over 0.1 s windows: at the 10 ms
+    # record interval the leg-contact vibration of the body would dominate the mean.
+    w = max(1, int(round(0.1 / np.median(np.diff(t))))) if len(t) > 1 else 1
+    seg = apath[::w, :2]
+    v = np.linalg.norm(np.diff(seg, axis=0), axis=1) / (w * np.median(np.diff(t))) if len(seg) > 1 else np.zeros(0)
     return {"total_mass_g": total_mass(p), "forward_distance_cm": float(path[-1, 0] - path[0, 0]),
             "mean_speed_cm_s": float(np.nanmean(v)) if v.size else 0.0,
             "cfe_rmse_deg": float(np.sqrt(np.mean(err ** 2))) if err.size else float("nan"),
@@ -208,3 +211,12 @@ def run_flat(values: dict, duration: float, *, replay_fps: float | None = None) 
     gait = TripodGait.uneven(**pick(TripodGait)) if terrain_kind == "uneven" else TripodGait(**pick(TripodGait))
     return simulate(body, gait, PDMuscleController(**pick(PDMuscleController)),
                     duration, terrain=terrain, eta_a=float(values.get("eta_a", 100.0)), replay_fps=replay_fps)
+
+
+def run_cells(cells: list[dict], duration: float) -> list[dict]:
+    """Metrics of one beetle run per flat parameter set (a sweep worker's job)."""
+    out = []
+    for values in cells:
+        run = run_flat(values, duration)
+        out.append({**run.metrics, "warnings": float(run.warnings)})
+    return out

@@ -68,6 +68,27 @@ def _build() -> dict[str, SweepSpec]:
             {"eta_a_eff": 1000.0, "gamma": g},
             (_log("mu_m", 1e-1, 1e1), _log("eta_j", 1e-2, 1e2)), 5.0)
     p.update(_chapter_5())
+    p.update(_chapter_7())
+    return p
+
+
+def _chapter_7() -> dict[str, SweepSpec]:
+    """The beetle maps of sec. 7.2.3: Fig. 7.6 over target frequency f (0.1-10 Hz, log) and
+    body mass scale S_mass (1-20), 10 s per cell on flat ground; Fig. 7.8's passive and
+    active scales on uneven ground (0.2x to 5x)."""
+    base = dict(model="beetle", stimulus={"kind": "none"}, duration=10.0)
+    p = {}
+    for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
+        p[f"fig7_6_{metric}"] = SweepSpec(
+            title=f"Fig. 7.6: {metric} over f × S_mass (beetle, flat ground, 10 s)", metric=metric,
+            axes=(_log("f_hz", 0.1, 10.0, 20), Axis(name="S_mass", start=1.0, stop=20.0, count=20, scale="linear")),
+            fixed={"terrain": "flat"}, **base)
+    for name in ("passive_scale", "eta_a", "alpha"):
+        start, stop = (0.2, 5.0) if name != "eta_a" else (20.0, 500.0)
+        p[f"fig7_8_{name}"] = SweepSpec(
+            title=f"Fig. 7.8: forward distance over {name} at 0.2x, 1x, 5x (uneven ground, 10 s)",
+            metric="forward_distance_cm", axes=(Axis(name=name, start=start, stop=stop, count=3, scale="log"),),
+            fixed={"terrain": "uneven"}, **base)
     return p
 
 

@@ -28,7 +28,14 @@ METRIC_UNITS = {"theta_peak": "deg", "peak_velocity": "deg/τ", "tau_relax": "τ
                 "theta_ext": "deg", "theta_fl": "deg", "theta_final": "deg", "rmse": "deg"}
 ENGINE_MODELS = ("single_mtu", "antagonistic")
 PHYSICS_METRICS = ("theta_peak", "peak_velocity", "tau_relax", "theta_final", "rmse")
-SWEEP_MODELS = ENGINE_MODELS + ("locust_joint",)
+BEETLE_METRICS = ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm",
+                  "min_thorax_height_cm", "max_tilt_deg", "lateral_drift_cm")
+METRICS = METRICS + BEETLE_METRICS
+METRIC_UNITS.update({"cfe_rmse_deg": "deg", "p2p_ratio": "1", "mean_speed_cm_s": "cm/s",
+                     "forward_distance_cm": "cm", "min_thorax_height_cm": "cm", "max_tilt_deg": "deg",
+                     "lateral_drift_cm": "cm"})
+PROCESS_MODELS = ("locust_joint", "beetle")
+SWEEP_MODELS = ENGINE_MODELS + PROCESS_MODELS
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -89,6 +96,9 @@ class SweepSpec:
         if self.model == "locust_joint":
             self._validate_physics(names)
             return
+        if self.model == "beetle":
+            self._validate_beetle(names)
+            return
         kind = self.stimulus.get("kind", "none")
         known = set(models.get(self.model).params) | set(models.stimulus_params(kind)
                                                           if kind in models.STIMULI else {})
@@ -112,6 +122,20 @@ class SweepSpec:
             if n not in known:
                 raise ParameterError(f"axes.{n}", "not a parameter of locust_joint")
         locust.from_flat({**self.fixed, **{a.name: a.start for a in self.axes}})
+
+    def _validate_beetle(self, names):
+        from sim import beetle
+        if self.metric not in BEETLE_METRICS:
+            raise ParameterError("metric", f"beetle sweeps measure {BEETLE_METRICS}")
+        known = beetle.parameter_infos()
+        for n in names:
+            if n not in known:
+                raise ParameterError(f"axes.{n}", "not a numeric parameter of beetle")
+        if not 0 < self.duration <= 60:
+            raise ParameterError("duration", "beetle sweeps run 0-60 s per cell")
+        for k, v in self.fixed.items():
+            if k not in known and k not in ("terrain", "mode"):
+                raise ParameterError(f"fixed.{k}", "not a parameter of beetle")
 
     def trace(self):
         """The reference trace (t [s or tau], theta [deg]) of metric_options, if any."""
@@ -338,11 +362,13 @@ def evaluate_metric(spec: SweepSpec, tr: engine.Trajectories, stimulus) -> tuple
 
 
 def _physics_chunk(spec_dict: dict, cells: list[int]) -> list[dict]:
-    """Worker: metrics of the physics joint for the given flat cell indices."""
-    from sim import locust
+    """Worker: metrics of the physics joint or the beetle for the given flat cell indices."""
+    from sim import beetle, locust
     spec = SweepSpec.from_dict(spec_dict)
     grid = spec.grid()
     values = [{**spec.fixed, **{k: float(v[c]) for k, v in grid.items()}} for c in cells]
+    if spec.model == "beetle":
+        return beetle.run_cells(values, spec.duration)
     st = spec.stimulus
     return locust.run_cells(values, st.get("name", "single_spike"), st.get("drive", "activation"),
                             spec.duration, spec.trace())
@@ -405,15 +431,19 @@ def run_sweep(spec: SweepSpec, *, chunk: int = 256,
     values = np.full(total, np.nan)
     flags = np.full(total, UNDEFINED, dtype=np.int64)
     extra = {}
-    if spec.model == "locust_joint":
+    if spec.model in PROCESS_MODELS:
         import os
         workers = workers if workers is not None else (os.cpu_count() or 1)
         per = max(1, min(chunk, -(-len(todo) // (16 * max(workers, 1)))))
+        if spec.model == "beetle":
+            per = max(1, min(chunk, -(-len(todo) // (4 * max(workers, 1)))))
         got = _run_physics(spec, todo, per, workers, progress)
-        extra = {m: np.full(total, np.nan) for m in PHYSICS_METRICS if m != "rmse" or spec.trace() is not None}
+        names = (BEETLE_METRICS + ("warnings",) if spec.model == "beetle" else
+                 tuple(m for m in PHYSICS_METRICS if m != "rmse" or spec.trace() is not None))
+        extra = {m: np.full(total, np.nan) for m in names}
         for cell, m in got.items():
-            for k, v in m.items():
-                extra[k][cell] = v
+            for k in extra:
+                extra[k][cell] = m.get(k, np.nan)
         values = extra[spec.metric].copy()
         flags[todo] = np.where(np.isfinite(values[todo]), OK, UNDEFINED)
         extra = {k: v.reshape(spec.shape) for k, v in extra.items() if k != spec.metric}

@@ -129,3 +129,34 @@ def test_bad_parameters():
         beetle.run_flat({"S_mass": -1}, 1.0)
     with pytest.raises(ParameterError, match="duration"):
         beetle.simulate(duration=0.0)
+
+
+def test_fixed_body_optimiser_lowers_the_tracking_error():
+    """nevergrad's OnePlusOne (sec. 7.2.2) finds CFe/FeTi activation profiles that track the
+    tripod targets better than the initial constant profile."""
+    from sim import fixed_body
+    fit = fixed_body.optimise(budget=15, knots=4, strides=1.5, seed=0)
+    assert fit.best_rmse_deg < fit.initial_rmse_deg - 0.2
+    assert len(fit.history) == 15 and fit.knots.shape == (3, 2, 2, 4)
+    assert np.all((fit.knots >= 0) & (fit.knots <= 1))
+
+
+def test_speed_and_distance_grow_with_stride_frequency():
+    """At nominal mass, a faster stride walks faster (sec. 7.2.3's linear range)."""
+    slow = beetle.simulate(gait=TripodGait(f_hz=0.6), duration=6.0)
+    fast = beetle.simulate(gait=TripodGait(f_hz=1.2), duration=6.0)
+    assert fast.metrics["forward_distance_cm"] > 1.3 * slow.metrics["forward_distance_cm"] > 0
+    assert fast.metrics["mean_speed_cm_s"] > slow.metrics["mean_speed_cm_s"]
+
+
+def test_beetle_sweep_runs_cells_in_parallel():
+    """A 2 x 2 Fig. 7.6 map gives the same values on two processes as on one, with every metric."""
+    import dataclasses
+    from sim import presets, sweeps
+    spec = presets.get("fig7_6_forward_distance_cm")
+    spec = dataclasses.replace(spec, duration=2.0, axes=tuple(dataclasses.replace(a, count=2) for a in spec.axes))
+    par = sweeps.run_sweep(spec, workers=2)
+    ser = sweeps.run_sweep(spec, workers=1)
+    np.testing.assert_allclose(par.values, ser.values)
+    assert {"cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s"} <= set(par.extra)
+    assert np.all(par.extra["warnings"] == 0)

@@ -119,3 +119,18 @@ def test_bad_trace_file_exits_2(tmp_path):
     f.write_text("0,90\n0,91\n")
     p = sim("fit", str(f), check=False)
     assert p.returncode == 2 and "increasing" in p.stderr
+
+
+def test_beetle_cli_json_and_replay(tmp_path):
+    """`simulate beetle` prints t, the metrics and per-leg stance arrays, and writes a replay."""
+    rep = tmp_path / "b.npz"
+    p = sim("simulate", "beetle", "--set", "f_hz=1.2", "--set", "S_mass=1", "--set", "terrain=flat",
+            "--set", "mode=free", "--duration", "2", "--format", "json", "--replay", str(rep))
+    out = json.loads(p.stdout)
+    for k in ("total_mass_g", "forward_distance_cm", "mean_speed_cm_s", "cfe_rmse_deg", "p2p_ratio"):
+        assert k in out["metrics"]
+    assert set(out["stance"]) == {"L1", "L2", "L3", "R1", "R2", "R3"}
+    assert all(len(v) == len(out["t"]) for v in out["stance"].values())
+    assert out["metrics"]["total_mass_g"] == pytest.approx(0.0906)
+    r = np.load(rep)
+    assert r["pos"].shape[1] == 20 and r["quat"].shape[2] == 4 and r["t"].size == 61
