@@ -20,7 +20,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 bench: $(STAMP)
-	$(BIN)/python -m sim.bench --physics --presets --out docs/benchmarks.md
+	$(BIN)/python -m sim.bench --physics --beetle --presets --out docs/benchmarks.md
 
 clean:
 	rm -rf $(VENV)

@@ -171,23 +171,59 @@ def physics_rows() -> str:
     ])
 
 
+def beetle_rows(full_map: bool = True) -> str:
+    """The beetle: real-time factor on flat and uneven ground on one core; the Fig. 7.6 map
+    (20 x 20 cells of 10 s) on every core, and a 40-cell sample on one process and on every
+    core for the speed-up."""
+    from sim import beetle
+    from sim.controllers import TripodGait
+    from sim.terrain import UnevenBoxes
+    beetle.simulate(duration=0.1)
+    rows = []
+    for name, kw in (("flat", {}), ("uneven", {"terrain": UnevenBoxes(), "gait": TripodGait.uneven()})):
+        t0 = time.perf_counter()
+        beetle.simulate(duration=10.0, **kw)
+        rows.append(f"beetle, {name} ground, one core: real-time factor {10.0 / (time.perf_counter() - t0):.1f}x")
+    spec = presets.get("fig7_6_mean_speed_cm_s")
+    cores = os.cpu_count() or 1
+    sample = np.arange(0, spec.n_cells, spec.n_cells // 40)[:40]
+    sweeps.run_sweep(spec, cells=sample[:cores], workers=cores)  # start the pool
+    t0 = time.perf_counter()
+    sweeps.run_sweep(spec, cells=sample, workers=cores)
+    t_par = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    sweeps.run_sweep(spec, cells=sample, workers=1)
+    t_ser = time.perf_counter() - t0
+    rows.append(f"Fig. 7.6 sample of {len(sample)} cells (10 s each): {t_par:.1f} s on {cores} worker processes, "
+                f"{t_ser:.1f} s in one process; speed-up {t_ser / t_par:.2f}x")
+    if full_map:
+        t0 = time.perf_counter()
+        r = sweeps.run_sweep(spec, workers=cores)
+        rows.append(f"Fig. 7.6 full map {spec.shape[0]} x {spec.shape[1]} cells of 10 s on {cores} processes: "
+                    f"{time.perf_counter() - t0:.0f} s ({int(np.isfinite(r.values).sum())} cells finite)")
+    return "\n".join(rows)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sim.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=64)
     ap.add_argument("--out", help="also write this Markdown file (e.g. docs/benchmarks.md)")
     ap.add_argument("--presets", action="store_true", help="also time every sweep preset")
     ap.add_argument("--physics", action="store_true", help="also time the MuJoCo joint and its map")
+    ap.add_argument("--beetle", action="store_true", help="also time the beetle and the Fig. 7.6 map (minutes)")
     a = ap.parse_args(argv)
     text = format_report(run(n=a.n))
     if a.physics:
         text += "\n" + physics_rows()
+    if a.beetle:
+        text += "\n" + beetle_rows()
     print(text)
     table = preset_times() if a.presets else ""
     if table:
         print(table)
     if a.out:
         with open(a.out, "w") as f:
-            f.write("# Benchmarks\n\nOutput of `python -m sim.bench --physics --presets --out docs/benchmarks.md`:\n\n```\n"
+            f.write("# Benchmarks\n\nOutput of `python -m sim.bench --physics --beetle --presets --out docs/benchmarks.md`:\n\n```\n"
                     + text + "\n```\n\nMachine: the project's 2-core development machine (no GPU). Targets (issue 2): whole map <= 0.5 s after warm-up, >= 500x the "
                     "thesis's method, theta_p2p within 0.05 deg of the converged reference.\n"
                     + (f"\n## Every sweep preset (`--presets`)\n\n{table}\n" if table else ""))
