@@ -54,7 +54,7 @@ def _foot_contacts(d: mujoco.MjData, leg_of_geom: np.ndarray, is_ground: np.ndar
 def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodGait(),
              controller: PDMuscleController = PDMuscleController(), duration: float = 10.0, *,
              terrain=None, eta_a: float = 100.0, record_every: int = 10, replay_fps: float | None = None,
-             activation_profile=None) -> BeetleRun:
+             activation_profile=None, feti_eta_a: float | None = None) -> BeetleRun:
     """Run the beetle for ``duration`` [s]. ``gait=None`` with no ``activation_profile``: no
     activation (passive standing, sec. 7.2.1). ``activation_profile(t) -> (6, 3, 2)`` drives
     the muscles open-loop instead of the PD controller (fixed-body mode, sec. 7.2.2)."""
@@ -70,6 +70,8 @@ def simulate(p: BeetleParams = BeetleParams(), gait: TripodGait | None = TripodG
     S = np.array([S_M[PAIRS[int(leg[1]) - 1]][j] for leg in LEGS for j in JOINTS])
     beta0 = m.dof_damping[vadr].copy()
     eta = np.full(len(jids), float(eta_a))
+    if feti_eta_a is not None:
+        eta[2::3] = float(feti_eta_a)  # joints are ordered ThC, CFe, FeTi per leg
     mu_m = np.ones(len(jids))
     kp, kd = controller.gains()
     h = m.opt.timestep
@@ -158,7 +160,8 @@ def _metrics(t, q, tg, path, apath, p: BeetleParams, up=None) -> dict:
             "p2p_ratio": float(p2p / p2p_t) if p2p_t > 0 else float("nan"),
             "min_thorax_height_cm": float(path[:, 2].min()),
             "max_tilt_deg": float(np.degrees(np.arccos(np.clip(up[:, 2], -1, 1))).max()) if up is not None else float("nan"),
-            "lateral_drift_cm": float(path[-1, 1] - path[0, 1])}
+            "lateral_drift_cm": float(path[-1, 1] - path[0, 1]),
+            "feti_p2p_deg": float(np.ptp(q[steady, rh, 2])) if steady.any() else float("nan")}
 
 
 def _replay(m: mujoco.MjModel, frames) -> dict:
@@ -173,6 +176,24 @@ def _replay(m: mujoco.MjModel, frames) -> dict:
 # --- flat parameters (CLI and HTTP) ---
 
 MODES = ("free", "fixed")
+DRIVES = ("pd", "sine")
+
+
+def sine_profile(f_hz: float, joints=(1, 2), amplitude: float = 1.0):
+    """Open-loop anti-phase activations (offset sines, as in chapter 6) at the stride frequency
+    on the given joints (0 ThC, 1 CFe, 2 FeTi), tripod-phased: the drive of the Fig. 7.3 limb
+    maps here (the thesis used its optimised profiles, which are not published)."""
+    from sim.controllers import TRIPOD_PHASE
+    phases = np.array([TRIPOD_PHASE[leg] for leg in LEGS])
+
+    def profile(t):
+        x = np.sin(2 * np.pi * f_hz * t + phases)
+        out = np.zeros((len(LEGS), 3, 2))
+        for j in joints:
+            out[:, j, 0] = 0.5 * amplitude * (1 - x)
+            out[:, j, 1] = 0.5 * amplitude * (1 + x)
+        return out
+    return profile
 
 
 def parameter_infos() -> dict:
@@ -184,6 +205,8 @@ def parameter_infos() -> dict:
     from sim.params import ParamInfo
     out["eta_a"] = ParamInfo(name="eta_a", symbol="η_a", unit="1", default=100.0, lo=0.0, hi=1e5,
                              doc="active stiffness-to-damping ratio of every MTU (sec. 7: 100)")
+    out["feti_eta_a"] = ParamInfo(name="feti_eta_a", symbol="η_a,FeTi", unit="1", default=100.0, lo=0.0,
+                                  hi=1e5, doc="eta_a of the FeTi MTUs only (Fig. 7.3)")
     return out
 
 
@@ -195,6 +218,12 @@ def run_flat(values: dict, duration: float, *, replay_fps: float | None = None) 
     values = dict(values)
     terrain_kind = values.pop("terrain", "flat")
     mode = values.pop("mode", "free")
+    drive = values.pop("drive", "pd")
+    limb = values.pop("limb", "cfe_feti")
+    if drive not in DRIVES:
+        raise ParameterError("drive", f"must be one of {DRIVES}")
+    if limb not in ("feti", "cfe_feti"):
+        raise ParameterError("limb", "must be feti or cfe_feti")
     if terrain_kind not in TERRAINS:
         raise ParameterError("terrain", f"must be one of {tuple(TERRAINS)}")
     if mode not in MODES:
@@ -203,14 +232,21 @@ def run_flat(values: dict, duration: float, *, replay_fps: float | None = None) 
     for k, v in values.items():
         if k not in known:
             raise ParameterError(k, f"unknown parameter of beetle; known: {', '.join(sorted(known))}")
+        if k == "feti_eta_j" and not (isinstance(v, (int, float)) and v > 0):
+            raise ParameterError(k, "must be > 0")
         check_value(known[k], v)
     pick = lambda cls: {k: float(v) for k, v in values.items() if k in infos(cls)}  # noqa: E731
-    body = BeetleParams(**pick(BeetleParams), fixed_body=(mode == "fixed"))
+    sine = drive == "sine"
+    body = BeetleParams(**pick(BeetleParams), fixed_body=(mode == "fixed"), lock_thc=sine and mode == "fixed",
+                        lock_cfe=sine and limb == "feti")
     terrain = (UnevenBoxes(**{k[8:]: float(v) for k, v in values.items() if k.startswith("terrain_")})
                if terrain_kind == "uneven" else None)
     gait = TripodGait.uneven(**pick(TripodGait)) if terrain_kind == "uneven" else TripodGait(**pick(TripodGait))
+    profile = sine_profile(gait.f_hz, joints=(2,) if limb == "feti" else (1, 2)) if sine else None
+    feti_eta_a = float(values["feti_eta_a"]) if "feti_eta_a" in values else None
     return simulate(body, gait, PDMuscleController(**pick(PDMuscleController)),
-                    duration, terrain=terrain, eta_a=float(values.get("eta_a", 100.0)), replay_fps=replay_fps)
+                    duration, terrain=terrain, eta_a=float(values.get("eta_a", 100.0)), replay_fps=replay_fps,
+                    activation_profile=profile, feti_eta_a=feti_eta_a)
 
 
 def run_cells(cells: list[dict], duration: float) -> list[dict]:

@@ -213,19 +213,22 @@ def main(argv=None) -> int:
     ap.add_argument("--beetle", action="store_true", help="also time the beetle and the Fig. 7.6 map (minutes)")
     a = ap.parse_args(argv)
     text = format_report(run(n=a.n))
-    if a.physics:
-        text += "\n" + physics_rows()
-    if a.beetle:
-        text += "\n" + beetle_rows()
-    print(text)
+    print(text, flush=True)
+    for flag, rows in ((a.physics, physics_rows), (a.beetle, beetle_rows)):
+        if flag:
+            more = rows()
+            print(more, flush=True)
+            text += "\n" + more
     table = preset_times() if a.presets else ""
     if table:
         print(table)
     if a.out:
         with open(a.out, "w") as f:
             f.write("# Benchmarks\n\nOutput of `python -m sim.bench --physics --beetle --presets --out docs/benchmarks.md`:\n\n```\n"
-                    + text + "\n```\n\nMachine: the project's 2-core development machine (no GPU). Targets (issue 2): whole map <= 0.5 s after warm-up, >= 500x the "
-                    "thesis's method, theta_p2p within 0.05 deg of the converged reference.\n"
+                    + text + "\n```\n\nMachine: the project's 2-core development machine (no GPU). Targets: "
+                    "issue 2, the Fig. 6.4B map in <= 0.5 s after warm-up, >= 500x the thesis's method, theta_p2p "
+                    "within 0.05 deg of the converged reference; issue 4, the Fig. 7.6 map in <= 90 s on 2 cores "
+                    "and >= 1.8x faster on 2 workers than on 1.\n"
                     + (f"\n## Every sweep preset (`--presets`)\n\n{table}\n" if table else ""))
     return 0
 

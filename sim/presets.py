@@ -83,6 +83,13 @@ def _chapter_7() -> dict[str, SweepSpec]:
             title=f"Fig. 7.6: {metric} over f × S_mass (beetle, flat ground, 10 s)", metric=metric,
             axes=(_log("f_hz", 0.1, 10.0, 20), Axis(name="S_mass", start=1.0, stop=20.0, count=20, scale="linear")),
             fixed={"terrain": "flat"}, **base)
+    for limb, panel in (("feti", "C"), ("cfe_feti", "D")):
+        p[f"fig7_3{panel}"] = SweepSpec(
+            title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {limb.replace('_', ' + ')} driven "
+                  "by anti-phase sines at 1.2 Hz (4 s)",
+            metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
+            fixed={"mode": "fixed", "drive": "sine", "limb": limb}, model="beetle",
+            stimulus={"kind": "none"}, duration=4.0)
     for name in ("passive_scale", "eta_a", "alpha"):
         start, stop = (0.2, 5.0) if name != "eta_a" else (20.0, 500.0)
         p[f"fig7_8_{name}"] = SweepSpec(

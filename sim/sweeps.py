@@ -29,11 +29,11 @@ METRIC_UNITS = {"theta_peak": "deg", "peak_velocity": "deg/τ", "tau_relax": "τ
 ENGINE_MODELS = ("single_mtu", "antagonistic")
 PHYSICS_METRICS = ("theta_peak", "peak_velocity", "tau_relax", "theta_final", "rmse")
 BEETLE_METRICS = ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm",
-                  "min_thorax_height_cm", "max_tilt_deg", "lateral_drift_cm")
+                  "min_thorax_height_cm", "max_tilt_deg", "lateral_drift_cm", "feti_p2p_deg")
 METRICS = METRICS + BEETLE_METRICS
 METRIC_UNITS.update({"cfe_rmse_deg": "deg", "p2p_ratio": "1", "mean_speed_cm_s": "cm/s",
                      "forward_distance_cm": "cm", "min_thorax_height_cm": "cm", "max_tilt_deg": "deg",
-                     "lateral_drift_cm": "cm"})
+                     "lateral_drift_cm": "cm", "feti_p2p_deg": "deg"})
 PROCESS_MODELS = ("locust_joint", "beetle")
 SWEEP_MODELS = ENGINE_MODELS + PROCESS_MODELS
 
@@ -134,7 +134,7 @@ class SweepSpec:
         if not 0 < self.duration <= 60:
             raise ParameterError("duration", "beetle sweeps run 0-60 s per cell")
         for k, v in self.fixed.items():
-            if k not in known and k not in ("terrain", "mode"):
+            if k not in known and k not in ("terrain", "mode", "drive", "limb"):
                 raise ParameterError(f"fixed.{k}", "not a parameter of beetle")
 
     def trace(self):
