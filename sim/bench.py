@@ -130,6 +130,8 @@ def preset_times() -> str:
     """Wall time of every sweep preset at its default grid (one run each, warm JIT)."""
     rows = ["| preset | cells | seconds | valid cells |", "| --- | --- | --- | --- |"]
     for name, spec in presets.PRESETS.items():
+        if spec.model == "beetle":
+            continue  # minutes each; the beetle rows time the Fig. 7.6 map
         t0 = time.perf_counter()
         r = sweeps.run_sweep(spec)
         rows.append(f"| {name} | {spec.n_cells} | {time.perf_counter() - t0:.2f} | "

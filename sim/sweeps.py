@@ -403,6 +403,19 @@ def _run_physics(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, pr
 _POOLS: dict = {}
 
 
+def _die_with_parent() -> None:
+    """Worker initialiser: on Linux, ask the kernel to end this worker when its parent dies, so
+    a killed sweep leaves no orphan processes computing on (seen when a benchmark was killed)."""
+    import ctypes
+    import signal
+    import sys
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+        except OSError:
+            pass
+
+
 def process_pool(workers: int):
     """A process pool of ``workers`` spawned interpreters, kept for later sweeps so that each
     sweep does not pay the workers' start-up (imports, JIT cache loading) again."""
@@ -411,7 +424,8 @@ def process_pool(workers: int):
     from concurrent.futures import ProcessPoolExecutor
     pool = _POOLS.get(workers)
     if pool is None or getattr(pool, "_broken", False):
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_die_with_parent)
         _POOLS[workers] = pool
         if len(_POOLS) == 1:
             atexit.register(lambda: [p.shutdown(wait=False, cancel_futures=True) for p in _POOLS.values()])

@@ -160,3 +160,19 @@ def test_beetle_sweep_runs_cells_in_parallel():
     np.testing.assert_allclose(par.values, ser.values)
     assert {"cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s"} <= set(par.extra)
     assert np.all(par.extra["warnings"] == 0)
+
+
+def test_fig_7_3_limb_regimes():
+    """Fig. 7.3C: in the fixed-body limb driven by anti-phase sines, the FeTi excursion grows
+    with the active ratio eta_a and shrinks with the passive ratio eta_j (regimes I-III)."""
+    import dataclasses
+    from sim import presets, sweeps
+    spec = presets.get("fig7_3C")
+    spec = dataclasses.replace(spec, duration=3.0, axes=(
+        dataclasses.replace(spec.axes[0], start=2.0, stop=500.0, count=2),
+        dataclasses.replace(spec.axes[1], start=0.1, stop=100.0, count=2)))
+    r = sweeps.run_sweep(spec, workers=1)
+    v = r.values  # [eta_a, eta_j]
+    assert v[1, 0] > v[0, 0] + 10  # more active stiffness, more excursion
+    assert v[1, 1] < v[1, 0]  # a stiffer joint attenuates
+    assert np.all(r.extra["warnings"] == 0)

@@ -215,3 +215,33 @@ def test_cell_request_reruns_the_cell():
     run = models.run(req["model"], req["params"], stim, req["duration"], **req["options"])
     p2p = metrics.theta_p2p(run["t"], run["theta"], 1.0 / req["stimulus"]["f_hat"])[0][0]
     assert abs(p2p - r.values[2, 1]) < 1e-9
+
+
+def test_workers_die_with_their_parent(tmp_path):
+    """A sweep process killed with SIGKILL leaves no worker computing on."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    code = ("import dataclasses; from sim import presets, sweeps; "
+            "s = presets.get('fig5_9'); "
+            "s = dataclasses.replace(s, duration=5.0); "
+            "pool = sweeps.process_pool(2); "
+            "import os; print(' '.join(str(p) for p in pool._processes) if pool._processes else '', flush=True); "
+            "sweeps.run_sweep(s, workers=2)")
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    time.sleep(6.0)  # workers started and busy
+    children = subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True, text=True).stdout.split()
+    assert children, "the sweep should have worker processes"
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    deadline = time.time() + 10
+    while time.time() < deadline:
+        alive = [c for c in children if os.path.exists(f"/proc/{c}") and
+                 open(f"/proc/{c}/stat").read().split()[2] != "Z"]
+        if not alive:
+            break
+        time.sleep(0.2)
+    assert not alive, f"orphan workers still running: {alive}"
