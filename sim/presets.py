@@ -37,9 +37,14 @@ def _passive(fig: str, gamma: float, theta0: float, n: int = 48) -> SweepSpec:
 
 
 def _p2p(title, fixed, axes, duration, stimulus=None) -> SweepSpec:
+    # Step and output interval by measured error (docs/benchmarks.md): 1e-2 at f_hat = 1
+    # (1.6e-3 deg from the converged reference), and at least 20 samples per period of the
+    # fastest drive on an f_hat axis.
+    f_max = max([a.stop for a in axes if a.name == "f_hat"] + [SINE["f_hat"]])
+    dt = min(1e-2, 1.0 / (20.0 * f_max))
     return SweepSpec(title=title, model="antagonistic", metric="theta_p2p", fixed={**REF, **fixed},
                      axes=axes, stimulus={**SINE, **(stimulus or {})}, duration=duration,
-                     dt_out=5e-3, h_max=5e-3, metric_options={"cycles": 2})
+                     dt_out=dt, h_max=dt, metric_options={"cycles": 2})
 
 
 def _build() -> dict[str, SweepSpec]:
