@@ -9,7 +9,7 @@ integrator. A PD controller per joint sets the activations (sim.controllers).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -213,7 +213,7 @@ def parameter_infos() -> dict:
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None) -> BeetleRun:
     """A beetle run from flat names; ``terrain`` = flat|uneven and ``mode`` = free|fixed are
     strings, terrain box options are ``terrain_<name>``."""
-    from sim.params import check_value, infos
+    from sim.params import check_flat, pick
     from sim.terrain import TERRAINS, UnevenBoxes
     values = dict(values)
     terrain_kind = values.pop("terrain", "flat")
@@ -228,23 +228,16 @@ def run_flat(values: dict, duration: float, *, replay_fps: float | None = None) 
         raise ParameterError("terrain", f"must be one of {tuple(TERRAINS)}")
     if mode not in MODES:
         raise ParameterError("mode", f"must be one of {MODES}")
-    known = parameter_infos()
-    for k, v in values.items():
-        if k not in known:
-            raise ParameterError(k, f"unknown parameter of beetle; known: {', '.join(sorted(known))}")
-        if k == "feti_eta_j" and not (isinstance(v, (int, float)) and v > 0):
-            raise ParameterError(k, "must be > 0")
-        check_value(known[k], v)
-    pick = lambda cls: {k: float(v) for k, v in values.items() if k in infos(cls)}  # noqa: E731
+    check_flat(values, parameter_infos(), "beetle")
     sine = drive == "sine"
-    body = BeetleParams(**pick(BeetleParams), fixed_body=(mode == "fixed"), lock_thc=sine and mode == "fixed",
+    body = BeetleParams(**pick(values, BeetleParams), fixed_body=(mode == "fixed"), lock_thc=sine and mode == "fixed",
                         lock_cfe=sine and limb == "feti")
     terrain = (UnevenBoxes(**{k[8:]: float(v) for k, v in values.items() if k.startswith("terrain_")})
                if terrain_kind == "uneven" else None)
-    gait = TripodGait.uneven(**pick(TripodGait)) if terrain_kind == "uneven" else TripodGait(**pick(TripodGait))
+    gait = TripodGait.uneven(**pick(values, TripodGait)) if terrain_kind == "uneven" else TripodGait(**pick(values, TripodGait))
     profile = sine_profile(gait.f_hz, joints=(2,) if limb == "feti" else (1, 2)) if sine else None
     feti_eta_a = float(values["feti_eta_a"]) if "feti_eta_a" in values else None
-    return simulate(body, gait, PDMuscleController(**pick(PDMuscleController)),
+    return simulate(body, gait, PDMuscleController(**pick(values, PDMuscleController)),
                     duration, terrain=terrain, eta_a=float(values.get("eta_a", 100.0)), replay_fps=replay_fps,
                     activation_profile=profile, feti_eta_a=feti_eta_a)
 

@@ -18,7 +18,7 @@ density (MuJoCo, from the geoms and their masses).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np

@@ -14,7 +14,7 @@ Angles are joint angles [rad] from the rest posture; gains in 1/rad and s/rad.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

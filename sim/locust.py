@@ -299,19 +299,12 @@ def from_flat(values: dict) -> tuple[LocustFeTi, PhysicsJointOptions]:
     ``adaptive`` (bool) switches the adaptive deactivation, ``mtu`` (bool) the muscle."""
     import dataclasses as _dc
 
-    from sim.params import ParameterError, check_value, infos
-    known = parameter_infos()
-    for k, v in values.items():
-        if k in ("adaptive", "mtu"):
-            continue
-        if k not in known:
-            raise ParameterError(k, f"unknown parameter of locust_joint; known: {', '.join(sorted(known))}")
-        check_value(known[k], v)
-    pick = lambda cls: {k: float(v) for k, v in values.items() if k in infos(cls)}  # noqa: E731
+    from sim.params import ParameterError, check_flat, pick
+    check_flat(values, parameter_infos(), "locust_joint", skip=("adaptive", "mtu"))
     act = _dc.replace(ActivationParams.table_5_3(adaptive=bool(values.get("adaptive", True))),
-                      **pick(ActivationParams))
-    joint = LocustFeTi(**pick(LocustFeTi), activation=act)
-    opts = PhysicsJointOptions(**pick(PhysicsJointOptions), mtu=bool(values.get("mtu", True)))
+                      **pick(values, ActivationParams))
+    joint = LocustFeTi(**pick(values, LocustFeTi), activation=act)
+    opts = PhysicsJointOptions(**pick(values, PhysicsJointOptions), mtu=bool(values.get("mtu", True)))
     if opts.theta_min_deg >= opts.theta_max_deg:
         raise ParameterError("theta_min_deg", "must be below theta_max_deg")
     return joint, opts

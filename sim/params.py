@@ -100,3 +100,21 @@ def check_batch(cls, values: Mapping[str, Any]) -> dict[str, np.ndarray]:
                                        f"known: {', '.join(sorted(known))}")
         out[name] = check_value(known[name], value)
     return out
+
+
+def check_flat(values: Mapping[str, Any], known: Mapping[str, ParamInfo], model: str,
+               skip: tuple[str, ...] = ()) -> None:
+    """Validate flat ``name -> value`` parameters of a composite model against ``known``
+    (names in ``skip`` are options handled by the caller)."""
+    for name, value in values.items():
+        if name in skip:
+            continue
+        if name not in known:
+            raise ParameterError(name, f"unknown parameter of {model}; known: {', '.join(sorted(known))}")
+        check_value(known[name], value)
+
+
+def pick(values: Mapping[str, Any], cls) -> dict[str, float]:
+    """The entries of ``values`` that are documented fields of ``cls``, as floats."""
+    names = infos(cls)
+    return {k: float(v) for k, v in values.items() if k in names}

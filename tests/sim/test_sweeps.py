@@ -201,7 +201,6 @@ def test_cell_request_reruns_the_cell():
     """cell_request gives the exact run behind a map cell: re-running it reproduces the value."""
     import dataclasses
 
-    import numpy as np
     from sim import metrics, models, presets
     from sim.sweeps import run_sweep
 
