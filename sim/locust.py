@@ -9,11 +9,17 @@ mN mm s/rad (docs/model.md, "Units of Table 5.3"), converted here.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
 
 from sim.activation import ActivationParams
 from sim.groups import MN_MM_IN_DYN_CM, physics_joint_groups
+from sim.mtu import active_force_hat
 from sim.params import Validated, param
+from sim.stimuli import Pulses, Spikes, Stimulus, activation_of
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -65,13 +71,6 @@ class LocustFeTi(Validated):
 
 # --- level 3: the MuJoCo femur-tibia joint (sections 4.6.1, 5.3.2-5.3.3) ---
 
-import math as _math  # noqa: E402  (kept next to the MuJoCo part that uses it)
-
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-
-from sim.mtu import active_force_hat  # noqa: E402
-from sim.stimuli import Pulses, Spikes, Stimulus, activation_of  # noqa: E402
 
 #: The Ache and Matheson protocols (section 5.2.2): (number of spikes, rate in Hz).
 PROTOCOLS = {"single_spike": (1, 20.0), "spikes_5_at_7_5hz": (5, 7.5), "spikes_5_at_20hz": (5, 20.0)}
@@ -148,9 +147,9 @@ def build_spec(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJoi
                    fromto=[-l, 0, 0, -1.5 * r, 0, 0], mass=0.0, contype=0, conaffinity=0,
                    rgba=[0.55, 0.6, 0.7, 1.0])
     tibia = femur.add_body(name="tibia")
-    rest = _math.radians(o.theta_rest_deg)
+    rest = math.radians(o.theta_rest_deg)
     tibia.add_joint(name="FeTi", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, -1, 0],
-                    range=[_math.radians(o.theta_min_deg) - rest, _math.radians(o.theta_max_deg) - rest],
+                    range=[math.radians(o.theta_min_deg) - rest, math.radians(o.theta_max_deg) - rest],
                     limited=mujoco.mjtLimited.mjLIMITED_TRUE,
                     stiffness=[p.kappa_pass_cgs, 0, 0], damping=p.beta_pass_cgs, springref=0.0,
                     solref_limit=[2.0 * o.timestep, 1.0])  # stiff stops: the muscle is strong
@@ -178,8 +177,8 @@ def extensor_torque(p: LocustFeTi, theta: float, omega: float, a: float, lmin_ra
     """Physical extensor torque [dyn cm] at angle ``theta`` [rad], rate ``omega`` [rad/s] and
     activation ``a``: eq. 4.16 (T_in_hat = F_ext_hat r_ext_hat, F from eq. 4.13 with sigma)
     converted by eq. 4.17 (times L_0^2 beta_max / tau)."""
-    s = _math.sin(theta)
-    L = 1.0 + _math.cos(theta) - _math.cos(theta_rest)
+    s = math.sin(theta)
+    L = 1.0 + math.cos(theta) - math.cos(theta_rest)
     F = active_force_hat(a, p.eta_a, lmin_ratio, L, -s * omega * p.tau)
     return F * (-s) * p.torque_scale
 
@@ -187,7 +186,7 @@ def extensor_torque(p: LocustFeTi, theta: float, omega: float, a: float, lmin_ra
 def extensor_damping(p: LocustFeTi, theta: float, a: float) -> float:
     """The velocity part of :func:`extensor_torque`, as a rotational damping [dyn cm s/rad]:
     -dT/domega = sigma(A) sin^2(theta) L_0^2 beta_max (the -dL/dt term of eq. 4.13)."""
-    s = _math.sin(theta)
+    s = math.sin(theta)
     return min(max(a, 0.0), 1.0) * s * s * p.L0 ** 2 * p.beta_max
 
 
@@ -226,8 +225,8 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
         stimulus = stimulus.resolve(p.activation)
     m = model if model is not None else compile_model(p, o)
     d = mujoco.MjData(m)
-    rest = _math.radians(o.theta_rest_deg)
-    d.qpos[0] = _math.radians(o.theta0_deg) - rest
+    rest = math.radians(o.theta_rest_deg)
+    d.qpos[0] = math.radians(o.theta0_deg) - rest
     mujoco.mj_forward(m, d)
     n = int(round(duration / m.opt.timestep))
     t = np.arange(n + 1) * m.opt.timestep
@@ -317,8 +316,8 @@ def run_metrics(run: PhysicsRun, o: PhysicsJointOptions, trace=None) -> dict:
     from sim import metrics
     out = {"theta_peak": float(metrics.theta_peak(run.t, run.theta)[0]),
            "peak_velocity": float(metrics.peak_velocity(run.t, run.omega)[0]),
-           "theta_final": float(_math.degrees(run.theta[-1]))}
-    tau, _ = metrics.tau_relax(run.t, run.theta, _math.radians(o.theta0_deg), start="peak")
+           "theta_final": float(math.degrees(run.theta[-1]))}
+    tau, _ = metrics.tau_relax(run.t, run.theta, math.radians(o.theta0_deg), start="peak")
     out["tau_relax"] = float(tau[0])
     if trace is not None:
         out["rmse"] = float(metrics.rmse(run.t, run.theta, trace[0], trace[1])[0])
