@@ -30,13 +30,18 @@ def _pct(ours, theirs) -> str:
     return f"{100.0 * (ours - theirs) / theirs:+.1f}%"
 
 
-def single_mtu_protocols(eta_p: float) -> dict:
+def single_mtu_protocols(eta_p: float, gravity_zero_deg: float = 0.0) -> dict:
     """theta_peak [deg] and tau_relax [s] of the Table 5.1 joint (tau = 1 s) for one 3 ms pulse
-    and five at 20 Hz. The joint starts at its passive equilibrium (gravity makes 90 deg
-    none), and tau_relax is the time from the peak to 1/e of the peak deviation from it."""
-    p = SingleMTUParams.table_5_1(eta_p=eta_p)
+    and five at 20 Hz. The joint starts at its passive equilibrium (with gravity as printed,
+    90 deg is none), and tau_relax is the time from the peak to 1/e of the peak deviation
+    from it. Where the passive spring cannot hold the tibia against gravity (eta_p < gamma as
+    printed) there is no rest angle and the result says so (``theta_eq_deg`` None)."""
+    p = SingleMTUParams.table_5_1(eta_p=eta_p, gravity_zero_deg=gravity_zero_deg)
     full = engine.pack_params("single_mtu", p.as_dict(), 1)[1]
     theta_eq = float(sweeps.passive_equilibrium("single_mtu", full)[0])
+    g0, rest = math.radians(gravity_zero_deg), math.radians(p.theta_rest_deg)
+    if g0 != rest and abs(theta_eq - g0) < 1e-6:
+        return {"theta_eq_deg": None}
     out = {"theta_eq_deg": math.degrees(theta_eq)}
     for label, stim in (("1", Pulses(width=0.003, count=1)), ("5@20", Pulses(width=0.003, count=5, rate=20.0))):
         tr = engine.simulate_batch("single_mtu", {**p.as_dict(), "theta0_deg": math.degrees(theta_eq)},
@@ -93,20 +98,22 @@ def report(small: bool = False) -> str:
          "Nothing is tuned to match.", ""]
 
     L += ["## Table 5.2: single-MTU joint (Table 5.1 parameters), square pulses of 3 ms at A_m = 1", "",
-          _row(["η_p", "protocol", "metric", "thesis (simulated)", "ours", "difference"]),
-          _row(["---"] * 6)]
+          _row(["η_p", "protocol", "metric", "thesis (simulated)", "ours (gravity as printed)", "difference",
+                "ours, gravity zero at rest (θ_g = 90°)"]),
+          _row(["---"] * 7)]
     thesis = {3.0: {"1": (121.81, 0.2064), "5@20": (143.59, 0.2274)},
               0.05: {"1": (125.63, 0.4898), "5@20": (154.93, 0.3614)}}
     runs = {}
     for eta_p in (3.0, 0.05):
         runs[eta_p] = r = single_mtu_protocols(eta_p)
+        h = single_mtu_protocols(eta_p, gravity_zero_deg=90.0)
         for proto in ("1", "5@20"):
             tp, tt = thesis[eta_p][proto]
             name = "1 spike" if proto == "1" else "5 spikes at 20 Hz"
-            L.append(_row([f"{eta_p:g}", name, "θ_peak [deg]", f"{tp:.2f}", f"{r[proto]['peak']:.2f}",
-                           _pct(r[proto]["peak"], tp)]))
-            L.append(_row([f"{eta_p:g}", name, "τ_relax [s]", f"{tt:.4f}", f"{r[proto]['tau']:.4f}",
-                           _pct(r[proto]["tau"], tt)]))
+            for metric, key, val, fmt in (("θ_peak [deg]", "peak", tp, ".2f"), ("τ_relax [s]", "tau", tt, ".4f")):
+                ours = (f"{r[proto][key]:{fmt}}", _pct(r[proto][key], val)) if r["theta_eq_deg"] is not None \
+                    else ("no rest angle: η_p < γ cannot hold the tibia, it falls to 0°", "n/a")
+                L.append(_row([f"{eta_p:g}", name, metric, f"{val:{fmt}}", *ours, f"{h[proto][key]:{fmt}}"]))
     r3 = runs[3.0]
     L += ["", f"Our runs start at the passive equilibrium {r3['theta_eq_deg']:.1f}° (η_p = 3; gravity γ = 0.4 "
           f"sags the joint from 90°), peak angular velocity {r3['1']['vel']:.0f} deg/s after one pulse "
@@ -119,7 +126,13 @@ def report(small: bool = False) -> str:
           "muscle) still gives under 10° per pulse (docs/model.md, L_min/L_0). The thesis also reports "
           "integrating with explicit Euler at 0.1 ms, which is unstable for these parameters "
           "(h·λ ≈ −5 during the pulse); its numbers may reflect an implementation detail that the text "
-          "does not give. The relaxation times, set by η_p and gravity, are of the thesis's order.", ""]
+          "does not give. A pulse long enough to reach the full-activation equilibrium gives about "
+          "119.5° (cos θ = (μ_j η_a (L_min/L_0 − 1) + γ)/(μ_j η_a + η_p)), close to the thesis's "
+          "single-spike peak, which suggests its pulse acted for longer than 3 ms of model time. "
+          "The relaxation times at η_p = 3 are of the thesis's order. The η_p = 0.05 refit has no "
+          "rest angle with gravity as printed (the passive spring cannot hold the tibia against "
+          "γ = 0.4); with gravity vanishing at rest it relaxes in about 2.2 s, against the "
+          "thesis's 0.49 s.", ""]
 
     L += ["## Table 5.4: dimensionless groups of the physics-based locust joint from Table 5.3", "",
           "κ_pass = 0.001, β_pass = 0.29 (Table 5.3, no unit printed); tibia 14.9 mg, 2.28 cm, "
