@@ -3,12 +3,10 @@
 Runs the preset on a 12 x 12 grid and prints the map's corners.
 """
 
-import dataclasses
-
 from sim import presets, sweeps
 
 spec = presets.get("fig6_4B")
-spec = dataclasses.replace(spec, axes=tuple(dataclasses.replace(a, count=12) for a in spec.axes))
+spec = spec.with_count(12)
 result = sweeps.run_sweep(spec)
 v = result.values
 print(f"{spec.title}: {v.shape[0]} x {v.shape[1]} cells in {result.elapsed_s:.2f} s")

@@ -46,7 +46,7 @@ def cold_compile_seconds() -> float:
     empty numba cache directory (what a user pays once, before the on-disk cache exists)."""
     code = ("import time; t = time.perf_counter(); import dataclasses; "
             "from sim import presets, sweeps; s = presets.get('fig6_4B'); "
-            "s = dataclasses.replace(s, axes=tuple(dataclasses.replace(a, count=2) for a in s.axes)); "
+            "s = s.with_count(2); "
             "sweeps.run_sweep(s); print(time.perf_counter() - t)")
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "NUMBA_CACHE_DIR": cache}
@@ -58,12 +58,11 @@ def cold_compile_seconds() -> float:
 def run(n: int = 64, duration: float = 5.0, n_thesis: int = 6, n_ref: int = 48, seed: int = 0,
         cold: bool = True) -> dict:
     spec = presets.get("fig6_4B")
-    spec = dataclasses.replace(spec, duration=duration,
-                               axes=tuple(dataclasses.replace(a, count=n) for a in spec.axes))
+    spec = dataclasses.replace(spec.with_count(n), duration=duration)
     cache_dir = os.path.join(os.path.dirname(engine.__file__), "__pycache__")
     cached = bool(glob.glob(os.path.join(cache_dir, "engine._integrate*.nbi")))
     t0 = time.perf_counter()
-    sweeps.run_sweep(dataclasses.replace(spec, axes=tuple(dataclasses.replace(a, count=2) for a in spec.axes)))
+    sweeps.run_sweep(spec.with_count(2))
     first_call = time.perf_counter() - t0
     times = []
     for _ in range(3):
@@ -154,8 +153,7 @@ def physics_rows() -> str:
     spec = presets.get("fig5_9")
     cores = os.cpu_count() or 1
     t0 = time.perf_counter()
-    sweeps.run_sweep(dataclasses.replace(spec, axes=tuple(dataclasses.replace(a, count=2) for a in spec.axes)),
-                     workers=cores)
+    sweeps.run_sweep(spec.with_count(2), workers=cores)
     t_start = time.perf_counter() - t0
     t0 = time.perf_counter()
     par = sweeps.run_sweep(spec, workers=cores)

@@ -155,8 +155,7 @@ def cmd_sweep(a) -> int:
         spec = sweeps.SweepSpec.from_dict(json.loads(path.read_text()))
     import dataclasses
     if a.count:
-        spec = dataclasses.replace(spec, axes=tuple(dataclasses.replace(ax, count=a.count)
-                                                    for ax in spec.axes))
+        spec = spec.with_count(a.count)
     if a.trace:
         from sim.calibration import load_trace_csv
         tr = load_trace_csv(Path(a.trace).read_bytes())

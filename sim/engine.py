@@ -29,7 +29,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 from numba import njit, prange
 
@@ -347,10 +346,3 @@ def simulate_batch(model: str, params: dict, stimulus: Stimulus, duration: float
                th, om, flags)
     t = np.arange(n_out + 1) * dt_out
     return Trajectories(t=t, theta=th, omega=om, flags=flags, params=full, steps=h)
-
-
-def set_threads(n: int | None = None) -> int:
-    """Use ``n`` threads (default: every core numba sees); returns the number in use."""
-    n = n or numba.config.NUMBA_NUM_THREADS
-    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-    return numba.get_num_threads()

@@ -58,10 +58,6 @@ def gain_after(n: int) -> float:
     return float(tr.g_a[-1])
 
 
-def _reduced(spec: sweeps.SweepSpec, n: int) -> sweeps.SweepSpec:
-    return dataclasses.replace(spec, axes=tuple(dataclasses.replace(a, count=n) for a in spec.axes))
-
-
 def regime_I_to_II(n: int, eta_a: float) -> float:
     """eta_j at which theta_p2p (Fig. 6.4B set-up, f_hat = 1) falls to half its low-eta_j value,
     at active ratio ``eta_a``; eta_j is searched from 0.01 to 10^4."""

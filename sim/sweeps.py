@@ -148,6 +148,10 @@ class SweepSpec:
             raise ParameterError("metric_options.trace", "needs equal-length t (increasing) and theta_deg")
         return t, th
 
+    def with_count(self, n: int) -> "SweepSpec":
+        """The same sweep with ``n`` cells along every axis (a coarse preview or a finer map)."""
+        return dataclasses.replace(self, axes=tuple(dataclasses.replace(a, count=n) for a in self.axes))
+
     @property
     def shape(self) -> tuple[int, ...]:
         return tuple(a.count for a in self.axes)

@@ -54,13 +54,5 @@ class UnevenBoxes(Validated):
                                contype=1, conaffinity=2, condim=6, friction=friction, solref=solref,
                                rgba=[0.55 + 0.3 * h[i, j], 0.5, 0.4, 1])
 
-    def height_under(self, x: float, y: float) -> float:
-        n = int(self.n)
-        i = int(np.floor((x - self.x0) / self.cell))
-        j = int(np.floor((y + n * self.cell / 2) / self.cell))
-        if 0 <= i < n and 0 <= j < n:
-            return float(self.heights()[i, j])
-        return 0.0
-
 
 TERRAINS = {"flat": Flat, "uneven": UnevenBoxes}

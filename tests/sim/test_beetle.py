@@ -154,7 +154,7 @@ def test_beetle_sweep_runs_cells_in_parallel():
     import dataclasses
     from sim import presets, sweeps
     spec = presets.get("fig7_6_forward_distance_cm")
-    spec = dataclasses.replace(spec, duration=2.0, axes=tuple(dataclasses.replace(a, count=2) for a in spec.axes))
+    spec = dataclasses.replace(spec.with_count(2), duration=2.0)
     par = sweeps.run_sweep(spec, workers=2)
     ser = sweeps.run_sweep(spec, workers=1)
     np.testing.assert_allclose(par.values, ser.values)

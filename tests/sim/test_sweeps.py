@@ -24,9 +24,8 @@ def tiny_spec(**kw):
 
 
 def reduced(name, n=3, duration=None):
-    spec = PRESETS[name]
-    axes = tuple(dataclasses.replace(a, count=n) for a in spec.axes)
-    return dataclasses.replace(spec, axes=axes, duration=duration or spec.duration)
+    spec = PRESETS[name].with_count(n)
+    return dataclasses.replace(spec, duration=duration or spec.duration)
 
 
 def test_tiny_sweep_shape_and_cell_value():
@@ -205,8 +204,7 @@ def test_cell_request_reruns_the_cell():
     from sim.sweeps import run_sweep
 
     spec = presets.get("fig6_4C")
-    spec = dataclasses.replace(spec, duration=10.0,
-                               axes=tuple(dataclasses.replace(a, count=3) for a in spec.axes))
+    spec = dataclasses.replace(spec.with_count(3), duration=10.0)
     r = run_sweep(spec)
     req = spec.cell_request((2, 1))
     assert req["stimulus"]["f_hat"] == r.axes["f_hat"][1] and req["params"]["eta_a"] == r.axes["eta_a"][2]
