@@ -30,7 +30,7 @@ chromium:
 	  fi; }
 
 bench: $(STAMP)
-	$(BIN)/python -m sim.bench --physics --beetle --presets --out docs/benchmarks.md
+	$(BIN)/python -m sim.tools.bench --physics --beetle --presets --out docs/benchmarks.md
 
 clean:
 	rm -rf $(VENV)

@@ -22,9 +22,9 @@ from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
 from sim import code_version
-from sim.engine import UNDEFINED
+from sim.joints.engine import UNDEFINED
 from sim.requests import RunRequest
-from sim.sweeps import SweepResult, SweepSpec, extra_metrics, metric_unit
+from sim.analysis.sweeps import SweepResult, SweepSpec, extra_metrics, metric_unit
 
 #: Cells per task of the MuJoCo models: small, so progress is fine-grained and cancel is quick.
 PROCESS_CHUNK = {"beetle": 1, "locust_joint": 16}

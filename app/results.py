@@ -8,7 +8,7 @@ import json
 
 import numpy as np
 
-from sim.engine import FLAG_NAMES
+from sim.joints.engine import FLAG_NAMES
 
 
 def jsonable(x):
@@ -37,7 +37,7 @@ def simulation_json(out: dict) -> dict:
            "flag_name": FLAG_NAMES.get(flag, "unknown").split(":")[0], "params": out["params"],
            "has_replay": out.get("replay") is not None}
     if "joint_deg" in out:  # the beetle: 18 joint angles per sample
-        from sim.beetle_body import JOINTS, LEGS
+        from sim.bodies.beetle_body import JOINTS, LEGS
         n = len(out["t"])
         res.update({"t_joint": out["t"], "joint_names": [f"{leg}_{j}" for leg in LEGS for j in JOINTS],
                     "joint_deg": out["joint_deg"].reshape(n, -1), "target_deg": out["target_deg"].reshape(n, -1),

@@ -6,9 +6,9 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr
 
-from sim import presets
+from sim.analysis import presets
 from sim.models import MODELS
-from sim.sweeps import METRICS, SWEEP_MODELS
+from sim.analysis.sweeps import METRICS, SWEEP_MODELS
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 #: A parameter value: a number (never NaN or infinity), a word (an enum) or a switch.
@@ -102,7 +102,7 @@ class TraceIn(Strict):
 
 
 class MetricOptionsIn(Strict):
-    """Options of the metric; unset ones take the metric's defaults (sim.sweeps)."""
+    """Options of the metric; unset ones take the metric's defaults (sim.analysis.sweeps)."""
 
     reference: Literal["equilibrium", "rest", "initial"] = Field(
         "equilibrium", description="tau_relax: the angle relaxed to")
@@ -114,7 +114,7 @@ class MetricOptionsIn(Strict):
 
 
 class SweepSpecIn(Strict):
-    """A sweep spec (the ``spec`` of GET /api/presets): unset fields take sim.sweeps' defaults."""
+    """A sweep spec (the ``spec`` of GET /api/presets): unset fields take sim.analysis.sweeps' defaults."""
 
     model: SweepModelName
     axes: list[AxisIn] = Field(min_length=1, max_length=2)

@@ -30,7 +30,7 @@ def simulation(request: dict) -> dict:
 
 def sweep_cells(spec: dict, cells: list[int]) -> dict:
     """Value, flag and the other metrics of the given flat cells of a sweep."""
-    from sim.sweeps import SweepSpec, run_sweep
+    from sim.analysis.sweeps import SweepSpec, run_sweep
     s = SweepSpec.from_dict(spec)
     idx = np.asarray(cells, dtype=int)
     r = run_sweep(s, cells=idx, workers=1)
@@ -41,7 +41,7 @@ def sweep_cells(spec: dict, cells: list[int]) -> dict:
 
 def fit(trace: dict, options: dict) -> dict:
     """Differential-evolution fit of the single-MTU groups to a trace (section 5.3.1)."""
-    from sim.calibration import Trace, fit_single_mtu
+    from sim.analysis.calibration import Trace, fit_single_mtu
     t0 = time.perf_counter()
     r = fit_single_mtu(Trace(t=np.asarray(trace["t"]), theta_deg=np.asarray(trace["theta_deg"])), **options)
     return {"result": pack_json({"params": r.params, "sse": r.sse, "rmse_deg": r.rmse, "nfev": r.nfev,

@@ -190,7 +190,7 @@ class Viewer:
                     "live_frames": self._live.frames if self._live is not None else 0}
 
     def stream_live(self, params: Mapping, duration: float, *, name: str = "live") -> dict:
-        """Simulate a beetle run (flat parameters of sim.beetle.run_flat) for ``duration`` [s]
+        """Simulate a beetle run (flat parameters of sim.bodies.beetle.run_flat) for ``duration`` [s]
         (at most MAX_LIVE_S) in a spawned process and play it as it arrives. Raises
         sim.params.ParameterError for invalid parameters."""
         check_live_request(params, duration)

@@ -17,7 +17,7 @@ MAX_LIVE_S = 60.0
 
 def check_live_request(params: Mapping, duration: float) -> None:
     """Raise sim.params.ParameterError (``field``, ``reason``) unless ``params`` are valid flat
-    beetle parameters (sim.beetle.run_flat) and ``duration`` [s] is in (0, MAX_LIVE_S]."""
+    beetle parameters (sim.bodies.beetle.run_flat) and ``duration`` [s] is in (0, MAX_LIVE_S]."""
     from sim.requests import RunRequest
     RunRequest.parse({"model": "beetle", "params": dict(params), "duration": duration},
                      max_duration_mujoco_s=MAX_LIVE_S)
@@ -26,7 +26,7 @@ def check_live_request(params: Mapping, duration: float) -> None:
 def live_worker(params: dict, duration: float, fps: float, queue) -> None:
     """Process target: run the beetle and put its frames on ``queue`` as it simulates."""
     try:
-        from sim.beetle import run_flat
+        from sim.bodies.beetle import run_flat
         # One step gives the geometry the viewer must build before the first pose arrives.
         queue.put(("geometry", run_flat(params, 1e-3, replay_fps=fps).replay))
         run_flat(params, duration, replay_fps=fps,

@@ -1,4 +1,4 @@
-"""Replays (sim.locust / sim.beetle) as viser scenes: geometry, poses at a time, camera, and
+"""Replays (sim.bodies.locust / sim.bodies.beetle) as viser scenes: geometry, poses at a time, camera, and
 the standalone offline HTML replay.
 
 A replay holds every geom once (``geom_type``, ``geom_size``, ``geom_body``, ``geom_pos``,

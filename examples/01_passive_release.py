@@ -6,8 +6,10 @@ eta_j) return faster. Prints eta_j and tau_relax (in units of tau).
 
 import numpy as np
 
-from sim import engine, metrics
-from sim.stimuli import NoStimulus
+from sim.analysis import metrics
+
+from sim.joints import engine
+from sim.joints.stimuli import NoStimulus
 
 eta_j = np.array([0.3, 1.0, 3.0, 10.0])
 tr = engine.simulate_batch("antagonistic", {"eta_j": eta_j, "gamma": 0.0, "theta0_deg": 140.0},

@@ -3,7 +3,7 @@
 Runs the preset on a 12 x 12 grid and prints the map's corners.
 """
 
-from sim import presets, sweeps
+from sim.analysis import presets, sweeps
 
 spec = presets.get("fig6_4B")
 spec = spec.with_count(12)

@@ -1,5 +1,5 @@
 import sys
 
-from sim.cli import main
+from sim.tools.cli import main
 
 sys.exit(main())

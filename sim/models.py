@@ -19,14 +19,14 @@ from typing import Callable
 
 import numpy as np
 
-from sim import engine
-from sim.antagonistic import AntagonisticParams, AntagonisticPhysical
-from sim.joint import JointCommon
-from sim.mtu import MTUParams
+from sim.joints import engine
+from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
+from sim.joints.joint import JointCommon
+from sim.joints.mtu import MTUParams
 from sim.params import ParameterError, ParamInfo, infos
-from sim.reference import simulate_dimensional
-from sim.single_mtu import SingleMTUParams, SingleMTUPhysical
-from sim.stimuli import STIMULI, Stimulus, activation_of
+from sim.joints.reference import simulate_dimensional
+from sim.joints.single_mtu import SingleMTUParams, SingleMTUPhysical
+from sim.joints.stimuli import STIMULI, Stimulus, activation_of
 
 
 @dataclass(frozen=True)
@@ -132,7 +132,7 @@ def _run_antagonistic_dimensional(params: dict, stimulus: Stimulus, duration: fl
 
 
 def _run_locust(params: dict, stimulus, duration: float, *, replay_fps: float | None = None, **_):
-    from sim import locust
+    from sim.bodies import locust
     joint, opts = locust.from_flat(params)
     run = locust.simulate(joint, stimulus, duration, opts, replay_fps=replay_fps)
     flag = engine.OK if np.all(np.isfinite(run.theta)) else engine.NONFINITE
@@ -147,8 +147,8 @@ def _run_locust(params: dict, stimulus, duration: float, *, replay_fps: float | 
 
 
 def _run_beetle(params: dict, stimulus, duration: float, *, replay_fps: float | None = None, **_):
-    from sim import beetle
-    from sim.beetle_body import LEGS
+    from sim.bodies import beetle
+    from sim.bodies.beetle_body import LEGS
     run = beetle.run_flat(params, duration, replay_fps=replay_fps)
     flag = engine.OK if np.all(np.isfinite(run.path)) else engine.NONFINITE
     out = {"t": run.t, "theta": np.radians(run.q_deg.reshape(len(run.t), -1)), "flags": flag,
@@ -161,12 +161,12 @@ def _run_beetle(params: dict, stimulus, duration: float, *, replay_fps: float | 
 
 
 def _beetle_infos():
-    from sim import beetle
+    from sim.bodies import beetle
     return beetle.parameter_infos()
 
 
 def _locust_infos():
-    from sim import locust
+    from sim.bodies import locust
     return locust.parameter_infos()
 
 

@@ -1,10 +1,10 @@
 """One run as data: ``{"model", "params", "stimulus", "duration", "options"}`` parsed and
 validated without running it, then run. The HTTP service validates requests with
 :meth:`RunRequest.parse` before queueing them, and its workers run them with
-:meth:`RunRequest.run`; a sweep cell's :meth:`sim.sweeps.SweepSpec.cell_request` is in the
+:meth:`RunRequest.run`; a sweep cell's :meth:`sim.analysis.sweeps.SweepSpec.cell_request` is in the
 same shape, so a click on a map re-runs exactly that cell.
 
-Stimuli: ``{"kind": name, **parameters}`` with a kind of :data:`sim.stimuli.STIMULI` (times
+Stimuli: ``{"kind": name, **parameters}`` with a kind of :data:`sim.joints.stimuli.STIMULI` (times
 in the model's time unit: tau for the nondimensional models, s for the others). The locust
 joint also takes ``{"kind": "protocol", "name": ..., "drive": "pulse"|"activation"}``
 (section 5.2.2); the beetle takes no stimulus (its gait is in its parameters).
@@ -94,19 +94,19 @@ class RunRequest:
             if isinstance(v, bool) and not (self.model == "locust_joint" and k in LOCUST_FLAGS):
                 raise ParameterError(k, "must be a number, not true/false")
         if self.model in ("single_mtu", "antagonistic"):
-            from sim import engine
+            from sim.joints import engine
             engine.pack_params(self.model, p, 1)
         elif self.model == "locust_joint":
-            from sim import locust
+            from sim.bodies import locust
             for k in LOCUST_FLAGS:
                 if k in p and not isinstance(p[k], bool):
                     raise ParameterError(k, "must be true or false")
             locust.from_flat(p)  # checks the names and values, builds the joint
         elif self.model == "beetle":
-            from sim import beetle
+            from sim.bodies import beetle
             beetle.check_values(p)
         else:
-            from sim.joint import LENGTH_CONVENTIONS
+            from sim.joints.joint import LENGTH_CONVENTIONS
             for k, v in p.items():  # true/false was refused above
                 if k != "length_convention" and isinstance(v, str):
                     raise ParameterError(k, "must be a number")
@@ -125,7 +125,7 @@ class RunRequest:
         if kind == "protocol":
             if self.model != "locust_joint":
                 raise ParameterError("stimulus.kind", "protocols drive the locust_joint model")
-            from sim import locust
+            from sim.bodies import locust
             unknown = set(values) - {"name", "drive", "onset"}
             if unknown:
                 raise ParameterError(f"stimulus.{sorted(unknown)[0]}", "unknown field of a protocol")

@@ -5,7 +5,7 @@
 import { regimeLabels, referenceStar } from "./regimes.js";
 
 const OK = 0;
-const UNDEFINED = 3; // sim.engine.UNDEFINED: also the flag of a cell not computed yet
+const UNDEFINED = 3; // sim.joints.engine.UNDEFINED: also the flag of a cell not computed yet
 
 const fmt = (v) => (v === null || v === undefined || !Number.isFinite(v) ? "–" : Number(v).toPrecision(3));
 

@@ -3,7 +3,7 @@
 
 export const SWEEPABLE = ["single_mtu", "antagonistic", "locust_joint", "beetle"];
 
-// The metrics each kind of model can be swept over (sim.sweeps METRICS, PHYSICS_METRICS,
+// The metrics each kind of model can be swept over (sim.analysis.sweeps METRICS, PHYSICS_METRICS,
 // BEETLE_METRICS); /api/models does not list them. "rmse" needs an uploaded trace.
 const ENGINE_METRICS = ["theta_p2p", "theta_peak", "peak_velocity", "tau_relax", "theta_ext", "theta_fl",
                         "theta_final"];

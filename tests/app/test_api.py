@@ -6,9 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from sim import groups, models, presets
+from sim import models
+
+from sim.analysis import presets
+
+from sim.joints import groups
 from sim.requests import RunRequest
-from sim.sweeps import run_sweep
+from sim.analysis.sweeps import run_sweep
 from tests.app.conftest import make_client, wait_job
 
 SINE = {"model": "antagonistic", "params": {"eta_a": 100, "eta_j": 1}, "stimulus": {"kind": "sine", "f_hat": 1},
@@ -115,7 +119,7 @@ def test_sweep_grid_equals_the_direct_sweep_and_cells_rerun(client):
     cell = client.get(f"{r.json()['url']}/cells/{3 * 8 + 5}").json()
     assert cell["params"]["eta_a"] == pytest.approx(spec.axes[0].values()[3])
     sim = wait_job(client, client.post("/api/simulations", json=cell).json()["url"])
-    from sim import metrics
+    from sim.analysis import metrics
     th = np.radians(sim["result"]["theta_deg"])
     p2p = metrics.theta_p2p(np.array(sim["result"]["t"]), th[None, :], 1.0)[0][0]
     assert p2p == pytest.approx(want[3, 5], abs=1e-9)
@@ -128,7 +132,7 @@ def test_sweep_exports(client):
     url = r.json()["url"] + "/result"
     csv = client.get(url + "?format=csv").text.strip().splitlines()
     assert csv[0].startswith("cell,eta_a,eta_j,theta_p2p,flag") and len(csv) == 17
-    from sim.sweeps import SweepResult
+    from sim.analysis.sweeps import SweepResult
     npz = SweepResult.load(io.BytesIO(client.get(url + "?format=npz").content))
     assert npz.values.shape == (4, 4)
     assert np.allclose(npz.values, [[np.nan if v is None else v for v in row] for row in body["result"]["values"]],

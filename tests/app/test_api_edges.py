@@ -4,7 +4,7 @@ the field it is about, never a 500 or a job that fails later (cases first met by
 import pytest
 
 from app.schemas import SweepSpecIn
-from sim.sweeps import SweepSpec
+from sim.analysis.sweeps import SweepSpec
 from tests.app.conftest import make_client, wait_job
 
 SPEC = {"model": "antagonistic", "metric": "theta_final", "axes": [{"name": "eta_a", "start": 1, "stop": 10, "count": 2}]}

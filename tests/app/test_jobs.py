@@ -9,8 +9,8 @@ import httpx
 import numpy as np
 import pytest
 
-from sim import presets
-from sim.sweeps import run_sweep
+from sim.analysis import presets
+from sim.analysis.sweeps import run_sweep
 from tests.app.conftest import make_client, wait_job
 from tests.app.live_server import running_server
 

@@ -16,7 +16,7 @@ from PIL import Image
 from app.api.routes import viewer as viewer_routes
 from app.viewer import Viewer, standalone_html
 from tests.app.browser import launch_browser
-from sim import beetle, locust
+from sim.bodies import beetle, locust
 from sim.params import ParameterError
 
 

@@ -3,11 +3,13 @@
 import numpy as np
 import pytest
 
-from sim import engine, models
-from sim.antagonistic import AntagonisticPhysical
+from sim import models
+
+from sim.joints import engine
+from sim.joints.antagonistic import AntagonisticPhysical
 from sim.params import ParameterError
-from sim.single_mtu import SingleMTUPhysical
-from sim.stimuli import Pulses, Sine
+from sim.joints.single_mtu import SingleMTUPhysical
+from sim.joints.stimuli import Pulses, Sine
 
 RUNS = [
     ("single_mtu", {}, Pulses(), 0.2, "tau"),

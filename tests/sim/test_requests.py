@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sim import engine, groups
+from sim.joints import engine, groups
 from sim.params import ParameterError
 from sim.requests import RunRequest
 

@@ -5,7 +5,7 @@ from fastapi import APIRouter, Request
 from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import job_or_404, manager, submitted, uploaded_trace, view
 from app.schemas import FitOut, FitRequest, JobOut
-from sim.calibration import FIT_PARAMS
+from sim.analysis.calibration import FIT_PARAMS
 from sim.params import ParameterError
 
 router = APIRouter(prefix="/fits", tags=["calibration"])

@@ -5,10 +5,11 @@ import math
 from fastapi import APIRouter
 
 from app.schemas import ModelsOut
-from sim import locust, models
+from sim import models
+from sim.bodies import locust
 from sim.requests import OPTIONS
-from sim.stimuli import STIMULI
-from sim.sweeps import sweep_metrics
+from sim.joints.stimuli import STIMULI
+from sim.analysis.sweeps import sweep_metrics
 
 router = APIRouter(tags=["models"])
 

@@ -4,7 +4,7 @@ from fastapi import APIRouter, HTTPException
 
 from app.api.errors import NOT_FOUND
 from app.schemas import PresetOut, PresetsOut
-from sim import presets
+from sim.analysis import presets
 
 router = APIRouter(tags=["presets"])
 

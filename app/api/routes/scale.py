@@ -4,7 +4,7 @@ from fastapi import APIRouter
 
 from app.api.errors import INVALID
 from app.schemas import ScaleOut, ScaleRequest
-from sim import groups
+from sim.joints import groups
 
 router = APIRouter(tags=["scale"])
 

@@ -14,9 +14,9 @@ from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import job_or_404, manager, submitted, summary, uploaded_trace, view
 from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest
 from app.store import TERMINAL
-from sim import presets
+from sim.analysis import presets
 from sim.params import ParameterError
-from sim.sweeps import ENGINE_MODELS, SweepSpec
+from sim.analysis.sweeps import ENGINE_MODELS, SweepSpec
 
 router = APIRouter(prefix="/sweeps", tags=["sweeps"])
 #: Output samples of one engine cell (the default dt_out at the longest default duration: 100 / 2e-3).

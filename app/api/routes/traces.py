@@ -7,7 +7,7 @@ from fastapi import APIRouter, HTTPException, Request
 from app.api.errors import INVALID, NOT_FOUND
 from app.api.jobs_view import manager
 from app.schemas import TraceOut
-from sim.calibration import load_trace_csv
+from sim.analysis.calibration import load_trace_csv
 from sim.params import ParameterError
 
 router = APIRouter(prefix="/traces", tags=["calibration"])

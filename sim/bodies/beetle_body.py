@@ -1,0 +1,263 @@
+"""The dung beetle body (level 4): anatomy as data (Tables 4.2, 4.3, 7.1) and its MuJoCo model.
+
+Frame: x forward, y left, z up; CGS (cm, g, s). The body is a thorax and an abdomen
+ellipsoid (rigid, no joint between them, sec. 4.7). Each leg is a chain thorax ->
+coxa (ellipsoid) -> femur (capsule) -> tibia (capsule) with three hinges:
+
+* ThC, protraction (+) / retraction about the body's vertical axis;
+* CFe, elevation (+) / depression about the horizontal axis across the leg;
+* FeTi, extension (+) / flexion about the same axis as CFe.
+
+The thesis locks two ThC DoFs and one CFe DoF of its Blender armature; we omit them.
+Segment sizes and masses are Table 4.2's; joint positions, segment directions and the
+standing posture are ours, placed after a dung beetle's sprawled posture and Fig. 4.5
+(``LegGeometry`` below, documented in docs/model.md). Inertia follows from uniform
+density (MuJoCo, from the geoms and their masses).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from sim.joints.groups import MN_MM_IN_DYN_CM
+from sim.params import ParameterError, Validated, param
+
+LEGS = ("L1", "L2", "L3", "R1", "R2", "R3")  # left/right, front to hind
+JOINTS = ("ThC", "CFe", "FeTi")
+PAIRS = ("front", "middle", "hind")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Segment:
+    """A leg segment of Table 4.2: length and width [cm], mass [g]."""
+
+    length: float
+    width: float
+    mass: float
+
+
+#: Table 4.2: thorax and abdomen (length, width, height [cm], mass [g]).
+THORAX = (0.51, 0.91, 0.43, 0.0238)
+ABDOMEN = (0.90, 1.03, 0.40, 0.0304)
+#: Table 4.2: coxa, femur, tibia per leg pair.
+SEGMENTS = {
+    "front": (Segment(length=0.24, width=0.16, mass=0.0012), Segment(length=0.32, width=0.18, mass=0.0028),
+              Segment(length=0.46, width=0.10, mass=0.0015)),
+    "middle": (Segment(length=0.21, width=0.16, mass=0.0015), Segment(length=0.42, width=0.20, mass=0.0022),
+               Segment(length=0.37, width=0.09, mass=0.0013)),
+    "hind": (Segment(length=0.40, width=0.16, mass=0.0030), Segment(length=0.46, width=0.24, mass=0.0026),
+             Segment(length=0.55, width=0.09, mass=0.0021)),
+}
+#: Table 4.3: torque scale S_m [dyn cm] per joint and pair.
+S_M = {"front": {"ThC": 27.0, "CFe": 9.0, "FeTi": 4.0}, "middle": {"ThC": 25.0, "CFe": 8.0, "FeTi": 3.0},
+       "hind": {"ThC": 30.0, "CFe": 10.0, "FeTi": 5.0}}
+#: Table 7.1: passive stiffness [mN mm/rad] and damping [mN mm s/rad] per joint and pair.
+PASSIVE = {"front": {"ThC": (5.1, 0.51), "CFe": (5.0, 0.45), "FeTi": (1.0, 0.25)},
+           "middle": {"ThC": (6.4, 0.64), "CFe": (5.0, 0.45), "FeTi": (1.0, 0.25)},
+           "hind": {"ThC": (7.9, 0.79), "CFe": (7.0, 0.65), "FeTi": (1.5, 0.30)}}
+#: Ranges of motion [deg] (sec. 4.7): ThC per pair, CFe 90, FeTi 170.
+RANGE_DEG = {"front": {"ThC": 95.0, "CFe": 90.0, "FeTi": 170.0},
+             "middle": {"ThC": 115.0, "CFe": 90.0, "FeTi": 170.0},
+             "hind": {"ThC": 160.0, "CFe": 90.0, "FeTi": 170.0}}
+
+
+@dataclass(frozen=True, kw_only=True)
+class LegGeometry:
+    """Where a leg attaches and how it sits at rest (our placement, docs/model.md).
+
+    ``attach``: ThC position on the left side in the thorax frame [cm] (mirrored for the
+    right); ``yaw_deg``: direction of the leg in the horizontal plane, positive forward of
+    lateral; ``coxa_down_deg``: coxa below horizontal; ``femur_up_deg``: femur above
+    horizontal. The tibia's rest angle is solved so the foot touches the ground with the
+    body at its standing height."""
+
+    attach: tuple[float, float, float]
+    yaw_deg: float
+    coxa_down_deg: float = 50.0
+    femur_up_deg: float = 25.0
+
+
+GEOMETRY = {"front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=40.0),
+            "middle": LegGeometry(attach=(-0.07, 0.20, -0.12), yaw_deg=-5.0),
+            "hind": LegGeometry(attach=(-0.22, 0.16, -0.12), yaw_deg=-40.0, coxa_down_deg=35.0,
+                                femur_up_deg=40.0)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class BeetleParams(Validated):
+    """Whole-body model options (CGS)."""
+
+    S_mass: float = param(1.0, symbol="S_mass", unit="1", lo=0.0, lo_open=True, hi=100.0,
+                          doc="scale of the thorax and abdomen masses (sec. 7.2.3)")
+    stand_height: float = param(0.42, symbol="h", unit="cm", lo=0.1, hi=1.0,
+                                doc="thorax centre above the ground in the rest posture")
+    timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,
+                            doc="MuJoCo time step (1 ms, semi-implicit Euler)")
+    friction: float = param(0.5, symbol="μ_s", unit="1", lo=0.0, doc="sliding friction (sec. 4.7)")
+    contact_timeconst: float = param(0.004, symbol="solref_0", unit="s", lo=0.0, lo_open=True,
+                                     doc="contact time constant: stiff, near-rigid contacts")
+    passive_scale: float = param(1.0, symbol="S_pass", unit="1", lo=0.0,
+                                 doc="multiplies every Table 7.1 stiffness and damping")
+    armature: float = param(0.0, symbol="I_a", unit="g cm^2", lo=0.0,
+                            doc="added joint inertia (0: the thesis has none)")
+    noslip_iterations: float = param(3, symbol="n_noslip", unit="1", lo=0, hi=100,
+                                     doc="no-slip solver iterations (sec. 4.7: 3)")
+    feti_eta_j: float = param(math.nan, symbol="η_j,FeTi", unit="1", lo=0.0, lo_open=True,
+                              doc="if set, FeTi stiffness = eta_j beta_FeTi / tau (Fig. 7.3); NaN: Table 7.1")
+    fixed_body: bool = False
+    lock_thc: bool = False
+    lock_cfe: bool = False
+
+    def __post_init__(self):
+        if not math.isnan(self.feti_eta_j):
+            super().__post_init__()
+            return
+        object.__setattr__(self, "feti_eta_j", 1.0)  # validate with a placeholder, keep NaN
+        super().__post_init__()
+        object.__setattr__(self, "feti_eta_j", math.nan)
+
+
+def _unit(v):
+    v = np.asarray(v, dtype=float)
+    return v / np.linalg.norm(v)
+
+
+def leg_frame(leg: str):
+    """(side s = +1 left / -1 right, pair, lateral direction e, across axis a) of a leg."""
+    s = 1.0 if leg[0] == "L" else -1.0
+    pair = PAIRS[int(leg[1]) - 1]
+    psi = math.radians(GEOMETRY[pair].yaw_deg)
+    e = np.array([math.sin(psi), s * math.cos(psi), 0.0])
+    a = np.cross(e, [0.0, 0.0, 1.0])
+    a = a if s > 0 else a  # e x z is +x for the left leg and, mirrored, -x for the right
+    return s, pair, e, a
+
+
+def rest_points(leg: str, p: BeetleParams = BeetleParams()):
+    """ThC, CFe, FeTi and foot positions [cm] in the thorax frame at rest."""
+    s, pair, e, _ = leg_frame(leg)
+    g = GEOMETRY[pair]
+    coxa, femur, tibia = SEGMENTS[pair]
+    thc = np.array([g.attach[0], s * g.attach[1], g.attach[2]])
+    dc, df = math.radians(g.coxa_down_deg), math.radians(g.femur_up_deg)
+    cfe = thc + coxa.length * (math.cos(dc) * e - math.sin(dc) * np.array([0, 0, 1.0]))
+    feti = cfe + femur.length * (math.cos(df) * e + math.sin(df) * np.array([0, 0, 1.0]))
+    drop = feti[2] + p.stand_height  # the foot must reach z = -stand_height
+    if drop > tibia.length:
+        raise ParameterError("stand_height", f"the {pair} tibia cannot reach the ground at this height")
+    phi = math.asin(max(-1.0, min(1.0, math.sqrt(max(tibia.length ** 2 - drop ** 2, 0.0)) / tibia.length)))
+    foot = feti + tibia.length * (math.sin(phi) * e - math.cos(phi) * np.array([0, 0, 1.0]))
+    return thc, cfe, feti, foot
+
+
+def total_mass(p: BeetleParams = BeetleParams()) -> float:
+    """Table 4.2's mass [g] with the body scaled by S_mass."""
+    legs = sum(seg.mass for pair in PAIRS for seg in SEGMENTS[pair]) * 2
+    return p.S_mass * (THORAX[3] + ABDOMEN[3]) + legs
+
+
+def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
+    """The beetle as an MjSpec on ``terrain`` (a callable adding ground geoms to the world
+    body; default a flat plane). One motor per joint, named ``<leg>_<joint>``."""
+    spec = mujoco.MjSpec()
+    spec.modelname = "dung_beetle"
+    spec.compiler.degree = False
+    o = spec.option
+    o.timestep = p.timestep
+    o.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    o.gravity = [0.0, 0.0, -981.0]
+    o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    o.noslip_iterations = int(p.noslip_iterations)
+    friction = [p.friction, 0.005, 0.0001]
+    solref = [p.contact_timeconst, 1.0]
+    world = spec.worldbody
+    if terrain is None:
+        from sim.bodies.terrain import Flat
+        terrain = Flat()
+    terrain(world, friction=friction, solref=solref)
+    # Start above the highest ground under the body (uneven ground), then settle.
+    z0 = p.stand_height + 0.005 + getattr(terrain, "h_max", 0.0)
+    body = world.add_body(name="thorax", pos=[0, 0, z0])
+    if p.fixed_body:
+        body.pos = [0, 0, z0 + 0.5]
+    else:
+        body.add_freejoint(name="root")
+    lt, wt, ht, mt = THORAX
+    body.add_geom(name="thorax", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[lt / 2, wt / 2, ht / 2],
+                  mass=mt * p.S_mass, contype=2, conaffinity=1, condim=6, friction=friction,
+                  solref=solref, rgba=[0.25, 0.22, 0.3, 1])
+    la, wa, ha, ma = ABDOMEN
+    abdomen = body.add_body(name="abdomen", pos=[-(lt / 2 + la / 2) + 0.05, 0, 0.02])
+    abdomen.add_geom(name="abdomen", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[la / 2, wa / 2, ha / 2],
+                     mass=ma * p.S_mass, contype=2, conaffinity=1, condim=6, friction=friction,
+                     solref=solref, rgba=[0.2, 0.3, 0.45, 1])
+    for leg in LEGS:
+        _add_leg(spec, body, leg, p, friction, solref)
+    return spec
+
+
+def _seg_geom(parent, name, kind, start, end, width, mass, friction, solref, rgba):
+    start, end = np.asarray(start), np.asarray(end)
+    if kind == "capsule":
+        r = width / 2
+        d = _unit(end - start)
+        parent.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0, 0],
+                        fromto=[*(start + r * d), *(end - r * d)], mass=mass, contype=2, conaffinity=1,
+                        condim=6, friction=friction, solref=solref, rgba=rgba)
+    else:  # ellipsoid along the segment
+        d = end - start
+        length = float(np.linalg.norm(d))
+        z = d / length
+        x = _unit(np.cross([0, 0, 1.0], z)) if abs(z[2]) < 0.99 else np.array([1.0, 0, 0])
+        y = np.cross(z, x)
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, np.column_stack([x, y, z]).ravel())
+        parent.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[width / 2, width / 2, length / 2],
+                        pos=(start + end) / 2, quat=quat, mass=mass, contype=2, conaffinity=1, condim=6,
+                        friction=friction, solref=solref, rgba=rgba)
+
+
+def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
+    s, pair, e, a = leg_frame(leg)
+    thc, cfe, feti, foot = rest_points(leg, p)
+    coxa_seg, femur_seg, tibia_seg = SEGMENTS[pair]
+    axes = {"ThC": [0.0, 0.0, -s], "CFe": list(a), "FeTi": list(a)}
+    colours = {"coxa": [0.55, 0.35, 0.2, 1], "femur": [0.75, 0.5, 0.25, 1], "tibia": [0.9, 0.65, 0.3, 1]}
+    parent, origin = thorax, np.zeros(3)
+    points = {"ThC": thc, "CFe": cfe, "FeTi": feti}
+    ends = {"ThC": cfe, "CFe": feti, "FeTi": foot}
+    names = {"ThC": "coxa", "CFe": "femur", "FeTi": "tibia"}
+    segs = {"ThC": coxa_seg, "CFe": femur_seg, "FeTi": tibia_seg}
+    for joint in JOINTS:
+        b = parent.add_body(name=f"{leg}_{names[joint]}", pos=list(points[joint] - origin))
+        k, c = PASSIVE[pair][joint]
+        if joint == "FeTi" and not math.isnan(p.feti_eta_j):
+            k = p.feti_eta_j * c  # tau = 1 s
+        half = math.radians(RANGE_DEG[pair][joint]) / 2
+        locked = (p.lock_thc and joint == "ThC") or (p.lock_cfe and joint == "CFe")
+        b.add_joint(name=f"{leg}_{joint}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=axes[joint],
+                    range=[-half, half] if not locked else [-1e-6, 1e-6], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                    stiffness=[k * MN_MM_IN_DYN_CM * p.passive_scale, 0, 0],
+                    damping=c * MN_MM_IN_DYN_CM * p.passive_scale, armature=p.armature,
+                    solref_limit=[2 * p.timestep, 1.0])
+        seg = segs[joint]
+        _seg_geom(b, f"{leg}_{names[joint]}", "ellipsoid" if joint == "ThC" else "capsule",
+                  np.zeros(3), ends[joint] - points[joint], seg.width, seg.mass, friction, solref,
+                  colours[names[joint]])
+        spec.add_actuator(name=f"{leg}_{joint}", target=f"{leg}_{joint}", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        parent, origin = b, points[joint]
+    # Neighbouring segments touch at their joints; they never collide (and legs only touch
+    # the ground, by contype/conaffinity).
+    spec.add_exclude(bodyname1="thorax", bodyname2=f"{leg}_coxa")
+
+
+def compile_model(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjModel:
+    return build_spec(p, terrain).compile()
+
+
+def to_mjcf(p: BeetleParams = BeetleParams(), terrain=None) -> str:
+    return build_spec(p, terrain).to_xml()

@@ -1,0 +1,212 @@
+"""Converters between physical parameters (CGS) and the dimensionless groups of Table 4.1.
+
+Two conventions, because the thesis's Table 4.1 and its own equations disagree twice
+(docs/model.md, "Dimensionless groups"):
+
+``"exact"`` (default)
+    The groups that make the nondimensional equations 4.12 and 4.15 *exactly* the
+    dimensional equations 4.5 and 4.7 rescaled. Single MTU: eq. 4.10 scales the MTU force
+    by L_0 beta_p / tau (A.6), so the torque scale is L_0^2 beta_p / tau and gamma and
+    J_hat carry beta_p. Antagonistic: eq. 4.15 multiplies (F_fl r_fl + mu_m F_ext r_ext),
+    both normalised by the flexor's scale, so mu_c = (L_0^fl)^2 beta_max^fl / beta_j
+    (appendix A.1.3 before it is "extended").
+``"table_4_1"``
+    The formulas exactly as printed in Table 4.1 (beta_max in gamma and J_hat of the
+    single-MTU model; mu_c summed over both MTUs). Dimensional and nondimensional runs
+    then differ; offered to compare with the thesis's numbers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
+from sim.joints.mtu import MTUParams
+from sim.params import ParameterError
+from sim.joints.single_mtu import SingleMTUParams, SingleMTUPhysical
+
+CONVENTIONS = ("exact", "table_4_1")
+
+#: 1 mN mm = 1e-3 N * 1e-3 m = 1e-6 N m = 10 dyn cm.
+MN_MM_IN_DYN_CM = 10.0
+
+
+def _check_convention(convention):
+    if convention not in CONVENTIONS:
+        raise ParameterError("convention", f"must be one of {CONVENTIONS}")
+
+
+def single_mtu_groups(q: SingleMTUPhysical, tau: float = 1.0, convention: str = "exact") -> dict:
+    """Groups (eta_a, eta_p, mu_j, gamma, J_hat, lmin_ratio) of a physical single-MTU joint.
+
+    ``tau`` [s] is the characteristic time."""
+    _check_convention(convention)
+    mus = q.muscle
+    if mus.beta_p <= 0:
+        raise ParameterError("beta_p", "must be > 0 for the single-MTU groups")
+    beta_scale = mus.beta_p if convention == "exact" else mus.beta_max
+    return {
+        "eta_a": mus.kappa_max * tau / mus.beta_max,
+        "eta_p": mus.kappa_p * tau / mus.beta_p,
+        "mu_j": mus.beta_max / mus.beta_p,
+        "gamma": q.m * q.g * q.l * tau / (2.0 * mus.L0 ** 2 * beta_scale),
+        "J_hat": q.J / (mus.L0 ** 2 * beta_scale * tau),
+        "lmin_ratio": mus.lmin_ratio,
+    }
+
+
+def single_mtu_physical(p: SingleMTUParams, *, L0: float = 2.052, beta_max: float = 20.0,
+                        tau: float = 1.0, l: float = 2.28, g: float = 981.0) -> SingleMTUPhysical:
+    """A physical joint (exact convention) whose groups are ``p``, given the scales L_0 [cm],
+    beta_max [dyn s/cm], tau [s], link length l [cm] and g [cm/s^2]."""
+    beta_p = beta_max / p.mu_j
+    muscle = MTUParams(kappa_max=p.eta_a * beta_max / tau, beta_max=beta_max,
+                       kappa_p=p.eta_p * beta_p / tau, beta_p=beta_p, L0=L0, lmin_ratio=p.lmin_ratio)
+    m = 2.0 * p.gamma * L0 ** 2 * beta_p / (g * l * tau)
+    J = p.J_hat * L0 ** 2 * beta_p * tau
+    return SingleMTUPhysical(muscle=muscle, m=m, l=l, J=J, g=g)
+
+
+def antagonistic_groups(q: AntagonisticPhysical, tau: float = 1.0, convention: str = "exact") -> dict:
+    """Groups (eta_a, eta_j, mu_c, mu_m, gamma, J_hat, lmin_ratio) of a physical joint.
+
+    The nondimensional model has one eta_a and one L_min/L_0 for both MTUs, so the two
+    muscles must agree on them."""
+    _check_convention(convention)
+    fl, ext = q.flexor, q.extensor
+    eta_fl, eta_ext = fl.kappa_max * tau / fl.beta_max, ext.kappa_max * tau / ext.beta_max
+    if not math.isclose(eta_fl, eta_ext, rel_tol=1e-9):
+        raise ParameterError("kappa_max", "flexor and extensor need equal kappa_max/beta_max "
+                                          f"(eta_a {eta_fl:g} vs {eta_ext:g})")
+    if not math.isclose(fl.lmin_ratio, ext.lmin_ratio, rel_tol=1e-12):
+        raise ParameterError("lmin_ratio", "flexor and extensor need the same L_min/L_0")
+    c_fl, c_ext = fl.L0 ** 2 * fl.beta_max, ext.L0 ** 2 * ext.beta_max
+    mu_c = c_fl / q.beta_j if convention == "exact" else (c_fl + c_ext) / q.beta_j
+    return {
+        "eta_a": eta_fl,
+        "eta_j": q.kappa_j * tau / q.beta_j,
+        "mu_c": mu_c,
+        "mu_m": c_ext / c_fl,
+        "gamma": q.m * q.g * q.l * tau / (2.0 * q.beta_j),
+        "J_hat": q.J / (q.beta_j * tau),
+        "lmin_ratio": fl.lmin_ratio,
+    }
+
+
+def antagonistic_physical(p: AntagonisticParams, *, L0_fl: float = 2.052, beta_max_fl: float = 20.0,
+                          L0_ext: float = 2.052, tau: float = 1.0, l: float = 2.28,
+                          g: float = 981.0) -> AntagonisticPhysical:
+    """A physical joint (exact convention) whose groups are ``p``, given the flexor's scales
+    L_0 [cm], beta_max [dyn s/cm], the extensor's L_0 [cm], tau [s], l [cm] and g [cm/s^2]."""
+    from sim.joints.antagonistic import effective_eta_a
+    eta_a = float(effective_eta_a(p.eta_a, p.eta_a_eff, p.mu_m))
+    if p.mu_c <= 0:
+        raise ParameterError("mu_c", "must be > 0 to build a physical joint")
+    beta_j = L0_fl ** 2 * beta_max_fl / p.mu_c
+    beta_max_ext = p.mu_m * L0_fl ** 2 * beta_max_fl / L0_ext ** 2
+    flexor = MTUParams(kappa_max=eta_a * beta_max_fl / tau, beta_max=beta_max_fl, L0=L0_fl,
+                       lmin_ratio=p.lmin_ratio)
+    extensor = MTUParams(kappa_max=eta_a * beta_max_ext / tau, beta_max=beta_max_ext, L0=L0_ext,
+                         lmin_ratio=p.lmin_ratio)
+    m = 2.0 * p.gamma * beta_j / (g * l * tau)
+    return AntagonisticPhysical(flexor=flexor, extensor=extensor, kappa_j=p.eta_j * beta_j / tau,
+                                beta_j=beta_j, m=m, l=l, J=p.J_hat * beta_j * tau, g=g)
+
+
+def physics_joint_groups(kappa_pass: float, beta_pass: float, *, unit: str = "mN mm",
+                         m: float = 0.0149, l: float = 2.28, L0: float = 2.052,
+                         beta_max: float = 20.0, tau: float = 1.0) -> dict:
+    """Table 5.4's groups of the MuJoCo locust joint from its passive stiffness and damping.
+
+    ``unit`` is the unit of ``kappa_pass`` [unit/rad] and ``beta_pass`` [unit s/rad]:
+    "mN mm" (what makes Table 5.4 consistent with Table 5.3, docs/model.md) or "dyn cm".
+    Tibia: mass ``m`` [g], length ``l`` [cm], J = m l^2 / 3.
+    """
+    scale = {"mN mm": MN_MM_IN_DYN_CM, "dyn cm": 1.0}.get(unit)
+    if scale is None:
+        raise ParameterError("unit", "must be 'mN mm' or 'dyn cm'")
+    k, b = kappa_pass * scale, beta_pass * scale
+    J = m * l ** 2 / 3.0
+    return {
+        "eta_pass": k * tau / b,
+        "mu_j": beta_max * L0 ** 2 / b,
+        "gamma": m * 981.0 * l * tau / (2.0 * b),
+        "J_hat": J / (b * tau),
+        "kappa_pass_dyn_cm": k,
+        "beta_pass_dyn_cm_s": b,
+    }
+
+
+# --- flat names (HTTP "where does my joint sit") ---
+
+_LINK = ("m", "l", "J", "g")
+
+
+def _muscle(values: dict, base: MTUParams, suffix: str = "") -> MTUParams:
+    names = [f.name for f in dataclasses.fields(MTUParams)]
+    kw = {n: float(values[n]) for n in names if n in values}
+    kw.update({n: float(values[n + suffix]) for n in names if suffix and n + suffix in values})
+    return dataclasses.replace(base, **kw)
+
+
+def groups_from_flat(model: str, physical: dict, convention: str = "exact") -> dict:
+    """Groups of a physical joint given by flat names (CGS, ``tau`` [s]): for ``antagonistic``
+    kappa_j, beta_j, m, l, J, g and the muscles' kappa_max, beta_max, L0, lmin_ratio (both
+    muscles, or one with a ``_fl``/``_ext`` suffix); for ``single_mtu`` m, l, J, g and the
+    muscle's kappa_max, beta_max, kappa_p, beta_p, L0, lmin_ratio. Unset names take the
+    defaults of :class:`AntagonisticPhysical` or :class:`SingleMTUPhysical`."""
+    tau = float(physical.get("tau", 1.0))
+    if not tau > 0:
+        raise ParameterError("tau", "must be > 0 s")
+    mtu_names = {f.name for f in dataclasses.fields(MTUParams)}
+    if model == "antagonistic":
+        known = {"tau", "kappa_j", "beta_j", *_LINK, *mtu_names,
+                 *(n + s for n in mtu_names for s in ("_fl", "_ext"))}
+    elif model == "single_mtu":
+        known = {"tau", *_LINK, *mtu_names}
+    else:
+        raise ParameterError("model", "must be single_mtu or antagonistic")
+    for k in physical:
+        if k not in known:
+            raise ParameterError(f"physical.{k}", f"unknown; known: {', '.join(sorted(known))}")
+    link = {k: float(physical[k]) for k in _LINK if k in physical}
+    if model == "antagonistic":
+        d = AntagonisticPhysical()
+        q = AntagonisticPhysical(flexor=_muscle(physical, d.flexor, "_fl"),
+                                 extensor=_muscle(physical, d.extensor, "_ext"),
+                                 **{k: float(physical[k]) for k in ("kappa_j", "beta_j") if k in physical}, **link)
+        return antagonistic_groups(q, tau, convention)
+    d = SingleMTUPhysical()
+    return single_mtu_groups(SingleMTUPhysical(muscle=_muscle(physical, d.muscle), **link), tau, convention)
+
+
+def physical_from_groups(model: str, groups: dict, scales: dict) -> dict:
+    """A physical joint (flat names, CGS) whose groups are ``groups`` (unset ones: the model's
+    defaults), given the scales L0 [cm], beta_max [dyn s/cm], tau [s], l [cm], g [cm/s^2]."""
+    allowed = {"L0", "beta_max", "tau", "l", "g"}
+    for k in scales:
+        if k not in allowed:
+            raise ParameterError(f"physical.{k}", f"as scales only {', '.join(sorted(allowed))} are used")
+    s = {k: float(v) for k, v in scales.items()}
+    if model == "antagonistic":
+        from sim.params import check_batch
+        check_batch(AntagonisticParams, groups)
+        p = AntagonisticParams(**{k: float(v) for k, v in groups.items()})
+        q = antagonistic_physical(p, L0_fl=s.get("L0", 2.052), L0_ext=s.get("L0", 2.052),
+                                  beta_max_fl=s.get("beta_max", 20.0), tau=s.get("tau", 1.0),
+                                  l=s.get("l", 2.28), g=s.get("g", 981.0))
+        out = {"kappa_j": q.kappa_j, "beta_j": q.beta_j}
+        out.update({f"{k}_fl": getattr(q.flexor, k) for k in ("kappa_max", "beta_max", "L0")})
+        out.update({f"{k}_ext": getattr(q.extensor, k) for k in ("kappa_max", "beta_max", "L0")})
+    elif model == "single_mtu":
+        from sim.params import check_batch
+        check_batch(SingleMTUParams, groups)
+        p = SingleMTUParams(**{k: float(v) for k, v in groups.items()})
+        q = single_mtu_physical(p, L0=s.get("L0", 2.052), beta_max=s.get("beta_max", 20.0),
+                                tau=s.get("tau", 1.0), l=s.get("l", 2.28), g=s.get("g", 981.0))
+        out = {k: getattr(q.muscle, k) for k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")}
+    else:
+        raise ParameterError("model", "must be single_mtu or antagonistic")
+    out.update({"m": q.m, "l": q.l, "J": q.J, "g": q.g, "tau": s.get("tau", 1.0)})
+    return out

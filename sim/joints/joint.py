@@ -1,0 +1,64 @@
+"""What every joint model shares: rest angle, initial state, range of motion, gravity phase.
+
+Angles are in degrees at the interface and radians inside the engine. The nondimensional
+angular velocity is in rad per unit of nondimensional time (rad per tau).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from sim.joints.mtu import LENGTH_CONVENTIONS, LMIN_RATIO_DEFAULT
+from sim.params import ParameterError, Validated, param
+
+
+@dataclass(frozen=True, kw_only=True)
+class JointCommon(Validated):
+    """Geometry, initial state and limits common to the single-MTU and antagonistic joints."""
+
+    theta_rest_deg: float = param(90.0, symbol="θ_rest", unit="deg", lo=0.0, hi=180.0,
+                                  doc="resting angle: muscles at resting length, joint spring relaxed")
+    theta0_deg: float = param(90.0, symbol="θ_0", unit="deg", lo=-360.0, hi=360.0,
+                              doc="initial joint angle")
+    omega0: float = param(0.0, symbol="θ̇_0", unit="rad/τ", doc="initial angular velocity")
+    lmin_ratio: float = param(LMIN_RATIO_DEFAULT, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
+                              doc="shortest MTU length at full activation over resting length "
+                                  "(not given in the thesis)")
+    gravity_zero_deg: float = param(0.0, symbol="θ_g", unit="deg", lo=-360.0, hi=360.0,
+                                    doc="angle where the gravity torque -γ sin(θ-θ_g) vanishes "
+                                        "(0 as printed in eqs. 4.4-4.15; 90 for a tibia hanging at rest)")
+    theta_min_deg: float = param(-math.inf, symbol="θ_min", unit="deg", allow_inf=True,
+                                 doc="range-of-motion stop (flexion); -inf for none")
+    theta_max_deg: float = param(math.inf, symbol="θ_max", unit="deg", allow_inf=True,
+                                 doc="range-of-motion stop (extension); +inf for none")
+    valid_min_deg: float = param(0.0, symbol="θ_valid,min", unit="deg", allow_inf=True,
+                                 doc="below this angle a run is flagged unbounded (the lever "
+                                     "geometry L = 1 ± cos θ folds over at 0 deg)")
+    valid_max_deg: float = param(180.0, symbol="θ_valid,max", unit="deg", allow_inf=True,
+                                 doc="above this angle a run is flagged unbounded")
+    length_convention: str = "rest"
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.length_convention not in LENGTH_CONVENTIONS:
+            raise ParameterError("length_convention", f"must be one of {LENGTH_CONVENTIONS}")
+        if self.theta_min_deg >= self.theta_max_deg:
+            raise ParameterError("theta_min_deg", "must be below theta_max_deg")
+
+
+@dataclass(frozen=True, kw_only=True)
+class DistalLink(Validated):
+    """The moving segment of a dimensional joint (CGS): a uniform rod about one end.
+    Defaults: the locust tibia of section 4.6.1."""
+
+    m: float = param(0.0149, symbol="m", unit="g", lo=0.0, doc="distal link mass (locust tibia 14.9 mg)")
+    l: float = param(2.28, symbol="l", unit="cm", lo=0.0, lo_open=True, doc="distal link length")
+    J: float = param(math.nan, symbol="J", unit="g cm^2", lo=0.0, lo_open=True,
+                     doc="moment of inertia about the joint; NaN means m l^2 / 3 (uniform rod)")
+    g: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
+
+    def __post_init__(self):
+        if math.isnan(self.J):
+            object.__setattr__(self, "J", self.m * self.l ** 2 / 3.0)
+        super().__post_init__()

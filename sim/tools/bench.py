@@ -1,0 +1,256 @@
+"""Benchmark: the Fig. 6.4B map (64 x 64, 5 time units) by the engine, by the thesis's
+method, and against a converged reference. ``python -m sim.tools.bench [--out docs/benchmarks.md]``.
+
+* engine: :func:`sim.analysis.sweeps.run_sweep` on the preset (RK4, per-cell stable step, both cores);
+* thesis's method: one trajectory at a time, plain Python, explicit Euler at 1e-4 tau
+  (0.1 ms with tau = 1 s), timed on a random sample of cells and extrapolated to the map;
+* converged reference: the engine with h_max = 1e-4 and safety 0.05 on a sample of cells.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import glob
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+
+import numba
+import numpy as np
+
+from sim import __version__
+
+from sim.analysis import metrics, presets, sweeps
+
+from sim.joints import engine
+from sim.joints.antagonistic import AntagonisticParams
+from sim.joints.reference import euler_antagonistic
+
+
+def _machine() -> str:
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return (f"{cpu}, {os.cpu_count()} logical cores, numba threads {numba.get_num_threads()}; "
+            f"Python {platform.python_version()}, numpy {np.__version__}, numba {numba.__version__}")
+
+
+def cold_compile_seconds() -> float:
+    """JIT compile time of the engine and metrics, measured in a fresh interpreter with an
+    empty numba cache directory (what a user pays once, before the on-disk cache exists)."""
+    code = ("import time; t = time.perf_counter(); import dataclasses; "
+            "from sim.analysis import presets, sweeps; s = presets.get('fig6_4B'); "
+            "s = s.with_count(2); "
+            "sweeps.run_sweep(s); print(time.perf_counter() - t)")
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                             check=True, timeout=600)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def run(n: int = 64, duration: float = 5.0, n_thesis: int = 6, n_ref: int = 48, seed: int = 0,
+        cold: bool = True) -> dict:
+    spec = presets.get("fig6_4B")
+    spec = dataclasses.replace(spec.with_count(n), duration=duration)
+    cache_dir = os.path.join(os.path.dirname(engine.__file__), "__pycache__")
+    cached = bool(glob.glob(os.path.join(cache_dir, "engine._integrate*.nbi")))
+    t0 = time.perf_counter()
+    sweeps.run_sweep(spec.with_count(2))
+    first_call = time.perf_counter() - t0
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        result = sweeps.run_sweep(spec)
+        times.append(time.perf_counter() - t0)
+    t_engine = min(times)
+
+    rng = np.random.default_rng(seed)
+    grid = spec.grid()
+    f_hat = spec.stimulus["f_hat"]
+    sample = rng.choice(spec.n_cells, n_thesis, replace=False)
+    t0 = time.perf_counter()
+    thesis_p2p = []
+    for c in sample:
+        p = AntagonisticParams(**{**spec.fixed, "eta_a": grid["eta_a"][c], "eta_j": grid["eta_j"][c]})
+        th = np.asarray(euler_antagonistic(p, f_hat, duration, dt=1e-4))
+        t = np.arange(th.size) * 1e-4
+        thesis_p2p.append(metrics.theta_p2p(t, th, 1.0 / f_hat)[0][0])
+    t_thesis_cell = (time.perf_counter() - t0) / n_thesis
+    t_thesis = t_thesis_cell * spec.n_cells
+
+    ref_cells = rng.choice(spec.n_cells, n_ref, replace=False)
+    params, stim = spec.cell_inputs(ref_cells)
+    tr = engine.simulate_batch(spec.model, params, stim, duration, dt_out=1e-3, h_max=1e-4, safety=0.05)
+    ref, ref_flags = sweeps.evaluate_metric(dataclasses.replace(spec, dt_out=1e-3), tr, stim)
+    ours = result.values.ravel()[ref_cells]
+    ok = np.isfinite(ref) & np.isfinite(ours)
+    err = float(np.max(np.abs(ours[ok] - ref[ok]))) if ok.any() else float("nan")
+    tr2 = engine.simulate_batch(spec.model, spec.cell_inputs(sample)[0], stim, duration, dt_out=1e-3,
+                                h_max=1e-4, safety=0.05)
+    ref_thesis, _ = sweeps.evaluate_metric(dataclasses.replace(spec, dt_out=1e-3), tr2, stim)
+    thesis_err = float(np.nanmax(np.abs(np.asarray(thesis_p2p) - ref_thesis)))
+    compile_s = cold_compile_seconds() if cold else float("nan")
+    return {"cells": spec.n_cells, "compile_s": compile_s, "shape": spec.shape, "duration": duration, "cache_before": cached,
+            "first_call_s": first_call, "engine_s": t_engine, "engine_runs_s": times,
+            "thesis_cell_s": t_thesis_cell, "thesis_s": t_thesis, "ratio": t_thesis / t_engine,
+            "max_err_deg": err, "n_ref": int(ok.sum()), "thesis_max_err_deg": thesis_err,
+            "n_thesis": n_thesis, "finite_cells": int(np.isfinite(result.values).sum()),
+            "machine": _machine(), "version": __version__}
+
+
+def format_report(r: dict) -> str:
+    return "\n".join([
+        f"Fig. 6.4B map, {r['shape'][0]} x {r['shape'][1]} cells, {r['duration']:g} time units "
+        f"(sim {r['version']})",
+        f"machine: {r['machine']}",
+        f"JIT compile, cold cache (fresh interpreter, empty NUMBA_CACHE_DIR): {r['compile_s']:.2f} s",
+        f"JIT first call in this run: {r['first_call_s']:.2f} s "
+        f"({'loaded from the on-disk cache' if r['cache_before'] else 'compiled, now cached on disk'})",
+        f"engine (RK4, per-cell step, whole map incl. metric): {r['engine_s']:.3f} s "
+        f"(best of {len(r['engine_runs_s'])}: " + ", ".join(f"{x:.3f}" for x in r['engine_runs_s']) + ")",
+        f"thesis's method (plain Python explicit Euler, 1e-4): {r['thesis_cell_s']*1e3:.1f} ms per cell "
+        f"on {r['n_thesis']} sampled cells -> {r['thesis_s']:.1f} s for the map (extrapolated)",
+        f"ratio thesis / engine: {r['ratio']:.0f}x",
+        f"largest |theta_p2p error| vs converged reference (RK4 h=1e-4, {r['n_ref']} sampled cells): "
+        f"{r['max_err_deg']:.2e} deg",
+        f"largest |theta_p2p error| of the thesis's method on its sampled cells: {r['thesis_max_err_deg']:.2e} deg",
+        f"finite cells: {r['finite_cells']} of {r['cells']}",
+    ])
+
+
+def preset_times() -> str:
+    """Wall time of every sweep preset at its default grid (one run each, warm JIT)."""
+    rows = ["| preset | cells | seconds | valid cells |", "| --- | --- | --- | --- |"]
+    for name, spec in presets.PRESETS.items():
+        if spec.model == "beetle":
+            continue  # minutes each; the beetle rows time the Fig. 7.6 map
+        t0 = time.perf_counter()
+        r = sweeps.run_sweep(spec)
+        rows.append(f"| {name} | {spec.n_cells} | {time.perf_counter() - t0:.2f} | "
+                    f"{int(np.isfinite(r.values).sum())} |")
+    return "\n".join(rows)
+
+
+def physics_rows() -> str:
+    """The MuJoCo locust joint: steps per second and real-time factor of one run on one core,
+    and the 40 x 40 (kappa_pass, beta_pass) map (Fig. 5.9 preset, activation drive) on every
+    core against one."""
+    from sim.bodies import locust
+    p, o = locust.LocustFeTi.table_5_3(), locust.PhysicsJointOptions()
+    m = locust.compile_model(p, o)
+    locust.simulate(p, locust.protocol("single_spike"), 0.05, o, model=m)
+    t0 = time.perf_counter()
+    locust.simulate(p, locust.protocol("single_spike"), 10.0, o, model=m)
+    el = time.perf_counter() - t0
+    steps = 10.0 / o.timestep
+    spec = presets.get("fig5_9")
+    cores = os.cpu_count() or 1
+    t0 = time.perf_counter()
+    sweeps.run_sweep(spec.with_count(2), workers=cores)
+    t_start = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    par = sweeps.run_sweep(spec, workers=cores)
+    t_par = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ser = sweeps.run_sweep(spec, workers=1)
+    t_ser = time.perf_counter() - t0
+    same = bool(np.allclose(par.values, ser.values, equal_nan=True))
+    return "\n".join([
+        f"physics joint (MuJoCo {__import__('mujoco').__version__}, 1 ms step, extensor MTU each step, one core): "
+        f"{steps / el:,.0f} steps/s, real-time factor {10.0 / el:.0f}x",
+        f"Fig. 5.9 map {spec.shape[0]} x {spec.shape[1]} cells (1 s each): {t_par:.2f} s on {cores} worker "
+        f"processes (pool started beforehand, {t_start:.1f} s), {t_ser:.2f} s in one process; "
+        f"speed-up {t_ser / t_par:.2f}x; identical values: {same}",
+    ])
+
+
+def beetle_rows(full_map: bool = True) -> str:
+    """The beetle: real-time factor on flat and uneven ground on one core; the Fig. 7.6 map
+    (20 x 20 cells of 10 s) on every core, and a 40-cell sample on one process and on every
+    core for the speed-up."""
+    from sim.bodies import beetle
+    from sim.bodies.controllers import TripodGait
+    from sim.bodies.terrain import UnevenBoxes
+    beetle.simulate(duration=0.1)
+    rows = []
+    for name, kw in (("flat", {}), ("uneven", {"terrain": UnevenBoxes(), "gait": TripodGait.uneven()})):
+        t0 = time.perf_counter()
+        beetle.simulate(duration=10.0, **kw)
+        rows.append(f"beetle, {name} ground, one core: real-time factor {10.0 / (time.perf_counter() - t0):.1f}x")
+    spec = presets.get("fig7_6_mean_speed_cm_s")
+    cores = os.cpu_count() or 1
+    sample = np.arange(0, spec.n_cells, spec.n_cells // 40)[:40]
+    sweeps.run_sweep(spec, cells=sample[:cores], workers=cores)  # start the pool
+    t0 = time.perf_counter()
+    sweeps.run_sweep(spec, cells=sample, workers=cores)
+    t_par = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    sweeps.run_sweep(spec, cells=sample, workers=1)
+    t_ser = time.perf_counter() - t0
+    rows.append(f"Fig. 7.6 sample of {len(sample)} cells (10 s each): {t_par:.1f} s on {cores} worker processes, "
+                f"{t_ser:.1f} s in one process; speed-up {t_ser / t_par:.2f}x")
+    if full_map:
+        t0 = time.perf_counter()
+        r = sweeps.run_sweep(spec, workers=cores)
+        rows.append(f"Fig. 7.6 full map {spec.shape[0]} x {spec.shape[1]} cells of 10 s on {cores} processes: "
+                    f"{time.perf_counter() - t0:.0f} s ({int(np.isfinite(r.values).sum())} cells finite)")
+    return "\n".join(rows)
+
+
+KEPT = "\n## The beetle"  # from here on the file is written by hand (runs of other tools, notes)
+
+
+def write_generated(path: str, generated: str) -> None:
+    """Replace the generated head of ``path`` and keep everything from :data:`KEPT` on."""
+    try:
+        with open(path) as f:
+            old = f.read()
+    except FileNotFoundError:
+        old = ""
+    i = old.find(KEPT)
+    with open(path, "w") as f:
+        f.write(generated + (old[i:] if i >= 0 else ""))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m sim.tools.bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=64)
+    ap.add_argument("--out", help="also write this Markdown file (e.g. docs/benchmarks.md)")
+    ap.add_argument("--presets", action="store_true", help="also time every sweep preset")
+    ap.add_argument("--physics", action="store_true", help="also time the MuJoCo joint and its map")
+    ap.add_argument("--beetle", action="store_true", help="also time the beetle and the Fig. 7.6 map (minutes)")
+    a = ap.parse_args(argv)
+    text = format_report(run(n=a.n))
+    print(text, flush=True)
+    for flag, rows in ((a.physics, physics_rows), (a.beetle, beetle_rows)):
+        if flag:
+            more = rows()
+            print(more, flush=True)
+            text += "\n" + more
+    table = preset_times() if a.presets else ""
+    if table:
+        print(table)
+    if a.out:
+        generated = ("# Benchmarks\n\nOutput of `python -m sim.tools.bench --physics --beetle --presets --out "
+                     "docs/benchmarks.md`:\n\n```\n" + text + "\n```\n\nMachine: the project's 2-core development "
+                     "machine (no GPU). Targets: issue 2, the Fig. 6.4B map in <= 0.5 s after warm-up, >= 500x the "
+                     "thesis's method, theta_p2p within 0.05 deg of the converged reference; issue 4, the Fig. 7.6 "
+                     "map in <= 90 s on 2 cores and >= 1.8x faster on 2 workers than on 1.\n"
+                     + (f"\n## Every sweep preset (`--presets`)\n\n{table}\n" if table else ""))
+        write_generated(a.out, generated)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,178 @@
+"""The whole-body dung beetle (level 4): model checks, passive standing, tripod walking on flat
+and uneven ground, PD tracking."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from sim.bodies import beetle, beetle_body as B
+from sim.bodies.controllers import PDMuscleController, TripodGait
+from sim.bodies.terrain import UnevenBoxes
+
+BODY_LENGTH_CM = 1.41  # thorax 0.51 + abdomen 0.90 (Table 4.2)
+
+
+@pytest.fixture(scope="module")
+def walk():
+    return beetle.simulate(duration=10.0)
+
+
+def test_compiles_and_steps_under_random_activations_without_warnings():
+    """Two seconds of seeded random muscle activations raise no MuJoCo warning."""
+    rng = np.random.default_rng(0)
+    profile = lambda t: rng.uniform(0, 1, size=(6, 3, 2))  # noqa: E731  (new values every step)
+    run = beetle.simulate(gait=None, duration=2.0, activation_profile=profile)
+    assert run.warnings == 0
+    assert np.all(np.isfinite(run.path))
+
+
+def test_model_structure_and_total_mass():
+    """20 bodies, 18 hinges with their ranges, 18 motors; mass is Table 4.2's sum (S_mass scales the body)."""
+    m = B.compile_model()
+    assert m.nbody == 21 and m.nu == 18 and m.njnt == 19  # world + 20 bodies; free joint + 18 hinges
+    assert m.body_mass.sum() == pytest.approx(0.0906, abs=1e-9)
+    assert B.compile_model(B.BeetleParams(S_mass=3.0)).body_mass.sum() == pytest.approx(
+        0.0906 + 2 * (0.0238 + 0.0304), abs=1e-9)
+    assert math.degrees(np.ptp(m.joint("R3_ThC").range)) == pytest.approx(160.0)
+    assert math.degrees(np.ptp(m.joint("L1_ThC").range)) == pytest.approx(95.0)
+    assert math.degrees(np.ptp(m.joint("L2_CFe").range)) == pytest.approx(90.0)
+    assert math.degrees(np.ptp(m.joint("R1_FeTi").range)) == pytest.approx(170.0)
+    assert m.jnt_stiffness[m.joint("R3_CFe").id] == pytest.approx(70.0)  # 7.0 mN mm/rad
+    assert m.opt.noslip_iterations == 3 and m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert m.opt.timestep == 1e-3 and m.opt.gravity[2] == -981.0
+    assert "<mujoco" in B.to_mjcf()
+
+
+def test_passive_standing_holds_the_body_up():
+    """With no activation the beetle stands on its passive joints for 5 s (sec. 7.2.1): the
+    thorax stays above 0.3 cm and barely moves."""
+    run = beetle.simulate(gait=None, duration=5.0)
+    assert run.metrics["min_thorax_height_cm"] > 0.3
+    assert np.linalg.norm(run.path[-1, :2] - run.path[0, :2]) < 0.2
+    assert run.stance[-1].all()  # all six feet on the ground
+
+
+def test_walks_forward_on_flat_ground(walk):
+    """At 1.2 Hz it covers at least three body lengths in 10 s and stays upright."""
+    assert walk.metrics["forward_distance_cm"] > 3 * BODY_LENGTH_CM
+    assert walk.metrics["max_tilt_deg"] < 30.0
+    assert walk.metrics["min_thorax_height_cm"] > 0.2
+    assert walk.warnings == 0
+
+
+def test_tripod_contact_pattern(walk):
+    """Stance phases: L1, R2, L3 move together and in anti-phase with R1, L2, R3."""
+    st = walk.stance[walk.t > 2.0].astype(float)
+    c = np.corrcoef(st.T)
+    idx = {leg: i for i, leg in enumerate(B.LEGS)}
+    same = [("L1", "R2"), ("L1", "L3"), ("R2", "L3"), ("R1", "L2"), ("R1", "R3"), ("L2", "R3")]
+    cross = [("L1", "R1"), ("L2", "R2"), ("L3", "R3"), ("L1", "L2"), ("L2", "L3")]
+    assert np.mean([c[idx[a], idx[b]] for a, b in same]) > 0.2
+    assert np.mean([c[idx[a], idx[b]] for a, b in cross]) < -0.2
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_crosses_uneven_ground(seed):
+    """On seeded 15 x 15 boxes (0.01-0.35 cm) the uneven-ground gait walks at least two body
+    lengths over the blocks in 10 s without tipping over."""
+    run = beetle.simulate(gait=TripodGait.uneven(), duration=10.0, terrain=UnevenBoxes(seed=seed))
+    assert run.metrics["forward_distance_cm"] > 2 * BODY_LENGTH_CM
+    assert run.metrics["max_tilt_deg"] < 60.0
+    assert run.warnings == 0
+
+
+class _Ramp:
+    """Targets: every joint at rest except the right hind leg, ramped to its goals."""
+
+    def __init__(self, goal_deg):
+        self.goal = np.radians(goal_deg)
+
+    def targets(self, t):
+        out = np.zeros((6, 3))
+        out[B.LEGS.index("R3")] = self.goal * min(1.0, t / 0.5)
+        return out
+
+
+def test_pd_tracks_a_ramp_to_its_target():
+    """Fig. 7.4: with the body fixed, ramps of the right hind ThC, CFe and FeTi reach their
+    targets and the error settles to within 2 deg."""
+    goal = np.array([25.0, 20.0, -30.0])
+    # The walking gains hold a leg loosely; a ramp is tracked with the global scale alpha = 6.
+    run = beetle.simulate(B.BeetleParams(fixed_body=True), _Ramp(goal), PDMuscleController(alpha=6.0),
+                          duration=1.5)
+    i = B.LEGS.index("R3")
+    final = run.q_deg[-1, i]
+    np.testing.assert_allclose(final, goal, atol=2.0)
+    act = run.activation[-1, i]
+    assert np.all(act[:, 0] * act[:, 1] <= 0.25)  # anti-phase: not both muscles strongly on
+
+
+def test_gait_targets_are_tripod_and_shaped():
+    """Targets: the two tripods are half a cycle apart; tanh shaping dwells near the extremes."""
+    g = TripodGait(f_hz=1.0, ramp_s=0.0)
+    a = g.targets(0.2)
+    b = g.targets(0.7)
+    np.testing.assert_allclose(a[B.LEGS.index("L1")], b[B.LEGS.index("R1")], atol=1e-12)
+    ts = np.linspace(0, 1, 1001)
+    thc = np.array([g.targets(t)[0, 0] for t in ts])
+    near = np.mean(np.abs(thc) > 0.8 * math.radians(g.thc_amp_deg))
+    assert near > 0.45  # a plain sine spends 41% of the cycle there
+
+
+def test_bad_parameters():
+    from sim.params import ParameterError
+    with pytest.raises(ParameterError, match="terrain"):
+        beetle.run_flat({"terrain": "lava"}, 1.0)
+    with pytest.raises(ParameterError, match="S_mass"):
+        beetle.run_flat({"S_mass": -1}, 1.0)
+    with pytest.raises(ParameterError, match="duration"):
+        beetle.simulate(duration=0.0)
+
+
+def test_fixed_body_optimiser_lowers_the_tracking_error():
+    """nevergrad's OnePlusOne (sec. 7.2.2) finds CFe/FeTi activation profiles that track the
+    tripod targets better than the initial constant profile."""
+    from sim.bodies import fixed_body
+    fit = fixed_body.optimise(budget=15, knots=4, strides=1.5, seed=0)
+    assert fit.best_rmse_deg < fit.initial_rmse_deg - 0.2
+    assert len(fit.history) == 15 and fit.knots.shape == (3, 2, 2, 4)
+    assert np.all((fit.knots >= 0) & (fit.knots <= 1))
+
+
+def test_speed_and_distance_grow_with_stride_frequency():
+    """At nominal mass, a faster stride walks faster (sec. 7.2.3's linear range)."""
+    slow = beetle.simulate(gait=TripodGait(f_hz=0.6), duration=6.0)
+    fast = beetle.simulate(gait=TripodGait(f_hz=1.2), duration=6.0)
+    assert fast.metrics["forward_distance_cm"] > 1.3 * slow.metrics["forward_distance_cm"] > 0
+    assert fast.metrics["mean_speed_cm_s"] > slow.metrics["mean_speed_cm_s"]
+
+
+def test_beetle_sweep_runs_cells_in_parallel():
+    """A 2 x 2 Fig. 7.6 map gives the same values on two processes as on one, with every metric."""
+    import dataclasses
+    from sim.analysis import presets, sweeps
+    spec = presets.get("fig7_6_forward_distance_cm")
+    spec = dataclasses.replace(spec.with_count(2), duration=2.0)
+    par = sweeps.run_sweep(spec, workers=2)
+    ser = sweeps.run_sweep(spec, workers=1)
+    np.testing.assert_allclose(par.values, ser.values)
+    assert {"cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s"} <= set(par.extra)
+    assert np.all(par.extra["warnings"] == 0)
+
+
+def test_fig_7_3_limb_regimes():
+    """Fig. 7.3C: in the fixed-body limb driven by anti-phase sines, the FeTi excursion grows
+    with the active ratio eta_a and shrinks with the passive ratio eta_j (regimes I-III)."""
+    import dataclasses
+    from sim.analysis import presets, sweeps
+    spec = presets.get("fig7_3C")
+    spec = dataclasses.replace(spec, duration=3.0, axes=(
+        dataclasses.replace(spec.axes[0], start=2.0, stop=500.0, count=2),
+        dataclasses.replace(spec.axes[1], start=0.1, stop=100.0, count=2)))
+    r = sweeps.run_sweep(spec, workers=1)
+    v = r.values  # [eta_a, eta_j]
+    assert v[1, 0] > v[0, 0] + 10  # more active stiffness, more excursion
+    assert v[1, 1] < v[1, 0]  # a stiffer joint attenuates
+    assert np.all(r.extra["warnings"] == 0)

@@ -1,0 +1,42 @@
+"""The reproduction report and the benchmark run end to end on small grids."""
+
+import re
+
+import pytest
+
+from sim.tools import bench, reproduce
+
+
+@pytest.fixture(scope="module")
+def report():
+    return reproduce.report(small=True)
+
+
+def test_report_has_every_section(report):
+    """The report covers Table 5.2, Table 5.4, the adaptive gain and the section 6.2 boundaries."""
+    for heading in ("Table 5.2", "Table 5.4", "Adaptive deactivation", "Regime boundaries"):
+        assert heading in report
+    assert report.count("| 3 |") == 4 and report.count("| 0.05 |") == 4
+
+
+def test_table_5_4_reproduced_from_table_5_3_in_mN_mm(report):
+    """Read in mN mm, Table 5.3 gives Table 5.4's mu_j = 29 and gamma = 6 (one significant figure)."""
+    row = next(l for l in report.splitlines() if l.startswith("| μ_j |"))
+    ours = float(row.split("|")[3])
+    assert round(ours) == 29
+    row = next(l for l in report.splitlines() if l.startswith("| γ |"))
+    assert round(float(row.split("|")[3])) == 6
+
+
+def test_gaps_are_stated_not_hidden(report):
+    """Where we do not match, the report says so."""
+    assert report.count("**Gap.**") >= 2
+
+
+def test_benchmark_runs_and_is_accurate():
+    """The benchmark's engine agrees with the converged reference well within 0.05 deg."""
+    r = bench.run(n=6, n_thesis=1, n_ref=8, cold=False)
+    assert r["cells"] == 36 and r["finite_cells"] == 36
+    assert r["max_err_deg"] < 0.05
+    assert r["ratio"] > 1
+    assert re.search(r"ratio thesis / engine: \d+x", bench.format_report(r))
