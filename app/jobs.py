@@ -1,14 +1,17 @@
 """Jobs: simulations, sweeps and fits, queued to an executor and recorded in the store.
 
-A job's request is hashed with the code version; an identical request is answered by the
-finished job (or joined to the running one) instead of being computed again. Sweeps are
-split into tasks of cells; each finished task's cells are committed at once, so a restarted
-server resumes a sweep with only its missing cells.
+A job's request is hashed with the code version and the versions of the numerical libraries
+(:func:`identity`); an identical request is answered by the finished job (or joined to the
+running one) instead of being computed again. Sweeps are split into tasks of cells; each
+finished task's cells are committed at once, so a restarted server resumes a sweep with only
+its missing cells.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
+import importlib.metadata
 import io
 import json
 import math
@@ -24,10 +27,8 @@ from app.store import ACTIVE, Store
 from sim import code_version
 from sim.joints.engine import UNDEFINED
 from sim.requests import RunRequest
-from sim.analysis.sweeps import SweepResult, SweepSpec, extra_metrics, metric_unit
-
-#: Cells per task of the MuJoCo models: small, so progress is fine-grained and cancel is quick.
-PROCESS_CHUNK = {"beetle": 1, "locust_joint": 16}
+from sim.analysis.sweeps import SweepResult, SweepSpec
+from sim.analysis.sweeps.runner import measured, metric_unit
 
 
 class QueueFull(Exception):
@@ -36,6 +37,22 @@ class QueueFull(Exception):
     def __init__(self, retry_after: int):
         super().__init__("the job queue is full")
         self.retry_after = retry_after
+
+
+#: The libraries whose version can change a number: a job's identity includes their versions.
+NUMERICAL_LIBRARIES = ("mujoco", "numba", "numpy")
+
+
+@functools.cache
+def library_versions() -> dict[str, str]:
+    """Installed versions of :data:`NUMERICAL_LIBRARIES`, from their package metadata."""
+    return {name: importlib.metadata.version(name) for name in NUMERICAL_LIBRARIES}
+
+
+def identity(code: str) -> str:
+    """What a job's numbers depend on: the code version and the numerical libraries' versions,
+    e.g. ``0.1.0+db7d6ff mujoco=4.0.1 numba=0.68.1 numpy=2.4.6``."""
+    return " ".join([code, *(f"{name}={v}" for name, v in sorted(library_versions().items()))])
 
 
 class JobManager:
@@ -59,7 +76,7 @@ class JobManager:
     # --- submitting ---
 
     def _hash(self, kind: str, request: dict) -> str:
-        text = json.dumps({"kind": kind, "request": request, "code": self.code_version}, sort_keys=True)
+        text = json.dumps({"kind": kind, "request": request, "code": identity(self.code_version)}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()
 
     def _existing(self, kind: str, h: str) -> dict | None:
@@ -95,7 +112,7 @@ class JobManager:
             if old is not None:
                 return old, True
             self._admit()
-            job = self.store.new_job(kind, h, request, self.code_version, total)
+            job = self.store.new_job(kind, h, request, identity(self.code_version), total)
         queue(job)
         return job, False
 
@@ -111,7 +128,7 @@ class JobManager:
 
     def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray) -> None:
         self._specs[job_id] = spec
-        chunk = PROCESS_CHUNK.get(spec.model, self.settings.sweep_chunk)
+        chunk = spec.model_spec.sweep_chunk
         d = spec.to_dict()
         for i in range(0, len(todo), chunk):
             self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist()),
@@ -208,7 +225,7 @@ class JobManager:
         n = spec.n_cells
         values = np.full(n, np.nan)
         flags = np.full(n, UNDEFINED, dtype=np.int64)
-        extra = {k: np.full(n, np.nan) for k in extra_metrics(spec)}
+        extra = {k: np.full(n, np.nan) for k in (measured(spec)[1:] if spec.model_spec.kind == "mujoco" else ())}
         for c, v, f, e in self.store.cells(job["id"]):
             values[c] = np.nan if v is None else v
             flags[c] = f
@@ -216,7 +233,7 @@ class JobManager:
                 x = (e or {}).get(k)
                 extra[k][c] = np.nan if x is None else x
         return SweepResult(spec=spec, values=values.reshape(spec.shape), flags=flags.reshape(spec.shape),
-                           axes={a.name: a.values() for a in spec.axes}, unit=metric_unit(spec),
+                           axes=spec.axis_values(), unit=metric_unit(spec),
                            code_version=job["code_version"], elapsed_s=job["elapsed_s"] or 0.0,
                            extra={k: v.reshape(spec.shape) for k, v in extra.items()})
 

@@ -6,9 +6,12 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr
 
+from sim import models
 from sim.analysis import presets
-from sim.models import MODELS
-from sim.analysis.sweeps import METRICS, SWEEP_MODELS
+from sim.analysis.metric_registry import ALL as METRICS, MetricOptions
+from sim.joints.engine import EngineOptions
+from sim.params import field_type, infos, schema
+from sim.requests import request_schema
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 #: A parameter value: a number (never NaN or infinity), a word (an enum) or a switch.
@@ -16,8 +19,7 @@ Scalar = Union[StrictBool, Finite, Annotated[StrictStr, Field(max_length=64)]]
 Name = Annotated[str, Field(min_length=1, max_length=64)]
 Status = Literal["queued", "running", "done", "failed", "cancelled"]
 # The registries' names as enums, so the OpenAPI document lists what the service runs.
-ModelName = Literal[tuple(MODELS)]
-SweepModelName = Literal[tuple(SWEEP_MODELS)]
+SweepModelName = Literal[tuple(m.name for m in models.MODELS.values() if m.sweepable)]
 MetricName = Literal[tuple(METRICS)]
 PresetName = Literal[tuple(presets.PRESETS)]
 
@@ -26,27 +28,21 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-class SimulationRequest(Strict):
-    """One run of one model. Times are in the model's unit: tau (nondimensional models) or s."""
-
-    model: ModelName = Field(description="a model name from GET /api/models")
-    params: dict[Name, Scalar] = Field(default_factory=dict, max_length=256,
-                                       description="parameter name -> value; unset ones take their defaults")
-    stimulus: dict[Name, Scalar] | None = Field(
-        None, max_length=32,
-        description='{"kind": name, ...parameters}; for locust_joint also {"kind": "protocol", "name", "drive"}')
-    duration: Finite = Field(5.0, gt=0, description="simulated time [tau or s]")
-    options: dict[Name, Scalar] = Field(default_factory=dict, max_length=16,
-                                        description="dt_out, scheme, h_max (engine); substeps; replay_fps (MuJoCo)")
-
-    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
-        {"model": "antagonistic", "params": {"eta_a": 100, "eta_j": 1}, "stimulus": {"kind": "sine", "f_hat": 1},
-         "duration": 5},
-        {"model": "locust_joint", "params": {}, "stimulus": {"kind": "protocol", "name": "spikes_5_at_20hz",
-                                                              "drive": "activation"},
-         "duration": 1, "options": {"replay_fps": 30}},
-        {"model": "beetle", "params": {"f_hz": 1.2, "S_mass": 1, "terrain": "flat", "mode": "free"},
-         "duration": 2, "options": {"replay_fps": 30}}]})
+#: One run of one model: the union of the models' request schemas (sim.requests), generated
+#: from their declarations and told apart by ``model``. Times are in the model's unit.
+SimulationRequest = Annotated[Union[tuple(request_schema(name) for name in models.MODELS)],
+                              Field(discriminator="model")]
+SIMULATION_EXAMPLES = {
+    "antagonistic": {"summary": "antagonistic joint under a sine", "value": {
+        "model": "antagonistic", "params": {"eta_a": 100, "eta_j": 1}, "stimulus": {"kind": "sine", "f_hat": 1},
+        "duration": 5}},
+    "locust": {"summary": "locust joint, 5 spikes at 20 Hz, with a replay", "value": {
+        "model": "locust_joint", "stimulus": {"kind": "protocol", "name": "spikes_5_at_20hz", "drive": "activation"},
+        "duration": 1, "options": {"replay_fps": 30}}},
+    "beetle": {"summary": "the beetle walking on flat ground", "value": {
+        "model": "beetle", "params": {"f_hz": 1.2, "S_mass": 1, "terrain": "flat", "mode": "free"}, "duration": 2,
+        "options": {"replay_fps": 30}}},
+}
 
 
 class Progress(BaseModel):
@@ -101,16 +97,13 @@ class TraceIn(Strict):
     theta_deg: list[Finite] = Field(max_length=100_000)
 
 
-class MetricOptionsIn(Strict):
-    """Options of the metric; unset ones take the metric's defaults (sim.analysis.sweeps)."""
+class MetricOptionsIn(schema("MetricOptionsParams", infos(MetricOptions))):
+    """Options of the metric (sim.analysis.metric_registry.MetricOptions); unset ones take its defaults."""
 
-    reference: Literal["equilibrium", "rest", "initial"] = Field(
-        "equilibrium", description="tau_relax: the angle relaxed to")
-    start: Literal["initial", "peak"] = Field("initial", description="tau_relax: measured from t = 0 or the peak")
-    mode: Literal["first", "settle"] = Field("first", description="tau_relax: first or last 1/e crossing")
-    cycles: StrictInt = Field(2, ge=1, le=1000, description="theta_p2p: periods measured at the end")
-    target_peak_deg: Finite | None = Field(None, description="theta_peak: level of the equal-peak iso line [deg]")
     trace: TraceIn | None = Field(None, description="rmse: the reference trace")
+
+
+_ENGINE = infos(EngineOptions)
 
 
 class SweepSpecIn(Strict):
@@ -121,12 +114,12 @@ class SweepSpecIn(Strict):
     metric: MetricName
     fixed: dict[Name, Scalar] = Field(default_factory=dict, max_length=256,
                                       description="parameters held fixed over the grid")
-    stimulus: dict[Name, Scalar] = Field(default_factory=lambda: {"kind": "none"}, max_length=32,
-                                         description='{"kind": name, ...parameters}')
-    duration: Finite = Field(5.0, gt=0, description="simulated time per cell [tau or s]")
-    dt_out: Finite = Field(2e-3, gt=0, description="output interval of the engine models [tau]")
-    scheme: Literal["rk4", "euler", "imex"] = "rk4"
-    h_max: Finite | None = Field(None, gt=0, le=1, description="largest engine step [tau]; null: the scheme's")
+    stimulus: dict[Name, Scalar] | None = Field(None, max_length=32,
+                                                description='{"kind": name, ...parameters}; unset: the model\'s')
+    duration: Finite | None = Field(None, gt=0, description="simulated time per cell [tau or s]; unset: the model's")
+    dt_out: field_type(_ENGINE["dt_out"]) = Field(2e-3, description="output interval of the engine models [tau]")
+    scheme: field_type(_ENGINE["scheme"]) = "rk4"
+    h_max: field_type(_ENGINE["h_max"]) = None
     metric_options: MetricOptionsIn = Field(default_factory=lambda: MetricOptionsIn())
     title: Annotated[str, Field(max_length=200)] = ""
 
@@ -162,22 +155,46 @@ class CellRequest(BaseModel):
 
 
 class ParamOut(BaseModel):
+    """One declared parameter (sim.params.ParamInfo)."""
+
     name: str
     symbol: str
     unit: str
-    default: float | None
+    type: Literal["float", "int", "bool", "choice"]
+    choices: list[str]
+    default: float | int | bool | str | None
     min: float | None
     max: float | None
+    min_exclusive: bool
+    optional: bool
     description: str
+
+
+class MetricOut(BaseModel):
+    name: str
+    symbol: str
+    unit: str
+    description: str
+    needs: Literal["sine", "trace"] | None = Field(None, description="sine: a sine stimulus; trace: a reference trace")
 
 
 class ModelOut(BaseModel):
+    """A model and what it can do (its registry entry, sim.models.ModelSpec)."""
+
     name: str
     description: str
+    kind: Literal["nondimensional", "dimensional", "mujoco"]
     time_unit: str
+    has_replay: bool
+    default_duration: float
+    sweepable: bool
+    sweep_chunk: int = Field(description="cells per sweep task")
+    stimuli: list[str] = Field(description="the stimulus kinds the model takes")
+    default_stimulus: dict[str, Any]
     params: list[ParamOut]
-    options: list[str]
-    metrics: list[str] = Field(description="what a sweep of this model can map (empty: not sweepable)")
+    options: list[ParamOut]
+    metrics: list[MetricOut] = Field(description="what a sweep of this model can map (empty: not sweepable)")
+    sweep_example: dict[str, Any] = Field(description="a small map to start a custom sweep from")
 
 
 class StimulusOut(BaseModel):

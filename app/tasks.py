@@ -7,14 +7,16 @@ import time
 
 import numpy as np
 
-from app.results import npz_bytes, pack_json, simulation_json
+from app.results import npz_bytes, pack_json
 
 
 def warm_up() -> None:
     """Load the models and their compiled kernels (from numba's cache) once per worker."""
     from sim.requests import RunRequest
-    RunRequest.parse({"model": "antagonistic", "duration": 0.01}).run()
-    RunRequest.parse({"model": "single_mtu", "duration": 0.01}).run()
+    from sim import models
+    for spec in models.MODELS.values():
+        if spec.kind == "nondimensional":
+            RunRequest.parse({"model": spec.name, "duration": 0.01}).run()
 
 
 def simulation(request: dict) -> dict:
@@ -22,8 +24,8 @@ def simulation(request: dict) -> dict:
     from sim.requests import RunRequest
     t0 = time.perf_counter()
     out = RunRequest(**request).run()
-    replay = out.get("replay")
-    return {"result": pack_json(simulation_json(out)),
+    replay = out.replay
+    return {"result": pack_json(out.to_json()),
             "replay": npz_bytes(replay) if replay is not None else None,
             "elapsed_s": time.perf_counter() - t0}
 

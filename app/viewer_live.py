@@ -18,9 +18,9 @@ MAX_LIVE_S = 60.0
 def check_live_request(params: Mapping, duration: float) -> None:
     """Raise sim.params.ParameterError (``field``, ``reason``) unless ``params`` are valid flat
     beetle parameters (sim.bodies.beetle.run_flat) and ``duration`` [s] is in (0, MAX_LIVE_S]."""
-    from sim.requests import RunRequest
+    from sim.requests import Limits, RunRequest
     RunRequest.parse({"model": "beetle", "params": dict(params), "duration": duration},
-                     max_duration_mujoco_s=MAX_LIVE_S)
+                     Limits(max_duration_mujoco_s=MAX_LIVE_S))
 
 
 def live_worker(params: dict, duration: float, fps: float, queue) -> None:

@@ -1,95 +1,144 @@
-"""The model registry: one entry per runnable joint model, with a uniform ``run``.
-
-The CLI (and later the HTTP API) talk to models only through this module: names,
-parameter descriptions and a ``run(name, params, stimulus, duration)`` that returns a
-plain result (time, angle, velocity, activations, flags, the parameters used).
+"""The model registry: one :class:`ModelSpec` per runnable model, carrying everything the other
+layers ask about it (kind, time unit, parameters, options, stimuli, default duration, replays,
+the metrics a sweep can map and how sweeps split it), and a uniform :func:`run`.
 
 Models: ``single_mtu`` and ``antagonistic`` (nondimensional, JIT engine; time in tau),
-``single_mtu_dimensional`` and ``antagonistic_dimensional`` (CGS, numpy reference
-integrator; time in s). Dimensional parameters are flat names (``kappa_max``,
-``beta_max_fl``, ...) mapped onto the nested dataclasses here.
+``single_mtu_dimensional`` and ``antagonistic_dimensional`` (CGS, the numpy reference
+integrator; time in s), ``locust_joint`` and ``beetle`` (MuJoCo; time in s). Dimensional
+parameters are flat names (``kappa_max``, ``beta_max_fl``, ...) mapped onto the nested
+dataclasses here.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
-from typing import Callable
+from dataclasses import dataclass, field
+from typing import Any, Callable, Literal
 
 import numpy as np
 
+from sim.analysis import metric_registry
+from sim.analysis.metric_registry import Metric
+from sim.bodies import beetle, locust
+from sim.bodies.beetle_body import JOINTS, LEGS
+from sim.bodies.replay import ReplayOptions
 from sim.joints import engine
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
+from sim.joints.engine import EngineOptions
 from sim.joints.joint import JointCommon
 from sim.joints.mtu import MTUParams
-from sim.params import ParameterError, ParamInfo, infos
-from sim.joints.reference import simulate_dimensional
+from sim.joints.reference import ReferenceOptions, simulate_dimensional
 from sim.joints.single_mtu import SingleMTUParams, SingleMTUPhysical
-from sim.joints.stimuli import STIMULI, Stimulus, activation_of
+from sim.joints.stimuli import STIMULI, Stimulus, activation_of, stimulus_infos
+from sim.params import ParameterError, ParamInfo, check_flat, infos, renamed
+from sim.results import RunResult
+
+Kind = Literal["nondimensional", "dimensional", "mujoco"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ModelSpec:
+    """A runnable model and what it can do.
+
+    ``run(params, stimulus, duration, options) -> RunResult`` takes checked values;
+    ``build(params)`` makes the model's parameter objects from them, raising what only the
+    whole set can tell (e.g. theta_min below theta_max).
+    ``sweep_chunk`` is the number of cells a sweep task holds (0: not sweepable);
+    ``run_cells(cells, spec)`` measures MuJoCo cells (one metrics record per flat parameter
+    set); ``sweep_example`` is a small map to start a custom sweep from."""
+
     name: str
     description: str
+    kind: Kind
     time_unit: str
     params: dict[str, ParamInfo]
-    run: Callable
+    options: type
+    run: Callable[..., RunResult]
+    build: Callable[[dict], Any]
+    stimuli: tuple[str, ...]
+    default_stimulus: dict
+    default_duration: float
+    has_replay: bool = False
+    metrics: tuple[Metric, ...] = ()
+    sweep_chunk: int = 0
+    run_cells: Callable | None = None
+    sweep_example: dict = field(default_factory=dict)
+
+    @property
+    def option_infos(self) -> dict[str, ParamInfo]:
+        return infos(self.options)
+
+    @property
+    def sweepable(self) -> bool:
+        return self.sweep_chunk > 0
+
+    def metric(self, name: str) -> Metric:
+        for m in self.metrics:
+            if m.name == name:
+                return m
+        known = ", ".join(m.name for m in self.metrics) or "none (not sweepable)"
+        raise ParameterError("metric", f"{self.name} maps {known}; got {name!r}")
+
+    def stimulus_infos(self, kind: str) -> dict[str, ParamInfo]:
+        if kind not in self.stimuli:
+            raise ParameterError("stimulus.kind", f"{self.name} takes {', '.join(self.stimuli)}; got {kind!r}")
+        return infos(locust.Protocol) if kind == "protocol" else stimulus_infos(kind)
+
+    def build_stimulus(self, kind: str, values: dict) -> Stimulus | None:
+        """The stimulus object of checked ``values``."""
+        values = check_flat(values, self.stimulus_infos(kind), f"stimulus {kind!r}")
+        if kind == "protocol":
+            return locust.Protocol(**values)
+        from sim.joints.stimuli import build
+        return build(kind, values)
+
+    def public(self) -> dict:
+        """JSON-ready description (``GET /api/models``)."""
+        return {"name": self.name, "description": self.description, "kind": self.kind,
+                "time_unit": self.time_unit, "has_replay": self.has_replay,
+                "default_duration": self.default_duration, "sweepable": self.sweepable,
+                "sweep_chunk": self.sweep_chunk, "stimuli": list(self.stimuli),
+                "default_stimulus": self.default_stimulus,
+                "params": [i.public() for i in self.params.values()],
+                "options": [i.public() for i in self.option_infos.values()],
+                "metrics": [m.public(self.time_unit) for m in self.metrics],
+                "sweep_example": self.sweep_example}
 
 
-def _muscle_infos(muscle: MTUParams, suffix: str = "") -> dict[str, ParamInfo]:
-    """The MTU's parameters under flat names, with this joint's muscle as their defaults."""
-    return {f"{k}{suffix}": dataclasses.replace(v, name=f"{k}{suffix}", default=getattr(muscle, k))
-            for k, v in infos(MTUParams).items()}
-
+# --- the dimensional joints: flat names onto nested dataclasses ---
 
 _SINGLE = SingleMTUPhysical()
 _ANTAG = AntagonisticPhysical()
-SINGLE_DIM_PARAMS = {**infos(JointCommon), **_muscle_infos(_SINGLE.muscle), **infos(SingleMTUPhysical)}
-ANTAG_DIM_PARAMS = {**infos(JointCommon), **_muscle_infos(_ANTAG.flexor, "_fl"),
-                    **_muscle_infos(_ANTAG.extensor, "_ext"), **infos(AntagonisticPhysical)}
-for _k in ("kappa_p_fl", "beta_p_fl", "kappa_p_ext", "beta_p_ext", "lmin_ratio_fl", "lmin_ratio_ext"):
-    ANTAG_DIM_PARAMS.pop(_k)  # active elements only; one L_min/L_0 from the joint
+_MUSCLE = infos(MTUParams)
+SINGLE_DIM_PARAMS = {**infos(JointCommon), **renamed(_MUSCLE, defaults=_SINGLE.muscle.as_dict()),
+                     **infos(SingleMTUPhysical)}
+# The antagonistic pair: active elements only; one L_min/L_0 from the joint.
+_ACTIVE = {k: v for k, v in _MUSCLE.items() if k not in ("kappa_p", "beta_p", "lmin_ratio")}
+ANTAG_DIM_PARAMS = {**infos(JointCommon), **renamed(_ACTIVE, suffix="_fl", defaults=_ANTAG.flexor.as_dict()),
+                    **renamed(_ACTIVE, suffix="_ext", defaults=_ANTAG.extensor.as_dict()),
+                    **infos(AntagonisticPhysical)}
 
 
-def _split(params: dict, allowed: dict) -> tuple[dict, dict]:
-    numeric = {k: v for k, v in params.items() if k != "length_convention"}
-    for name, value in numeric.items():
-        if name not in allowed:
-            raise ParameterError(name, f"unknown parameter; known: {', '.join(sorted(allowed))}")
-        if np.ndim(value) != 0:
-            raise ParameterError(name, "dimensional models take scalar parameters")
-    from sim.params import check_value
-    for name, value in numeric.items():
-        check_value(allowed[name], value)
-    joint_names = set(infos(JointCommon))
-    joint = {k: float(v) for k, v in numeric.items() if k in joint_names}
-    if "length_convention" in params:
-        joint["length_convention"] = params["length_convention"]
-    rest = {k: float(v) for k, v in numeric.items() if k not in joint_names}
-    return joint, rest
-
-
-def _result(t, theta, omega, flags, stimulus, params, duration, time_unit):
+def _joint_result(name, t, theta, omega, stimulus, duration, used, flag, time_unit, **extra) -> RunResult:
     a_fl, a_ext = activation_of(stimulus, t, duration)
-    return {"t": t, "theta": theta, "omega": omega, "a_fl": a_fl, "a_ext": a_ext,
-            "flags": flags, "params": params, "time_unit": time_unit}
+    return RunResult(model=name, time_unit=time_unit, t=t, flag=flag, params=used, theta=theta, omega=omega,
+                     a_fl=a_fl, a_ext=a_ext, **extra)
 
 
 def _run_nondim(model: str):
-    def run(params: dict, stimulus: Stimulus, duration: float, *, dt_out: float = 1e-3,
-            scheme: str = "rk4", h_max: float | None = None):
-        tr = engine.simulate_batch(model, params, stimulus, duration, dt_out=dt_out, scheme=scheme,
-                                   h_max=h_max)
+    def run(params: dict, stimulus: Stimulus, duration: float, options: EngineOptions) -> RunResult:
+        tr = engine.simulate_batch(model, params, stimulus, duration, dt_out=options.dt_out,
+                                   scheme=options.scheme, h_max=options.h_max)
         used = {k: (v[0] if isinstance(v, np.ndarray) else v) for k, v in tr.params.items()}
-        out = _result(tr.t, tr.theta[0], tr.omega[0], int(tr.flags[0]), stimulus, used, duration, "tau")
-        out["torque"] = engine.net_torque(model, params, out["theta"], out["omega"], out["a_fl"], out["a_ext"])
-        return out
+        a_fl, a_ext = activation_of(stimulus, tr.t, duration)
+        torque = engine.net_torque(model, params, tr.theta[0], tr.omega[0], a_fl, a_ext)
+        return _joint_result(model, tr.t, tr.theta[0], tr.omega[0], stimulus, duration, used, int(tr.flags[0]),
+                             "tau", torque=torque, torque_unit="1 (scaled)")
     return run
 
 
-def _dimensional_flags(theta, joint: JointCommon) -> int:
+def _dimensional_flag(theta, joint: JointCommon) -> int:
     if not np.all(np.isfinite(theta)):
         return engine.NONFINITE
     deg = np.degrees(theta)
@@ -98,122 +147,156 @@ def _dimensional_flags(theta, joint: JointCommon) -> int:
     return engine.OK
 
 
-def _run_single_dimensional(params: dict, stimulus: Stimulus, duration: float, *,
-                            dt_out: float = 1e-3, substeps: int = 20, **_):
-    joint_kw, rest = _split(params, SINGLE_DIM_PARAMS)
-    joint = JointCommon(**joint_kw)
-    mus_names = set(infos(MTUParams))
-    muscle = dataclasses.replace(_SINGLE.muscle, **{k: v for k, v in rest.items() if k in mus_names})
-    q = SingleMTUPhysical(muscle=muscle, **{k: v for k, v in rest.items() if k not in mus_names})
-    t, th, om = simulate_dimensional(q, joint, stimulus, duration, dt_out, substeps)
-    used = {**joint.as_dict(), **muscle.as_dict(), "m": q.m, "l": q.l, "J": q.J, "g": q.g}
-    return _result(t, th, om, _dimensional_flags(th, joint), stimulus, used, duration, "s")
+def _joint_of(params: dict) -> JointCommon:
+    return JointCommon(**{k: v for k, v in params.items() if k in infos(JointCommon)})
 
 
-def _run_antagonistic_dimensional(params: dict, stimulus: Stimulus, duration: float, *,
-                                  dt_out: float = 1e-3, substeps: int = 20, **_):
-    joint_kw, rest = _split(params, ANTAG_DIM_PARAMS)
-    joint = JointCommon(**joint_kw)
-    lmin = joint.lmin_ratio
+def _single_physical(params: dict) -> tuple[SingleMTUPhysical, JointCommon]:
+    joint = _joint_of(params)
+    rest = {k: v for k, v in params.items() if k not in infos(JointCommon)}
+    muscle = dataclasses.replace(_SINGLE.muscle, **{k: v for k, v in rest.items() if k in _MUSCLE})
+    return SingleMTUPhysical(muscle=muscle, **{k: v for k, v in rest.items() if k not in _MUSCLE}), joint
+
+
+def _run_single_dimensional(params: dict, stimulus: Stimulus, duration: float,
+                            options: ReferenceOptions) -> RunResult:
+    q, joint = _single_physical(params)
+    t, th, om = simulate_dimensional(q, joint, stimulus, duration, options.dt_out, options.substeps)
+    used = {**joint.as_dict(), **q.muscle.as_dict(), "m": q.m, "l": q.l, "J": q.J, "g": q.g}
+    return _joint_result("single_mtu_dimensional", t, th, om, stimulus, duration, used,
+                         _dimensional_flag(th, joint), "s")
+
+
+def _antagonistic_physical(params: dict) -> tuple[AntagonisticPhysical, JointCommon]:
+    joint = _joint_of(params)
+    rest = {k: v for k, v in params.items() if k not in infos(JointCommon)}
     muscles = {}
-    for side in ("fl", "ext"):
+    for side, default in (("fl", _ANTAG.flexor), ("ext", _ANTAG.extensor)):
         kw = {k[: -len(side) - 1]: v for k, v in rest.items() if k.endswith("_" + side)}
-        default = _ANTAG.flexor if side == "fl" else _ANTAG.extensor
-        muscles[side] = dataclasses.replace(default, lmin_ratio=lmin, **kw)
+        muscles[side] = dataclasses.replace(default, lmin_ratio=joint.lmin_ratio, **kw)
     others = {k: v for k, v in rest.items() if not (k.endswith("_fl") or k.endswith("_ext"))}
-    q = AntagonisticPhysical(flexor=muscles["fl"], extensor=muscles["ext"], **others)
-    t, th, om = simulate_dimensional(q, joint, stimulus, duration, dt_out, substeps)
-    used = {**joint.as_dict(), "kappa_j": q.kappa_j, "beta_j": q.beta_j, "m": q.m, "l": q.l,
-            "J": q.J, "g": q.g}
-    for side, mus in muscles.items():
-        used.update({f"{k}_{side}": v for k, v in mus.as_dict().items()
-                     if k in ("kappa_max", "beta_max", "L0")})
-    return _result(t, th, om, _dimensional_flags(th, joint), stimulus, used, duration, "s")
+    return AntagonisticPhysical(flexor=muscles["fl"], extensor=muscles["ext"], **others), joint
 
 
-def _run_locust(params: dict, stimulus, duration: float, *, replay_fps: float | None = None, **_):
-    from sim.bodies import locust
+def _run_antagonistic_dimensional(params: dict, stimulus: Stimulus, duration: float,
+                                  options: ReferenceOptions) -> RunResult:
+    q, joint = _antagonistic_physical(params)
+    t, th, om = simulate_dimensional(q, joint, stimulus, duration, options.dt_out, options.substeps)
+    used = {**joint.as_dict(), "kappa_j": q.kappa_j, "beta_j": q.beta_j, "m": q.m, "l": q.l, "J": q.J, "g": q.g}
+    for side, mus in (("fl", q.flexor), ("ext", q.extensor)):
+        used.update({f"{k}_{side}": v for k, v in mus.as_dict().items() if k in ("kappa_max", "beta_max", "L0")})
+    return _joint_result("antagonistic_dimensional", t, th, om, stimulus, duration, used,
+                         _dimensional_flag(th, joint), "s")
+
+
+# --- the MuJoCo bodies ---
+
+def _run_locust(params: dict, stimulus, duration: float, options: ReplayOptions) -> RunResult:
     joint, opts = locust.from_flat(params)
-    run = locust.simulate(joint, stimulus, duration, opts, replay_fps=replay_fps)
+    run = locust.simulate(joint, stimulus, duration, opts, replay_fps=options.replay_fps)
     flag = engine.OK if np.all(np.isfinite(run.theta)) else engine.NONFINITE
     used = {**{k: v for k, v in joint.as_dict().items() if k != "activation"},
             **joint.activation.as_dict(), **opts.as_dict()}
-    out = {"t": run.t, "theta": run.theta, "omega": run.omega, "a_fl": np.zeros_like(run.a),
-           "a_ext": run.a, "torque": run.torque, "flags": flag, "params": used, "time_unit": "s",
-           "mujoco_warnings": run.warnings}
-    if run.replay is not None:
-        out["replay"] = run.replay
-    return out
+    return RunResult(model="locust_joint", time_unit="s", t=run.t, flag=flag, params=used, theta=run.theta,
+                     omega=run.omega, a_fl=np.zeros_like(run.a), a_ext=run.a, torque=run.torque,
+                     torque_unit="dyn cm", mujoco_warnings=run.warnings, replay=run.replay)
 
 
-def _run_beetle(params: dict, stimulus, duration: float, *, replay_fps: float | None = None, **_):
-    from sim.bodies import beetle
-    from sim.bodies.beetle_body import LEGS
-    run = beetle.run_flat(params, duration, replay_fps=replay_fps)
+def _run_beetle(params: dict, stimulus, duration: float, options: ReplayOptions) -> RunResult:
+    run = beetle.run_flat(params, duration, replay_fps=options.replay_fps)
     flag = engine.OK if np.all(np.isfinite(run.path)) else engine.NONFINITE
-    out = {"t": run.t, "theta": np.radians(run.q_deg.reshape(len(run.t), -1)), "flags": flag,
-           "params": dict(params), "time_unit": "s", "metrics": run.metrics, "mujoco_warnings": run.warnings,
-           "stance": {leg: run.stance[:, i] for i, leg in enumerate(LEGS)}, "path": run.path,
-           "joint_deg": run.q_deg, "target_deg": run.target_deg, "activation": run.activation}
-    if run.replay is not None:
-        out["replay"] = run.replay
-    return out
+    n = len(run.t)
+    return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=dict(params),
+                     mujoco_warnings=run.warnings, replay=run.replay,
+                     joint_names=[f"{leg}_{j}" for leg in LEGS for j in JOINTS],
+                     joint_deg=run.q_deg.reshape(n, -1), target_deg=run.target_deg.reshape(n, -1),
+                     activation=run.activation.reshape(n, -1, 2),
+                     stance={leg: run.stance[:, i] for i, leg in enumerate(LEGS)}, path=run.path,
+                     metrics=run.metrics)
 
 
-def _beetle_infos():
-    from sim.bodies import beetle
-    return beetle.parameter_infos()
+def _locust_cells(cells: list[dict], spec) -> list[dict]:
+    st = {k: v for k, v in spec.stimulus.items() if k != "kind"}
+    p = locust.Protocol(**st)
+    return locust.run_cells(cells, p.name, p.drive, spec.duration, spec.trace())
 
 
-def _locust_infos():
-    from sim.bodies import locust
-    return locust.parameter_infos()
+def _beetle_cells(cells: list[dict], spec) -> list[dict]:
+    return beetle.run_cells(cells, spec.duration)
 
 
-MODELS: dict[str, ModelSpec] = {
-    "single_mtu": ModelSpec("single_mtu", "single-MTU joint, nondimensional (eqs. 4.8-4.12)",
-                            "tau", infos(SingleMTUParams), _run_nondim("single_mtu")),
-    "antagonistic": ModelSpec("antagonistic", "antagonistic-MTU joint, nondimensional (eqs. 4.13-4.15)",
-                              "tau", infos(AntagonisticParams), _run_nondim("antagonistic")),
-    "single_mtu_dimensional": ModelSpec("single_mtu_dimensional",
-                                        "single-MTU joint, CGS (eqs. 4.1-4.5)", "s",
-                                        SINGLE_DIM_PARAMS, _run_single_dimensional),
-    "antagonistic_dimensional": ModelSpec("antagonistic_dimensional",
-                                          "antagonistic-MTU joint, CGS (eqs. 4.1, 4.6-4.7)", "s",
-                                          ANTAG_DIM_PARAMS, _run_antagonistic_dimensional),
-    "locust_joint": ModelSpec("locust_joint",
-                              "MuJoCo locust femur-tibia joint driven by the extensor MTU (sec. 4.6, 5.3)",
-                              "s", _locust_infos(), _run_locust),
-    "beetle": ModelSpec("beetle", "MuJoCo dung beetle, 6 legs x 3 joints, antagonistic MTUs under PD "
-                        "control, tripod gait (sec. 4.7, 7)", "s", _beetle_infos(), _run_beetle),
-}
+def _axis(name, start, stop, count=16, scale="log"):
+    return {"name": name, "start": start, "stop": stop, "count": count, "scale": scale}
 
 
-def get(name: str) -> ModelSpec:
-    if name not in MODELS:
+_JOINT_STIMULI = tuple(STIMULI)
+MODELS: dict[str, ModelSpec] = {m.name: m for m in (
+    ModelSpec(name="single_mtu", description="single-MTU joint, nondimensional (eqs. 4.8-4.12)",
+              kind="nondimensional", time_unit="tau", params=infos(SingleMTUParams), options=EngineOptions,
+              run=_run_nondim("single_mtu"), build=lambda p: engine.pack_params("single_mtu", p, 1), stimuli=_JOINT_STIMULI, default_stimulus={"kind": "none"},
+              default_duration=5.0, metrics=metric_registry.ENGINE, sweep_chunk=256,
+              sweep_example={"axes": [_axis("eta_a", 0.1, 1e4), _axis("eta_p", 0.01, 100.0)],
+                             "metric": "theta_peak", "stimulus": {"kind": "pulse"}, "duration": 5.0}),
+    ModelSpec(name="antagonistic", description="antagonistic-MTU joint, nondimensional (eqs. 4.13-4.15)",
+              kind="nondimensional", time_unit="tau", params=infos(AntagonisticParams), options=EngineOptions,
+              run=_run_nondim("antagonistic"), build=lambda p: engine.pack_params("antagonistic", p, 1), stimuli=_JOINT_STIMULI, default_stimulus={"kind": "none"},
+              default_duration=5.0, metrics=metric_registry.ENGINE, sweep_chunk=256,
+              sweep_example={"axes": [_axis("eta_a", 0.1, 1e4), _axis("eta_j", 0.01, 100.0)],
+                             "metric": "theta_p2p", "stimulus": {"kind": "sine", "f_hat": 1.0}, "duration": 5.0}),
+    ModelSpec(name="single_mtu_dimensional", description="single-MTU joint, CGS (eqs. 4.1-4.5)",
+              kind="dimensional", time_unit="s", params=SINGLE_DIM_PARAMS, options=ReferenceOptions,
+              run=_run_single_dimensional, build=_single_physical, stimuli=_JOINT_STIMULI, default_stimulus={"kind": "none"},
+              default_duration=5.0),
+    ModelSpec(name="antagonistic_dimensional", description="antagonistic-MTU joint, CGS (eqs. 4.1, 4.6-4.7)",
+              kind="dimensional", time_unit="s", params=ANTAG_DIM_PARAMS, options=ReferenceOptions,
+              run=_run_antagonistic_dimensional, build=_antagonistic_physical, stimuli=_JOINT_STIMULI, default_stimulus={"kind": "none"},
+              default_duration=5.0),
+    ModelSpec(name="locust_joint",
+              description="MuJoCo locust femur-tibia joint driven by the extensor MTU (sec. 4.6, 5.3)",
+              kind="mujoco", time_unit="s", params=locust.parameter_infos(), options=ReplayOptions,
+              run=_run_locust, build=locust.from_flat, stimuli=("protocol",) + _JOINT_STIMULI, default_stimulus={"kind": "protocol"},
+              default_duration=1.0, has_replay=True, metrics=metric_registry.LOCUST, sweep_chunk=16,
+              run_cells=_locust_cells,
+              sweep_example={"axes": [_axis("kappa_pass", 1e-4, 100.0, 8), _axis("beta_pass", 1e-3, 10.0, 8)],
+                             "metric": "theta_peak", "stimulus": {"kind": "protocol"}, "duration": 1.0}),
+    # One beetle run per task: cells cost 1-10 s each and differ by up to 3x across a map.
+    ModelSpec(name="beetle", description="MuJoCo dung beetle, 6 legs x 3 joints, antagonistic MTUs under PD "
+                                         "control, tripod gait (sec. 4.7, 7)",
+              kind="mujoco", time_unit="s", params=beetle.parameter_infos(), options=ReplayOptions,
+              run=_run_beetle, build=beetle.setup_flat, stimuli=("none",), default_stimulus={"kind": "none"}, default_duration=10.0,
+              has_replay=True, metrics=metric_registry.BEETLE, sweep_chunk=1, run_cells=_beetle_cells,
+              sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4), _axis("S_mass", 1.0, 20.0, 4, "linear")],
+                             "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 2.0}),
+)}
+
+
+def get(name: Any) -> ModelSpec:
+    if not isinstance(name, str) or name not in MODELS:
         raise ParameterError("model", f"unknown model {name!r}; known: {', '.join(MODELS)}")
     return MODELS[name]
 
 
-def make_stimulus(kind: str, values: dict) -> Stimulus:
-    """Build a stimulus of ``kind`` from name -> value (strings allowed for enums)."""
-    if kind not in STIMULI:
-        raise ParameterError("stimulus", f"unknown stimulus {kind!r}; known: {', '.join(STIMULI)}")
-    cls = STIMULI[kind]
-    names = {f.name for f in dataclasses.fields(cls)}
-    for k in values:
-        if k not in names:
-            raise ParameterError(k, f"unknown parameter of stimulus {kind!r}; known: "
-                                    f"{', '.join(sorted(names - {'activation'})) or 'none'}")
-    return cls(**values)
-
-
-def stimulus_params(kind: str) -> dict[str, ParamInfo]:
-    return infos(STIMULI[kind])
-
-
-def run(name: str, params: dict, stimulus: Stimulus, duration: float, **options) -> dict:
-    """Run one trajectory of model ``name``; see the module docstring for the result."""
-    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+def run(name: str, params: dict | None = None, stimulus: Stimulus | dict | None = None,
+        duration: float | None = None, **options) -> RunResult:
+    """Run one trajectory of model ``name``: ``params`` by flat name (unset: the defaults),
+    ``stimulus`` as an object or ``{"kind": ..., **values}`` (unset: the model's default),
+    ``duration`` in the model's time unit (unset: its default), ``options`` of its options
+    dataclass. Every value is checked against its declaration first."""
+    from sim.requests import RunRequest
+    spec = get(name)
+    if stimulus is None or isinstance(stimulus, dict):
+        req = RunRequest.parse({"model": name, "params": params or {}, "stimulus": stimulus,
+                                "duration": duration, "options": options})
+        return req.run()
+    if duration is not None and not (isinstance(duration, (int, float)) and math.isfinite(duration)
+                                     and duration > 0):
         raise ParameterError("duration", "must be a positive finite number")
-    return get(name).run(params, stimulus, duration, **options)
+    try:
+        checked = check_flat(params or {}, spec.params, name)
+    except ParameterError as e:
+        raise ParameterError(f"params.{e.field}", e.reason) from None
+    try:
+        opts = spec.options(**check_flat(options, spec.option_infos, f"options of {name}"))
+    except ParameterError as e:
+        raise ParameterError(f"options.{e.field}", e.reason) from None
+    return spec.run(checked, stimulus, spec.default_duration if duration is None else float(duration), opts)

@@ -1,13 +1,17 @@
-"""One run as data: ``{"model", "params", "stimulus", "duration", "options"}`` parsed and
-validated without running it, then run. The HTTP service validates requests with
-:meth:`RunRequest.parse` before queueing them, and its workers run them with
-:meth:`RunRequest.run`; a sweep cell's :meth:`sim.analysis.sweeps.SweepSpec.cell_request` is in the
-same shape, so a click on a map re-runs exactly that cell.
+"""One run as data: ``{"model", "params", "stimulus", "duration", "options"}``, checked against
+the schema generated from the model's declarations (:func:`request_schema`), then run.
 
-Stimuli: ``{"kind": name, **parameters}`` with a kind of :data:`sim.joints.stimuli.STIMULI` (times
-in the model's time unit: tau for the nondimensional models, s for the others). The locust
-joint also takes ``{"kind": "protocol", "name": ..., "drive": "pulse"|"activation"}``
-(section 5.2.2); the beetle takes no stimulus (its gait is in its parameters).
+The same schema serves every door: the HTTP body (``app.schemas.SimulationRequest`` is the
+union of these models), the CLI (``python -m sim simulate``, whose ``--set NAME=VALUE``
+strings it parses), :func:`sim.models.run` and a sweep cell's
+:meth:`sim.analysis.sweeps.SweepSpec.cell_request`, so a click on a map re-runs exactly that cell.
+Unset fields take the declared defaults: parameters, the model's default stimulus and
+default duration (:class:`sim.models.ModelSpec`).
+
+Stimuli: ``{"kind": name, **parameters}`` with a kind the model takes (times in the model's
+time unit: tau for the nondimensional models, s for the others); the locust joint also
+takes ``{"kind": "protocol", "name", "drive", "onset"}`` (section 5.2.2); the beetle takes
+none (its gait is in its parameters).
 """
 
 from __future__ import annotations
@@ -15,35 +19,66 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
+from typing import Annotated, Literal, Optional, Union
 
 from sim import models
-from sim.params import ParameterError
+from sim.params import ParameterError, error_of, field_type, schema
+from sim.results import RunResult
 
-ENGINE_OPTIONS = ("dt_out", "scheme", "h_max")
-DIMENSIONAL_OPTIONS = ("dt_out", "substeps")
-MUJOCO_OPTIONS = ("replay_fps",)
-OPTIONS = {"single_mtu": ENGINE_OPTIONS, "antagonistic": ENGINE_OPTIONS,
-           "single_mtu_dimensional": DIMENSIONAL_OPTIONS, "antagonistic_dimensional": DIMENSIONAL_OPTIONS,
-           "locust_joint": MUJOCO_OPTIONS, "beetle": MUJOCO_OPTIONS}
-MUJOCO_MODELS = ("locust_joint", "beetle")
-LOCUST_FLAGS = ("adaptive", "mtu")
-#: Output interval of an engine run without options.dt_out (sim.models) [tau].
-ENGINE_DT_OUT = 1e-3
+_REQUESTS: dict = {}
 
 
-def _positive(name: str, value, lo: float = 0.0, hi: float = math.inf, integer: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ParameterError(name, "must be a finite number")
-    if not lo < value <= hi:
-        raise ParameterError(name, f"must be in ({lo:g}, {hi:g}]")
-    if integer and int(value) != value:
-        raise ParameterError(name, "must be an integer")
-    return int(value) if integer else float(value)
+def _camel(name: str) -> str:
+    return "".join(p.capitalize() for p in name.split("_"))
+
+
+def stimulus_schema(spec: models.ModelSpec, kind: str):
+    """The pydantic model of one stimulus kind: ``kind`` and its declared parameters."""
+    from pydantic import ConfigDict, Field, create_model
+    key = ("stimulus", kind)
+    if key not in _REQUESTS:
+        fields = {k: (field_type(i), i.default) for k, i in spec.stimulus_infos(kind).items()}
+        _REQUESTS[key] = create_model(f"{_camel(kind)}Stimulus", __config__=ConfigDict(extra="forbid", strict=True),
+                                      kind=(Literal[kind], Field(description="stimulus kind")), **fields)
+    return _REQUESTS[key]
+
+
+def request_schema(name: str):
+    """The pydantic model of a run of model ``name``, generated from its registry entry."""
+    from pydantic import ConfigDict, Field, create_model
+    if name not in _REQUESTS:
+        spec = models.get(name)
+        kinds = [stimulus_schema(spec, k) for k in spec.stimuli]
+        stim = kinds[0] if len(kinds) == 1 else Annotated[Union[tuple(kinds)], Field(discriminator="kind")]
+        unit = "τ" if spec.time_unit == "tau" else spec.time_unit
+        _REQUESTS[name] = create_model(
+            f"{_camel(name)}Run", __config__=ConfigDict(extra="forbid", strict=True),
+            __doc__=f"A run of {spec.description}.",
+            model=(Literal[name], Field(description="the model (GET /api/models)")),
+            params=(schema(f"{_camel(name)}Params", spec.params),
+                    Field(default_factory=dict, description="parameter name -> value; unset ones take their "
+                                                           "defaults")),
+            stimulus=(Optional[stim], Field(None, description=f"unset: {spec.default_stimulus}")),
+            duration=(Optional[Annotated[float, Field(gt=0, allow_inf_nan=False)]],
+                      Field(None, description=f"simulated time [{unit}]; unset: {spec.default_duration:g}")),
+            options=(schema(f"{_camel(name)}Options", spec.option_infos),
+                     Field(default_factory=dict, description="how the run is integrated and recorded")))
+    return _REQUESTS[name]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Limits:
+    """What a service allows in one run (the CLI and Python allow anything finite)."""
+
+    max_duration: float = math.inf  # nondimensional and dimensional joints [tau or s]
+    max_duration_mujoco_s: float = math.inf
+    max_samples: int = 2_000_000
 
 
 @dataclass(frozen=True, kw_only=True)
 class RunRequest:
-    """A validated run of one model: ``duration`` in the model's time unit (tau or s)."""
+    """A checked run of one model: ``duration`` in the model's time unit (tau or s);
+    ``params`` and ``options`` hold the fields that were given, typed."""
 
     model: str
     params: dict = field(default_factory=dict)
@@ -51,103 +86,72 @@ class RunRequest:
     duration: float = 1.0
     options: dict = field(default_factory=dict)
 
+    @property
+    def spec(self) -> models.ModelSpec:
+        return models.get(self.model)
+
     @classmethod
-    def parse(cls, d: dict, *, max_duration: float = math.inf, max_duration_mujoco_s: float = math.inf,
-              max_samples: int = 2_000_000) -> "RunRequest":
-        """Validate a request dict; raises :class:`ParameterError` naming the field."""
-        name = d.get("model")
-        spec = models.get(name if isinstance(name, str) else repr(name))
-        params = dict(d.get("params") or {})
-        stimulus = dict(d.get("stimulus") or {"kind": "none"})
-        stimulus.setdefault("kind", "none")
-        options = {k: v for k, v in dict(d.get("options") or {}).items() if v is not None}
-        limit = max_duration_mujoco_s if name in MUJOCO_MODELS else max_duration
-        duration = _positive("duration", d.get("duration", 1.0), hi=limit)
-        for k in options:
-            if k not in OPTIONS[name]:
-                raise ParameterError(f"options.{k}", f"not an option of {name}; known: {', '.join(OPTIONS[name])}")
-        if "dt_out" in options:
-            dt = _positive("options.dt_out", options["dt_out"], hi=duration)
-            if duration / dt > max_samples:
-                raise ParameterError("options.dt_out", f"more than {max_samples} output samples")
-        elif name in ("single_mtu", "antagonistic") and duration < ENGINE_DT_OUT:
-            raise ParameterError("duration", f"must be at least the output interval {ENGINE_DT_OUT:g} "
-                                             "(or give a smaller options.dt_out)")
-        if "h_max" in options:
-            _positive("options.h_max", options["h_max"], hi=1.0)
-        if "substeps" in options:
-            _positive("options.substeps", options["substeps"], hi=1000, integer=True)
-        if "scheme" in options and options["scheme"] not in ("rk4", "euler", "imex"):
-            raise ParameterError("options.scheme", "must be rk4, euler or imex")
-        if "replay_fps" in options:
-            _positive("options.replay_fps", options["replay_fps"], hi=120)
-        req = cls(model=name, params=params, stimulus=stimulus, duration=duration, options=options)
-        req._check_params(spec)
-        req.build_stimulus()
+    def parse(cls, d: dict, limits: Limits = Limits(), *, strings: bool = False) -> "RunRequest":
+        """Check a request dict (``strings``: values as the CLI gives them); raises
+        :class:`ParameterError` naming the field."""
+        from pydantic import ValidationError
+        if not isinstance(d, dict):
+            raise ParameterError("request", "must be an object")
+        spec = models.get(d.get("model"))
+        d = {k: v for k, v in d.items() if v is not None}
+        for k in ("params", "options"):
+            d[k] = {n: v for n, v in (d.get(k) or {}).items()}
+        try:
+            m = request_schema(spec.name)
+            body = m.model_validate_strings(d, context={"strings": True}) if strings else m.model_validate(d)
+        except ValidationError as exc:
+            raise error_of(exc) from None
+        got = body.model_dump(exclude_unset=True)
+        stimulus = got.get("stimulus") or dict(spec.default_stimulus)
+        duration = float(got.get("duration", spec.default_duration))
+        req = cls(model=spec.name, params=got.get("params", {}), stimulus=stimulus, duration=duration,
+                  options=got.get("options", {}))
+        req._check_limits(limits)
+        req.build()
         return req
 
-    def _check_params(self, spec: models.ModelSpec) -> None:
-        p = self.params
-        for k, v in p.items():
-            if not isinstance(k, str) or not isinstance(v, (int, float, str, bool)):
-                raise ParameterError(str(k), "must be a single number, word or true/false")
-            if isinstance(v, bool) and not (self.model == "locust_joint" and k in LOCUST_FLAGS):
-                raise ParameterError(k, "must be a number, not true/false")
-        if self.model in ("single_mtu", "antagonistic"):
-            from sim.joints import engine
-            engine.pack_params(self.model, p, 1)
-        elif self.model == "locust_joint":
-            from sim.bodies import locust
-            for k in LOCUST_FLAGS:
-                if k in p and not isinstance(p[k], bool):
-                    raise ParameterError(k, "must be true or false")
-            locust.from_flat(p)  # checks the names and values, builds the joint
-        elif self.model == "beetle":
-            from sim.bodies import beetle
-            beetle.check_values(p)
-        else:
-            from sim.joints.joint import LENGTH_CONVENTIONS
-            for k, v in p.items():  # true/false was refused above
-                if k != "length_convention" and isinstance(v, str):
-                    raise ParameterError(k, "must be a number")
-            if p.get("length_convention", "rest") not in LENGTH_CONVENTIONS:
-                raise ParameterError("length_convention", f"must be one of {LENGTH_CONVENTIONS}")
-            models._split(p, spec.params)
+    def _check_limits(self, limits: Limits) -> None:
+        spec = self.spec
+        limit = limits.max_duration_mujoco_s if spec.kind == "mujoco" else limits.max_duration
+        if self.duration > limit:
+            raise ParameterError("duration", f"must be <= {limit:g}")
+        if "dt_out" in spec.option_infos:
+            dt = self.options.get("dt_out", spec.option_infos["dt_out"].default)
+            if dt > self.duration:
+                raise ParameterError("options.dt_out" if "dt_out" in self.options else "duration",
+                                     f"the output interval {dt:g} must not exceed the duration")
+            if self.duration / dt > limits.max_samples:
+                raise ParameterError("options.dt_out", f"more than {limits.max_samples} output samples")
 
-    def build_stimulus(self):
-        """The stimulus object this request runs (None for the beetle)."""
-        kind = self.stimulus.get("kind", "none")
-        values = {k: v for k, v in self.stimulus.items() if k != "kind"}
-        if self.model == "beetle":
-            if kind != "none" or values:
-                raise ParameterError("stimulus", "the beetle takes no stimulus; its gait is in params")
-            return None
-        if kind == "protocol":
-            if self.model != "locust_joint":
-                raise ParameterError("stimulus.kind", "protocols drive the locust_joint model")
-            from sim.bodies import locust
-            unknown = set(values) - {"name", "drive", "onset"}
-            if unknown:
-                raise ParameterError(f"stimulus.{sorted(unknown)[0]}", "unknown field of a protocol")
-            for k in ("name", "drive"):
-                if k in values and not isinstance(values[k], str):
-                    raise ParameterError(f"stimulus.{k}", "must be a string")
-            onset = _positive("stimulus.onset", values["onset"], lo=-1e-300) if "onset" in values else 0.0
-            return locust.Protocol(protocol=values.get("name", "single_spike"),
-                                   drive=values.get("drive", "activation"), onset=onset)
-        for k, v in values.items():
-            if isinstance(v, bool) or not isinstance(v, (int, float, str)):
-                raise ParameterError(f"stimulus.{k}", "must be a number or a word")
+    def build(self):
+        """(checked parameters, stimulus object, options object) of this request; the model's
+        parameter objects are built once, for the checks only a whole set can make."""
+        spec = self.spec
         try:
-            return models.make_stimulus(kind, values)
-        except TypeError as e:  # a dataclass refusing a value's type
-            raise ParameterError("stimulus", str(e)) from None
+            spec.build(self.params)
+        except ParameterError as e:
+            raise ParameterError(f"params.{e.field}", e.reason) from None
+        kind = self.stimulus.get("kind", "none")
+        stimulus = spec.build_stimulus(kind, {k: v for k, v in self.stimulus.items() if k != "kind"})
+        try:
+            opts = spec.options(**self.options)
+        except ParameterError as e:
+            raise ParameterError(f"options.{e.field}", e.reason) from None
+        return self.params, stimulus, opts
 
     def key(self) -> str:
         """Canonical JSON of the request: equal for equal runs."""
         return json.dumps({"model": self.model, "params": self.params, "stimulus": self.stimulus,
                            "duration": self.duration, "options": self.options}, sort_keys=True)
 
-    def run(self) -> dict:
-        """Run it: the result dict of :func:`sim.models.run`."""
-        return models.run(self.model, self.params, self.build_stimulus(), self.duration, **self.options)
+    def as_dict(self) -> dict:
+        return json.loads(self.key())
+
+    def run(self) -> RunResult:
+        params, stimulus, opts = self.build()
+        return self.spec.run(params, stimulus, self.duration, opts)

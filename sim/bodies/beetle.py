@@ -19,7 +19,8 @@ from sim.joints.antagonistic import mtu_pair_torques
 from sim.bodies.beetle_body import JOINTS, LEGS, PAIRS, S_M, BeetleParams, compile_model
 from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.replay import body_replay
-from sim.params import ParameterError
+from sim.bodies.terrain import TERRAINS, UnevenBoxes
+from sim.params import ParameterError, Validated, check_flat, infos, param, pick, renamed
 
 
 @dataclass
@@ -172,28 +173,30 @@ def _metrics(t, q, tg, path, apath, p: BeetleParams, up=None) -> dict:
             "feti_p2p_deg": float(np.ptp(q[steady, rh, 2])) if steady.any() else float("nan")}
 
 
-# --- flat parameters (CLI and HTTP) ---
+# --- flat parameters (CLI, HTTP, sweeps) ---
 
 MODES = ("free", "fixed")
 DRIVES = ("pd", "sine")
 LIMBS = ("feti", "cfe_feti")
 
 
-def words() -> dict[str, tuple[str, ...]]:
-    """The flat beetle parameters that are words, with their allowed values."""
-    from sim.bodies.terrain import TERRAINS
-    return {"terrain": tuple(TERRAINS), "mode": MODES, "drive": DRIVES, "limb": LIMBS}
+@dataclass(frozen=True, kw_only=True)
+class BeetleSetup(Validated):
+    """How a run is set up beyond the body, gait and controller: ground, body mode, drive and
+    the MTUs' active stiffness-to-damping ratio."""
 
-
-def check_values(values: dict) -> None:
-    """Raise ParameterError (naming the field) unless ``values`` are valid flat beetle
-    parameters: the words of :func:`words` and the numbers of :func:`parameter_infos`."""
-    from sim.params import check_flat
-    allowed = words()
-    for name, choices in allowed.items():
-        if name in values and values[name] not in choices:
-            raise ParameterError(name, f"must be one of {choices}")
-    check_flat({k: v for k, v in values.items() if k not in allowed}, parameter_infos(), "beetle")
+    terrain: str = param("flat", symbol="terrain", choices=tuple(TERRAINS),
+                         doc="flat ground, or the uneven boxes of section 7.2.3 (terrain_* parameters)")
+    mode: str = param("free", symbol="mode", choices=MODES,
+                      doc="free: the body walks; fixed: the body is held (section 7.2.2)")
+    drive: str = param("pd", symbol="drive", choices=DRIVES,
+                       doc="pd: PD control of the gait targets; sine: open-loop anti-phase sines (Fig. 7.3)")
+    limb: str = param("cfe_feti", symbol="limb", choices=LIMBS,
+                      doc="joints the sine drive moves (feti: the CFe is locked, Fig. 7.3)")
+    eta_a: float = param(100.0, symbol="η_a", lo=0.0, hi=1e5,
+                         doc="active stiffness-to-damping ratio of every MTU (sec. 7: 100)")
+    feti_eta_a: float | None = param(None, symbol="η_a,FeTi", lo=0.0, hi=1e5, kind="float", optional=True,
+                                     doc="eta_a of the FeTi MTUs only (Fig. 7.3); null: eta_a")
 
 
 def sine_profile(f_hz: float, joints=(1, 2), amplitude: float = 1.0):
@@ -214,42 +217,45 @@ def sine_profile(f_hz: float, joints=(1, 2), amplitude: float = 1.0):
 
 
 def parameter_infos() -> dict:
-    """Every numeric parameter of a beetle run under its flat name."""
-    from sim.params import infos
-    from sim.bodies.terrain import UnevenBoxes
-    out = {**infos(BeetleParams), **infos(TripodGait), **infos(PDMuscleController)}
-    out.update({f"terrain_{k}": v for k, v in infos(UnevenBoxes).items()})
-    from sim.params import ParamInfo
-    out["eta_a"] = ParamInfo(name="eta_a", symbol="η_a", unit="1", default=100.0, lo=0.0, hi=1e5,
-                             doc="active stiffness-to-damping ratio of every MTU (sec. 7: 100)")
-    out["feti_eta_a"] = ParamInfo(name="feti_eta_a", symbol="η_a,FeTi", unit="1", default=100.0, lo=0.0,
-                                  hi=1e5, doc="eta_a of the FeTi MTUs only (Fig. 7.3)")
-    return out
+    """Every parameter of a beetle run under its flat name: body, gait, controller, setup and
+    the uneven terrain's as ``terrain_<name>``."""
+    return {**infos(BeetleParams), **infos(TripodGait), **infos(PDMuscleController),
+            **renamed(infos(UnevenBoxes), prefix="terrain_"), **infos(BeetleSetup)}
+
+
+@dataclass(frozen=True)
+class FlatSetup:
+    """The objects a flat parameter set makes (:func:`setup_flat`)."""
+
+    body: BeetleParams
+    gait: TripodGait
+    controller: PDMuscleController
+    terrain: UnevenBoxes | None
+    setup: BeetleSetup
+
+
+def setup_flat(values: dict) -> FlatSetup:
+    """Body, gait, controller, terrain and setup from flat names (:func:`parameter_infos`)."""
+    values = check_flat(values, parameter_infos(), "beetle")
+    setup = BeetleSetup(**pick(values, BeetleSetup))
+    sine = setup.drive == "sine"
+    body = BeetleParams(**pick(values, BeetleParams), fixed_body=(setup.mode == "fixed"),
+                        lock_thc=sine and setup.mode == "fixed", lock_cfe=sine and setup.limb == "feti")
+    uneven = setup.terrain == "uneven"
+    terrain = UnevenBoxes(**{k[8:]: v for k, v in values.items() if k.startswith("terrain_")}) if uneven else None
+    gait = (TripodGait.uneven if uneven else TripodGait)(**pick(values, TripodGait))
+    return FlatSetup(body, gait, PDMuscleController(**pick(values, PDMuscleController)), terrain, setup)
 
 
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,
              on_frame: Callable[[float, np.ndarray, np.ndarray], None] | None = None) -> BeetleRun:
-    """A beetle run from flat names; ``terrain`` = flat|uneven and ``mode`` = free|fixed are
-    strings, terrain box options are ``terrain_<name>``; ``on_frame`` as in :func:`simulate`."""
-    from sim.params import pick
-    from sim.bodies.terrain import UnevenBoxes
-    check_values(values)
-    values = dict(values)
-    terrain_kind = values.pop("terrain", "flat")
-    mode = values.pop("mode", "free")
-    drive = values.pop("drive", "pd")
-    limb = values.pop("limb", "cfe_feti")
-    sine = drive == "sine"
-    body = BeetleParams(**pick(values, BeetleParams), fixed_body=(mode == "fixed"), lock_thc=sine and mode == "fixed",
-                        lock_cfe=sine and limb == "feti")
-    terrain = (UnevenBoxes(**{k[8:]: float(v) for k, v in values.items() if k.startswith("terrain_")})
-               if terrain_kind == "uneven" else None)
-    gait = TripodGait.uneven(**pick(values, TripodGait)) if terrain_kind == "uneven" else TripodGait(**pick(values, TripodGait))
-    profile = sine_profile(gait.f_hz, joints=(2,) if limb == "feti" else (1, 2)) if sine else None
-    feti_eta_a = float(values["feti_eta_a"]) if "feti_eta_a" in values else None
-    return simulate(body, gait, PDMuscleController(**pick(values, PDMuscleController)),
-                    duration, terrain=terrain, eta_a=float(values.get("eta_a", 100.0)), replay_fps=replay_fps,
-                    activation_profile=profile, feti_eta_a=feti_eta_a, on_frame=on_frame)
+    """A beetle run from flat names (:func:`parameter_infos`); ``on_frame`` as in :func:`simulate`."""
+    f = setup_flat(values)
+    profile = (sine_profile(f.gait.f_hz, joints=(2,) if f.setup.limb == "feti" else (1, 2))
+               if f.setup.drive == "sine" else None)
+    return simulate(f.body, f.gait, f.controller, duration, terrain=f.terrain, eta_a=f.setup.eta_a,
+                    replay_fps=replay_fps, activation_profile=profile, feti_eta_a=f.setup.feti_eta_a,
+                    on_frame=on_frame)
 
 
 def run_cells(cells: list[dict], duration: float) -> list[dict]:

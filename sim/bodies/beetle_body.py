@@ -104,21 +104,14 @@ class BeetleParams(Validated):
                                  doc="multiplies every Table 7.1 stiffness and damping")
     armature: float = param(0.0, symbol="I_a", unit="g cm^2", lo=0.0,
                             doc="added joint inertia (0: the thesis has none)")
-    noslip_iterations: float = param(3, symbol="n_noslip", unit="1", lo=0, hi=100,
+    noslip_iterations: int = param(3, symbol="n_noslip", unit="1", lo=0, hi=100,
                                      doc="no-slip solver iterations (sec. 4.7: 3)")
-    feti_eta_j: float = param(math.nan, symbol="η_j,FeTi", unit="1", lo=0.0, lo_open=True,
-                              doc="if set, FeTi stiffness = eta_j beta_FeTi / tau (Fig. 7.3); NaN: Table 7.1")
+    feti_eta_j: float | None = param(None, symbol="η_j,FeTi", unit="1", lo=0.0, lo_open=True, kind="float",
+                                     optional=True,
+                                     doc="if set, FeTi stiffness = eta_j beta_FeTi / tau (Fig. 7.3); null: Table 7.1")
     fixed_body: bool = False
     lock_thc: bool = False
     lock_cfe: bool = False
-
-    def __post_init__(self):
-        if not math.isnan(self.feti_eta_j):
-            super().__post_init__()
-            return
-        object.__setattr__(self, "feti_eta_j", 1.0)  # validate with a placeholder, keep NaN
-        super().__post_init__()
-        object.__setattr__(self, "feti_eta_j", math.nan)
 
 
 def _unit(v):
@@ -235,7 +228,7 @@ def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
     for joint in JOINTS:
         b = parent.add_body(name=f"{leg}_{names[joint]}", pos=list(points[joint] - origin))
         k, c = PASSIVE[pair][joint]
-        if joint == "FeTi" and not math.isnan(p.feti_eta_j):
+        if joint == "FeTi" and p.feti_eta_j is not None:
             k = p.feti_eta_j * c  # tau = 1 s
         half = math.radians(RANGE_DEG[pair][joint]) / 2
         locked = (p.lock_thc and joint == "ThC") or (p.lock_cfe and joint == "CFe")

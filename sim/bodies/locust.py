@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -79,19 +80,20 @@ DRIVES = ("pulse", "activation")
 
 
 @dataclass(frozen=True, kw_only=True)
-class Protocol:
+class Protocol(Validated):
     """An Ache-Matheson protocol by name, resolved against the joint's activation parameters
     when the run starts (see :func:`protocol`)."""
 
-    protocol: str = "single_spike"
-    drive: str = "activation"
-    onset: float = 0.0
-
-    def __post_init__(self):
-        protocol(self.protocol, self.drive)  # validates name and drive
+    kind: ClassVar[str] = "protocol"
+    name: str = param("single_spike", symbol="protocol", choices=tuple(PROTOCOLS),
+                      doc="Ache-Matheson protocol (section 5.2.2): 1 spike, or 5 spikes at 7.5 or 20 Hz")
+    drive: str = param("activation", symbol="drive", choices=DRIVES,
+                       doc="pulse: 3 ms square pulses at A_m = 1 (sec. 5.3.1); activation: spikes through "
+                           "eqs. 4.19-4.21 (sec. 5.3.3)")
+    onset: float = param(0.0, symbol="t_on", unit="s", lo=0.0, doc="time of the first spike")
 
     def resolve(self, activation: "ActivationParams") -> "Stimulus":
-        return protocol(self.protocol, self.drive, activation, self.onset)
+        return protocol(self.name, self.drive, activation, self.onset)
 
 
 def protocol(name: str, drive: str = "activation", activation: ActivationParams | None = None,
@@ -129,7 +131,7 @@ class PhysicsJointOptions(Validated):
                               doc="initial angle (sec. 4.6.1: at rest, 90 deg)")
     lmin_ratio: float = param(0.5, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
                               doc="shortest extensor length at full activation over L_0")
-    mtu: bool = True
+    mtu: bool = param(True, symbol="MTU", doc="drive the joint by the extensor MTU (false: passive joint only)")
 
 
 def build_spec(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> mujoco.MjSpec:
@@ -268,23 +270,19 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
 # --- flat parameter names (CLI, sweeps, HTTP) and per-run metrics ---
 
 def parameter_infos() -> dict:
-    """Every numeric parameter of the physics joint under its flat name: the joint
-    (LocustFeTi), the MuJoCo build (PhysicsJointOptions) and the activation model."""
+    """Every parameter of the physics joint under its flat name: the joint (LocustFeTi), the
+    MuJoCo build (PhysicsJointOptions) and the activation model (Table 5.3, adaptive)."""
     from sim.params import infos
-    return {**infos(LocustFeTi), **infos(PhysicsJointOptions), **infos(ActivationParams)}
+    return {**infos(LocustFeTi), **infos(PhysicsJointOptions), **ActivationParams.table_5_3_infos()}
 
 
 def from_flat(values: dict) -> tuple[LocustFeTi, PhysicsJointOptions]:
-    """Build the joint and its options from flat names (see :func:`parameter_infos`);
-    ``adaptive`` (bool) switches the adaptive deactivation, ``mtu`` (bool) the muscle."""
-    import dataclasses as _dc
-
+    """Build the joint and its options from flat names (see :func:`parameter_infos`)."""
     from sim.params import ParameterError, check_flat, pick
-    check_flat(values, parameter_infos(), "locust_joint", skip=("adaptive", "mtu"))
-    act = _dc.replace(ActivationParams.table_5_3(adaptive=bool(values.get("adaptive", True))),
-                      **pick(values, ActivationParams))
+    values = check_flat(values, parameter_infos(), "locust_joint")
+    act = ActivationParams(**{**ActivationParams.table_5_3().as_dict(), **pick(values, ActivationParams)})
     joint = LocustFeTi(**pick(values, LocustFeTi), activation=act)
-    opts = PhysicsJointOptions(**pick(values, PhysicsJointOptions), mtu=bool(values.get("mtu", True)))
+    opts = PhysicsJointOptions(**pick(values, PhysicsJointOptions))
     if opts.theta_min_deg >= opts.theta_max_deg:
         raise ParameterError("theta_min_deg", "must be below theta_max_deg")
     return joint, opts
@@ -320,5 +318,5 @@ def run_cells(cells: list[dict], protocol_name: str, drive: str, duration: float
         m.jnt_stiffness[0] = joint.kappa_pass_cgs
         m.dof_damping[0] = joint.beta_pass_cgs
         run = simulate(joint, protocol(protocol_name, drive, joint.activation), duration, opts, model=m)
-        out.append(run_metrics(run, opts, trace))
+        out.append({**run_metrics(run, opts, trace), "warnings": float(run.warnings)})
     return out

@@ -4,8 +4,21 @@ float32 arrays. Viewers (app.viewer) read nothing else."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import mujoco
 import numpy as np
+
+from sim.params import Validated, param
+
+
+@dataclass(frozen=True, kw_only=True)
+class ReplayOptions(Validated):
+    """What a MuJoCo run records besides its trajectories."""
+
+    replay_fps: float | None = param(None, symbol="fps", unit="1/s", lo=0.0, lo_open=True, hi=120.0,
+                                     kind="float", optional=True,
+                                     doc="record a replay at this frame rate; null: no replay")
 
 
 def static_geometry(m: mujoco.MjModel) -> dict:

@@ -29,11 +29,11 @@ class UnevenBoxes(Validated):
     """``n x n`` boxes of side ``cell`` [cm] with heights uniform in [h_min, h_max] [cm], on a
     plane, starting ``x0`` [cm] from the origin along x (the beetle starts on the grid)."""
 
-    n: float = param(15, symbol="n", unit="1", lo=1, hi=60, doc="boxes per side")
+    n: int = param(15, symbol="n", unit="1", lo=1, hi=60, doc="boxes per side")
     cell: float = param(0.6, symbol="a", unit="cm", lo=0.05, hi=5.0, doc="box side")
     h_min: float = param(0.01, symbol="h_min", unit="cm", lo=0.0, hi=2.0, doc="lowest box")
     h_max: float = param(0.35, symbol="h_max", unit="cm", lo=0.0, hi=2.0, doc="highest box")
-    seed: float = param(0, symbol="seed", unit="1", lo=0, hi=2**31, doc="random heights seed")
+    seed: int = param(0, symbol="seed", unit="1", lo=0, hi=2**31 - 1, doc="random heights seed")
     x0: float = param(-2.0, symbol="x_0", unit="cm", doc="x of the grid's rear edge")
 
     def heights(self) -> np.ndarray:

@@ -43,7 +43,7 @@ class ActivationParams(Validated):
                          doc="time scale of the alpha-kernel spike response (Table 5.3)")
     A_max: float = param(1.0, symbol="A_m,max", unit="1", lo=0.0, lo_open=True,
                          doc="saturation level of the activation")
-    adaptive: bool = False
+    adaptive: bool = param(False, symbol="adaptive", doc="adaptive deactivation gain (eq. 4.21) on or off")
     g_a_max: float = param(0.72, symbol="g_a,max", unit="1", lo=0.0,
                            doc="adaptive part of the deactivation gain (eq. 4.21)")
     S_ga: float = param(30.0, symbol="S_ga", unit="1", lo=0.0,
@@ -61,6 +61,13 @@ class ActivationParams(Validated):
     def table_5_3(cls, *, adaptive: bool = True) -> "ActivationParams":
         """Table 5.3 (neuromechanical locust joint), with the adaptive gain of section 5.3.3."""
         return cls(C_a=210.0, g_a=1.0, g_u=9.8, tau_s=7.1, adaptive=adaptive)
+
+    @classmethod
+    def table_5_3_infos(cls) -> dict:
+        """The parameters under their own names with Table 5.3's values as defaults: the
+        activation of every spiking run (the locust joint, the spikes stimulus)."""
+        from sim.params import infos, renamed
+        return renamed(infos(cls), defaults=cls.table_5_3().as_dict())
 
     def gain(self, A):
         """g_a(A_m) of eq. 4.21 (numpy-vectorised)."""

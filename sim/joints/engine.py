@@ -34,7 +34,7 @@ from numba import njit, prange
 
 from sim.joints import antagonistic, single_mtu
 from sim.joints.mtu import FAST_MATH as _FAST, length_offsets
-from sim.params import ParameterError, check_batch
+from sim.params import ParameterError, Validated, check_batch, param
 from sim.joints.stimuli import (KIND_NONE, KIND_PULSES, KIND_SAMPLED, KIND_SINE, S_AMP, S_COUNT, S_FREQ,
                          S_ONSET, S_PHASE, S_SHAPE, S_TARGET, S_WIDTH, Stimulus, kernel_inputs)
 
@@ -58,6 +58,17 @@ SCHEMES = {"rk4": 0, "euler": 1, "imex": 2}
 N_P = 19
 
 H_MAX_DEFAULT = 2e-3
+
+
+@dataclass(frozen=True, kw_only=True)
+class EngineOptions(Validated):
+    """How a nondimensional run is integrated and sampled (times in tau)."""
+
+    dt_out: float = param(1e-3, symbol="Δt_out", unit="τ", lo=0.0, lo_open=True, doc="output interval")
+    scheme: str = param("rk4", symbol="scheme", choices=tuple(SCHEMES),
+                        doc="rk4 (adaptive per cell), euler (the thesis's), imex (stiff single-MTU fits)")
+    h_max: float | None = param(None, symbol="h_max", unit="τ", lo=0.0, lo_open=True, hi=1.0, kind="float",
+                                optional=True, doc="largest internal step; null: 2e-3 for rk4, 1e-4 otherwise")
 SAFETY_DEFAULT = 1.0
 
 
@@ -365,3 +376,31 @@ def net_torque(model: str, params: dict, theta, omega, a_fl, a_ext) -> np.ndarra
     code = MODEL_SINGLE if model == "single_mtu" else MODEL_ANTAGONISTIC
     f = lambda x: np.ascontiguousarray(x, dtype=float)  # noqa: E731
     return _torque_series(code, P[0], f(theta), f(omega), f(a_fl), f(a_ext))
+
+
+def passive_equilibrium(model: str, full: dict) -> np.ndarray:
+    """Angle [rad] where the passive torque (no activation, no velocity) vanishes, per cell.
+
+    The root between theta_rest and the gravity-free angle theta_g, where the passive
+    elements and gravity pull in opposite directions, found by scipy's bracketing root
+    finder; theta_rest when gravity is off or vanishes at rest, and theta_g where the passive
+    elements cannot hold the joint (no sign change, e.g. eta_j = 0). ``full`` are the
+    per-cell arrays of :func:`pack_params`."""
+    from scipy.optimize.elementwise import find_root
+    P, _ = pack_params(model, full, len(full["gamma"]))
+    model_id = MODELS[model][0]
+    rest = P[:, P_TH_REST]
+    g0 = P[:, P_GRAV0]
+    lo = np.where(g0 < rest, g0 + 1e-9, rest)
+    hi = np.where(g0 < rest, rest, g0 - 1e-9)
+
+    def torque(theta, *columns):  # find_root hands over only the cells still searching
+        return static_torque(model_id, np.ascontiguousarray(np.stack(columns, axis=-1)), theta)
+
+    holds = np.sign(torque(lo, *P.T)) != np.sign(torque(hi, *P.T))
+    eq = g0.copy()
+    if holds.any():
+        root = find_root(torque, (lo[holds], hi[holds]), args=tuple(P[holds].T),
+                         tolerances={"xatol": 1e-12, "xrtol": 1e-12})
+        eq[holds] = root.x
+    return np.where((full["gamma"] > 0) & (g0 != rest), eq, rest)

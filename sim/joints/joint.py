@@ -37,12 +37,12 @@ class JointCommon(Validated):
                                      "geometry L = 1 ± cos θ folds over at 0 deg)")
     valid_max_deg: float = param(180.0, symbol="θ_valid,max", unit="deg", allow_inf=True,
                                  doc="above this angle a run is flagged unbounded")
-    length_convention: str = "rest"
+    length_convention: str = param("rest", symbol="L(θ)", choices=LENGTH_CONVENTIONS,
+                                   doc="MTU length convention: rest (lengths measured from theta_rest) or "
+                                       "printed (eqs. 4.4-4.15 as printed); docs/model.md")
 
     def __post_init__(self):
         super().__post_init__()
-        if self.length_convention not in LENGTH_CONVENTIONS:
-            raise ParameterError("length_convention", f"must be one of {LENGTH_CONVENTIONS}")
         if self.theta_min_deg >= self.theta_max_deg:
             raise ParameterError("theta_min_deg", "must be below theta_max_deg")
 
@@ -54,11 +54,11 @@ class DistalLink(Validated):
 
     m: float = param(0.0149, symbol="m", unit="g", lo=0.0, doc="distal link mass (locust tibia 14.9 mg)")
     l: float = param(2.28, symbol="l", unit="cm", lo=0.0, lo_open=True, doc="distal link length")
-    J: float = param(math.nan, symbol="J", unit="g cm^2", lo=0.0, lo_open=True,
-                     doc="moment of inertia about the joint; NaN means m l^2 / 3 (uniform rod)")
+    J: float | None = param(None, symbol="J", unit="g cm^2", lo=0.0, lo_open=True, kind="float", optional=True,
+                            doc="moment of inertia about the joint; null means m l^2 / 3 (uniform rod)")
     g: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
 
     def __post_init__(self):
-        if math.isnan(self.J):
+        if self.J is None:
             object.__setattr__(self, "J", self.m * self.l ** 2 / 3.0)
         super().__post_init__()

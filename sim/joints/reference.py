@@ -13,10 +13,20 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from dataclasses import dataclass
 
 from sim.joints import antagonistic, single_mtu
 from sim.joints.joint import JointCommon
 from sim.joints.stimuli import Stimulus, activation_of
+from sim.params import Validated, param
+
+
+@dataclass(frozen=True, kw_only=True)
+class ReferenceOptions(Validated):
+    """How a dimensional run is integrated and sampled (times in s)."""
+
+    dt_out: float = param(1e-3, symbol="Δt_out", unit="s", lo=0.0, lo_open=True, doc="output interval")
+    substeps: int = param(20, symbol="n_sub", lo=1, hi=1000, doc="RK4 steps per output interval")
 
 
 def simulate_dimensional(q, joint: JointCommon, stimulus: Stimulus, duration_s: float,

@@ -41,52 +41,43 @@ N_SLOTS = 8
 class NoStimulus(Validated):
     """No activation: the joint moves only under its passive elements and gravity."""
 
-    name: ClassVar[str] = "none"
+    kind: ClassVar[str] = "none"
 
 
 @dataclass(frozen=True, kw_only=True)
 class Pulses(Validated):
     """``count`` square pulses of height ``amplitude`` and length ``width`` at ``rate``."""
 
-    name: ClassVar[str] = "pulse"
+    kind: ClassVar[str] = "pulse"
     amplitude: float = param(1.0, symbol="A", unit="1", lo=0.0, doc="pulse height (activation)")
     width: float = param(0.003, symbol="w", unit="τ", lo=0.0, lo_open=True,
                          doc="pulse length (3 ms for the single-spike protocol, tau = 1 s)")
-    count: float = param(1.0, symbol="N", unit="1", lo=0.0, hi=1e6, doc="number of pulses")
+    count: int = param(1, symbol="N", unit="1", lo=0, hi=10**6, doc="number of pulses")
     rate: float = param(20.0, symbol="F", unit="1/τ", lo=0.0, lo_open=True,
                         doc="pulse rate (Hz when tau = 1 s)")
     onset: float = param(0.0, symbol="t_on", unit="τ", lo=0.0, doc="time of the first pulse")
-    target: str = "ext"
-
-    def __post_init__(self):
-        super().__post_init__()
-        if self.target not in TARGETS:
-            raise ParameterError("target", f"must be one of {TARGETS}")
+    target: str = param("ext", symbol="target", choices=TARGETS, doc="the muscle pulsed: extensor or flexor")
 
 
 @dataclass(frozen=True, kw_only=True)
 class Sine(Validated):
     """Anti-phase sinusoidal activation of flexor and extensor (section 6.2.2)."""
 
-    name: ClassVar[str] = "sine"
+    kind: ClassVar[str] = "sine"
     amplitude: float = param(1.0, symbol="A", unit="1", lo=0.0, doc="activation amplitude")
     f_hat: float = param(1.0, symbol="f̂", unit="1/τ", lo=0.0, lo_open=True,
                          doc="dimensionless activation frequency")
     phase: float = param(0.0, symbol="φ", unit="rad", doc="phase of the extensor sinusoid")
     onset: float = param(0.0, symbol="t_on", unit="τ", lo=0.0, doc="start of the activation")
-    shape: str = "offset"
-
-    def __post_init__(self):
-        super().__post_init__()
-        if self.shape not in SHAPES:
-            raise ParameterError("shape", f"must be one of {SHAPES}")
+    shape: str = param("offset", symbol="shape", choices=SHAPES,
+                       doc="offset: A (1 ± sin) / 2; rectified: A max(±sin, 0) (section 6.2.2)")
 
 
 @dataclass(frozen=True, kw_only=True)
 class Sampled:
     """An activation signal given by samples: times ``t`` and activations per muscle."""
 
-    name: ClassVar[str] = "sampled"
+    kind: ClassVar[str] = "sampled"
     t: np.ndarray
     a_ext: np.ndarray
     a_fl: np.ndarray | None = None
@@ -108,8 +99,8 @@ class Sampled:
 class Spikes(Validated):
     """Motor-neuron spikes driving the extensor through the activation model (sec. 4.8)."""
 
-    name: ClassVar[str] = "spikes"
-    count: float = param(1.0, symbol="N", unit="1", lo=0.0, hi=1e4, doc="number of spikes")
+    kind: ClassVar[str] = "spikes"
+    count: int = param(1, symbol="N", unit="1", lo=0, hi=10**4, doc="number of spikes")
     rate: float = param(20.0, symbol="F", unit="Hz", lo=0.0, lo_open=True, doc="spike rate")
     onset: float = param(0.0, symbol="t_on", unit="s", lo=0.0, doc="time of the first spike")
     tau: float = param(1.0, symbol="τ", unit="s", lo=0.0, lo_open=True,
@@ -124,7 +115,30 @@ class Spikes(Validated):
 
 
 Stimulus = Union[NoStimulus, Pulses, Sine, Sampled, Spikes]
-STIMULI = {cls.name: cls for cls in (NoStimulus, Pulses, Sine, Spikes)}
+STIMULI = {cls.kind: cls for cls in (NoStimulus, Pulses, Sine, Spikes)}
+
+
+def stimulus_infos(kind: str) -> dict:
+    """The parameters of a stimulus kind under their request names; the spikes' activation
+    model (Table 5.3, adaptive) is part of the spikes stimulus."""
+    from sim.params import infos
+    out = infos(STIMULI[kind])
+    if kind == "spikes":
+        out.update(ActivationParams.table_5_3_infos())
+    return out
+
+
+def build(kind: str, values: dict) -> Stimulus:
+    """A stimulus from its kind and checked request values (see :func:`stimulus_infos`)."""
+    if kind not in STIMULI:
+        raise ParameterError("stimulus.kind", f"unknown stimulus {kind!r}; known: {', '.join(STIMULI)}")
+    cls = STIMULI[kind]
+    if kind == "spikes":
+        from sim.params import pick
+        act = {k: v for k, v in values.items() if k not in pick(values, cls)}
+        own = pick(values, cls)
+        return cls(**own, activation=ActivationParams(**{**ActivationParams.table_5_3().as_dict(), **act}))
+    return cls(**values)
 
 
 def kernel_inputs(stim: Stimulus, n_cells: int, duration: float):

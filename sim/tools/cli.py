@@ -1,138 +1,72 @@
 """Command line: ``python -m sim {presets,simulate,sweep,fit,reproduce}``.
 
-Errors in names or values exit with status 2 and one line naming the parameter.
+``simulate`` builds the same request the HTTP service takes and checks it with the same
+schema (:mod:`sim.requests`): ``--set NAME=VALUE`` strings are parsed by each parameter's
+declaration (numbers, integers, true/false, words), unset values take the registry's
+defaults, and the output is the service's result (:meth:`sim.results.RunResult.to_json`).
+Errors in names or values exit with status 2 and one line naming the field.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from sim import models
-
 from sim.analysis import presets, sweeps
-from sim.joints.activation import ActivationParams
-from sim.joints.engine import FLAG_NAMES
-from sim.params import ParameterError, infos
-
-ENUMS = {"length_convention", "target", "shape", "drive", "terrain", "mode"}
-BOOLS = {"adaptive", "mtu"}
+from sim.bodies.locust import PROTOCOLS
+from sim.joints.stimuli import STIMULI
+from sim.params import ParameterError, schema, validate
+from sim.requests import RunRequest
 
 
-def _parse_sets(pairs: list[str]) -> dict:
+def _pairs(pairs: list[str]) -> dict[str, str]:
     out = {}
     for pair in pairs:
         name, sep, value = pair.partition("=")
         if not sep or not name:
             raise ParameterError(pair, "expected NAME=VALUE")
-        if name in ENUMS:
-            out[name] = value
-        elif name in BOOLS:
-            if value.lower() not in ("true", "false", "1", "0"):
-                raise ParameterError(name, "must be true or false")
-            out[name] = value.lower() in ("true", "1")
-        else:
-            try:
-                out[name] = float(value)
-            except ValueError:
-                raise ParameterError(name, f"must be a number, got {value!r}") from None
+        out[name] = value
     return out
 
 
-def _build_stimulus(kind: str, values: dict):
-    from sim.bodies import locust
-    if kind in locust.PROTOCOLS:
-        drive = values.get("drive", "activation")
-        return locust.Protocol(protocol=kind, drive=drive), {"drive"}
-    stim_names = set(models.stimulus_params(kind)) | {"target", "shape"}
-    act_names = set(infos(ActivationParams)) | {"adaptive"}
-    stim = {k: v for k, v in values.items() if k in stim_names}
-    if kind == "spikes":
-        act = {k: v for k, v in values.items() if k in act_names}
-        stim["activation"] = ActivationParams(**{"adaptive": True, **ActivationParams.table_5_3().as_dict(),
-                                                 **act})
-    return models.make_stimulus(kind, stim), set(stim) | (act_names if kind == "spikes" else set())
-
-
-def _jsonable(v):
-    if isinstance(v, np.ndarray):
-        return [None if not math.isfinite(x) else x for x in v.tolist()]
-    if isinstance(v, float) and not math.isfinite(v):
-        return None if math.isnan(v) else ("inf" if v > 0 else "-inf")
-    if isinstance(v, (np.floating, np.integer)):
-        return _jsonable(v.item())
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    return v
+def simulate_request(model: str, stimulus: str | None, sets: list[str], duration: str | None,
+                     replay: bool = False) -> RunRequest:
+    """The checked request of ``python -m sim simulate``: ``--set`` names go to the options
+    (e.g. dt_out, scheme, replay_fps), the stimulus (its parameters) or the model's parameters.
+    What is not given is left out, so the registry's defaults apply as over HTTP."""
+    spec = models.get(model)
+    values = _pairs(sets)
+    if stimulus is None:
+        stim = dict(spec.default_stimulus)
+    else:
+        stim = {"kind": "protocol", "name": stimulus} if stimulus in PROTOCOLS else {"kind": stimulus}
+    stim_names = set(spec.stimulus_infos(stim["kind"])) if stim["kind"] in spec.stimuli else set()
+    options = {k: v for k, v in values.items() if k in spec.option_infos}
+    given = {k: v for k, v in values.items() if k in stim_names and k not in options}
+    params = {k: v for k, v in values.items() if k not in given and k not in options}
+    if replay:
+        if not spec.has_replay:
+            raise ParameterError("replay", "replays are recorded for "
+                                 + ", ".join(m.name for m in models.MODELS.values() if m.has_replay))
+        options.setdefault("replay_fps", "30")
+    leave_out = stimulus is None and not given
+    return RunRequest.parse({"model": model, "params": params, "stimulus": None if leave_out else {**stim, **given},
+                             "duration": duration, "options": options}, strings=True)
 
 
 def cmd_simulate(a) -> int:
-    values = _parse_sets(a.set or [])
-    stim, used = _build_stimulus(a.stimulus, values)
-    params = {k: v for k, v in values.items() if k not in used}
-    spec = models.get(a.model)
-    for name in params:
-        if name not in spec.params and name not in ("length_convention", "terrain", "mode", "adaptive", "mtu"):
-            raise ParameterError(name, f"unknown parameter of model {a.model} or stimulus {a.stimulus}")
-    options = {"dt_out": a.dt_out}
-    if a.scheme and spec.time_unit == "tau":
-        options["scheme"] = a.scheme
+    req = simulate_request(a.model, a.stimulus, a.set or [], a.duration, replay=bool(a.replay))
+    res = req.run()
     if a.replay:
-        if a.model not in ("locust_joint", "beetle"):
-            raise ParameterError("replay", "replays are recorded for locust_joint and beetle")
-        options["replay_fps"] = a.fps
-    r = models.run(a.model, params, stim, a.duration, **options)
-    if a.model == "beetle":
-        return _print_beetle(a, r)
-    if a.replay:
-        from sim.bodies import locust
-        __import__("sim.bodies.replay").bodies.replay.save_replay(r["replay"], a.replay)
-    theta_deg = np.degrees(r["theta"])
-    omega_deg = np.degrees(r["omega"])
+        from sim.bodies.replay import save_replay
+        save_replay(res.replay, a.replay)
     if a.format == "csv":
-        print(f"# model={a.model} stimulus={a.stimulus} time_unit={r['time_unit']} flag={FLAG_NAMES[r['flags']].split(':')[0]}")
-        print("t,theta_deg,omega_deg,a_fl,a_ext")
-        for row in zip(r["t"], theta_deg, omega_deg, r["a_fl"], r["a_ext"]):
-            print(",".join(f"{x:.9g}" for x in row))
+        sys.stdout.write(res.to_csv())
         return 0
-    stim_dict = {k: v for k, v in stim.__dict__.items() if k != "activation"}
-    if "mujoco_warnings" in r:
-        extra = {"mujoco_warnings": r["mujoco_warnings"], "torque_dyn_cm": r["torque"]}
-    else:
-        extra = {}
-    if a.stimulus == "spikes":
-        stim_dict["activation"] = stim.activation.as_dict()
-    out = {"model": a.model, "stimulus": {"kind": a.stimulus, **stim_dict}, "duration": a.duration,
-           "time_unit": r["time_unit"], "flag": r["flags"], "flag_name": FLAG_NAMES[r["flags"]].split(":")[0],
-           "params": r["params"], "t": r["t"], "theta_deg": theta_deg, "omega_deg": omega_deg,
-           "a_fl": r["a_fl"], "a_ext": r["a_ext"], **extra}
-    json.dump(_jsonable(out), sys.stdout)
-    sys.stdout.write("\n")
-    return 0
-
-
-def _print_beetle(a, r) -> int:
-    from sim.bodies import locust
-    if a.replay:
-        __import__("sim.bodies.replay").bodies.replay.save_replay(r["replay"], a.replay)
-    if a.format == "csv":
-        legs = list(r["stance"])
-        print("t," + ",".join(f"stance_{leg}" for leg in legs) + ",x_cm,y_cm,z_cm")
-        for i, t in enumerate(r["t"]):
-            print(f"{t:.6g}," + ",".join(str(int(r['stance'][leg][i])) for leg in legs) + ","
-                  + ",".join(f"{x:.6g}" for x in r["path"][i]))
-        return 0
-    out = {"model": "beetle", "duration": a.duration, "time_unit": "s", "params": r["params"],
-           "metrics": r["metrics"], "mujoco_warnings": r["mujoco_warnings"], "t": r["t"],
-           "stance": {k: v.astype(bool).tolist() for k, v in r["stance"].items()},
-           "path_cm": r["path"].tolist(), "joint_deg": r["joint_deg"].tolist(),
-           "target_deg": r["target_deg"].tolist()}
-    json.dump(_jsonable(out), sys.stdout)
+    json.dump({**res.to_json(), "request": req.as_dict()}, sys.stdout)
     sys.stdout.write("\n")
     return 0
 
@@ -147,6 +81,7 @@ def _progress(done: int, total: int) -> None:
 
 
 def cmd_sweep(a) -> int:
+    import dataclasses
     if a.spec in presets.PRESETS:
         spec = presets.get(a.spec)
     else:
@@ -155,7 +90,6 @@ def cmd_sweep(a) -> int:
             raise ParameterError("spec", f"neither a preset nor a file: {a.spec!r} "
                                          f"(presets: python -m sim presets)")
         spec = sweeps.SweepSpec.from_dict(json.loads(path.read_text()))
-    import dataclasses
     if a.count:
         spec = spec.with_count(a.count)
     if a.trace:
@@ -175,14 +109,16 @@ def cmd_sweep(a) -> int:
 
 def cmd_fit(a) -> int:
     from sim.analysis import calibration
+    from sim.results import jsonable
+    spec = models.get("single_mtu")
     tr = calibration.load_trace_csv(Path(a.trace).read_bytes())
-    stim = models.make_stimulus("pulse", {"width": a.width, "count": a.count, "rate": a.rate})
-    fixed = _parse_sets(a.set or [])
+    stim = spec.build_stimulus("pulse", {"width": a.width, "count": a.count, "rate": a.rate})
+    fixed = validate(schema("SingleMtuParams", spec.params), _pairs(a.set or []), "fixed", strings=True)
     fit = calibration.fit_single_mtu(tr, stim, fixed=fixed, seed=a.seed, ensemble=a.ensemble,
                                      maxiter=a.maxiter)
-    json.dump(_jsonable({"params": fit.params, "sse_deg2": fit.sse, "rmse_deg": fit.rmse,
-                         "evaluations": fit.nfev,
-                         "members": [{"seed": s, "params": p, "sse_deg2": e} for s, p, e in fit.members]}),
+    json.dump(jsonable({"params": fit.params, "sse_deg2": fit.sse, "rmse_deg": fit.rmse,
+                        "evaluations": fit.nfev,
+                        "members": [{"seed": s, "params": p, "sse_deg2": e} for s, p, e in fit.members]}),
               sys.stdout)
     sys.stdout.write("\n")
     return 0
@@ -204,41 +140,45 @@ def cmd_reproduce(a) -> int:
     return 0
 
 
+def _describe(p) -> str:
+    kind = "|".join(p.choices) if p.kind == "choice" else p.kind
+    public = p.public()
+    default = "null" if public["default"] is None and p.optional else public["default"]
+    if isinstance(default, float):
+        default = f"{default:g}"
+    return f"{p.name:20s} {p.symbol:10s} [{p.unit}] {kind}, default {default}  {p.doc}"
+
+
 def _param_help() -> str:
-    lines = ["parameters (--set NAME=VALUE), by model:"]
-    for name, spec in models.MODELS.items():
-        lines.append(f"  {name} ({spec.description}; time in {spec.time_unit}):")
-        for p in spec.params.values():
-            lines.append(f"    {p.name:18s} {p.symbol:8s} [{p.unit}] default {p.default:g}  {p.doc}")
-        lines.append("    length_convention  rest|printed (default rest)")
-    lines.append("stimulus parameters:")
-    for kind in models.STIMULI:
-        ps = models.stimulus_params(kind)
-        extra = {"pulse": " target=ext|fl", "sine": " shape=offset|rectified",
-                 "spikes": " plus activation: " + ", ".join(infos(ActivationParams)) + ", adaptive"}.get(kind, "")
-        desc = ", ".join(f"{p.name} [{p.unit}] ={p.default:g}" for p in ps.values())
-        lines.append(f"  {kind}: {desc or '(none)'}{extra}")
+    lines = ["parameters and options (--set NAME=VALUE), by model:"]
+    for spec in models.MODELS.values():
+        lines.append(f"  {spec.name} ({spec.description}; time in {spec.time_unit}, "
+                     f"default duration {spec.default_duration:g}; stimuli {', '.join(spec.stimuli)}):")
+        lines += [f"    {_describe(p)}" for p in (*spec.params.values(), *spec.option_infos.values())]
+    lines.append("stimulus parameters (--stimulus KIND):")
+    spec = models.get("locust_joint")  # takes every kind
+    for kind in spec.stimuli:
+        lines.append(f"  {kind}:" + ("" if spec.stimulus_infos(kind) else " (none)"))
+        lines += [f"    {_describe(p)}" for p in spec.stimulus_infos(kind).values()]
     return "\n".join(lines)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m sim", description="Insect joint models of the thesis.",
-                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=_param_help())
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     sub.add_parser("presets", help="list sweep presets")
     s = sub.add_parser("simulate", help="print one trajectory", epilog=_param_help(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     s.add_argument("model", choices=list(models.MODELS))
-    from sim.bodies import locust
-    s.add_argument("--stimulus", default="none", choices=list(models.STIMULI) + list(locust.PROTOCOLS),
-                   help="for locust_joint also the protocols; --set drive=pulse|activation")
+    s.add_argument("--stimulus", default=None, choices=["protocol", *STIMULI, *PROTOCOLS],
+                   help="stimulus kind (unset: the model's default); for locust_joint also a protocol "
+                        "name, with --set drive=pulse|activation")
     s.add_argument("--set", action="append", metavar="NAME=VALUE")
-    s.add_argument("--duration", type=float, default=1.0, help="in tau (nondimensional) or s (dimensional)")
-    s.add_argument("--dt-out", type=float, default=1e-3, help="output interval")
-    s.add_argument("--scheme", choices=["rk4", "euler"], default=None)
+    s.add_argument("--duration", default=None, help="in tau (nondimensional) or s; unset: the model's default")
     s.add_argument("--format", choices=["json", "csv"], default="json")
-    s.add_argument("--replay", metavar="FILE", help="locust_joint: write a replay (.npz) here")
-    s.add_argument("--fps", type=float, default=30.0, help="replay frame rate")
+    s.add_argument("--replay", metavar="FILE", help="MuJoCo models: write a replay (.npz) here "
+                                                    "(--set replay_fps=N, default 30)")
     w = sub.add_parser("sweep", help="compute a regime map")
     w.add_argument("spec", help="preset name or JSON spec file")
     w.add_argument("--out", help="write .npz or .json here instead of JSON on stdout")
@@ -248,7 +188,7 @@ def main(argv=None) -> int:
     f = sub.add_parser("fit", help="fit the single-MTU groups to a trace (differential evolution, sec. 5.3.1)")
     f.add_argument("trace", metavar="CSV", help="time [s], angle [deg]")
     f.add_argument("--width", type=float, default=0.003, help="square pulse length [s] (3 ms)")
-    f.add_argument("--count", type=float, default=1, help="number of pulses")
+    f.add_argument("--count", type=int, default=1, help="number of pulses")
     f.add_argument("--rate", type=float, default=20.0, help="pulse rate [Hz]")
     f.add_argument("--seed", type=int, default=0)
     f.add_argument("--ensemble", type=int, default=1, help="independent runs; the best is kept")
@@ -263,7 +203,4 @@ def main(argv=None) -> int:
                 "reproduce": cmd_reproduce, "fit": cmd_fit}[a.cmd](a)
     except ParameterError as e:
         sys.stderr.write(f"error: {e}\n")
-        return 2
-    except (ValueError, TypeError) as e:
-        sys.stderr.write(f"error: {str(e).splitlines()[0]}\n")
         return 2

@@ -42,7 +42,7 @@ def single_mtu_protocols(eta_p: float, gravity_zero_deg: float = 0.0) -> dict:
     printed) there is no rest angle and the result says so (``theta_eq_deg`` None)."""
     p = SingleMTUParams.table_5_1(eta_p=eta_p, gravity_zero_deg=gravity_zero_deg)
     full = engine.pack_params("single_mtu", p.as_dict(), 1)[1]
-    theta_eq = float(sweeps.passive_equilibrium("single_mtu", full)[0])
+    theta_eq = float(engine.passive_equilibrium("single_mtu", full)[0])
     g0, rest = math.radians(gravity_zero_deg), math.radians(p.theta_rest_deg)
     if g0 != rest and abs(theta_eq - g0) < 1e-6:
         return {"theta_eq_deg": None}

@@ -1,33 +1,19 @@
-"""The models and stimuli the service runs, with every parameter's unit, default and range."""
-
-import math
+"""The models and stimuli the service runs: each model's registry entry (kind, parameters and
+options with type, unit, default and range, stimuli, metrics, replays, default duration)."""
 
 from fastapi import APIRouter
 
 from app.schemas import ModelsOut
 from sim import models
-from sim.bodies import locust
-from sim.requests import OPTIONS
-from sim.joints.stimuli import STIMULI
-from sim.analysis.sweeps import sweep_metrics
+from sim.bodies.locust import PROTOCOLS
 
 router = APIRouter(tags=["models"])
 
 
-def _num(x):
-    return float(x) if isinstance(x, (int, float)) and math.isfinite(x) else None
-
-
-def param_list(infos) -> list[dict]:
-    return [{"name": i.name, "symbol": i.symbol, "unit": i.unit, "default": _num(i.default), "min": _num(i.lo),
-             "max": _num(i.hi), "description": i.doc} for i in infos.values()]
-
-
 @router.get("/models", response_model=ModelsOut)
 def list_models() -> dict:
-    return {"models": [{"name": m.name, "description": m.description, "time_unit": m.time_unit,
-                        "params": param_list(m.params), "options": list(OPTIONS[m.name]),
-                        "metrics": list(sweep_metrics(m.name))}
-                       for m in models.MODELS.values()],
-            "stimuli": [{"kind": k, "params": param_list(models.stimulus_params(k))} for k in STIMULI],
-            "protocols": list(locust.PROTOCOLS)}
+    every = {k: spec for spec in models.MODELS.values() for k in spec.stimuli}
+    return {"models": [m.public() for m in models.MODELS.values()],
+            "stimuli": [{"kind": k, "params": [i.public() for i in spec.stimulus_infos(k).values()]}
+                        for k, spec in every.items()],
+            "protocols": list(PROTOCOLS)}

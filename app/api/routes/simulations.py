@@ -1,15 +1,17 @@
 """Simulations: one run of one model, as a job."""
 
-from fastapi import APIRouter, Query, Request
+from typing import Annotated
+
+from fastapi import APIRouter, Body, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND, MessageOut
 from app.api.jobs_view import job_or_404, manager, request_of, submitted, summary, view
-from app.results import simulation_csv
-from app.schemas import JobList, JobOut, SimulationOut, SimulationRequest
-from sim.requests import RunRequest
+from app.schemas import SIMULATION_EXAMPLES, JobList, JobOut, SimulationOut, SimulationRequest
+from sim.requests import Limits, RunRequest
+from sim.results import csv_of
 
 router = APIRouter(prefix="/simulations", tags=["simulations"])
 
@@ -17,10 +19,11 @@ router = APIRouter(prefix="/simulations", tags=["simulations"])
 @router.post("", status_code=202, response_model=JobOut,
              responses={200: {"model": JobOut, "description": "answered from an identical earlier run"},
                         **INVALID, **BUSY})
-def create_simulation(body: SimulationRequest, request: Request):
+def create_simulation(body: Annotated[SimulationRequest, Body(openapi_examples=SIMULATION_EXAMPLES)],
+                      request: Request):
     s = request.app.state.settings
-    req = RunRequest.parse(body.model_dump(), max_duration=s.max_duration,
-                           max_duration_mujoco_s=s.max_duration_mujoco_s)
+    req = RunRequest.parse(body.model_dump(exclude_unset=True),
+                           Limits(max_duration=s.max_duration, max_duration_mujoco_s=s.max_duration_mujoco_s))
     job, cached = manager(request).submit_simulation(req)
     return submitted(job, cached)
 
@@ -55,7 +58,7 @@ def _get_simulation(job_id: str, request: Request, format: str):
     if format == "csv":
         if result is None:
             return JSONResponse({"detail": f"simulation {job_id} is {job['status']}; no CSV yet"}, status_code=409)
-        return PlainTextResponse(simulation_csv(result), media_type="text/csv")
+        return PlainTextResponse(csv_of(result), media_type="text/csv")
     return {**view(job), "request": request_of(job), "result": result}
 
 
@@ -65,7 +68,7 @@ def get_replay(job_id: str, request: Request):
     job_or_404(request, job_id, "simulation")
     data = manager(request).replay_bytes(job_id)
     if data is None:
-        return JSONResponse({"detail": "this run has no replay (locust_joint and beetle runs with "
+        return JSONResponse({"detail": "this run has no replay (runs of models with replays, with "
                                        "options.replay_fps record one)"}, status_code=404)
     return Response(data, media_type="application/octet-stream",
                     headers={"Content-Disposition": f'attachment; filename="replay-{job_id}.npz"'})

@@ -16,7 +16,7 @@ from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest
 from app.store import TERMINAL
 from sim.analysis import presets
 from sim.params import ParameterError
-from sim.analysis.sweeps import ENGINE_MODELS, SweepSpec
+from sim.analysis.sweeps import SweepSpec
 
 router = APIRouter(prefix="/sweeps", tags=["sweeps"])
 #: Output samples of one engine cell (the default dt_out at the longest default duration: 100 / 2e-3).
@@ -38,14 +38,15 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
         except TypeError as e:  # a spec field of the wrong type or missing
             raise ParameterError("spec", str(e)) from None
     s = request.app.state.settings
-    limit = s.max_duration_mujoco_s if spec.model in ("locust_joint", "beetle") else s.max_duration
+    mujoco = spec.model_spec.kind == "mujoco"
+    limit = s.max_duration_mujoco_s if mujoco else s.max_duration
     if not 0 < spec.duration <= limit:
         raise ParameterError("spec.duration", f"must be in (0, {limit:g}]")
-    if spec.model in ("locust_joint", "beetle") and spec.n_cells * spec.duration > s.max_mujoco_sweep_s:
+    if mujoco and spec.n_cells * spec.duration > s.max_mujoco_sweep_s:
         # MuJoCo cells cost real time (the beetle about 0.15-0.25 s per simulated second).
         raise ParameterError("spec.axes", f"{spec.n_cells} cells x {spec.duration:g} s of MuJoCo time; at most "
                                           f"{s.max_mujoco_sweep_s:g} s in one sweep")
-    if spec.model in ENGINE_MODELS:
+    if not mujoco:
         # Each task holds every sample of its cells in memory: bound the samples per cell.
         if spec.dt_out > spec.duration:
             raise ParameterError("spec.dt_out", "must be at most the duration")

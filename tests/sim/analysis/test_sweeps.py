@@ -14,6 +14,7 @@ from sim.params import ParameterError
 from sim.analysis.presets import PRESETS
 from sim.joints.stimuli import NoStimulus, Sine
 from sim.analysis.sweeps import Axis, SweepSpec, run_sweep
+from sim.requests import RunRequest
 
 REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0}
 
@@ -88,7 +89,7 @@ def test_passive_equilibrium_is_where_passive_run_settles():
     """The 'equilibrium' reference is where a passive run settles: eta_j (theta - theta_rest) = -gamma sin theta."""
     p = {"gamma": [0.0, 0.1, 1.0, 3.0], "eta_j": [1.0, 1.0, 2.0, 5.0], "J_hat": 0.1, "theta0_deg": 140.0}
     tr = engine.simulate_batch("antagonistic", p, NoStimulus(), 40.0, dt_out=1e-2)
-    eq = sweeps.passive_equilibrium("antagonistic", tr.params)
+    eq = engine.passive_equilibrium("antagonistic", tr.params)
     np.testing.assert_allclose(tr.theta[:, -1], eq, atol=1e-7)
     residual = -tr.params["eta_j"] * (eq - math.pi / 2) - tr.params["gamma"] * np.sin(eq)
     np.testing.assert_allclose(residual, 0.0, atol=1e-9)
@@ -99,7 +100,7 @@ def test_passive_equilibrium_without_joint_spring_is_gravity_zero():
     p = {"gamma": 1.0, "eta_j": 0.0, "J_hat": 0.1, "theta0_deg": 140.0, "gravity_zero_deg": [0.0, 30.0]}
     tr = engine.simulate_batch("antagonistic", p, NoStimulus(), 60.0, dt_out=1e-2)
     np.testing.assert_allclose(tr.theta_deg[:, -1], [0.0, 30.0], atol=1e-6)
-    eq = sweeps.passive_equilibrium("antagonistic", tr.params)
+    eq = engine.passive_equilibrium("antagonistic", tr.params)
     np.testing.assert_allclose(np.degrees(eq), [0.0, 30.0], atol=1e-6)
 
 
@@ -107,7 +108,7 @@ def test_single_mtu_passive_equilibrium():
     """Single MTU (theta_rest = 90, theta_g = 0): eta_p cos(theta) sin(theta) = gamma sin(theta) where it settles."""
     p = {"gamma": [0.4, 1.0], "eta_p": [3.0, 2.0], "J_hat": 1e-2, "theta0_deg": 90.0}
     tr = engine.simulate_batch("single_mtu", p, NoStimulus(), 30.0, dt_out=1e-2)
-    eq = sweeps.passive_equilibrium("single_mtu", tr.params)
+    eq = engine.passive_equilibrium("single_mtu", tr.params)
     np.testing.assert_allclose(tr.theta[:, -1], eq, atol=1e-6)
     np.testing.assert_allclose(eq, np.arccos(np.array([0.4, 1.0]) / [3.0, 2.0]), atol=1e-9)
 
@@ -119,7 +120,13 @@ def test_invalid_specs_raise_named_error():
         (dict(axes=(Axis(name="colour", start=1, stop=2, count=2),)), "axes.colour"),
         (dict(metric="theta_p2p", stimulus={"kind": "none"}), "metric"),
         (dict(model="hexapod"), "model"),
-        (dict(fixed={**REF, "eta_a": -1.0}), "eta_a"),
+        (dict(fixed={**REF, "eta_a": -1.0}), "fixed.eta_a"),
+        (dict(fixed={**REF, "length_convention": "sideways"}), "fixed.length_convention"),
+        (dict(stimulus={"kind": "sine", "f_hat": 0.0}, metric="theta_p2p"), "stimulus.f_hat"),
+        (dict(metric_options={"cycles": 2.5}), "cycles"),
+        (dict(axes=(Axis(name="length_convention", start=1, stop=2, count=2),)), "axes.length_convention"),
+        (dict(axes=(Axis(name="eta_j", start=-1, stop=2, count=2, scale="linear"),)), "axes.eta_j"),
+        (dict(model="antagonistic_dimensional"), "model"),
     ]
     base = dict(model="antagonistic", metric="tau_relax", fixed=REF,
                 axes=(Axis(name="eta_j", start=0.1, stop=10, count=2),), stimulus={"kind": "none"})
@@ -169,7 +176,8 @@ def test_physics_joint_sweep_in_parallel_equals_serial_and_has_iso_line():
     par = run_sweep(spec, workers=2)
     ser = run_sweep(spec, workers=1)
     np.testing.assert_allclose(par.values, ser.values)
-    assert set(par.extra) == {"peak_velocity", "tau_relax", "theta_final"}
+    assert set(par.extra) == {"peak_velocity", "tau_relax", "theta_final", "warnings"}
+    assert np.all(par.extra["warnings"] == 0)  # MuJoCo warned about no cell
     assert np.all(np.isfinite(par.values))
     # strong damping suppresses the extension (sec. 5.3.2)
     assert np.all(par.values[:, -1] < par.values[:, 0])
@@ -212,12 +220,12 @@ def test_cell_request_reruns_the_cell():
     r = run_sweep(spec)
     req = spec.cell_request((2, 1))
     assert req["stimulus"]["f_hat"] == r.axes["f_hat"][1] and req["params"]["eta_a"] == r.axes["eta_a"][2]
-    stim = models.make_stimulus(req["stimulus"]["kind"], {k: v for k, v in req["stimulus"].items() if k != "kind"})
-    run = models.run(req["model"], req["params"], stim, req["duration"], **req["options"])
-    p2p = metrics.theta_p2p(run["t"], run["theta"], 1.0 / req["stimulus"]["f_hat"])[0][0]
+    run = RunRequest.parse(req).run()
+    p2p = metrics.theta_p2p(run.t, run.theta, 1.0 / req["stimulus"]["f_hat"])[0][0]
     assert abs(p2p - r.values[2, 1]) < 1e-9
 
 
+@pytest.mark.slow
 def test_workers_die_with_their_parent(tmp_path):
     """A sweep process killed with SIGKILL leaves no worker computing on."""
     import os
@@ -225,6 +233,8 @@ def test_workers_die_with_their_parent(tmp_path):
     import subprocess
     import sys
     import time
+
+    from app.polling import wait_for
 
     code = ("import dataclasses; from sim.analysis import presets, sweeps; "
             "s = presets.get('fig5_9'); "
@@ -238,11 +248,9 @@ def test_workers_die_with_their_parent(tmp_path):
     assert children, "the sweep should have worker processes"
     os.kill(p.pid, signal.SIGKILL)
     p.wait()
-    deadline = time.time() + 10
-    while time.time() < deadline:
-        alive = [c for c in children if os.path.exists(f"/proc/{c}") and
-                 open(f"/proc/{c}/stat").read().split()[2] != "Z"]
-        if not alive:
-            break
-        time.sleep(0.2)
-    assert not alive, f"orphan workers still running: {alive}"
+
+    def alive() -> list[str]:
+        return [c for c in children if os.path.exists(f"/proc/{c}") and
+                open(f"/proc/{c}/stat").read().split()[2] != "Z"]
+
+    wait_for(alive, 10, 0.2, "the orphan workers to stop", until=lambda running: not running)

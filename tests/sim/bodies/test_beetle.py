@@ -131,6 +131,7 @@ def test_bad_parameters():
         beetle.simulate(duration=0.0)
 
 
+@pytest.mark.slow
 def test_fixed_body_optimiser_lowers_the_tracking_error():
     """nevergrad's OnePlusOne (sec. 7.2.2) finds CFe/FeTi activation profiles that track the
     tripod targets better than the initial constant profile."""

@@ -131,8 +131,8 @@ def test_replay_round_trip(tmp_path):
 def test_registry_and_bad_parameters():
     """locust_joint runs through the model registry; bad names and values raise ParameterError."""
     from sim.params import ParameterError
-    r = models.run("locust_joint", {"kappa_pass": 0.01}, locust.Protocol(protocol="single_spike"), 0.3)
-    assert r["mujoco_warnings"] == 0 and len(r["t"]) == len(r["theta"]) == 301
+    r = models.run("locust_joint", {"kappa_pass": 0.01}, locust.Protocol(name="single_spike"), 0.3)
+    assert r.mujoco_warnings == 0 and len(r.t) == len(r.theta) == 301
     with pytest.raises(ParameterError, match="beta_pass"):
         models.run("locust_joint", {"beta_pass": 0.0}, locust.Protocol(), 0.1)
     with pytest.raises(ParameterError, match="nope"):

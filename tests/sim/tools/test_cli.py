@@ -24,7 +24,7 @@ def test_simulate_json_has_trajectory_and_every_parameter():
     assert out["theta_deg"][0] == pytest.approx(100.0)
     assert out["params"]["eta_a"] == 100 and out["params"]["eta_j"] == 1
     assert {"gamma", "J_hat", "mu_c", "mu_m", "lmin_ratio"} <= set(out["params"])
-    assert out["stimulus"]["kind"] == "sine"
+    assert out["request"]["stimulus"]["kind"] == "sine"
 
 
 def test_simulate_csv_dimensional_model():
@@ -32,7 +32,7 @@ def test_simulate_csv_dimensional_model():
     p = sim("simulate", "single_mtu_dimensional", "--stimulus", "pulse", "--set", "kappa_p=20",
             "--set", "beta_p=5", "--duration", "0.05", "--format", "csv")
     lines = [l for l in p.stdout.splitlines() if not l.startswith("#")]
-    assert lines[0] == "t,theta_deg,omega_deg,a_fl,a_ext"
+    assert lines[0] == "t,theta_deg,omega,a_fl,a_ext"
     rows = np.array([[float(x) for x in l.split(",")] for l in lines[1:]])
     assert rows.shape == (51, 5) and np.all(np.isfinite(rows))
     assert rows[:, 4].max() == 1.0  # the 3 ms pulse is on the extensor
@@ -90,13 +90,14 @@ def test_locust_joint_simulate_with_replay(tmp_path):
     """The physics joint runs from the CLI with a protocol, a drive and a replay file."""
     rep = tmp_path / "r.npz"
     p = sim("simulate", "locust_joint", "--stimulus", "spikes_5_at_20hz", "--set", "drive=pulse",
-            "--set", "kappa_pass=0.01", "--duration", "0.5", "--replay", str(rep), "--fps", "20")
+            "--set", "kappa_pass=0.01", "--duration", "0.5", "--replay", str(rep), "--set", "replay_fps=20")
     out = json.loads(p.stdout)
     assert out["mujoco_warnings"] == 0 and out["time_unit"] == "s"
     assert max(out["theta_deg"]) > 100 and out["params"]["kappa_pass"] == 0.01
     assert np.load(rep)["t"].size == 11
 
 
+@pytest.mark.slow
 def test_fit_and_rmse_map_from_a_trace_file(tmp_path):
     """`fit` recovers the parameters of a noise-free model trace; `sweep --trace` maps the RMSE."""
     from sim.analysis import calibration

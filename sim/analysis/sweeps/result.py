@@ -1,0 +1,79 @@
+"""A sweep's result: per-cell values and flags on the spec's grid, with its JSON and NPZ files."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sim import code_version
+from sim.analysis.sweeps.spec import SweepSpec
+from sim.joints import engine
+
+
+@dataclass
+class SweepResult:
+    """Per-cell ``values`` (shape = spec.shape, NaN where undefined) and integer ``flags``;
+    ``extra`` holds the other metrics where a run yields several (physics joint)."""
+
+    spec: SweepSpec
+    values: np.ndarray
+    flags: np.ndarray
+    axes: dict[str, np.ndarray]
+    unit: str
+    code_version: str = field(default_factory=code_version)
+    elapsed_s: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    def iso_line(self, level: float, of: str | None = None) -> list[tuple[float, float]]:
+        """Points where metric ``of`` (default: the sweep's) crosses ``level``: :func:`~sim.analysis.sweeps.iso.iso_line`."""
+        from sim.analysis.sweeps.iso import iso_line
+        field_ = self.values if of in (None, self.spec.metric) else self.extra[of]
+        return iso_line(self.spec.axes, field_, level)
+
+    def to_json(self) -> dict:
+        target = self.spec.metric_options.get("target_peak_deg")
+        iso = {}
+        if target is not None and len(self.spec.axes) == 2:
+            peak = "theta_peak" if self.spec.metric == "theta_peak" or "theta_peak" in self.extra else None
+            if peak:
+                iso = {"iso_line": {"metric": "theta_peak", "level": target,
+                                    "points": self.iso_line(target, of=peak)}}
+        return {**iso, "spec": self.spec.to_dict(), "unit": self.unit, "code_version": self.code_version,
+                "elapsed_s": self.elapsed_s,
+                "axes": {k: v.tolist() for k, v in self.axes.items()},
+                "values": np.where(np.isfinite(self.values), self.values, None).tolist(),
+                "flags": self.flags.tolist(), "flag_names": engine.FLAG_NAMES,
+                "extra": {k: np.where(np.isfinite(v), v, None).tolist() for k, v in self.extra.items()}}
+
+    @classmethod
+    def load(cls, path) -> "SweepResult":
+        """Read a result written by :meth:`save` (a .npz or .json path, or an open binary npz file)."""
+        if str(path).endswith(".json"):
+            with open(path) as f:
+                d = json.load(f)
+            values = np.array([[np.nan if x is None else x for x in row] if isinstance(row, list)
+                               else (np.nan if row is None else row) for row in d["values"]], dtype=float)
+            return cls(spec=SweepSpec.from_dict(d["spec"]), values=values,
+                       flags=np.asarray(d["flags"], dtype=np.int64),
+                       axes={k: np.asarray(v) for k, v in d["axes"].items()}, unit=d["unit"],
+                       code_version=d["code_version"], elapsed_s=d["elapsed_s"],
+                       extra={k: np.array(v, dtype=float) for k, v in d.get("extra", {}).items()})
+        with np.load(path, allow_pickle=False) as z:
+            axes = {k[5:]: z[k] for k in z.files if k.startswith("axis_")}
+            extra = {k[6:]: z[k] for k in z.files if k.startswith("extra_")}
+            return cls(spec=SweepSpec.from_dict(json.loads(str(z["spec"]))), values=z["values"],
+                       flags=z["flags"], axes=axes, unit=str(z["unit"]), code_version=str(z["code_version"]),
+                       elapsed_s=float(z["elapsed_s"]) if "elapsed_s" in z.files else 0.0, extra=extra)
+
+    def save(self, path) -> None:
+        """Write to a .json or .npz path, or as npz to an open binary file."""
+        if str(path).endswith(".json"):
+            with open(path, "w") as f:
+                json.dump(self.to_json(), f)
+            return
+        np.savez_compressed(path, values=self.values, flags=self.flags,
+                            spec=json.dumps(self.spec.to_dict()), code_version=self.code_version,
+                            unit=self.unit, elapsed_s=self.elapsed_s, **{f"axis_{k}": v for k, v in self.axes.items()},
+                            **{f"extra_{k}": v for k, v in self.extra.items()})

@@ -1,0 +1,238 @@
+"""What to sweep: one or two axes over a model's (or its stimulus's) parameters, the fixed
+parameters, the stimulus and the metric, each checked against the declarations the model's
+registry entry carries (:mod:`sim.models`)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from sim import models
+from sim.analysis.metric_registry import MetricContext, MetricOptions
+from sim.joints.engine import EngineOptions
+from sim.params import ParameterError, check_flat, check_value, infos
+
+#: Output interval of a sweep cell of the engine models [tau]: twice a single run's, which
+#: halves a chunk's memory; every metric refines its extremes between samples.
+SWEEP_DT_OUT = 2e-3
+
+
+@dataclass(frozen=True, kw_only=True)
+class Axis:
+    """One sweep axis: ``count`` values of parameter ``name`` from ``start`` to ``stop``."""
+
+    name: str
+    start: float
+    stop: float
+    count: int
+    scale: Literal["linear", "log"] = "log"
+
+    def __post_init__(self):
+        if self.scale not in ("linear", "log"):
+            raise ParameterError(f"axes.{self.name}.scale", "must be 'linear' or 'log'")
+        if isinstance(self.count, bool) or not (isinstance(self.count, int) and 1 <= self.count <= 4096):
+            raise ParameterError(f"axes.{self.name}.count", "must be an integer in 1..4096")
+        if not (math.isfinite(self.start) and math.isfinite(self.stop)):
+            raise ParameterError(f"axes.{self.name}", "start and stop must be finite")
+        if self.scale == "log" and (self.start <= 0 or self.stop <= 0):
+            raise ParameterError(f"axes.{self.name}", "log axes need start and stop > 0")
+
+    def values(self) -> np.ndarray:
+        if self.scale == "log":
+            return np.logspace(math.log10(self.start), math.log10(self.stop), self.count)
+        return np.linspace(self.start, self.stop, self.count)
+
+
+@dataclass(frozen=True, kw_only=True)
+class SweepSpec:
+    """What to sweep. ``stimulus`` is {"kind": name, **parameters} (unset: the model's default);
+    ``duration`` in the model's time unit (unset: its default); ``metric_options`` are
+    :class:`~sim.analysis.metric_registry.MetricOptions` plus, for ``rmse``, a ``trace``
+    {t, theta_deg}. ``dt_out``, ``scheme`` and ``h_max`` integrate the engine models."""
+
+    model: str
+    axes: tuple[Axis, ...]
+    metric: str
+    fixed: dict = field(default_factory=dict)
+    stimulus: dict | None = None
+    duration: float | None = None
+    dt_out: float = SWEEP_DT_OUT
+    scheme: str = "rk4"
+    h_max: float | None = None
+    metric_options: dict = field(default_factory=dict)
+    title: str = ""
+
+    def __post_init__(self):
+        spec = models.get(self.model)
+        if not spec.sweepable:
+            sweepable = ", ".join(m.name for m in models.MODELS.values() if m.sweepable)
+            raise ParameterError("model", f"sweeps run {sweepable}; got {self.model!r}")
+        metric = spec.metric(self.metric)
+        if self.stimulus is None:
+            object.__setattr__(self, "stimulus", dict(spec.default_stimulus))
+        if self.duration is None:
+            object.__setattr__(self, "duration", spec.default_duration)
+        if not (isinstance(self.duration, (int, float)) and math.isfinite(self.duration) and self.duration > 0):
+            raise ParameterError("duration", "must be a positive finite number")
+        opts = infos(EngineOptions)
+        for name in ("dt_out", "scheme", "h_max"):
+            try:
+                check_value(opts[name], getattr(self, name))
+            except ParameterError as e:
+                raise ParameterError(name, e.reason) from None
+        if not 1 <= len(self.axes) <= 2:
+            raise ParameterError("axes", "need one or two axes")
+        names = [a.name for a in self.axes]
+        if len(set(names)) != len(names):
+            raise ParameterError("axes", "axis names must differ")
+        kind = self.stimulus.get("kind", "none")
+        stim_infos = spec.stimulus_infos(kind)
+        if spec.kind == "mujoco" and kind != spec.default_stimulus["kind"]:
+            raise ParameterError("stimulus.kind", f"sweeps of {self.model} take the stimulus kind "
+                                                  f"{spec.default_stimulus['kind']!r}")
+        for k, v in self.stimulus.items():
+            if k != "kind":
+                try:
+                    check_flat({k: v}, stim_infos, f"stimulus {kind!r}")
+                except ParameterError as e:
+                    raise ParameterError(f"stimulus.{e.field}", e.reason) from None
+        try:
+            check_flat(self.fixed, spec.params, self.model)
+        except ParameterError as e:
+            raise ParameterError(f"fixed.{e.field}", e.reason) from None
+        sweepable = {**spec.params, **(stim_infos if spec.kind == "nondimensional" else {})}
+        for a in self.axes:
+            info = sweepable.get(a.name)
+            if info is None or not info.numeric:
+                raise ParameterError(f"axes.{a.name}", f"not a numeric parameter of {self.model}"
+                                     + (f" or of stimulus {kind!r}" if spec.kind == "nondimensional" else ""))
+            try:
+                check_value(info, self._axis_values(a, info))
+            except ParameterError as e:
+                raise ParameterError(f"axes.{a.name}", e.reason) from None
+        MetricOptions(**self._metric_option_values())
+        if metric.needs == "sine" and kind != "sine":
+            raise ParameterError("metric", f"{self.metric} needs the sine stimulus (it is measured per period)")
+        if metric.needs == "trace" and self.trace() is None:
+            raise ParameterError("metric_options.trace", "rmse needs a reference trace {t, theta_deg}")
+        # Build the first cell's model, for the checks only a whole parameter set can make.
+        first = {a.name: float(self._axis_values(a, sweepable[a.name])[0]) for a in self.axes}
+        try:
+            spec.build({**self.fixed, **{k: v for k, v in first.items() if k in spec.params}})
+        except ParameterError as e:
+            raise ParameterError(f"fixed.{e.field}", e.reason) from None
+
+    @staticmethod
+    def _axis_values(axis: Axis, info) -> np.ndarray:
+        v = axis.values()
+        return np.round(v).astype(np.int64) if info.kind == "int" else v
+
+    def _metric_option_values(self) -> dict:
+        known = set(infos(MetricOptions))
+        for k in self.metric_options:
+            if k not in known | {"trace"}:
+                raise ParameterError(f"metric_options.{k}", "unknown metric option")
+        return {k: v for k, v in self.metric_options.items() if k in known}
+
+    @property
+    def model_spec(self) -> models.ModelSpec:
+        return models.get(self.model)
+
+    def metric_context(self) -> MetricContext:
+        return MetricContext(model=self.model, options=MetricOptions(**self._metric_option_values()),
+                             trace=self.trace())
+
+    def trace(self):
+        """The reference trace (t [s or tau], theta [deg]) of metric_options, if any."""
+        tr = self.metric_options.get("trace")
+        if tr is None:
+            return None
+        t = np.asarray(tr.get("t", ()), dtype=float)
+        th = np.asarray(tr.get("theta_deg", ()), dtype=float)
+        if t.ndim != 1 or t.shape != th.shape or t.size < 2 or not np.all(np.diff(t) > 0):
+            raise ParameterError("metric_options.trace", "needs equal-length t (increasing) and theta_deg")
+        return t, th
+
+    def with_count(self, n: int) -> "SweepSpec":
+        """The same sweep with ``n`` cells along every axis (a coarse preview or a finer map)."""
+        return dataclasses.replace(self, axes=tuple(dataclasses.replace(a, count=n) for a in self.axes))
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(a.count for a in self.axes)
+
+    @property
+    def n_cells(self) -> int:
+        return int(np.prod(self.shape))
+
+    def _stimulus_names(self) -> set[str]:
+        spec = self.model_spec
+        if spec.kind != "nondimensional":
+            return set()
+        return set(spec.stimulus_infos(self.stimulus.get("kind", "none")))
+
+    def grid(self) -> dict[str, np.ndarray]:
+        """Flattened per-cell axis values (C order: the last axis varies fastest); integer
+        parameters take the nearest integer."""
+        mesh = np.meshgrid(*self.axis_values().values(), indexing="ij")
+        return {a.name: m.ravel() for a, m in zip(self.axes, mesh)}
+
+    def axis_values(self) -> dict[str, np.ndarray]:
+        """Each axis's values as the cells take them (integer parameters rounded)."""
+        spec = self.model_spec
+        known = {**spec.params, **spec.stimulus_infos(self.stimulus.get("kind", "none"))}
+        return {a.name: self._axis_values(a, known[a.name]) for a in self.axes}
+
+    def cell_inputs(self, cells: np.ndarray):
+        """(params, stimulus) of the engine models for the given flat cell indices."""
+        stim_names = self._stimulus_names()
+        grid = {k: v[cells] for k, v in self.grid().items()}
+        params = dict(self.fixed)
+        stim_values = {k: v for k, v in self.stimulus.items() if k != "kind"}
+        for name, values in grid.items():
+            (stim_values if name in stim_names else params)[name] = values
+        return params, self.model_spec.build_stimulus(self.stimulus.get("kind", "none"), stim_values)
+
+    def cell_values(self, cells) -> list[dict]:
+        """The flat parameters of MuJoCo cells (one dict per flat cell index)."""
+        grid = self.grid()
+        return [{**self.fixed, **{k: v[c].item() for k, v in grid.items()}} for c in cells]
+
+    def cell_request(self, index: int | tuple[int, ...]) -> dict:
+        """The single run behind one cell (flat index or one index per axis), as
+        {model, params, stimulus, duration, options}: what a click on a map re-simulates or
+        replays (options: the integration settings, so the re-run is the same computation)."""
+        flat = int(np.ravel_multi_index(index, self.shape)) if isinstance(index, tuple) else int(index)
+        if not 0 <= flat < self.n_cells:
+            raise ParameterError("cell", f"must be in 0..{self.n_cells - 1}")
+        point = {k: v[flat].item() for k, v in self.grid().items()}
+        stimulus = dict(self.stimulus)
+        params = dict(self.fixed)
+        stim_names = self._stimulus_names()
+        for k, v in point.items():
+            (stimulus if k in stim_names else params)[k] = v
+        nondim = self.model_spec.kind == "nondimensional"
+        options = {"dt_out": self.dt_out, "scheme": self.scheme, "h_max": self.h_max} if nondim else {}
+        return {"model": self.model, "params": params, "stimulus": stimulus, "duration": self.duration,
+                "options": options}
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d["axes"] = [dataclasses.asdict(a) for a in self.axes]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "SweepSpec":
+        d = dict(d)
+        try:
+            d["axes"] = tuple(Axis(**a) for a in d.get("axes", ()))
+        except TypeError as e:
+            raise ParameterError("axes", str(e)) from None
+        unknown = set(d) - {f.name for f in dataclasses.fields(cls)}
+        if unknown:
+            raise ParameterError(sorted(unknown)[0], "unknown field of a sweep spec")
+        return cls(**d)

@@ -1,0 +1,107 @@
+"""A run's result as one typed record (:class:`RunResult`), and its JSON and CSV views, which
+the CLI prints and the HTTP service stores and serves alike."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sim.joints.engine import FLAG_NAMES
+
+
+def jsonable(x):
+    """Lists and plain numbers; NaN and infinity become None (JSON has no NaN)."""
+    if isinstance(x, dict):
+        return {str(k): jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        if x.dtype.kind == "f":
+            return np.where(np.isfinite(x), x, None).tolist()
+        return x.tolist()
+    if isinstance(x, (np.floating, float)):
+        return float(x) if math.isfinite(x) else None
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.bool_):
+        return bool(x)
+    return x
+
+
+@dataclass
+class RunResult:
+    """One run of one model.
+
+    Times ``t`` in the model's ``time_unit`` (tau or s). A joint gives ``theta`` [rad],
+    ``omega`` [rad per time unit], the activations ``a_fl``, ``a_ext`` [1] and its net
+    ``torque`` (``torque_unit``). The beetle gives per sample its 18 joint angles and
+    targets [deg] (``joint_deg``, ``target_deg``: (T, 18), joints named ``joint_names``),
+    activations (T, 18, 2), per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
+    ``metrics``. ``flag`` is one of :data:`sim.joints.engine.FLAG_NAMES`; MuJoCo runs count
+    MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`)."""
+
+    model: str
+    time_unit: str
+    t: np.ndarray
+    flag: int
+    params: dict
+    theta: np.ndarray | None = None
+    omega: np.ndarray | None = None
+    a_fl: np.ndarray | None = None
+    a_ext: np.ndarray | None = None
+    torque: np.ndarray | None = None
+    torque_unit: str = ""
+    mujoco_warnings: int | None = None
+    replay: dict | None = None
+    joint_names: list[str] | None = None
+    joint_deg: np.ndarray | None = None
+    target_deg: np.ndarray | None = None
+    activation: np.ndarray | None = None
+    stance: dict[str, np.ndarray] = field(default_factory=dict)
+    path: np.ndarray | None = None
+    metrics: dict = field(default_factory=dict)
+
+    @property
+    def flag_name(self) -> str:
+        return FLAG_NAMES.get(self.flag, "unknown").split(":")[0]
+
+    @property
+    def theta_deg(self) -> np.ndarray | None:
+        return None if self.theta is None else np.degrees(self.theta)
+
+    def to_json(self) -> dict:
+        """The JSON view (HTTP results, ``python -m sim simulate``): angles in degrees."""
+        res = {"model": self.model, "t": self.t, "time_unit": self.time_unit, "flags": self.flag,
+               "flag_name": self.flag_name, "params": self.params, "has_replay": self.replay is not None}
+        if self.joint_deg is not None:
+            res.update({"t_joint": self.t, "joint_names": self.joint_names, "joint_deg": self.joint_deg,
+                        "target_deg": self.target_deg, "activation": self.activation, "stance": self.stance,
+                        "path": self.path, "metrics": self.metrics})
+        else:
+            res.update({"theta_deg": self.theta_deg, "omega": self.omega, "a_fl": self.a_fl, "a_ext": self.a_ext})
+            if self.torque is not None:
+                res.update({"torque": self.torque, "torque_unit": self.torque_unit})
+        if self.mujoco_warnings is not None:
+            res["mujoco_warnings"] = self.mujoco_warnings
+        return jsonable(res)
+
+    def to_csv(self) -> str:
+        return csv_of(self.to_json())
+
+
+CSV_COLUMNS = ("t", "theta_deg", "omega", "a_fl", "a_ext", "torque")
+
+
+def csv_of(res: dict) -> str:
+    """One row per sample of a JSON result (:meth:`RunResult.to_json`); the beetle's joint
+    angles as one column per joint."""
+    if "joint_deg" in res:
+        cols = ["t"] + res["joint_names"]
+        rows = ([t, *q] for t, q in zip(res["t"], res["joint_deg"]))
+    else:
+        cols = [c for c in CSV_COLUMNS if c in res]
+        rows = zip(*(res[c] for c in cols))
+    fmt = lambda v: "" if v is None else f"{v:.9g}"  # noqa: E731
+    return "\n".join([",".join(cols)] + [",".join(fmt(v) for v in r) for r in rows]) + "\n"
