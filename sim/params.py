@@ -265,15 +265,25 @@ def schema(name: str, known: Mapping[str, ParamInfo]):
     return _SCHEMAS[key]
 
 
+def error_loc(e: dict) -> list:
+    """Where a pydantic error points, naming the discriminator (``model``, ``kind``) when the
+    tag of a union is missing or unknown."""
+    loc = list(e.get("loc", ()))
+    if e.get("type") in ("union_tag_invalid", "union_tag_not_found"):
+        loc.append(str((e.get("ctx") or {}).get("discriminator", "")).strip("'\""))
+    return loc
+
+
+def error_message(e: dict) -> str:
+    return "unknown field" if e.get("type") == "extra_forbidden" else e.get("msg", "invalid")
+
+
 def error_of(exc, prefix: str = "") -> ParameterError:
     """The first error of a pydantic ``ValidationError`` as a ParameterError naming its field
     (dotted path, e.g. ``params.eta_a``)."""
     e = exc.errors()[0]
-    loc = ".".join(str(p) for p in (prefix, *e.get("loc", ())) if p != "")
-    msg = e.get("msg", "invalid")
-    if e.get("type") == "extra_forbidden":
-        msg = "unknown field"
-    return ParameterError(loc or "request", msg)
+    loc = ".".join(str(p) for p in (prefix, *error_loc(e)) if p != "")
+    return ParameterError(loc or "request", error_message(e))
 
 
 def validate(model, values: Mapping[str, Any], prefix: str = "", *, strings: bool = False) -> dict:

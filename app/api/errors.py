@@ -14,7 +14,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from pydantic import BaseModel
 
 from app.jobs import QueueFull
-from sim.params import ParameterError
+from sim.params import ParameterError, error_loc, error_message
 
 log = logging.getLogger("app")
 
@@ -59,7 +59,7 @@ def _clean(x):
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError):
-        detail = [{"loc": list(e.get("loc", ())), "msg": e.get("msg", ""), "type": e.get("type", "value_error"),
+        detail = [{"loc": error_loc(e), "msg": error_message(e), "type": e.get("type", "value_error"),
                    **({"input": _clean(e["input"])} if "input" in e else {})} for e in exc.errors()]
         return JSONResponse({"detail": detail}, status_code=422)
 

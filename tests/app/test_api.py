@@ -25,7 +25,15 @@ def test_models_describe_every_parameter(client):
     assert names == set(models.MODELS)
     antag = next(m for m in body["models"] if m["name"] == "antagonistic")
     eta_j = next(p for p in antag["params"] if p["name"] == "eta_j")
-    assert eta_j["min"] == 0 and eta_j["symbol"] and eta_j["description"]
+    assert eta_j["min"] == 0 and eta_j["symbol"] and eta_j["description"] and eta_j["type"] == "float"
+    for m in body["models"]:  # the registry entry, served as it is
+        spec = models.get(m["name"])
+        assert m["kind"] == spec.kind and m["has_replay"] == spec.has_replay
+        assert m["default_duration"] == spec.default_duration and m["stimuli"] == list(spec.stimuli)
+        assert [p["name"] for p in m["params"]] == list(spec.params)
+    beetle = {p["name"]: p for p in next(m for m in body["models"] if m["name"] == "beetle")["params"]}
+    assert beetle["terrain"]["type"] == "choice" and beetle["terrain"]["choices"] == ["flat", "uneven"]
+    assert beetle["terrain_seed"]["type"] == "int" and beetle["feti_eta_a"]["optional"]
     assert {s["kind"] for s in body["stimuli"]} >= {"none", "pulse", "sine", "spikes"}
     assert "spikes_5_at_20hz" in body["protocols"]
 
@@ -45,7 +53,7 @@ def test_simulation_result_is_the_models_run(client):
     assert body["status"] == "done", body["error"]
     direct = RunRequest.parse(SINE).run()
     res = body["result"]
-    assert np.allclose(res["theta_deg"], np.degrees(direct["theta"]), rtol=0, atol=1e-12)
+    assert np.allclose(res["theta_deg"], direct.theta_deg, rtol=0, atol=1e-12)
     assert res["flag_name"] == "ok" and res["time_unit"] == "tau" and len(res["torque"]) == len(res["t"])
     csv = client.get(r.json()["url"] + "?format=csv")
     assert csv.headers["content-type"].startswith("text/csv")
@@ -183,11 +191,11 @@ def test_trace_upload_rmse_map_and_fit(client):
     req = RunRequest.parse({"model": "single_mtu", "params": {}, "stimulus": {"kind": "pulse", "width": 0.003},
                             "duration": 0.5, "options": {"dt_out": 0.005}})
     run = req.run()
-    csv = "t,theta_deg\n" + "\n".join(f"{t:.6f},{th:.6f}" for t, th in zip(run["t"], np.degrees(run["theta"])))
+    csv = "t,theta_deg\n" + "\n".join(f"{t:.6f},{th:.6f}" for t, th in zip(run.t, run.theta_deg))
     r = client.post("/api/traces", content=csv, headers={"content-type": "text/csv"})
     assert r.status_code == 201, r.text
     tid = r.json()["id"]
-    assert r.json()["rows"] == len(run["t"]) and client.get(f"/api/traces/{tid}").json()["rows"] == len(run["t"])
+    assert r.json()["rows"] == len(run.t) and client.get(f"/api/traces/{tid}").json()["rows"] == len(run.t)
     sw = client.post("/api/sweeps", json={"preset": "fig5_9", "count": 3, "trace_id": tid})
     assert sw.status_code == 202, sw.text
     body = wait_job(client, sw.json()["url"])
@@ -234,7 +242,8 @@ def test_openapi_examples_work_when_tried(client):
                 continue
             ref = content["schema"].get("$ref", "")
             schema = doc["components"]["schemas"].get(ref.split("/")[-1], content["schema"])
-            for example in schema.get("examples", []):
+            named = [e["value"] for e in content.get("examples", {}).values()]
+            for example in schema.get("examples", []) + named:
                 r = client.post(path, json=example)
                 assert r.status_code in (200, 201, 202), (path, example, r.text)
                 tried += 1
@@ -257,11 +266,12 @@ def test_replay_of_a_physics_joint_run(client):
     assert client.get(no_replay["url"] + "/replay").status_code == 404
 
 
+@pytest.mark.slow
 def test_fit_recovers_the_groups_of_a_model_made_trace(client):
     truth = {"eta_a": 50.0, "eta_p": 3.0, "mu_j": 4.0, "gamma": 0.5, "J_hat": 1e-3}
     run = RunRequest.parse({"model": "single_mtu", "params": truth, "stimulus": {"kind": "pulse", "width": 0.003},
                             "duration": 0.8, "options": {"dt_out": 0.004}}).run()
-    csv = "\n".join(f"{t:.6f},{th:.6f}" for t, th in zip(run["t"], np.degrees(run["theta"])))
+    csv = "\n".join(f"{t:.6f},{th:.6f}" for t, th in zip(run.t, run.theta_deg))
     tid = client.post("/api/traces", content=csv, headers={"content-type": "text/csv"}).json()["id"]
     job = client.post("/api/fits", json={"trace_id": tid, "seed": 1, "maxiter": 100})
     assert job.status_code == 202, job.text
@@ -282,8 +292,9 @@ def test_run_lists_say_model_params_and_replay(client):
     only = [i["id"] for i in client.get("/api/simulations?has_replay=true").json()["items"]]
     assert with_replay["id"] in only and plain["id"] not in only
     models_ = {m["name"]: m for m in client.get("/api/models").json()["models"]}
-    assert "theta_p2p" in models_["antagonistic"]["metrics"] and "cfe_rmse_deg" in models_["beetle"]["metrics"]
-    assert models_["antagonistic_dimensional"]["metrics"] == []
+    names = lambda m: [x["name"] for x in models_[m]["metrics"]]  # noqa: E731
+    assert "theta_p2p" in names("antagonistic") and "cfe_rmse_deg" in names("beetle")
+    assert names("antagonistic_dimensional") == []
 
 
 def test_mujoco_sweeps_are_bounded_by_their_simulated_time(client):

@@ -69,8 +69,12 @@ def test_every_preset_spec_is_a_valid_spec(client):
 
 @pytest.mark.parametrize("body, field", [
     ({"model": "antagonistic", "duration": 1e-9}, "duration"),
-    ({"model": "single_mtu_dimensional", "params": {"length_convention": "sideways"}}, "length_convention"),
-    ({"model": "antagonistic_dimensional", "params": {"length_convention": 5}}, "length_convention"),
+    ({"model": "single_mtu_dimensional", "params": {"length_convention": "sideways"}},
+     "single_mtu_dimensional.params.length_convention"),
+    ({"model": "antagonistic_dimensional", "params": {"length_convention": 5}},
+     "antagonistic_dimensional.params.length_convention"),
+    ({"model": "single_mtu_dimensional", "params": {"theta_min_deg": 90, "theta_max_deg": 10}},
+     "params.theta_min_deg"),
 ])
 def test_runs_that_would_fail_in_the_worker_are_refused_up_front(client, body, field):
     r = client.post("/api/simulations", json=body)

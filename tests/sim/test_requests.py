@@ -67,7 +67,7 @@ def test_key_is_canonical():
      "params.theta_min_deg"),
     ({"model": "locust_joint", "params": {"adaptive": 1}}, "params.adaptive"),
     ({"model": "locust_joint", "stimulus": {"kind": "protocol", "bpm": 3}}, "stimulus.protocol.bpm"),
-    ({"model": "antagonistic", "stimulus": {"kind": "protocol"}}, "stimulus"),
+    ({"model": "antagonistic", "stimulus": {"kind": "protocol"}}, "stimulus.kind"),
     ({"model": "antagonistic", "stimulus": {"kind": "pulse", "count": 1.5}}, "stimulus.pulse.count"),
     ({"model": "beetle", "stimulus": {"kind": "sine"}}, "stimulus.kind"),
     ({"model": "beetle", "params": {"mode": "flying"}}, "params.mode"),
