@@ -4,17 +4,18 @@
 
 import { api, ApiError, waitForJob, watchSweep, isTerminal } from "./js/api.js";
 import { readState, writeState } from "./js/url_state.js";
-import { mapFigure, cellIndexAt, cellAt, flagSummary, subscripted } from "./js/map.js";
+import { mapFigure, cellIndexAt, cellAt, flagSummary } from "./js/map.js";
 import { trajectoryFigure, PALETTE } from "./js/trajectories.js";
 import { CustomSweepForm, fillPresets } from "./js/sweep_form.js";
 import { ViewerPanel } from "./js/viewer.js";
+import { REGIME_FIGURE } from "./js/regimes.js";
+import { modelInfo, paramInfo as registryParam, metricInfo, htmlLabel, textLabel, unitSuffix,
+         replayOption } from "./js/registry.js";
 
 const $ = (id) => document.getElementById(id);
 const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
-const REPLAY_MODELS = new Set(["locust_joint", "beetle"]);
 const RESULT_REFRESH_MS = 700; // how often a running sweep's partial grid is re-read
-const METRIC_SYMBOLS = { theta_p2p: "θ_p2p", theta_peak: "θ_peak", tau_relax: "τ_relax", theta_ext: "θ_ext",
-                         theta_fl: "θ_fl", theta_final: "θ_final", peak_velocity: "ω_peak" };
+const REPLAY_FPS = 30; // frame rate of the replays recorded for clicked cells of models with replays
 
 const catalog = { models: {}, stimuli: [], protocols: [], presets: [] };
 // What the page shows; everything here but `sweep`'s job details goes into the URL.
@@ -56,29 +57,25 @@ function setStatus(text) {
   $("page-status").textContent = text;
 }
 
-function paramInfo(model, name) {
-  const m = catalog.models[model];
-  const p = m && m.params.find((q) => q.name === name);
-  if (p) return p;
-  for (const s of catalog.stimuli) {
-    const q = s.params.find((r) => r.name === name);
-    if (q) return q;
-  }
-  return null;
+/** The declaration of parameter `name` of the map's model (or of its stimulus). */
+function paramInfo(model, name, spec = null) {
+  return registryParam(catalog, model, name, spec && spec.stimulus ? spec.stimulus.kind : null);
 }
 
 /** An axis label like "η<sub>a</sub>" or "κ<sub>pass</sub> [mN mm/rad]". */
-function labelOf(model, name) {
-  const p = paramInfo(model, name);
-  const sym = subscripted((p && p.symbol) || name);
-  return p && p.unit && p.unit !== "1" ? `${sym} [${p.unit}]` : sym;
+function labelOf(model, name, spec = null) {
+  return htmlLabel(paramInfo(model, name, spec), name);
 }
 
-function shortLabel(model, params) {
-  return Object.entries(params).map(([k, v]) => {
-    const p = paramInfo(model, k);
-    return `${subscripted((p && p.symbol) || k)}=${Number(v).toPrecision(3)}`;
-  }).join(", ");
+function shortLabel(model, params, spec = null) {
+  return Object.entries(params).map(([k, v]) =>
+    `${htmlLabel(paramInfo(model, k, spec), k, { unit: false })}=${Number(v).toPrecision(3)}`).join(", ");
+}
+
+/** The preset whose figure the regime labels and reference star belong to (its spec), or null. */
+function regimeFigure() {
+  const p = catalog.presets.find((q) => q.name === REGIME_FIGURE);
+  return p ? p.spec : null;
 }
 
 function saveUrl() {
@@ -105,10 +102,13 @@ function drawMap() {
   const div = $("map");
   if (!result) return;
   const spec = result.spec;
+  const metric = metricInfo(catalog, spec.model, spec.metric);
   const fig = mapFigure(result, {
     finished: view.sweep.status === "done",
-    label: (name) => labelOf(spec.model, name),
-    metricLabel: subscripted(METRIC_SYMBOLS[spec.metric] || spec.metric),
+    label: (name) => labelOf(spec.model, name, spec),
+    metricLabel: htmlLabel(metric, spec.metric, { unit: false }),
+    isoLabel: (name) => htmlLabel(metricInfo(catalog, spec.model, name), name, { unit: false }),
+    regimeFigure: regimeFigure(),
     levels: view.levels,
     clicked: view.clicked,
     joint: view.joint,
@@ -122,9 +122,11 @@ function drawMap() {
     div.on("plotly_click", onMapClick);
     div.on("plotly_relayout", onMapRelayout);
   }
-  $("map-title").textContent = spec.title || `${spec.metric} over ${spec.axes.map((a) => a.name).join(" × ")} (${spec.model})`;
+  const axisText = spec.axes.map((a) => textLabel(paramInfo(spec.model, a.name, spec), a.name, { unit: false }));
+  $("map-title").textContent = spec.title
+    || `${textLabel(metric, spec.metric, { unit: false })} over ${axisText.join(" × ")} (${spec.model})`;
   $("map-flags").textContent = flagSummary(result, view.sweep.status === "done");
-  $("level-unit").textContent = result.unit && result.unit !== "1" ? `[${result.unit}]` : "";
+  $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {
     const a = $(`map-download-${fmt}`);
     a.href = `/api/sweeps/${view.sweep.id}/result?format=${fmt}`;
@@ -261,7 +263,7 @@ async function addClicked(index) {
   const sweepId = view.sweep.id;
   const cell = cellAt(result, index);
   const model = result.spec.model;
-  const entry = { index, color: nextColour(), params: cell.params, label: shortLabel(model, cell.params),
+  const entry = { index, color: nextColour(), params: cell.params, label: shortLabel(model, cell.params, result.spec),
                   status: "pending", result: null };
   view.clicked.push(entry);
   drawMap();
@@ -269,7 +271,9 @@ async function addClicked(index) {
   setTrajStatus();
   try {
     const request = await api(`/api/sweeps/${sweepId}/cells/${index}`);
-    if (REPLAY_MODELS.has(request.model)) request.options = { ...(request.options || {}), replay_fps: 30 };
+    // A model with replays records one only when asked (its replay option is null by default).
+    const replay = replayOption(modelInfo(catalog, request.model));
+    if (replay) request.options = { ...(request.options || {}), [replay.name]: REPLAY_FPS };
     const job = await api("/api/simulations", { method: "POST", body: request });
     entry.simId = job.id;
     const done = isTerminal(job.status) && job.result ? job
@@ -308,10 +312,22 @@ function drawTrajectories() {
     div.replaceChildren();
     return;
   }
-  // A beetle map of FeTi amplitudes (Fig. 7.3) shows the FeTi joint; walking maps the CFe joint.
+  // A multi-joint body draws the joint type its map's metric is about (e.g. a FeTi amplitude,
+  // Fig. 7.3), named in the metric's symbol or description; otherwise the figure's default.
   const spec = currentSpec();
-  const fig = trajectoryFigure(runs, { joint: spec && /^feti/.test(spec.metric) ? "FeTi" : "CFe" });
+  const metric = spec && metricInfo(catalog, spec.model, spec.metric);
+  const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs) });
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
+}
+
+/** The joint type ("ThC", "CFe", "FeTi", ... from the results' joint names "L1_FeTi") that
+ * `metric`'s symbol or description names, or undefined. */
+function jointOfMetric(metric, runs) {
+  if (!metric) return undefined;
+  const types = new Set();
+  for (const r of runs) for (const n of r.result.joint_names || []) types.add(n.split("_").slice(1).join("_"));
+  const words = `${metric.symbol || ""} ${metric.description || ""}`;
+  return [...types].find((t) => t && new RegExp(`(^|[^A-Za-z])${t}([^A-Za-z]|$)`).test(words));
 }
 
 function clearTrajectories() {
@@ -352,10 +368,12 @@ async function placeJoint(ev) {
   const physical = {};
   for (const input of $("scale-form").querySelectorAll("input")) physical[input.name] = Number(input.value);
   const spec = currentSpec();
-  const model = spec && spec.model === "single_mtu" ? "single_mtu" : "antagonistic";
-  let groups;
+  // The groups of the map's model where it is a nondimensional one; else the server's default.
+  const mapModel = spec && modelInfo(catalog, spec.model);
+  const body = mapModel && mapModel.kind === "nondimensional" ? { model: spec.model, physical } : { physical };
+  let groups, model;
   try {
-    groups = (await api("/api/scale", { method: "POST", body: { model, physical } })).groups;
+    ({ groups, model } = await api("/api/scale", { method: "POST", body }));
   } catch (err) {
     showProblems("scale-errors", err);
     return;
@@ -366,8 +384,7 @@ async function placeJoint(ev) {
     const tr = document.createElement("tr");
     const th = document.createElement("th");
     th.scope = "row";
-    const p = paramInfo(model, name);
-    th.innerHTML = subscripted((p && p.symbol) || name);
+    th.innerHTML = htmlLabel(paramInfo(model, name), name, { unit: false });
     const td = document.createElement("td");
     td.textContent = Number(value).toPrecision(4);
     tr.append(th, td);
@@ -376,11 +393,9 @@ async function placeJoint(ev) {
   $("scale-groups").hidden = false;
   const names = spec ? spec.axes.map((a) => a.name) : [];
   if (names.length && names.every((n) => n in groups)) {
-    view.joint = {
-      x: groups[names[0]], y: names.length > 1 ? groups[names[1]] : null,
-      text: names.map((n) => `${n} = ${Number(groups[n]).toPrecision(3)}`).join("<br>"),
-    };
-    $("scale-note").textContent = `Marked on the map at ${names.map((n) => `${n} = ${Number(groups[n]).toPrecision(3)}`).join(", ")}.`;
+    const at = (label) => names.map((n) => `${label(paramInfo(model, n), n, { unit: false })} = ${Number(groups[n]).toPrecision(3)}`);
+    view.joint = { x: groups[names[0]], y: names.length > 1 ? groups[names[1]] : null, text: at(htmlLabel).join("<br>") };
+    $("scale-note").textContent = `Marked on the map at ${at(textLabel).join(", ")}.`;
   } else {
     view.joint = null;
     $("scale-note").textContent = spec ? `The map's axes (${names.join(", ")}) are not among these groups.` : "";
@@ -400,7 +415,8 @@ async function loadCatalog() {
 
 function presetInfo() {
   const p = catalog.presets.find((q) => q.name === $("preset-select").value);
-  $("preset-info").textContent = p ? `${p.n_cells} cells · ${p.model} · ${p.metric}` : "";
+  const metric = p && metricInfo(catalog, p.model, p.metric);
+  $("preset-info").textContent = p ? `${p.n_cells} cells · ${p.model} · ${textLabel(metric, p.metric)}` : "";
 }
 
 async function main() {
@@ -414,7 +430,7 @@ async function main() {
   fillPresets($("preset-select"), catalog.presets);
   $("preset-select").addEventListener("change", presetInfo);
   const form = new CustomSweepForm(catalog);
-  viewer = new ViewerPanel({ onSelect: () => saveUrl() });
+  viewer = new ViewerPanel({ onSelect: () => saveUrl(), catalog });
 
   $("preset-form").addEventListener("submit", (ev) => {
     ev.preventDefault();

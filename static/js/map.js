@@ -3,17 +3,14 @@
 // user adds (contour levels, clicked cells, "my joint").
 
 import { regimeLabels, referenceStar } from "./regimes.js";
+import { subscripted, unitSuffix } from "./registry.js";
+
+export { subscripted };
 
 const OK = 0;
 const UNDEFINED = 3; // sim.joints.engine.UNDEFINED: also the flag of a cell not computed yet
 
 const fmt = (v) => (v === null || v === undefined || !Number.isFinite(v) ? "–" : Number(v).toPrecision(3));
-
-/** "η_a" -> "η<sub>a</sub>" for plotly's HTML-like labels. */
-export function subscripted(symbol) {
-  const m = /^([^_]+)_([^_/]+)$/.exec(symbol || "");
-  return m ? `${m[1]}<sub>${m[2]}</sub>` : symbol || "";
-}
 
 /** Per-axis values, names and scales of a result. */
 export function axesOf(result) {
@@ -122,14 +119,15 @@ const within = (values, v) => values.length && Math.min(...values) <= v && v <= 
 /**
  * The figure ({data, layout}) of a map.
  * @param {object} result   GET /api/sweeps/{id} "result"
- * @param {object} o        {finished, label(name), metricLabel, levels: [number],
- *                          clicked: [{index, color, label}], joint: {x, y, text} | null,
- *                          view: [x0, x1, y0, y1] | null, plotWidth}
+ * @param {object} o        {finished, label(name), metricLabel, isoLabel(metric name),
+ *                          regimeFigure: the spec of the figure whose regimes to label | null,
+ *                          levels: [number], clicked: [{index, color, label}],
+ *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth}
  */
 export function mapFigure(result, o) {
   const ax = axesOf(result);
   const spec = result.spec;
-  const unit = result.unit && result.unit !== "1" ? ` [${result.unit}]` : "";
+  const unit = unitSuffix(result.unit);
   const metricTitle = `${o.metricLabel || spec.metric}${unit}`;
   const axisTitle = (a) => ({ text: o.label(a.name) });
   const data = [];
@@ -196,14 +194,15 @@ export function mapFigure(result, o) {
     }
     const iso = result.iso_line;
     if (iso && iso.points && iso.points.length) {
+      const isoName = o.isoLabel ? o.isoLabel(iso.metric) : iso.metric;
       data.push({
         type: "scatter", mode: "markers", name: `${iso.metric} = ${iso.level}`,
         x: iso.points.map((p) => p[0]), y: iso.points.map((p) => p[1]),
         marker: { size: 3, color: "black" },
-        hovertemplate: `${iso.metric} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
+        hovertemplate: `${isoName} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
       });
     }
-    for (const r of regimeLabels(spec)) {
+    for (const r of regimeLabels(spec, o.regimeFigure)) {
       annotations.push({
         x: annCoord(r.x, a.scale), y: annCoord(r.y, b.scale), xref: "x", yref: "y", text: `<b>${r.text}</b>`,
         // Up and left of the thesis's point, so a clicked marker there stays visible.
@@ -212,7 +211,7 @@ export function mapFigure(result, o) {
         hovertext: r.hover, captureevents: false,
       });
     }
-    const star = referenceStar(spec);
+    const star = referenceStar(spec, o.regimeFigure);
     if (star) {
       data.push({
         type: "scatter", mode: "markers", name: "reference", x: [star.x], y: [star.y],

@@ -1,6 +1,12 @@
 // What the thesis draws on top of its chapter 6 maps, as data.
 
-const P2P_MODEL = "antagonistic";
+/** The thesis figure (GET /api/presets name) these overlays belong to: they are drawn on maps
+ * of its model and metric, whose spec the caller passes as `figure`. */
+export const REGIME_FIGURE = "fig6_4B";
+
+function likeFigure(spec, figure) {
+  return !!(spec && figure && spec.model === figure.model && spec.metric === figure.metric && spec.axes.length === 2);
+}
 
 function axisNames(spec) {
   return spec.axes.map((a) => a.name);
@@ -10,10 +16,11 @@ function axisNames(spec) {
  * Regime labels I-III of the eta_a x eta_j maps (Figs. 6.4B, 6.5): at the representative
  * points of Fig. 6.5A (sec. 6.2.2): regime I (active-dominated) at eta_a = 100,
  * eta_j = 0.1; II (balanced) at eta_a = 100, eta_j = 10; III (passive-dominated) at
- * eta_a = 1, eta_j = 10. Returns [{x, y, text, hover}] in the map's axis order, or [].
+ * eta_a = 1, eta_j = 10. `figure`: the spec of REGIME_FIGURE's preset (null: no labels).
+ * Returns [{x, y, text, hover}] in the map's axis order, or [].
  */
-export function regimeLabels(spec) {
-  if (!spec || spec.model !== P2P_MODEL || spec.metric !== "theta_p2p" || spec.axes.length !== 2) return [];
+export function regimeLabels(spec, figure) {
+  if (!likeFigure(spec, figure)) return [];
   const names = axisNames(spec);
   if (!(names.includes("eta_a") && names.includes("eta_j"))) return [];
   const points = [
@@ -26,10 +33,11 @@ export function regimeLabels(spec) {
 
 /**
  * The yellow star of Fig. 6.4 (eta_a = 1000, eta_j = 1, f_hat = 1) on the mu_c = 1 maps
- * whose two axes are among those three parameters; null elsewhere.
+ * (of REGIME_FIGURE's model and metric, `figure`) whose two axes are among those three
+ * parameters; null elsewhere.
  */
-export function referenceStar(spec) {
-  if (!spec || spec.model !== P2P_MODEL || spec.metric !== "theta_p2p" || spec.axes.length !== 2) return null;
+export function referenceStar(spec, figure) {
+  if (!likeFigure(spec, figure)) return null;
   const star = { eta_a: 1000, eta_j: 1, f_hat: 1 };
   const names = axisNames(spec);
   if (!names.every((n) => n in star)) return null;

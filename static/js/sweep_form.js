@@ -1,32 +1,8 @@
 // The two ways to ask for a map: a thesis preset (grouped by chapter) or a custom sweep
 // spec built from GET /api/models.
 
-export const SWEEPABLE = ["single_mtu", "antagonistic", "locust_joint", "beetle"];
-
-// The metrics each kind of model can be swept over (sim.analysis.sweeps METRICS, PHYSICS_METRICS,
-// BEETLE_METRICS); /api/models does not list them. "rmse" needs an uploaded trace.
-const ENGINE_METRICS = ["theta_p2p", "theta_peak", "peak_velocity", "tau_relax", "theta_ext", "theta_fl",
-                        "theta_final"];
-export const METRICS_OF = {
-  single_mtu: ENGINE_METRICS,
-  antagonistic: ENGINE_METRICS,
-  locust_joint: ["theta_peak", "peak_velocity", "tau_relax", "theta_final"],
-  beetle: ["forward_distance_cm", "mean_speed_cm_s", "cfe_rmse_deg", "p2p_ratio", "feti_p2p_deg",
-           "min_thorax_height_cm", "max_tilt_deg", "lateral_drift_cm"],
-};
-
-// Starting points of a new custom sweep, per model (the axes of the thesis's maps).
-const DEFAULTS = {
-  single_mtu: { axes: [["eta_a", 0.1, 1e4, "log"], ["eta_p", 0.01, 100, "log"]], metric: "theta_peak",
-                stimulus: "pulse", duration: 5 },
-  antagonistic: { axes: [["eta_a", 0.1, 1e4, "log"], ["eta_j", 0.01, 100, "log"]], metric: "theta_p2p",
-                  stimulus: "sine", stimulusText: "f_hat=1\namplitude=1",
-                  fixed: "gamma=1\nJ_hat=0.1\nmu_c=1\nmu_m=1\ngravity_zero_deg=90", duration: 5 },
-  locust_joint: { axes: [["kappa_pass", 1e-4, 100, "log"], ["beta_pass", 1e-3, 10, "log"]], metric: "theta_peak",
-                  stimulus: "protocol", stimulusText: "name=single_spike\ndrive=activation", duration: 1, count: 8 },
-  beetle: { axes: [["f_hz", 0.1, 10, "log"], ["S_mass", 1, 20, "linear"]], metric: "forward_distance_cm",
-            stimulus: "none", fixed: "terrain=flat", duration: 4, count: 4 },
-};
+import { modelInfo, textLabel, timeUnitText, sweepStimulusKinds, stimulusParamsSweepable,
+         metricUsable } from "./registry.js";
 
 export const CHAPTERS = [
   ["fig5_", "Chapter 5: locust joint (MuJoCo)"],
@@ -43,8 +19,44 @@ function el(tag, attrs = {}, text) {
   return e;
 }
 
-/** "name=value" lines -> {name: value}; numbers and booleans parsed. Throws {field, reason}. */
-export function parseAssignments(text, field) {
+function parseValue(v) {
+  if (v === "true" || v === "false") return v === "true";
+  if (v === "null") return null;
+  if (v !== "" && Number.isFinite(Number(v))) return Number(v);
+  return v;
+}
+
+/** A value as parameter `info` (GET /api/models: type float | int | bool | choice) takes it;
+ * throws {field, reason} for what can be told here (the server checks ranges). */
+function typedValue(info, raw, field) {
+  if (raw === "null" && info.optional) return null;
+  const problem = (reason) => { throw { field, reason }; };
+  switch (info.type) {
+    case "bool":
+      if (raw !== "true" && raw !== "false") problem(`must be true or false, got "${raw}"`);
+      return raw === "true";
+    case "int":
+      if (!/^[+-]?\d+$/.test(raw)) problem(`must be an integer, got "${raw}"`);
+      return Number(raw);
+    case "choice":
+      if ((info.choices || []).length && !info.choices.includes(raw)) {
+        problem(`must be one of ${info.choices.join(", ")}; got "${raw}"`);
+      }
+      return raw;
+    case "float":
+      if (raw === "" || !Number.isFinite(Number(raw))) problem(`must be a number, got "${raw}"`);
+      return Number(raw);
+    default:
+      return parseValue(raw);
+  }
+}
+
+/**
+ * "name=value" lines -> {name: value}. With `infoOf(name)` (a parameter's declaration or
+ * null) values take their declared type; otherwise numbers, booleans and null are parsed.
+ * Throws {field, reason}.
+ */
+export function parseAssignments(text, field, infoOf = null) {
   const out = {};
   text.split("\n").forEach((raw, k) => {
     const line = raw.trim();
@@ -52,15 +64,14 @@ export function parseAssignments(text, field) {
     const m = /^([A-Za-z_][\w.]*)\s*=\s*(.*)$/.exec(line);
     if (!m) throw { field, reason: `line ${k + 1}: expected name=value, got "${line}"` };
     const v = m[2].trim();
-    if (v === "true" || v === "false") out[m[1]] = v === "true";
-    else if (v !== "" && Number.isFinite(Number(v))) out[m[1]] = Number(v);
-    else out[m[1]] = v;
+    const info = infoOf ? infoOf(m[1]) : null;
+    out[m[1]] = info ? typedValue(info, v, `${field}.${m[1]}`) : parseValue(v);
   });
   return out;
 }
 
 export function formatAssignments(obj) {
-  return Object.entries(obj || {}).map(([k, v]) => `${k}=${v}`).join("\n");
+  return Object.entries(obj || {}).map(([k, v]) => `${k}=${v === null ? "null" : v}`).join("\n");
 }
 
 /** Fill the preset <select> with one <optgroup> per chapter. */
@@ -83,17 +94,17 @@ export function fillPresets(select, presets) {
   }
 }
 
-/** The custom sweep form: builds a SPEC for POST /api/sweeps. */
+/** The custom sweep form: builds a SPEC for POST /api/sweeps from the registry's models. */
 export class CustomSweepForm {
   constructor(catalog) {
     this.catalog = catalog; // {models: {name: model}, stimuli: [{kind, params}], protocols}
     this.extras = {}; // spec fields the form does not show (dt_out, h_max, metric_options, ...)
     for (const k of [0, 1]) this.buildAxis(k);
     const modelSel = $("custom-model");
-    for (const name of SWEEPABLE.filter((n) => n in catalog.models)) {
-      modelSel.append(el("option", { value: name }, `${name}: ${catalog.models[name].description}`));
-    }
-    if ("antagonistic" in catalog.models) modelSel.value = "antagonistic"; // the chapter 6 joint
+    const sweepable = Object.values(catalog.models).filter((m) => m.sweepable);
+    for (const m of sweepable) modelSel.append(el("option", { value: m.name }, `${m.name}: ${m.description}`));
+    // The registry's order: the first sweepable model starts the form.
+    if (sweepable.length) modelSel.value = sweepable[0].name;
     modelSel.addEventListener("change", () => { this.extras = {}; this.setModel(modelSel.value); });
     $("axis-1-on").addEventListener("change", () => { $("axis-1").disabled = !$("axis-1-on").checked; });
     $("custom-stimulus").addEventListener("change", () => this.setStimulus($("custom-stimulus").value));
@@ -118,13 +129,14 @@ export class CustomSweepForm {
     fs.append(scale);
   }
 
-  /** Parameters a sweep of `model` can vary: the model's, and the engine stimulus's. */
+  /** Numeric parameters a sweep of `model` can vary: the model's, and for the engine's
+   * models its stimulus's. */
   sweepParams(model, stimulusKind) {
-    const m = this.catalog.models[model];
+    const m = modelInfo(this.catalog, model);
     const params = [...(m ? m.params : [])];
     const stim = this.catalog.stimuli.find((s) => s.kind === stimulusKind);
-    if (stim && (model === "single_mtu" || model === "antagonistic")) params.push(...stim.params);
-    return params;
+    if (stim && stimulusParamsSweepable(m)) params.push(...stim.params);
+    return params.filter((p) => p.type === "float" || p.type === "int");
   }
 
   /** The axis parameter choices of `model` with stimulus `kind`, keeping what is chosen. */
@@ -135,72 +147,88 @@ export class CustomSweepForm {
       const chosen = sel.value;
       sel.replaceChildren();
       for (const p of params) {
-        const unit = p.unit && p.unit !== "1" ? ` [${p.unit}]` : "";
-        sel.append(el("option", { value: p.name }, `${p.name}${unit}`));
+        const label = textLabel(p, p.name);
+        const opt = el("option", { value: p.name }, p.symbol && p.symbol !== p.name ? `${label} (${p.name})` : label);
+        if (p.description) opt.title = p.description;
+        sel.append(opt);
       }
       if (params.some((p) => p.name === chosen)) sel.value = chosen;
     }
+  }
+
+  /** The metric choices of `model`: those its stimulus `kind` (and trace, if any) allow. */
+  fillMetrics(model, kind, chosen) {
+    const m = modelInfo(this.catalog, model);
+    const sel = $("custom-metric");
+    const keep = chosen === undefined ? sel.value : chosen;
+    sel.replaceChildren();
+    const hasTrace = !!(this.extras.metric_options && this.extras.metric_options.trace);
+    for (const mtr of (m && m.metrics) || []) {
+      const usable = metricUsable(this.catalog, mtr, kind, hasTrace);
+      const text = `${textLabel(mtr, mtr.name)}: ${mtr.description || mtr.name}` + (usable ? "" : ` (needs ${mtr.needs})`);
+      const opt = el("option", { value: mtr.name }, text);
+      opt.disabled = !usable;
+      sel.append(opt);
+    }
+    const options = [...sel.options];
+    const pick = options.find((o) => o.value === keep && !o.disabled) || options.find((o) => !o.disabled);
+    if (pick) sel.value = pick.value;
   }
 
   /** A new stimulus kind: its parameters (at their defaults) and what the axes may vary. */
   setStimulus(kind) {
     const model = $("custom-model").value;
     this.fillAxisNames(model, kind);
+    this.fillMetrics(model, kind);
     const stim = this.catalog.stimuli.find((q) => q.kind === kind);
-    $("custom-stimulus-params").value = kind === "protocol" ? (DEFAULTS.locust_joint.stimulusText)
-      : stim ? stim.params.map((q) => `${q.name}=${q.default}`).join("\n") : "";
+    $("custom-stimulus-params").value = stim
+      ? formatAssignments(Object.fromEntries(stim.params.filter((q) => q.default !== null).map((q) => [q.name, q.default])))
+      : "";
     this.stimulusHint(kind);
   }
 
+  /** The choices of the stimulus's word parameters (e.g. a protocol's name), from the registry. */
   stimulusHint(kind) {
-    $("custom-stimulus-hint").textContent = kind === "protocol"
-      ? `name: ${this.catalog.protocols.join(", ")}; drive: pulse or activation` : "";
+    const stim = this.catalog.stimuli.find((q) => q.kind === kind);
+    const words = stim ? stim.params.filter((q) => q.type === "choice" && (q.choices || []).length) : [];
+    $("custom-stimulus-hint").textContent = words.map((q) => `${q.name}: ${q.choices.join(", ")}`).join("; ");
   }
 
+  /** Show `model` with `spec` (a preset's or a shared one) or else the model's sweep example. */
   setModel(model, spec = null) {
-    const d = DEFAULTS[model] || DEFAULTS.antagonistic;
+    const m = modelInfo(this.catalog, model);
+    const example = (m && m.sweep_example) || {};
+    const d = spec || example;
     $("custom-model").value = model;
     const stimSel = $("custom-stimulus");
     stimSel.replaceChildren();
-    const kinds = model === "locust_joint" ? ["protocol"]
-      : model === "beetle" ? ["none"] : this.catalog.stimuli.map((s) => s.kind);
+    const kinds = sweepStimulusKinds(m);
     for (const k of kinds) stimSel.append(el("option", { value: k }, k));
-    const stimulusKind = spec ? (spec.stimulus || {}).kind || "none" : d.stimulus;
-    if (kinds.includes(stimulusKind)) stimSel.value = stimulusKind;
-    const metricSel = $("custom-metric");
-    metricSel.replaceChildren();
-    for (const mtr of METRICS_OF[model] || ENGINE_METRICS) metricSel.append(el("option", { value: mtr }, mtr));
-    metricSel.value = spec ? spec.metric : d.metric;
+    const stimulus = d.stimulus || (m && m.default_stimulus) || { kind: kinds[0] };
+    if (kinds.includes(stimulus.kind)) stimSel.value = stimulus.kind;
+    this.fillMetrics(model, stimSel.value, d.metric);
     this.fillAxisNames(model, stimSel.value);
+    const axes = d.axes || [];
     for (const k of [0, 1]) {
-      const sel = $(`axis-${k}-name`);
-      const axis = spec ? spec.axes[k] : d.axes[k] && { name: d.axes[k][0], start: d.axes[k][1],
-                                                          stop: d.axes[k][2], scale: d.axes[k][3],
-                                                          count: d.count || 24 };
+      const axis = axes[k];
       if (axis) {
-        sel.value = axis.name;
+        $(`axis-${k}-name`).value = axis.name;
         $(`axis-${k}-start`).value = axis.start;
         $(`axis-${k}-stop`).value = axis.stop;
         $(`axis-${k}-count`).value = axis.count;
         $(`axis-${k}-scale`).value = axis.scale || "log";
       }
     }
-    const two = spec ? spec.axes.length === 2 : true;
+    const two = axes.length !== 1;
     $("axis-1-on").checked = two;
     $("axis-1").disabled = !two;
-    if (spec) {
-      const { kind, ...stimRest } = spec.stimulus || {};
-      $("custom-stimulus-params").value = formatAssignments(stimRest);
-      $("custom-fixed").value = formatAssignments(spec.fixed);
-      $("custom-duration").value = spec.duration;
-    } else {
-      $("custom-stimulus-params").value = d.stimulusText || "";
-      $("custom-fixed").value = d.fixed || "";
-      $("custom-duration").value = d.duration;
-    }
+    const { kind, ...stimRest } = stimulus;
+    $("custom-stimulus-params").value = formatAssignments(stimRest);
+    $("custom-fixed").value = formatAssignments(d.fixed);
+    const duration = d.duration ?? (m && m.default_duration);
+    $("custom-duration").value = duration ?? "";
     this.stimulusHint(stimSel.value);
-    const m = this.catalog.models[model];
-    $("custom-duration-unit").textContent = m ? `[${m.time_unit === "tau" ? "τ" : m.time_unit}]` : "";
+    $("custom-duration-unit").textContent = m ? `[${timeUnitText(m.time_unit)}]` : "";
   }
 
   /** Load `spec` (e.g. a preset's) into the form, keeping the fields the form does not show. */
@@ -213,6 +241,7 @@ export class CustomSweepForm {
 
   /** The spec the form describes; throws {field, reason} for what it can tell locally. */
   spec() {
+    const model = $("custom-model").value;
     const axes = [];
     for (const k of $("axis-1-on").checked ? [0, 1] : [0]) {
       axes.push({
@@ -223,14 +252,20 @@ export class CustomSweepForm {
         scale: $(`axis-${k}-scale`).value,
       });
     }
-    const stimulus = { kind: $("custom-stimulus").value,
-                       ...parseAssignments($("custom-stimulus-params").value, "stimulus") };
+    const kind = $("custom-stimulus").value;
+    const stim = this.catalog.stimuli.find((s) => s.kind === kind);
+    const stimInfo = (name) => (stim ? stim.params.find((p) => p.name === name) || null : null);
+    const modelParam = (name) => {
+      const m = modelInfo(this.catalog, model);
+      return (m && m.params.find((p) => p.name === name)) || null;
+    };
+    const stimulus = { kind, ...parseAssignments($("custom-stimulus-params").value, "stimulus", stimInfo) };
     return {
       ...this.extras,
-      model: $("custom-model").value,
+      model,
       axes,
       metric: $("custom-metric").value,
-      fixed: parseAssignments($("custom-fixed").value, "fixed"),
+      fixed: parseAssignments($("custom-fixed").value, "fixed", modelParam),
       stimulus,
       duration: Number($("custom-duration").value),
     };

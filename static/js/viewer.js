@@ -3,6 +3,7 @@
 // that follow the replay time and seek it when clicked.
 
 import { api, ApiError } from "./api.js";
+import { paramInfo, replayableModels, textLabel } from "./registry.js";
 
 const LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"];
 const JOINTS = ["ThC", "CFe", "FeTi"];
@@ -91,9 +92,11 @@ function jointFigure(result, joint, t0) {
 }
 
 export class ViewerPanel {
-  /** `onSelect(id | null)` tells the page which run is selected (for the URL). */
-  constructor({ onSelect }) {
+  /** `onSelect(id | null)` tells the page which run is selected (for the URL); `catalog`:
+   * the models of GET /api/models (labels, and which maps give replays). */
+  constructor({ onSelect, catalog = null }) {
     this.onSelect = onSelect;
+    this.catalog = catalog;
     this.selected = null;
     this.selectedResult = null;
     this.state = null;
@@ -109,7 +112,7 @@ export class ViewerPanel {
   bind() {
     $("joint-kind").addEventListener("change", (ev) => {
       this.joint = ev.target.value;
-      this.drawBeetlePanels();
+      this.drawBodyPanels();
     });
     $("runs-refresh").addEventListener("click", () => this.refreshRuns());
     $("live-form").addEventListener("submit", (ev) => { ev.preventDefault(); this.live(); });
@@ -188,7 +191,9 @@ export class ViewerPanel {
     if (!runs.length) {
       const li = document.createElement("li");
       li.className = "hint";
-      li.textContent = "No replays yet: click a locust_joint or beetle map, or start a live run.";
+      const names = replayableModels(this.catalog).map((m) => m.name);
+      li.textContent = names.length ? `No replays yet: click a map of ${names.join(" or ")}, or start a live run.`
+        : "No replays yet: start a live run.";
       ul.append(li);
     }
     for (const run of runs) ul.append(this.runItem(run));
@@ -201,8 +206,9 @@ export class ViewerPanel {
     const pick = document.createElement("button");
     pick.type = "button";
     pick.className = "link run-pick";
+    const label = (k) => textLabel(paramInfo(this.catalog, run.model, k), k, { unit: false });
     const params = run.params ? Object.entries(run.params).slice(0, 3)
-      .map(([k, v]) => `${k}=${typeof v === "number" ? Number(v).toPrecision(3) : v}`).join(", ") : "";
+      .map(([k, v]) => `${label(k)}=${typeof v === "number" ? Number(v).toPrecision(3) : v}`).join(", ") : "";
     pick.textContent = `${run.model || "run"} ${params || run.id.slice(0, 8)}`;
     pick.title = `simulation ${run.id}`;
     pick.addEventListener("click", () => this.select(run.id));
@@ -242,7 +248,7 @@ export class ViewerPanel {
       }
       if (this.selected !== id) return;
       this.selectedResult = (known && known.result) || null;
-      this.drawBeetlePanels();
+      this.drawBodyPanels();
     } catch (err) {
       this.error(err);
     }
@@ -263,10 +269,10 @@ export class ViewerPanel {
     this.error(null);
     try {
       $("live-run").disabled = true;
-      const state = await api("/api/viewer/live", { method: "POST",
-                                                    body: { params: { f_hz: 1.2 }, duration: 10 } });
+      // The live run's own defaults (GET /api/models), for 10 s.
+      const state = await api("/api/viewer/live", { method: "POST", body: { params: {}, duration: 10 } });
       this.applyState(state);
-      $("viewer-status").textContent = "Live beetle run streaming.";
+      $("viewer-status").textContent = "Live run streaming.";
     } catch (err) {
       this.error(err);
     } finally {
@@ -336,7 +342,7 @@ export class ViewerPanel {
   }
 
   moveCursors(t) {
-    if (!Number.isFinite(t) || t === this.plottedT || $("beetle-panels").hidden) return;
+    if (!Number.isFinite(t) || t === this.plottedT || $("body-panels").hidden) return;
     // Only for the run that is playing: the cursor of another run's panels means nothing.
     if (!this.state || this.state.loaded !== this.selected) return;
     this.plottedT = t;
@@ -356,9 +362,9 @@ export class ViewerPanel {
     await this.seek(Math.max(0, t));
   }
 
-  drawBeetlePanels() {
+  drawBodyPanels() {
     const r = this.selectedResult;
-    const panels = $("beetle-panels");
+    const panels = $("body-panels");
     if (!r || !r.stance) {
       panels.hidden = true;
       return;
