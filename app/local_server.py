@@ -8,11 +8,12 @@ import os
 import socket
 import subprocess
 import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import httpx
+
+from app.polling import wait_for
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 START_TIMEOUT_S = 90.0  # imports and the viewer start on two slow cores
@@ -61,19 +62,20 @@ def running_server(data_dir: Path, *, env: dict | None = None, start_timeout_s: 
         cwd=REPO_ROOT, stdout=log, stderr=subprocess.STDOUT, env={**os.environ, **(env or {})})
     server = LiveServer(url=f"http://127.0.0.1:{port}/", viewer_port=viewer_port, data_dir=data_dir,
                         log_path=log_path, proc=proc)
+
+    def healthy() -> bool:
+        if proc.poll() is not None:
+            raise RuntimeError(f"server exited early ({proc.returncode}):\n{server.log()}")
+        try:
+            return httpx.get(server.url + "api/health", timeout=2).status_code == 200
+        except httpx.TransportError:
+            return False
+
     try:
-        deadline = time.monotonic() + start_timeout_s
-        while True:
-            if proc.poll() is not None:
-                raise RuntimeError(f"server exited early ({proc.returncode}):\n{server.log()}")
-            try:
-                if httpx.get(server.url + "api/health", timeout=2).status_code == 200:
-                    break
-            except httpx.TransportError:
-                pass
-            if time.monotonic() > deadline:
-                raise RuntimeError(f"server not healthy after {start_timeout_s} s:\n{server.log()}")
-            time.sleep(0.2)
+        try:
+            wait_for(healthy, start_timeout_s, 0.2, f"{server.url}api/health to answer 200")
+        except TimeoutError as exc:
+            raise RuntimeError(f"server not healthy: {exc}\n{server.log()}") from None
         yield server
     finally:
         if proc.poll() is None:
