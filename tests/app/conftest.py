@@ -1,11 +1,10 @@
 """Fixtures of the service tests: an app with its own data directory and worker pool."""
 
-import time
-
 import pytest
 from fastapi.testclient import TestClient
 
 from app.main import create_app
+from app.polling import wait_for
 from app.settings import Settings
 
 
@@ -15,14 +14,8 @@ def make_client(data_dir, **settings) -> TestClient:
 
 def wait_job(client: TestClient, url: str, timeout: float = 120.0, until=("done", "failed", "cancelled")) -> dict:
     """Poll a job until its status is one of ``until``; returns the last body."""
-    deadline = time.monotonic() + timeout
-    while True:
-        body = client.get(url).json()
-        if body["status"] in until:
-            return body
-        if time.monotonic() > deadline:
-            raise AssertionError(f"{url} still {body['status']} after {timeout} s")
-        time.sleep(0.05)
+    return wait_for(lambda: client.get(url).json(), timeout, 0.05, f"{url} to be {' or '.join(until)}",
+                    until=lambda body: body["status"] in until)
 
 
 @pytest.fixture(scope="module")

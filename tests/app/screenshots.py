@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 import math
 import tempfile
-import time
 from pathlib import Path
 
 from playwright.sync_api import sync_playwright
 
+from app.polling import wait_for
 from tests.app.browser import launch_browser
 from tests.app.live_server import REPO_ROOT, running_server
 
@@ -25,16 +25,11 @@ TIMEOUT_MS = 120_000
 
 
 def _wait_job(client, url: str, timeout: float = 300.0) -> dict:
-    deadline = time.monotonic() + timeout
-    while True:
-        body = client.get(url).json()
-        if body["status"] in ("done", "failed", "cancelled"):
-            if body["status"] != "done":
-                raise RuntimeError(f"{url}: {body['status']} ({body.get('error')})")
-            return body
-        if time.monotonic() > deadline:
-            raise RuntimeError(f"{url} still {body['status']} after {timeout} s")
-        time.sleep(0.2)
+    body = wait_for(lambda: client.get(url).json(), timeout, 0.2, f"{url} to finish",
+                    until=lambda b: b["status"] in ("done", "failed", "cancelled"))
+    if body["status"] != "done":
+        raise RuntimeError(f"{url}: {body['status']} ({body.get('error')})")
+    return body
 
 
 def _nearest(values: list[float], v: float) -> int:

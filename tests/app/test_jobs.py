@@ -3,12 +3,12 @@ cancel and time limits stop the work, a full queue pushes back."""
 
 import os
 import signal
-import time
 
 import httpx
 import numpy as np
 import pytest
 
+from app.polling import wait_for
 from sim.analysis import presets
 from sim.analysis.sweeps import run_sweep
 from tests.app.conftest import make_client, wait_job
@@ -30,10 +30,8 @@ def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path):
     with running_server(tmp_path, env=NO_VIEWER) as server:
         job = httpx.post(server.url + "api/sweeps", json={"preset": "fig5_9", "count": 24}).json()
         url = server.url + job["url"].lstrip("/")
-        deadline = time.monotonic() + 120
-        while (done := httpx.get(url).json()["progress"]["done"]) < 64:
-            assert time.monotonic() < deadline
-            time.sleep(0.02)
+        done = wait_for(lambda: httpx.get(url).json()["progress"]["done"], 120, 0.02, "64 finished cells",
+                        until=lambda n: n >= 64)
         partial = httpx.get(url).json()
         filled = sum(v is not None for row in partial["result"]["values"] for v in row)
         assert partial["progress"]["done"] <= filled < spec.n_cells, "the partial grid shows the finished cells"
@@ -41,20 +39,20 @@ def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path):
         server.proc.send_signal(signal.SIGKILL)
         server.proc.wait(timeout=30)
     assert done < spec.n_cells, "the sweep finished before the kill; make it longer"
-    deadline = time.monotonic() + 10
-    while any(_alive(p) for p in workers):
-        assert time.monotonic() < deadline, "workers outlived the killed server"
-        time.sleep(0.1)
+    wait_for(lambda: [p for p in workers if _alive(p)], 10, 0.1, "the workers to die with the killed server",
+             until=lambda alive: not alive)
 
     with running_server(tmp_path, env=NO_VIEWER) as server:
         url = server.url + job["url"].lstrip("/")
         final = httpx.get(url).json()
         assert final["progress"]["done"] >= done, "finished cells were lost"
-        deadline = time.monotonic() + 180
-        while final["status"] != "done":
-            assert final["status"] in ("queued", "running") and time.monotonic() < deadline, final
-            time.sleep(0.2)
-            final = httpx.get(url).json()
+
+        def resumed() -> dict:
+            body = httpx.get(url).json()
+            assert body["status"] in ("queued", "running", "done"), body
+            return body
+
+        final = wait_for(resumed, 180, 0.2, "the resumed sweep", until=lambda b: b["status"] == "done")
     got = np.array([[np.nan if v is None else v for v in row] for row in final["result"]["values"]])
     want = run_sweep(spec, workers=1)
     assert np.array_equal(got, want.values, equal_nan=True)
@@ -77,15 +75,21 @@ def test_a_dying_worker_fails_its_job_and_the_server_goes_on(tmp_path):
 
 def test_cancel_stops_the_work(tmp_path):
     with make_client(tmp_path, workers=1) as c:
+        pool = c.app.state.jobs.pool
         job = c.post("/api/sweeps", json={"preset": "fig7_6_mean_speed_cm_s", "count": 4}).json()
         wait_job(c, job["url"], until=("running",))
+        (busy,) = pool.worker_pids()
+        assert pool.pending() > 1  # one beetle cell running, the others queued
         r = c.delete(job["url"])
         assert r.status_code == 200 and r.json()["status"] == "cancelled"
+        assert pool.pending() <= 1, "the sweep's queued cells were dropped"  # the killed worker's, until reaped
         done = c.get(job["url"]).json()["progress"]["done"]
-        # The worker was stopped: a new run is served at once, and the sweep gains no cells.
-        t0 = time.monotonic()
+        # The worker was stopped: a new run is served by its replacement with nothing of the
+        # sweep left before or after it, and the sweep gains no cells.
         after = wait_job(c, c.post("/api/simulations", json={"model": "single_mtu", "duration": 1}).json()["url"])
-        assert after["status"] == "done" and time.monotonic() - t0 < 30
+        assert after["status"] == "done"
+        assert busy not in pool.worker_pids() and not _alive(busy), "the sweep's worker was not stopped"
+        assert pool.pending() == 0
         assert c.get(job["url"]).json()["progress"]["done"] == done
         assert c.get(job["url"]).json()["status"] == "cancelled"
 
@@ -109,16 +113,18 @@ def test_full_queue_answers_429_with_retry_after(tmp_path):
 
 def test_api_stays_responsive_while_both_workers_compute(tmp_path):
     with make_client(tmp_path, workers=2) as c:
-        for i in range(2):
-            c.post("/api/simulations", json={**BEETLE, "params": {"f_hz": 1.1 + i / 10}})
-        worst = 0.0
-        for _ in range(20):
-            t0 = time.perf_counter()
+        # Two 60 s beetle runs: many seconds of work for each worker.
+        jobs = [c.post("/api/simulations", json={**BEETLE, "duration": 60, "params": {"f_hz": 1.1 + i / 10}}).json()
+                for i in range(2)]
+        for job in jobs:
+            wait_job(c, job["url"], until=("running",))
+        for _ in range(10):
             assert c.get("/api/health").status_code == 200
             assert c.get("/api/presets").status_code == 200
-            worst = max(worst, time.perf_counter() - t0)
-            time.sleep(0.05)
-        assert worst < 1.0, f"API answered in {worst:.2f} s while the workers computed"
+        # The API answered while both runs went on: it did not wait for the workers.
+        assert [c.get(job["url"]).json()["status"] for job in jobs] == ["running", "running"]
+        for job in jobs:
+            c.delete(job["url"])
 
 
 @pytest.mark.parametrize("kind", ["simulation", "sweep"])

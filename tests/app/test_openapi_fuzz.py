@@ -10,7 +10,6 @@ its body and headers match the documented schema, and schema-invalid input is re
 from __future__ import annotations
 
 import os
-import time
 from collections import Counter
 
 import pytest
@@ -31,6 +30,7 @@ from schemathesis.specs.openapi.checks import (
 )
 
 from app.main import create_app
+from app.polling import wait_for
 from app.settings import Settings
 
 CHECKS = [not_a_server_error, status_code_conformance, content_type_conformance, response_schema_conformance,
@@ -50,14 +50,10 @@ TRACE_CSV = "t,theta_deg\n0,90\n0.01,95.2\n0.02,99.8\n0.03,101.5\n0.04,102\n"
 
 
 def _wait_done(client: TestClient, url: str, timeout_s: float = 120) -> dict:
-    deadline = time.monotonic() + timeout_s
-    while True:
-        body = client.get(url).json()
-        if body["status"] not in ("queued", "running"):
-            assert body["status"] == "done", body
-            return body
-        assert time.monotonic() < deadline, f"{url} still {body['status']}"
-        time.sleep(0.05)
+    body = wait_for(lambda: client.get(url).json(), timeout_s, 0.05, f"{url} to finish",
+                    until=lambda b: b["status"] not in ("queued", "running"))
+    assert body["status"] == "done", body
+    return body
 
 
 @pytest.fixture(scope="module")

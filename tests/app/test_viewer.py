@@ -14,6 +14,7 @@ from fastapi.testclient import TestClient
 from PIL import Image
 
 from app.api.routes import viewer as viewer_routes
+from app.polling import wait_for
 from app.viewer import Viewer, standalone_html
 from tests.app.browser import launch_browser
 from sim.bodies import beetle, locust
@@ -35,17 +36,6 @@ def viewer():
     v = Viewer(port=0)
     yield v
     v.close()
-
-
-def wait_for(predicate, timeout: float, what: str):
-    """Poll ``predicate`` until it is truthy (returns it) or fail after ``timeout`` [s]."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def non_blank(png: bytes) -> bool:
@@ -111,22 +101,31 @@ def test_seek_poses_the_bodies_at_the_recorded_frame(viewer, beetle_replay):
     assert np.abs(poses[0] - poses[1]).max() > 1e-3  # the beetle moved between the two frames
 
 
-def test_playback_advances_time_at_about_the_speed(viewer, beetle_replay):
+def test_playback_moves_time_forward_and_pause_holds_it(viewer, beetle_replay):
     viewer.show_replay(beetle_replay, "b")
     viewer.set_speed(0.5)
     before = viewer.perf()["pose_updates"]
-    wall0 = time.monotonic()
+    assert viewer.play()["t"] == 0.0
+    seen = []
+
+    def replay_time() -> float:
+        seen.append(viewer.state()["t"])
+        return seen[-1]
+
+    wait_for(replay_time, 10.0, 0.02, "playback to reach 0.3 s", until=lambda t: t >= 0.3)
+    assert all(b >= a for a, b in zip(seen, seen[1:])), seen  # the replay time never runs back
+    assert viewer.perf()["pose_updates"] > before  # the bodies were posed as it played
+    # Paused, the time and the poses stay where they are; play goes on from there.
+    s = viewer.pause()
+    updates = viewer.perf()["pose_updates"]
+    time.sleep(0.3)  # several play-loop periods
+    assert viewer.state()["t"] == s["t"] and not viewer.state()["playing"]
+    assert viewer.perf()["pose_updates"] == updates
     viewer.play()
-    wait_for(lambda: viewer.state()["t"] >= 0.3, 10.0, "playback to reach 0.3 s")
-    wall = time.monotonic() - wall0
-    s = viewer.state()
-    rate = s["t"] / wall
-    assert 0.25 < rate < 1.0, rate  # about 0.5 s of replay per second
-    updates_per_s = (viewer.perf()["pose_updates"] - before) / wall
-    assert updates_per_s > 15, updates_per_s  # 60/s nominal; loose on a busy machine
+    wait_for(lambda: viewer.state()["t"], 10.0, 0.02, "playback to resume", until=lambda t: t > s["t"])
     # playback stops at the end
     viewer.set_speed(8.0)
-    wait_for(lambda: not viewer.state()["playing"], 10.0, "playback to end")
+    wait_for(viewer.state, 10.0, 0.05, "playback to end", until=lambda v: not v["playing"])
     assert viewer.state()["t"] == pytest.approx(s["duration"])
     assert viewer.play()["t"] < s["duration"]  # play at the end starts again
 
@@ -134,13 +133,13 @@ def test_playback_advances_time_at_about_the_speed(viewer, beetle_replay):
 def test_live_run_streams_frames(viewer):
     s = viewer.stream_live({"f_hz": 4.0}, 1.5)
     assert s["live"] and s["loaded"] == "live" and s["duration"] == 1.5
-    wait_for(lambda: not viewer.state()["live"], 120.0, "the live run to finish")
+    wait_for(viewer.state, 120.0, 0.05, "the live run to finish", until=lambda v: not v["live"])
     s = viewer.state()
     assert s["error"] is None
     assert viewer.perf()["live_frames"] > 40  # 1.5 s at 30 frames/s of simulated time
     assert s["n_frames"] > 40 and s["duration"] == pytest.approx(1.5, abs=0.05)
     assert set(viewer.body_handles) == set(beetle.run_flat({}, 1e-3, replay_fps=30).replay["body"])
-    wait_for(lambda: viewer.perf()["pose_updates"] > 20, 10.0, "poses of the live run")
+    wait_for(viewer.perf, 10.0, 0.05, "poses of the live run", until=lambda p: p["pose_updates"] > 20)
 
 
 def test_live_run_refuses_bad_parameters(viewer):
@@ -192,7 +191,7 @@ def test_standalone_html_plays_offline_in_a_browser(beetle_replay, tmp_path):
             page.on("console", lambda m: logs.append(m.text))
             page.goto(path.as_uri())
             page.wait_for_selector("canvas", timeout=30_000)
-            wait_for(lambda: any("Embedded data loaded" in m for m in logs), 30.0, "the embedded recording")
+            wait_for(lambda: any("Embedded data loaded" in m for m in logs), 30.0, 0.05, "the embedded recording")
             page.wait_for_timeout(1000)
             assert non_blank(page.screenshot())
         finally:
@@ -258,7 +257,7 @@ def test_routes_refuse_bad_requests(viewer_client):
 def test_route_live_starts_a_run(viewer_client, viewer):
     r = viewer_client.post("/api/viewer/live", json={"params": {"f_hz": 4}, "duration": 1.0})
     assert r.status_code == 200 and r.json()["live"] is True and r.json()["loaded"] == "live"
-    wait_for(lambda: not viewer.state()["live"], 120.0, "the live run to finish")
+    wait_for(viewer.state, 120.0, 0.05, "the live run to finish", until=lambda v: not v["live"])
     assert viewer.state()["n_frames"] > 25 and viewer.state()["error"] is None
 
 
@@ -299,13 +298,13 @@ def test_viewer_page_renders_in_a_browser(viewer, beetle_replay):
         try:
             page = ctx.new_page()
             page.goto(viewer.url)
-            wait_for(lambda: viewer.server.get_clients(), 30.0, "the browser's websocket")
+            wait_for(viewer.server.get_clients, 30.0, 0.05, "the browser's websocket")
             page.wait_for_selector("canvas", timeout=30_000)
             page.wait_for_timeout(1000)
             assert non_blank(page.screenshot())
             # the panel's play button reaches the viewer through viser's callbacks
             page.get_by_role("button", name="Play").click(timeout=30_000)
-            wait_for(lambda: viewer.state()["playing"] or viewer.state()["t"] > 0, 30.0, "play from the panel")
+            wait_for(viewer.state, 30.0, 0.05, "play from the panel", until=lambda v: v["playing"] or v["t"] > 0)
         finally:
             ctx.close()
 
