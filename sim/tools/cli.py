@@ -71,15 +71,6 @@ def cmd_simulate(a) -> int:
     return 0
 
 
-def _progress(done: int, total: int) -> None:
-    width = 40
-    fill = int(width * done / max(total, 1))
-    sys.stderr.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} cells")
-    if done >= total:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
-
-
 def cmd_sweep(a) -> int:
     import dataclasses
     if a.spec in presets.PRESETS:
@@ -97,7 +88,9 @@ def cmd_sweep(a) -> int:
         tr = load_trace_csv(Path(a.trace).read_bytes())
         spec = dataclasses.replace(spec, metric="rmse", metric_options={
             **spec.metric_options, "trace": {"t": tr.t.tolist(), "theta_deg": tr.theta_deg.tolist()}})
-    result = sweeps.run_sweep(spec, progress=None if a.quiet else _progress)
+    from tqdm import tqdm
+    with tqdm(total=spec.n_cells, unit="cells", file=sys.stderr, disable=a.quiet, dynamic_ncols=True) as bar:
+        result = sweeps.run_sweep(spec, progress=lambda done, total: bar.update(done - bar.n))
     if a.out:
         result.save(a.out)
         sys.stderr.write(f"wrote {a.out} ({result.elapsed_s:.2f} s)\n")

@@ -140,9 +140,8 @@ def live(body: LiveRequest, request: Request) -> ViewerState:
     try:
         check_live_request(body.params, body.duration)  # the request is judged before the viewer's presence
         return ViewerState(**_viewer(request).stream_live(body.params, body.duration))
-    except ParameterError as exc:
-        field = "duration" if exc.field == "duration" else f"params.{exc.field}"
-        raise _invalid(field, exc.reason) from None
+    except ParameterError as exc:  # named as in a run's request: params.NAME or duration
+        raise _invalid(exc.field, exc.reason) from None
 
 
 @router.get("/standalone/{simulation_id}", response_class=Response, responses={

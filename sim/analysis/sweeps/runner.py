@@ -14,6 +14,7 @@ from sim.analysis.sweeps.result import SweepResult
 from sim.analysis.sweeps.spec import SweepSpec
 from sim.joints import engine
 from sim.joints.engine import OK, UNDEFINED
+from sim.worker_process import die_with_parent
 
 
 def evaluate_metric(spec: SweepSpec, tr: engine.Trajectories, stimulus) -> tuple[np.ndarray, np.ndarray]:
@@ -66,19 +67,6 @@ def _run_mujoco(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, pro
 _POOLS: dict = {}
 
 
-def _die_with_parent() -> None:
-    """Worker initialiser: on Linux, ask the kernel to end this worker when its parent dies, so
-    a killed sweep leaves no orphan processes computing on (seen when a benchmark was killed)."""
-    import ctypes
-    import signal
-    import sys
-    if sys.platform.startswith("linux"):
-        try:
-            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-        except OSError:
-            pass
-
-
 def process_pool(workers: int):
     """A process pool of ``workers`` spawned interpreters, kept for later sweeps so that each
     sweep does not pay the workers' start-up (imports, JIT cache loading) again."""
@@ -88,7 +76,7 @@ def process_pool(workers: int):
     pool = _POOLS.get(workers)
     if pool is None or getattr(pool, "_broken", False):
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=_die_with_parent)
+                                   initializer=die_with_parent)
         _POOLS[workers] = pool
         if len(_POOLS) == 1:
             atexit.register(lambda: [p.shutdown(wait=False, cancel_futures=True) for p in _POOLS.values()])
