@@ -1,4 +1,4 @@
-"""Every numbered example runs and prints something."""
+"""Every numbered example runs and prints something; the README's Python snippets run."""
 
 import pathlib
 import subprocess
@@ -18,3 +18,13 @@ def test_example_runs(path):
 
 def test_there_are_examples():
     assert len(EXAMPLES) >= 2
+
+
+def test_readme_python_blocks_run():
+    """The README's Python snippets are run as written, so a moved import cannot go stale there."""
+    import re
+    readme = (pathlib.Path(__file__).parent.parent / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", readme, re.S)
+    assert blocks
+    for code in blocks:
+        exec(compile(code, "README.md", "exec"), {})
