@@ -46,7 +46,7 @@ class ModelSpec:
     whole set can tell (e.g. theta_min below theta_max).
     ``sweep_chunk`` is the number of cells a sweep task holds (0: not sweepable);
     ``run_cells(cells, spec)`` measures MuJoCo cells (one metrics record per flat parameter
-    set); ``sweep_example`` is a small map to start a custom sweep from."""
+    set); ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields)."""
 
     name: str
     description: str
@@ -242,7 +242,10 @@ MODELS: dict[str, ModelSpec] = {m.name: m for m in (
               run=_run_nondim("antagonistic"), build=lambda p: engine.pack_params("antagonistic", p, 1), stimuli=_JOINT_STIMULI, default_stimulus={"kind": "none"},
               default_duration=5.0, metrics=metric_registry.ENGINE, sweep_chunk=256,
               sweep_example={"axes": [_axis("eta_a", 0.1, 1e4), _axis("eta_j", 0.01, 100.0)],
-                             "metric": "theta_p2p", "stimulus": {"kind": "sine", "f_hat": 1.0}, "duration": 5.0}),
+                             "metric": "theta_p2p", "stimulus": {"kind": "sine", "f_hat": 1.0}, "duration": 5.0,
+                             # the joint of Fig. 6.4: gravity, heavy segment, hanging at rest
+                             "fixed": {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0,
+                                       "gravity_zero_deg": 90.0}}),
     ModelSpec(name="single_mtu_dimensional", description="single-MTU joint, CGS (eqs. 4.1-4.5)",
               kind="dimensional", time_unit="s", params=SINGLE_DIM_PARAMS, options=ReferenceOptions,
               run=_run_single_dimensional, build=_single_physical, stimuli=_JOINT_STIMULI, default_stimulus={"kind": "none"},
@@ -266,7 +269,7 @@ MODELS: dict[str, ModelSpec] = {m.name: m for m in (
               run=_run_beetle, build=beetle.setup_flat, stimuli=("none",), default_stimulus={"kind": "none"}, default_duration=10.0,
               has_replay=True, metrics=metric_registry.BEETLE, sweep_chunk=1, run_cells=_beetle_cells,
               sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4), _axis("S_mass", 1.0, 20.0, 4, "linear")],
-                             "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 2.0}),
+                             "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0}),
 )}
 
 

@@ -62,10 +62,10 @@ def test_registry_carries_each_models_capabilities():
         assert spec.default_duration > 0 and spec.default_stimulus["kind"] in spec.stimuli
         assert spec.has_replay == (spec.kind == "mujoco")
         assert spec.sweepable == bool(spec.metrics) == (spec.kind != "dimensional")
-        if spec.sweepable:
+        if spec.sweepable:  # its example is a valid sweep
+            from sim.analysis.sweeps import Axis, SweepSpec
             ex = spec.sweep_example
-            assert spec.metric(ex["metric"]) and all(a["name"] in spec.params or a["name"] in
-                                                     spec.stimulus_infos(ex["stimulus"]["kind"]) for a in ex["axes"])
+            SweepSpec(**{**ex, "model": spec.name, "axes": tuple(Axis(**a) for a in ex["axes"])})
         pub = spec.public()
         assert [m["name"] for m in pub["metrics"]] == [m.name for m in spec.metrics]
     assert models.get("locust_joint").metric("tau_relax").unit_in("s") == "s"
