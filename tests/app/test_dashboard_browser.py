@@ -13,6 +13,9 @@ from app.polling import wait_for
 from tests.app.browser import launch_browser
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 
+# Each test drives a real page against a real server: 2-12 s on two cores.
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
+
 PAGE_TIMEOUT_MS = 90_000  # two slow cores: the first sweep compiles the engine
 PRESET = "fig6_4B"
 

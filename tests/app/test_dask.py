@@ -10,6 +10,8 @@ from distributed import LocalCluster
 from app.pool import DaskPool, Task
 from tests.app.conftest import make_client, wait_job
 
+pytestmark = pytest.mark.slow  # a local cluster of two worker processes
+
 SWEEP = {"preset": "fig6_4B", "count": 8}
 SIMULATION = {"model": "antagonistic", "params": {"eta_a": 100, "eta_j": 1}, "stimulus": {"kind": "sine", "f_hat": 1},
               "duration": 3}

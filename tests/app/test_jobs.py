@@ -25,6 +25,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.slow
 def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path):
     spec = presets.get("fig5_9").with_count(24)  # 576 MuJoCo runs: several seconds on 2 workers
     with running_server(tmp_path, env=NO_VIEWER) as server:
@@ -94,6 +95,7 @@ def test_cancel_stops_the_work(tmp_path):
         assert c.get(job["url"]).json()["status"] == "cancelled"
 
 
+@pytest.mark.slow
 def test_time_limit_fails_the_job(tmp_path):
     with make_client(tmp_path, workers=1, job_timeout_s=1.0) as c:
         body = wait_job(c, c.post("/api/simulations", json={**BEETLE, "duration": 30}).json()["url"])

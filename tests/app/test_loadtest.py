@@ -1,8 +1,11 @@
 """The load script end to end, briefly: it starts its own server, loads it and reports."""
 
+import pytest
+
 from app import loadtest
 
 
+@pytest.mark.slow
 def test_loadtest_runs_against_its_own_server(capsys):
     assert loadtest.main(["--clients", "4", "--seconds", "2"]) == 0
     out = capsys.readouterr().out

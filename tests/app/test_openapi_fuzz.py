@@ -33,6 +33,8 @@ from app.main import create_app
 from app.polling import wait_for
 from app.settings import Settings
 
+pytestmark = pytest.mark.slow  # about 30 s: thousands of cases
+
 CHECKS = [not_a_server_error, status_code_conformance, content_type_conformance, response_schema_conformance,
           response_headers_conformance, negative_data_rejection]
 #: Cases per operation and generation mode; about 27 operations x 2 modes (x 2 with real ids).

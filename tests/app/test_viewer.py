@@ -143,7 +143,7 @@ def test_live_run_streams_frames(viewer):
 
 
 def test_live_run_refuses_bad_parameters(viewer):
-    for params, duration, field in (({"no_such": 1.0}, 1.0, "no_such"), ({"mode": "flying"}, 1.0, "mode"),
+    for params, duration, field in (({"no_such": 1.0}, 1.0, "params.no_such"), ({"mode": "flying"}, 1.0, "params.mode"),
                                     ({}, 61.0, "duration"), ({}, float("nan"), "duration")):
         with pytest.raises(ParameterError) as err:
             viewer.stream_live(params, duration)
@@ -172,6 +172,8 @@ def test_standalone_html_is_self_contained(beetle_replay):
     assert _external_refs(page) == []
 
 
+@pytest.mark.browser
+@pytest.mark.slow
 def test_standalone_html_plays_offline_in_a_browser(beetle_replay, tmp_path):
     from playwright.sync_api import sync_playwright
     path = tmp_path / "replay.html"
@@ -290,6 +292,8 @@ def test_openapi_documents_the_viewer_errors(viewer_client):
 
 # --- a real browser on the live viewer ---
 
+@pytest.mark.browser
+@pytest.mark.slow
 def test_viewer_page_renders_in_a_browser(viewer, beetle_replay):
     from playwright.sync_api import sync_playwright
     viewer.show_replay(beetle_replay, "bee")

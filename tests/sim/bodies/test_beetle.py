@@ -150,6 +150,7 @@ def test_speed_and_distance_grow_with_stride_frequency():
     assert fast.metrics["mean_speed_cm_s"] > slow.metrics["mean_speed_cm_s"]
 
 
+@pytest.mark.slow
 def test_beetle_sweep_runs_cells_in_parallel():
     """A 2 x 2 Fig. 7.6 map gives the same values on two processes as on one, with every metric."""
     import dataclasses
