@@ -1,5 +1,9 @@
 """A server of this checkout in a subprocess: ``python -m app`` on free loopback ports with its
-own data directory. Used by the load script and by the HTTP and browser tests."""
+own data directory. Used by the load script and by the HTTP and browser tests.
+
+It ships with the app, not under ``tests/``, because ``python -m app.loadtest`` (an operator's
+tool: it measures a running deployment given ``--url``) starts its own server with it when no
+URL is given; the tests import it from here."""
 
 from __future__ import annotations
 
