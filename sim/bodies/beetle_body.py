@@ -193,6 +193,11 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
     return spec
 
 
+#: The touch site's radius over the tibia capsule's: large enough to hold every contact point
+#: of the capsule with the ground (they lie within the penetration depth of its surface).
+TOUCH_SITE_SCALE = 1.5
+
+
 def _seg_geom(parent, name, kind, start, end, width, mass, friction, solref, rgba):
     start, end = np.asarray(start), np.asarray(end)
     if kind == "capsule":
@@ -242,6 +247,16 @@ def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
                   np.zeros(3), ends[joint] - points[joint], seg.width, seg.mass, friction, solref,
                   colours[names[joint]])
         spec.add_actuator(name=f"{leg}_{joint}", target=f"{leg}_{joint}", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        if joint == "FeTi":
+            # Stance is read from the normal force of the tibia's ground contacts: a touch sensor
+            # on a site enclosing the tibia capsule (sensors do not change the dynamics).
+            r = TOUCH_SITE_SCALE * seg.width / 2
+            d = _unit(ends[joint] - points[joint])
+            end = ends[joint] - points[joint]
+            b.add_site(name=f"{leg}_foot", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0, 0],
+                       fromto=[*(seg.width / 2 * d), *(end - seg.width / 2 * d)], rgba=[0, 0, 0, 0])
+            spec.add_sensor(name=f"{leg}_touch", type=mujoco.mjtSensor.mjSENS_TOUCH,
+                            objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{leg}_foot")
         parent, origin = b, points[joint]
     # Neighbouring segments touch at their joints; they never collide (and legs only touch
     # the ground, by contype/conaffinity).

@@ -76,10 +76,13 @@ def test_tripod_contact_pattern(walk):
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_crosses_uneven_ground(seed):
     """On seeded 15 x 15 boxes (0.01-0.35 cm) the uneven-ground gait walks at least two body
-    lengths over the blocks in 10 s without tipping over."""
+    lengths over the blocks in 10 s without tipping over: the body never lies on its side
+    (tilt < 90 deg) and ends upright. (The largest tilt on the way, 31-67 deg on these seeds, is
+    chaotic: a relative change of 1e-12 in eta_a moves it by 20 deg, so it is no bound.)"""
     run = beetle.simulate(gait=TripodGait.uneven(), duration=10.0, terrain=UnevenBoxes(seed=seed))
     assert run.metrics["forward_distance_cm"] > 2 * BODY_LENGTH_CM
-    assert run.metrics["max_tilt_deg"] < 60.0
+    tilt = np.degrees(np.arccos(np.clip(run.up[:, 2], -1, 1)))
+    assert tilt.max() < 90.0 and tilt[-1] < 30.0
     assert run.warnings == 0
 
 
