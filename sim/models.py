@@ -45,8 +45,9 @@ class ModelSpec:
     ``build(params)`` makes the model's parameter objects from them, raising what only the
     whole set can tell (e.g. theta_min below theta_max).
     ``sweep_chunk`` is the number of cells a sweep task holds (0: not sweepable);
-    ``run_cells(cells, spec)`` measures MuJoCo cells (one metrics record per flat parameter
-    set); ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields)."""
+    ``run_cells(cells, spec, nthread)`` measures MuJoCo cells (one metrics record per flat
+    parameter set), as one batch on ``nthread`` threads where ``batched``, else one by one
+    (a sweep then spreads its tasks over processes); ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields)."""
 
     name: str
     description: str
@@ -63,6 +64,7 @@ class ModelSpec:
     metrics: tuple[Metric, ...] = ()
     sweep_chunk: int = 0
     run_cells: Callable | None = None
+    batched: bool = False
     sweep_example: dict = field(default_factory=dict)
 
     @property
@@ -98,7 +100,7 @@ class ModelSpec:
         return {"name": self.name, "description": self.description, "kind": self.kind,
                 "time_unit": self.time_unit, "has_replay": self.has_replay,
                 "default_duration": self.default_duration, "sweepable": self.sweepable,
-                "sweep_chunk": self.sweep_chunk, "stimuli": list(self.stimuli),
+                "sweep_chunk": self.sweep_chunk, "batched": self.batched, "stimuli": list(self.stimuli),
                 "default_stimulus": self.default_stimulus,
                 "params": [i.public() for i in self.params.values()],
                 "options": [i.public() for i in self.option_infos.values()],
@@ -215,14 +217,14 @@ def _run_beetle(params: dict, stimulus, duration: float, options: ReplayOptions)
                      metrics=run.metrics)
 
 
-def _locust_cells(cells: list[dict], spec) -> list[dict]:
+def _locust_cells(cells: list[dict], spec, nthread: int = 1) -> list[dict]:
     st = {k: v for k, v in spec.stimulus.items() if k != "kind"}
     p = locust.Protocol(**st)
     return locust.run_cells(cells, p.name, p.drive, spec.duration, spec.trace())
 
 
-def _beetle_cells(cells: list[dict], spec) -> list[dict]:
-    return beetle.run_cells(cells, spec.duration)
+def _beetle_cells(cells: list[dict], spec, nthread: int = 1) -> list[dict]:
+    return beetle.run_cells(cells, spec.duration, nthread=nthread)
 
 
 def _axis(name, start, stop, count=16, scale="log"):
@@ -230,6 +232,10 @@ def _axis(name, start, stop, count=16, scale="log"):
 
 
 _JOINT_STIMULI = tuple(STIMULI)
+#: Beetles per sweep task: one batch. Measured (docs/benchmarks.md): the engine's overhead over
+#: MuJoCo's own time falls from 1.15 at one beetle to 1.07 at 8; more cells per task only
+#: coarsen progress, cancel and what a killed worker loses.
+BEETLE_BATCH = 8
 MODELS: dict[str, ModelSpec] = {m.name: m for m in (
     ModelSpec(name="single_mtu", description="single-MTU joint, nondimensional (eqs. 4.8-4.12)",
               kind="nondimensional", time_unit="tau", params=infos(SingleMTUParams), options=EngineOptions,
@@ -262,12 +268,13 @@ MODELS: dict[str, ModelSpec] = {m.name: m for m in (
               run_cells=_locust_cells,
               sweep_example={"axes": [_axis("kappa_pass", 1e-4, 100.0, 8), _axis("beta_pass", 1e-3, 10.0, 8)],
                              "metric": "theta_peak", "stimulus": {"kind": "protocol"}, "duration": 1.0}),
-    # One beetle run per task: cells cost 1-10 s each and differ by up to 3x across a map.
+    # BEETLE_BATCH beetles per task, stepped together on threads (docs/benchmarks.md).
     ModelSpec(name="beetle", description="MuJoCo dung beetle, 6 legs x 3 joints, antagonistic MTUs under PD "
                                          "control, tripod gait (sec. 4.7, 7)",
               kind="mujoco", time_unit="s", params=beetle.parameter_infos(), options=ReplayOptions,
               run=_run_beetle, build=beetle.setup_flat, stimuli=("none",), default_stimulus={"kind": "none"}, default_duration=10.0,
-              has_replay=True, metrics=metric_registry.BEETLE, sweep_chunk=1, run_cells=_beetle_cells,
+              has_replay=True, metrics=metric_registry.BEETLE, sweep_chunk=BEETLE_BATCH, run_cells=_beetle_cells,
+              batched=True,
               sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4), _axis("S_mass", 1.0, 20.0, 4, "linear")],
                              "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0}),
 )}

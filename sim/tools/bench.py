@@ -175,36 +175,62 @@ def physics_rows() -> str:
     ])
 
 
-def beetle_rows(full_map: bool = True) -> str:
-    """The beetle: real-time factor on flat and uneven ground on one core; the Fig. 7.6 map
-    (20 x 20 cells of 10 s) on every core, and a 40-cell sample on one process and on every
-    core for the speed-up."""
-    from sim.bodies import beetle
+def beetle_numbers(full_map: bool = False, sample_cells: int = 64) -> dict:
+    """The beetle engine against MuJoCo's own time, in one run: a 10 s walk on flat and uneven
+    ground (one beetle, one thread), a sample of the Fig. 7.6 map (``sample_cells`` cells of
+    10 s, in the sweep's batches) on every core and on one, and with ``full_map`` the whole
+    20 x 20 map. ``*_mujoco_s`` are the seconds spent inside ``Batch.step``."""
+    from sim import models
+    from sim.bodies import beetle, beetle_engine
     from sim.bodies.controllers import TripodGait
     from sim.bodies.terrain import UnevenBoxes
-    beetle.simulate(duration=0.1)
-    rows = []
+    beetle.simulate(duration=0.1)  # JIT caches
+    out = {}
     for name, kw in (("flat", {}), ("uneven", {"terrain": UnevenBoxes(), "gait": TripodGait.uneven()})):
         t0 = time.perf_counter()
-        beetle.simulate(duration=10.0, **kw)
-        rows.append(f"beetle, {name} ground, one core: real-time factor {10.0 / (time.perf_counter() - t0):.1f}x")
+        run = beetle.simulate(duration=10.0, **kw)
+        wall = time.perf_counter() - t0
+        out[f"rt_{name}"] = 10.0 / wall
+        if name == "flat":
+            out.update(mujoco_s=run.mujoco_s, run_s=wall, run_overhead=wall / run.mujoco_s,
+                       physics_only_rt_flat=10.0 / run.mujoco_s)
     spec = presets.get("fig7_6_mean_speed_cm_s")
     cores = os.cpu_count() or 1
-    sample = np.arange(0, spec.n_cells, spec.n_cells // 40)[:40]
-    sweeps.run_sweep(spec, cells=sample[:cores], workers=cores)  # start the pool
-    t0 = time.perf_counter()
-    sweeps.run_sweep(spec, cells=sample, workers=cores)
-    t_par = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    sweeps.run_sweep(spec, cells=sample, workers=1)
-    t_ser = time.perf_counter() - t0
-    rows.append(f"Fig. 7.6 sample of {len(sample)} cells (10 s each): {t_par:.1f} s on {cores} worker processes, "
-                f"{t_ser:.1f} s in one process; speed-up {t_ser / t_par:.2f}x")
+    batch = models.get("beetle").sweep_chunk
+    sample = np.linspace(0, spec.n_cells - 1, sample_cells).round().astype(int)
+
+    def sweep(cells, nthread):
+        t0, inside = time.perf_counter(), 0.0
+        for i in range(0, len(cells), batch):
+            runs = beetle_engine.run([beetle.cell_of(v) for v in spec.cell_values(cells[i:i + batch])],
+                                     spec.duration, nthread=nthread)
+            inside += runs[0].mujoco_s
+        return time.perf_counter() - t0, inside
+
+    out["sweep_cells"], out["batch"], out["cores"] = len(sample), batch, cores
+    out["sweep_s"], out["sweep_mujoco_s"] = sweep(sample, cores)
+    out["sweep_overhead"] = out["sweep_s"] / out["sweep_mujoco_s"]
+    out["sweep_1thread_s"], _ = sweep(sample, 1)
+    out["thread_speedup"] = out["sweep_1thread_s"] / out["sweep_s"]
     if full_map:
-        t0 = time.perf_counter()
-        r = sweeps.run_sweep(spec, workers=cores)
-        rows.append(f"Fig. 7.6 full map {spec.shape[0]} x {spec.shape[1]} cells of 10 s on {cores} processes: "
-                    f"{time.perf_counter() - t0:.0f} s ({int(np.isfinite(r.values).sum())} cells finite)")
+        out["fig7_6_s"], out["fig7_6_mujoco_s"] = sweep(np.arange(spec.n_cells), cores)
+    return out
+
+
+def beetle_rows(full_map: bool = False) -> str:
+    n = beetle_numbers(full_map)
+    rows = [f"beetle, 10 s flat walk, one beetle on one thread: {n['run_s']:.2f} s, of which {n['mujoco_s']:.2f} s "
+            f"inside MuJoCo's step: run_overhead {n['run_overhead']:.2f} (target <= 1.3)",
+            f"real-time factors: physics only {n['physics_only_rt_flat']:.1f}x, flat {n['rt_flat']:.1f}x, "
+            f"uneven {n['rt_uneven']:.1f}x",
+            f"Fig. 7.6 sample of {n['sweep_cells']} cells of 10 s in batches of {n['batch']} on {n['cores']} threads: "
+            f"{n['sweep_s']:.1f} s, {n['sweep_mujoco_s']:.1f} s inside MuJoCo: sweep_overhead "
+            f"{n['sweep_overhead']:.2f} (target <= 1.15)",
+            f"the same sample on one thread: {n['sweep_1thread_s']:.1f} s; thread_speedup {n['thread_speedup']:.2f} "
+            f"(target >= 1.8)"]
+    if "fig7_6_s" in n:
+        rows.append(f"Fig. 7.6 full map (400 cells of 10 s) on {n['cores']} threads: {n['fig7_6_s']:.0f} s, "
+                    f"of which {n['fig7_6_mujoco_s']:.0f} s inside MuJoCo (its physics floor)")
     return "\n".join(rows)
 
 
@@ -229,11 +255,17 @@ def main(argv=None) -> int:
     ap.add_argument("--out", help="also write this Markdown file (e.g. docs/benchmarks.md)")
     ap.add_argument("--presets", action="store_true", help="also time every sweep preset")
     ap.add_argument("--physics", action="store_true", help="also time the MuJoCo joint and its map")
-    ap.add_argument("--beetle", action="store_true", help="also time the beetle and the Fig. 7.6 map (minutes)")
+    ap.add_argument("--beetle", action="store_true", help="also time the beetle engine (minutes)")
+    ap.add_argument("--full", action="store_true", help="with --beetle: also the whole Fig. 7.6 map")
+    ap.add_argument("--json", action="store_true", help="with --beetle: print its numbers as one JSON object only")
     a = ap.parse_args(argv)
+    if a.json:
+        import json
+        print(json.dumps(beetle_numbers(a.full)))
+        return 0
     text = format_report(run(n=a.n))
     print(text, flush=True)
-    for flag, rows in ((a.physics, physics_rows), (a.beetle, beetle_rows)):
+    for flag, rows in ((a.physics, physics_rows), (a.beetle, lambda: beetle_rows(a.full))):
         if flag:
             more = rows()
             print(more, flush=True)
@@ -245,8 +277,8 @@ def main(argv=None) -> int:
         generated = ("# Benchmarks\n\nOutput of `python -m sim.tools.bench --physics --beetle --presets --out "
                      "docs/benchmarks.md`:\n\n```\n" + text + "\n```\n\nMachine: the project's 2-core development "
                      "machine (no GPU). Targets: issue 2, the Fig. 6.4B map in <= 0.5 s after warm-up, >= 500x the "
-                     "thesis's method, theta_p2p within 0.05 deg of the converged reference; issue 4, the Fig. 7.6 "
-                     "map in <= 90 s on 2 cores and >= 1.8x faster on 2 workers than on 1.\n"
+                     "thesis's method, theta_p2p within 0.05 deg of the converged reference; issue 11, the beetle "
+                     "engine: run_overhead <= 1.3, sweep_overhead <= 1.15, thread_speedup >= 1.8.\n"
                      + (f"\n## Every sweep preset (`--presets`)\n\n{table}\n" if table else ""))
         write_generated(a.out, generated)
     return 0

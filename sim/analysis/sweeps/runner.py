@@ -33,14 +33,15 @@ def measured(spec: SweepSpec) -> tuple[str, ...]:
     return (spec.metric, *[n for n in names if n != spec.metric], "warnings")
 
 
-def _mujoco_chunk(spec_dict: dict, cells: list[int]) -> list[dict]:
+def _mujoco_chunk(spec_dict: dict, cells: list[int], nthread: int = 1) -> list[dict]:
     """Worker: the run metrics of MuJoCo cells (flat indices)."""
     spec = SweepSpec.from_dict(spec_dict)
-    return spec.model_spec.run_cells(spec.cell_values(cells), spec)
+    return spec.model_spec.run_cells(spec.cell_values(cells), spec, nthread)
 
 
 def _run_mujoco(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, progress) -> dict[int, dict]:
-    """Cells of a MuJoCo sweep, in chunks over ``workers`` processes (1: in process)."""
+    """Cells of a MuJoCo sweep in chunks: batched models run each chunk as one batch on
+    ``workers`` threads in process, the others spread chunks over ``workers`` processes."""
     got: dict[int, dict] = {}
     chunks = [todo[i:i + chunk].tolist() for i in range(0, len(todo), chunk)]
     done = 0
@@ -52,9 +53,9 @@ def _run_mujoco(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, pro
         if progress:
             progress(done, len(todo))
 
-    if workers <= 1:
+    if workers <= 1 or spec.model_spec.batched:
         for c in chunks:
-            take(c, _mujoco_chunk(spec.to_dict(), c))
+            take(c, _mujoco_chunk(spec.to_dict(), c, workers))
         return got
     from concurrent.futures import as_completed
     pool = process_pool(workers)
@@ -88,8 +89,9 @@ def run_sweep(spec: SweepSpec, *, progress: Callable[[int, int], None] | None = 
               chunk: int | None = None) -> SweepResult:
     """Compute every cell of ``spec`` (or only ``cells``, flat indices; the others stay NaN
     with flag UNDEFINED). ``progress(done, total)`` is called after each chunk of the model's
-    ``sweep_chunk`` cells (or ``chunk``). Engine models use numba's threads; MuJoCo models run their cells
-    on ``workers`` processes (default: every core)."""
+    ``sweep_chunk`` cells (or ``chunk``). Engine models use numba's threads; the beetle runs
+    each chunk as one batch on ``workers`` threads, the locust joint its chunks on ``workers``
+    processes (default: every core)."""
     t0 = time.perf_counter()
     model = spec.model_spec
     chunk = chunk or model.sweep_chunk
@@ -100,7 +102,7 @@ def run_sweep(spec: SweepSpec, *, progress: Callable[[int, int], None] | None = 
     extra = {}
     if model.kind == "mujoco":
         workers = workers if workers is not None else (os.cpu_count() or 1)
-        per = max(1, min(chunk, -(-len(todo) // (16 * max(workers, 1)))))
+        per = chunk if model.batched else max(1, min(chunk, -(-len(todo) // (16 * max(workers, 1)))))
         got = _run_mujoco(spec, todo, per, workers, progress)
         columns = {m: np.full(total, np.nan) for m in measured(spec)}
         for cell, record in got.items():

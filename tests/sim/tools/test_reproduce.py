@@ -40,3 +40,14 @@ def test_benchmark_runs_and_is_accurate():
     assert r["max_err_deg"] < 0.05
     assert r["ratio"] > 1
     assert re.search(r"ratio thesis / engine: \d+x", bench.format_report(r))
+
+
+@pytest.mark.slow
+def test_beetle_benchmark_reports_its_ratios_against_mujoco():
+    """--beetle --json: every key of the issue, and MuJoCo's time inside each wall time."""
+    n = bench.beetle_numbers(sample_cells=2)
+    for key in ("mujoco_s", "run_s", "run_overhead", "physics_only_rt_flat", "rt_flat", "rt_uneven", "sweep_s",
+                "sweep_mujoco_s", "sweep_overhead", "thread_speedup"):
+        assert n[key] > 0, key
+    assert n["run_s"] >= n["mujoco_s"] and n["sweep_s"] >= n["sweep_mujoco_s"]
+    assert n["run_overhead"] == pytest.approx(n["run_s"] / n["mujoco_s"])
