@@ -64,7 +64,8 @@ class JobManager:
         self._lock = threading.Lock()
         self._task_s = 1.0  # running mean of a task's wall time [s], for Retry-After
         if settings.executor == "local":
-            self.pool = LocalPool(settings.workers, self._on_start, self._on_done)
+            self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
+                                  threads_per_worker=settings.threads_per_worker)
         else:
             self.pool = DaskPool(settings.executor, self._on_start, self._on_done, client=dask_client)
         self._recover()

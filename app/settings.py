@@ -21,6 +21,8 @@ class Settings(BaseSettings):
     data_dir: Path = Path("data")
     executor: str = Field("local", description="'local' (embedded process pool) or a Dask scheduler address")
     workers: int = Field(2, ge=1, le=256, description="worker processes of the local executor")
+    threads_per_worker: int = Field(1, ge=1, le=256, description="threads of each worker: numba's, and those "
+                                                                 "a batch of beetles is stepped on")
     max_queue: int = Field(64, ge=1, description="queued + running jobs before new ones get 429")
     job_timeout_s: float = Field(900.0, gt=0, description="wall-clock limit of one job")
     max_cells: int = Field(65536, ge=1, description="cells in one sweep")

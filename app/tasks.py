@@ -3,6 +3,7 @@ a task never touches the store, so a worker can run anywhere."""
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -35,7 +36,10 @@ def sweep_cells(spec: dict, cells: list[int]) -> dict:
     from sim.analysis.sweeps import SweepSpec, run_sweep
     s = SweepSpec.from_dict(spec)
     idx = np.asarray(cells, dtype=int)
-    r = run_sweep(s, cells=idx, workers=1)
+    # In this process, on the worker's threads (the pool sets NUMBA_NUM_THREADS to them): a
+    # batch of beetles is stepped on them too.
+    threads = int(os.environ.get("NUMBA_NUM_THREADS", "1")) if s.model_spec.batched else 1
+    r = run_sweep(s, cells=idx, workers=threads)
     return {"cells": idx.tolist(), "values": r.values.ravel()[idx].tolist(),
             "flags": r.flags.ravel()[idx].tolist(),
             "extra": {k: v.ravel()[idx].tolist() for k, v in r.extra.items()}}

@@ -232,10 +232,12 @@ def _axis(name, start, stop, count=16, scale="log"):
 
 
 _JOINT_STIMULI = tuple(STIMULI)
-#: Beetles per sweep task: one batch. Measured (docs/benchmarks.md): the engine's overhead over
-#: MuJoCo's own time falls from 1.15 at one beetle to 1.07 at 8; more cells per task only
-#: coarsen progress, cancel and what a killed worker loses.
-BEETLE_BATCH = 8
+#: Beetles per sweep task: one batch. Measured on 2 cores (docs/benchmarks.md, 64 cells of the
+#: Fig. 7.6 map): 2 threads over 1 gave 1.64x at 8 beetles a batch, 1.67x at 16, 1.82x at 32
+#: (MuJoCo's threads share the steps of a batch; few simulations balance badly); the time
+#: outside MuJoCo is 5-6 % at each. More per task would only coarsen progress and what a
+#: killed worker loses.
+BEETLE_BATCH = 32
 MODELS: dict[str, ModelSpec] = {m.name: m for m in (
     ModelSpec(name="single_mtu", description="single-MTU joint, nondimensional (eqs. 4.8-4.12)",
               kind="nondimensional", time_unit="tau", params=infos(SingleMTUParams), options=EngineOptions,

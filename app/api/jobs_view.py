@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+from typing import Annotated
 
-from fastapi import HTTPException, Request
+from fastapi import HTTPException, Query, Request
+from pydantic import BeforeValidator
 from fastapi.responses import JSONResponse
 
 from app.jobs import JobManager
@@ -56,3 +58,14 @@ def uploaded_trace(request: Request, trace_id: str) -> dict:
     if trace is None:
         raise ParameterError("trace_id", "no trace with that id (upload one with POST /api/traces)")
     return trace
+
+
+def _digits_only(v):
+    """Refuse what Python's int() would quietly strip (spaces, a no-break space, a sign)."""
+    if isinstance(v, str) and not (v.isascii() and v.isdigit()):
+        raise ValueError("must be a whole number written in digits")
+    return v
+
+
+#: ``?limit=N`` of the run and sweep lists: the newest N jobs.
+Limit = Annotated[int, BeforeValidator(_digits_only), Query(ge=1, le=500, description="the newest N jobs")]

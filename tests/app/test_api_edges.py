@@ -111,3 +111,12 @@ def test_a_finished_body_served_from_memory_is_the_final_one(client):
     grid = wait_job(client, sweep["url"])["result"]["values"]
     assert all(v is not None for row in grid for v in row)
     assert client.get(sweep["url"]).json()["result"]["values"] == grid
+
+
+@pytest.mark.parametrize("limit", ["54\u00a0", " 5", "+5", "5.0", "0", "501"])
+def test_list_limits_are_plain_digits_in_range(client, limit):
+    """Found by the fuzzer: int() strips a no-break space; a list's limit is digits, 1 to 500."""
+    for path in ("/api/simulations", "/api/sweeps"):
+        r = client.get(path, params={"limit": limit})
+        assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["query", "limit"], (path, limit, r.text)
+    assert client.get("/api/sweeps", params={"limit": "5"}).status_code == 200

@@ -10,7 +10,7 @@ import pytest
 
 from app.polling import wait_for
 from sim.analysis import presets
-from sim.analysis.sweeps import run_sweep
+from sim.analysis.sweeps import SweepSpec, run_sweep
 from tests.app.conftest import make_client, wait_job
 from tests.app.live_server import running_server
 
@@ -25,14 +25,26 @@ def _alive(pid: int) -> bool:
         return False
 
 
+# A beetle map of 160 cells of 0.25 s: five tasks of one batch of 32 (sim.models.BEETLE_BATCH).
+BEETLE_SWEEP = {"model": "beetle", "metric": "cfe_rmse_deg", "duration": 0.25,
+                "axes": [{"name": "f_hz", "start": 0.8, "stop": 2.0, "count": 16, "scale": "linear"},
+                         {"name": "S_mass", "start": 1.0, "stop": 5.0, "count": 10, "scale": "linear"}]}
+SWEEPS = {"locust_joint": ({"preset": "fig5_9", "count": 24}, presets.get("fig5_9").with_count(24), 64),
+          "beetle": ({"spec": BEETLE_SWEEP}, SweepSpec.from_dict(BEETLE_SWEEP), 32)}
+
+
 @pytest.mark.slow
-def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path):
-    spec = presets.get("fig5_9").with_count(24)  # 576 MuJoCo runs: several seconds on 2 workers
+@pytest.mark.parametrize("model", list(SWEEPS))
+def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path, model):
+    """Killed once some tasks have finished (576 locust cells in tasks of 16; 160 beetles in
+    batches of 32), the server loses no finished cell; restarted, it resumes the sweep, whose
+    grid and flags equal an uninterrupted run's."""
+    body, spec, some = SWEEPS[model]
     with running_server(tmp_path, env=NO_VIEWER) as server:
-        job = httpx.post(server.url + "api/sweeps", json={"preset": "fig5_9", "count": 24}).json()
+        job = httpx.post(server.url + "api/sweeps", json=body).json()
         url = server.url + job["url"].lstrip("/")
-        done = wait_for(lambda: httpx.get(url).json()["progress"]["done"], 120, 0.02, "64 finished cells",
-                        until=lambda n: n >= 64)
+        done = wait_for(lambda: httpx.get(url).json()["progress"]["done"], 120, 0.02, f"{some} finished cells",
+                        until=lambda n: n >= some)
         partial = httpx.get(url).json()
         filled = sum(v is not None for row in partial["result"]["values"] for v in row)
         assert partial["progress"]["done"] <= filled < spec.n_cells, "the partial grid shows the finished cells"
@@ -77,10 +89,10 @@ def test_a_dying_worker_fails_its_job_and_the_server_goes_on(tmp_path):
 def test_cancel_stops_the_work(tmp_path):
     with make_client(tmp_path, workers=1) as c:
         pool = c.app.state.jobs.pool
-        job = c.post("/api/sweeps", json={"preset": "fig7_6_mean_speed_cm_s", "count": 4}).json()
+        job = c.post("/api/sweeps", json={"preset": "fig7_6_mean_speed_cm_s", "count": 8}).json()
         wait_job(c, job["url"], until=("running",))
         (busy,) = pool.worker_pids()
-        assert pool.pending() > 1  # one beetle cell running, the others queued
+        assert pool.pending() > 1  # one batch of 32 beetles running, the next queued
         r = c.delete(job["url"])
         assert r.status_code == 200 and r.json()["status"] == "cancelled"
         assert pool.pending() <= 1, "the sweep's queued cells were dropped"  # the killed worker's, until reaped

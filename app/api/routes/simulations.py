@@ -8,7 +8,7 @@ from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND, MessageOut
-from app.api.jobs_view import job_or_404, manager, request_of, submitted, summary, view
+from app.api.jobs_view import Limit, job_or_404, manager, request_of, submitted, summary, view
 from app.schemas import SIMULATION_EXAMPLES, JobList, JobOut, SimulationOut, SimulationRequest
 from sim.requests import Limits, RunRequest
 from sim.results import csv_of
@@ -29,7 +29,7 @@ def create_simulation(body: Annotated[SimulationRequest, Body(openapi_examples=S
 
 
 @router.get("", response_model=JobList)
-def list_simulations(request: Request, limit: int = Query(50, ge=1, le=500),
+def list_simulations(request: Request, limit: Limit = 50,
                      has_replay: bool | None = Query(None, description="only runs with (true) or without a replay")):
     """The newest runs first, with their model, parameters and whether they have a replay."""
     m = manager(request)

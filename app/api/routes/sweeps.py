@@ -11,7 +11,7 @@ from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND
-from app.api.jobs_view import job_or_404, manager, submitted, summary, uploaded_trace, view
+from app.api.jobs_view import Limit, job_or_404, manager, submitted, summary, uploaded_trace, view
 from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest
 from app.store import TERMINAL
 from sim.analysis import presets
@@ -68,7 +68,7 @@ def create_sweep(body: SweepRequest, request: Request):
 
 
 @router.get("", response_model=JobList)
-def list_sweeps(request: Request, limit: int = Query(50, ge=1, le=500)):
+def list_sweeps(request: Request, limit: Limit = 50):
     return {"items": [summary(j) for j in manager(request).store.jobs("sweep", limit=limit)]}
 
 
