@@ -87,27 +87,6 @@ def torque_hat(theta, omega, a_fl, a_ext, eta_a, eta_j, mu_c, mu_m, gamma, lmin_
     return mu_c * T_mtu - eta_j * (theta - theta_rest) - omega - gamma * (s * cos_g - c * sin_g)
 
 
-@njit(cache=True, error_model="numpy", fastmath=_FAST)
-def mtu_pair_torques(theta, omega, a_fl, a_ext, eta_a, mu_m, lmin_ratio):
-    """For arrays of joints (MTU angle theta = 90 deg + joint angle [rad], rate [rad/tau]):
-    the MTU-pair torque split as T = T0 - c omega, and its stiffness k = -dT0/dtheta, returning
-    (T0, c, k), all nondimensional. Multi-joint models hand c (and h k) to an implicit
-    integrator."""
-    n = theta.shape[0]
-    T0 = np.empty(n)
-    c = np.empty(n)
-    k = np.empty(n)
-    d = 1e-6
-    for i in range(n):
-        t0 = mtu_pair_torque_hat(theta[i], 0.0, a_fl[i], a_ext[i], eta_a[i], mu_m[i], lmin_ratio, 1.0, 1.0)
-        t1 = mtu_pair_torque_hat(theta[i], 1.0, a_fl[i], a_ext[i], eta_a[i], mu_m[i], lmin_ratio, 1.0, 1.0)
-        td = mtu_pair_torque_hat(theta[i] + d, 0.0, a_fl[i], a_ext[i], eta_a[i], mu_m[i], lmin_ratio, 1.0, 1.0)
-        T0[i] = t0
-        c[i] = t0 - t1
-        k[i] = (t0 - td) / d
-    return T0, c, k
-
-
 def stiffness_bound(p) -> tuple[float, float]:
     """Upper bounds (k, c) on |dT/dtheta| and |dT/domega| for choosing a stable step."""
     k = 2.0 * p["mu_c"] * p["eta_a"] * (1.0 + p["mu_m"]) + p["eta_j"] + p["gamma"]
