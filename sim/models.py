@@ -208,7 +208,8 @@ def _run_beetle(params: dict, stimulus, duration: float, options: ReplayOptions)
     run = beetle.run_flat(params, duration, replay_fps=options.replay_fps)
     flag = engine.OK if np.all(np.isfinite(run.path)) else engine.NONFINITE
     n = len(run.t)
-    return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=dict(params),
+    used = {**{k: i.default for k, i in beetle.parameter_infos().items()}, **params}
+    return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=used,
                      mujoco_warnings=run.warnings, replay=run.replay,
                      joint_names=[f"{leg}_{j}" for leg in LEGS for j in JOINTS],
                      joint_deg=run.q_deg.reshape(n, -1), target_deg=run.target_deg.reshape(n, -1),

@@ -132,6 +132,9 @@ BEETLE = (
     _beetle("max_tilt_deg", "tilt_max", "deg", "largest tilt of the body from upright"),
     _beetle("lateral_drift_cm", "d_lat", "cm", "thorax displacement along y"),
     _beetle("feti_p2p_deg", "θ_p2p,FeTi", "deg", "right-hind FeTi peak-to-peak amplitude"),
+    _beetle("tripod_index", "TCI", "1", "tripod coordination: mean cos(phase - tripod phase) of the legs, 1 perfect"),
+    _beetle("stride_length_cm", "λ", "cm", "thorax displacement per stride"),
+    _beetle("heading_drift_deg", "Δψ", "deg", "change of the body's heading, + to the left"),
 )
 
 ALL: dict[str, Metric] = {m.name: m for m in ENGINE + LOCUST + BEETLE}

@@ -80,7 +80,8 @@ def _build() -> dict[str, SweepSpec]:
 def _chapter_7() -> dict[str, SweepSpec]:
     """The beetle maps of sec. 7.2.3: Fig. 7.6 over target frequency f (0.1-10 Hz, log) and
     body mass scale S_mass (1-20), 10 s per cell on flat ground; Fig. 7.8's passive and
-    active scales on uneven ground (0.2x to 5x)."""
+    active scales on uneven ground (0.2x to 5x): eta_j (joint stiffness at fixed damping),
+    the MTUs' eta_a and the controller's alpha."""
     base = dict(model="beetle", stimulus={"kind": "none"}, duration=10.0)
     p = {}
     for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
@@ -95,7 +96,7 @@ def _chapter_7() -> dict[str, SweepSpec]:
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
             fixed={"mode": "fixed", "drive": "sine", "limb": limb}, model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
-    for name in ("passive_scale", "eta_a", "alpha"):
+    for name in ("eta_j_scale", "eta_a", "alpha"):
         start, stop = (0.2, 5.0) if name != "eta_a" else (20.0, 500.0)
         p[f"fig7_8_{name}"] = SweepSpec(
             title=f"Fig. 7.8: forward distance over {name} at 0.2x, 1x, 5x (uneven ground, 10 s)",

@@ -55,6 +55,9 @@ class BeetleSetup(Validated):
                          doc="active stiffness-to-damping ratio of every MTU (sec. 7: 100)")
     feti_eta_a: float | None = param(None, symbol="η_a,FeTi", lo=0.0, hi=1e5, kind="float", optional=True,
                                      doc="eta_a of the FeTi MTUs only (Fig. 7.3); null: eta_a")
+    lmin_ratio: float = param(0.5, symbol="L_min/L_0", lo=0.0, hi=1.0,
+                              doc="shortest MTU length at full activation over L_0 (the thesis gives none; "
+                                  "docs/model.md 7b)")
 
 
 def sine_profile(f_hz: float, joints=(1, 2), amplitude: float = 1.0):
@@ -111,7 +114,7 @@ def cell_of(values: dict) -> Cell:
     profile = (sine_profile(f.gait.f_hz, joints=(2,) if f.setup.limb == "feti" else (1, 2))
                if f.setup.drive == "sine" else None)
     return Cell(body=f.body, gait=f.gait, controller=f.controller, terrain=f.terrain, eta_a=f.setup.eta_a,
-                feti_eta_a=f.setup.feti_eta_a, profile=profile)
+                feti_eta_a=f.setup.feti_eta_a, lmin_ratio=f.setup.lmin_ratio, profile=profile)
 
 
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,

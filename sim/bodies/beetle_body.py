@@ -100,6 +100,9 @@ class BeetleParams(Validated):
     friction: float = param(0.5, symbol="μ_s", unit="1", lo=0.0, doc="sliding friction (sec. 4.7)")
     contact_timeconst: float = param(0.004, symbol="solref_0", unit="s", lo=0.0, lo_open=True,
                                      doc="contact time constant: stiff, near-rigid contacts")
+    eta_j_scale: float = param(1.0, symbol="S_ηj", unit="1", lo=0.0,
+                               doc="multiplies every Table 7.1 stiffness at fixed damping, so every joint's "
+                                   "eta_j = kappa / beta tau scales (Fig. 7.8A)")
     passive_scale: float = param(1.0, symbol="S_pass", unit="1", lo=0.0,
                                  doc="multiplies every Table 7.1 stiffness and damping")
     armature: float = param(0.0, symbol="I_a", unit="g cm^2", lo=0.0,
@@ -239,7 +242,7 @@ def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
         locked = (p.lock_thc and joint == "ThC") or (p.lock_cfe and joint == "CFe")
         b.add_joint(name=f"{leg}_{joint}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=axes[joint],
                     range=[-half, half] if not locked else [-1e-6, 1e-6], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                    stiffness=[k * MN_MM_IN_DYN_CM * p.passive_scale, 0, 0],
+                    stiffness=[k * MN_MM_IN_DYN_CM * p.passive_scale * p.eta_j_scale, 0, 0],
                     damping=c * MN_MM_IN_DYN_CM * p.passive_scale, armature=p.armature,
                     solref_limit=[2 * p.timestep, 1.0])
         seg = segs[joint]

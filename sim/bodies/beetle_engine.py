@@ -16,7 +16,8 @@ locust joint, the MTUs' viscous part and their stiffness times the step go to Mu
 damping, treated implicitly by its Euler integrator) and the writes of ``ctrl`` and
 ``dof_damping``. Stance per leg is the normal force of the tibia's ground contacts (a touch
 sensor, sim.bodies.beetle_body) above :data:`STANCE_FRACTION` of the beetle's weight at any
-step of a record interval. Recordings are decimated into preallocated arrays.
+step of a record interval, debounced (sim.bodies.gait_analysis). Recordings are decimated
+into preallocated arrays.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ from numba import njit
 
 from sim.bodies.beetle_body import JOINTS, LEGS, PAIRS, S_M, BeetleParams, compile_model, total_mass
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
+from sim.bodies.gait_analysis import debounce, debounce_window, gait_metrics
 from sim.bodies.replay import body_replay
 from sim.joints.antagonistic import mtu_pair_torque_hat
 from sim.params import ParameterError
@@ -65,6 +67,7 @@ class Cell:
     terrain: object = None
     eta_a: float = 100.0
     feti_eta_a: float | None = None
+    lmin_ratio: float = 0.5
     profile: Callable | None = None
 
 
@@ -97,8 +100,8 @@ def _shaped(phase, k):
 
 
 @njit(cache=True)
-def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, kp, kd, a0, w, eta, S, beta0,
-             act, target, ctrl, damping):
+def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, kp, kd, a0, w, eta, lmin, S,
+             beta0, act, target, ctrl, damping):
     """One step of every cell: targets, activations, MTU torques and damping (see the module).
     ``gait`` (N, 7): f, ThC amplitude, CFe lift, CFe press [deg], FeTi [deg], sharpness, ramp;
     ``mode`` per cell: 0 no activation, 1 PD control of the gait, 2 prescribed activations
@@ -137,9 +140,9 @@ def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, k
             act[b, 1, j] += w[b] * (goal_ext - act[b, 1, j])
             # tau = 1 s: the nondimensional rate equals the physical one [rad/s].
             theta = math.pi / 2 + q
-            t0 = mtu_pair_torque_hat(theta, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, 0.5, 1.0, 1.0)
-            t1 = mtu_pair_torque_hat(theta, 1.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, 0.5, 1.0, 1.0)
-            td = mtu_pair_torque_hat(theta + 1e-6, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, 0.5, 1.0, 1.0)
+            t0 = mtu_pair_torque_hat(theta, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
+            t1 = mtu_pair_torque_hat(theta, 1.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
+            td = mtu_pair_torque_hat(theta + 1e-6, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
             c = t0 - t1
             kq = (t0 - td) / 1e-6
             # The muscles' stiffness (up to S_m eta_a, thousands of dyn cm/rad on segments of
@@ -215,6 +218,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     a0 = np.zeros(N)
     w = np.ones(N)
     eta = np.zeros((N, N_J))
+    lmin = np.array([c.lmin_ratio for c in cells], dtype=float)
     for b, c in enumerate(cells):
         g = c.gait
         if isinstance(g, TripodGait):
@@ -251,6 +255,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     path = np.zeros((N, nrec, 3))
     apath = np.zeros((N, nrec, 3))
     up = np.zeros((N, nrec, 3))
+    heading = np.zeros((N, nrec, 3))
     touching = np.zeros((N, len(LEGS)), dtype=bool)
     frames = []
     stride = max(1, int(round(1.0 / (replay_fps * h)))) if replay_fps else 0
@@ -259,7 +264,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     k = 0
     for i in range(n + 1):
         _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, _PHASES, mode, prof[i if len(prof) > 1 else 0],
-                 kp, kd, a0, w, eta, _S, beta0, act, target, ctrl, damping)
+                 kp, kd, a0, w, eta, lmin, _S, beta0, act, target, ctrl, damping)
         touching |= touch[:, touch_ids] > threshold  # stance: any step of the record interval
         if i % record_every == 0:
             t_rec[k] = time_[0]
@@ -271,6 +276,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
             path[:, k] = xipos[:, thorax]
             apath[:, k] = xipos[:, abdomen]
             up[:, k] = xmat[:, thorax, 2::3]  # the body's z axis in the world
+            heading[:, k] = xmat[:, thorax, 0::3]  # and its x axis
             k += 1
             if stop is not None and stop():
                 raise RunCancelled()
@@ -289,10 +295,13 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     runs = []
     for b, c in enumerate(cells):
         q, tg = q_rec[b].reshape(nrec, 6, 3), tg_rec[b].reshape(nrec, 6, 3)
+        f_hz = c.gait.f_hz if isinstance(c.gait, TripodGait) else None
+        stance = debounce(st_rec[b], record_every * h, debounce_window(f_hz))
+        metrics = {**run_metrics(t_rec, q, tg, path[b], apath[b], c.body, up[b]),
+                   **gait_metrics(t_rec, stance, f_hz, path[b], heading[b])}
         runs.append(BeetleRun(
-            t=t_rec.copy(), q_deg=q, target_deg=tg, activation=a_rec[b].reshape(nrec, 6, 3, 2), stance=st_rec[b],
-            path=path[b], abdomen_path=apath[b], up=up[b],
-            metrics=run_metrics(t_rec, q, tg, path[b], apath[b], c.body, up[b]), warnings=int(warnings[b]),
+            t=t_rec.copy(), q_deg=q, target_deg=tg, activation=a_rec[b].reshape(nrec, 6, 3, 2), stance=stance,
+            path=path[b], abdomen_path=apath[b], up=up[b], metrics=metrics, warnings=int(warnings[b]),
             replay=body_replay(m, frames) if (stride and b == 0) else None, mujoco_s=mujoco_s))
     return runs
 

@@ -1,5 +1,7 @@
 """The batched beetle engine: a batch is N single runs, cell for cell, to the last bit."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -19,10 +21,10 @@ def test_a_batch_equals_its_single_runs_exactly(nthread):
     batch = beetle_engine.run([beetle.cell_of(c) for c in CELLS], duration, nthread=nthread)
     for values, got in zip(CELLS, batch):
         alone = beetle.run_flat(values, duration)
-        assert got.metrics == alone.metrics, values
+        assert json.dumps(got.metrics, sort_keys=True) == json.dumps(alone.metrics, sort_keys=True), values
         assert np.array_equal(got.q_deg, alone.q_deg) and np.array_equal(got.stance, alone.stance)
         assert np.array_equal(got.activation, alone.activation) and np.array_equal(got.path, alone.path)
-    assert batch[0].metrics != batch[1].metrics  # the cells do differ
+    assert batch[0].metrics["cfe_rmse_deg"] != batch[1].metrics["cfe_rmse_deg"]  # the cells do differ
 
 
 def test_stance_is_read_from_the_touch_sensors():
