@@ -1,0 +1,76 @@
+"""Tuning the PD muscle controller as the thesis did (sec. 7.2.3, Fig. 7.4): ramps of the right
+hind ThC, CFe and FeTi with the body fixed, and how the response approaches its target.
+
+Each response is measured after the ramp ends: ``overshoot_pct`` (beyond the settled angle,
+in % of the commanded step), ``settle_s`` (from the ramp's end until the angle stays within
+2 % of the step of its settled value) and ``error_deg`` (settled angle minus target: a P
+controller on these muscles leaves one, because a muscle at activation A pulls only to its
+length equilibrium). A grid of gains runs as one batch of the engine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from sim.bodies import beetle_engine
+from sim.bodies.beetle_body import JOINTS, LEGS, BeetleParams
+from sim.bodies.controllers import PDMuscleController
+
+R3 = LEGS.index("R3")
+#: Ramp goals [deg] of Fig. 7.4's test: a protraction, an elevation and a flexion of the right
+#: hind leg within its ranges of motion.
+GOALS_DEG = {"ThC": 30.0, "CFe": 25.0, "FeTi": -40.0}
+
+
+@dataclass(frozen=True)
+class Ramp:
+    """Targets: every joint at rest except one joint of the right hind leg, ramped to ``goal_deg``
+    over ``ramp_s`` and held."""
+
+    joint: int
+    goal_deg: float
+    ramp_s: float = 0.3
+
+    def targets(self, t: float) -> np.ndarray:
+        out = np.zeros((len(LEGS), len(JOINTS)))
+        out[R3, self.joint] = np.radians(self.goal_deg) * min(1.0, t / self.ramp_s)
+        return out
+
+
+def response(t: np.ndarray, q: np.ndarray, goal: float, ramp_s: float, hold_s: float = 0.2) -> dict:
+    """Overshoot [% of the step], settling time [s] and settled error [deg] of ``q`` [deg]."""
+    after = t >= ramp_s
+    final = float(q[t >= t[-1] - hold_s].mean())
+    sign = np.sign(goal) or 1.0
+    overshoot = 100.0 * max(0.0, float(np.max(sign * q[after])) - sign * final) / abs(goal)
+    outside = np.flatnonzero(after & (np.abs(q - final) > 0.02 * abs(goal)))
+    settle = float(t[outside[-1]] - ramp_s) if outside.size else 0.0
+    return {"overshoot_pct": overshoot, "settle_s": settle, "error_deg": final - goal}
+
+
+def ramp_responses(controllers: list[PDMuscleController], duration: float = 1.5, nthread: int = 1) -> list[dict]:
+    """For each controller, each joint's ramp response: {joint: response}. All ramps of all
+    controllers run as one batch."""
+    body = BeetleParams(fixed_body=True)
+    cells = [beetle_engine.Cell(body=body, gait=Ramp(j, GOALS_DEG[name]), controller=c)
+             for c in controllers for j, name in enumerate(JOINTS)]
+    runs = beetle_engine.run(cells, duration, record_every=2, nthread=nthread)
+    out = []
+    for i, _ in enumerate(controllers):
+        row = {}
+        for j, name in enumerate(JOINTS):
+            r, ramp = runs[3 * i + j], cells[3 * i + j].gait
+            row[name] = response(r.t, r.q_deg[:, R3, j], ramp.goal_deg, ramp.ramp_s)
+        out.append(row)
+    return out
+
+
+def gain_scan(kps=(2.0, 4.0, 6.0, 10.0, 16.0, 25.0), kds=(0.0, 0.02, 0.1), base=PDMuscleController(),
+              nthread: int = 1) -> list[tuple[float, float, dict]]:
+    """Ramp responses with the same K_p and K_d on every joint, over a grid: (K_p, K_d, row)."""
+    grid = [(kp, kd) for kp in kps for kd in kds]
+    controllers = [replace(base, kp_thc=kp, kp_cfe=kp, kp_feti=kp, kd_thc=kd, kd_cfe=kd, kd_feti=kd)
+                   for kp, kd in grid]
+    return [(kp, kd, row) for (kp, kd), row in zip(grid, ramp_responses(controllers, nthread=nthread))]
