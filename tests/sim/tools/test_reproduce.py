@@ -19,6 +19,16 @@ def test_report_has_every_section(report):
     assert report.count("| 3 |") == 4 and report.count("| 0.05 |") == 4
 
 
+def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
+    """Chapter 7: walking, Fig. 7.6 and Fig. 7.8's five statements, each with our verdict."""
+    part = report.split("## Chapter 7")[1].split("\n## ")[0]
+    for claim in ("1.2 Hz", "tripod", "linear in f", "falls with S_mass", "4-5 Hz", "region of interest",
+                  "η_j 5×", "η_j 0.2×", "η_a 0.2×", "η_a 5×", "α has the mildest"):
+        row = next(line for line in part.splitlines() if claim in line)
+        assert row.rstrip(" |").endswith(("reproduced", "n/a")), row
+    assert part.count("| eta_j_scale × ") == part.count("| eta_a × ") == part.count("| alpha × ") == 3
+
+
 def test_table_5_4_reproduced_from_table_5_3_in_mN_mm(report):
     """Read in mN mm, Table 5.3 gives Table 5.4's mu_j = 29 and gamma = 6 (one significant figure)."""
     row = next(l for l in report.splitlines() if l.startswith("| μ_j |"))
