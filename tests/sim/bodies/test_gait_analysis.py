@@ -44,7 +44,7 @@ def test_walking_shows_one_stance_bar_per_leg_per_stride(f_hz):
     strides = f_hz * (r.t[steady][-1] - r.t[steady][0])
     assert all(abs(n - strides) <= 1.2 for n in stance_bars(r.stance[steady])), stance_bars(r.stance[steady])
     m = r.metrics
-    assert m["tripod_index"] > 0.9 and m["phase_deg"]["L1"] == 0.0
+    assert m["tripod_index"] > 0.9 and m["phase_deg"]["L1"] == pytest.approx(0.0, abs=1e-9)
     assert all(0.3 < d < 0.8 for d in m["duty_factor"].values())
     assert m["stride_length_cm"] > 0
 
@@ -74,6 +74,6 @@ def test_cli_contract_of_a_beetle_run():
     for key in ("cfe_rmse_deg", "p2p_ratio", "forward_distance_cm", "mean_speed_cm_s", "total_mass_g",
                 "tripod_index"):
         assert isinstance(m[key], float), key
-    assert set(m["duty_factor"]) == set(m["phase_deg"]) == set(LEGS) and m["phase_deg"]["L1"] == 0.0
+    assert set(m["duty_factor"]) == set(m["phase_deg"]) == set(LEGS) and abs(m["phase_deg"]["L1"]) < 1e-9
     assert set(out["stance"]) == set(LEGS)
     assert set(beetle.parameter_infos()) <= set(out["params"]) and out["params"]["lmin_ratio"] == 0.5
