@@ -299,6 +299,32 @@ def chapter_7_section(small: bool) -> list[str]:
     return L
 
 
+def lmin_scan(p, o, values=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5)) -> list[str]:
+    """A one-parameter scan of L_min/L_0 (the thesis gives none) against Table 5.5's own peaks."""
+    import dataclasses as dc
+
+    from sim.bodies import locust
+    L = ["### L_min/L_0 of the locust joint: a one-parameter scan against Table 5.5", "",
+         _row(["L_min/L_0", "θ_peak, 1 spike [deg] (thesis 121.71)", "τ_relax, 1 spike [s] (0.2190)",
+               "θ_peak, 5 spikes [deg] (155.9)", "τ_relax, 5 spikes [s] (0.4980)"]), _row(["---"] * 5)]
+    peaks = []
+    for v in values:
+        ov = dc.replace(o, lmin_ratio=v)
+        a = locust.run_metrics(locust.simulate(p, locust.protocol("single_spike"), 2.0, ov), ov)
+        b = locust.run_metrics(locust.simulate(p, locust.protocol("spikes_5_at_20hz"), 2.0, ov), ov)
+        peaks.append(a["theta_peak"])
+        L.append(_row([f"{v:g}" + (" (default)" if v == o.lmin_ratio else ""), f"{a['theta_peak']:.2f}",
+                       f"{a['tau_relax']:.4f}", f"{b['theta_peak']:.2f}", f"{b['tau_relax']:.4f}"]))
+    reach = max(peaks) >= 121.71
+    L += ["", ("Some value reaches the thesis's single-spike peak." if reach else
+               f"**No value in [{min(values):g}, {max(values):g}] reaches the thesis's single-spike peak**: it "
+               f"rises by about {(peaks[0] - peaks[-1]) / (values[-1] - values[0]) / 10:.1f}° per 0.1 of "
+               f"L_min/L_0 and stays at {max(peaks):.1f}° at {min(values):g}, a muscle that shortens to "
+               "nearly nothing.") + " So L_min/L_0 cannot be chosen from Table 5.5; the default stays "
+          "0.5 for every model (docs/model.md 7b), and this finding is the reason.", ""]
+    return L
+
+
 def kappa_transition(drive: str, n: int, beta_pass: float = 0.29) -> float:
     """kappa_pass [mN mm/rad] where the single-spike excursion (theta_peak - 90 deg) of the
     MuJoCo joint falls to 90% of its low-stiffness value, at ``beta_pass`` [mN mm s/rad]:
@@ -347,6 +373,7 @@ def physics_section(n: int) -> list[str]:
           "spikes needs L_min/L_0 ≤ 0.09. The sensitivity column (not a fit, one round value) shows "
           "that a shorter L_min brings the single-spike relaxation time and peak velocity to the "
           "thesis's and the measured values; we keep the documented default and report both.", ""]
+    L += lmin_scan(p, o)
     k_pulse, k_act = kappa_transition("pulse", n), kappa_transition("activation", n)
     L += ["## Damping- to stiffness-dominated transition (sections 5.3.2-5.3.3)", "",
           _row(["drive", "thesis", "ours", "note"]), _row(["---"] * 4),

@@ -16,7 +16,9 @@ def test_report_has_every_section(report):
     """The report covers Table 5.2, Table 5.4, the adaptive gain and the section 6.2 boundaries."""
     for heading in ("Table 5.2", "Table 5.4", "Adaptive deactivation", "Regime boundaries"):
         assert heading in report
-    assert report.count("| 3 |") == 4 and report.count("| 0.05 |") == 4
+    table_5_2 = report.split("## Table 5.2")[1].split("\n## ")[0]
+    assert table_5_2.count("| 3 |") == 4 and table_5_2.count("| 0.05 |") == 4
+    assert "L_min/L_0 of the locust joint" in report  # the one-parameter scan
 
 
 def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
