@@ -62,19 +62,19 @@ def gain_after(n: int) -> float:
     return float(tr.g_a[-1])
 
 
-def regime_I_to_II(n: int, eta_a: float) -> float:
-    """eta_j at which theta_p2p (Fig. 6.4B set-up, f_hat = 1) falls to half its low-eta_j value,
-    at active ratio ``eta_a``; eta_j is searched from 0.01 to 10^4."""
+def regime_I_to_II(n: int, eta_a: float, fraction: float = 0.5) -> float:
+    """eta_j at which theta_p2p (Fig. 6.4B set-up, f_hat = 1) falls to ``fraction`` of its
+    low-eta_j value, at active ratio ``eta_a``; eta_j is searched from 0.01 to 10^4."""
     spec = dataclasses.replace(presets.get("fig6_4B"),
                                axes=(sweeps.Axis(name="eta_a", start=eta_a, stop=eta_a, count=1),
                                      sweeps.Axis(name="eta_j", start=1e-2, stop=1e4, count=n)))
     r = sweeps.run_sweep(spec)
     eta_j, p2p = r.axes["eta_j"], r.values[0]
-    below = np.nonzero(p2p < 0.5 * p2p[0])[0]
+    below = np.nonzero(p2p < fraction * p2p[0])[0]
     if not below.size or below[0] == 0:
         return float("nan")
     i = below[0]
-    x = np.interp(0.5 * p2p[0], [p2p[i], p2p[i - 1]], [math.log10(eta_j[i]), math.log10(eta_j[i - 1])])
+    x = np.interp(fraction * p2p[0], [p2p[i], p2p[i - 1]], [math.log10(eta_j[i]), math.log10(eta_j[i - 1])])
     return float(10 ** x)
 
 
@@ -159,22 +159,24 @@ def report(small: bool = False) -> str:
     L += ["## Regime boundaries of section 6.2", "",
           _row(["statement", "thesis", "ours", "note"]), _row(["---"] * 4)]
     for eta_a in (1.0, 10.0, 100.0, 1000.0):
-        x = regime_I_to_II(n, eta_a)
+        x, x90 = regime_I_to_II(n, eta_a), regime_I_to_II(n, eta_a, 0.9)
         L.append(_row([f"regime I → II under sinusoidal input (Fig. 6.4B set-up, η_a = {eta_a:g}, f̂ = 1)",
-                       "η_j ≈ 10", f"η_j = {x:.3g}", "where θ_p2p falls to half its low-η_j value"]))
+                       "η_j ≈ 10", f"η_j = {x:.3g} (half); {x90:.3g} (90 %)",
+                       "where θ_p2p falls to half, or to 90 %, of its low-η_j value (two criteria, stated)"]))
     for g in (1.0, 100.0):
         for mu_m in (0.2, 5.0):
             b = best_eta_j_under_asymmetry(n, mu_m, g)
             inside = "inside" if 1.0 <= b <= 10.0 else "outside"
             L.append(_row([f"best η_j under asymmetry μ_m = {mu_m:g}, γ = {g:g} (Fig. 6.6B/D)",
                            "1 < η_j < 10", f"η_j = {b:.3g}", f"{inside} the thesis's range"]))
-    spec = presets.get("fig6_6B_gamma1")
-    spec = dataclasses.replace(spec, axes=(sweeps.Axis(name="mu_m", start=0.1, stop=10.0, count=3),
-                                           sweeps.Axis(name="eta_j", start=1.0, stop=1.0, count=1)))
-    p2p = sweeps.run_sweep(spec).values[:, 0]
-    L.append(_row(["θ_p2p falls as μ_m leaves 1 (Fig. 6.6, η_a^eff = 1000, η_j = 1, f̂ = 1, γ = 1)",
-                   "largest at μ_m = 1", f"{p2p[0]:.1f}° / {p2p[1]:.1f}° / {p2p[2]:.1f}° at μ_m = 0.1 / 1 / 10",
-                   "falls" if p2p[1] > max(p2p[0], p2p[2]) else "does not fall"]))
+    for g in (1, 100):
+        spec = presets.get(f"fig6_6B_gamma{g}")
+        spec = dataclasses.replace(spec, axes=(sweeps.Axis(name="mu_m", start=0.1, stop=10.0, count=3),
+                                               sweeps.Axis(name="eta_j", start=1.0, stop=1.0, count=1)))
+        p2p = sweeps.run_sweep(spec).values[:, 0]
+        L.append(_row([f"θ_p2p falls as μ_m leaves 1 (Fig. 6.6, η_a^eff = 1000, η_j = 1, f̂ = 1, γ = {g})",
+                       "largest at μ_m = 1", f"{p2p[0]:.1f}° / {p2p[1]:.1f}° / {p2p[2]:.1f}° at μ_m = 0.1 / 1 / 10",
+                       "falls" if p2p[1] > max(p2p[0], p2p[2]) else "does not fall"]))
     L += ["", f"Grids of {n} cells along η_j, log spaced (0.01 to 10⁴ for the boundary, 0.01 to 100 "
           "for the optimum). The chapter 6 maps themselves are the sweep presets "
           "(`python -m sim presets`).", "",
