@@ -57,6 +57,46 @@ def single_mtu_protocols(eta_p: float, gravity_zero_deg: float = 0.0) -> dict:
     return out
 
 
+def table_5_2_readings(eta_p: float = 3.0) -> list[str]:
+    """Diagnostic readings of Table 5.2 (not the model): what the thesis may have done instead.
+    A: runs started at 90 deg with tau_relax measured from 90 deg; B: longer square pulses,
+    with the pulse length at which the single-spike peak reaches the thesis's 121.81 deg."""
+    p = SingleMTUParams.table_5_1(eta_p=eta_p)
+    L = [f"### Table 5.2, diagnostic readings (η_p = {eta_p:g}; readings, not the model)", "",
+         _row(["reading", "1 spike: θ_peak [deg], τ_relax [s]", "5 spikes at 20 Hz: θ_peak, τ_relax",
+               "thesis: 121.81, 0.2064 / 143.59, 0.2274"]), _row(["---"] * 4)]
+
+    def run(stim, theta0):
+        tr = engine.simulate_batch("single_mtu", {**p.as_dict(), "theta0_deg": theta0}, stim, 3.0, dt_out=2e-4)
+        tau, _ = metrics.tau_relax(tr.t, tr.theta, math.radians(theta0), start="peak")
+        return float(metrics.theta_peak(tr.t, tr.theta)[0]), float(tau[0])
+
+    def cell(r):
+        return f"{r[0]:.2f}, " + (f"{r[1]:.4f}" if math.isfinite(r[1]) else "undefined")
+
+    a1, a5 = run(Pulses(width=0.003), 90.0), run(Pulses(width=0.003, count=5, rate=20.0), 90.0)
+    L.append(_row(["A: start at 90°, τ_relax from 90° (3 ms pulses)", cell(a1), cell(a5),
+                   "undefined: gravity as printed pulls the joint away from 90°, it never returns "
+                   "within 1/e of the peak deviation"]))
+    widths = np.array([0.003, 0.01, 0.03, 0.1, 0.3])
+    peaks = []
+    for w in widths:
+        b1, b5 = run(Pulses(width=float(w)), 90.0), run(Pulses(width=float(min(w, 0.049)), count=5, rate=20.0), 90.0)
+        peaks.append(b1[0])
+        L.append(_row([f"B: pulses of {w * 1e3:g} ms (5-pulse train: at most 49 ms), start at 90°",
+                       cell(b1), cell(b5), ""]))
+    peaks = np.array(peaks)
+    if peaks.max() >= 121.81 > peaks.min():
+        i = int(np.nonzero(peaks >= 121.81)[0][0])
+        w = 10 ** np.interp(121.81, [peaks[i - 1], peaks[i]], np.log10(widths[[i - 1, i]]))
+        note = f"the single-spike peak reaches the thesis's 121.81° at a pulse of about {w * 1e3:.0f} ms"
+    else:
+        note = f"no pulse from 3 to 300 ms reaches 121.81° (at most {peaks.max():.1f}°)"
+    L += ["", f"Reading B: {note}, against the 3 ms the thesis states. No reading of the printed "
+          "equations with the stated 3 ms pulse gives the thesis's peaks.", ""]
+    return L
+
+
 def gain_after(n: int) -> float:
     tr = activation_trace(spike_train(n, 20.0), 1.5, ActivationParams.table_5_3(adaptive=True))
     return float(tr.g_a[-1])
@@ -134,6 +174,7 @@ def report(small: bool = False) -> str:
           "γ = 0.4); with gravity vanishing at rest it relaxes in about 2.2 s, against the "
           "thesis's 0.49 s.", ""]
 
+    L += table_5_2_readings()
     L += ["## Table 5.4: dimensionless groups of the physics-based locust joint from Table 5.3", "",
           "κ_pass = 0.001, β_pass = 0.29 (Table 5.3, no unit printed); tibia 14.9 mg, 2.28 cm, "
           "J = m l²/3; L_0 = 2.052 cm, β_max = 20 dyn s/cm, τ = 1 s (section 4.6.1).", "",

@@ -19,6 +19,8 @@ def test_report_has_every_section(report):
     table_5_2 = report.split("## Table 5.2")[1].split("\n## ")[0]
     assert table_5_2.count("| 3 |") == 4 and table_5_2.count("| 0.05 |") == 4
     assert "L_min/L_0 of the locust joint" in report  # the one-parameter scan
+    readings = report.split("### Table 5.2, diagnostic readings")[1].split("\n#")[0]
+    assert "readings, not the model" in report and readings.count("| B: pulses of") == 5
 
 
 def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
