@@ -31,7 +31,8 @@ from sim.joints.mtu import MTUParams
 from sim.joints.reference import ReferenceOptions, simulate_dimensional
 from sim.joints.single_mtu import SingleMTUParams, SingleMTUPhysical
 from sim.joints.stimuli import STIMULI, Stimulus, activation_of, stimulus_infos
-from sim.params import ParameterError, ParamInfo, check_flat, infos, renamed
+from sim.joints.stimuli import build as build_stimulus
+from sim.params import ParameterError, ParamInfo, check_flat, infos, renamed, under
 from sim.results import RunResult
 
 Kind = Literal["nondimensional", "dimensional", "mujoco"]
@@ -90,10 +91,7 @@ class ModelSpec:
     def build_stimulus(self, kind: str, values: dict) -> Stimulus | None:
         """The stimulus object of checked ``values``."""
         values = check_flat(values, self.stimulus_infos(kind), f"stimulus {kind!r}")
-        if kind == "protocol":
-            return locust.Protocol(**values)
-        from sim.joints.stimuli import build
-        return build(kind, values)
+        return locust.Protocol(**values) if kind == "protocol" else build_stimulus(kind, values)
 
     def public(self) -> dict:
         """JSON-ready description (``GET /api/models``)."""
@@ -304,12 +302,8 @@ def run(name: str, params: dict | None = None, stimulus: Stimulus | dict | None 
     if duration is not None and not (isinstance(duration, (int, float)) and math.isfinite(duration)
                                      and duration > 0):
         raise ParameterError("duration", "must be a positive finite number")
-    try:
+    with under("params"):
         checked = check_flat(params or {}, spec.params, name)
-    except ParameterError as e:
-        raise ParameterError(f"params.{e.field}", e.reason) from None
-    try:
+    with under("options"):
         opts = spec.options(**check_flat(options, spec.option_infos, f"options of {name}"))
-    except ParameterError as e:
-        raise ParameterError(f"options.{e.field}", e.reason) from None
     return spec.run(checked, stimulus, spec.default_duration if duration is None else float(duration), opts)

@@ -8,7 +8,7 @@ default and description. From that one declaration come
   of arrays in the engine (:func:`check_batch`), with :func:`check_value`;
 * the request schemas (:func:`schema`: pydantic models whose fields carry the same type,
   range and description), used for HTTP bodies, for the CLI's ``--set NAME=VALUE`` strings
-  (:func:`validate_strings`) and for sweep specs;
+  (:func:`validate` with ``strings=True``) and for sweep specs;
 * the listing of ``/api/models`` and of the CLI's ``--help`` (:meth:`ParamInfo.public`).
 
 Every refusal is a :class:`ParameterError` naming the field, with one reason worded by
@@ -20,7 +20,8 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Annotated, Any, Literal, Mapping, Optional
+from contextlib import contextmanager
+from typing import Annotated, Any, Literal, Mapping
 
 import numpy as np
 
@@ -115,6 +116,16 @@ class ParameterError(ValueError):
         super().__init__(f"{field}: {reason}")
         self.field = field
         self.reason = reason
+
+
+@contextmanager
+def under(prefix: str, *, whole: bool = False):
+    """ParameterErrors raised inside name their field under ``prefix`` (``params`` turns
+    ``eta_a`` into ``params.eta_a``), or, with ``whole``, by ``prefix`` alone."""
+    try:
+        yield
+    except ParameterError as e:
+        raise ParameterError(prefix if whole else f"{prefix}.{e.field}", e.reason) from None
 
 
 def _reason(info: ParamInfo, value: Any) -> tuple[str | None, Any]:

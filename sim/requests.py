@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Annotated, Literal, Optional, Union
 
 from sim import models
-from sim.params import ParameterError, error_of, field_type, schema
+from sim.params import ParameterError, error_of, field_type, schema, under
 from sim.results import RunResult
 
 _REQUESTS: dict = {}
@@ -43,6 +43,11 @@ def stimulus_schema(spec: models.ModelSpec, kind: str):
     return _REQUESTS[key]
 
 
+def params_schema(name: str):
+    """The pydantic model of model ``name``'s parameters (every field optional)."""
+    return schema(f"{_camel(name)}Params", models.get(name).params)
+
+
 def request_schema(name: str):
     """The pydantic model of a run of model ``name``, generated from its registry entry."""
     from pydantic import ConfigDict, Field, create_model
@@ -55,7 +60,7 @@ def request_schema(name: str):
             f"{_camel(name)}Run", __config__=ConfigDict(extra="forbid", strict=True),
             __doc__=f"A run of {spec.description}.",
             model=(Literal[name], Field(description="the model (GET /api/models)")),
-            params=(schema(f"{_camel(name)}Params", spec.params),
+            params=(params_schema(name),
                     Field(default_factory=dict, description="parameter name -> value; unset ones take their "
                                                            "defaults")),
             stimulus=(Optional[stim], Field(None, description=f"unset: {spec.default_stimulus}")),
@@ -132,16 +137,12 @@ class RunRequest:
         """(checked parameters, stimulus object, options object) of this request; the model's
         parameter objects are built once, for the checks only a whole set can make."""
         spec = self.spec
-        try:
+        with under("params"):
             spec.build(self.params)
-        except ParameterError as e:
-            raise ParameterError(f"params.{e.field}", e.reason) from None
         kind = self.stimulus.get("kind", "none")
         stimulus = spec.build_stimulus(kind, {k: v for k, v in self.stimulus.items() if k != "kind"})
-        try:
+        with under("options"):
             opts = spec.options(**self.options)
-        except ParameterError as e:
-            raise ParameterError(f"options.{e.field}", e.reason) from None
         return self.params, stimulus, opts
 
     def key(self) -> str:

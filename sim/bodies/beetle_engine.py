@@ -160,7 +160,6 @@ def _signature(m: mujoco.MjModel) -> tuple:
 
 def _per_simulation(batch: Batch, models: list[mujoco.MjModel]) -> None:
     """Give every model field in which the models differ its per-simulation values."""
-    base = models[0]
     for name in sorted(MODEL_FIELDS):
         if name.startswith("opt."):
             values = [np.asarray(getattr(m.opt, name[4:])) for m in models]
@@ -170,8 +169,8 @@ def _per_simulation(batch: Batch, models: list[mujoco.MjModel]) -> None:
                 continue
         if all(np.array_equal(v, values[0], equal_nan=True) for v in values[1:]):
             continue
-        batch.expand(name)[:] = np.stack([np.asarray(v).reshape(batch.expand(name).shape[1:]) for v in values])
-    del base
+        per_sim = batch.expand(name)
+        per_sim[:] = np.stack([np.asarray(v).reshape(per_sim.shape[1:]) for v in values])
 
 
 def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, replay_fps: float | None = None,

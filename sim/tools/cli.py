@@ -18,8 +18,8 @@ from sim import models
 from sim.analysis import presets, sweeps
 from sim.bodies.locust import PROTOCOLS
 from sim.joints.stimuli import STIMULI
-from sim.params import ParameterError, schema, validate
-from sim.requests import RunRequest
+from sim.params import ParameterError, validate
+from sim.requests import RunRequest, params_schema
 
 
 def _pairs(pairs: list[str]) -> dict[str, str]:
@@ -106,7 +106,7 @@ def cmd_fit(a) -> int:
     spec = models.get("single_mtu")
     tr = calibration.load_trace_csv(Path(a.trace).read_bytes())
     stim = spec.build_stimulus("pulse", {"width": a.width, "count": a.count, "rate": a.rate})
-    fixed = validate(schema("SingleMtuParams", spec.params), _pairs(a.set or []), "fixed", strings=True)
+    fixed = validate(params_schema("single_mtu"), _pairs(a.set or []), "fixed", strings=True)
     fit = calibration.fit_single_mtu(tr, stim, fixed=fixed, seed=a.seed, ensemble=a.ensemble,
                                      maxiter=a.maxiter)
     json.dump(jsonable({"params": fit.params, "sse_deg2": fit.sse, "rmse_deg": fit.rmse,

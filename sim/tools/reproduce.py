@@ -245,9 +245,8 @@ def _beetles(values: list[dict], duration: float) -> list:
     """Metrics of beetle runs (flat parameters), as one batch on every core."""
     import os
 
-    from sim.bodies import beetle, beetle_engine
-    return [r.metrics for r in beetle_engine.run([beetle.cell_of(v) for v in values], duration,
-                                                  nthread=os.cpu_count() or 1)]
+    from sim.bodies import beetle
+    return beetle.run_cells(values, duration, nthread=os.cpu_count() or 1)
 
 
 def _verdict(ok: bool | None) -> str:

@@ -14,7 +14,7 @@ import numpy as np
 from sim import models
 from sim.analysis.metric_registry import MetricContext, MetricOptions
 from sim.joints.engine import EngineOptions
-from sim.params import ParameterError, check_flat, check_value, infos
+from sim.params import ParameterError, check_flat, check_value, infos, under
 
 #: Output interval of a sweep cell of the engine models [tau]: twice a single run's, which
 #: halves a chunk's memory; every metric refines its extremes between samples.
@@ -78,12 +78,7 @@ class SweepSpec:
             object.__setattr__(self, "duration", spec.default_duration)
         if not (isinstance(self.duration, (int, float)) and math.isfinite(self.duration) and self.duration > 0):
             raise ParameterError("duration", "must be a positive finite number")
-        opts = infos(EngineOptions)
-        for name in ("dt_out", "scheme", "h_max"):
-            try:
-                check_value(opts[name], getattr(self, name))
-            except ParameterError as e:
-                raise ParameterError(name, e.reason) from None
+        EngineOptions(dt_out=self.dt_out, scheme=self.scheme, h_max=self.h_max)  # its fields name themselves
         if not 1 <= len(self.axes) <= 2:
             raise ParameterError("axes", "need one or two axes")
         names = [a.name for a in self.axes]
@@ -94,26 +89,19 @@ class SweepSpec:
         if spec.kind == "mujoco" and kind != spec.default_stimulus["kind"]:
             raise ParameterError("stimulus.kind", f"sweeps of {self.model} take the stimulus kind "
                                                   f"{spec.default_stimulus['kind']!r}")
-        for k, v in self.stimulus.items():
-            if k != "kind":
-                try:
-                    check_flat({k: v}, stim_infos, f"stimulus {kind!r}")
-                except ParameterError as e:
-                    raise ParameterError(f"stimulus.{e.field}", e.reason) from None
-        try:
+        with under("stimulus"):
+            values = {k: v for k, v in self.stimulus.items() if k != "kind"}
+            check_flat(values, stim_infos, f"stimulus {kind!r}")
+        with under("fixed"):
             check_flat(self.fixed, spec.params, self.model)
-        except ParameterError as e:
-            raise ParameterError(f"fixed.{e.field}", e.reason) from None
         sweepable = {**spec.params, **(stim_infos if spec.kind == "nondimensional" else {})}
         for a in self.axes:
             info = sweepable.get(a.name)
             if info is None or not info.numeric:
                 raise ParameterError(f"axes.{a.name}", f"not a numeric parameter of {self.model}"
                                      + (f" or of stimulus {kind!r}" if spec.kind == "nondimensional" else ""))
-            try:
+            with under(f"axes.{a.name}", whole=True):
                 check_value(info, self._axis_values(a, info))
-            except ParameterError as e:
-                raise ParameterError(f"axes.{a.name}", e.reason) from None
         MetricOptions(**self._metric_option_values())
         if metric.needs == "sine" and kind != "sine":
             raise ParameterError("metric", f"{self.metric} needs the sine stimulus (it is measured per period)")
@@ -121,10 +109,8 @@ class SweepSpec:
             raise ParameterError("metric_options.trace", "rmse needs a reference trace {t, theta_deg}")
         # Build the first cell's model, for the checks only a whole parameter set can make.
         first = {a.name: float(self._axis_values(a, sweepable[a.name])[0]) for a in self.axes}
-        try:
+        with under("fixed"):
             spec.build({**self.fixed, **{k: v for k, v in first.items() if k in spec.params}})
-        except ParameterError as e:
-            raise ParameterError(f"fixed.{e.field}", e.reason) from None
 
     @staticmethod
     def _axis_values(axis: Axis, info) -> np.ndarray:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sim.analysis import metrics, sweeps
+from sim.analysis import metrics
 
 from sim.joints import engine
 from sim.params import ParameterError
@@ -209,8 +209,6 @@ def test_physics_sweep_validates_its_spec():
 def test_cell_request_reruns_the_cell():
     """cell_request gives the exact run behind a map cell: re-running it reproduces the value."""
     import dataclasses
-
-    from sim import models
 
     from sim.analysis import metrics, presets
     from sim.analysis.sweeps import run_sweep
