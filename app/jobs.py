@@ -28,7 +28,7 @@ from sim import code_version
 from sim.joints.engine import UNDEFINED
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
-from sim.analysis.sweeps.runner import measured, metric_unit
+from sim.analysis.sweeps.runner import extra_metrics, metric_unit
 
 
 class QueueFull(Exception):
@@ -226,7 +226,7 @@ class JobManager:
         n = spec.n_cells
         values = np.full(n, np.nan)
         flags = np.full(n, UNDEFINED, dtype=np.int64)
-        extra = {k: np.full(n, np.nan) for k in (measured(spec)[1:] if spec.model_spec.kind == "mujoco" else ())}
+        extra = {k: np.full(n, np.nan) for k in extra_metrics(spec)}
         for c, v, f, e in self.store.cells(job["id"]):
             values[c] = np.nan if v is None else v
             flags[c] = f

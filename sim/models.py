@@ -206,7 +206,7 @@ def _run_beetle(params: dict, stimulus, duration: float, options: ReplayOptions)
     run = beetle.run_flat(params, duration, replay_fps=options.replay_fps)
     flag = engine.OK if np.all(np.isfinite(run.path)) else engine.NONFINITE
     n = len(run.t)
-    used = {**{k: i.default for k, i in beetle.parameter_infos().items()}, **params}
+    used = {**{k: i.default for k, i in MODELS["beetle"].params.items()}, **params}
     return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=used,
                      mujoco_warnings=run.warnings, replay=run.replay,
                      joint_names=[f"{leg}_{j}" for leg in LEGS for j in JOINTS],

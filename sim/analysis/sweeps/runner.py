@@ -33,6 +33,11 @@ def measured(spec: SweepSpec) -> tuple[str, ...]:
     return (spec.metric, *[n for n in names if n != spec.metric], "warnings")
 
 
+def extra_metrics(spec: SweepSpec) -> tuple[str, ...]:
+    """What a sweep records per cell besides its metric (MuJoCo sweeps; none for the engine's)."""
+    return measured(spec)[1:] if spec.model_spec.kind == "mujoco" else ()
+
+
 def _mujoco_chunk(spec_dict: dict, cells: list[int], nthread: int = 1) -> list[dict]:
     """Worker: the run metrics of MuJoCo cells (flat indices)."""
     spec = SweepSpec.from_dict(spec_dict)
