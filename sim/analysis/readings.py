@@ -1,0 +1,80 @@
+"""Where the thesis can be read two ways, as switches over existing parameters.
+
+docs/model.md (section 7) records each ambiguity and the reading we chose. Here each one is a
+:class:`Reading`: the parameter that switches it (a model parameter, ``where="params"``, or a
+stimulus parameter, ``where="stimulus"``), the choices worth comparing (ours first), the
+equation or section it concerns and why it is ambiguous. A reading with no parameter
+(``param=None``) is listed so that a reader knows it exists, but no map can switch it.
+
+:func:`applies` tells whether a sweep can take a reading; :func:`apply` gives the sweep's spec
+(as a dict, the ``spec`` of GET /api/presets) under one choice.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Literal
+
+
+@dataclass(frozen=True, kw_only=True)
+class Reading:
+    name: str
+    param: str | None
+    where: Literal["params", "stimulus"] = "params"
+    choices: tuple = ()
+    equation: str
+    why: str
+    doc: str  # the section of docs/model.md
+
+    def public(self) -> dict:
+        return {**asdict(self), "choices": list(self.choices), "switchable": self.param is not None}
+
+
+READINGS: tuple[Reading, ...] = (
+    Reading(name="L_min/L_0", param="lmin_ratio", choices=(0.5, 0.25, 0.1),
+            equation="eq. 4.6 / A.11 (sec. 4.2)", doc="docs/model.md 7b",
+            why="L_min, 'the minimum spring length during full activation', is never given a value; it "
+                "bounds the extension an activation can hold."),
+    Reading(name="σ in eq. 4.13", param=None, choices=("with σ", "without σ"),
+            equation="eq. 4.13 (sec. 4.4) against A.11 and 4.8", doc="docs/model.md 7c",
+            why="Eq. 4.13 prints F̂_i = η_a(L̂_t − L̂_m) − L̂_m without σ(A_m), A.11 and 4.8 carry it; without "
+                "it the muscles would be permanently active. No parameter switches it."),
+    Reading(name="sinusoid's form", param="shape", where="stimulus", choices=("offset", "rectified"),
+            equation="sec. 6.2.2 and 4.3", doc="docs/model.md 7d",
+            why="The MTUs are 'driven by alternating sinusoidal activations' with no formula; an activation must "
+                "lie in [0, 1]: A(1 ± sin)/2 (co-contraction) or the strict half-wave anti-phase A·max(±sin, 0)."),
+    Reading(name="gravity reference", param="gravity_zero_deg", choices=(90.0, 0.0),
+            equation="eqs. 4.4–4.15 (−γ sin θ) against sec. 6.2.1", doc="docs/model.md 7i",
+            why="−γ sin θ vanishes at θ = 0, not at rest (90°); chapter 6 calls gravity a restoring torque that "
+                "makes flexion and extension identical, which holds only for −γ sin(θ − 90°)."),
+    Reading(name="length convention", param="length_convention", choices=("rest", "printed"),
+            equation="sec. 4.2, 4.4 (L_m = cos θ) and eq. 4.9", doc="docs/model.md 7a",
+            why="As printed, the MTU lengths are 0 at the resting angle, not the rest length 1: the passive "
+                "spring is not relaxed at rest and the extensor flexes the joint."),
+)
+
+BY_NAME = {r.name: r for r in READINGS}
+
+
+def applies(reading: Reading, model_params: set[str], stimulus_kind: str | None,
+            stimulus_params: dict[str, set[str]], axes: set[str]) -> bool:
+    """Whether a sweep of a model with ``model_params``, driven by ``stimulus_kind`` (whose
+    kinds' parameters are ``stimulus_params``), can take ``reading``: it has the parameter and
+    does not sweep it."""
+    if reading.param is None or reading.param in axes:
+        return False
+    if reading.where == "params":
+        return reading.param in model_params
+    return reading.param in stimulus_params.get(stimulus_kind or "", set())
+
+
+def apply(spec: dict, reading: Reading, choice) -> dict:
+    """``spec`` (a sweep spec as a dict) with ``reading``'s parameter set to ``choice``."""
+    if reading.param is None:
+        raise ValueError(f"{reading.name}: no parameter switches this reading")
+    out = dict(spec)
+    if reading.where == "params":
+        out["fixed"] = {**spec.get("fixed", {}), reading.param: choice}
+    else:
+        out["stimulus"] = {**(spec.get("stimulus") or {}), reading.param: choice}
+    return out

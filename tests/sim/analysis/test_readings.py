@@ -1,0 +1,66 @@
+"""The ambiguity switches name parameters the models declare, with valid choices."""
+
+import pytest
+
+from sim import models
+from sim.analysis import presets, readings
+from sim.analysis.sweeps import SweepSpec
+from sim.params import ParameterError
+
+
+def declared(reading):
+    out = []
+    for m in models.MODELS.values():
+        infos = m.params if reading.where == "params" else \
+            {n: i for k in m.stimuli for n, i in m.stimulus_infos(k).items()}
+        if reading.param in infos:
+            out.append((m, infos[reading.param]))
+    return out
+
+
+@pytest.mark.parametrize("reading", [r for r in readings.READINGS if r.param], ids=lambda r: r.name)
+def test_a_switch_names_a_declared_parameter_and_its_choices_are_valid(reading):
+    found = declared(reading)
+    assert found, f"{reading.param} is no parameter of any model"
+    for _, info in found:
+        for c in reading.choices:
+            if info.kind == "choice":
+                assert c in info.choices
+            else:
+                assert info.lo <= c <= info.hi
+    assert len(set(reading.choices)) >= 2 and reading.why and reading.doc.startswith("docs/model.md")
+
+
+def test_a_reading_without_a_parameter_is_listed_but_not_switchable():
+    r = next(r for r in readings.READINGS if r.param is None)
+    assert r.public()["switchable"] is False
+    with pytest.raises(ValueError):
+        readings.apply({}, r, r.choices[0])
+
+
+@pytest.mark.parametrize("reading", [r for r in readings.READINGS if r.param], ids=lambda r: r.name)
+def test_applying_a_choice_to_fig6_4B_gives_a_valid_sweep_that_differs_only_there(reading):
+    spec = presets.PRESETS["fig6_4B"]
+    m = models.MODELS[spec.model]
+    stim = {k: set(m.stimulus_infos(k)) for k in m.stimuli}
+    assert readings.applies(reading, set(m.params), spec.stimulus.get("kind"), stim, {a.name for a in spec.axes})
+    d = spec.to_dict()
+    for choice in reading.choices:
+        out = readings.apply(d, reading, choice)
+        SweepSpec.from_dict(out)  # validates
+        where = out["fixed"] if reading.where == "params" else out["stimulus"]
+        assert where[reading.param] == choice
+        assert {k: v for k, v in out.items() if k not in ("fixed", "stimulus")} == \
+            {k: v for k, v in d.items() if k not in ("fixed", "stimulus")}
+
+
+def test_a_swept_parameter_cannot_be_switched():
+    r = readings.BY_NAME["L_min/L_0"]
+    assert not readings.applies(r, {"lmin_ratio"}, None, {}, {"lmin_ratio"})
+    assert not readings.applies(r, {"eta_a"}, None, {}, set())
+
+
+def test_a_bad_choice_is_refused_by_the_spec():
+    r = readings.BY_NAME["L_min/L_0"]
+    with pytest.raises(ParameterError):
+        SweepSpec.from_dict(readings.apply(presets.PRESETS["fig6_4B"].to_dict(), r, 2.0))
