@@ -54,7 +54,7 @@ class Metric:
     unit: str
     description: str
     compute: Callable | None = None  # (trajectories, stimulus, MetricContext) -> (values, flags)
-    needs: str = ""  # "sine" (measured per period) or "trace" (a reference trajectory)
+    needs: str = ""  # "sine" (measured per period of a stimulus with f_hat) or "trace" (a reference trajectory)
 
     def unit_in(self, time_unit: str) -> str:
         return self.unit.replace("{t}", "τ" if time_unit == "tau" else time_unit)

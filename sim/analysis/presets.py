@@ -37,13 +37,16 @@ def _passive(fig: str, gamma: float, theta0: float, n: int = 48) -> SweepSpec:
 
 
 def _p2p(title, fixed, axes, duration, stimulus=None) -> SweepSpec:
+    """A theta_p2p map: the sine of Fig. 6.4 unless ``stimulus`` replaces it (its kind and
+    fields; a kind of its own replaces the sine's fields)."""
     # Step and output interval by measured error (docs/benchmarks.md): 1e-2 at f_hat = 1
     # (1.6e-3 deg from the converged reference), and at least 20 samples per period of the
     # fastest drive on an f_hat axis.
     f_max = max([a.stop for a in axes if a.name == "f_hat"] + [SINE["f_hat"]])
     dt = min(1e-2, 1.0 / (20.0 * f_max))
     return SweepSpec(title=title, model="antagonistic", metric="theta_p2p", fixed={**REF, **fixed},
-                     axes=axes, stimulus={**SINE, **(stimulus or {})}, duration=duration,
+                     axes=axes, stimulus=stimulus if stimulus and "kind" in stimulus else {**SINE, **(stimulus or {})},
+                     duration=duration,
                      dt_out=dt, h_max=dt, metric_options={"cycles": 2})
 
 
@@ -55,6 +58,9 @@ def _build() -> dict[str, SweepSpec]:
         p[f"fig6_3_gamma{tag}"] = _passive("6.3", g, 40.0)
     p["fig6_4B"] = _p2p("Fig. 6.4B: θ_p2p over η_a × η_j (f̂ = 1)", {},
                         (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0)
+    p["fig7_3B"] = _p2p("Fig. 7.3B: θ_p2p over η_a × η_j, driven by the beetle's optimised FeTi profile (f̂ = 1)",
+                        {}, (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0,
+                        stimulus={"kind": "beetle_profile", "f_hat": 1.0})
     p["fig6_4C"] = _p2p("Fig. 6.4C: θ_p2p over η_a × f̂ (η_j = 1)", {"eta_j": 1.0},
                         (_log("eta_a", 1e-1, 1e4), _log("f_hat", 1e-1, 1e1)), 30.0)
     p["fig6_4D"] = _p2p("Fig. 6.4D: θ_p2p over η_j × f̂ (η_a = 1000)", {"eta_a": 1000.0},
@@ -92,9 +98,9 @@ def _chapter_7() -> dict[str, SweepSpec]:
     for limb, panel in (("feti", "C"), ("cfe_feti", "D")):
         p[f"fig7_3{panel}"] = SweepSpec(
             title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {limb.replace('_', ' + ')} driven "
-                  "by anti-phase sines at 1.2 Hz (4 s)",
+                  "by the optimised activation profiles at 1.2 Hz (4 s)",
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
-            fixed={"mode": "fixed", "drive": "sine", "limb": limb}, model="beetle",
+            fixed={"mode": "fixed", "drive": "profile", "limb": limb}, model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
     for name in ("eta_j_scale", "eta_a", "alpha"):
         start, stop = (0.2, 5.0) if name != "eta_a" else (20.0, 500.0)

@@ -34,7 +34,7 @@ def simulate(p: BeetleParams = BeetleParams(), gait=TripodGait(),
 # --- flat parameters (CLI, HTTP, sweeps) ---
 
 MODES = ("free", "fixed")
-DRIVES = ("pd", "sine")
+DRIVES = ("pd", "profile", "sine")
 LIMBS = ("feti", "cfe_feti")
 
 
@@ -48,9 +48,10 @@ class BeetleSetup(Validated):
     mode: str = param("free", symbol="mode", choices=MODES,
                       doc="free: the body walks; fixed: the body is held (section 7.2.2)")
     drive: str = param("pd", symbol="drive", choices=DRIVES,
-                       doc="pd: PD control of the gait targets; sine: open-loop anti-phase sines (Fig. 7.3)")
+                       doc="pd: PD control of the gait targets; profile: the fixed-body optimiser's stored "
+                           "activation profiles, open loop (sec. 7.2.2, Fig. 7.3); sine: open-loop anti-phase sines")
     limb: str = param("cfe_feti", symbol="limb", choices=LIMBS,
-                      doc="joints the sine drive moves (feti: the CFe is locked, Fig. 7.3)")
+                      doc="joints an open-loop drive (profile, sine) moves (feti: the CFe is locked, Fig. 7.3C)")
     eta_a: float = param(100.0, symbol="η_a", lo=0.0, hi=1e5,
                          doc="active stiffness-to-damping ratio of every MTU (sec. 7: 100)")
     feti_eta_a: float | None = param(None, symbol="η_a,FeTi", lo=0.0, hi=1e5, kind="float", optional=True,
@@ -62,8 +63,8 @@ class BeetleSetup(Validated):
 
 def sine_profile(f_hz: float, joints=(1, 2), amplitude: float = 1.0):
     """Open-loop anti-phase activations (offset sines, as in chapter 6) at the stride frequency
-    on the given joints (0 ThC, 1 CFe, 2 FeTi), tripod-phased: the drive of the Fig. 7.3 limb
-    maps here (the thesis used its optimised profiles, which are not published)."""
+    on the given joints (0 ThC, 1 CFe, 2 FeTi), tripod-phased: an alternative drive of the
+    Fig. 7.3 limb maps (the thesis drives them with its optimised profiles, drive="profile")."""
     from sim.bodies.controllers import TRIPOD_PHASE
     phases = np.array([TRIPOD_PHASE[leg] for leg in LEGS])
 
@@ -99,9 +100,9 @@ def setup_flat(values: dict) -> FlatSetup:
     """Body, gait, controller, terrain and setup from flat names (:func:`parameter_infos`)."""
     values = check_flat(values, parameter_infos(), "beetle")
     setup = BeetleSetup(**pick(values, BeetleSetup))
-    sine = setup.drive == "sine"
+    open_loop = setup.drive != "pd"
     body = BeetleParams(**pick(values, BeetleParams), fixed_body=(setup.mode == "fixed"),
-                        lock_thc=sine and setup.mode == "fixed", lock_cfe=sine and setup.limb == "feti")
+                        lock_thc=open_loop and setup.mode == "fixed", lock_cfe=open_loop and setup.limb == "feti")
     uneven = setup.terrain == "uneven"
     terrain = UnevenBoxes(**{k[8:]: v for k, v in values.items() if k.startswith("terrain_")}) if uneven else None
     gait = (TripodGait.uneven if uneven else TripodGait)(**pick(values, TripodGait))
@@ -111,8 +112,14 @@ def setup_flat(values: dict) -> FlatSetup:
 def cell_of(values: dict) -> Cell:
     """The engine's cell of a flat parameter set (:func:`parameter_infos`)."""
     f = setup_flat(values)
-    profile = (sine_profile(f.gait.f_hz, joints=(2,) if f.setup.limb == "feti" else (1, 2))
-               if f.setup.drive == "sine" else None)
+    joints = (2,) if f.setup.limb == "feti" else (1, 2)
+    if f.setup.drive == "sine":
+        profile = sine_profile(f.gait.f_hz, joints=joints)
+    elif f.setup.drive == "profile":
+        from sim.bodies.fixed_body import profile_function, stored_profile
+        profile = profile_function(stored_profile().knots, f.gait.f_hz, joints=joints)
+    else:
+        profile = None
     return Cell(body=f.body, gait=f.gait, controller=f.controller, terrain=f.terrain, eta_a=f.setup.eta_a,
                 feti_eta_a=f.setup.feti_eta_a, lmin_ratio=f.setup.lmin_ratio, profile=profile)
 

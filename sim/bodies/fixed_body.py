@@ -6,7 +6,14 @@ sim.bodies.controllers).
 A profile is periodic over one stride: ``knots`` values per muscle, linearly
 interpolated. To keep the search small the legs of a pair (front, middle, hind) share a
 profile, the right leg's shifted by the tripod's half cycle, so there are
-3 pairs x 2 joints x 2 muscles x ``knots`` parameters in [0, 1].
+3 pairs x 2 joints x 2 muscles x ``knots`` parameters in [0, 1] (muscle 0 flexor side,
+1 extensor side, as everywhere in the beetle).
+
+The profile the thesis's Fig. 7.3 B-D maps are driven by is fitted once and stored as data
+(``sim/data/optimised_profile.json``, :func:`stored_profile`); ``python -m
+sim.tools.fit_profile`` fits it again and rewrites the file. Candidates are evaluated in
+batches of ``batch`` simulations (one MuJoCo batch; OnePlusOne with ``num_workers = batch``
+asks that many before it is told their errors).
 """
 
 from __future__ import annotations
@@ -16,10 +23,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.bodies.beetle import simulate
+from sim.bodies import beetle_engine
 from sim.bodies.beetle_body import LEGS, PAIRS, BeetleParams
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.params import ParameterError
+
+_PAIR_OF_LEG = np.array([int(leg[1]) - 1 for leg in LEGS])
+_PHASE_OF_LEG = np.array([TRIPOD_PHASE[leg] / (2 * math.pi) for leg in LEGS])
 
 
 @dataclass
@@ -36,42 +46,59 @@ class FixedBodyFit:
         return profile_function(self.knots, f_hz)
 
 
-def profile_function(knots: np.ndarray, f_hz: float):
-    """activation_profile(t) -> (6 legs, 3 joints, 2 muscles) from the pair knots."""
-    knots = np.asarray(knots, dtype=float)
-    n = knots.shape[-1]
-    grid = np.arange(n + 1) / n
+def periodic(values: np.ndarray, phase) -> np.ndarray:
+    """Linear interpolation of one period of knots ``values[..., k]`` (knot k at phase
+    k / knots) at ``phase`` [strides, any real, taken modulo 1]; ``phase`` broadcasts against
+    ``values.shape[:-1]``."""
+    values = np.asarray(values, dtype=float)
+    n = values.shape[-1]
+    shape = np.broadcast_shapes(values.shape[:-1], np.shape(phase))
+    values = np.broadcast_to(values, shape + (n,))
+    x = np.broadcast_to((np.asarray(phase, dtype=float) % 1.0) * n, shape)[..., None]
+    k = np.floor(x).astype(int) % n
+    w = x - np.floor(x)
+    return ((1 - w) * np.take_along_axis(values, k, -1) + w * np.take_along_axis(values, (k + 1) % n, -1))[..., 0]
+
+
+def profile_function(knots: np.ndarray, f_hz: float, joints=(1, 2)):
+    """activation_profile(t [s]) -> (6 legs, 3 joints, 2 muscles) from the pair knots, on the
+    given joints (1 CFe, 2 FeTi; the others get no activation)."""
+    per_leg = np.asarray(knots, dtype=float)[_PAIR_OF_LEG]  # (6 legs, 2 joints, 2 muscles, knots)
+    on = np.zeros((1, 3, 1))
+    on[0, list(joints)] = 1.0
 
     def profile(t: float) -> np.ndarray:
         out = np.zeros((len(LEGS), 3, 2))
-        for i, leg in enumerate(LEGS):
-            pair = PAIRS.index({"1": "front", "2": "middle", "3": "hind"}[leg[1]])
-            phase = (f_hz * t + TRIPOD_PHASE[leg] / (2 * math.pi)) % 1.0
-            for j in (0, 1):  # CFe, FeTi
-                for mus in (0, 1):
-                    v = knots[pair, j, mus]
-                    out[i, j + 1, mus] = np.interp(phase, grid, np.r_[v, v[0]])
-        return out
+        out[:, 1:] = periodic(per_leg, (f_hz * t + _PHASE_OF_LEG)[:, None, None])
+        return out * on
 
     return profile
 
 
-def tracking_rmse(knots, gait: TripodGait, duration: float, settle: float, body: BeetleParams) -> float:
-    """RMSE [deg] of all CFe and FeTi angles against the gait's targets after ``settle`` [s]."""
-    run = simulate(body, gait, PDMuscleController(), duration,
-                   activation_profile=profile_function(knots, gait.f_hz), record_every=5)
-    keep = run.t >= settle
-    err = run.q_deg[keep][:, :, 1:] - run.target_deg[keep][:, :, 1:]
-    return float(np.sqrt(np.mean(err ** 2)))
+def tracking_rmse(knot_sets, gait: TripodGait, duration: float, settle: float, body: BeetleParams,
+                  nthread: int = 1) -> np.ndarray:
+    """RMSE [deg] of all CFe and FeTi angles against the gait's targets after ``settle`` [s],
+    one per set of knots, all simulated in one batch."""
+    cells = [beetle_engine.Cell(body=body, gait=gait, controller=PDMuscleController(),
+                                profile=profile_function(k, gait.f_hz)) for k in knot_sets]
+    runs = beetle_engine.run(cells, duration, record_every=5, nthread=nthread)
+    out = []
+    for run in runs:
+        keep = run.t >= settle
+        err = run.q_deg[keep][:, :, 1:] - run.target_deg[keep][:, :, 1:]
+        out.append(float(np.sqrt(np.mean(err ** 2))))
+    return np.array(out)
 
 
 def optimise(gait: TripodGait = TripodGait(ramp_s=0.0), *, budget: int = 200, knots: int = 6,
-             strides: float = 2.0, seed: int = 0, initial: float = 0.05) -> FixedBodyFit:
+             strides: float = 2.0, seed: int = 0, initial: float = 0.05, batch: int = 1,
+             nthread: int = 1) -> FixedBodyFit:
     """Fit the activation knots with nevergrad's OnePlusOne (``budget`` simulations of
-    ``strides`` strides each, the first half stride discarded), from all knots at ``initial``."""
+    ``strides`` strides each, the first half stride discarded), from all knots at
+    ``initial``, ``batch`` candidates per round on ``nthread`` threads."""
     import nevergrad as ng
-    if not (1 <= budget <= 100_000 and 2 <= knots <= 64):
-        raise ParameterError("budget", "budget must be in 1..100000 and knots in 2..64")
+    if not (1 <= budget <= 100_000 and 2 <= knots <= 64 and 1 <= batch <= 256):
+        raise ParameterError("budget", "budget must be in 1..100000, knots in 2..64 and batch in 1..256")
     body = BeetleParams(fixed_body=True, lock_thc=True)
     duration = strides / gait.f_hz
     settle = 0.5 / gait.f_hz
@@ -79,14 +106,42 @@ def optimise(gait: TripodGait = TripodGait(ramp_s=0.0), *, budget: int = 200, kn
     x0 = np.full(shape, initial)
     param = ng.p.Array(init=x0, lower=0.0, upper=1.0)
     param.random_state = np.random.RandomState(seed)
-    opt = ng.optimizers.OnePlusOne(parametrization=param, budget=budget)
-    history = []
-    first = tracking_rmse(x0, gait, duration, settle, body)
-    for _ in range(budget):
-        cand = opt.ask()
-        loss = tracking_rmse(cand.value, gait, duration, settle, body)
-        opt.tell(cand, loss)
-        history.append(loss)
+    opt = ng.optimizers.OnePlusOne(parametrization=param, budget=budget, num_workers=batch)
+    history: list[float] = []
+    first = float(tracking_rmse([x0], gait, duration, settle, body)[0])
+    while len(history) < budget:
+        cands = [opt.ask() for _ in range(min(batch, budget - len(history)))]
+        losses = tracking_rmse([c.value for c in cands], gait, duration, settle, body, nthread)
+        for c, loss in zip(cands, losses):
+            opt.tell(c, float(loss))
+        history.extend(float(x) for x in losses)
     best = opt.provide_recommendation().value
     return FixedBodyFit(knots=best, initial_rmse_deg=first,
-                        best_rmse_deg=tracking_rmse(best, gait, duration, settle, body), history=history)
+                        best_rmse_deg=float(tracking_rmse([best], gait, duration, settle, body)[0]),
+                        history=history)
+
+
+@dataclass(frozen=True)
+class StoredProfile:
+    """The optimised profile of :data:`sim.data.OPTIMISED_PROFILE`: knots (3 pairs, 2 joints [CFe, FeTi],
+    2 muscles [flexor, extensor], knots), the stride frequency it was fitted at [Hz], the
+    fit's settings and its tracking RMSE [deg] before and after."""
+
+    knots: np.ndarray
+    f_hz: float
+    settings: dict
+    initial_rmse_deg: float
+    best_rmse_deg: float
+
+    def feti(self, pair: str = "hind") -> np.ndarray:
+        """The FeTi knots of one pair: (2 muscles [flexor, extensor], knots)."""
+        return self.knots[PAIRS.index(pair), 1]
+
+
+def stored_profile() -> StoredProfile:
+    """The fitted profile shipped with the package (:mod:`sim.data`; not re-fitted at run time)."""
+    from sim.data import optimised_profile
+    d = optimised_profile()
+    return StoredProfile(knots=np.asarray(d["knots"], dtype=float), f_hz=float(d["f_hz"]),
+                         settings=d["settings"], initial_rmse_deg=float(d["initial_rmse_deg"]),
+                         best_rmse_deg=float(d["best_rmse_deg"]))

@@ -14,6 +14,9 @@ Kinds:
     gives A_ext = A max(sin, 0), A_fl = A max(-sin, 0);
   * :class:`Spikes` - motor-neuron spikes through the activation model of section 4.8
     (eqs. 4.19-4.21), on the extensor;
+  * :class:`BeetleProfile` - the dung beetle's optimised activation profile of one joint
+    (sec. 7.2.2, :mod:`sim.data`), repeated at ``f_hat`` strides per time unit: the drive of
+    Fig. 7.3B;
   * :class:`Sampled` - any activation signal given as samples (linear interpolation,
     zero outside the samples).
 """
@@ -25,6 +28,7 @@ from typing import ClassVar, Union
 
 import numpy as np
 
+from sim.data import PROFILE_JOINTS, PROFILE_PAIRS, optimised_profile
 from sim.joints.activation import ActivationParams, activation_trace, spike_train
 from sim.params import ParameterError, Validated, param
 
@@ -114,8 +118,37 @@ class Spikes(Validated):
         return Sampled(t=tr.t / self.tau, a_ext=tr.A)
 
 
-Stimulus = Union[NoStimulus, Pulses, Sine, Sampled, Spikes]
-STIMULI = {cls.kind: cls for cls in (NoStimulus, Pulses, Sine, Spikes)}
+@dataclass(frozen=True, kw_only=True)
+class BeetleProfile(Validated):
+    """The flexor and extensor activations the fixed-body optimiser found for one joint of the
+    dung beetle (sec. 7.2.2, stored in :mod:`sim.data`), one stride per 1 / ``f_hat`` time
+    units, scaled by ``amplitude``: Fig. 7.3B drives the nondimensional joint with the FeTi
+    profile."""
+
+    kind: ClassVar[str] = "beetle_profile"
+    f_hat: float = param(1.0, symbol="f̂", unit="1/τ", lo=0.0, lo_open=True,
+                         doc="strides per time unit (1, as Fig. 7.3A's sine; docs/model.md)")
+    pair: str = param("hind", symbol="leg pair", choices=PROFILE_PAIRS, doc="the legs whose profile drives")
+    joint: str = param("feti", symbol="joint", choices=PROFILE_JOINTS, doc="the joint whose profile drives")
+    amplitude: float = param(1.0, symbol="A", unit="1", lo=0.0, doc="scale of the stored activations")
+    phase: float = param(0.0, symbol="φ", unit="stride", doc="start within the stride")
+
+    def sampled(self, duration: float) -> Sampled:
+        """The profile over ``duration`` time units, sampled 16 times per knot interval so that
+        every knot is a sample and the linear interpolation between knots is exact."""
+        knots = np.asarray(optimised_profile()["knots"], dtype=float)
+        k = knots[PROFILE_PAIRS.index(self.pair), PROFILE_JOINTS.index(self.joint)]  # (flexor, extensor) x knots
+        n = k.shape[-1]
+        dt = 1.0 / (self.f_hat * n * 16)
+        t = np.arange(int(np.ceil(duration / dt)) + 1) * dt
+        phase = self.f_hat * t + self.phase
+        grid = np.arange(n) / n
+        a_fl, a_ext = (self.amplitude * np.interp(phase, grid, k[m], period=1.0) for m in (0, 1))
+        return Sampled(t=t, a_ext=a_ext, a_fl=a_fl)
+
+
+Stimulus = Union[NoStimulus, Pulses, Sine, Sampled, Spikes, BeetleProfile]
+STIMULI = {cls.kind: cls for cls in (NoStimulus, Pulses, Sine, Spikes, BeetleProfile)}
 
 
 def stimulus_infos(kind: str) -> dict:
@@ -146,7 +179,7 @@ def kernel_inputs(stim: Stimulus, n_cells: int, duration: float):
     S = np.zeros((n_cells, N_SLOTS))
     samp_t = np.zeros(2)
     samp_a = np.zeros((1, 2, 2))
-    if isinstance(stim, Spikes):
+    if isinstance(stim, (Spikes, BeetleProfile)):
         stim = stim.sampled(duration)
     if isinstance(stim, NoStimulus):
         return KIND_NONE, S, samp_t, samp_a
@@ -179,7 +212,7 @@ def activation_of(stim: Stimulus, t: np.ndarray, duration: float | None = None) 
     """(A_fl, A_ext) at times ``t`` for a scalar stimulus, in numpy (for output and the
     dimensional reference models)."""
     t = np.asarray(t, dtype=float)
-    if isinstance(stim, Spikes):
+    if isinstance(stim, (Spikes, BeetleProfile)):
         stim = stim.sampled(duration if duration is not None else float(t[-1]))
     zero = np.zeros_like(t)
     if isinstance(stim, NoStimulus):

@@ -2,4 +2,4 @@
 reproduction report of chapters 5 to 7 (:mod:`~sim.tools.reproduce`) and the benchmarks
 (``python -m sim.tools.bench``, :mod:`~sim.tools.bench`). Nothing else imports these."""
 
-__all__ = ["cli", "reproduce", "bench"]
+__all__ = ["cli", "reproduce", "bench", "fit_profile"]

@@ -103,8 +103,9 @@ class SweepSpec:
             with under(f"axes.{a.name}", whole=True):
                 check_value(info, self._axis_values(a, info))
         MetricOptions(**self._metric_option_values())
-        if metric.needs == "sine" and kind != "sine":
-            raise ParameterError("metric", f"{self.metric} needs the sine stimulus (it is measured per period)")
+        if metric.needs == "sine" and "f_hat" not in stim_infos:
+            raise ParameterError("metric", f"{self.metric} needs a periodic stimulus with f_hat, such as the sine "
+                                           "(it is measured per period)")
         if metric.needs == "trace" and self.trace() is None:
             raise ParameterError("metric_options.trace", "rmse needs a reference trace {t, theta_deg}")
         # Build the first cell's model, for the checks only a whole parameter set can make.

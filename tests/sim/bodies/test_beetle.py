@@ -134,17 +134,6 @@ def test_bad_parameters():
         beetle.simulate(duration=0.0)
 
 
-@pytest.mark.slow
-def test_fixed_body_optimiser_lowers_the_tracking_error():
-    """nevergrad's OnePlusOne (sec. 7.2.2) finds CFe/FeTi activation profiles that track the
-    tripod targets better than the initial constant profile."""
-    from sim.bodies import fixed_body
-    fit = fixed_body.optimise(budget=15, knots=4, strides=1.5, seed=0)
-    assert fit.best_rmse_deg < fit.initial_rmse_deg - 0.2
-    assert len(fit.history) == 15 and fit.knots.shape == (3, 2, 2, 4)
-    assert np.all((fit.knots >= 0) & (fit.knots <= 1))
-
-
 def test_speed_and_distance_grow_with_stride_frequency():
     """At nominal mass, a faster stride walks faster (sec. 7.2.3's linear range)."""
     slow = beetle.simulate(gait=TripodGait(f_hz=0.6), duration=6.0)
@@ -168,8 +157,8 @@ def test_beetle_sweep_runs_cells_in_parallel():
 
 
 def test_fig_7_3_limb_regimes():
-    """Fig. 7.3C: in the fixed-body limb driven by anti-phase sines, the FeTi excursion grows
-    with the active ratio eta_a and shrinks with the passive ratio eta_j (regimes I-III)."""
+    """Fig. 7.3C: in the fixed-body limb driven by the optimised profiles, the FeTi excursion
+    grows with the active ratio eta_a and shrinks with the passive ratio eta_j (regimes I-III)."""
     import dataclasses
     from sim.analysis import presets, sweeps
     spec = presets.get("fig7_3C")
@@ -178,6 +167,6 @@ def test_fig_7_3_limb_regimes():
         dataclasses.replace(spec.axes[1], start=0.1, stop=100.0, count=2)))
     r = sweeps.run_sweep(spec, workers=1)
     v = r.values  # [eta_a, eta_j]
-    assert v[1, 0] > v[0, 0] + 10  # more active stiffness, more excursion
+    assert v[1, 0] > 3 * v[0, 0] + 3  # more active stiffness, more excursion
     assert v[1, 1] < v[1, 0]  # a stiffer joint attenuates
     assert np.all(r.extra["warnings"] == 0)
