@@ -92,9 +92,48 @@ def table_5_2_readings(eta_p: float = 3.0) -> list[str]:
         note = f"the single-spike peak reaches the thesis's 121.81° at a pulse of about {w * 1e3:.0f} ms"
     else:
         note = f"no pulse from 3 to 300 ms reaches 121.81° (at most {peaks.max():.1f}°)"
-    L += ["", f"Reading B: {note}, against the 3 ms the thesis states. No reading of the printed "
+    c1, c5 = (without_active_velocity_term(p, stim, 90.0) for stim in (Pulses(width=0.003),
+                                                                      Pulses(width=0.003, count=5, rate=20.0)))
+    L.append(_row(["C: active element without its velocity term (f_a = σ η_a (L_t − L), eq. 4.13 read "
+                   "without −dL/dt), 3 ms pulses, start at 90°", cell(c1), cell(c5), ""]))
+    L += ["", f"Reading B: {note}, against the 3 ms the thesis states. Reading C removes the MTU's active "
+          "damping, the term that limits the velocity while the pulse acts. No reading of the printed "
           "equations with the stated 3 ms pulse gives the thesis's peaks.", ""]
     return L
+
+
+def without_active_velocity_term(p: SingleMTUParams, stim, theta0_deg: float, duration: float = 3.0, *,
+                                 keep: bool = False) -> tuple[float, float]:
+    """Reading C of Table 5.2: (theta_peak [deg], tau_relax [s]) of the single-MTU joint whose
+    active element has no velocity term, f_a = sigma(A) eta_a (L_t - L) (the model keeps
+    - dL/dt, eq. A.4), integrated by scipy's Radau (no joint stops); tau_relax from the peak to
+    1/e of the peak deviation from ``theta0_deg``. A diagnostic reading, not the model;
+    ``keep=True`` keeps the term (the model, to check this integration against the engine)."""
+    from scipy.integrate import solve_ivp
+
+    from sim.joints.mtu import sigma
+    from sim.joints.single_mtu import torque_hat
+    from sim.joints.stimuli import activation_of
+    P = engine.pack_params("single_mtu", {**p.as_dict(), "theta0_deg": theta0_deg}, 1)[0][0]
+    g0 = P[engine.P_GRAV0]
+    dt = 2e-4
+    t = np.arange(0.0, duration, dt)
+    a_ext = activation_of(stim, t + dt / 2)[1]  # piecewise constant on the output grid
+
+    def rhs(t, y):
+        th, om = y
+        a = float(a_ext[min(int(t / dt), a_ext.size - 1)])
+        T = torque_hat(th, om, a, P[engine.P_ETA_A], P[engine.P_ETA_P], P[engine.P_MU_J], P[engine.P_GAMMA],
+                       P[engine.P_LMIN], P[engine.P_OFF_EXT], math.cos(g0), math.sin(g0))
+        # the model's torque has -F sin(theta) with F holding -mu_j sigma dL/dt, dL/dt = -sin(theta) omega
+        drop = 0.0 if keep else P[engine.P_MU_J] * sigma(a) * math.sin(th) ** 2 * om
+        return [om, (T + drop) / P[engine.P_J]]
+
+    sol = solve_ivp(rhs, (0.0, t[-1]), [math.radians(theta0_deg), 0.0], method="Radau", t_eval=t,
+                    max_step=dt, rtol=1e-8, atol=1e-10)
+    th = sol.y[0][None, :]
+    tau, _ = metrics.tau_relax(sol.t, th, math.radians(theta0_deg), start="peak")
+    return float(metrics.theta_peak(sol.t, th)[0]), float(tau[0])
 
 
 def gain_after(n: int) -> float:

@@ -65,3 +65,22 @@ def test_beetle_benchmark_reports_its_ratios_against_mujoco():
         assert n[key] > 0, key
     assert n["run_s"] >= n["mujoco_s"] and n["sweep_s"] >= n["sweep_mujoco_s"]
     assert n["run_overhead"] == pytest.approx(n["run_s"] / n["mujoco_s"])
+
+
+def test_reading_without_the_active_velocity_term_is_integrated_like_the_model():
+    """Reading C of Table 5.2 integrates the single-MTU joint by scipy's Radau. Keeping the
+    velocity term it gives the engine's peak; dropping it, the active element no longer damps
+    the pulse's extension, so the peak is higher."""
+    import math
+
+    from sim.analysis import metrics
+    from sim.joints import engine
+    from sim.joints.single_mtu import SingleMTUParams
+    from sim.joints.stimuli import Pulses
+    p, pulse = SingleMTUParams.table_5_1(), Pulses(width=0.003)
+    tr = engine.simulate_batch("single_mtu", {**p.as_dict(), "theta0_deg": 90.0}, pulse, 1.0, dt_out=2e-4)
+    model_peak = float(metrics.theta_peak(tr.t, tr.theta)[0])
+    kept, _ = reproduce.without_active_velocity_term(p, pulse, 90.0, duration=1.0, keep=True)
+    dropped, tau = reproduce.without_active_velocity_term(p, pulse, 90.0, duration=1.0)
+    assert kept == pytest.approx(model_peak, abs=0.05)
+    assert dropped > model_peak + 5.0 and math.isfinite(tau)
