@@ -63,6 +63,7 @@ class JobManager:
         self._specs: dict[str, SweepSpec] = {}
         self._lock = threading.Lock()
         self._task_s = 1.0  # running mean of a task's wall time [s], for Retry-After
+        self._cell_s: dict[str, float] = {}  # model -> running mean of a sweep cell's wall time [s]
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
                                   threads_per_worker=settings.threads_per_worker)
@@ -94,13 +95,38 @@ class JobManager:
         request = json.loads(req.key())
         return self._submit("simulation", request, 1, lambda job: self._queue_simulation(job["id"], request))
 
-    def submit_sweep(self, spec: SweepSpec) -> tuple[dict, bool]:
+    def submit_sweep(self, spec: SweepSpec, *, background: bool = False) -> tuple[dict, bool]:
+        """(job, answered from an earlier job). A ``background`` sweep's tasks wait behind every
+        other task (app.pool.Task.background)."""
         if spec.n_cells > self.settings.max_cells:
             from sim.params import ParameterError
             raise ParameterError("spec.axes", f"{spec.n_cells} cells; at most {self.settings.max_cells}")
         request = spec.to_dict()
         return self._submit("sweep", request, spec.n_cells,
-                            lambda job: self._queue_cells(job["id"], spec, np.arange(spec.n_cells)))
+                            lambda job: self._queue_cells(job["id"], spec, np.arange(spec.n_cells),
+                                                          background=background))
+
+    def find_sweep(self, spec: SweepSpec) -> dict | None:
+        """The finished, else the queued or running, job of exactly ``spec``; None when there is none."""
+        return self._existing("sweep", self._hash("sweep", spec.to_dict()))
+
+    def eta_s(self, job: dict) -> float | None:
+        """Seconds until a queued or running sweep is done: the cells left times the time per
+        cell measured on this sweep (its wall time so far over its finished cells), or before
+        its first cells the running mean of earlier tasks of its model, spread over the
+        workers. None when nothing has been measured yet or the job is not active."""
+        if job["kind"] != "sweep" or job["status"] not in ACTIVE:
+            return None
+        left = job["total"] - job["done"]
+        if job["done"] > 0 and job["started"]:
+            return left * (time.time() - job["started"]) / job["done"]
+        model = json.loads(job["request"]).get("model")
+        per_cell = self._cell_s.get(model)
+        if per_cell is None:
+            return None
+        spec = self.spec(job)
+        tasks = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
+        return left * per_cell / max(1, min(self.settings.workers, tasks))
 
     def submit_fit(self, trace: dict, options: dict) -> tuple[dict, bool]:
         request = {"trace": trace, "options": options}
@@ -127,13 +153,13 @@ class JobManager:
         self.pool.submit(Task(job_id=job_id, fn="fit", args=(request["trace"], request["options"]),
                               timeout_s=self._timeout()))
 
-    def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray) -> None:
+    def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
         self._specs[job_id] = spec
         chunk = spec.model_spec.sweep_chunk
         d = spec.to_dict()
         for i in range(0, len(todo), chunk):
             self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist()),
-                                  timeout_s=self._timeout()))
+                                  timeout_s=self._timeout(), background=background))
 
     def _recover(self) -> None:
         """Requeue what a previous server left queued or running: a sweep only its missing cells."""
@@ -164,8 +190,12 @@ class JobManager:
 
     def _on_done(self, task: Task, ok: bool, value) -> None:
         if ok and math.isfinite(task.deadline):
-            took = time.time() - (task.deadline - task.timeout_s)
-            self._task_s = 0.9 * self._task_s + 0.1 * max(0.0, took)
+            took = max(0.0, time.time() - (task.deadline - task.timeout_s))
+            self._task_s = 0.9 * self._task_s + 0.1 * took
+            if task.fn == "sweep_cells" and task.args[1]:
+                model, per_cell = task.args[0].get("model"), took / len(task.args[1])
+                old = self._cell_s.get(model)
+                self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
         job = self.store.job(task.job_id)
         if job is None or job["status"] not in ACTIVE:
             return  # cancelled or failed meanwhile: the late result is dropped

@@ -12,7 +12,7 @@ from fastapi.staticfiles import StaticFiles
 
 from app.api.errors import install_error_handlers
 from app.api.limits import BodySizeLimit
-from app.api.routes import fits, health, models, presets, scale, simulations, sweeps, traces, viewer
+from app.api.routes import fits, gallery, health, models, presets, scale, simulations, sweeps, traces, viewer
 from app.jobs import JobManager
 from app.settings import Settings, get_settings
 
@@ -30,6 +30,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @asynccontextmanager
     async def lifespan(app: FastAPI):
         app.state.jobs = JobManager(settings)
+        app.state.precompute = None
+        if settings.precompute:
+            from app.precompute import Precompute
+            app.state.precompute = Precompute(app.state.jobs)
         app.state.viewer = None
         if settings.viewer:
             from app.viewer import Viewer
@@ -39,6 +43,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         finally:
             if app.state.viewer is not None:
                 app.state.viewer.close()
+            if app.state.precompute is not None:
+                app.state.precompute.close()
             app.state.jobs.close()
 
     app = FastAPI(title="Insect joint lab", version=health.package_version(), lifespan=lifespan,
@@ -51,7 +57,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
                            allow_headers=["*"])
-    for r in (health, models, presets, simulations, sweeps, traces, fits, scale, viewer):
+    for r in (health, models, presets, gallery, simulations, sweeps, traces, fits, scale, viewer):
         app.include_router(r.router, prefix="/api")
 
     @app.get("/", include_in_schema=False)

@@ -27,7 +27,8 @@ from typing import Any, Callable
 @dataclass
 class Task:
     """``fn`` (a name in app.tasks) applied to ``args``, for job ``job_id``; stopped when it
-    has run for ``timeout_s`` [s]."""
+    has run for ``timeout_s`` [s]. A ``background`` task waits behind every other queued task
+    (the start-up computation of the cheap maps)."""
 
     job_id: str
     fn: str
@@ -36,6 +37,7 @@ class Task:
     id: int = field(default_factory=itertools.count().__next__)
     deadline: float = math.inf
     meta: Any = None
+    background: bool = False
 
 
 def _worker_main(conn, threads: int) -> None:
@@ -94,7 +96,7 @@ class _Worker:
 
 
 class LocalPool:
-    """``workers`` processes; tasks queue in submission order."""
+    """``workers`` processes; tasks queue in submission order, background tasks behind the rest."""
 
     def __init__(self, workers: int, on_start: Callable, on_done: Callable, threads_per_worker: int = 1):
         self._ctx = multiprocessing.get_context("spawn")
@@ -112,7 +114,11 @@ class LocalPool:
 
     def submit(self, task: Task) -> None:
         with self._lock:
-            self._queue.append(task)
+            if task.background:
+                self._queue.append(task)
+            else:  # before the first background task
+                k = next((i for i, t in enumerate(self._queue) if t.background), len(self._queue))
+                self._queue.insert(k, task)
         self._wake()
 
     def cancel_job(self, job_id: str) -> None:
@@ -240,7 +246,8 @@ class DaskPool:
     def submit(self, task: Task) -> None:
         from app import tasks
         task.deadline = time.time() + task.timeout_s
-        fut = self._client.submit(getattr(tasks, task.fn), *task.args, pure=False)
+        fut = self._client.submit(getattr(tasks, task.fn), *task.args, pure=False,
+                                  priority=-1 if task.background else 0)
         with self._lock:
             self._futures[task.id] = (task, fut)
         self._on_start(task)

@@ -7,7 +7,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr
 
 from sim import models
-from sim.analysis import presets
+from sim.analysis import presets, readings
 from sim.analysis.metric_registry import ALL as METRICS, MetricOptions
 from sim.joints.engine import EngineOptions
 from sim.params import field_type, infos, schema
@@ -48,6 +48,8 @@ SIMULATION_EXAMPLES = {
 class Progress(BaseModel):
     done: int
     total: int
+    eta_s: float | None = Field(None, description="a queued or running sweep: seconds left, from the measured "
+                                                 "time per cell (null: not measured yet)")
 
 
 class JobOut(BaseModel):
@@ -124,14 +126,23 @@ class SweepSpecIn(Strict):
     title: Annotated[str, Field(max_length=200)] = ""
 
 
+class ReadingIn(Strict):
+    """One reading of an ambiguity of the thesis (GET /api/models ``readings``) for this sweep."""
+
+    name: Literal[tuple(r.name for r in readings.READINGS if r.param is not None)]
+    choice: Scalar = Field(description="the value of the reading's parameter (one of its choices, or any valid value)")
+
+
 class SweepRequest(Strict):
-    """A preset by name (optionally with ``count`` cells per axis), or a full spec."""
+    """A preset by name (optionally with ``count`` cells per axis), or a full spec; optionally
+    under one reading of an ambiguity (``reading``)."""
 
     preset: PresetName | None = None
     count: int | None = Field(None, ge=2, le=512, description="cells per axis instead of the preset's")
     spec: SweepSpecIn | None = Field(None, description="a sweep spec as in GET /api/presets")
     trace_id: Annotated[str, Field(max_length=64)] | None = Field(
         None, description="map the RMSE (eq. 5.1) against an uploaded trace (POST /api/traces)")
+    reading: ReadingIn | None = Field(None, description="set the reading's parameter of the sweep to ``choice``")
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
         {"preset": "fig6_4B"}, {"preset": "fig6_4B", "count": 16},
@@ -202,10 +213,40 @@ class StimulusOut(BaseModel):
     params: list[ParamOut]
 
 
+class ReadingOut(BaseModel):
+    name: str = Field(description="the ambiguity, e.g. 'L_min/L_0'")
+    param: str | None = Field(description="the parameter that switches it (null: none does)")
+    where: Literal["params", "stimulus"] = Field(description="a model parameter (a sweep's fixed) or a stimulus one")
+    choices: list[Any] = Field(description="the readings worth comparing, ours first")
+    equation: str
+    why: str
+    doc: str
+    switchable: bool
+
+
 class ModelsOut(BaseModel):
     models: list[ModelOut]
     stimuli: list[StimulusOut]
     protocols: list[str]
+    readings: list[ReadingOut] = Field(description="where the thesis can be read two ways (sim.analysis.readings)")
+
+
+class ClaimOut(BaseModel):
+    kind: Literal["line", "region", "contour", "point"]
+    label: str
+    quote: str = Field(description="the thesis's sentence")
+    section: str
+    param: str | None = None
+    value: float | None = None
+    bounds: dict[str, tuple[float, float]] | None = None
+    metric: str | None = None
+    level: float | None = None
+    at: dict[str, float] | None = None
+
+
+class RegimeOut(BaseModel):
+    name: str
+    meaning: str
 
 
 class PresetOut(BaseModel):
@@ -215,6 +256,31 @@ class PresetOut(BaseModel):
     metric: str
     n_cells: int
     spec: dict[str, Any]
+    figure: str = Field(description="the thesis figure, e.g. 'Fig. 6.4B'")
+    caption: str = Field(description="the figure in one line")
+    claims: list[ClaimOut] = Field(description="what the thesis states about it (sim.analysis.thesis_claims)")
+    regimes: list[RegimeOut] = Field(description="the regimes the thesis names on it")
+
+
+class RegimeLabelOut(BaseModel):
+    name: str
+    at: dict[str, float] = Field(description="axis name -> value of the labelled cell")
+    cells: int
+    fraction: float
+
+
+class RegimesOut(BaseModel):
+    criterion: str = Field(description="how our map's cells are classed (sim.analysis.regimes)")
+    names: list[RegimeOut]
+    labels: list[RegimeLabelOut] = Field(description="from our finished map; empty while it computes")
+
+
+class ThesisOverlay(BaseModel):
+    preset: str | None = Field(description="the preset the map draws, by its spec's title (null: none)")
+    figure: str | None
+    caption: str | None
+    claims: list[ClaimOut]
+    regimes: RegimesOut
 
 
 class PresetsOut(BaseModel):

@@ -31,6 +31,8 @@ class Settings(BaseSettings):
     max_mujoco_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one MuJoCo sweep [s]")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
     max_trace_bytes: int = Field(1_000_000, ge=1, description="largest uploaded trace")
+    precompute: bool = Field(True, description="at start-up, compute in the background the cheap (nondimensional) "
+                                               "thesis maps the store lacks")
     cors_origins: list[str] = Field(default_factory=list, description="allowed CORS origins (empty: CORS off)")
 
     @field_validator("executor")

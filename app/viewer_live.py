@@ -13,13 +13,17 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 MAX_LIVE_S = 60.0
+#: The model a live run simulates, and the parameters the dashboard's live form offers (the
+#: rest take the clicked cell's values or the model's defaults).
+LIVE_MODEL = "beetle"
+LIVE_FORM = ("f_hz", "S_mass", "terrain", "terrain_seed")
 
 
 def check_live_request(params: Mapping, duration: float) -> None:
     """Raise sim.params.ParameterError (``field``, ``reason``) unless ``params`` are valid flat
     beetle parameters (sim.bodies.beetle.run_flat) and ``duration`` [s] is in (0, MAX_LIVE_S]."""
     from sim.requests import Limits, RunRequest
-    RunRequest.parse({"model": "beetle", "params": dict(params), "duration": duration},
+    RunRequest.parse({"model": LIVE_MODEL, "params": dict(params), "duration": duration},
                      Limits(max_duration_mujoco_s=MAX_LIVE_S))
 
 

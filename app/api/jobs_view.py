@@ -25,10 +25,10 @@ def job_or_404(request: Request, job_id: str, kind: str) -> dict:
     return job
 
 
-def view(job: dict, cached: bool = False) -> dict:
+def view(job: dict, cached: bool = False, eta_s: float | None = None) -> dict:
     return {"id": job["id"], "kind": job["kind"], "status": job["status"],
             "url": f"{BASE[job['kind']]}/{job['id']}", "cached": cached, "error": job["error"],
-            "progress": {"done": job["done"], "total": job["total"]}, "created": job["created"],
+            "progress": {"done": job["done"], "total": job["total"], "eta_s": eta_s}, "created": job["created"],
             "started": job["started"], "finished": job["finished"], "elapsed_s": job["elapsed_s"],
             "code_version": job["code_version"]}
 

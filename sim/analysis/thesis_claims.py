@@ -234,6 +234,8 @@ def _build() -> dict[str, Figure]:
 
 #: preset name -> its figure, caption, claims and regimes.
 FIGURES: dict[str, Figure] = _build()
+#: The reference map of chapter 6 (sec. 6.2.2), the one a first visit shows.
+REFERENCE = "fig6_4B"
 
 
 def figure_of(preset: str, title: str = "") -> Figure:
@@ -245,14 +247,16 @@ def figure_of(preset: str, title: str = "") -> Figure:
     return Figure(figure=head.strip() if rest else preset, caption=rest.strip() or title)
 
 
-def claims_on(preset: str, axes: list[str], metric: str) -> list[Claim]:
-    """The claims of ``preset`` that a map over ``axes`` of ``metric`` can show: lines,
-    regions and points whose names are all among its axes (a point's other names are the
-    map's fixed values, not checked here), contours of its metric."""
+def claims_on(preset: str, axes: list[str], metrics: str | set[str]) -> list[Claim]:
+    """The claims of ``preset`` that a map over ``axes`` recording ``metrics`` (its metric, or a
+    set: its metric and the others its cells record) can show: lines, regions and points whose
+    names are all among its axes (a point's other names are the map's fixed values, not checked
+    here), contours of one of its metrics."""
+    metrics = {metrics} if isinstance(metrics, str) else set(metrics)
     out = []
     for c in figure_of(preset).claims:
         if isinstance(c, Contour):
-            if c.metric == metric:
+            if c.metric in metrics:
                 out.append(c)
         elif isinstance(c, Point):
             if set(axes) <= c.names():

@@ -121,3 +121,21 @@ def test_cancel_drops_the_queued_tasks_and_replaces_one_worker():
         assert pool.pending() == 0
     finally:
         pool.close()
+
+
+def test_background_tasks_wait_behind_tasks_submitted_after_them():
+    pool, log = _pool(1)
+    try:
+        busy = Task(job_id="busy", fn="simulation", args=(SHORT,), timeout_s=120)
+        pool.submit(busy)
+        log.wait("the first task to start", lambda: log.started(busy))
+        bg = [Task(job_id=f"bg{k}", fn="simulation", args=(SHORT,), timeout_s=120, background=True) for k in "12"]
+        for t in bg:
+            pool.submit(t)
+        user = Task(job_id="user", fn="simulation", args=(SHORT,), timeout_s=120)
+        pool.submit(user)
+        log.wait("all tasks", lambda: len(log.done) == 4)
+        starts = [i for what, i in log.events if what == "start"]
+        assert starts == [busy.id, user.id, bg[0].id, bg[1].id]
+    finally:
+        pool.close()

@@ -5,6 +5,7 @@ from fastapi import APIRouter
 
 from app.schemas import ModelsOut
 from sim import models
+from sim.analysis import readings
 from sim.bodies.locust import PROTOCOLS
 
 router = APIRouter(tags=["models"])
@@ -16,4 +17,5 @@ def list_models() -> dict:
     return {"models": [m.public() for m in models.MODELS.values()],
             "stimuli": [{"kind": k, "params": [i.public() for i in spec.stimulus_infos(k).values()]}
                         for k, spec in every.items()],
-            "protocols": list(PROTOCOLS)}
+            "protocols": list(PROTOCOLS),
+            "readings": [r.public() for r in readings.READINGS]}

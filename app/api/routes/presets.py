@@ -4,7 +4,7 @@ from fastapi import APIRouter, HTTPException
 
 from app.api.errors import NOT_FOUND
 from app.schemas import PresetOut, PresetsOut
-from sim.analysis import presets
+from sim.analysis import presets, thesis_claims
 
 router = APIRouter(tags=["presets"])
 
@@ -12,7 +12,7 @@ router = APIRouter(tags=["presets"])
 def _out(name: str) -> dict:
     s = presets.get(name)
     return {"name": name, "title": s.title, "model": s.model, "metric": s.metric, "n_cells": s.n_cells,
-            "spec": s.to_dict()}
+            "spec": s.to_dict(), **thesis_claims.figure_of(name, s.title).public()}
 
 
 @router.get("/presets", response_model=PresetsOut)

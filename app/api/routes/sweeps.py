@@ -12,10 +12,10 @@ from starlette.concurrency import run_in_threadpool
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import Limit, job_or_404, manager, submitted, summary, uploaded_trace, view
-from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest
+from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
-from sim.analysis import presets
-from sim.params import ParameterError
+from sim.analysis import presets, readings, regimes, thesis_claims
+from sim.params import ParameterError, under
 from sim.analysis.sweeps import SweepSpec
 
 router = APIRouter(prefix="/sweeps", tags=["sweeps"])
@@ -37,6 +37,8 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
             spec = SweepSpec.from_dict(body.spec.model_dump(exclude_unset=True))
         except TypeError as e:  # a spec field of the wrong type or missing
             raise ParameterError("spec", str(e)) from None
+    if body.reading is not None:
+        spec = _with_reading(spec, body.reading.name, body.reading.choice)
     s = request.app.state.settings
     mujoco = spec.model_spec.kind == "mujoco"
     limit = s.max_duration_mujoco_s if mujoco else s.max_duration
@@ -59,12 +61,32 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
     return spec
 
 
+def _with_reading(spec: SweepSpec, name: str, choice) -> SweepSpec:
+    r = readings.BY_NAME[name]
+    m = spec.model_spec
+    kind = spec.stimulus.get("kind") if spec.stimulus else None
+    stimuli = {k: set(m.stimulus_infos(k)) for k in m.stimuli}
+    if not readings.applies(r, set(m.params), kind, stimuli, {a.name for a in spec.axes}):
+        raise ParameterError("reading.name", f"{name!r} ({r.param}) cannot be switched on this sweep: its model or "
+                                             "stimulus has no such parameter, or it is an axis")
+    with under("reading.choice", whole=True):
+        return SweepSpec.from_dict(readings.apply(spec.to_dict(), r, choice))
+
+
+def _view(request: Request, job: dict, cached: bool = False) -> dict:
+    return view(job, cached, eta_s=manager(request).eta_s(job))
+
+
 @router.post("", status_code=202, response_model=JobOut,
              responses={200: {"model": JobOut, "description": "answered from an identical earlier sweep"},
                         **INVALID, **BUSY})
 def create_sweep(body: SweepRequest, request: Request):
     job, cached = manager(request).submit_sweep(_spec(body, request))
-    return submitted(job, cached)
+    resp = submitted(job, cached)
+    eta = manager(request).eta_s(job)
+    if eta is not None:
+        return JSONResponse({**view(job, cached, eta_s=eta)}, status_code=resp.status_code)
+    return resp
 
 
 @router.get("", response_model=JobList)
@@ -85,14 +107,15 @@ def _get_sweep(job_id: str, request: Request):
     if job["status"] == "done":
         return finished_json(request, job, SweepOut,
                              lambda: {**view(job), "result": manager(request).sweep_result(job).to_json()})
-    return {**view(job), "result": manager(request).sweep_result(job).to_json()}
+    return {**_view(request, job), "result": manager(request).sweep_result(job).to_json()}
 
 
 @router.get("/{job_id}/events", responses={**NOT_FOUND, 200: {"content": {"text/event-stream": {}},
                                                               "description": "progress as Server-Sent Events"}})
 async def sweep_events(job_id: str, request: Request):
     job_or_404(request, job_id, "sweep")
-    store = manager(request).store
+    jobs = manager(request)
+    store = jobs.store
 
     async def stream():
         last = None
@@ -101,12 +124,48 @@ async def sweep_events(job_id: str, request: Request):
             now = (job["status"], job["done"], job["total"])
             if now != last:
                 last = now
-                yield f"data: {json.dumps({'status': now[0], 'done': now[1], 'total': now[2]})}\n\n"
+                eta = jobs.eta_s(job)
+                yield f"data: {json.dumps({'status': now[0], 'done': now[1], 'total': now[2], 'eta_s': eta})}\n\n"
             if job["status"] in TERMINAL or await request.is_disconnected():
                 return
             await asyncio.sleep(0.2)
 
     return StreamingResponse(stream(), media_type="text/event-stream", headers={"Cache-Control": "no-cache"})
+
+
+@router.get("/{job_id}/thesis", response_model=ThesisOverlay, responses=NOT_FOUND)
+def sweep_thesis(job_id: str, request: Request):
+    """What the thesis states about this map (the claims its axes and metrics can show, from
+    its preset, found by the spec's title) and our regime labels (sim.analysis.regimes) where
+    the thesis names regimes on it."""
+    job = job_or_404(request, job_id, "sweep")
+    result = manager(request).sweep_result(job)
+    spec = result.spec
+    name = _preset_of(spec)
+    fig = thesis_claims.figure_of(name, spec.title) if name else None
+    axes = [a.name for a in spec.axes]
+    claims = thesis_claims.claims_on(name, axes, {spec.metric, *result.extra}) if name else []
+    labels = []
+    if fig is not None and fig.regimes and len(axes) == 2 and job["status"] == "done":
+        ax = [(a.name, result.axes[a.name], a.scale) for a in spec.axes]
+        labels = [lab.public() for lab in regimes.labels(ax, result.values, result.flags == 0,
+                                                            tuple(r.name for r in fig.regimes))]
+    return {"preset": name, "figure": fig.figure if fig else None, "caption": fig.caption if fig else None,
+            "claims": [c.public() for c in claims],
+            "regimes": {"criterion": regimes.CRITERION, "names": [r.__dict__ for r in fig.regimes] if fig else [],
+                        "labels": labels}}
+
+
+def _preset_of(spec: SweepSpec) -> str | None:
+    """The preset a sweep draws: the one whose title its spec carries (a resized preset or a
+    reading of one keeps it), else one of the same model, metric and axes."""
+    if spec.title:
+        for name, p in presets.PRESETS.items():
+            if p.title == spec.title:
+                return name
+    key = (spec.model, spec.metric, tuple(a.name for a in spec.axes))
+    return next((n for n, p in presets.PRESETS.items()
+                 if (p.model, p.metric, tuple(a.name for a in p.axes)) == key), None)
 
 
 @router.get("/{job_id}/cells/{index}", response_model=CellRequest, responses={**NOT_FOUND, **INVALID})
@@ -156,4 +215,4 @@ def _csv(result) -> str:
 @router.delete("/{job_id}", response_model=JobOut, responses=NOT_FOUND)
 def cancel_sweep(job_id: str, request: Request):
     job_or_404(request, job_id, "sweep")
-    return view(manager(request).cancel(job_id))
+    return _view(request, manager(request).cancel(job_id))

@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from app.api.errors import MessageOut, ValidationErrorOut
 from app.viewer import SPEED_RANGE
-from app.viewer_live import MAX_LIVE_S, check_live_request
+from app.viewer_live import LIVE_FORM, LIVE_MODEL, MAX_LIVE_S, check_live_request
 from sim.params import ParameterError
 
 router = APIRouter(prefix="/viewer", tags=["viewer"])
@@ -41,6 +41,8 @@ class ViewerState(BaseModel):
 class ViewerInfo(BaseModel):
     url: str = Field(description="the viser viewer page (loopback)")
     state: ViewerState
+    live_model: str = Field(LIVE_MODEL, description="the model a live run simulates (GET /api/models)")
+    live_form: list[str] = Field(list(LIVE_FORM), description="the parameters a live run's form offers")
 
 
 class ReplayRequest(BaseModel):

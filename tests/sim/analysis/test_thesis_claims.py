@@ -32,14 +32,12 @@ def test_claims_name_the_presets_own_parameters_and_metrics(name):
 @pytest.mark.parametrize("name", sorted(FIGURES))
 def test_every_claim_of_a_preset_is_drawn_on_its_own_map(name):
     """A claim written for a preset must be showable on it (axes match, or the metric is the
-    map's or one the map records besides)."""
+    map's or one its cells record besides)."""
     spec = presets.PRESETS[name]
     axes = [a.name for a in spec.axes]
-    shown = claims_on(name, axes, spec.metric)
     from sim.analysis.sweeps.runner import extra_metrics
-    extra = set(extra_metrics(spec))
-    for c in FIGURES[name].claims:
-        assert c in shown or (isinstance(c, Contour) and c.metric in extra), c.label
+    shown = claims_on(name, axes, {spec.metric, *extra_metrics(spec)})
+    assert shown == list(FIGURES[name].claims)
 
 
 def test_the_claims_the_issue_names_are_there():

@@ -1,0 +1,75 @@
+"""The gallery of the thesis's figures: every preset with its figure, one-line caption, whether
+our map of it is ready (or computing, with its progress and ETA) and, once it is, a thumbnail."""
+
+from __future__ import annotations
+
+import numpy as np
+from fastapi import APIRouter, Query, Request
+from pydantic import BaseModel, Field
+
+from app.api.jobs_view import manager
+from sim import models
+from sim.analysis import presets, thesis_claims
+
+router = APIRouter(tags=["presets"])
+_THUMBS: dict[tuple[str, int], dict] = {}  # (finished job id, size) -> thumbnail (results never change)
+
+
+class Thumbnail(BaseModel):
+    x: list[float] = Field(description="the first axis's values at the sampled cells")
+    y: list[float] = Field(description="the second axis's values (one axis: empty)")
+    z: list[list[float | None]] = Field(description="z[j][i]: the metric at x[i], y[j] (null: undefined)")
+
+
+class GalleryItem(BaseModel):
+    name: str
+    figure: str
+    caption: str
+    model: str
+    model_kind: str = Field(description="nondimensional (seconds per map) or mujoco (minutes)")
+    metric: str
+    n_cells: int
+    status: str | None = Field(description="our map: done, queued, running, or null (not computed)")
+    sweep_id: str | None
+    done: int = 0
+    eta_s: float | None = None
+    thumbnail: Thumbnail | None = None
+
+
+class GalleryOut(BaseModel):
+    reference: str = Field(description="the preset a first visit shows (the reference map of chapter 6)")
+    items: list[GalleryItem]
+
+
+def _thumbnail(job_id: str, result, size: int) -> dict:
+    key = (job_id, size)
+    if key not in _THUMBS:
+        pick = lambda n: np.unique(np.linspace(0, n - 1, min(n, size)).round().astype(int))  # noqa: E731
+        names = [a.name for a in result.spec.axes]
+        v = np.asarray(result.values, dtype=float)
+        v = np.where(result.flags == 0, v, np.nan) if v.ndim == 2 else v
+        if v.ndim == 1:
+            v = v[:, None]
+        i, j = pick(v.shape[0]), pick(v.shape[1])
+        sub = v[np.ix_(i, j)].T
+        _THUMBS[key] = {"x": result.axes[names[0]][i].tolist(),
+                        "y": result.axes[names[1]][j].tolist() if len(names) > 1 else [],
+                        "z": [[float(x) if np.isfinite(x) else None for x in row] for row in sub]}
+    return _THUMBS[key]
+
+
+@router.get("/gallery", response_model=GalleryOut)
+def gallery(request: Request, size: int = Query(24, ge=2, le=64, description="thumbnail cells per axis")) -> dict:
+    jobs = manager(request)
+    items = []
+    for name, spec in presets.PRESETS.items():
+        fig = thesis_claims.figure_of(name, spec.title)
+        job = jobs.find_sweep(spec)
+        item = {"name": name, "figure": fig.figure, "caption": fig.caption, "model": spec.model,
+                "model_kind": models.MODELS[spec.model].kind, "metric": spec.metric, "n_cells": spec.n_cells,
+                "status": job["status"] if job else None, "sweep_id": job["id"] if job else None,
+                "done": job["done"] if job else 0, "eta_s": jobs.eta_s(job) if job else None}
+        if job and job["status"] == "done":
+            item["thumbnail"] = _thumbnail(job["id"], jobs.sweep_result(job), size)
+        items.append(item)
+    return {"reference": thesis_claims.REFERENCE, "items": items}

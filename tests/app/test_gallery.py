@@ -1,0 +1,78 @@
+"""GET /api/gallery: every preset with its figure and caption, ready or not, a thumbnail of our
+finished map; GET /api/presets carries the thesis's claims; the ETA of a MuJoCo sweep."""
+
+import numpy as np
+import pytest
+
+from app.polling import wait_for
+from sim.analysis import presets, thesis_claims
+from tests.app.conftest import make_client, wait_job
+
+SMALL = 8
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory):
+    with make_client(tmp_path_factory.mktemp("data"), workers=1) as c:
+        yield c
+
+
+def items(client):
+    return {i["name"]: i for i in client.get("/api/gallery").json()["items"]}
+
+
+def test_every_preset_is_in_the_gallery_with_its_figure_and_not_ready(client):
+    body = client.get("/api/gallery").json()
+    got = {i["name"]: i for i in body["items"]}
+    assert list(got) == list(presets.PRESETS)
+    assert body["reference"] in got
+    for name, it in got.items():
+        fig = thesis_claims.figure_of(name, presets.PRESETS[name].title)
+        assert (it["figure"], it["caption"]) == (fig.figure, fig.caption)
+        assert it["n_cells"] == presets.PRESETS[name].n_cells
+    ref = got[body["reference"]]
+    assert ref["status"] is None and ref["thumbnail"] is None and ref["model_kind"] == "nondimensional"
+
+
+def test_a_finished_preset_shows_ready_with_a_thumbnail_of_its_values(client):
+    job = client.post("/api/sweeps", json={"preset": "fig6_4B"}).json()
+    done = wait_job(client, job["url"])
+    it = items(client)["fig6_4B"]
+    assert (it["status"], it["sweep_id"]) == ("done", job["id"])
+    th = client.get("/api/gallery", params={"size": SMALL}).json()["items"][list(presets.PRESETS).index("fig6_4B")]
+    th = th["thumbnail"]
+    res = done["result"]
+    names = [a["name"] for a in res["spec"]["axes"]]
+    assert len(th["x"]) == SMALL and len(th["y"]) == SMALL and len(th["z"]) == SMALL
+    # z[j][i] is the result's value at the sampled axis values
+    i = res["axes"][names[0]].index(th["x"][3])
+    j = res["axes"][names[1]].index(th["y"][5])
+    v = res["values"][i][j]
+    assert (th["z"][5][3] is None) == (v is None or res["flags"][i][j] != 0)
+    if th["z"][5][3] is not None:
+        assert th["z"][5][3] == pytest.approx(v)
+    # The other presets are unaffected.
+    assert items(client)["fig6_4C"]["status"] is None
+
+
+def test_presets_carry_figure_caption_claims_and_regimes(client):
+    got = {p["name"]: p for p in client.get("/api/presets").json()["presets"]}
+    b = got["fig6_4B"]
+    fig = thesis_claims.FIGURES["fig6_4B"]
+    assert b["figure"] == fig.figure and [c["label"] for c in b["claims"]] == [c.label for c in fig.claims]
+    assert all(c["quote"] and c["section"] for c in b["claims"])
+    assert [r["name"] for r in b["regimes"]] == ["I", "II", "III"]
+
+
+def test_a_mujoco_sweep_has_an_eta_from_the_measured_time_per_cell(client):
+    # A first sweep measures the model's time per cell; the next one's ETA comes from it.
+    first = client.post("/api/sweeps", json={"preset": "fig5_5", "count": 2}).json()
+    wait_job(client, first["url"])
+    job = client.post("/api/sweeps", json={"preset": "fig5_5", "count": 3}).json()
+    assert job["status"] in ("queued", "running")
+    seen = wait_for(lambda: client.get(job["url"]).json(), 60, 0.05, "an ETA",
+                    until=lambda b: b["progress"]["eta_s"] is not None or b["status"] == "done")
+    assert seen["status"] != "done", "the sweep ended before it was seen"
+    assert seen["progress"]["eta_s"] > 0
+    done = wait_job(client, job["url"])
+    assert done["progress"]["eta_s"] is None
