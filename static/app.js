@@ -8,7 +8,8 @@ import { mapFigure, cellIndexAt, cellAt, flagSummary } from "./js/map.js";
 import { trajectoryFigure, PALETTE } from "./js/trajectories.js";
 import { CustomSweepForm, fillPresets } from "./js/sweep_form.js";
 import { ViewerPanel } from "./js/viewer.js";
-import { REGIME_FIGURE } from "./js/regimes.js";
+import { Gallery, etaText } from "./js/gallery.js";
+import { ComparePanel } from "./js/compare.js";
 import { modelInfo, paramInfo as registryParam, metricInfo, htmlLabel, textLabel, unitSuffix,
          replayOption } from "./js/registry.js";
 
@@ -26,10 +27,15 @@ const view = {
   levels: [],
   joint: null, // {x, y, text}
   range: null, // map zoom [x0, x1, y0, y1]
+  thesis: null, // GET /api/sweeps/ID/thesis of the map shown
+  showThesis: true, // the thesis's layer is drawn
+  ownSweep: null, // id of the sweep this page started (not joined): cancelled when another starts
 };
 let stopWatching = () => {};
 let pendingPoints = []; // clicked cells to restore once the map's axes are known
 let viewer = null;
+let gallery = null;
+let compare = null;
 
 // ---------- small helpers ----------
 
@@ -72,12 +78,6 @@ function shortLabel(model, params, spec = null) {
     `${htmlLabel(paramInfo(model, k, spec), k, { unit: false })}=${Number(v).toPrecision(3)}`).join(", ");
 }
 
-/** The preset whose figure the regime labels and reference star belong to (its spec), or null. */
-function regimeFigure() {
-  const p = catalog.presets.find((q) => q.name === REGIME_FIGURE);
-  return p ? p.spec : null;
-}
-
 function saveUrl() {
   const s = view.source || {};
   writeState({
@@ -88,6 +88,8 @@ function saveUrl() {
     levels: view.levels,
     view: view.range,
     run: viewer ? viewer.selected : null,
+    thesis: view.showThesis,
+    cmp: compare ? compare.urlState() : null,
   });
 }
 
@@ -108,7 +110,8 @@ function drawMap() {
     label: (name) => labelOf(spec.model, name, spec),
     metricLabel: htmlLabel(metric, spec.metric, { unit: false }),
     isoLabel: (name) => htmlLabel(metricInfo(catalog, spec.model, name), name, { unit: false }),
-    regimeFigure: regimeFigure(),
+    thesis: view.thesis,
+    showThesis: view.showThesis,
     levels: view.levels,
     clicked: view.clicked,
     joint: view.joint,
@@ -117,14 +120,13 @@ function drawMap() {
   });
   fig.layout.clickanywhere = true;
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
+  if (window.__firstMapMs === undefined) window.__firstMapMs = performance.now();
   if (!div.dataset.bound) {
     div.dataset.bound = "1";
     div.on("plotly_click", onMapClick);
     div.on("plotly_relayout", onMapRelayout);
   }
-  const axisText = spec.axes.map((a) => textLabel(paramInfo(spec.model, a.name, spec), a.name, { unit: false }));
-  $("map-title").textContent = spec.title
-    || `${textLabel(metric, spec.metric, { unit: false })} over ${axisText.join(" × ")} (${spec.model})`;
+  $("map-title").textContent = mapTitle(spec);
   $("map-flags").textContent = flagSummary(result, view.sweep.status === "done");
   $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {
@@ -133,6 +135,18 @@ function drawMap() {
     a.setAttribute("download", `sweep-${view.sweep.id}.${fmt}`);
     a.hidden = view.sweep.status !== "done";
   }
+}
+
+/** "Fig. 6.4B: caption — θ_p2p [deg] over η_a × η_j": the figure's words, then the metric and
+ * axes by their symbols (never the registry's internal names). */
+function mapTitle(spec) {
+  const metric = metricInfo(catalog, spec.model, spec.metric);
+  const axisText = spec.axes.map((a) => textLabel(paramInfo(spec.model, a.name, spec), a.name, { unit: false }));
+  const what = `${textLabel(metric, spec.metric)} over ${axisText.join(" × ")}`;
+  const t = view.thesis;
+  if (t && t.figure) return `${t.figure}: ${t.caption} — ${what}`;
+  const m = modelInfo(catalog, spec.model);
+  return `${what} (${m ? m.description : spec.model})`;
 }
 
 function onMapRelayout(ev) {
@@ -150,15 +164,62 @@ function onMapRelayout(ev) {
   saveUrl();
 }
 
-function progress(done, total, status) {
+function progress(done, total, status, eta) {
   const box = $("sweep-progress");
   const bar = $("sweep-progress-bar");
   box.hidden = isTerminal(status) && status === "done";
   bar.max = Math.max(1, total || 1);
   bar.value = done || 0;
   const pct = total ? Math.round((100 * done) / total) : 0;
-  $("sweep-progress-label").textContent = status === "queued" ? "Queued…"
+  const left = isTerminal(status) ? "" : etaText(eta);
+  $("sweep-eta").textContent = left ? `ETA: ${left} (from the measured time per cell)` : "";
+  $("sweep-progress-label").textContent = status === "queued" ? `Queued: ${total} cells…`
     : isTerminal(status) ? `Sweep ${status}` : `Computing: ${done} / ${total} cells (${pct}%)`;
+}
+
+/** The thesis's layer of the sweep shown (claims, and our regime labels once it is done). */
+async function loadThesis(id) {
+  try {
+    const t = await api(`/api/sweeps/${id}/thesis`);
+    if (!view.sweep || view.sweep.id !== id) return;
+    view.thesis = t;
+    renderClaims();
+    drawMap();
+  } catch { /* a map without its layer is still a map */ }
+}
+
+/** The list of the thesis's claims on the map shown, each with its quoted sentence. */
+function renderClaims() {
+  const ul = $("thesis-claims");
+  ul.replaceChildren();
+  const t = view.thesis;
+  const claims = (t && t.claims) || [];
+  for (const c of claims) {
+    const li = document.createElement("li");
+    const b = document.createElement("strong");
+    b.textContent = `Thesis: ${c.label}`;
+    const q = document.createElement("q");
+    q.textContent = c.quote;
+    const sec = document.createElement("span");
+    sec.className = "hint";
+    sec.textContent = ` (${c.section})`;
+    li.append(b, " ", q, sec);
+    ul.append(li);
+  }
+  const regimes = t && t.regimes;
+  $("thesis-none").hidden = claims.length > 0;
+  $("regime-criterion").textContent = regimes && regimes.labels.length
+    ? `Our regime labels (${regimes.labels.map((r) => r.name).join(", ")}) are read off our map: ${regimes.criterion}.` : "";
+}
+
+/** Cancel the sweep this page started last, if it still runs (the workers are not left busy). */
+async function cancelOwnSweep() {
+  const id = view.ownSweep;
+  view.ownSweep = null;
+  if (!id || !view.sweep || view.sweep.id !== id || isTerminal(view.sweep.status)) return;
+  try {
+    await api(`/api/sweeps/${id}`, { method: "DELETE" });
+  } catch { /* finished meanwhile */ }
 }
 
 /** Start (or fetch from the server's cache) the sweep of `source` and follow it. */
@@ -166,14 +227,20 @@ async function runSweep(source, { keepOverlays = false } = {}) {
   stopWatching();
   showProblems("sweep-errors", null);
   showProblems("custom-errors", null);
-  const body = source.preset ? { preset: source.preset, ...(source.count ? { count: source.count } : {}) }
-    : { spec: source.spec };
+  const body = sweepBody(source);
+  await cancelOwnSweep();
   let job;
   try {
     job = await api("/api/sweeps", { method: "POST", body });
   } catch (err) {
     showProblems(source.preset ? "sweep-errors" : "custom-errors", err);
     return;
+  }
+  // Only a sweep this page made is cancelled later: a joined one may be another page's.
+  view.ownSweep = job.cached ? null : job.id;
+  if (gallery) {
+    gallery.mark(source.preset || null);
+    gallery.poke();
   }
   if (!keepOverlays) {
     view.clicked = [];
@@ -183,8 +250,13 @@ async function runSweep(source, { keepOverlays = false } = {}) {
   }
   view.source = source;
   view.sweep = { id: job.id, status: job.status, result: null };
+  view.thesis = null;
+  renderClaims();
   saveUrl();
-  progress(0, (job.progress || {}).total, job.status);
+  progress(0, (job.progress || {}).total, job.status, (job.progress || {}).eta_s);
+  if (source.preset) $("preset-select").value = source.preset;
+  presetInfo();
+  loadThesis(job.id);
   const id = job.id;
   let lastFetch = 0;
   let fetching = false;
@@ -211,15 +283,17 @@ async function runSweep(source, { keepOverlays = false } = {}) {
   if (isTerminal(job.status)) {
     progress(job.progress && job.progress.done, job.progress && job.progress.total, job.status);
     await refresh(true);
+    loadThesis(id);
     return;
   }
   refresh(false);
   stopWatching = watchSweep(id, (ev) => {
     if (!view.sweep || view.sweep.id !== id) return;
-    progress(ev.done, ev.total, ev.status);
+    progress(ev.done, ev.total, ev.status, ev.eta_s);
     if (isTerminal(ev.status)) {
       view.sweep.status = ev.status;
-      refresh(true);
+      refresh(true).then(() => loadThesis(id));
+      if (gallery) gallery.poke();
       if (ev.status !== "done") showProblems("sweep-errors", { field: "", reason: ev.error || `sweep ${ev.status}` });
     } else if (performance.now() - lastFetch > RESULT_REFRESH_MS) {
       refresh(false);
@@ -285,7 +359,12 @@ async function addClicked(index) {
     drawTrajectories();
     if (viewer) {
       viewer.noteRun(done);
-      if (done.result && done.result.has_replay) viewer.refreshRuns();
+      viewer.useCell(request);
+      // A run with a replay plays in the 3D view at once (its panels follow the replay).
+      if (done.result && done.result.has_replay) {
+        viewer.refreshRuns();
+        viewer.replay(job.id, { play: true });
+      }
     }
   } catch (err) {
     entry.status = "failed";
@@ -305,7 +384,7 @@ function setTrajStatus() {
 function drawTrajectories() {
   const runs = view.clicked.filter((c) => c.result).map((c, k) => ({
     label: `${view.clicked.indexOf(c) + 1}: ${c.label}`, color: c.color, result: c.result, k,
-  }));
+  })).concat(compare ? compare.runs() : []);
   const div = $("traj");
   if (!runs.length) {
     Plotly.purge(div);
@@ -411,12 +490,20 @@ async function loadCatalog() {
   catalog.stimuli = models.stimuli || [];
   catalog.protocols = models.protocols || [];
   catalog.presets = presets.presets || [];
+  catalog.readings = models.readings || [];
 }
 
 function presetInfo() {
   const p = catalog.presets.find((q) => q.name === $("preset-select").value);
   const metric = p && metricInfo(catalog, p.model, p.metric);
-  $("preset-info").textContent = p ? `${p.n_cells} cells · ${p.model} · ${textLabel(metric, p.metric)}` : "";
+  const m = p && modelInfo(catalog, p.model);
+  $("preset-info").textContent = p
+    ? `${p.caption} · ${p.n_cells} cells · ${textLabel(metric, p.metric)} · ${m ? m.description : ""}` : "";
+}
+
+function sweepBody(source) {
+  return source.preset ? { preset: source.preset, ...(source.count ? { count: source.count } : {}) }
+    : { spec: source.spec };
 }
 
 async function main() {
@@ -431,6 +518,22 @@ async function main() {
   $("preset-select").addEventListener("change", presetInfo);
   const form = new CustomSweepForm(catalog);
   viewer = new ViewerPanel({ onSelect: () => saveUrl(), catalog });
+  gallery = new Gallery($("gallery-list"), {
+    onPick: (name) => {
+      $("preset-count").value = "";
+      runSweep({ preset: name });
+      $("map").scrollIntoView({ block: "nearest" });
+    },
+  });
+  compare = new ComparePanel({ catalog, current: () => view.source, onChange: () => saveUrl(),
+                               paramLabel: (model, name, spec) => labelOf(model, name, spec),
+                               metricLabel: (model, name) => htmlLabel(metricInfo(catalog, model, name), name, { unit: false }),
+                               onRuns: () => drawTrajectories() });
+  $("thesis-toggle").addEventListener("change", (ev) => {
+    view.showThesis = ev.target.checked;
+    drawMap();
+    saveUrl();
+  });
 
   $("preset-form").addEventListener("submit", (ev) => {
     ev.preventDefault();
@@ -471,7 +574,10 @@ async function main() {
   const state = readState();
   view.levels = state.levels;
   view.range = state.view;
+  view.showThesis = state.thesis;
+  $("thesis-toggle").checked = state.thesis;
   renderLevels();
+  const galleryReady = gallery.refresh();
   let source = null;
   if (state.preset && catalog.presets.some((p) => p.name === state.preset)) {
     source = { preset: state.preset, count: state.count };
@@ -483,6 +589,10 @@ async function main() {
       form.load(state.spec);
       $("custom-card").open = true;
     } catch { /* a spec the form cannot show still runs */ }
+  } else if (!state.any) {
+    // A first visit: the reference map of chapter 6, drawn at once (no URL state to restore).
+    const ref = (await galleryReady, gallery.reference);
+    if (catalog.presets.some((p) => p.name === ref)) source = { preset: ref };
   }
   presetInfo();
   setStatus(`${catalog.presets.length} thesis maps, ${Object.keys(catalog.models).length} models.`);
@@ -494,6 +604,7 @@ async function main() {
     pendingPoints = state.pts;
     await runSweep(source, { keepOverlays: true });
   }
+  if (state.cmp) compare.restore(state.cmp);
   await viewerReady;
   window.__dashboardReady = true;
 }
@@ -507,6 +618,10 @@ window.dashboardState = () => ({
   levels: [...view.levels],
   run: viewer ? viewer.selected : null,
   url: window.location.href,
+  showThesis: view.showThesis,
+  thesis: view.thesis,
+  compare: compare ? compare.state() : null,
+  firstMapMs: window.__firstMapMs ?? null,
 });
 
 main();

@@ -21,6 +21,8 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from sim.analysis import presets
+
 
 @dataclass(frozen=True, kw_only=True)
 class Claim:
@@ -147,6 +149,8 @@ CONTOUR_17 = Contour(
     quote="In Fig. 7.3B–D, we overlay a white dotted contour line corresponding to a peak-to-peak FeTi joint "
           "amplitude of 17°, approximately matching the joint excursion reported in [108].")
 
+CONTOUR_17_NONDIM = dataclasses.replace(CONTOUR_17, metric="theta_p2p")
+
 EPSILON_3 = Contour(
     label="ε = 3° contour", metric="cfe_rmse_deg", level=3.0, section=_SEC_723,
     quote="To highlight the transition between accurate and degraded tracking, a contour line at RMSE(ε) = 3° "
@@ -212,6 +216,10 @@ def _build() -> dict[str, Figure]:
     for C_a in ("175", "210", "250"):
         f[f"fig5_8_Ca{C_a}"] = Figure(figure="Fig. 5.8", caption=f"Activation parameters: peak angle over τ_s × g_u "
                                                                  f"(C_a = {C_a})")
+    if "fig7_3B" in presets.PRESETS:
+        f["fig7_3B"] = Figure(figure="Fig. 7.3B", caption="Antagonistic joint driven by the beetle's optimised "
+                                                           "activation profiles: amplitude over η_a × η_j",
+                              claims=(CONTOUR_17_NONDIM,), regimes=REGIMES_I_III)
     for panel, limbs in (("C", "FeTi joint actuated"), ("D", "CFe and FeTi joints free")):
         f[f"fig7_3{panel}"] = Figure(figure=f"Fig. 7.3{panel}",
                                      caption=f"Fixed-body beetle leg, {limbs}: FeTi amplitude over η_a × η_j",

@@ -1,8 +1,9 @@
 // The regime map: a plotly.js contour (two axes) or line (one axis) of a sweep result, drawn
-// as the thesis draws them (log axes, dashed lines at 1, regime labels), with overlays the
-// user adds (contour levels, clicked cells, "my joint").
+// as the thesis draws them (log axes, dashed lines at 1), with our regime labels, the thesis's
+// layer (its claims, legend entries "Thesis: ...") and overlays the user adds (contour levels,
+// clicked cells, "my joint").
 
-import { regimeLabels, referenceStar } from "./regimes.js";
+import { thesisTraces, regimeAnnotations } from "./thesis_layer.js";
 import { subscripted, unitSuffix } from "./registry.js";
 
 export { subscripted };
@@ -94,7 +95,7 @@ export function flagSummary(result, finished) {
   return `${cells.length} cell${cells.length > 1 ? "s" : ""} flagged (hatched): ${parts}`;
 }
 
-function transpose(values, nx, ny) {
+export function transpose(values, nx, ny) {
   const z = [];
   for (let j = 0; j < ny; j++) {
     const row = new Array(nx);
@@ -120,7 +121,7 @@ const within = (values, v) => values.length && Math.min(...values) <= v && v <= 
  * The figure ({data, layout}) of a map.
  * @param {object} result   GET /api/sweeps/{id} "result"
  * @param {object} o        {finished, label(name), metricLabel, isoLabel(metric name),
- *                          regimeFigure: the spec of the figure whose regimes to label | null,
+ *                          thesis: GET /api/sweeps/ID/thesis | null, showThesis,
  *                          levels: [number], clicked: [{index, color, label}],
  *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth}
  */
@@ -140,6 +141,7 @@ export function mapFigure(result, o) {
     margin: { l: 70, r: 20, t: 10, b: 55 },
     hovermode: "closest",
     showlegend: false,
+    legend: { orientation: "h", x: 0, y: -0.16, yanchor: "top", font: { size: 11 }, bgcolor: "rgba(255,255,255,0.6)" },
     // Keep zoom while a running sweep refills the map; a new sweep resets it.
     uirevision: JSON.stringify(spec),
     xaxis: { type: ax[0].scale === "log" ? "log" : "linear", title: axisTitle(ax[0]), exponentformat: "power",
@@ -202,22 +204,13 @@ export function mapFigure(result, o) {
         hovertemplate: `${isoName} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
       });
     }
-    for (const r of regimeLabels(spec, o.regimeFigure)) {
-      annotations.push({
-        x: annCoord(r.x, a.scale), y: annCoord(r.y, b.scale), xref: "x", yref: "y", text: `<b>${r.text}</b>`,
-        // Up and left of the thesis's point, so a clicked marker there stays visible.
-        xanchor: "right", yanchor: "bottom", xshift: -4, yshift: 4,
-        showarrow: false, font: { size: 20, color: "white" }, bgcolor: "rgba(0,0,0,0.35)", borderpad: 3,
-        hovertext: r.hover, captureevents: false,
-      });
-    }
-    const star = referenceStar(spec, o.regimeFigure);
-    if (star) {
-      data.push({
-        type: "scatter", mode: "markers", name: "reference", x: [star.x], y: [star.y],
-        marker: { symbol: "star", size: 16, color: "#ffd21f", line: { width: 1, color: "black" } },
-        hovertemplate: `${star.text}<extra></extra>`,
-      });
+    annotations.push(...regimeAnnotations(o.thesis && o.thesis.regimes, ax));
+    if (o.showThesis && o.thesis) {
+      const grid = (metric) => {
+        const values = metric === spec.metric ? result.values : (result.extra || {})[metric];
+        return values ? transpose(values, nx, ny) : null;
+      };
+      data.push(...thesisTraces(o.thesis.claims, ax, { grid, label: o.label, metricLabel: o.isoLabel || ((m) => m) }));
     }
     if (within(b.values, 1)) {
       shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: "y", y0: 1, y1: 1,
@@ -278,6 +271,10 @@ export function mapFigure(result, o) {
     layout.xaxis.range = o.view.slice(0, 2);
     if (o.view.length === 4) layout.yaxis.range = o.view.slice(2, 4);
   }
+  // Only the thesis's entries go into the legend: our own traces are named on hover.
+  for (const t of data) if (t.legendgroup !== "thesis") t.showlegend = false;
+  layout.showlegend = data.some((t) => t.showlegend);
+  if (layout.showlegend) layout.margin.b = 110;
   layout.shapes = shapes;
   layout.annotations = annotations;
   return { data, layout };

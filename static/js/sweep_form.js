@@ -74,6 +74,9 @@ export function formatAssignments(obj) {
   return Object.entries(obj || {}).map(([k, v]) => `${k}=${v === null ? "null" : v}`).join("\n");
 }
 
+/** A preset as the page names it: its figure and caption (GET /api/presets). */
+const presetText = (p) => (p.figure && p.caption ? `${p.figure}: ${p.caption}` : p.title || p.name);
+
 /** Fill the preset <select> with one <optgroup> per chapter. */
 export function fillPresets(select, presets) {
   select.replaceChildren();
@@ -81,7 +84,7 @@ export function fillPresets(select, presets) {
   for (const [prefix, title] of CHAPTERS) {
     const group = el("optgroup", { label: title });
     for (const p of presets.filter((q) => q.name.startsWith(prefix))) {
-      group.append(el("option", { value: p.name }, p.title || p.name));
+      group.append(el("option", { value: p.name }, presetText(p)));
       used.add(p.name);
     }
     if (group.children.length) select.append(group);
@@ -89,7 +92,7 @@ export function fillPresets(select, presets) {
   const rest = presets.filter((p) => !used.has(p.name));
   if (rest.length) {
     const group = el("optgroup", { label: "Other" });
-    for (const p of rest) group.append(el("option", { value: p.name }, p.title || p.name));
+    for (const p of rest) group.append(el("option", { value: p.name }, presetText(p)));
     select.append(group);
   }
 }
@@ -102,7 +105,7 @@ export class CustomSweepForm {
     for (const k of [0, 1]) this.buildAxis(k);
     const modelSel = $("custom-model");
     const sweepable = Object.values(catalog.models).filter((m) => m.sweepable);
-    for (const m of sweepable) modelSel.append(el("option", { value: m.name }, `${m.name}: ${m.description}`));
+    for (const m of sweepable) modelSel.append(el("option", { value: m.name }, m.description));
     // The registry's order: the first sweepable model starts the form.
     if (sweepable.length) modelSel.value = sweepable[0].name;
     modelSel.addEventListener("change", () => { this.extras = {}; this.setModel(modelSel.value); });
@@ -148,8 +151,8 @@ export class CustomSweepForm {
       sel.replaceChildren();
       for (const p of params) {
         const label = textLabel(p, p.name);
-        const opt = el("option", { value: p.name }, p.symbol && p.symbol !== p.name ? `${label} (${p.name})` : label);
-        if (p.description) opt.title = p.description;
+        const opt = el("option", { value: p.name }, p.description ? `${label}: ${p.description}` : label);
+        opt.title = p.name;
         sel.append(opt);
       }
       if (params.some((p) => p.name === chosen)) sel.value = chosen;

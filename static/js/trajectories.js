@@ -35,9 +35,14 @@ export function seriesOf(result, joint = "CFe") {
   if (col < 0) col = 0;
   const act = result.activation; // (n, 18, 2): flexor side, extensor side
   const side = (k) => (Array.isArray(act) ? act.map((row) => (row[col] || [])[k]) : undefined);
+  const target = Array.isArray(result.target_deg) ? result.target_deg.map((row) => row.flat()[col]) : undefined;
+  // The run's stance metrics: the duty factor of each leg.
+  const duty = result.metrics && result.metrics.duty_factor;
   return { t: result.t_joint || result.t, angle: rows.map((row) => row.flat()[col]),
-           angleName: names[col] || `joint ${col}`, a_fl: side(0), a_ext: side(1) };
+           angleName: names[col] || `joint ${col}`, a_fl: side(0), a_ext: side(1), target, duty };
 }
+
+const ACT_LABEL = { a_ext: "A<sup>ext</sup>", a_fl: "A<sup>fl</sup>" };
 
 /** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw. */
 export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
@@ -65,9 +70,17 @@ export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
     const group = run.label;
     data.push({
       type: "scatter", mode: "lines", x: t, y: thin(sr.angle, s), name: run.label, legendgroup: group,
-      line: { color: run.color, width: 1.8 }, yaxis: axisOf.theta,
+      line: { color: run.color, width: 1.8, dash: run.dash || "solid" }, yaxis: axisOf.theta,
       hovertemplate: `${sr.angleName} = %{y:.2f}°<extra>${run.label}</extra>`,
     });
+    if (Array.isArray(sr.target)) {
+      data.push({
+        type: "scatter", mode: "lines", x: t, y: thin(sr.target, s), name: `${sr.angleName} target ${run.label}`,
+        legendgroup: group, showlegend: false, yaxis: axisOf.theta,
+        line: { color: run.color, width: 1.2, dash: "dash" },
+        hovertemplate: `${sr.angleName} target = %{y:.2f}°<extra>${run.label}</extra>`,
+      });
+    }
     if (hasAct) {
       for (const [key, dash] of [["a_ext", "solid"], ["a_fl", "dot"]]) {
         if (!Array.isArray(sr[key])) continue;
@@ -75,7 +88,7 @@ export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
           type: "scatter", mode: "lines", x: t, y: thin(sr[key], s), name: `${key} ${run.label}`,
           legendgroup: group, showlegend: false, yaxis: axisOf.act,
           line: { color: run.color, width: 1.2, dash },
-          hovertemplate: `${key} = %{y:.3f}<extra>${run.label}</extra>`,
+          hovertemplate: `${ACT_LABEL[key]} = %{y:.3f}<extra>${run.label}</extra>`,
         });
       }
     }
@@ -84,7 +97,7 @@ export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
         type: "scatter", mode: "lines", x: t, y: thin(sr.torque, s), name: `torque ${run.label}`,
         legendgroup: group, showlegend: false, yaxis: axisOf.torque,
         line: { color: run.color, width: 1.2 },
-        hovertemplate: `torque = %{y:.3g}<extra>${run.label}</extra>`,
+        hovertemplate: `T = %{y:.3g}<extra>${run.label}</extra>`,
       });
     }
   });
@@ -102,16 +115,30 @@ export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
     yaxis: { title: { text: "θ [deg]" }, domain: domains.theta, zeroline: false },
   };
   if (hasAct) {
-    layout.yaxis2 = { title: { text: "activation" }, domain: domains.act, anchor: "x", zeroline: false,
+    layout.yaxis2 = { title: { text: "A [1]" }, domain: domains.act, anchor: "x", zeroline: false,
                       rangemode: "tozero" };
   }
   if (hasTorque) {
-    layout.yaxis3 = { title: { text: torqueUnit ? `torque [${torqueUnit}]` : "torque" }, domain: domains.torque, anchor: "x", zeroline: false };
+    layout.yaxis3 = { title: { text: torqueUnit ? `T [${torqueUnit}]` : "T" }, domain: domains.torque, anchor: "x", zeroline: false };
   }
   if (hasAct) {
     layout.annotations = [{ xref: "paper", yref: "paper", x: 1, y: domains.act[1], xanchor: "right",
                             yanchor: "bottom", showarrow: false, font: { size: 10, color: "#555" },
-                            text: "solid: a<sub>ext</sub>, dotted: a<sub>fl</sub>" }];
+                            text: "solid: A<sup>ext</sup>, dotted: A<sup>fl</sup>" }];
+  }
+  const targets = series.filter((sr) => Array.isArray(sr.target));
+  if (targets.length) {
+    layout.margin.t = 30;
+    layout.annotations = layout.annotations || [];
+    layout.annotations.push({ xref: "paper", yref: "paper", x: 1, y: 1, xanchor: "right", yanchor: "bottom",
+                              showarrow: false, font: { size: 10, color: "#555" },
+                              text: `solid: ${targets[0].angleName}, dashed: its target` });
+    const duty = series.find((sr) => sr.duty);
+    if (duty) {
+      const text = Object.entries(duty.duty).map(([leg, d]) => `${leg} ${Number(d).toFixed(2)}`).join("  ");
+      layout.annotations.push({ xref: "paper", yref: "paper", x: 0, y: 1, xanchor: "left", yanchor: "bottom",
+                                showarrow: false, font: { size: 10, color: "#333" }, text: `duty factor: ${text}` });
+    }
   }
   return { data, layout };
 }

@@ -1,6 +1,7 @@
 // The view as a shareable URL hash: #preset=fig6_4B&pts=12,345&run=ID&levels=17&view=...
-// A custom sweep travels as base64url JSON in `spec`. history.replaceState keeps the
-// back button for real navigation.
+// A custom sweep travels as base64url JSON in `spec`, a comparison of two readings in `cmp`
+// (both sweeps), the thesis's layer switched off as `thesis=0`. history.replaceState keeps
+// the back button for real navigation.
 
 function toBase64Url(text) {
   const bytes = new TextEncoder().encode(text);
@@ -19,10 +20,11 @@ const numbers = (s) => (s ? s.split(",").map(Number).filter((v) => Number.isFini
 /** The state in `hash` (location.hash by default); fields absent from the hash are null/[]. */
 export function readState(hash = window.location.hash) {
   const q = new URLSearchParams(hash.replace(/^#/, ""));
-  let spec = null;
-  if (q.get("spec")) {
-    try { spec = JSON.parse(fromBase64Url(q.get("spec"))); } catch { spec = null; }
-  }
+  const json = (key) => {
+    if (!q.get(key)) return null;
+    try { return JSON.parse(fromBase64Url(q.get(key))); } catch { return null; }
+  };
+  const spec = json("spec");
   const count = q.get("count") ? Number(q.get("count")) : null;
   const view = numbers(q.get("view"));
   return {
@@ -34,6 +36,9 @@ export function readState(hash = window.location.hash) {
     levels: numbers(q.get("levels")),
     // [x0, x1, y0, y1] in plotly's axis range units (log10 on log axes)
     view: view.length === 4 || view.length === 2 ? view : null,
+    thesis: q.get("thesis") !== "0",
+    cmp: json("cmp"),
+    any: [...q.keys()].length > 0, // a first visit has no state to restore
   };
 }
 
@@ -46,6 +51,8 @@ export function stateHash(state) {
   if (state.levels && state.levels.length) q.set("levels", state.levels.join(","));
   if (state.view) q.set("view", state.view.map((v) => Number(v.toPrecision(6))).join(","));
   if (state.run) q.set("run", state.run);
+  if (state.thesis === false) q.set("thesis", "0");
+  if (state.cmp) q.set("cmp", toBase64Url(JSON.stringify(state.cmp)));
   return "#" + q.toString();
 }
 

@@ -3,7 +3,7 @@
 // that follow the replay time and seek it when clicked.
 
 import { api, ApiError } from "./api.js";
-import { paramInfo, replayableModels, textLabel } from "./registry.js";
+import { htmlLabel, modelInfo, paramInfo, replayableModels, textLabel } from "./registry.js";
 
 const LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"];
 const JOINTS = ["ThC", "CFe", "FeTi"];
@@ -39,6 +39,7 @@ function cursorShape(t) {
 
 function gaitFigure(result, t0) {
   const t = result.t_joint || result.t;
+  const duty = result.metrics && result.metrics.duty_factor;
   const bars = { x: [], base: [], y: [], color: [] };
   for (const leg of LEGS) {
     const flags = (result.stance || {})[leg] || [];
@@ -53,10 +54,14 @@ function gaitFigure(result, t0) {
       hovertemplate: "%{y} stance %{base:.2f}–%{x:.2f} s<extra></extra>",
     }],
     layout: {
-      title: { text: "Gait: stance per leg", font: { size: 13 }, x: 0.02 },
-      margin: { l: 40, r: 10, t: 30, b: 40 }, showlegend: false, clickanywhere: true,
+      title: { text: duty ? "Gait: stance per leg (duty factor beside each leg)" : "Gait: stance per leg",
+               font: { size: 13 }, x: 0.02 },
+      margin: { l: 62, r: 10, t: 30, b: 40 }, showlegend: false, clickanywhere: true,
       xaxis: { title: { text: "t [s]" }, range: [t[0] ?? 0, t[t.length - 1] ?? 1], zeroline: false },
-      yaxis: { categoryorder: "array", categoryarray: [...LEGS].reverse(), fixedrange: true },
+      yaxis: { categoryorder: "array", categoryarray: [...LEGS].reverse(), fixedrange: true,
+               // The run's stance metrics: each leg's duty factor beside its name.
+               tickvals: LEGS, ticktext: LEGS.map((leg) => (duty && Number.isFinite(duty[leg])
+                 ? `${leg} ${Number(duty[leg]).toFixed(2)}` : leg)) },
       font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)",
       shapes: [cursorShape(t0)], dragmode: false,
     },
@@ -106,6 +111,9 @@ export class ViewerPanel {
     this.joint = "CFe";
     this.plottedT = null;
     this.details = new Map(); // simulation id -> {model, params, has_replay, result}
+    this.liveModel = null; // GET /api/viewer: the model a live run simulates, and its form's parameters
+    this.liveForm = [];
+    this.liveExtra = {}; // the clicked cell's other parameters, sent with the form's
     this.bind();
   }
 
@@ -138,6 +146,9 @@ export class ViewerPanel {
       const info = await api("/api/viewer");
       const url = info.url;
       $("viewer-frame").src = url + (url.includes("?") ? "&" : "?") + "hideViserLogo";
+      this.liveModel = info.live_model;
+      this.liveForm = info.live_form || [];
+      this.buildLiveForm();
       this.applyState(info.state);
     } catch (err) {
       this.error(err);
@@ -209,7 +220,9 @@ export class ViewerPanel {
     const label = (k) => textLabel(paramInfo(this.catalog, run.model, k), k, { unit: false });
     const params = run.params ? Object.entries(run.params).slice(0, 3)
       .map(([k, v]) => `${label(k)}=${typeof v === "number" ? Number(v).toPrecision(3) : v}`).join(", ") : "";
-    pick.textContent = `${run.model || "run"} ${params || run.id.slice(0, 8)}`;
+    const m = modelInfo(this.catalog, run.model);
+    const what = m ? m.description.split(/[,(]/)[0].trim() : "run";
+    pick.textContent = `${what}: ${params || run.id.slice(0, 8)}`;
     pick.title = `simulation ${run.id}`;
     pick.addEventListener("click", () => this.select(run.id));
     const replay = document.createElement("button");
@@ -254,23 +267,83 @@ export class ViewerPanel {
     }
   }
 
-  async replay(id) {
+  /** Load run `id`'s replay into the viewer; with `play`, start playing it at once. */
+  async replay(id, { play = false } = {}) {
     this.error(null);
     await this.select(id);
     try {
       this.applyState(await api("/api/viewer/replay", { method: "POST", body: { simulation_id: id } }));
-      $("viewer-status").textContent = `Replay of ${id.slice(0, 8)} loaded.`;
+      $("viewer-status").textContent = `Replay of ${id.slice(0, 8)} ${play ? "playing" : "loaded"}.`;
+      if (play) await this.control("play");
     } catch (err) {
       this.error(err);
     }
+  }
+
+  /** The live run's form: the parameters GET /api/viewer names, by symbol and unit, at the
+   * live model's defaults (GET /api/models). */
+  buildLiveForm() {
+    const box = $("live-fields");
+    box.replaceChildren();
+    const m = modelInfo(this.catalog, this.liveModel);
+    for (const name of this.liveForm) {
+      const info = paramInfo(this.catalog, this.liveModel, name);
+      if (!info) continue;
+      const id = `live-${name}`;
+      const label = document.createElement("label");
+      label.htmlFor = id;
+      label.innerHTML = htmlLabel(info, name);
+      label.title = info.description || "";
+      let input;
+      if (info.type === "choice") {
+        input = document.createElement("select");
+        for (const c of info.choices) input.append(new Option(c, c));
+      } else {
+        input = document.createElement("input");
+        input.type = "number";
+        input.step = info.type === "int" ? "1" : "any";
+        if (info.min !== null && info.min !== undefined) input.min = String(info.min);
+        if (info.max !== null && info.max !== undefined) input.max = String(info.max);
+      }
+      input.id = id;
+      input.name = name;
+      input.dataset.type = info.type;
+      if (info.default !== null && info.default !== undefined) input.value = String(info.default);
+      box.append(label, input);
+    }
+    $("live-hint").textContent = m ? `Streams a ${m.description} run into the viewer as it simulates; ` +
+      "a click on a map of this model fills the form with that cell." : "";
+  }
+
+  /** A clicked cell's run request: a cell of the live model fills the live form with its values. */
+  useCell(request) {
+    if (!request || request.model !== this.liveModel) return;
+    const params = { ...(request.params || {}) };
+    for (const name of this.liveForm) {
+      const input = $(`live-${name}`);
+      if (input && name in params) input.value = String(params[name]);
+      delete params[name];
+    }
+    this.liveExtra = params;
+    $("live-source").textContent = "From the clicked cell.";
+  }
+
+  liveParams() {
+    const out = { ...this.liveExtra };
+    for (const name of this.liveForm) {
+      const input = $(`live-${name}`);
+      if (!input || input.value === "") continue;
+      out[name] = input.dataset.type === "choice" ? input.value : Number(input.value);
+    }
+    return out;
   }
 
   async live() {
     this.error(null);
     try {
       $("live-run").disabled = true;
-      // The live run's own defaults (GET /api/models), for 10 s.
-      const state = await api("/api/viewer/live", { method: "POST", body: { params: {}, duration: 10 } });
+      // The form's parameters (the clicked cell's, or the model's defaults), for 10 s.
+      const state = await api("/api/viewer/live", { method: "POST", body: { params: this.liveParams(), duration: 10 } });
       this.applyState(state);
       $("viewer-status").textContent = "Live run streaming.";
     } catch (err) {

@@ -1,0 +1,341 @@
+// Two readings side by side: the map shown, computed under two choices of one of the thesis's
+// ambiguities (GET /api/models "readings"; POST /api/sweeps with "reading"), or beside another
+// thesis figure over the same axes; with their difference map (B − A), linked hover and
+// clicks (a click simulates the cell under both and overlays the two runs).
+
+import { api, ApiError, waitForJob, isTerminal } from "./api.js";
+import { axesOf, cellAt, transpose } from "./map.js";
+import { modelInfo, paramInfo, subscripted, unitSuffix } from "./registry.js";
+import { PALETTE } from "./trajectories.js";
+
+const $ = (id) => document.getElementById(id);
+const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
+const OTHER = "figure:"; // option values: a reading's name, or OTHER + a preset's name
+const DIVS = ["compare-map-a", "compare-map-b", "compare-diff"];
+
+function el(tag, attrs = {}, text) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text !== undefined) e.textContent = text;
+  return e;
+}
+
+const asChoice = (raw) => (raw !== "" && Number.isFinite(Number(raw)) ? Number(raw) : raw);
+
+export class ComparePanel {
+  /** `current()`: the page's source ({preset, count} | {spec}); `onChange()`: the URL changed;
+   * `onRuns()`: the compared runs changed (redraw the trajectory panel). */
+  constructor({ catalog, current, onChange, onRuns, paramLabel, metricLabel }) {
+    Object.assign(this, { catalog, current, onChange, onRuns, paramLabel, metricLabel });
+    this.job = null; // {a: {id, result}, b: {id, result}, choice: {...}}
+    this.choice = null; // {source, reading | null, a, b, other | null}
+    this.clicked = []; // [{index, color, runs: [{label, color, dash, result}]}]
+    this.linking = false;
+    $("compare-reading").addEventListener("change", () => this.fillChoices());
+    $("compare-card").addEventListener("toggle", () => { if ($("compare-card").open) this.fillReadings(); });
+    $("compare-form").addEventListener("submit", (ev) => { ev.preventDefault(); this.submit(); });
+    $("compare-close").addEventListener("click", () => this.close());
+  }
+
+  /** The spec the page's source sweeps (a preset's or a custom one). */
+  baseSpec(source) {
+    if (!source) return null;
+    if (source.spec) return source.spec;
+    const p = this.catalog.presets.find((q) => q.name === source.preset);
+    return p ? p.spec : null;
+  }
+
+  /** The readings the shown map can take (its model or stimulus has the parameter, not an axis). */
+  applicable(spec) {
+    const m = modelInfo(this.catalog, spec.model);
+    if (!m) return [];
+    const axes = new Set(spec.axes.map((a) => a.name));
+    const kind = spec.stimulus && spec.stimulus.kind;
+    const stim = (this.catalog.stimuli || []).find((s) => s.kind === kind);
+    return (this.catalog.readings || []).filter((r) => r.switchable && !axes.has(r.param) &&
+      (r.where === "params" ? m.params.some((p) => p.name === r.param)
+        : !!stim && stim.params.some((p) => p.name === r.param)));
+  }
+
+  /** Thesis figures over the same model and axes as `spec` (other than the page's). */
+  sameAxes(spec, source) {
+    const key = (s) => `${s.model}|${s.axes.map((a) => a.name).join(",")}`;
+    return this.catalog.presets.filter((p) => key(p.spec) === key(spec) && p.name !== (source && source.preset));
+  }
+
+  fillReadings() {
+    const source = this.current();
+    const spec = this.baseSpec(source);
+    const sel = $("compare-reading");
+    const keep = sel.value;
+    sel.replaceChildren();
+    if (!spec) return;
+    const readings = this.applicable(spec);
+    if (readings.length) {
+      const g = el("optgroup", { label: "An ambiguity of the thesis" });
+      for (const r of readings) g.append(el("option", { value: r.name }, `${r.name} (${r.equation})`));
+      sel.append(g);
+    }
+    const others = this.sameAxes(spec, source);
+    if (others.length) {
+      const g = el("optgroup", { label: "Another figure over the same axes" });
+      for (const p of others) g.append(el("option", { value: OTHER + p.name }, `${p.figure}: ${p.caption}`));
+      sel.append(g);
+    }
+    const none = (this.catalog.readings || []).filter((r) => !r.switchable);
+    $("compare-unswitchable").textContent = none.length
+      ? `Not switchable: ${none.map((r) => `${r.name} (${r.why})`).join(" ")}` : "";
+    if ([...sel.options].some((o) => o.value === keep)) sel.value = keep;
+    this.fillChoices();
+  }
+
+  fillChoices() {
+    const name = $("compare-reading").value;
+    const r = (this.catalog.readings || []).find((q) => q.name === name);
+    const spec = this.baseSpec(this.current());
+    for (const k of ["a", "b"]) {
+      const sel = $(`compare-${k}`);
+      sel.replaceChildren();
+      sel.disabled = !r;
+      if (!r) continue;
+      const info = paramInfo(this.catalog, spec.model, r.param, spec.stimulus && spec.stimulus.kind);
+      for (const c of r.choices) {
+        sel.append(el("option", { value: String(c) }, `${info ? info.symbol : r.name} = ${c}${unitSuffix(info && info.unit)}`));
+      }
+      sel.selectedIndex = k === "a" ? 0 : Math.min(1, r.choices.length - 1);
+    }
+    $("compare-why").textContent = r ? `${r.why} (${r.doc})` : "";
+  }
+
+  /** Compare from the form's choices. */
+  submit() {
+    const v = $("compare-reading").value;
+    const source = this.current();
+    if (!source || !v) return;
+    const choice = v.startsWith(OTHER)
+      ? { source, reading: null, other: v.slice(OTHER.length) }
+      : { source, reading: v, a: asChoice($("compare-a").value), b: asChoice($("compare-b").value), other: null };
+    this.run(choice);
+  }
+
+  /** A compared pair from the URL. */
+  restore(choice) {
+    if (!choice || !choice.source) return;
+    $("compare-card").open = true;
+    this.run(choice);
+  }
+
+  urlState() {
+    return this.choice;
+  }
+
+  state() {
+    return {
+      choice: this.choice,
+      a: this.job && this.job.a.id, b: this.job && this.job.b.id,
+      done: !!(this.job && this.job.a.result && this.job.b.result),
+      clicked: this.clicked.map((c) => ({ index: c.index, runs: c.runs.length })),
+    };
+  }
+
+  bodies(choice) {
+    const base = choice.source.preset
+      ? { preset: choice.source.preset, ...(choice.source.count ? { count: choice.source.count } : {}) }
+      : { spec: choice.source.spec };
+    if (choice.other) {
+      const other = { preset: choice.other, ...(choice.source.count ? { count: choice.source.count } : {}) };
+      return [base, other];
+    }
+    return [{ ...base, reading: { name: choice.reading, choice: choice.a } },
+            { ...base, reading: { name: choice.reading, choice: choice.b } }];
+  }
+
+  labels(choice) {
+    if (choice.other) {
+      const name = (n) => { const p = this.catalog.presets.find((q) => q.name === n); return p ? p.figure : n; };
+      return [`A: ${name(choice.source.preset) || "the map shown"}`, `B: ${name(choice.other)}`];
+    }
+    const r = (this.catalog.readings || []).find((q) => q.name === choice.reading);
+    const spec = this.baseSpec(choice.source);
+    const info = r && spec && paramInfo(this.catalog, spec.model, r.param, spec.stimulus && spec.stimulus.kind);
+    const sym = subscripted(info ? info.symbol : choice.reading);
+    return [`A: ${sym} = ${choice.a}`, `B: ${sym} = ${choice.b}`];
+  }
+
+  async run(choice) {
+    this.error(null);
+    this.choice = choice;
+    this.clicked = [];
+    this.onRuns();
+    this.onChange();
+    $("compare-panel").hidden = false;
+    for (const id of DIVS) { Plotly.purge($(id)); $(id).replaceChildren(); }
+    const [la, lb] = this.labels(choice);
+    $("compare-title").innerHTML = `Two readings: ${la} · ${lb}`;
+    let jobs;
+    try {
+      jobs = await Promise.all(this.bodies(choice).map((body) => api("/api/sweeps", { method: "POST", body })));
+    } catch (err) {
+      this.error(err);
+      return;
+    }
+    const job = { a: { id: jobs[0].id, result: null }, b: { id: jobs[1].id, result: null }, choice };
+    this.job = job;
+    const status = {};
+    const show = () => {
+      $("compare-status").textContent = ["a", "b"].map((k) => {
+        const s = status[k] || {};
+        return `${k.toUpperCase()}: ${s.status || "queued"} ${s.done ?? 0} / ${s.total ?? "?"}`;
+      }).join(" · ");
+    };
+    try {
+      const done = await Promise.all(["a", "b"].map((k) => waitForJob(`/api/sweeps/${job[k].id}`, {
+        onUpdate: (j) => { status[k] = { status: j.status, ...(j.progress || {}) }; show(); },
+      })));
+      if (this.job !== job) return;
+      for (const [k, d] of [["a", done[0]], ["b", done[1]]]) {
+        if (d.status !== "done") throw new ApiError(0, [{ field: "", reason: `${k.toUpperCase()}: sweep ${d.status}` }]);
+        job[k].result = d.result;
+      }
+    } catch (err) {
+      this.error(err);
+      return;
+    }
+    $("compare-status").textContent = "Hover one map to read the same cell on the others; click a cell to simulate it under both.";
+    this.draw();
+  }
+
+  draw() {
+    const job = this.job;
+    const A = job.a.result;
+    const B = job.b.result;
+    const ax = axesOf(A);
+    if (ax.length !== 2 || JSON.stringify(axesOf(B).map((a) => a.values)) !== JSON.stringify(ax.map((a) => a.values))) {
+      this.error(new ApiError(0, [{ field: "", reason: "the two maps do not share their grid" }]));
+      return;
+    }
+    const [x, y] = ax;
+    const nx = x.values.length;
+    const ny = y.values.length;
+    const spec = A.spec;
+    const za = transpose(A.values, nx, ny);
+    const zb = transpose(B.values, nx, ny);
+    const diff = za.map((row, j) => row.map((v, i) => (v === null || zb[j][i] === null ? null : zb[j][i] - v)));
+    const finite = (z) => z.flat().filter((v) => v !== null && Number.isFinite(v));
+    const both = [...finite(za), ...finite(zb)];
+    const lo = Math.min(...both);
+    const hi = Math.max(...both);
+    const dmax = Math.max(1e-12, ...finite(diff).map(Math.abs));
+    const metric = this.metricLabel(spec.model, spec.metric);
+    const unit = unitSuffix(A.unit);
+    const xl = this.paramLabel(spec.model, x.name, spec);
+    const yl = this.paramLabel(spec.model, y.name, spec);
+    const [la, lb] = this.labels(job.choice);
+    const hover = (what) => `${xl} = %{x:.3g}<br>${yl} = %{y:.3g}<br>${what} = %{z:.3g}${unit}<extra></extra>`;
+    const marks = this.clicked.map((c) => cellAt(A, c.index));
+    const figs = [
+      { z: za, title: la, zmin: lo, zmax: hi, colorscale: "Portland", what: metric, bar: `${metric}${unit}` },
+      { z: zb, title: lb, zmin: lo, zmax: hi, colorscale: "Portland", what: metric, bar: `${metric}${unit}` },
+      { z: diff, title: `B − A`, zmin: -dmax, zmax: dmax, colorscale: "RdBu", what: `Δ${metric}`,
+        bar: `Δ${metric}${unit}`, reversescale: true },
+    ];
+    figs.forEach((f, k) => {
+      const data = [{
+        type: "heatmap", name: f.title, x: x.values, y: y.values, z: f.z, zmin: f.zmin, zmax: f.zmax,
+        colorscale: f.colorscale, reversescale: !!f.reversescale, hovertemplate: hover(f.what),
+        colorbar: { title: { text: f.bar, side: "right" }, thickness: 10, exponentformat: "power" },
+      }];
+      if (marks.length) {
+        data.push({ type: "scatter", mode: "markers", name: "clicked", showlegend: false,
+                    x: marks.map((c) => c.params[x.name]), y: marks.map((c) => c.params[y.name]),
+                    marker: { symbol: "circle-open", size: 12, color: this.clicked.map((c) => c.color), line: { width: 3 } },
+                    hoverinfo: "skip" });
+      }
+      const layout = {
+        title: { text: f.title, font: { size: 13 }, x: 0.02 }, margin: { l: 60, r: 10, t: 30, b: 45 },
+        xaxis: { type: x.scale === "log" ? "log" : "linear", title: { text: xl }, exponentformat: "power" },
+        yaxis: { type: y.scale === "log" ? "log" : "linear", title: { text: yl }, exponentformat: "power" },
+        font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)", showlegend: false,
+        uirevision: `${job.a.id}|${job.b.id}`,
+      };
+      const gd = $(DIVS[k]);
+      Plotly.react(gd, data, layout, PLOT_CONFIG);
+      if (!gd.dataset.bound) {
+        gd.dataset.bound = "1";
+        gd.on("plotly_hover", (ev) => this.linkHover(k, ev));
+        gd.on("plotly_unhover", () => this.linkUnhover(k));
+        gd.on("plotly_click", (ev) => this.click(ev));
+      }
+    });
+  }
+
+  linkHover(from, ev) {
+    if (this.linking || !ev.points || !ev.points.length || ev.points[0].curveNumber !== 0) return;
+    const pn = ev.points[0].pointNumber;
+    this.linking = true;
+    try {
+      DIVS.forEach((id, k) => { if (k !== from) Plotly.Fx.hover($(id), [{ curveNumber: 0, pointNumber: pn }]); });
+    } finally {
+      this.linking = false;
+    }
+  }
+
+  linkUnhover(from) {
+    if (this.linking) return;
+    DIVS.forEach((id, k) => { if (k !== from) Plotly.Fx.unhover($(id)); });
+  }
+
+  /** A click on any of the three: simulate that cell under A and under B. */
+  async click(ev) {
+    const job = this.job;
+    if (!job || !job.a.result || !ev.points || !ev.points.length) return;
+    const [j, i] = ev.points[0].pointNumber;
+    const ny = axesOf(job.a.result)[1].values.length;
+    const index = i * ny + j;
+    if (this.clicked.some((c) => c.index === index)) return;
+    const color = PALETTE[(this.clicked.length + 5) % PALETTE.length];
+    const entry = { index, color, runs: [] };
+    this.clicked.push(entry);
+    this.draw();
+    this.onChange();
+    const [la, lb] = this.labels(job.choice).map((s) => s.replace(/<[^>]+>/g, ""));
+    try {
+      const results = await Promise.all([job.a, job.b].map(async (side) => {
+        const request = await api(`/api/sweeps/${side.id}/cells/${index}`);
+        const sim = await api("/api/simulations", { method: "POST", body: request });
+        const done = isTerminal(sim.status) && sim.result ? sim : await waitForJob(`/api/simulations/${sim.id}`);
+        if (done.status !== "done") throw new ApiError(0, [{ field: "", reason: done.error || `simulation ${done.status}` }]);
+        return done.result;
+      }));
+      if (this.job !== job || !this.clicked.includes(entry)) return;
+      entry.runs = [{ label: `${la}, cell ${index}`, color, dash: "solid", result: results[0] },
+                    { label: `${lb}, cell ${index}`, color, dash: "dash", result: results[1] }];
+      this.onRuns();
+    } catch (err) {
+      this.error(err);
+    }
+  }
+
+  runs() {
+    return this.clicked.flatMap((c) => c.runs);
+  }
+
+  close() {
+    this.job = null;
+    this.choice = null;
+    this.clicked = [];
+    $("compare-panel").hidden = true;
+    for (const id of DIVS) Plotly.purge($(id));
+    this.onRuns();
+    this.onChange();
+  }
+
+  error(err) {
+    const ul = $("compare-errors");
+    ul.replaceChildren();
+    if (!err) { ul.hidden = true; return; }
+    const problems = err instanceof ApiError ? err.problems : [{ field: "", reason: String(err.message || err) }];
+    for (const p of problems) ul.append(el("li", {}, p.field ? `${p.field}: ${p.reason}` : p.reason));
+    ul.hidden = false;
+  }
+}

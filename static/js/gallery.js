@@ -1,0 +1,141 @@
+// The gallery of the thesis's figures (GET /api/gallery): one card per preset with its figure,
+// a one-line caption, whether our map is ready (or computing, with its ETA) and a thumbnail of
+// our map once computed. A click on a card draws that map.
+
+import { api } from "./api.js";
+
+const REFRESH_MS = 3000; // while any map is computing
+// Plotly's "Portland" colour scale (the maps'), as [stop, [r, g, b]].
+const PORTLAND = [[0, [12, 51, 131]], [0.25, [10, 136, 186]], [0.5, [242, 211, 56]], [0.75, [242, 143, 56]],
+                  [1, [217, 30, 30]]];
+
+function colour(t) {
+  for (let k = 1; k < PORTLAND.length; k++) {
+    const [s1, c1] = PORTLAND[k];
+    const [s0, c0] = PORTLAND[k - 1];
+    if (t <= s1) {
+      const f = (t - s0) / (s1 - s0 || 1);
+      return `rgb(${c0.map((c, i) => Math.round(c + f * (c1[i] - c))).join(",")})`;
+    }
+  }
+  return "rgb(217,30,30)";
+}
+
+/** Draw a thumbnail ({x, y, z[j][i]}) on `canvas`: rows upwards, the maps' colour scale. */
+export function drawThumbnail(canvas, th) {
+  const ctx = canvas.getContext("2d");
+  const z = th.z || [];
+  const ny = z.length;
+  const nx = ny ? z[0].length : 0;
+  ctx.fillStyle = "#e6e6e6";
+  ctx.fillRect(0, 0, canvas.width, canvas.height);
+  const finite = z.flat().filter((v) => v !== null && Number.isFinite(v));
+  if (!finite.length) return;
+  const lo = Math.min(...finite);
+  const hi = Math.max(...finite);
+  const w = canvas.width / nx;
+  const h = canvas.height / ny;
+  for (let j = 0; j < ny; j++) {
+    for (let i = 0; i < nx; i++) {
+      const v = z[j][i];
+      if (v === null || !Number.isFinite(v)) continue;
+      ctx.fillStyle = colour(hi > lo ? (v - lo) / (hi - lo) : 0.5);
+      ctx.fillRect(Math.floor(i * w), Math.floor(canvas.height - (j + 1) * h), Math.ceil(w), Math.ceil(h));
+    }
+  }
+}
+
+export function etaText(eta) {
+  if (eta === null || eta === undefined || !Number.isFinite(eta)) return "";
+  if (eta < 60) return `${Math.max(1, Math.round(eta))} s left`;
+  const m = Math.floor(eta / 60);
+  return m < 60 ? `${m} min ${Math.round(eta - 60 * m)} s left` : `${Math.floor(m / 60)} h ${m % 60} min left`;
+}
+
+function statusText(it) {
+  if (it.status === "done") return "ready";
+  if (it.status === "running" || it.status === "queued") {
+    const eta = etaText(it.eta_s);
+    return `computing ${it.done} / ${it.n_cells}${eta ? ` · ${eta}` : ""}`;
+  }
+  return it.model_kind === "nondimensional" ? "not computed (seconds)" : `not computed (${it.n_cells} MuJoCo runs, on demand)`;
+}
+
+export class Gallery {
+  /** `onPick(name)` draws preset `name`; `el`: the list element. */
+  constructor(el, { onPick }) {
+    this.el = el;
+    this.onPick = onPick;
+    this.items = [];
+    this.current = null;
+    this.timer = null;
+    this.drawn = new Map(); // name -> sweep id whose thumbnail is on its card
+  }
+
+  async refresh() {
+    clearTimeout(this.timer);
+    this.timer = null;
+    try {
+      const body = await api("/api/gallery");
+      this.reference = body.reference;
+      this.items = body.items;
+    } catch {
+      return; // the next change refreshes again
+    }
+    this.render();
+    if (this.items.some((it) => it.status === "running" || it.status === "queued")) {
+      this.timer = setTimeout(() => this.refresh(), REFRESH_MS);
+    }
+  }
+
+  /** Refresh soon (a map was started or finished). */
+  poke() {
+    if (!this.timer) this.timer = setTimeout(() => this.refresh(), 300);
+  }
+
+  mark(name) {
+    this.current = name;
+    for (const li of this.el.children) li.classList.toggle("selected", li.dataset.name === name);
+  }
+
+  render() {
+    const byName = new Map([...this.el.children].map((li) => [li.dataset.name, li]));
+    for (const it of this.items) {
+      let li = byName.get(it.name);
+      if (!li) {
+        li = document.createElement("li");
+        li.dataset.name = it.name;
+        const b = document.createElement("button");
+        b.type = "button";
+        b.className = "gallery-pick";
+        const canvas = document.createElement("canvas");
+        canvas.width = 96;
+        canvas.height = 72;
+        canvas.setAttribute("aria-hidden", "true");
+        const fig = document.createElement("strong");
+        const cap = document.createElement("span");
+        cap.className = "caption";
+        const st = document.createElement("span");
+        st.className = "gallery-status";
+        b.append(canvas, fig, cap, st);
+        b.addEventListener("click", () => this.onPick(it.name));
+        li.append(b);
+        this.el.append(li);
+      }
+      const [canvas, fig, cap, st] = li.querySelector("button").children;
+      fig.textContent = it.figure;
+      cap.textContent = it.caption;
+      st.textContent = statusText(it);
+      li.dataset.status = it.status || "none";
+      li.querySelector("button").title = `${it.figure}: ${it.caption} (${statusText(it)})`;
+      if (it.thumbnail && this.drawn.get(it.name) !== it.sweep_id) {
+        drawThumbnail(canvas, it.thumbnail);
+        this.drawn.set(it.name, it.sweep_id);
+      } else if (!it.thumbnail && this.drawn.has(it.name)) {
+        canvas.getContext("2d").clearRect(0, 0, canvas.width, canvas.height);
+        this.drawn.delete(it.name);
+      }
+    }
+    this.mark(this.current);
+  }
+}

@@ -1,0 +1,91 @@
+// The thesis's layer over a map: what the thesis states about the figure (GET
+// /api/sweeps/ID/thesis: lines, regions, contour levels, representative points, each with its
+// quoted sentence), drawn as traces whose legend entries begin with "Thesis", apart from our
+// data; and our own regime labels, read off our map by the server's stated criterion.
+
+import { subscripted } from "./registry.js";
+
+export const THESIS_COLOUR = "#00b7c7";
+const POINT_SYMBOLS = ["star", "circle", "diamond", "square", "triangle-up", "cross"];
+const POINT_COLOURS = ["#ffd21f", "#2ca02c", "#e0218a", "#d62728", "#1f77b4", "#ff7f0e"];
+
+const ESC = { "&": "&amp;", "<": "&lt;", ">": "&gt;" };
+const esc = (s) => String(s).replace(/[&<>]/g, (c) => ESC[c]);
+
+/** The quote, wrapped for a hover label (plotly breaks lines only at <br>). */
+export function wrap(text, width = 70) {
+  const out = [];
+  let line = "";
+  for (const word of String(text).split(/\s+/)) {
+    if (line && line.length + word.length + 1 > width) { out.push(line); line = word; } else line = line ? `${line} ${word}` : word;
+  }
+  if (line) out.push(line);
+  return out.map(esc).join("<br>");
+}
+
+function hoverOf(c) {
+  return `<b>Thesis, ${esc(c.section)}</b><br>${wrap(`“${c.quote}”`)}<extra></extra>`;
+}
+
+/**
+ * Traces of the claims on a map with axes `ax` ([{name, scale, values}]). `grid(metric)` gives
+ * the z grid (rows = y) of a metric the map records, or null. `label(name)` a parameter's
+ * HTML symbol; `metricLabel(name)` a metric's.
+ */
+export function thesisTraces(claims, ax, { grid, label, metricLabel }) {
+  const data = [];
+  if (ax.length !== 2) return data;
+  const [a, b] = ax;
+  const lo = (v) => Math.min(...v.values);
+  const hi = (v) => Math.max(...v.values);
+  let k = 0;
+  for (const c of claims || []) {
+    const name = `Thesis: ${subscripted(c.label)}`;
+    const common = { name, showlegend: true, legendgroup: "thesis", hovertemplate: hoverOf(c), hoverlabel: { align: "left" } };
+    if (c.kind === "line") {
+      const onX = c.param === a.name;
+      data.push({ ...common, type: "scatter", mode: "lines",
+                  x: onX ? [c.value, c.value] : [lo(a), hi(a)], y: onX ? [lo(b), hi(b)] : [c.value, c.value],
+                  line: { color: "#0b1f8f", width: 2.5, dash: "dot" } });
+    } else if (c.kind === "region") {
+      const [x0, x1] = c.bounds[a.name];
+      const [y0, y1] = c.bounds[b.name];
+      data.push({ ...common, type: "scatter", mode: "lines", x: [x0, x1, x1, x0, x0], y: [y0, y0, y1, y1, y0],
+                  line: { color: THESIS_COLOUR, width: 2.5, dash: "dash" } });
+    } else if (c.kind === "contour") {
+      const z = grid(c.metric);
+      if (!z) continue;
+      data.push({ ...common, type: "contour", x: a.values, y: b.values, z, autocontour: false,
+                  name: `Thesis: ${metricLabel(c.metric)} = ${c.level}`,
+                  contours: { start: c.level, end: c.level, size: 1, coloring: "lines" },
+                  colorscale: [[0, "#ffffff"], [1, "#ffffff"]], showscale: false,
+                  line: { width: 2.5, dash: "dash", color: "#ffffff" }, hoverinfo: "skip" });
+    } else if (c.kind === "point") {
+      const x = c.at[a.name];
+      const y = c.at[b.name];
+      if (x === undefined || y === undefined) continue;
+      data.push({ ...common, type: "scatter", mode: "markers", x: [x], y: [y],
+                  marker: { symbol: POINT_SYMBOLS[k % POINT_SYMBOLS.length], size: 15,
+                            color: POINT_COLOURS[k % POINT_COLOURS.length], line: { width: 1.5, color: "black" } } });
+      k += 1;
+    }
+  }
+  return data;
+}
+
+// Annotations on log axes take log10 coordinates in plotly.js.
+const annCoord = (v, scale) => (scale === "log" ? Math.log10(v) : v);
+
+/** Our regime labels (server: sim.analysis.regimes) as annotations, marked as ours. */
+export function regimeAnnotations(regimes, ax) {
+  if (!regimes || ax.length !== 2) return [];
+  const meaning = Object.fromEntries((regimes.names || []).map((r) => [r.name, r.meaning]));
+  return (regimes.labels || []).map((r) => ({
+    x: annCoord(r.at[ax[0].name], ax[0].scale), y: annCoord(r.at[ax[1].name], ax[1].scale), xref: "x", yref: "y",
+    text: `<b>${esc(r.name)}</b>`, showarrow: false, font: { size: 20, color: "white" },
+    bgcolor: "rgba(0,0,0,0.45)", bordercolor: "white", borderwidth: 1, borderpad: 3,
+    hovertext: `Our regime ${esc(r.name)} (${esc(meaning[r.name] || "")}): ${(100 * r.fraction).toFixed(0)} % of the ` +
+      `cells<br>${wrap(regimes.criterion)}`,
+    captureevents: false, name: `ours: regime ${r.name}`,
+  }));
+}
