@@ -5,6 +5,7 @@ API errors show next to their form, and nothing reaches the console as an error.
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 from playwright.sync_api import sync_playwright
@@ -303,6 +304,173 @@ def test_contour_level_and_my_joint_overlay_the_map(tab, live_server):
     assert mark["x"][0] == pytest.approx(groups["eta_a"]) and mark["y"][0] == pytest.approx(groups["eta_j"])
     assert math.isfinite(groups["eta_j"])
     assert page.locator("#scale-groups tbody tr").count() == len(groups)
+    assert tab.errors == []
+
+
+def thesis_legend(tab) -> list[str]:
+    return tab.page.evaluate("document.getElementById('map').data.filter(t => t.showlegend).map(t => t.name)")
+
+
+def test_a_first_visit_draws_the_reference_map_without_a_click(tab, live_server):
+    with live_server.api() as c:
+        reference = c.get("/api/gallery").json()["reference"]
+    tab.page.goto(live_server.url)
+    tab.wait_map_done()  # no click, no submit
+    state = tab.state()
+    assert state["source"] == {"preset": reference}
+    assert f"preset={reference}" in state["url"]
+    assert tab.page.input_value("#preset-select") == reference
+    spec = preset(live_server, reference)["spec"]
+    z = tab.page.evaluate("document.getElementById('map').data[0].z")
+    assert len(z) == spec["axes"][1]["count"] and len(z[0]) == spec["axes"][0]["count"]
+    # The gallery lists every figure; the reference map's card is ready with its thumbnail drawn.
+    with live_server.api() as c:
+        presets = c.get("/api/presets").json()["presets"]
+    tab.page.wait_for_function(f"document.querySelector('#gallery-list li[data-name=\"{reference}\"]')"
+                               ".dataset.status === 'done'")
+    cards = tab.page.evaluate("[...document.querySelectorAll('#gallery-list li')].map(l => [l.dataset.name, "
+                              "l.querySelector('strong').textContent])")
+    assert [n for n, _ in cards] == [p["name"] for p in presets]
+    assert dict(cards)[reference] == preset(live_server, reference)["figure"]
+    painted = tab.page.evaluate(f"""(() => {{
+        const c = document.querySelector('#gallery-list li[data-name="{reference}"] canvas');
+        const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        const colours = new Set();
+        for (let k = 0; k < px.length; k += 4) colours.add(px[k] + ',' + px[k + 1] + ',' + px[k + 2]);
+        return colours.size; }})()""")
+    assert painted > 5  # a picture, not the blank card
+    # No internal metric or model name on screen (as a word of its own).
+    text = tab.page.inner_text("#map-title") + " " + tab.page.inner_text("#preset-info")
+    for name in (spec["metric"], spec["model"]):
+        assert not re.search(rf"(?<![\w-]){re.escape(name)}(?![\w-])", text), name
+    assert tab.errors == []
+
+
+def test_url_state_wins_over_the_first_visit_map(tab, live_server):
+    tab.open(live_server, "#preset=fig6_4D&count=8")
+    tab.wait_map_done()
+    assert tab.state()["source"] == {"preset": "fig6_4D", "count": 8}
+    assert tab.errors == []
+
+
+def test_the_thesis_layer_on_fig6_4B_is_toggleable_and_apart_from_our_labels(tab, live_server):
+    tab.open(live_server, f"#preset={PRESET}&count=24")
+    tab.wait_map_done()
+    tab.page.wait_for_function("window.dashboardState().thesis && window.dashboardState().thesis.regimes.labels.length")
+    claims = preset(live_server, PRESET)["claims"]
+    legend = thesis_legend(tab)
+    assert len(legend) == len(claims) and all(n.startswith("Thesis: ") for n in legend)
+    over = tab.state()["thesis"]
+    # Our regime labels sit where the server's criterion put them, on our map, not at the
+    # thesis's points.
+    annotations = tab.page.evaluate("document.getElementById('map').layout.annotations"
+                                    ".filter(a => (a.hovertext || '').startsWith('Our regime'))")
+    assert [a["text"] for a in annotations] == [f"<b>{lab['name']}</b>" for lab in over["regimes"]["labels"]]
+    for a, lab in zip(annotations, over["regimes"]["labels"]):
+        assert a["x"] == pytest.approx(math.log10(lab["at"]["eta_a"]))
+        assert a["y"] == pytest.approx(math.log10(lab["at"]["eta_j"]))
+    tab.page.click("#thesis-details summary")
+    assert tab.page.locator("#thesis-claims li").count() == len(claims)
+    assert claims[0]["quote"] in tab.page.inner_text("#thesis-claims")
+    tab.page.uncheck("#thesis-toggle")
+    assert thesis_legend(tab) == []
+    assert "thesis=0" in tab.state()["url"]
+    tab.page.check("#thesis-toggle")
+    assert len(thesis_legend(tab)) == len(claims)
+    assert tab.errors == []
+
+
+def test_two_readings_side_by_side_with_their_difference(tab, live_server):
+    tab.open(live_server, f"#preset={PRESET}&count=8")
+    tab.wait_map_done()
+    page = tab.page
+    page.click("#compare-card summary")
+    page.select_option("#compare-reading", "L_min/L_0")
+    page.select_option("#compare-a", "0.5")
+    page.select_option("#compare-b", "0.25")
+    page.click("#compare-run")
+    page.wait_for_function("window.dashboardState().compare.done && "
+                           "['compare-map-a', 'compare-map-b', 'compare-diff'].every(id => document.getElementById(id).data)")
+    st = tab.state()["compare"]
+    with live_server.api() as c:
+        a = c.get(f"/api/sweeps/{st['a']}").json()["result"]
+        b = c.get(f"/api/sweeps/{st['b']}").json()["result"]
+    assert a["spec"]["fixed"]["lmin_ratio"] == 0.5 and b["spec"]["fixed"]["lmin_ratio"] == 0.25
+    z = page.evaluate("['compare-map-a', 'compare-map-b', 'compare-diff'].map(id => document.getElementById(id).data[0].z)")
+    for i, j in ((0, 0), (3, 5), (7, 7)):
+        assert z[0][j][i] == pytest.approx(a["values"][i][j]) and z[1][j][i] == pytest.approx(b["values"][i][j])
+        assert z[2][j][i] == pytest.approx(b["values"][i][j] - a["values"][i][j])
+    assert "cmp=" in tab.state()["url"]
+    # A click on the difference map simulates the cell under both readings.
+    box = page.locator("#compare-diff .nsewdrag").first.bounding_box()
+    page.mouse.click(box["x"] + 0.6 * box["width"], box["y"] + 0.6 * box["height"])
+    page.wait_for_function("document.getElementById('traj').data && "
+                           "document.getElementById('traj').data.filter(t => t.showlegend !== false).length === 2")
+    # The URL restores both maps.
+    second = Tab(tab.page.context)
+    try:
+        second.page.goto(tab.state()["url"])
+        second.page.wait_for_function("window.dashboardState().compare && window.dashboardState().compare.done")
+        again = second.state()["compare"]
+        assert (again["a"], again["b"]) == (st["a"], st["b"])
+        assert second.errors == []
+    finally:
+        second.close()
+    assert tab.errors == []
+
+
+BEETLE_MAP = "#preset=fig7_6_mean_speed_cm_s&count=2"
+
+
+def test_the_thesis_layer_on_a_fig7_6_map(tab, live_server):
+    tab.open(live_server, BEETLE_MAP)
+    tab.wait_map_done()
+    tab.page.wait_for_function("window.dashboardState().thesis !== null")
+    legend = thesis_legend(tab)
+    labels = [c["label"] for c in preset(live_server, "fig7_6_mean_speed_cm_s")["claims"]]
+    assert legend and all(n.startswith("Thesis: ") for n in legend)
+    assert any("region of interest" in n for n in legend) and len(legend) == len(labels)
+    roi = tab.page.evaluate("document.getElementById('map').data.find(t => (t.name || '').includes('region of interest'))")
+    assert (min(roi["x"]), max(roi["x"]), min(roi["y"]), max(roi["y"])) == (0.8, 2.0, 1.0, 10.0)
+    title = tab.page.inner_text("#map-title")
+    assert "mean_speed_cm_s" not in title and "v̄" in title
+    assert tab.errors == []
+
+
+def test_a_mujoco_map_shows_an_eta_and_a_new_map_cancels_it(tab, live_server):
+    tab.open(live_server, "#preset=fig7_6_p2p_ratio&count=3")
+    tab.page.wait_for_function("document.getElementById('sweep-eta').textContent.startsWith('ETA: ')")
+    own = tab.state()["sweepId"]
+    assert tab.state()["sweepStatus"] in ("queued", "running")
+    tab.page.click(f"#gallery-list li[data-name='{PRESET}'] button")
+    tab.wait_map_done()
+    with live_server.api() as c:
+        assert c.get(f"/api/sweeps/{own}").json()["status"] == "cancelled"
+    assert tab.errors == []
+
+
+def test_a_beetle_map_click_plays_its_replay_at_once(tab, live_server):
+    tab.open(live_server, BEETLE_MAP)
+    tab.wait_map_done()
+    tab.click_map(0.25, 0.25)
+    tab.wait_clicked_done(1)
+    sim = tab.state()["clicked"][0]["simId"]
+    wait_for(lambda: viewer_state(live_server), 60, 0.1, "the replay to play",
+             until=lambda v: v["loaded"] == sim and v["t"] > 0.3)
+    assert tab.state()["run"] == sim
+    tab.page.locator("#gait .nsewdrag").first.wait_for()
+    # The live form takes the clicked cell's parameters.
+    with live_server.api() as c:
+        params = c.get(f"/api/simulations/{sim}").json()["request"]["params"]
+    assert float(tab.page.input_value("#live-f_hz")) == pytest.approx(params["f_hz"])
+    assert float(tab.page.input_value("#live-S_mass")) == pytest.approx(params["S_mass"])
+    # The trajectory panel: the tracked joint, its target dashed, the duty factors.
+    dashed = tab.page.evaluate("document.getElementById('traj').data.filter(t => t.line && t.line.dash === 'dash').length")
+    assert dashed >= 1
+    assert "duty factor" in tab.page.evaluate(
+        "document.getElementById('traj').layout.annotations.map(a => a.text).join(' ')")
+    with live_server.api() as c:
+        c.post("/api/viewer/control", json={"action": "pause"})
     assert tab.errors == []
 
 
