@@ -56,9 +56,9 @@ class BeetleSetup(Validated):
                          doc="active stiffness-to-damping ratio of every MTU (sec. 7: 100)")
     feti_eta_a: float | None = param(None, symbol="η_a,FeTi", lo=0.0, hi=1e5, kind="float", optional=True,
                                      doc="eta_a of the FeTi MTUs only (Fig. 7.3); null: eta_a")
-    lmin_ratio: float = param(0.5, symbol="L_min/L_0", lo=0.0, hi=1.0,
+    lmin_ratio: float = param(beetle_engine.LMIN_RATIO, symbol="L_min/L_0", lo=0.0, hi=1.0,
                               doc="shortest MTU length at full activation over L_0 (the thesis gives none; "
-                                  "docs/model.md 7b)")
+                                  "chosen by a one-parameter scan, docs/model.md)")
 
 
 def sine_profile(f_hz: float, joints=(1, 2), amplitude: float = 1.0):
@@ -105,7 +105,7 @@ def setup_flat(values: dict) -> FlatSetup:
                         lock_thc=open_loop and setup.mode == "fixed", lock_cfe=open_loop and setup.limb == "feti")
     uneven = setup.terrain == "uneven"
     terrain = UnevenBoxes(**{k[8:]: v for k, v in values.items() if k.startswith("terrain_")}) if uneven else None
-    gait = (TripodGait.uneven if uneven else TripodGait)(**pick(values, TripodGait))
+    gait = TripodGait(**pick(values, TripodGait))  # one gait for every ground, as in sec. 7.2.3
     return FlatSetup(body, gait, PDMuscleController(**pick(values, PDMuscleController)), terrain, setup)
 
 

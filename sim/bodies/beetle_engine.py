@@ -43,6 +43,9 @@ from sim.params import ParameterError
 #: fraction of the beetle's weight (1 %: far above contact noise, far below the ~1/3 of the
 #: weight a tripod leg carries).
 STANCE_FRACTION = 0.01
+#: L_min / L_0 of the beetle's MTUs (the thesis gives none): the one-parameter scan of
+#: docs/model.md ("L_min/L_0 per model") against the thesis's 1.2 Hz walk chose 0.3.
+LMIN_RATIO = 0.3
 N_J = len(LEGS) * len(JOINTS)
 _PHASES = np.array([TRIPOD_PHASE[leg] for leg in LEGS])
 _S = np.array([S_M[PAIRS[int(leg[1]) - 1]][j] for leg in LEGS for j in JOINTS])
@@ -67,7 +70,7 @@ class Cell:
     terrain: object = None
     eta_a: float = 100.0
     feti_eta_a: float | None = None
-    lmin_ratio: float = 0.5
+    lmin_ratio: float = LMIN_RATIO
     profile: Callable | None = None
 
 
@@ -103,7 +106,8 @@ def _shaped(phase, k):
 def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, kp, kd, a0, w, eta, lmin, S,
              beta0, act, target, ctrl, damping):
     """One step of every cell: targets, activations, MTU torques and damping (see the module).
-    ``gait`` (N, 7): f, ThC amplitude, CFe lift, CFe press [deg], FeTi [deg], sharpness, ramp;
+    ``gait`` (N, 8): f, ThC amplitude, CFe lift, CFe press [deg], FeTi [deg], sharpness, ramp,
+    FeTi swing flexion [deg];
     ``mode`` per cell: 0 no activation, 1 PD control of the gait, 2 prescribed activations
     ``prof`` (N, 18, 2), 3 PD control of prescribed targets ``prof[:, :, 0]`` [rad]."""
     deg = math.pi / 180.0
@@ -122,7 +126,8 @@ def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, k
                 lift = _shaped(2.0 * math.pi * gait[b, 0] * t + phases[leg] + math.pi / 2, gait[b, 5])
                 tg = ramp * ((gait[b, 2] * max(lift, 0.0) + gait[b, 3] * min(lift, 0.0)) * deg)
             else:
-                tg = gait[b, 4] * deg
+                lift = _shaped(2.0 * math.pi * gait[b, 0] * t + phases[leg] + math.pi / 2, gait[b, 5])
+                tg = (gait[b, 4] - ramp * gait[b, 7] * max(lift, 0.0)) * deg
             target[b, j] = tg
             q = qpos[b, qadr[j]]
             qd = qvel[b, vadr[j]]
@@ -210,7 +215,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     beta0 = np.ascontiguousarray(damping[:, vadr])
     h = float(m.opt.timestep)
     # Per cell: gait, mode, gains, filter, eta_a.
-    gait = np.zeros((N, 7))
+    gait = np.zeros((N, 8))
     mode = np.zeros(N, dtype=np.int64)
     kp = np.zeros((N, N_J))
     kd = np.zeros((N, N_J))
@@ -221,7 +226,8 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     for b, c in enumerate(cells):
         g = c.gait
         if isinstance(g, TripodGait):
-            gait[b] = [g.f_hz, g.thc_amp_deg, g.cfe_lift_deg, g.cfe_press_deg, g.feti_deg, g.sharpness, g.ramp_s]
+            gait[b] = [g.f_hz, g.thc_amp_deg, g.cfe_lift_deg, g.cfe_press_deg, g.feti_deg, g.sharpness, g.ramp_s,
+                       g.feti_swing_deg]
         mode[b] = 2 if c.profile is not None else 0 if g is None else 1 if isinstance(g, TripodGait) else 3
         kp[b], kd[b] = c.controller.gains()
         a0[b] = c.controller.a0

@@ -45,14 +45,11 @@ class TripodGait(Validated):
                                  doc="depression in stance (support)")
     feti_deg: float = param(0.0, symbol="θ_FeTi", unit="deg", lo=-80.0, hi=80.0,
                             doc="static FeTi target (tibias held extended)")
+    feti_swing_deg: float = param(0.0, symbol="A_FeTi", unit="deg", lo=0.0, hi=80.0,
+                                  doc="FeTi flexion in swing, peak to peak (walking: 0; the fixed-body "
+                                      "targets of sec. 7.2.2: 17, the excursion the thesis cites)")
     sharpness: float = param(1.5, symbol="k", unit="1", lo=0.0, hi=20.0, doc="tanh shaping of the sinusoids")
     ramp_s: float = param(0.5, symbol="t_ramp", unit="s", lo=0.0, doc="amplitudes ramp up over this time")
-
-    @classmethod
-    def uneven(cls, **overrides) -> "TripodGait":
-        """The gait we use on the uneven ground of sec. 7.2.3: feet lifted higher (40 deg) to
-        clear 0.35 cm blocks, longer strokes and firmer stance (docs/model.md, "Gait")."""
-        return cls(**{"cfe_lift_deg": 40.0, "thc_amp_deg": 25.0, "cfe_press_deg": 10.0, **overrides})
 
     def targets(self, t: float) -> np.ndarray:
         """(6 legs x 3 joints) target angles [rad] at time ``t`` [s], legs in LEGS order."""
@@ -63,7 +60,7 @@ class TripodGait(Validated):
         lift = shaped_sine(ph + math.pi / 2, self.sharpness)
         out[:, 1] = ramp * np.radians(self.cfe_lift_deg * np.maximum(lift, 0.0)
                                       + self.cfe_press_deg * np.minimum(lift, 0.0))
-        out[:, 2] = math.radians(self.feti_deg)
+        out[:, 2] = np.radians(self.feti_deg - ramp * self.feti_swing_deg * np.maximum(lift, 0.0))
         return out
 
 

@@ -1,7 +1,9 @@
 """Fixed-body mode (sec. 7.2.2): thorax welded, ThC locked, CFe and FeTi driven by
 prescribed activation profiles that an optimiser (nevergrad's OnePlusOne) fits over a
-stride to track target joint trajectories (default: the tripod targets of
-sim.bodies.controllers).
+stride to track target joint trajectories. The thesis's targets are digitised dung beetle
+kinematics that it does not publish; ours (:data:`TARGETS`) are the walking gait's CFe
+targets with the FeTi flexing 17 deg in swing, the excursion the thesis cites for the
+beetle's FeTi (sec. 7.2.2, Fig. 7.3's 17 deg contour).
 
 A profile is periodic over one stride: ``knots`` values per muscle, linearly
 interpolated. To keep the search small the legs of a pair (front, middle, hind) share a
@@ -28,6 +30,8 @@ from sim.bodies.beetle_body import LEGS, PAIRS, BeetleParams
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.params import ParameterError
 
+#: The fixed-body target trajectories (docs/model.md, "Fixed body").
+TARGETS = TripodGait(ramp_s=0.0, feti_swing_deg=17.0)
 _PAIR_OF_LEG = np.array([int(leg[1]) - 1 for leg in LEGS])
 _PHASE_OF_LEG = np.array([TRIPOD_PHASE[leg] / (2 * math.pi) for leg in LEGS])
 
@@ -90,7 +94,7 @@ def tracking_rmse(knot_sets, gait: TripodGait, duration: float, settle: float, b
     return np.array(out)
 
 
-def optimise(gait: TripodGait = TripodGait(ramp_s=0.0), *, budget: int = 200, knots: int = 6,
+def optimise(gait: TripodGait = TARGETS, *, budget: int = 200, knots: int = 6,
              strides: float = 2.0, seed: int = 0, initial: float = 0.05, batch: int = 1,
              nthread: int = 1) -> FixedBodyFit:
     """Fit the activation knots with nevergrad's OnePlusOne (``budget`` simulations of

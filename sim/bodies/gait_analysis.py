@@ -5,8 +5,9 @@ Stance is recorded per 10 ms interval from the tibias' contact force (sim.bodies
 any step above 1 % of the body weight). Contacts chatter at this stiffness, so the recorded
 signal is debounced, a hysteresis in time: a swing shorter than :func:`debounce_window` is
 closed (the leg stayed down), then a stance shorter than it is dropped (a brush, not a step).
-The window is 15 % of a stride (40 ms without a gait): the front legs lift for 50-110 ms in
-mid-stance at 1.2 Hz (6-13 % of the 830 ms stride) while real swings last about 45 % of it.
+The window is 20 % of a stride (40 ms without a gait): the front legs lift for 50-110 ms in
+mid-stance at 1.2 Hz (6-13 % of the 830 ms stride), longer at 2 Hz, while real swings last
+about 45 % of it.
 """
 
 from __future__ import annotations
@@ -21,12 +22,14 @@ from sim.bodies.beetle_body import LEGS
 EXPECTED_PHASE_DEG = {"L1": 0.0, "R2": 0.0, "L3": 0.0, "R1": 180.0, "L2": 180.0, "R3": 180.0}
 
 
-#: The debounce window as a fraction of a stride.
-DEBOUNCE_STRIDE_FRACTION = 0.15
+#: The debounce window as a fraction of a stride: stance and swing each last about half a
+#: stride, so anything under a fifth of one is a bounce of the foot (0.15 left the front legs
+#: chattering at 2 Hz with L_min/L_0 = 0.3; 0.25 merges real stances at 1.2 Hz; docs/model.md).
+DEBOUNCE_STRIDE_FRACTION = 0.2
 
 
 def debounce_window(f_hz: float | None) -> float:
-    """The debounce window [s]: 15 % of a stride, 40 ms without a gait."""
+    """The debounce window [s]: :data:`DEBOUNCE_STRIDE_FRACTION` of a stride, 40 ms without a gait."""
     return 0.04 if not f_hz else DEBOUNCE_STRIDE_FRACTION / f_hz
 
 

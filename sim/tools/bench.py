@@ -182,11 +182,10 @@ def beetle_numbers(full_map: bool = False, sample_cells: int = 64) -> dict:
     20 x 20 map. ``*_mujoco_s`` are the seconds spent inside ``Batch.step``."""
     from sim import models
     from sim.bodies import beetle, beetle_engine
-    from sim.bodies.controllers import TripodGait
     from sim.bodies.terrain import UnevenBoxes
     beetle.simulate(duration=0.1)  # JIT caches
     out = {}
-    for name, kw in (("flat", {}), ("uneven", {"terrain": UnevenBoxes(), "gait": TripodGait.uneven()})):
+    for name, kw in (("flat", {}), ("uneven", {"terrain": UnevenBoxes()})):
         t0 = time.perf_counter()
         run = beetle.simulate(duration=10.0, **kw)
         wall = time.perf_counter() - t0

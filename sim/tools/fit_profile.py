@@ -10,8 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.bodies.controllers import TripodGait
-from sim.bodies.fixed_body import optimise
+from sim.bodies.fixed_body import TARGETS, optimise
 from sim.data import OPTIMISED_PROFILE
 
 
@@ -26,11 +25,11 @@ def main(argv=None) -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", type=Path, default=OPTIMISED_PROFILE)
     a = ap.parse_args(argv)
-    gait = TripodGait(ramp_s=0.0)
+    gait = TARGETS
     fit = optimise(gait, budget=a.budget, knots=a.knots, strides=a.strides, seed=a.seed, batch=a.batch,
                    nthread=a.threads)
     settings = {"budget": a.budget, "knots": a.knots, "strides": a.strides, "seed": a.seed, "batch": a.batch,
-                "optimiser": f"nevergrad {ng.__version__} OnePlusOne", "targets": "TripodGait defaults, no ramp"}
+                "optimiser": f"nevergrad {ng.__version__} OnePlusOne", "targets": {k: v for k, v in gait.as_dict().items()}}
     a.out.write_text(json.dumps({"f_hz": gait.f_hz, "settings": settings,
                                  "initial_rmse_deg": fit.initial_rmse_deg, "best_rmse_deg": fit.best_rmse_deg,
                                  "knots": np.round(fit.knots, 6).tolist()}, indent=1) + "\n")

@@ -22,16 +22,8 @@ from sim.joints.activation import ActivationParams, activation_trace, spike_trai
 from sim.joints.groups import physics_joint_groups
 from sim.joints.single_mtu import SingleMTUParams
 from sim.joints.stimuli import Pulses
-
-
-def _row(cells) -> str:
-    return "| " + " | ".join(str(c) for c in cells) + " |"
-
-
-def _pct(ours, theirs) -> str:
-    if not (math.isfinite(ours) and math.isfinite(theirs)) or theirs == 0:
-        return "n/a"
-    return f"{100.0 * (ours - theirs) / theirs:+.1f}%"
+from sim.tools.chapter7 import chapter_7_section
+from sim.tools.report_format import _pct, _row
 
 
 def single_mtu_protocols(eta_p: float, gravity_zero_deg: float = 0.0) -> dict:
@@ -278,106 +270,6 @@ def report(small: bool = False) -> str:
           "have: the RMSE maps run on any trace a user supplies. Chapter 7 is partly covered above; "
           "Fig. 7.3 B-D with the optimiser's profiles is not yet.", ""]
     return "\n".join(L)
-
-
-def _beetles(values: list[dict], duration: float) -> list:
-    """Metrics of beetle runs (flat parameters), as one batch on every core."""
-    import os
-
-    from sim.bodies import beetle
-    return beetle.run_cells(values, duration, nthread=os.cpu_count() or 1)
-
-
-def _verdict(ok: bool | None) -> str:
-    return "n/a" if ok is None else ("reproduced" if ok else "not reproduced")
-
-
-def chapter_7_section(small: bool) -> list[str]:
-    """Chapter 7's checkable claims against the beetle engine: walking at 1.2 Hz, Fig. 7.6 on a
-    coarse (f, S_mass) grid, Fig. 7.8's nine conditions on uneven ground (two terrain seeds)."""
-    body_cm = 1.41  # thorax + abdomen, Table 4.2
-    T = 4.0 if small else 10.0
-    L = ["## Chapter 7: the walking dung beetle", "",
-         f"Runs of {T:g} s with the documented gait and controller (docs/model.md §10); metrics after "
-         "the first 2 s. Walks are chaotic in the numerical sense (docs/model.md, the engine), so a "
-         "single run is one sample of a spread" + ("." if small else "; Fig. 7.8 below averages two terrain seeds."),
-         ""]
-    (w,) = _beetles([{"f_hz": 1.2}], T)
-    L += [_row(["claim (section)", "thesis", "ours", "verdict"]), _row(["---"] * 4),
-          _row(["accurate CFe tracking at 1.2 Hz (7.2.3, Fig. 7.5D)", "ε < 3°, P2P/P2P_target ≈ 1",
-                f"ε = {w['cfe_rmse_deg']:.2f}°, P2P ratio {w['p2p_ratio']:.2f}",
-                _verdict(w["cfe_rmse_deg"] < 3 and 0.9 <= w["p2p_ratio"] <= 1.1)]),
-          _row(["tripod gait (Fig. 7.5C)", "L1, R2, L3 in phase, half a cycle from R1, L2, R3",
-                f"tripod index {w['tripod_index']:.2f}; phases " + ", ".join(
-                    f"{k} {v:.0f}°" for k, v in w["phase_deg"].items()), _verdict(w["tripod_index"] > 0.9)])]
-    fs = (0.5, 1.2, 4.0) if small else (0.5, 1.0, 2.0, 3.0, 4.0, 5.0)
-    ss = (1.0, 10.0) if small else (1.0, 5.0, 10.0)
-    grid = [(f, sm) for sm in ss for f in fs]
-    m = dict(zip(grid, _beetles([{"f_hz": f, "S_mass": sm} for f, sm in grid], T)))
-    lin = [f for f in fs if f <= 4.0]
-    v = np.array([m[(f, 1.0)]["mean_speed_cm_s"] for f in lin])
-    slope, icpt = np.polyfit(lin, v, 1)
-    r2 = 1 - np.sum((v - (slope * np.asarray(lin) + icpt)) ** 2) / max(np.sum((v - v.mean()) ** 2), 1e-30)
-    slower = sum(m[(f, ss[-1])]["mean_speed_cm_s"] < m[(f, 1.0)]["mean_speed_cm_s"] for f in fs)
-    falls = slower == len(fs)
-    fast = [f for f in fs if f >= 4.0]
-    back = [f for f in fast if m[(f, 1.0)]["forward_distance_cm"] < 0]
-    roi = [(f, sm) for f, sm in grid if m[(f, sm)]["cfe_rmse_deg"] < 3 and 0.9 <= m[(f, sm)]["p2p_ratio"] <= 1.1]
-    L += [_row(["speed roughly linear in f, 0.1-4 Hz (Fig. 7.6C)", "linear",
-                f"slope {slope:.2f} cm/s per Hz, R² = {r2:.2f} over f = {', '.join(f'{f:g}' for f in lin)} Hz",
-                _verdict(slope > 0 and r2 > 0.8)]),
-          _row(["speed falls with S_mass (Fig. 7.6C)", "falls",
-                f"S_mass {ss[-1]:g} slower than 1 at {slower} of {len(fs)} frequencies",
-                _verdict(falls)]),
-          _row(["d_fwd turns negative near 4-5 Hz (Fig. 7.6D)", "negative",
-                ", ".join(f"{m[(f, 1.0)]['forward_distance_cm']:.2f} cm at {f:g} Hz" for f in fast),
-                _verdict(bool(back))]),
-          _row(["region of interest f = 0.8-2 Hz, S_mass = 1-10 with ε < 3° and P2P ≈ 1 (Fig. 7.6)",
-                "inside that region", (", ".join(f"({f:g} Hz, {sm:g})" for f, sm in roi) or "no cell")
-                + f" of the {len(grid)}-cell grid meets both",
-                _verdict(bool(roi) and all(0.8 <= f <= 2 for f, _ in roi))])]
-    L += ["", f"Fig. 7.6 grid here: f = {', '.join(f'{f:g}' for f in fs)} Hz × S_mass = "
-          f"{', '.join(f'{s:g}' for s in ss)}, {T:g} s per cell (the full map is the preset "
-          "`fig7_6_*`). The P2P bound fails everywhere at the default gains: docs/model.md §10, "
-          "the tuning study, explains why a PD controller on this model cannot meet both bounds "
-          "with an upright body.", ""]
-    seeds = (0,) if small else (0, 1)
-    conds = [(name, x) for name in ("eta_j_scale", "eta_a", "alpha") for x in (0.2, 1.0, 5.0)]
-    base = {"eta_j_scale": 1.0, "eta_a": 100.0, "alpha": 1.0}
-    vals = [{"terrain": "uneven", "terrain_seed": sd, name: base[name] * x} for name, x in conds for sd in seeds]
-    got = _beetles(vals, T)
-    mean = {}
-    for i, c in enumerate(conds):
-        rs = got[i * len(seeds):(i + 1) * len(seeds)]
-        mean[c] = {k: float(np.mean([r[k] for r in rs])) for k in ("forward_distance_cm", "heading_drift_deg",
-                                                                    "tripod_index", "max_tilt_deg")}
-    L += [f"### Fig. 7.8: uneven ground, each scale at 0.2×, 1×, 5× (terrain seed{'s' if len(seeds) > 1 else ''} "
-          f"{', '.join(map(str, seeds))}{', mean' if len(seeds) > 1 else ''})", "",
-          _row(["condition", "d_fwd [cm]", "heading drift [deg]", "tripod index", "largest tilt [deg]"]),
-          _row(["---"] * 5)]
-    for c in conds:
-        r = mean[c]
-        L.append(_row([f"{c[0]} × {c[1]:g}", f"{r['forward_distance_cm']:.2f}", f"{r['heading_drift_deg']:+.1f}",
-                       f"{r['tripod_index']:.2f}", f"{r['max_tilt_deg']:.0f}"]))
-    d = {c: mean[c]["forward_distance_cm"] for c in conds}
-    drift = {c: abs(mean[c]["heading_drift_deg"]) for c in conds}
-    spread = {n: max(d[(n, x)] for x in (0.2, 1.0, 5.0)) - min(d[(n, x)] for x in (0.2, 1.0, 5.0))
-              for n in ("eta_j_scale", "eta_a", "alpha")}
-    claims = [
-        ("η_j 5×: barely moves", "d_fwd below half of 1×'s", d[("eta_j_scale", 5.0)] < 0.5 * d[("eta_j_scale", 1.0)]),
-        ("η_j 0.2×: traverses but tilts away", "d_fwd over a body length and a heading drift beyond ±15°",
-         d[("eta_j_scale", 0.2)] > body_cm and drift[("eta_j_scale", 0.2)] > 15),
-        ("η_a 0.2×: fails", "d_fwd under a body length", d[("eta_a", 0.2)] < body_cm),
-        ("η_a 5×: traverses, not straight", "d_fwd over a body length and a heading drift beyond ±15°",
-         d[("eta_a", 5.0)] > body_cm and drift[("eta_a", 5.0)] > 15),
-        ("α has the mildest effect", "its d_fwd spread is the smallest of the three",
-         spread["alpha"] < min(spread["eta_j_scale"], spread["eta_a"])),
-    ]
-    L += ["", _row(["thesis (sec. 7.2.3)", "criterion", "verdict"]), _row(["---"] * 3)]
-    L += [_row([claim, crit, _verdict(ok)]) for claim, crit, ok in claims]
-    L += ["", "A verdict is ours, by the stated criterion; the thesis states these outcomes in words, "
-          "from single runs.", ""]
-    return L
 
 
 def lmin_scan(p, o, values=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5)) -> list[str]:

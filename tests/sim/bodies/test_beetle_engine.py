@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sim.bodies import beetle, beetle_engine
-from sim.bodies.beetle_body import LEGS
+from sim.bodies.beetle_body import LEGS, BeetleParams
 
 CELLS = [{}, {"S_mass": 3.0, "f_hz": 2.0}, {"alpha": 2.0, "eta_a": 50.0, "passive_scale": 2.0},
          {"terrain": "uneven", "terrain_seed": 1}, {"feti_eta_a": 10.0, "feti_eta_j": 3.0, "kp_cfe": 9.0},
@@ -41,3 +41,16 @@ def test_stop_ends_a_batch():
     with pytest.raises(beetle_engine.RunCancelled):
         beetle_engine.run([beetle.cell_of({})], 5.0, stop=lambda: calls.append(1) or len(calls) > 3)
     assert len(calls) == 4
+
+
+def test_compiled_gait_targets_equal_the_gaits_own():
+    """The step computes the tripod targets in compiled code; they are TripodGait.targets,
+    FeTi swing flexion included (the fixed-body targets of sec. 7.2.2), to rounding."""
+    from sim.bodies.controllers import TripodGait
+    gait = TripodGait(f_hz=1.3, feti_swing_deg=17.0, ramp_s=0.3)
+    run = beetle_engine.run([beetle_engine.Cell(body=BeetleParams(fixed_body=True), gait=gait)], 1.5,
+                            record_every=7)[0]
+    want = np.degrees([gait.targets(t) for t in run.t])
+    np.testing.assert_allclose(run.target_deg, want, atol=1e-6)
+    feti = run.target_deg[run.t > 0.5, :, 2]
+    assert np.ptp(feti, axis=0) == pytest.approx(np.full(6, 17.0), abs=0.05)

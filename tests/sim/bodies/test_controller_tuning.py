@@ -21,12 +21,15 @@ def test_ramps_are_overdamped_and_a_p_controller_leaves_an_error_that_gain_shrin
 
 def test_feti_flexion_saturates_where_the_flexor_is_fully_active():
     """A flexion of 40 deg is out of reach at L_min/L_0 = 0.5: from K_p = 10 on the FeTi
-    settles at the same angle, the flexor-side muscle fully active."""
-    (_, _, low), (_, _, high) = T.gain_scan(kps=(10.0, 25.0), kds=(0.02,))
+    settles at the same angle, the flexor-side muscle fully active. A shorter L_min (the
+    beetle's 0.3) lets the same gains pull further."""
+    (_, _, low), (_, _, high) = T.gain_scan(kps=(10.0, 25.0), kds=(0.02,), lmin_ratio=0.5)
     assert abs(low["FeTi"]["error_deg"] - high["FeTi"]["error_deg"]) < 0.05 and high["FeTi"]["error_deg"] > 5.0
+    (_, _, strong), = T.gain_scan(kps=(25.0,), kds=(0.02,), lmin_ratio=0.3)
+    assert strong["FeTi"]["error_deg"] < high["FeTi"]["error_deg"] - 2.0
     from sim.bodies import beetle_engine
     from sim.bodies.beetle_body import BeetleParams
     c = PDMuscleController(kp_feti=25.0)
     r = beetle_engine.run([beetle_engine.Cell(body=BeetleParams(fixed_body=True), gait=T.Ramp(2, -40.0),
-                                              controller=c)], 1.0)[0]
+                                              controller=c, lmin_ratio=0.5)], 1.0)[0]
     assert np.isclose(r.activation[-1, T.R3, 2, 0], 1.0, atol=1e-3)  # (flexor side, extensor side)

@@ -6,7 +6,6 @@ import pytest
 
 from sim.bodies import beetle, fixed_body
 from sim.bodies.beetle_body import BeetleParams, LEGS
-from sim.bodies.controllers import TripodGait
 
 
 def test_periodic_interpolation_hits_the_knots_and_wraps():
@@ -41,7 +40,8 @@ def test_the_stored_profile_tracks_as_well_as_its_file_says():
     """The shipped profile is what the optimiser found: re-simulated, it gives the tracking
     error recorded with it, far below the initial guess's."""
     s = fixed_body.stored_profile()
-    gait = TripodGait(ramp_s=0.0)
+    gait = fixed_body.TARGETS
+    assert s.settings["targets"] == gait.as_dict()
     assert s.f_hz == gait.f_hz and s.knots.shape == (3, 2, 2, s.settings["knots"])
     rmse = fixed_body.tracking_rmse([s.knots], gait, s.settings["strides"] / gait.f_hz, 0.5 / gait.f_hz,
                                     BeetleParams(fixed_body=True, lock_thc=True))[0]

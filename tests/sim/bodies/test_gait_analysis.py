@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from sim.bodies import beetle
+from sim.bodies import beetle, beetle_engine
 from sim.bodies.beetle_body import LEGS, compile_model, BeetleParams
 from sim.bodies.gait_analysis import EXPECTED_PHASE_DEG, debounce, gait_metrics, stance_bars
 
@@ -58,7 +58,7 @@ def test_eta_j_scale_scales_stiffness_at_fixed_damping():
 
 def test_lmin_ratio_is_a_beetle_parameter():
     a = beetle.run_flat({}, 0.3)
-    b = beetle.run_flat({"lmin_ratio": 0.3}, 0.3)
+    b = beetle.run_flat({"lmin_ratio": 0.5}, 0.3)
     assert not np.array_equal(a.q_deg, b.q_deg)
 
 
@@ -76,4 +76,4 @@ def test_cli_contract_of_a_beetle_run():
         assert isinstance(m[key], float), key
     assert set(m["duty_factor"]) == set(m["phase_deg"]) == set(LEGS) and abs(m["phase_deg"]["L1"]) < 1e-9
     assert set(out["stance"]) == set(LEGS)
-    assert set(beetle.parameter_infos()) <= set(out["params"]) and out["params"]["lmin_ratio"] == 0.5
+    assert set(beetle.parameter_infos()) <= set(out["params"]) and out["params"]["lmin_ratio"] == beetle_engine.LMIN_RATIO
