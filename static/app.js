@@ -11,7 +11,7 @@ import { ViewerPanel } from "./js/viewer.js";
 import { Gallery, etaText } from "./js/gallery.js";
 import { ComparePanel } from "./js/compare.js";
 import { modelInfo, paramInfo as registryParam, metricInfo, htmlLabel, textLabel, unitSuffix,
-         replayOption } from "./js/registry.js";
+         replayOption, subscripted } from "./js/registry.js";
 
 const $ = (id) => document.getElementById(id);
 const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
@@ -126,7 +126,7 @@ function drawMap() {
     div.on("plotly_click", onMapClick);
     div.on("plotly_relayout", onMapRelayout);
   }
-  $("map-title").textContent = mapTitle(spec);
+  $("map-title").innerHTML = mapTitle(spec);
   $("map-flags").textContent = flagSummary(result, view.sweep.status === "done");
   $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {
@@ -137,16 +137,16 @@ function drawMap() {
   }
 }
 
-/** "Fig. 6.4B: caption — θ_p2p [deg] over η_a × η_j": the figure's words, then the metric and
- * axes by their symbols (never the registry's internal names). */
+/** "Fig. 6.4B: caption — θ<sub>p2p</sub> [deg] over η<sub>a</sub> × η<sub>j</sub>" (HTML): the
+ * figure's words, then the metric and axes by their symbols (never the internal names). */
 function mapTitle(spec) {
   const metric = metricInfo(catalog, spec.model, spec.metric);
-  const axisText = spec.axes.map((a) => textLabel(paramInfo(spec.model, a.name, spec), a.name, { unit: false }));
-  const what = `${textLabel(metric, spec.metric)} over ${axisText.join(" × ")}`;
+  const axisText = spec.axes.map((a) => htmlLabel(paramInfo(spec.model, a.name, spec), a.name, { unit: false }));
+  const what = `${htmlLabel(metric, spec.metric)} over ${axisText.join(" × ")}`;
   const t = view.thesis;
-  if (t && t.figure) return `${t.figure}: ${t.caption} — ${what}`;
+  if (t && t.figure) return `${subscripted(t.figure)}: ${subscripted(t.caption)} — ${what}`;
   const m = modelInfo(catalog, spec.model);
-  return `${what} (${m ? m.description : spec.model})`;
+  return `${what} (${subscripted(m ? m.description : spec.model)})`;
 }
 
 function onMapRelayout(ev) {

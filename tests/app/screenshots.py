@@ -1,9 +1,11 @@
 """Screenshots of the dashboard for the README: ``python -m tests.app.screenshots [--out docs/img]``.
 
-Starts a real server on free ports with a temporary data directory and drives Debian's
-Chromium (the browser tests' tooling). Writes ``dashboard.png`` (Fig. 6.4B with one clicked
-cell in each of regimes I-III, the representative points of Fig. 6.5A) and ``beetle.png``
-(a beetle replay halfway, with its gait diagram and joint angles).
+Starts a real server on free ports with a temporary data directory (the cheap maps computed
+at start-up, as a first visit finds them) and drives Debian's Chromium (the browser tests'
+tooling). Writes ``dashboard.png`` (the first screen: the gallery and Fig. 6.4B with the
+thesis's layer and one clicked cell at each of our regime labels), ``compare.png`` (Fig. 6.4B
+under L_min/L_0 = 0.5 and 0.25 with their difference) and ``beetle.png`` (a beetle replay
+halfway, with its gait diagram and joint angles).
 """
 
 from __future__ import annotations
@@ -20,7 +22,6 @@ from tests.app.browser import launch_browser
 from tests.app.live_server import REPO_ROOT, running_server
 
 PRESET = "fig6_4B"
-REGIME_POINTS = ((100.0, 0.1), (100.0, 10.0), (1.0, 10.0))  # (eta_a, eta_j) of regimes I, II, III
 TIMEOUT_MS = 120_000
 
 
@@ -30,10 +31,6 @@ def _wait_job(client, url: str, timeout: float = 300.0) -> dict:
     if body["status"] != "done":
         raise RuntimeError(f"{url}: {body['status']} ({body.get('error')})")
     return body
-
-
-def _nearest(values: list[float], v: float) -> int:
-    return min(range(len(values)), key=lambda i: abs(math.log10(values[i]) - math.log10(v)))
 
 
 def _settle(page, locator, tries: int = 40) -> None:
@@ -49,12 +46,18 @@ def _settle(page, locator, tries: int = 40) -> None:
 
 def take(out: Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix="ijl-shots-") as data, running_server(Path(data)) as server, \
+    with tempfile.TemporaryDirectory(prefix="ijl-shots-") as data, \
+            running_server(Path(data), env={"IJL_PRECOMPUTE": "true"}) as server, \
             server.api() as api, sync_playwright() as p:
+        cheap = lambda: [i for i in api.get("/api/gallery").json()["items"]  # noqa: E731
+                         if i["model_kind"] == "nondimensional"]
+        wait_for(cheap, 600, 1.0, "the cheap maps", until=lambda items: all(i["status"] == "done" for i in items))
         sweep = _wait_job(api, api.post("/api/sweeps", json={"preset": PRESET}).json()["url"])
         result = sweep["result"]
         ax = [result["axes"][a["name"]] for a in result["spec"]["axes"]]
-        cells = [_nearest(ax[0], x) * len(ax[1]) + _nearest(ax[1], y) for x, y in REGIME_POINTS]
+        labels = api.get(f"/api/sweeps/{sweep['id']}/thesis").json()["regimes"]["labels"]
+        names = [a["name"] for a in result["spec"]["axes"]]
+        cells = [ax[0].index(lab["at"][names[0]]) * len(ax[1]) + ax[1].index(lab["at"][names[1]]) for lab in labels]
         beetle = api.post("/api/simulations", json={"model": "beetle", "params": {"f_hz": 1.2},
                                                      "stimulus": {"kind": "none"}, "duration": 4.0,
                                                      "options": {"replay_fps": 30}}).json()
@@ -67,12 +70,24 @@ def take(out: Path) -> list[Path]:
             page.set_default_timeout(TIMEOUT_MS)
             page.goto(f"{server.url}#preset={PRESET}&pts={','.join(map(str, cells))}&run={beetle['id']}")
             page.wait_for_function("window.__dashboardReady === true")
-            page.wait_for_function("window.dashboardState().clicked.length === 3 && "
+            page.wait_for_function(f"window.dashboardState().clicked.length === {len(cells)} && "
                                    "window.dashboardState().clicked.every(c => c.status === 'done')")
             page.mouse.move(0, 0)  # no hover label in the picture
-            page.wait_for_timeout(300)
+            page.wait_for_timeout(500)
             shots = [out / "dashboard.png"]
-            page.locator(".workspace").screenshot(path=shots[0])
+            page.screenshot(path=shots[0], clip={"x": 0, "y": 0, "width": 1440, "height": 960})
+
+            page.click("#compare-card summary")
+            page.select_option("#compare-reading", "L_min/L_0")
+            page.select_option("#compare-a", "0.5")
+            page.select_option("#compare-b", "0.25")
+            page.click("#compare-run")
+            page.wait_for_function("window.dashboardState().compare.done")
+            page.locator("#compare-panel").scroll_into_view_if_needed()
+            page.mouse.move(0, 0)
+            page.wait_for_timeout(500)
+            shots.append(out / "compare.png")
+            page.locator("#compare-panel").screenshot(path=shots[-1])
 
             frame = page.frame_locator("#viewer-frame")
             frame.locator("canvas").first.wait_for()
@@ -86,7 +101,7 @@ def take(out: Path) -> list[Path]:
             page.mouse.move(0, 0)
             _settle(page, page.locator("#viewer-frame"))
             shots.append(out / "beetle.png")
-            card.screenshot(path=shots[1])
+            card.screenshot(path=shots[-1])
             return shots
         finally:
             context.close()
