@@ -18,9 +18,11 @@ def _beetles(values: list[dict], duration: float) -> list:
     return beetle.run_cells(values, duration, nthread=os.cpu_count() or 1)
 
 
-def chapter_7_section(small: bool) -> list[str]:
-    """Chapter 7's checkable claims against the beetle engine: walking at 1.2 Hz, Fig. 7.6 on a
-    coarse (f, S_mass) grid, Fig. 7.8's nine conditions on uneven ground (two terrain seeds)."""
+def chapter_7_section(small: bool, fig7_6=None) -> list[str]:
+    """Chapter 7's checkable claims against the beetle engine: walking at 1.2 Hz, one gait on
+    both grounds, Fig. 7.6 on a coarse (f, S_mass) grid and, given ``fig7_6`` (the sweep result
+    of a ``fig7_6_*`` preset), on the whole map; Fig. 7.8's nine conditions on uneven ground (two
+    terrain seeds); Fig. 7.3 A-D; the beetle's L_min/L_0 scan."""
     body_cm = 1.41  # thorax + abdomen, Table 4.2
     T = 4.0 if small else 10.0
     L = ["## Chapter 7: the walking dung beetle", "",
@@ -28,11 +30,22 @@ def chapter_7_section(small: bool) -> list[str]:
          "the first 2 s. Walks are chaotic in the numerical sense (docs/model.md, the engine), so a "
          "single run is one sample of a spread" + ("." if small else "; Fig. 7.8 below averages two terrain seeds."),
          ""]
-    (w,) = _beetles([{"f_hz": 1.2}], T)
+    seeds5 = (0,) if small else tuple(range(5))
+    w, stiff, *rough = _beetles([{"f_hz": 1.2}, {"f_hz": 1.2, "kp_cfe": 10.0}]
+                                + [{"terrain": "uneven", "terrain_seed": k} for k in seeds5], T)
+    bounds = (w["cfe_rmse_deg"] < 3, 0.9 <= w["p2p_ratio"] <= 1.1)
+    crossed = [r["forward_distance_cm"] > body_cm for r in rough]
     L += [_row(["claim (section)", "thesis", "ours", "verdict"]), _row(["---"] * 4),
           _row(["accurate CFe tracking at 1.2 Hz (7.2.3, Fig. 7.5D)", "ε < 3°, P2P/P2P_target ≈ 1",
-                f"ε = {w['cfe_rmse_deg']:.2f}°, P2P ratio {w['p2p_ratio']:.2f}",
-                _verdict(w["cfe_rmse_deg"] < 3 and 0.9 <= w["p2p_ratio"] <= 1.1)]),
+                f"ε = {w['cfe_rmse_deg']:.2f}°, P2P ratio {w['p2p_ratio']:.2f}, largest tilt {w['max_tilt_deg']:.0f}° "
+                f"(with K_p,CFe = 10 instead of 6: ε = {stiff['cfe_rmse_deg']:.2f}°, P2P ratio {stiff['p2p_ratio']:.2f}, "
+                f"tilt {stiff['max_tilt_deg']:.0f}°)",
+                "partly reproduced (ε only)" if bounds == (True, False) else _verdict(all(bounds))]),
+          _row(["the uneven terrain walked without retuning the controller (7.2.3)",
+                "the flat ground's gait and controller cross it",
+                f"the same gait and controller: a body length or more on {sum(crossed)} of {len(crossed)} seeds "
+                "(" + ", ".join(f"{r['forward_distance_cm']:.1f}" for r in rough) + " cm)",
+                _verdict(sum(crossed) >= 0.8 * len(crossed))]),
           _row(["tripod gait (Fig. 7.5C)", "L1, R2, L3 in phase, half a cycle from R1, L2, R3",
                 f"tripod index {w['tripod_index']:.2f}; phases " + ", ".join(
                     f"{k} {v:.0f}°" for k, v in w["phase_deg"].items()), _verdict(w["tripod_index"] > 0.9)])]
@@ -67,6 +80,12 @@ def chapter_7_section(small: bool) -> list[str]:
           "`fig7_6_*`). The P2P bound fails everywhere at the default gains: docs/model.md §10, "
           "the tuning study, explains why a PD controller on this model cannot meet both bounds "
           "with an upright body.", ""]
+    if fig7_6 is not None:
+        L += fig7_6_map_rows(fig7_6)
+    else:
+        L += ["The whole Fig. 7.6 map (400 cells, about 8 minutes on 2 cores) is analysed by "
+              "`python -m sim reproduce --fig7-6 MAP.json`, MAP.json a saved result of "
+              "`python -m sim sweep fig7_6_cfe_rmse_deg`.", ""]
     seeds = (0,) if small else (0, 1)
     conds = [(name, x) for name in ("eta_j_scale", "eta_a", "alpha") for x in (0.2, 1.0, 5.0)]
     base = {"eta_j_scale": 1.0, "eta_a": 100.0, "alpha": 1.0}
@@ -103,6 +122,8 @@ def chapter_7_section(small: bool) -> list[str]:
     L += [_row([claim, crit, _verdict(ok)]) for claim, crit, ok in claims]
     L += ["", "A verdict is ours, by the stated criterion; the thesis states these outcomes in words, "
           "from single runs.", ""]
+    L += fig7_3_rows(small)
+    L += beetle_lmin_rows(small)
     return L
 
 
@@ -292,10 +313,13 @@ def beetle_lmin_rows(small: bool) -> list[str]:
         L.append(_row([f"{v:g}{tag}", f"{r['cfe_rmse_deg']:.2f}", f"{r['p2p_ratio']:.2f}", f"{r['max_tilt_deg']:.0f}",
                        f"{r['tripod_index']:.2f}", f"{r['forward_distance_cm']:.1f}",
                        f"{sum(d > 1.41 for d in ds)} ({', '.join(f'{d:.1f}' for d in ds)})"]))
-    L += ["", f"Chosen: {beetle_engine.LMIN_RATIO:g}, the value the scan of docs/model.md picked (the smallest "
-              "L_min/L_0 whose walk keeps the body within 20° of level; a shorter L_min lets a muscle pull "
-              "further, so ε and the P2P shortfall fall with it, and the tilt grows). No value brings the P2P "
-              "ratio to 0.9: the P controller's settled error remains (docs/model.md §10).", ""]
+    upright = [v for v, r in zip(values, flat) if r["max_tilt_deg"] < 20.0]
+    pick = min(upright) if upright else None
+    L += ["", f"The rule (the smallest L_min/L_0 whose 1.2 Hz walk keeps the body within 20° of level: a "
+              "shorter L_min lets a muscle pull further, so ε and the P2P shortfall fall with it, and the tilt "
+              f"grows) picks {pick if pick is not None else 'none'} on this scan; the beetle's default is "
+              f"{beetle_engine.LMIN_RATIO:g}, chosen by the same rule on an ensemble (docs/model.md). No value "
+              "brings the P2P ratio to 0.9: the P controller's settled error remains (docs/model.md §10).", ""]
     return L
 
 
@@ -313,6 +337,7 @@ def antagonistic_lmin_rows(small: bool) -> list[str]:
          f"cells of Figs. 6.4C, 6.4D and 6.6A on {m}² grids; the largest θ_p2p of Fig. 7.3B.", "",
          _row(["L_min/L_0", "boundary η_j at η_a = 1 / 10 / 100 / 1000", "spread [decades]",
                "flagged cells 6.4C / 6.4D / 6.6A (γ = 1)", "Fig. 7.3B largest θ_p2p [deg]"]), _row(["---"] * 5)]
+    rows = []
     for v in values:
         b = []
         for eta_a in (1.0, 10.0, 100.0, 1000.0):
@@ -330,11 +355,16 @@ def antagonistic_lmin_rows(small: bool) -> list[str]:
                 base, fixed={**base.fixed, "lmin_ratio": v})).flags != 0)))
         base = presets.get("fig7_3B").with_count(m)
         top = np.nanmax(sweeps.run_sweep(dataclasses.replace(base, fixed={**base.fixed, "lmin_ratio": v})).values)
+        rows.append((v, spread, top))
         L.append(_row([f"{v:g}" + (" (default)" if v == 0.5 else ""), " / ".join(f"{x:.3g}" for x in b),
                        f"{spread:.2f}", " / ".join(map(str, flagged)), f"{top:.1f}"]))
-    L += ["", "No value makes the boundary constant: its spread over three decades of η_a stays above a "
-              "decade at every L_min/L_0, shrinking only as L_min/L_0 → 0, where more cells of the chapter 6 "
-              "maps are flagged. We keep 0.5 for the antagonistic joint (chapters 6 and 7.3B). Fig. 7.3B's "
-              "17° contour appears only at small L_min/L_0 (largest θ_p2p in the last column): one value does "
-              "not fit every figure, which we report rather than choose per figure.", ""]
+    spreads = {v: sp for v, sp, _ in rows}
+    reach = [v for v, _, top in rows if top >= 17.0]
+    best = min(spreads, key=lambda v: spreads[v] if np.isfinite(spreads[v]) else np.inf)
+    L += ["", f"The boundary is most nearly constant at L_min/L_0 = {best:g} (a spread of {spreads[best]:.2f} "
+              f"decades over three decades of η_a, against {spreads.get(0.5, float('nan')):.2f} at 0.5): no value "
+              "makes it constant, and the small values that narrow it flag more cells of the chapter 6 maps "
+              "(unbounded or not periodic). We keep 0.5 for the antagonistic joint. Fig. 7.3B reaches the "
+              "thesis's 17° contour at L_min/L_0 = " + (", ".join(f"{v:g}" for v in reach) or "none of these")
+          + ". One value need not fit every figure; we report this rather than choose per figure.", ""]
     return L

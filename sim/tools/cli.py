@@ -126,7 +126,14 @@ def cmd_presets(a) -> int:
 
 def cmd_reproduce(a) -> int:
     from sim.tools import reproduce
-    text = reproduce.report(small=a.small)
+    fig7_6 = None
+    if a.fig7_6:
+        from sim.analysis.sweeps import SweepResult
+        fig7_6 = SweepResult.load(a.fig7_6)
+        if fig7_6.spec.model != "beetle" or {ax.name for ax in fig7_6.spec.axes} != {"f_hz", "S_mass"}:
+            sys.stderr.write("error: --fig7-6: not a beetle map over f_hz x S_mass (a fig7_6_* preset)\n")
+            return 2
+    text = reproduce.report(small=a.small, fig7_6=fig7_6)
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     Path(a.out).write_text(text)
     sys.stderr.write(f"wrote {a.out}\n")
@@ -190,6 +197,7 @@ def main(argv=None) -> int:
     r = sub.add_parser("reproduce", help="write the reproduction report")
     r.add_argument("--out", default="docs/reproduction.md")
     r.add_argument("--small", action="store_true", help="coarse grids (for tests)")
+    r.add_argument("--fig7-6", metavar="MAP", help="a saved result of a fig7_6_* sweep to analyse whole")
     a = ap.parse_args(argv)
     try:
         return {"presets": cmd_presets, "simulate": cmd_simulate, "sweep": cmd_sweep,
