@@ -40,7 +40,7 @@ def chapter_7_section(small: bool, fig7_6=None) -> list[str]:
                 f"ε = {w['cfe_rmse_deg']:.2f}°, P2P ratio {w['p2p_ratio']:.2f}, largest tilt {w['max_tilt_deg']:.0f}° "
                 f"(with K_p,CFe = 10 instead of 6: ε = {stiff['cfe_rmse_deg']:.2f}°, P2P ratio {stiff['p2p_ratio']:.2f}, "
                 f"tilt {stiff['max_tilt_deg']:.0f}°)",
-                "partly reproduced (ε only)" if bounds == (True, False) else _verdict(all(bounds))]),
+                "partly reproduced" if any(bounds) and not all(bounds) else _verdict(all(bounds))]),
           _row(["the uneven terrain walked without retuning the controller (7.2.3)",
                 "the flat ground's gait and controller cross it",
                 f"the same gait and controller: a body length or more on {sum(crossed)} of {len(crossed)} seeds "

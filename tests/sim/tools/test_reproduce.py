@@ -26,11 +26,47 @@ def test_report_has_every_section(report):
 def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
     """Chapter 7: walking, Fig. 7.6 and Fig. 7.8's five statements, each with our verdict."""
     part = report.split("## Chapter 7")[1].split("\n## ")[0]
-    for claim in ("1.2 Hz", "tripod", "linear in f", "falls with S_mass", "4-5 Hz", "region of interest",
-                  "η_j 5×", "η_j 0.2×", "η_a 0.2×", "η_a 5×", "α has the mildest"):
+    for claim in ("1.2 Hz", "without retuning", "tripod", "linear in f", "falls with S_mass", "4-5 Hz",
+                  "region of interest", "η_j 5×", "η_j 0.2×", "η_a 0.2×", "η_a 5×", "α has the mildest",
+                  "A: the I → II boundary", "B: the boundary is diagonal", "C: more diagonal", "D: the structure"):
         row = next(line for line in part.splitlines() if claim in line)
         assert row.rstrip(" |").endswith(("reproduced", "n/a")), row
     assert part.count("| eta_j_scale × ") == part.count("| eta_a × ") == part.count("| alpha × ") == 3
+    fig7_3 = part.split("### Fig. 7.3")[1].split("\n### ")[0]
+    assert all(f"| {p} | " in fig7_3 for p in "ABCD") and "17° contour" in fig7_3
+
+
+def test_report_shows_each_models_lmin_scan_with_the_chosen_and_the_old_value(report):
+    from sim.bodies import beetle_engine
+    beetle_scan = report.split("### L_min/L_0 of the beetle")[1].split("\n#")[0]
+    assert f"| {beetle_engine.LMIN_RATIO:g} (chosen) |" in beetle_scan and "| 0.5 (before) |" in beetle_scan
+    assert "### L_min/L_0 of the antagonistic joint" in report and "### L_min/L_0 of the locust joint" in report
+    readings = report.split("### Table 5.2, diagnostic readings")[1].split("\n#")[0]
+    assert "| C: active element without its velocity term" in readings
+
+
+@pytest.mark.slow
+def test_the_whole_fig_7_6_map_is_analysed_from_a_saved_sweep(tmp_path):
+    """`reproduce --fig7-6 MAP` reads a saved Fig. 7.6 sweep and states where its contours fall;
+    another map is refused with exit status 2."""
+    import dataclasses
+    import subprocess
+    import sys
+
+    from sim.analysis import presets, sweeps
+    from sim.tools import chapter7
+    spec = presets.get("fig7_6_cfe_rmse_deg")
+    spec = dataclasses.replace(spec, duration=2.5, axes=(
+        dataclasses.replace(spec.axes[0], start=0.5, stop=4.0, count=3),
+        dataclasses.replace(spec.axes[1], start=1.0, stop=10.0, count=2)))
+    r = sweeps.run_sweep(spec)
+    rows = "\n".join(chapter7.fig7_6_map_rows(r))
+    assert "3 × 2 cells" in rows and rows.count("| reproduced |") + rows.count("| not reproduced |") == 5
+    other = tmp_path / "other.json"
+    sweeps.run_sweep(presets.get("fig6_4B").with_count(2)).save(other)
+    p = subprocess.run([sys.executable, "-m", "sim", "reproduce", "--small", "--fig7-6", str(other),
+                        "--out", str(tmp_path / "r.md")], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and "--fig7-6" in p.stderr
 
 
 def test_table_5_4_reproduced_from_table_5_3_in_mN_mm(report):
