@@ -110,8 +110,11 @@ def stable_screenshot(page, clip: dict, tries: int = 40) -> bytes:
 
 
 def scene_clip(page) -> dict:
-    """The middle of the viewer iframe: the 3D scene without viser's panel and notices."""
-    box = page.locator("#viewer-frame").bounding_box()
+    """The middle of the viewer iframe: the 3D scene without viser's panel and notices (the
+    viewer scrolled into the window first: the gallery and the maps sit above it)."""
+    frame = page.locator("#viewer-frame")
+    frame.scroll_into_view_if_needed()
+    box = frame.bounding_box()
     return {"x": box["x"] + 0.05 * box["width"], "y": box["y"] + 0.35 * box["height"],
             "width": 0.63 * box["width"], "height": 0.6 * box["height"]}
 
