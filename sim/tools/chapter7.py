@@ -160,12 +160,15 @@ def fig7_6_map_rows(r) -> list[str]:
                f"{int(below3.sum())} of {eps.size} cells have ε < 3° ({int((below3 & roi).sum())} of the "
                f"{int(roi.sum())} in the region); ε spans {np.nanmin(eps):.2f}-{np.nanmax(eps):.2f}°, least at "
                f"f = {f[i]:.2g} Hz, S_mass = {sm[j]:g}; inside the region {np.nanmin(eps[roi]):.2f}-"
-               f"{np.nanmax(eps[roi]):.2f}°", _verdict(bool((below3 & roi).sum() > 0.5 * roi.sum()))]),
+               f"{np.nanmax(eps[roi]):.2f}°" + _eps_edge(f, sm, eps, roi),
+               _share((below3 & roi).sum(), roi.sum())]),
          _row(["P2P ratio ≈ 1 in the region of interest", "close to one at low S_mass",
                f"P2P ratio {np.nanmin(p2p):.2f}-{np.nanmax(p2p):.2f} on the map ({np.nanmin(p2p[roi]):.2f}-"
                f"{np.nanmax(p2p[roi]):.2f} in the region): the P2P = 1 contour "
-               + ("does not exist" if np.nanmax(p2p) < 1 else "exists") + f"; {int(near1.sum())} cells within 0.9-1.1",
-               _verdict(bool((near1 & roi).sum() > 0.5 * roi.sum()))]),
+               + ("does not exist" if np.nanmax(p2p) < 1 else "exists") + f"; {int(near1.sum())} cells within 0.9-1.1"
+               + (f", at f = {f[np.nonzero(near1)[0]].min():.2g}-{f[np.nonzero(near1)[0]].max():.2g} Hz, of which "
+                  f"{int((near1 & (tilt > 90)).sum())} turn the body over" if near1.any() else ""),
+               _share((near1 & roi).sum(), roi.sum())]),
          _row(["speed roughly linear in f, 0.1-4 Hz", "linear",
                f"S_mass = {sm[s1]:g}: slope {slope:.2f} cm/s per Hz, R² = {r2:.2f} over {int(lin.sum())} frequencies",
                _verdict(bool(slope > 0 and r2 > 0.8))]),
@@ -181,10 +184,26 @@ def fig7_6_map_rows(r) -> list[str]:
     over = tilt > 90
     L += [f"On this map {int(over.sum())} cells turn the body over (tilt > 90°), at f = "
           + (", ".join(f"{x:.2g}" for x in np.unique(f[np.nonzero(over)[0]])) or "none")
-          + " Hz; verdicts: more than half of the region's cells for the region's claims, R² > 0.8 for "
+          + " Hz; verdicts: more than half of the region's cells for the region's claims (partly: some), R² > 0.8 for "
             "linearity, 80 % of the frequencies for the mass effect, half of the band's cells for "
             "backward walking.", ""]
     return L
+
+
+def _share(hits: int, cells: int) -> str:
+    """Verdict on a region: reproduced over half its cells, partly for fewer, not for none."""
+    return "reproduced" if hits > 0.5 * cells else "partly reproduced" if hits else "not reproduced"
+
+
+def _eps_edge(f, sm, eps, roi) -> str:
+    """Where the eps = 3 deg contour crosses the region: per region frequency, the largest
+    S_mass below which every cell has eps < 3 deg."""
+    parts = []
+    for k in np.nonzero(roi.any(axis=1))[0]:
+        ok = eps[k] < 3.0
+        n = int(np.argmin(ok)) if not ok.all() else len(sm)
+        parts.append(f"{f[k]:.2g} Hz: " + (f"S_mass ≤ {sm[n - 1]:g}" if n else "none"))
+    return "; ε < 3° up to " + ", ".join(parts) if parts else ""
 
 
 def boundary_slope(r, a_name: str, j_name: str, fraction: float = 0.5):
@@ -206,6 +225,27 @@ def boundary_slope(r, a_name: str, j_name: str, fraction: float = 0.5):
     ok = np.isfinite(out)
     slope = float(np.polyfit(np.log10(a[ok]), np.log10(out[ok]), 1)[0]) if ok.sum() >= 3 else float("nan")
     return a, out, slope
+
+
+def boundary_shape(a: np.ndarray, b: np.ndarray) -> dict:
+    """The boundary's slopes [decades of eta_j per decade of eta_a] over the lower and the upper
+    half (in log eta_a) of the columns that cross, and the smallest eta_a above which no column
+    crosses within the map (the boundary leaves it; NaN if it never does)."""
+    ok = np.nonzero(np.isfinite(b))[0]
+    if ok.size < 4:
+        return {"low": float("nan"), "high": float("nan"), "leaves": float("nan")}
+    la, lb = np.log10(a[ok]), np.log10(b[ok])
+    mid = ok.size // 2
+    beyond = a[ok[-1] + 1:] if ok[-1] + 1 < a.size else np.array([])
+    return {"low": float(np.polyfit(la[:mid + 1], lb[:mid + 1], 1)[0]),
+            "high": float(np.polyfit(la[mid:], lb[mid:], 1)[0]),
+            "leaves": float(beyond[0]) if beyond.size and not np.isfinite(b[ok[-1] + 1:]).any() else float("nan")}
+
+
+def _tilt(x: float) -> str:
+    if not np.isfinite(x):
+        return "undefined (under four columns cross)"
+    return "flat" if abs(x) < 0.2 else "rising" if x > 0 else "falling"
 
 
 def half_max_eta_a(r, a_name: str, j_name: str, eta_j: float) -> float:
@@ -256,35 +296,45 @@ def fig7_3_rows(small: bool) -> list[str]:
          "B drives the nondimensional joint with the hind legs' FeTi profile at f̂ = 1; C (CFe locked) and D "
          "(CFe free) drive the fixed-body limb at 1.2 Hz; the map shows the right hind FeTi. Maps of "
          f"{n_nd}² (A, B) and {n_limb}² (C, D) cells.", "",
-         _row(["panel", "θ_p2p range [deg]", "at the default point (thesis's cross)", "I → II boundary slope",
-               "17° contour"]), _row(["---"] * 5)]
-    slope, half = {}, {}
+         _row(["panel", "θ_p2p range [deg]", "at the default point (thesis's cross)",
+               "I → II boundary: slope over its lower / upper half", "17° contour"]), _row(["---"] * 5)]
+    shape, half = {}, {}
     for p, r in maps.items():
         an, jn = names[p]
-        _, _, slope[p] = boundary_slope(r, an, jn)
+        a, b, _ = boundary_slope(r, an, jn)
+        shape[p] = boundary_shape(a, b)
         half[p] = half_max_eta_a(r, an, jn, 5.0)
         v = np.asarray(r.values)
+        sh = shape[p]
+        leaves = f"; it leaves the map (η_j > {r.axes[jn][-1]:g}) from η_a = {sh['leaves']:.3g}" \
+            if np.isfinite(sh["leaves"]) else ""
         L.append(_row([p, f"{np.nanmin(v):.1f}-{np.nanmax(v):.1f}",
                        f"{value_at(r, an, jn, *default[p]):.1f}° at η_a = {default[p][0]:g}, η_j = {default[p][1]:g}",
-                       f"{slope[p]:+.2f} decades of η_j per decade of η_a",
+                       f"{sh['low']:+.2f} / {sh['high']:+.2f} ({_tilt(sh['low'])}, then {_tilt(sh['high'])}){leaves}",
                        "on the map" if np.nanmin(v) < 17 < np.nanmax(v) else "not reached"]))
     c_d = np.corrcoef(np.log10(np.clip(np.asarray(maps["C"].values), 1e-3, None)).ravel(),
                       np.log10(np.clip(np.asarray(maps["D"].values), 1e-3, None)).ravel())[0, 1]
     low = np.asarray(maps["D"].values)[0].mean() - np.asarray(maps["C"].values)[0].mean()
     shift = np.log10(half["B"] / half["C"]) if np.isfinite(half["B"] * half["C"]) else float("nan")
+    hi = {p: shape[p]["high"] for p in shape}
+    flat_a = [abs(shape["A"]["low"]) < 0.2, abs(shape["A"]["high"]) < 0.2]
     L += ["", _row(["thesis (sec. 7.2.2)", "ours", "verdict"]), _row(["---"] * 3),
-          _row(["A: the I → II boundary is almost horizontal (η_j ≈ 10)", f"slope {slope['A']:+.2f}",
-                _verdict(abs(slope["A"]) < 0.2)]),
-          _row(["B: the boundary is diagonal, lower η_j at higher η_a", f"slope {slope['B']:+.2f}",
-                _verdict(slope["B"] < -0.2)]),
+          _row(["A: the I → II boundary is almost horizontal (η_j ≈ 10)",
+                f"{_tilt(shape['A']['low'])} over the lower half of η_a, {_tilt(shape['A']['high'])} over the upper "
+                f"({hi['A']:+.2f})", "partly reproduced" if any(flat_a) and not all(flat_a) else _verdict(all(flat_a))]),
+          _row(["B: the boundary is diagonal, lower η_j at higher η_a",
+                f"upper half {_tilt(hi['B'])} ({hi['B']:+.2f})" + (": diagonal, but the opposite tilt"
+                                                                  if hi["B"] > 0.2 else ""),
+                _verdict(hi["B"] < -0.2)]),
           _row(["C: more diagonal than B, shifted about one decade toward lower η_a",
-                f"slope {slope['C']:+.2f}; half the map's maximum at η_j = 5 reached at η_a = {half['C']:.3g} "
-                f"(B: {half['B']:.3g}), a shift of {shift:+.2f} decades",
-                _verdict(slope["C"] < slope["B"] < 0 and shift > 0.5)]),
+                f"upper half {hi['C']:+.2f} (B {hi['B']:+.2f}); half the map's maximum at η_j = 5 reached at "
+                f"η_a = {half['C']:.3g} (B: {half['B']:.3g}), a shift of {shift:+.2f} decades",
+                _verdict(hi["C"] < hi["B"] < -0.2 and shift > 0.5)]),
           _row(["D: the structure of C persists; more θ_p2p at low η_a", f"correlation of log θ_p2p with C "
                 f"{c_d:.2f}; lowest η_a column {low:+.1f}° against C", _verdict(c_d > 0.8 and low > 0)]),
           "", "The boundary: per η_a column, where θ_p2p falls to half its value at the smallest η_j (the "
-              "chapter 6 criterion); its slope is fitted over the columns that cross. A verdict is ours, by "
+              "chapter 6 criterion); its slopes are fitted over the lower and the upper half (in η_a) of the columns "
+              "that cross, flat meaning under 0.2 decades of η_j per decade of η_a. A verdict is ours, by "
               "the stated criterion; the thesis states these outcomes in words.", ""]
     return L
 

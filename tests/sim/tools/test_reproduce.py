@@ -61,7 +61,8 @@ def test_the_whole_fig_7_6_map_is_analysed_from_a_saved_sweep(tmp_path):
         dataclasses.replace(spec.axes[1], start=1.0, stop=10.0, count=2)))
     r = sweeps.run_sweep(spec)
     rows = "\n".join(chapter7.fig7_6_map_rows(r))
-    assert "3 × 2 cells" in rows and rows.count("| reproduced |") + rows.count("| not reproduced |") == 5
+    verdicts = [line for line in rows.splitlines() if line.endswith(" reproduced |")]
+    assert "3 × 2 cells" in rows and len(verdicts) == 5
     other = tmp_path / "other.json"
     sweeps.run_sweep(presets.get("fig6_4B").with_count(2)).save(other)
     p = subprocess.run([sys.executable, "-m", "sim", "reproduce", "--small", "--fig7-6", str(other),
