@@ -271,10 +271,11 @@ export class ComparePanel {
 
   linkHover(from, ev) {
     if (this.linking || !ev.points || !ev.points.length || ev.points[0].curveNumber !== 0) return;
-    const pn = ev.points[0].pointNumber;
+    // The same cell on the others: hover at its axis values (data units on every axis type).
+    const at = { xval: ev.points[0].x, yval: ev.points[0].y };
     this.linking = true;
     try {
-      DIVS.forEach((id, k) => { if (k !== from) Plotly.Fx.hover($(id), [{ curveNumber: 0, pointNumber: pn }]); });
+      DIVS.forEach((id, k) => { if (k !== from) Plotly.Fx.hover($(id), at); });
     } finally {
       this.linking = false;
     }

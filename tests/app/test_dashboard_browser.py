@@ -404,7 +404,18 @@ def test_two_readings_side_by_side_with_their_difference(tab, live_server):
         assert z[0][j][i] == pytest.approx(a["values"][i][j]) and z[1][j][i] == pytest.approx(b["values"][i][j])
         assert z[2][j][i] == pytest.approx(b["values"][i][j] - a["values"][i][j])
     assert "cmp=" in tab.state()["url"]
+    # Hovering map A shows the same cell's label on B and on the difference.
+    page.locator("#compare-panel").scroll_into_view_if_needed()
+    box = page.locator("#compare-map-a .nsewdrag").first.bounding_box()
+    page.mouse.move(box["x"] + 0.4 * box["width"], box["y"] + 0.4 * box["height"])
+    page.wait_for_function("['compare-map-b', 'compare-diff'].every(id => "
+                           "document.querySelectorAll('#' + id + ' .hoverlayer .hovertext').length === 1)")
+    labels = page.evaluate("['compare-map-a', 'compare-map-b'].map(id => "
+                           "document.querySelector('#' + id + ' .hoverlayer .hovertext').textContent)")
+    xy = [t.split(f"{a['unit']}")[0].rsplit("=", 1)[0] for t in labels]  # the axis part of each label
+    assert xy[0] == xy[1]
     # A click on the difference map simulates the cell under both readings.
+    page.mouse.move(0, 0)
     box = page.locator("#compare-diff .nsewdrag").first.bounding_box()
     page.mouse.click(box["x"] + 0.6 * box["width"], box["y"] + 0.6 * box["height"])
     page.wait_for_function("document.getElementById('traj').data && "
