@@ -298,11 +298,12 @@ def fig7_3_rows(small: bool) -> list[str]:
          f"{n_nd}² (A, B) and {n_limb}² (C, D) cells.", "",
          _row(["panel", "θ_p2p range [deg]", "at the default point (thesis's cross)",
                "I → II boundary: slope over its lower / upper half", "17° contour"]), _row(["---"] * 5)]
-    shape, half = {}, {}
+    shape, half, at_default = {}, {}, {}
     for p, r in maps.items():
         an, jn = names[p]
         a, b, _ = boundary_slope(r, an, jn)
         shape[p] = boundary_shape(a, b)
+        at_default[p] = float(b[int(np.argmin(np.abs(np.log10(a / default[p][0]))))])
         half[p] = half_max_eta_a(r, an, jn, 5.0)
         v = np.asarray(r.values)
         sh = shape[p]
@@ -330,6 +331,12 @@ def fig7_3_rows(small: bool) -> list[str]:
                 f"upper half {hi['C']:+.2f} (B {hi['B']:+.2f}); half the map's maximum at η_j = 5 reached at "
                 f"η_a = {half['C']:.3g} (B: {half['B']:.3g}), a shift of {shift:+.2f} decades",
                 _verdict(hi["C"] < hi["B"] < -0.2 and shift > 0.5)]),
+          _row(["B-D: the default point lies near the I → II boundary, slightly within regime II",
+                "; ".join(f"{p}: " + (f"boundary at η_j = {at_default[p]:.3g}" if np.isfinite(at_default[p]) else
+                                      f"boundary off the map (η_j > {maps[p].axes[names[p][1]][-1]:g})")
+                          + f" at the default's η_a, against its η_j = {default[p][1]:g}" for p in "BCD"),
+                _verdict(all(np.isfinite(at_default[p]) and at_default[p] < default[p][1] < 3 * at_default[p]
+                             for p in "BCD"))]),
           _row(["D: the structure of C persists; more θ_p2p at low η_a", f"correlation of log θ_p2p with C "
                 f"{c_d:.2f}; lowest η_a column {low:+.1f}° against C", _verdict(c_d > 0.8 and low > 0)]),
           "", "The boundary: per η_a column, where θ_p2p falls to half its value at the smallest η_j (the "

@@ -28,7 +28,8 @@ def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
     part = report.split("## Chapter 7")[1].split("\n## ")[0]
     for claim in ("1.2 Hz", "without retuning", "tripod", "linear in f", "falls with S_mass", "4-5 Hz",
                   "region of interest", "η_j 5×", "η_j 0.2×", "η_a 0.2×", "η_a 5×", "α has the mildest",
-                  "A: the I → II boundary", "B: the boundary is diagonal", "C: more diagonal", "D: the structure"):
+                  "A: the I → II boundary", "B: the boundary is diagonal", "C: more diagonal", "B-D: the default point",
+                  "D: the structure"):
         row = next(line for line in part.splitlines() if claim in line)
         assert row.rstrip(" |").endswith(("reproduced", "n/a")), row
     assert part.count("| eta_j_scale × ") == part.count("| eta_a × ") == part.count("| alpha × ") == 3
