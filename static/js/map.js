@@ -60,7 +60,7 @@ export function cellAt(result, index) {
 
 function shortFlag(flagNames, code) {
   const s = (flagNames && (flagNames[code] ?? flagNames[String(code)])) || `flag ${code}`;
-  return s.split(":")[0];
+  return s.split(":")[0].replace(/_/g, " "); // "not_periodic: ..." -> "not periodic"
 }
 
 /** Cells worth marking: non-OK flags; while running, not-yet-computed cells are not flagged. */

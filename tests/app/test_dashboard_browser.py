@@ -448,6 +448,13 @@ def test_the_thesis_layer_on_a_fig7_6_map(tab, live_server):
     assert (min(roi["x"]), max(roi["x"]), min(roi["y"]), max(roi["y"])) == (0.8, 2.0, 1.0, 10.0)
     title = tab.page.inner_text("#map-title")
     assert "mean_speed_cm_s" not in title and "v̄" in title
+    main = tab.page.evaluate("(() => { const t = document.getElementById('map').data[0]; "
+                             "return [t.colorbar.title.text, t.hovertemplate]; })()")
+    axes_titles = tab.page.evaluate("[document.getElementById('map').layout.xaxis.title.text, "
+                                    "document.getElementById('map').layout.yaxis.title.text]")
+    for text in (*main, *axes_titles):
+        assert not any(name in text for name in ("mean_speed_cm_s", "f_hz", "S_mass")), text
+    assert "cm/s" in main[0] and "Hz" in axes_titles[0]
     assert tab.errors == []
 
 
