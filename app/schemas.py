@@ -285,6 +285,7 @@ class ThesisOverlay(BaseModel):
 
 class PresetsOut(BaseModel):
     presets: list[PresetOut]
+    reference: str = Field(description="the preset a first visit shows (the reference map of chapter 6)")
 
 
 class TraceOut(BaseModel):

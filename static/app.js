@@ -490,6 +490,7 @@ async function loadCatalog() {
   catalog.stimuli = models.stimuli || [];
   catalog.protocols = models.protocols || [];
   catalog.presets = presets.presets || [];
+  catalog.reference = presets.reference;
   catalog.readings = models.readings || [];
 }
 
@@ -577,7 +578,7 @@ async function main() {
   view.showThesis = state.thesis;
   $("thesis-toggle").checked = state.thesis;
   renderLevels();
-  const galleryReady = gallery.refresh();
+  gallery.refresh();
   let source = null;
   if (state.preset && catalog.presets.some((p) => p.name === state.preset)) {
     source = { preset: state.preset, count: state.count };
@@ -591,7 +592,7 @@ async function main() {
     } catch { /* a spec the form cannot show still runs */ }
   } else if (!state.any) {
     // A first visit: the reference map of chapter 6, drawn at once (no URL state to restore).
-    const ref = (await galleryReady, gallery.reference);
+    const ref = catalog.reference;
     if (catalog.presets.some((p) => p.name === ref)) source = { preset: ref };
   }
   presetInfo();

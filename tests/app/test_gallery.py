@@ -26,6 +26,7 @@ def test_every_preset_is_in_the_gallery_with_its_figure_and_not_ready(client):
     got = {i["name"]: i for i in body["items"]}
     assert list(got) == list(presets.PRESETS)
     assert body["reference"] in got
+    assert client.get("/api/presets").json()["reference"] == body["reference"]
     for name, it in got.items():
         fig = thesis_claims.figure_of(name, presets.PRESETS[name].title)
         assert (it["figure"], it["caption"]) == (fig.figure, fig.caption)

@@ -17,7 +17,7 @@ def _out(name: str) -> dict:
 
 @router.get("/presets", response_model=PresetsOut)
 def list_presets() -> dict:
-    return {"presets": [_out(n) for n in presets.PRESETS]}
+    return {"presets": [_out(n) for n in presets.PRESETS], "reference": thesis_claims.REFERENCE}
 
 
 @router.get("/presets/{name}", response_model=PresetOut, responses=NOT_FOUND)
