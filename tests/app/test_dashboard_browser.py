@@ -150,6 +150,8 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
     tab.page.select_option("#preset-select", PRESET)
     tab.page.click("#preset-run")
     tab.wait_map_done()
+    # Our regime labels follow the finished map (GET /api/sweeps/ID/thesis).
+    tab.page.wait_for_function("(window.dashboardState().thesis || {regimes: {labels: []}}).regimes.labels.length > 0")
     fig = tab.page.evaluate("""(() => {
         const gd = document.getElementById('map');
         const main = gd.data[0];
@@ -460,7 +462,7 @@ def test_the_thesis_layer_on_a_fig7_6_map(tab, live_server):
 
 def test_a_mujoco_map_shows_an_eta_and_a_new_map_cancels_it(tab, live_server):
     tab.open(live_server, "#preset=fig7_6_p2p_ratio&count=3")
-    tab.page.wait_for_function("document.getElementById('sweep-eta').textContent.startsWith('ETA: ')")
+    tab.page.wait_for_function("/^ETA: \\d+ (s|min|h)/.test(document.getElementById('sweep-eta').textContent)")
     own = tab.state()["sweepId"]
     assert tab.state()["sweepStatus"] in ("queued", "running")
     tab.page.click(f"#gallery-list li[data-name='{PRESET}'] button")
