@@ -461,6 +461,11 @@ def test_the_thesis_layer_on_a_fig7_6_map(tab, live_server):
 
 
 def test_a_mujoco_map_shows_an_eta_and_a_new_map_cancels_it(tab, live_server):
+    # A first small beetle map (computed here, or earlier on this server) times the model's cells.
+    with live_server.api() as c:
+        first = c.post("/api/sweeps", json={"preset": "fig7_6_mean_speed_cm_s", "count": 2}).json()
+        wait_for(lambda: c.get(first["url"]).json(), 300, 0.2, "the first beetle map",
+                 until=lambda b: b["status"] == "done")
     tab.open(live_server, "#preset=fig7_6_p2p_ratio&count=3")
     tab.page.wait_for_function("/^ETA: \\d+ (s|min|h)/.test(document.getElementById('sweep-eta').textContent)")
     own = tab.state()["sweepId"]
