@@ -217,7 +217,7 @@ class ReadingOut(BaseModel):
     name: str = Field(description="the ambiguity, e.g. 'L_min/L_0'")
     param: str | None = Field(description="the parameter that switches it (null: none does)")
     where: Literal["params", "stimulus"] = Field(description="a model parameter (a sweep's fixed) or a stimulus one")
-    choices: list[Any] = Field(description="the readings worth comparing, ours first")
+    choices: list[Any] = Field(description="the readings worth comparing, the chapter 6 presets' first")
     equation: str
     why: str
     doc: str
