@@ -2,8 +2,8 @@
 
 docs/model.md (section 7) records each ambiguity and the reading we chose. Here each one is a
 :class:`Reading`: the parameter that switches it (a model parameter, ``where="params"``, or a
-stimulus parameter, ``where="stimulus"``), the choices worth comparing (first the one the chapter 6 presets use; a model may default otherwise,
-e.g. the beetle's L_min/L_0), the
+stimulus parameter, ``where="stimulus"``), the choices worth comparing (first the one the
+chapter 6 presets use; a model may default otherwise, e.g. the beetle's L_min/L_0), the
 equation or section it concerns and why it is ambiguous. A reading with no parameter
 (``param=None``) is listed so that a reader knows it exists, but no map can switch it.
 
