@@ -90,22 +90,25 @@ def _chapter_7() -> dict[str, SweepSpec]:
     the MTUs' eta_a and the controller's alpha."""
     base = dict(model="beetle", stimulus={"kind": "none"}, duration=10.0)
     p = {}
+    from sim.analysis.metric_registry import BEETLE
+    symbol = {m.name: m.symbol for m in BEETLE}
     for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
         p[f"fig7_6_{metric}"] = SweepSpec(
-            title=f"Fig. 7.6: {metric} over f × S_mass (beetle, flat ground, 10 s)", metric=metric,
+            title=f"Fig. 7.6: {symbol[metric]} over f × S_mass (beetle, flat ground, 10 s)", metric=metric,
             axes=(_log("f_hz", 0.1, 10.0, 20), Axis(name="S_mass", start=1.0, stop=20.0, count=20, scale="linear")),
             fixed={"terrain": "flat"}, **base)
-    for limb, panel in (("feti", "C"), ("cfe_feti", "D")):
+    for limb, panel, driven in (("feti", "C", "the FeTi alone (CFe locked)"), ("cfe_feti", "D", "CFe and FeTi")):
         p[f"fig7_3{panel}"] = SweepSpec(
-            title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {limb.replace('_', ' + ')} driven "
+            title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {driven} driven "
                   "by the optimised activation profiles at 1.2 Hz (4 s)",
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
             fixed={"mode": "fixed", "drive": "profile", "limb": limb}, model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
-    for name in ("eta_j_scale", "eta_a", "alpha"):
+    for name, what in (("eta_j_scale", "the joints' stiffness (η_j)"), ("eta_a", "the MTUs' η_a"),
+                       ("alpha", "the controller's α")):
         start, stop = (0.2, 5.0) if name != "eta_a" else (20.0, 500.0)
         p[f"fig7_8_{name}"] = SweepSpec(
-            title=f"Fig. 7.8: forward distance over {name} at 0.2x, 1x, 5x (uneven ground, 10 s)",
+            title=f"Fig. 7.8: forward distance at 0.2×, 1×, 5× {what} (uneven ground, 10 s)",
             metric="forward_distance_cm", axes=(Axis(name=name, start=start, stop=stop, count=3, scale="log"),),
             fixed={"terrain": "uneven"}, **base)
     return p

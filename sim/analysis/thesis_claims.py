@@ -151,6 +151,16 @@ CONTOUR_17 = Contour(
 
 CONTOUR_17_NONDIM = dataclasses.replace(CONTOUR_17, metric="theta_p2p")
 
+_DEFAULTS_QUOTE = ("Notably, the default parameter set lies close to the transition boundary between Regime I and "
+                   "Regime II, and slightly within Regime II across both the nondimensional and physics-based "
+                   "simulations, despite differences in model formulation and absolute joint amplitudes. [...] For "
+                   "the nondimensional model driven by optimised dung beetle activation profiles (Fig. 7.3B), the "
+                   "default values are η_a = 500, η_j = 5, whereas for the physics-based framework (Fig. 7.3C–D) the "
+                   "default values are η_a = 100, η_j = 5.")
+DEFAULT_7_3B = Point(label="default parameter set (cross)", at={"eta_a": 500.0, "eta_j": 5.0}, section=_SEC_722,
+                     quote=_DEFAULTS_QUOTE)
+DEFAULT_7_3CD = Point(label="default parameter set (cross)", at={"feti_eta_a": 100.0, "feti_eta_j": 5.0},
+                      section=_SEC_722, quote=_DEFAULTS_QUOTE)
 EPSILON_3 = Contour(
     label="ε = 3° contour", metric="cfe_rmse_deg", level=3.0, section=_SEC_723,
     quote="To highlight the transition between accurate and degraded tracking, a contour line at RMSE(ε) = 3° "
@@ -219,11 +229,11 @@ def _build() -> dict[str, Figure]:
     if "fig7_3B" in presets.PRESETS:
         f["fig7_3B"] = Figure(figure="Fig. 7.3B", caption="Antagonistic joint driven by the beetle's optimised "
                                                            "activation profiles: amplitude over η_a × η_j",
-                              claims=(CONTOUR_17_NONDIM,), regimes=REGIMES_I_III)
+                              claims=(CONTOUR_17_NONDIM, DEFAULT_7_3B), regimes=REGIMES_I_III)
     for panel, limbs in (("C", "FeTi joint actuated"), ("D", "CFe and FeTi joints free")):
         f[f"fig7_3{panel}"] = Figure(figure=f"Fig. 7.3{panel}",
                                      caption=f"Fixed-body beetle leg, {limbs}: FeTi amplitude over η_a × η_j",
-                                     claims=(CONTOUR_17,), regimes=REGIMES_I_III)
+                                     claims=(CONTOUR_17, DEFAULT_7_3CD), regimes=REGIMES_I_III)
     walking = (REGION_OF_INTEREST,)
     f["fig7_6_cfe_rmse_deg"] = Figure(figure="Fig. 7.6A", caption="Walking beetle: CFe tracking error over f × S_mass",
                                       claims=(EPSILON_3, *walking))
