@@ -9,7 +9,7 @@ import { trajectoryFigure, PALETTE } from "./js/trajectories.js";
 import { CustomSweepForm, fillPresets } from "./js/sweep_form.js";
 import { ViewerPanel } from "./js/viewer.js";
 import { Gallery, etaText } from "./js/gallery.js";
-import { ComparePanel } from "./js/compare.js";
+import { ComparePanel, sourceKey } from "./js/compare.js";
 import { modelInfo, paramInfo as registryParam, metricInfo, htmlLabel, textLabel, unitSuffix,
          replayOption, subscripted } from "./js/registry.js";
 
@@ -36,6 +36,18 @@ let pendingPoints = []; // clicked cells to restore once the map's axes are know
 let viewer = null;
 let gallery = null;
 let compare = null;
+// The maps drawn on this page this visit, oldest first: [{source, spec}] (spec: the server's,
+// with its defaults filled in), offered for a comparison over the same grid.
+const drawn = [];
+
+/** Remember a finished map (once per source; a source drawn again moves to the end). */
+function rememberDrawn(source, spec) {
+  const key = sourceKey(source);
+  const at = drawn.findIndex((d) => sourceKey(d.source) === key);
+  if (at >= 0) drawn.splice(at, 1);
+  drawn.push({ source, spec });
+  if (compare) compare.refresh();
+}
 
 // ---------- small helpers ----------
 
@@ -273,6 +285,7 @@ async function runSweep(source, { keepOverlays = false } = {}) {
         view.sweep.result = full.result;
         drawMap();
         restorePendingPoints();
+        if (full.status === "done") rememberDrawn(source, full.result.spec);
       }
       if (full.status === "failed") showProblems("sweep-errors", { field: "", reason: full.error || "sweep failed" });
     } catch (err) {
@@ -528,6 +541,7 @@ async function main() {
     },
   });
   compare = new ComparePanel({ catalog, current: () => view.source, onChange: () => saveUrl(),
+                               drawn: () => drawn, shownSpec: () => currentSpec(),
                                paramLabel: (model, name, spec) => labelOf(model, name, spec),
                                metricLabel: (model, name) => htmlLabel(metricInfo(catalog, model, name), name, { unit: false }),
                                onRuns: () => drawTrajectories() });
@@ -623,6 +637,7 @@ window.dashboardState = () => ({
   showThesis: view.showThesis,
   thesis: view.thesis,
   compare: compare ? compare.state() : null,
+  drawn: drawn.map((d) => d.source),
   firstMapMs: window.__firstMapMs ?? null,
 });
 

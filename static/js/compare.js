@@ -1,16 +1,18 @@
 // Two readings side by side: the map shown, computed under two choices of one of the thesis's
 // ambiguities (GET /api/models "readings"; POST /api/sweeps with "reading"), or beside another
-// thesis figure over the same axes; with their difference map (B − A), linked hover and
+// thesis figure over the same axes, or beside a map drawn before on this page (a preset or a
+// custom sweep) over the same grid; with their difference map (B − A), linked hover and
 // clicks (a click simulates the cell under both and overlays the two runs).
 
 import { api, ApiError, waitForJob, isTerminal } from "./api.js";
 import { axesOf, cellAt, transpose } from "./map.js";
-import { modelInfo, paramInfo, subscripted, unitSuffix } from "./registry.js";
+import { modelInfo, paramInfo, metricInfo, subscripted, textLabel, unitSuffix } from "./registry.js";
 import { PALETTE } from "./trajectories.js";
 
 const $ = (id) => document.getElementById(id);
 const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
-const OTHER = "figure:"; // option values: a reading's name, or OTHER + a preset's name
+const OTHER = "figure:"; // option values: a reading's name, OTHER + a preset's name,
+const DRAWN = "drawn:"; // or DRAWN + the index of a map drawn before (`drawn()`)
 const DIVS = ["compare-map-a", "compare-map-b", "compare-diff"];
 
 function el(tag, attrs = {}, text) {
@@ -22,13 +24,38 @@ function el(tag, attrs = {}, text) {
 
 const asChoice = (raw) => (raw !== "" && Number.isFinite(Number(raw)) ? Number(raw) : raw);
 
+/** A source as one string: {preset, count} (count null when the figure's own) or {spec}. */
+export function sourceKey(source) {
+  if (!source) return "";
+  return source.preset ? JSON.stringify({ preset: source.preset, count: source.count || null })
+    : JSON.stringify({ spec: source.spec });
+}
+
+/** The POST /api/sweeps body of a source. */
+function sourceBody(source) {
+  return source.preset ? { preset: source.preset, ...(source.count ? { count: source.count } : {}) }
+    : { spec: source.spec };
+}
+
+const same = (u, v) => JSON.stringify(u ?? null) === JSON.stringify(v ?? null);
+const valueText = (v) => (v === undefined || v === null ? "its default"
+  : typeof v === "number" ? String(Number(v.toPrecision(6))) : typeof v === "object" ? JSON.stringify(v) : String(v));
+// Spec fields other than the parameters, in words.
+const FIELD_WORDS = { duration: "duration", dt_out: "output step", scheme: "integration scheme",
+                      h_max: "largest step", metric_options: "metric options" };
+
 export class ComparePanel {
   /** `current()`: the page's source ({preset, count} | {spec}); `onChange()`: the URL changed;
    * `onRuns()`: the compared runs changed (redraw the trajectory panel). */
-  constructor({ catalog, current, onChange, onRuns, paramLabel, metricLabel }) {
-    Object.assign(this, { catalog, current, onChange, onRuns, paramLabel, metricLabel });
+  /** `drawn()`: the maps drawn on this page this visit, [{source, spec}] (spec: the server's);
+   * `shownSpec()`: the spec of the map shown, once its result is there (else null). */
+  constructor({ catalog, current, onChange, onRuns, paramLabel, metricLabel,
+                drawn = () => [], shownSpec = () => null }) {
+    Object.assign(this, { catalog, current, onChange, onRuns, paramLabel, metricLabel, drawn, shownSpec });
     this.job = null; // {a: {id, result}, b: {id, result}, choice: {...}}
-    this.choice = null; // {source, reading | null, a, b, other | null}
+    // {source, reading | null, a, b, other | null, other_source | null}: other_source is a
+    // map drawn before ({preset, count} | {spec}), compared over the same grid.
+    this.choice = null;
     this.clicked = []; // [{index, color, runs: [{label, color, dash, result}]}]
     this.linking = false;
     $("compare-reading").addEventListener("change", () => this.fillChoices());
@@ -57,6 +84,95 @@ export class ComparePanel {
         : !!stim && stim.params.some((p) => p.name === r.param)));
   }
 
+  /** The spec of `source` as the server normalised it when known (the map shown, or one drawn
+   * before), else the preset's or the custom one (a preset's count applied to every axis). */
+  specOf(source) {
+    if (!source) return null;
+    const key = sourceKey(source);
+    if (key === sourceKey(this.current()) && this.shownSpec()) return this.shownSpec();
+    const d = this.drawn().find((e) => sourceKey(e.source) === key);
+    if (d) return d.spec;
+    const spec = this.baseSpec(source);
+    if (!spec || !source.count) return spec;
+    return { ...spec, axes: spec.axes.map((a) => ({ ...a, count: source.count })) };
+  }
+
+  /** Why the map of spec `b` cannot be subtracted from the map of spec `a` cell by cell, in
+   * words (null when both have the same model, metric and grid: axis names, ranges, counts and
+   * scales). */
+  gridProblem(a, b) {
+    const kind = (s) => s.stimulus && s.stimulus.kind;
+    const sym = (s, name) => textLabel(paramInfo(this.catalog, s.model, name, kind(s)), name, { unit: false });
+    if (a.model !== b.model) {
+      const m = modelInfo(this.catalog, b.model);
+      return `another model (${m ? m.description : "not in the registry"})`;
+    }
+    if (a.metric !== b.metric) {
+      return `another quantity (${textLabel(metricInfo(this.catalog, b.model, b.metric), b.metric)}, here ` +
+        `${textLabel(metricInfo(this.catalog, a.model, a.metric), a.metric)})`;
+    }
+    const names = (s) => s.axes.map((x) => sym(s, x.name)).join(" × ");
+    if (a.axes.length !== b.axes.length || a.axes.some((x, k) => x.name !== b.axes[k].name)) {
+      return `other axes (${names(b)}, here ${names(a)})`;
+    }
+    for (const [k, x] of a.axes.entries()) {
+      const y = b.axes[k];
+      const s = sym(a, x.name);
+      if (Number(x.count) !== Number(y.count)) return `${y.count} cells along ${s}, here ${x.count}`;
+      if (Number(x.start) !== Number(y.start) || Number(x.stop) !== Number(y.stop)) {
+        return `${s} from ${valueText(Number(y.start))} to ${valueText(Number(y.stop))}, ` +
+          `here ${valueText(Number(x.start))} to ${valueText(Number(x.stop))}`;
+      }
+      if ((x.scale || "log") !== (y.scale || "log")) return `${s} on a ${y.scale} scale, here ${x.scale}`;
+    }
+    return null;
+  }
+
+  /** What sets spec `b` apart from spec `a`, besides the grid: [{text, html, a, b}] (the fixed
+   * and stimulus parameters by their symbols, then the other fields in words). */
+  differences(a, b) {
+    const out = [];
+    const kind = (s) => s.stimulus && s.stimulus.kind;
+    const param = (name, where) => {
+      const info = paramInfo(this.catalog, a.model, name, kind(a));
+      const words = where === "stimulus" && name === "kind" ? "stimulus" : null;
+      return { text: words || textLabel(info, name, { unit: false }), html: words || subscripted((info && info.symbol) || name) };
+    };
+    for (const where of ["fixed", "stimulus"]) {
+      const u = a[where] || {};
+      const v = b[where] || {};
+      for (const name of new Set([...Object.keys(u), ...Object.keys(v)])) {
+        if (!same(u[name], v[name])) out.push({ ...param(name, where), a: valueText(u[name]), b: valueText(v[name]) });
+      }
+    }
+    for (const [field, words] of Object.entries(FIELD_WORDS)) {
+      if (!same(a[field], b[field])) out.push({ text: words, html: words, a: valueText(a[field]), b: valueText(b[field]) });
+    }
+    return out;
+  }
+
+  /** The option text of a map drawn before, set against the map shown (`here`). */
+  drawnText(entry, here) {
+    const s = entry.source;
+    const p = s.preset && this.catalog.presets.find((q) => q.name === s.preset);
+    const cells = entry.spec.axes.map((x) => x.count).join(" × ");
+    const what = p ? `${p.figure}: ${p.caption}` : "Custom sweep";
+    const diffs = this.differences(here, entry.spec);
+    const shown = diffs.slice(0, 3).map((d) => `${d.text} = ${d.b} (here ${d.a})`);
+    if (diffs.length > 3) shown.push(`${diffs.length - 3} more`);
+    return `${what} (${cells} cells)${shown.length ? `: ${shown.join(", ")}` : ""}`;
+  }
+
+  /** Maps drawn before this visit, besides the one shown: [{entry, index, problem}]. */
+  drawnOthers(source) {
+    const here = this.specOf(source);
+    const key = sourceKey(source);
+    if (!here) return [];
+    return this.drawn().map((entry, index) => ({ entry, index }))
+      .filter(({ entry }) => sourceKey(entry.source) !== key)
+      .map((d) => ({ ...d, problem: this.gridProblem(here, d.entry.spec) }));
+  }
+
   /** Thesis figures over the same model and axes as `spec` (other than the page's). */
   sameAxes(spec, source) {
     const key = (s) => `${s.model}|${s.axes.map((a) => a.name).join(",")}`;
@@ -82,6 +198,25 @@ export class ComparePanel {
       for (const p of others) g.append(el("option", { value: OTHER + p.name }, `${p.figure}: ${p.caption}`));
       sel.append(g);
     }
+    // Maps drawn before on this page: offered only over the very same grid (B − A cell by cell).
+    const here = this.specOf(source);
+    const drawn = this.drawnOthers(source);
+    const aligned = drawn.filter((d) => !d.problem);
+    if (aligned.length) {
+      const g = el("optgroup", { label: "A map drawn before on this page (same axes)" });
+      for (const d of aligned) g.append(el("option", { value: DRAWN + d.index }, this.drawnText(d.entry, here)));
+      sel.append(g);
+    }
+    const apart = $("compare-unaligned");
+    apart.replaceChildren();
+    const misaligned = drawn.filter((d) => d.problem);
+    if (misaligned.length) {
+      apart.append(el("p", {}, "Drawn before but not offered: their grid differs from this map's, so no cell-by-cell difference:"));
+      const ul = el("ul");
+      for (const d of misaligned) ul.append(el("li", {}, `${this.drawnText(d.entry, here)} — ${d.problem}.`));
+      apart.append(ul);
+    }
+    apart.hidden = !misaligned.length;
     const none = (this.catalog.readings || []).filter((r) => !r.switchable);
     $("compare-unswitchable").textContent = none.length
       ? `Not switchable: ${none.map((r) => `${r.name} (${r.why})`).join(" ")}` : "";
@@ -93,6 +228,8 @@ export class ComparePanel {
     const name = $("compare-reading").value;
     const r = (this.catalog.readings || []).find((q) => q.name === name);
     const spec = this.baseSpec(this.current());
+    const kept = this.filledFor === name ? { a: $("compare-a").value, b: $("compare-b").value } : null;
+    this.filledFor = name;
     for (const k of ["a", "b"]) {
       const sel = $(`compare-${k}`);
       sel.replaceChildren();
@@ -103,8 +240,16 @@ export class ComparePanel {
         sel.append(el("option", { value: String(c) }, `${info ? info.symbol : r.name} = ${c}${unitSuffix(info && info.unit)}`));
       }
       sel.selectedIndex = k === "a" ? 0 : Math.min(1, r.choices.length - 1);
+      if (kept && [...sel.options].some((o) => o.value === kept[k])) sel.value = kept[k];
     }
-    $("compare-why").textContent = r ? `${r.why} (${r.doc})` : "";
+    const drawn = name.startsWith(DRAWN) ? this.drawn()[Number(name.slice(DRAWN.length))] : null;
+    $("compare-why").textContent = r ? `${r.why} (${r.doc})`
+      : drawn ? "A is the map shown, B the map drawn before: the same grid, so B − A is taken cell by cell." : "";
+  }
+
+  /** Refill the form (the maps drawn before have changed) when it is open. */
+  refresh() {
+    if ($("compare-card").open) this.fillReadings();
   }
 
   /** Compare from the form's choices. */
@@ -112,9 +257,16 @@ export class ComparePanel {
     const v = $("compare-reading").value;
     const source = this.current();
     if (!source || !v) return;
-    const choice = v.startsWith(OTHER)
-      ? { source, reading: null, other: v.slice(OTHER.length) }
-      : { source, reading: v, a: asChoice($("compare-a").value), b: asChoice($("compare-b").value), other: null };
+    let choice;
+    if (v.startsWith(DRAWN)) {
+      const entry = this.drawn()[Number(v.slice(DRAWN.length))];
+      if (!entry) return;
+      choice = { source, reading: null, other: null, other_source: entry.source };
+    } else if (v.startsWith(OTHER)) {
+      choice = { source, reading: null, other: v.slice(OTHER.length) };
+    } else {
+      choice = { source, reading: v, a: asChoice($("compare-a").value), b: asChoice($("compare-b").value), other: null };
+    }
     this.run(choice);
   }
 
@@ -139,9 +291,8 @@ export class ComparePanel {
   }
 
   bodies(choice) {
-    const base = choice.source.preset
-      ? { preset: choice.source.preset, ...(choice.source.count ? { count: choice.source.count } : {}) }
-      : { spec: choice.source.spec };
+    const base = sourceBody(choice.source);
+    if (choice.other_source) return [base, sourceBody(choice.other_source)];
     if (choice.other) {
       const other = { preset: choice.other, ...(choice.source.count ? { count: choice.source.count } : {}) };
       return [base, other];
@@ -151,6 +302,17 @@ export class ComparePanel {
   }
 
   labels(choice) {
+    if (choice.other_source) {
+      const a = this.specOf(choice.source);
+      const b = this.specOf(choice.other_source);
+      const figure = (s) => { const p = s.preset && this.catalog.presets.find((q) => q.name === s.preset); return p ? subscripted(p.figure) : ""; };
+      const diffs = a && b ? this.differences(a, b).slice(0, 3) : [];
+      const side = (s, k) => {
+        const words = diffs.map((d) => `${d.html} = ${d[k]}`).join(", ");
+        return [figure(s), words].filter(Boolean).join(", ") || (k === "a" ? "the map shown" : "the map drawn before");
+      };
+      return [`A: ${side(choice.source, "a")}`, `B: ${side(choice.other_source, "b")}`];
+    }
     if (choice.other) {
       const name = (n) => { const p = this.catalog.presets.find((q) => q.name === n); return p ? p.figure : n; };
       return [`A: ${name(choice.source.preset) || "the map shown"}`, `B: ${name(choice.other)}`];
@@ -164,6 +326,15 @@ export class ComparePanel {
 
   async run(choice) {
     this.error(null);
+    if (choice.other_source) {
+      const a = this.specOf(choice.source);
+      const b = this.specOf(choice.other_source);
+      const problem = a && b ? this.gridProblem(a, b) : null;
+      if (problem) {
+        this.error(new ApiError(0, [{ field: "", reason: `not compared: ${problem}` }]));
+        return;
+      }
+    }
     this.choice = choice;
     this.clicked = [];
     this.onRuns();
@@ -171,7 +342,7 @@ export class ComparePanel {
     $("compare-panel").hidden = false;
     for (const id of DIVS) { Plotly.purge($(id)); $(id).replaceChildren(); }
     const [la, lb] = this.labels(choice);
-    $("compare-title").innerHTML = `Two readings: ${la} · ${lb}`;
+    $("compare-title").innerHTML = `${choice.other_source ? "Two maps" : "Two readings"}: ${la} · ${lb}`;
     let jobs;
     try {
       jobs = await Promise.all(this.bodies(choice).map((body) => api("/api/sweeps", { method: "POST", body })));

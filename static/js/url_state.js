@@ -1,6 +1,7 @@
 // The view as a shareable URL hash: #preset=fig6_4B&pts=12,345&run=ID&levels=17&view=...
-// A custom sweep travels as base64url JSON in `spec`, a comparison of two readings in `cmp`
-// (both sweeps), the thesis's layer switched off as `thesis=0`. history.replaceState keeps
+// A custom sweep travels as base64url JSON in `spec`, a comparison in `cmp` (both sweeps: two
+// readings, or the map shown and another map, a custom sweep's spec in full), the thesis's
+// layer switched off as `thesis=0`. history.replaceState keeps
 // the back button for real navigation.
 
 function toBase64Url(text) {
