@@ -4,6 +4,8 @@ API errors show next to their form, and nothing reaches the console as an error.
 
 from __future__ import annotations
 
+import base64
+import json
 import math
 import re
 
@@ -432,6 +434,129 @@ def test_two_readings_side_by_side_with_their_difference(tab, live_server):
         assert second.errors == []
     finally:
         second.close()
+    assert tab.errors == []
+
+
+def spec_hash(spec: dict) -> str:
+    """The URL state of a custom sweep (base64url JSON, as static/js/url_state.js writes it)."""
+    return "#spec=" + base64.urlsafe_b64encode(json.dumps(spec).encode()).decode().rstrip("=")
+
+
+def small_custom_spec(server, count: int = 6) -> dict:
+    """Fig. 6.4B's sweep (antagonistic model, eta_a x eta_j) as a custom sweep of count x count."""
+    spec = {k: v for k, v in preset(server, PRESET)["spec"].items() if k != "title"}
+    spec["axes"] = [{**a, "count": count} for a in spec["axes"]]
+    return spec
+
+
+def run_custom_form(tab, fixed: dict | None = None, axis0: dict | None = None):
+    """Change the custom-sweep form (loaded with the map shown) and run it; wait for its map."""
+    page = tab.page
+    before = tab.state()["sweepId"]
+    text = page.input_value("#custom-fixed")
+    for name, value in (fixed or {}).items():
+        text, n = re.subn(rf"^{name}=.*$", f"{name}={value}", text, flags=re.M)
+        assert n == 1
+    page.fill("#custom-fixed", text)
+    for field, value in (axis0 or {}).items():
+        page.fill(f"#axis-0-{field}", str(value))
+    drawn = len(tab.state()["drawn"])
+    page.click("#custom-run")
+    page.wait_for_function(f"window.dashboardState().sweepId !== {json.dumps(before)}")
+    tab.wait_map_done()
+    page.wait_for_function(f"window.dashboardState().drawn.length === {drawn + 1}")  # its whole grid is in
+
+
+def drawn_options(page) -> list[dict]:
+    return page.evaluate("[...document.querySelectorAll('#compare-reading optgroup')]"
+                         ".filter(g => g.label.startsWith('A map drawn before'))"
+                         ".flatMap(g => [...g.querySelectorAll('option')].map(o => ({value: o.value, text: o.textContent})))")
+
+
+def compared_z(page) -> list:
+    page.wait_for_function("window.dashboardState().compare && window.dashboardState().compare.done && "
+                           "['compare-map-a', 'compare-map-b', 'compare-diff'].every(id => document.getElementById(id).data)")
+    return page.evaluate("['compare-map-a', 'compare-map-b', 'compare-diff'].map(id => document.getElementById(id).data[0].z)")
+
+
+def test_compare_a_custom_sweep_with_another_drawn_before_over_the_same_grid(tab, live_server):
+    spec = small_custom_spec(live_server)
+    assert spec["fixed"]["mu_c"] == 1.0
+    tab.open(live_server, spec_hash(spec))
+    tab.wait_map_done()
+    page = tab.page
+    page.wait_for_function("window.dashboardState().drawn.length === 1")
+    run_custom_form(tab, fixed={"mu_c": 2})  # the map shown (A): mu_c = 2
+    assert [d.get("spec", {}).get("fixed", {}).get("mu_c") for d in tab.state()["drawn"]] == [1.0, 2.0]
+    page.click("#compare-card summary")
+    options = drawn_options(page)
+    with live_server.api() as c:
+        model = next(m for m in c.get("/api/models").json()["models"] if m["name"] == spec["model"])
+        symbol = next(p["symbol"] for p in model["params"] if p["name"] == "mu_c")
+    assert len(options) == 1 and f"{symbol} = 1 (here 2)" in options[0]["text"]
+    assert "mu_c" not in options[0]["text"]  # symbols, not internal names
+    page.select_option("#compare-reading", options[0]["value"])
+    page.click("#compare-run")
+    z = compared_z(page)
+    st = tab.state()["compare"]
+    assert st["choice"]["other_source"] == {"spec": spec}
+    with live_server.api() as c:
+        a = c.get(f"/api/sweeps/{st['a']}").json()["result"]
+        b = c.get(f"/api/sweeps/{st['b']}").json()["result"]
+    assert a["spec"]["fixed"]["mu_c"] == 2.0 and b["spec"]["fixed"]["mu_c"] == 1.0
+    assert a["spec"]["axes"] == b["spec"]["axes"]
+    n = len(a["values"])
+    assert n == 6 and len(z[2]) == 6
+    differs = 0
+    for i in range(n):
+        for j in range(n):
+            va, vb = a["values"][i][j], b["values"][i][j]
+            assert z[0][j][i] == pytest.approx(va) and z[1][j][i] == pytest.approx(vb)
+            if va is None or vb is None:
+                assert z[2][j][i] is None
+            else:
+                assert z[2][j][i] == pytest.approx(vb - va)
+                differs += abs(vb - va) > 1e-9
+    assert differs > 0  # mu_c changes the map: the difference is not empty
+    sub = symbol.replace("_", "")  # the title subscripts the symbol (HTML)
+    assert page.inner_text("#compare-title") == f"Two maps: A: {sub} = 2 · B: {sub} = 1"
+    # A click on map B simulates the cell in both sweeps.
+    page.locator("#compare-panel").scroll_into_view_if_needed()
+    box = page.locator("#compare-map-b .nsewdrag").first.bounding_box()
+    page.mouse.click(box["x"] + 0.5 * box["width"], box["y"] + 0.5 * box["height"])
+    page.wait_for_function("document.getElementById('traj').data && "
+                           "document.getElementById('traj').data.filter(t => t.showlegend !== false).length === 2")
+    # The URL holds both custom sweeps: a reload restores the comparison.
+    url = tab.state()["url"]
+    assert "spec=" in url and "cmp=" in url
+    second = Tab(tab.page.context)
+    try:
+        second.page.goto(url)
+        second.page.wait_for_function("window.__dashboardReady === true")
+        again = compared_z(second.page)
+        st2 = second.state()["compare"]
+        assert (st2["a"], st2["b"]) == (st["a"], st["b"])
+        assert again == z
+        assert second.state()["source"] == tab.state()["source"]
+        assert second.errors == []
+    finally:
+        second.close()
+    assert tab.errors == []
+
+
+def test_compare_does_not_offer_a_map_drawn_before_over_another_grid(tab, live_server):
+    tab.open(live_server, spec_hash(small_custom_spec(live_server)))
+    tab.wait_map_done()
+    page = tab.page
+    page.wait_for_function("window.dashboardState().drawn.length === 1")
+    run_custom_form(tab, axis0={"count": 5})  # the map shown: 5 cells along eta_a, not 6
+    page.click("#compare-card summary")
+    assert drawn_options(page) == []
+    page.wait_for_selector("#compare-unaligned:not([hidden])")
+    why = page.inner_text("#compare-unaligned")
+    assert "grid differs" in why and "6 cells along" in why and "here 5" in why
+    assert "eta_a" not in why
+    assert tab.state()["compare"]["choice"] is None
     assert tab.errors == []
 
 
