@@ -6,6 +6,7 @@ import { api, ApiError, waitForJob, watchSweep, isTerminal } from "./js/api.js";
 import { readState, writeState } from "./js/url_state.js";
 import { mapFigure, cellIndexAt, cellAt, flagSummary } from "./js/map.js";
 import { trajectoryFigure, PALETTE } from "./js/trajectories.js";
+import { pathFigures, hasPath } from "./js/body_path.js";
 import { CustomSweepForm, fillPresets } from "./js/sweep_form.js";
 import { ViewerPanel } from "./js/viewer.js";
 import { Gallery, etaText } from "./js/gallery.js";
@@ -400,6 +401,7 @@ function drawTrajectories() {
     label: `${view.clicked.indexOf(c) + 1}: ${c.label}`, color: c.color, result: c.result, k,
   })).concat(compare ? compare.runs() : []);
   const div = $("traj");
+  drawPaths(runs);
   if (!runs.length) {
     Plotly.purge(div);
     div.replaceChildren();
@@ -411,6 +413,22 @@ function drawTrajectories() {
   const metric = spec && metricInfo(catalog, spec.model, spec.metric);
   const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs) });
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
+}
+
+/** The body path panel (top and side view) of the runs whose result carries a `path`; hidden
+ * when none does (a single joint's runs). */
+function drawPaths(runs) {
+  const panel = $("path-panel");
+  const withPath = runs.filter((r) => hasPath(r.result));
+  if (!withPath.length) {
+    panel.hidden = true;
+    for (const id of ["path-xy", "path-xz"]) Plotly.purge($(id));
+    return;
+  }
+  panel.hidden = false; // shown first: plotly sizes a plot by its visible container
+  const figs = pathFigures(withPath);
+  Plotly.react($("path-xy"), figs.xy.data, figs.xy.layout, PLOT_CONFIG);
+  Plotly.react($("path-xz"), figs.xz.data, figs.xz.layout, PLOT_CONFIG);
 }
 
 /** The joint type ("ThC", "CFe", "FeTi", ... from the results' joint names "L1_FeTi") that

@@ -1,0 +1,68 @@
+// The body path of the clicked runs that carry one (a whole-body run's result has `path`: the
+// thorax position per sample, x forward, y left, z up, in cm): seen from above (x, y, equal
+// aspect) and from the side (x, z), one trace per run in that run's colour, as in the thesis's
+// paths of the walking beetle on uneven ground (Fig. 7.8).
+
+const MAX_POINTS = 2000; // per trace; the first and the last sample are always kept
+const LENGTH_UNIT = "cm"; // the unit of a result's `path` (GET /api/simulations/ID)
+
+/** Whether `result` carries a body path: an array of [x, y, z] rows. */
+export function hasPath(result) {
+  const p = result && result.path;
+  return Array.isArray(p) && p.length > 0 && Array.isArray(p[0]) && p[0].length >= 3;
+}
+
+/** The rows of `path` to draw: at most MAX_POINTS, evenly spaced, the last one included. */
+function thinned(path) {
+  const s = Math.max(1, Math.ceil(path.length / MAX_POINTS));
+  if (s === 1) return path;
+  const out = [];
+  for (let k = 0; k < path.length; k += s) out.push(path[k]);
+  if (out[out.length - 1] !== path[path.length - 1]) out.push(path[path.length - 1]);
+  return out;
+}
+
+function axisTitle(name) {
+  return { text: `${name} [${LENGTH_UNIT}]` };
+}
+
+function baseLayout(title) {
+  return {
+    title: { text: title, font: { size: 12 }, x: 0.02 },
+    margin: { l: 52, r: 10, t: 28, b: 42 },
+    showlegend: false,
+    hovermode: "closest",
+    font: { family: "system-ui, sans-serif", size: 11 },
+    paper_bgcolor: "rgba(0,0,0,0)",
+  };
+}
+
+/**
+ * The two figures ({xy, xz}, each {data, layout}) of the runs ([{label, color, result}]) that
+ * carry a path; the others are left out. `xy` is the top view (equal aspect), `xz` the side view.
+ */
+export function pathFigures(runs) {
+  const xy = [];
+  const xz = [];
+  for (const run of runs) {
+    if (!hasPath(run.result)) continue;
+    const rows = thinned(run.result.path);
+    const x = rows.map((r) => r[0]);
+    const line = { color: run.color, width: 1.8, dash: run.dash || "solid" };
+    xy.push({
+      type: "scatter", mode: "lines", x, y: rows.map((r) => r[1]), name: run.label, line,
+      hovertemplate: `x = %{x:.2f} ${LENGTH_UNIT}, y = %{y:.2f} ${LENGTH_UNIT}<extra>${run.label}</extra>`,
+    });
+    xz.push({
+      type: "scatter", mode: "lines", x, y: rows.map((r) => r[2]), name: run.label, line,
+      hovertemplate: `x = %{x:.2f} ${LENGTH_UNIT}, z = %{y:.2f} ${LENGTH_UNIT}<extra>${run.label}</extra>`,
+    });
+  }
+  const top = baseLayout("Top view");
+  top.xaxis = { title: axisTitle("x"), zeroline: false, constrain: "domain" };
+  top.yaxis = { title: axisTitle("y"), zeroline: false, scaleanchor: "x", scaleratio: 1, constrain: "domain" };
+  const side = baseLayout("Side view");
+  side.xaxis = { title: axisTitle("x"), zeroline: false };
+  side.yaxis = { title: axisTitle("z"), zeroline: false };
+  return { xy: { data: xy, layout: top }, xz: { data: xz, layout: side } };
+}
