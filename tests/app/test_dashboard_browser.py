@@ -627,6 +627,72 @@ def test_a_beetle_map_click_plays_its_replay_at_once(tab, live_server):
     assert tab.errors == []
 
 
+def short_fig7_8_spec(server, duration: float = 2.0) -> dict:
+    """Fig. 7.8A's sweep (the beetle on uneven ground at 0.2x, 1x, 5x joint stiffness) as a
+    custom sweep of `duration` seconds per cell."""
+    spec = {k: v for k, v in preset(server, "fig7_8_eta_j_scale")["spec"].items() if k != "title"}
+    return {**spec, "duration": duration}
+
+
+def path_traces(tab, which: str) -> list[dict]:
+    return tab.page.evaluate(f"(document.getElementById('path-{which}').data || [])"
+                             ".map(t => ({x: t.x, y: t.y, color: t.line.color, name: t.name}))")
+
+
+def test_a_beetle_run_shows_its_body_path_from_above_and_from_the_side(tab, live_server):
+    page = tab.page
+    tab.open(live_server, spec_hash(short_fig7_8_spec(live_server)))
+    page.wait_for_function("window.dashboardState().sweepStatus === 'done' && "
+                           "(document.getElementById('map').data || []).length > 0")
+    assert page.is_hidden("#path-panel")
+    tab.click_map(0.02, 0.5)  # the compliant joints (0.2x)
+    tab.wait_clicked_done(1)
+    page.wait_for_function("(document.getElementById('path-xy').data || []).length === 1")
+    assert page.is_visible("#path-xy") and page.is_visible("#path-xz")
+    first = tab.state()["clicked"][0]["simId"]
+    with live_server.api() as c:
+        path = c.get(f"/api/simulations/{first}").json()["result"]["path"]
+    assert len(path) > 10 and all(len(row) == 3 for row in path)
+    (xy,), (xz,) = path_traces(tab, "xy"), path_traces(tab, "xz")
+    for k in (0, -1):
+        assert (xy["x"][k], xy["y"][k]) == (path[k][0], path[k][1])
+        assert (xz["x"][k], xz["y"][k]) == (path[k][0], path[k][2])
+    assert len(xy["x"]) <= len(path)
+    # The same colour as the run's joint angle in the trajectory panel; units on the axes;
+    # the top view at equal aspect.
+    traj_colour = page.evaluate("document.getElementById('traj').data[0].line.color")
+    assert xy["color"] == xz["color"] == traj_colour
+    titles = page.evaluate("['path-xy', 'path-xz'].map(id => { const l = document.getElementById(id).layout; "
+                           "return [l.xaxis.title.text, l.yaxis.title.text]; })")
+    assert titles == [["x [cm]", "y [cm]"], ["x [cm]", "z [cm]"]]
+    assert page.evaluate("document.getElementById('path-xy').layout.yaxis.scaleanchor") == "x"
+
+    # A second clicked run (5x) adds its path in its own colour.
+    tab.click_map(0.98, 0.5)
+    tab.wait_clicked_done(2)
+    page.wait_for_function("(document.getElementById('path-xz').data || []).length === 2")
+    second = tab.state()["clicked"][1]["simId"]
+    with live_server.api() as c:
+        path2 = c.get(f"/api/simulations/{second}").json()["result"]["path"]
+    xy2, xz2 = path_traces(tab, "xy")[1], path_traces(tab, "xz")[1]
+    assert (xy2["x"][-1], xy2["y"][-1], xz2["y"][-1]) == (path2[-1][0], path2[-1][1], path2[-1][2])
+    assert xy2["color"] == xz2["color"] != xy["color"]
+    assert [t["color"] for t in path_traces(tab, "xy")] == \
+        page.evaluate("document.getElementById('traj').data.filter(t => t.showlegend !== false).map(t => t.line.color)")
+    with live_server.api() as c:
+        c.post("/api/viewer/control", json={"action": "pause"})
+
+    # A single joint's map: its clicked run has no body path, and the panel hides.
+    page.click(f"#gallery-list li[data-name='{PRESET}'] button")
+    tab.wait_map_done()
+    assert page.is_hidden("#path-panel")
+    tab.click_map(0.5, 0.5)
+    tab.wait_clicked_done(1)
+    page.wait_for_function("(document.getElementById('traj').data || []).length > 0")
+    assert page.is_hidden("#path-panel")
+    assert tab.errors == []
+
+
 # Last: once a beetle replay is loaded, every page renders its scene in software WebGL.
 def test_beetle_replay_loads_plays_and_seeks_in_the_3d_view(tab, live_server):
     with live_server.api() as c:
