@@ -121,7 +121,9 @@ def chapter_7_section(small: bool, fig7_6=None) -> list[str]:
     L += ["", _row(["thesis (sec. 7.2.3)", "criterion", "verdict"]), _row(["---"] * 3)]
     L += [_row([claim, crit, _verdict(ok)]) for claim, crit, ok in claims]
     L += ["", "A verdict is ours, by the stated criterion; the thesis states these outcomes in words, "
-          "from single runs.", ""]
+          "from single runs. Each condition's gait diagram and body path (top and side views) are one click "
+          "away in the dashboard: the three cells of a `fig7_8_*` map, clicked, overlay their paths as the "
+          "thesis's Fig. 7.8 does.", ""]
     L += fig7_3_rows(small)
     L += beetle_lmin_rows(small)
     return L
