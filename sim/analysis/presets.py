@@ -58,9 +58,6 @@ def _build() -> dict[str, SweepSpec]:
         p[f"fig6_3_gamma{tag}"] = _passive("6.3", g, 40.0)
     p["fig6_4B"] = _p2p("Fig. 6.4B: θ_p2p over η_a × η_j (f̂ = 1)", {},
                         (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0)
-    p["fig7_3B"] = _p2p("Fig. 7.3B: θ_p2p over η_a × η_j, driven by the beetle's optimised FeTi profile (f̂ = 1)",
-                        {}, (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0,
-                        stimulus={"kind": "beetle_profile", "f_hat": 1.0})
     p["fig6_4C"] = _p2p("Fig. 6.4C: θ_p2p over η_a × f̂ (η_j = 1)", {"eta_j": 1.0},
                         (_log("eta_a", 1e-1, 1e4), _log("f_hat", 1e-1, 1e1)), 30.0)
     p["fig6_4D"] = _p2p("Fig. 6.4D: θ_p2p over η_j × f̂ (η_a = 1000)", {"eta_a": 1000.0},
@@ -84,19 +81,16 @@ def _build() -> dict[str, SweepSpec]:
 
 
 def _chapter_7() -> dict[str, SweepSpec]:
-    """The beetle maps of sec. 7.2.3: Fig. 7.6 over target frequency f (0.1-10 Hz, log) and
-    body mass scale S_mass (1-20), 10 s per cell on flat ground; Fig. 7.8's passive and
-    active scales on uneven ground (0.2x to 5x): eta_j (joint stiffness at fixed damping),
-    the MTUs' eta_a and the controller's alpha."""
+    """The maps of chapter 7: Fig. 7.3 B-D (sec. 7.2.2), the nondimensional joint and the
+    fixed-body limb driven by the optimised activation profiles; the beetle maps of sec. 7.2.3:
+    Fig. 7.6 over target frequency f (0.1-10 Hz, log) and body mass scale S_mass (1-20), 10 s
+    per cell on flat ground; Fig. 7.8's passive and active scales on uneven ground (0.2x to
+    5x): eta_j (joint stiffness at fixed damping), the MTUs' eta_a and the controller's alpha."""
     base = dict(model="beetle", stimulus={"kind": "none"}, duration=10.0)
     p = {}
-    from sim.analysis.metric_registry import BEETLE
-    symbol = {m.name: m.symbol for m in BEETLE}
-    for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
-        p[f"fig7_6_{metric}"] = SweepSpec(
-            title=f"Fig. 7.6: {symbol[metric]} over f × S_mass (beetle, flat ground, 10 s)", metric=metric,
-            axes=(_log("f_hz", 0.1, 10.0, 20), Axis(name="S_mass", start=1.0, stop=20.0, count=20, scale="linear")),
-            fixed={"terrain": "flat"}, **base)
+    p["fig7_3B"] = _p2p("Fig. 7.3B: θ_p2p over η_a × η_j, driven by the beetle's optimised FeTi profile (f̂ = 1)",
+                        {}, (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0,
+                        stimulus={"kind": "beetle_profile", "f_hat": 1.0})
     for limb, panel, driven in (("feti", "C", "the FeTi alone (CFe locked)"), ("cfe_feti", "D", "CFe and FeTi")):
         p[f"fig7_3{panel}"] = SweepSpec(
             title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {driven} driven "
@@ -104,6 +98,13 @@ def _chapter_7() -> dict[str, SweepSpec]:
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
             fixed={"mode": "fixed", "drive": "profile", "limb": limb}, model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
+    from sim.analysis.metric_registry import BEETLE
+    symbol = {m.name: m.symbol for m in BEETLE}
+    for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
+        p[f"fig7_6_{metric}"] = SweepSpec(
+            title=f"Fig. 7.6: {symbol[metric]} over f × S_mass (beetle, flat ground, 10 s)", metric=metric,
+            axes=(_log("f_hz", 0.1, 10.0, 20), Axis(name="S_mass", start=1.0, stop=20.0, count=20, scale="linear")),
+            fixed={"terrain": "flat"}, **base)
     for name, what in (("eta_j_scale", "the joints' stiffness (η_j)"), ("eta_a", "the MTUs' η_a"),
                        ("alpha", "the controller's α")):
         start, stop = (0.2, 5.0) if name != "eta_a" else (20.0, 500.0)
