@@ -137,8 +137,14 @@ def build_scene(scene, replay: Mapping, root: str = ROOT) -> dict:
 
 def camera_pose(replay: Mapping) -> tuple[np.ndarray, np.ndarray]:
     """A camera position and look-at point [cm] that show the scene from the side and above
-    (the beetle walks along +x)."""
+    (the beetle walks along +x): the bodies at the first frame and every place the moving
+    bodies reach over the replay, so that a walk stays in view as it plays."""
     centre, size = scene_extent(replay)
+    pos = np.asarray(replay["pos"], dtype=float).reshape(-1, 3)
+    if pos.size:
+        lo = np.minimum(centre - size / 2, pos.min(axis=0))
+        hi = np.maximum(centre + size / 2, pos.max(axis=0))
+        centre, size = (lo + hi) / 2, max(float(np.max(hi - lo)), size)
     direction = np.array([0.55, -1.0, 0.6])
     return centre + 2.2 * size * direction / np.linalg.norm(direction), centre
 

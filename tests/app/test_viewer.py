@@ -348,3 +348,18 @@ def test_uneven_ground_shows_every_terrain_box_and_the_grid(viewer):
     assert calls["add_grid"] == 1
     assert calls["add_icosphere"] >= 2 + 6  # thorax, abdomen, coxae
     assert set(handles) == {str(b) for b in replay["body"]}
+
+
+def test_the_camera_keeps_a_whole_walk_in_view(beetle_replay):
+    """The initial camera looks at the walk, not only at its first frame: the run's bodies,
+    moved 10 cm along x over the replay, stay within 30 degrees of the camera's axis."""
+    from app.viewer_scene import camera_pose
+    walk = dict(beetle_replay)
+    ramp = np.linspace(0.0, 10.0, len(walk["t"]))[:, None, None] * np.array([1.0, 0.0, 0.0])
+    walk["pos"] = np.asarray(beetle_replay["pos"]) + ramp
+    cam, look = camera_pose(walk)
+    axis = (look - cam) / np.linalg.norm(look - cam)
+    rays = walk["pos"].reshape(-1, 3) - cam
+    angles = np.degrees(np.arccos(np.clip(rays @ axis / np.linalg.norm(rays, axis=1), -1, 1)))
+    assert angles.max() < 30.0
+    assert walk["pos"][0, :, 0].min() < look[0] < walk["pos"][-1, :, 0].max()
