@@ -144,7 +144,9 @@ def camera_pose(replay: Mapping) -> tuple[np.ndarray, np.ndarray]:
     if pos.size:
         lo = np.minimum(centre - size / 2, pos.min(axis=0))
         hi = np.maximum(centre + size / 2, pos.max(axis=0))
-        centre, size = (lo + hi) / 2, max(float(np.max(hi - lo)), size)
+        # 0.6 of the walk's extent keeps its ends within about 20 deg of the view's axis, with the
+        # beetle as large as that allows (the whole extent would halve it on the screen).
+        centre, size = (lo + hi) / 2, max(0.6 * float(np.max(hi - lo)), size)
     direction = np.array([0.55, -1.0, 0.6])
     return centre + 2.2 * size * direction / np.linalg.norm(direction), centre
 
