@@ -28,6 +28,7 @@ import numpy as np
 from sim.bodies import beetle_engine
 from sim.bodies.beetle_body import LEGS, PAIRS, BeetleParams
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
+from sim.data import optimised_profile, profile_at
 from sim.params import ParameterError
 
 #: The fixed-body target trajectories (docs/model.md, "Fixed body").
@@ -50,20 +51,6 @@ class FixedBodyFit:
         return profile_function(self.knots, f_hz)
 
 
-def periodic(values: np.ndarray, phase) -> np.ndarray:
-    """Linear interpolation of one period of knots ``values[..., k]`` (knot k at phase
-    k / knots) at ``phase`` [strides, any real, taken modulo 1]; ``phase`` broadcasts against
-    ``values.shape[:-1]``."""
-    values = np.asarray(values, dtype=float)
-    n = values.shape[-1]
-    shape = np.broadcast_shapes(values.shape[:-1], np.shape(phase))
-    values = np.broadcast_to(values, shape + (n,))
-    x = np.broadcast_to((np.asarray(phase, dtype=float) % 1.0) * n, shape)[..., None]
-    k = np.floor(x).astype(int) % n
-    w = x - np.floor(x)
-    return ((1 - w) * np.take_along_axis(values, k, -1) + w * np.take_along_axis(values, (k + 1) % n, -1))[..., 0]
-
-
 def profile_function(knots: np.ndarray, f_hz: float, joints=(1, 2)):
     """activation_profile(t [s]) -> (6 legs, 3 joints, 2 muscles) from the pair knots, on the
     given joints (1 CFe, 2 FeTi; the others get no activation)."""
@@ -73,7 +60,7 @@ def profile_function(knots: np.ndarray, f_hz: float, joints=(1, 2)):
 
     def profile(t: float) -> np.ndarray:
         out = np.zeros((len(LEGS), 3, 2))
-        out[:, 1:] = periodic(per_leg, (f_hz * t + _PHASE_OF_LEG)[:, None, None])
+        out[:, 1:] = profile_at(per_leg, (f_hz * t + _PHASE_OF_LEG)[:, None, None])
         return out * on
 
     return profile
@@ -137,14 +124,9 @@ class StoredProfile:
     initial_rmse_deg: float
     best_rmse_deg: float
 
-    def feti(self, pair: str = "hind") -> np.ndarray:
-        """The FeTi knots of one pair: (2 muscles [flexor, extensor], knots)."""
-        return self.knots[PAIRS.index(pair), 1]
-
 
 def stored_profile() -> StoredProfile:
     """The fitted profile shipped with the package (:mod:`sim.data`; not re-fitted at run time)."""
-    from sim.data import optimised_profile
     d = optimised_profile()
     return StoredProfile(knots=np.asarray(d["knots"], dtype=float), f_hz=float(d["f_hz"]),
                          settings=d["settings"], initial_rmse_deg=float(d["initial_rmse_deg"]),

@@ -13,6 +13,8 @@ import json
 from functools import lru_cache
 from pathlib import Path
 
+import numpy as np
+
 OPTIMISED_PROFILE = Path(__file__).with_name("optimised_profile.json")
 #: The first two axes of the profile's knots.
 PROFILE_PAIRS = ("front", "middle", "hind")
@@ -23,3 +25,17 @@ PROFILE_JOINTS = ("cfe", "feti")
 def optimised_profile() -> dict:
     """The stored profile as a dict (``knots`` a nested list, see the module docstring)."""
     return json.loads(OPTIMISED_PROFILE.read_text())
+
+
+def profile_at(values: np.ndarray, phase) -> np.ndarray:
+    """How the stored knots are read: linear interpolation of one period of knots
+    ``values[..., k]`` (knot k at phase k / knots) at ``phase`` [strides, any real, taken
+    modulo 1]; ``phase`` broadcasts against ``values.shape[:-1]``."""
+    values = np.asarray(values, dtype=float)
+    n = values.shape[-1]
+    shape = np.broadcast_shapes(values.shape[:-1], np.shape(phase))
+    values = np.broadcast_to(values, shape + (n,))
+    x = np.broadcast_to((np.asarray(phase, dtype=float) % 1.0) * n, shape)[..., None]
+    k = np.floor(x).astype(int) % n
+    w = x - np.floor(x)
+    return ((1 - w) * np.take_along_axis(values, k, -1) + w * np.take_along_axis(values, (k + 1) % n, -1))[..., 0]

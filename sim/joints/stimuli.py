@@ -28,7 +28,7 @@ from typing import ClassVar, Union
 
 import numpy as np
 
-from sim.data import PROFILE_JOINTS, PROFILE_PAIRS, optimised_profile
+from sim.data import PROFILE_JOINTS, PROFILE_PAIRS, optimised_profile, profile_at
 from sim.joints.activation import ActivationParams, activation_trace, spike_train
 from sim.params import ParameterError, Validated, param
 
@@ -141,9 +141,7 @@ class BeetleProfile(Validated):
         n = k.shape[-1]
         dt = 1.0 / (self.f_hat * n * 16)
         t = np.arange(int(np.ceil(duration / dt)) + 1) * dt
-        phase = self.f_hat * t + self.phase
-        grid = np.arange(n) / n
-        a_fl, a_ext = (self.amplitude * np.interp(phase, grid, k[m], period=1.0) for m in (0, 1))
+        a_fl, a_ext = self.amplitude * profile_at(k[:, None, :], (self.f_hat * t + self.phase)[None, :])
         return Sampled(t=t, a_ext=a_ext, a_fl=a_fl)
 
 

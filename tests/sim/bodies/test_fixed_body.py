@@ -6,12 +6,13 @@ import pytest
 
 from sim.bodies import beetle, fixed_body
 from sim.bodies.beetle_body import BeetleParams, LEGS
+from sim.data import profile_at
 
 
 def test_periodic_interpolation_hits_the_knots_and_wraps():
     knots = np.array([[0.0, 1.0, 0.5, 0.2]])
     phases = np.array([0.0, 0.25, 0.5, 0.75, 1.0, 1.25, -0.75, 0.125, 0.875])
-    got = fixed_body.periodic(knots[0], phases)
+    got = profile_at(knots[0], phases)
     assert got == pytest.approx([0.0, 1.0, 0.5, 0.2, 0.0, 1.0, 1.0, 0.5, 0.1])
 
 
