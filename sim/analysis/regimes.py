@@ -84,3 +84,18 @@ def labels(axes: list[tuple[str, np.ndarray, str]], values: np.ndarray, ok: np.n
         i, j = np.unravel_index(np.argmin(np.where(mask, d, np.inf)), cls.shape)
         out.append(Label(name=name, at={na: float(xa[i]), nb: float(xb[j])}, cells=n, fraction=n / total))
     return out
+
+
+def falls_to(x: np.ndarray, y: np.ndarray, fraction: float = 0.5) -> float:
+    """Where ``y`` (an amplitude along a log axis ``x``, e.g. theta_p2p over eta_j) first
+    falls below ``fraction`` of its first value, interpolated in log x: the I -> II boundary
+    of docs/reproduction.md by its half (0.5) or 90 % (0.9) criterion. NaN if it never does,
+    or if the first value is not a positive number."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if not (np.isfinite(y[0]) and y[0] > 0):
+        return float("nan")
+    below = np.nonzero(y < fraction * y[0])[0]
+    if not below.size or below[0] == 0:
+        return float("nan")
+    i = below[0]
+    return float(10 ** np.interp(fraction * y[0], [y[i], y[i - 1]], np.log10([x[i], x[i - 1]])))

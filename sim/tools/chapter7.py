@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from sim.analysis.regimes import falls_to
 from sim.tools.report_format import _row, _verdict
 
 
@@ -208,25 +209,18 @@ def _eps_edge(f, sm, eps, roi) -> str:
     return "; ε < 3° up to " + ", ".join(parts) if parts else ""
 
 
-def boundary_slope(r, a_name: str, j_name: str, fraction: float = 0.5):
+def _grid(r, a_name: str, j_name: str):
+    """(eta_a values, eta_j values, map as [eta_a, eta_j]) of a two-axis sweep result."""
+    v = np.asarray(r.values)
+    return r.axes[a_name], r.axes[j_name], v if r.spec.axes[0].name == a_name else v.T
+
+
+def boundary(r, a_name: str, j_name: str, fraction: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
     """The I -> II boundary of an eta_a x eta_j theta_p2p map: per eta_a column, the eta_j at
     which theta_p2p falls to ``fraction`` of its value at the smallest eta_j (the criterion of
-    the chapter 6 rows); returns (eta_a, boundary eta_j, slope of log boundary over log eta_a,
-    NaN with fewer than three columns crossing)."""
-    a, j = r.axes[a_name], r.axes[j_name]
-    v = np.asarray(r.values) if r.spec.axes[0].name == a_name else np.asarray(r.values).T
-    out = np.full(len(a), np.nan)
-    for k in range(len(a)):
-        col = v[k]
-        if not np.isfinite(col[0]) or col[0] <= 0:
-            continue
-        below = np.nonzero(col < fraction * col[0])[0]
-        if below.size and below[0] > 0:
-            i = below[0]
-            out[k] = 10 ** np.interp(fraction * col[0], [col[i], col[i - 1]], np.log10([j[i], j[i - 1]]))
-    ok = np.isfinite(out)
-    slope = float(np.polyfit(np.log10(a[ok]), np.log10(out[ok]), 1)[0]) if ok.sum() >= 3 else float("nan")
-    return a, out, slope
+    the chapter 6 rows, sim.analysis.regimes.falls_to); returns (eta_a, boundary eta_j)."""
+    a, j, v = _grid(r, a_name, j_name)
+    return a, np.array([falls_to(j, col, fraction) for col in v])
 
 
 def boundary_shape(a: np.ndarray, b: np.ndarray) -> dict:
@@ -253,8 +247,7 @@ def _tilt(x: float) -> str:
 def half_max_eta_a(r, a_name: str, j_name: str, eta_j: float) -> float:
     """The eta_a at which theta_p2p first reaches half the map's maximum, along the eta_j
     row nearest ``eta_j`` (log interpolation); NaN if it never does."""
-    a, j = r.axes[a_name], r.axes[j_name]
-    v = np.asarray(r.values) if r.spec.axes[0].name == a_name else np.asarray(r.values).T
+    a, j, v = _grid(r, a_name, j_name)
     row = v[:, int(np.argmin(np.abs(np.log10(j / eta_j))))]
     level = 0.5 * np.nanmax(v)
     up = np.nonzero(row >= level)[0]
@@ -266,8 +259,7 @@ def half_max_eta_a(r, a_name: str, j_name: str, eta_j: float) -> float:
 
 def value_at(r, a_name: str, j_name: str, eta_a: float, eta_j: float) -> float:
     """theta_p2p at the map's cell nearest (eta_a, eta_j) in log distance."""
-    a, j = r.axes[a_name], r.axes[j_name]
-    v = np.asarray(r.values) if r.spec.axes[0].name == a_name else np.asarray(r.values).T
+    a, j, v = _grid(r, a_name, j_name)
     return float(v[int(np.argmin(np.abs(np.log10(a / eta_a)))), int(np.argmin(np.abs(np.log10(j / eta_j))))])
 
 
@@ -303,7 +295,7 @@ def fig7_3_rows(small: bool) -> list[str]:
     shape, half, at_default = {}, {}, {}
     for p, r in maps.items():
         an, jn = names[p]
-        a, b, _ = boundary_slope(r, an, jn)
+        a, b = boundary(r, an, jn)
         shape[p] = boundary_shape(a, b)
         at_default[p] = float(b[int(np.argmin(np.abs(np.log10(a / default[p][0]))))])
         half[p] = half_max_eta_a(r, an, jn, 5.0)
@@ -379,51 +371,4 @@ def beetle_lmin_rows(small: bool) -> list[str]:
               f"grows) picks {pick if pick is not None else 'none'} on this scan; the beetle's default is "
               f"{beetle_engine.LMIN_RATIO:g}, chosen by the same rule on an ensemble (docs/model.md). No value "
               "brings the P2P ratio to 0.9: the P controller's settled error remains (docs/model.md §10).", ""]
-    return L
-
-
-def antagonistic_lmin_rows(small: bool) -> list[str]:
-    """A one-parameter scan of the antagonistic joint's L_min/L_0 against Fig. 6.4B's statement
-    that the I -> II boundary sits at an approximately constant eta_j ~ 10, with the cells it
-    leaves flagged (unbounded, not periodic) on the chapter 6 maps, and Fig. 7.3B's 17 deg."""
-    import dataclasses
-
-    from sim.analysis import presets, sweeps
-    values = (0.1, 0.5) if small else (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7)
-    n, m = (9, 6) if small else (33, 12)
-    L = ["### L_min/L_0 of the antagonistic joint: a one-parameter scan against Fig. 6.4B", "",
-         f"The I → II boundary (half criterion) at η_a = 1, 10, 100, 1000 from {n}-cell η_j scans; flagged "
-         f"cells of Figs. 6.4C, 6.4D and 6.6A on {m}² grids; the largest θ_p2p of Fig. 7.3B.", "",
-         _row(["L_min/L_0", "boundary η_j at η_a = 1 / 10 / 100 / 1000", "spread [decades]",
-               "flagged cells 6.4C / 6.4D / 6.6A (γ = 1)", "Fig. 7.3B largest θ_p2p [deg]"]), _row(["---"] * 5)]
-    rows = []
-    for v in values:
-        b = []
-        for eta_a in (1.0, 10.0, 100.0, 1000.0):
-            base = presets.get("fig6_4B")
-            spec = dataclasses.replace(base, fixed={**base.fixed, "lmin_ratio": v}, axes=(
-                sweeps.Axis(name="eta_a", start=eta_a, stop=eta_a, count=1),
-                sweeps.Axis(name="eta_j", start=1e-2, stop=1e4, count=n, scale="log")))
-            b.append(boundary_slope(sweeps.run_sweep(spec), "eta_a", "eta_j")[1][0])
-        b = np.array(b)
-        spread = np.nanmax(np.log10(b)) - np.nanmin(np.log10(b)) if np.isfinite(b).any() else float("nan")
-        flagged = []
-        for name in ("fig6_4C", "fig6_4D", "fig6_6A_gamma1"):
-            base = presets.get(name).with_count(m)
-            flagged.append(int(np.sum(sweeps.run_sweep(dataclasses.replace(
-                base, fixed={**base.fixed, "lmin_ratio": v})).flags != 0)))
-        base = presets.get("fig7_3B").with_count(m)
-        top = np.nanmax(sweeps.run_sweep(dataclasses.replace(base, fixed={**base.fixed, "lmin_ratio": v})).values)
-        rows.append((v, spread, top))
-        L.append(_row([f"{v:g}" + (" (default)" if v == 0.5 else ""), " / ".join(f"{x:.3g}" for x in b),
-                       f"{spread:.2f}", " / ".join(map(str, flagged)), f"{top:.1f}"]))
-    spreads = {v: sp for v, sp, _ in rows}
-    reach = [v for v, _, top in rows if top >= 17.0]
-    best = min(spreads, key=lambda v: spreads[v] if np.isfinite(spreads[v]) else np.inf)
-    L += ["", f"The boundary is most nearly constant at L_min/L_0 = {best:g} (a spread of {spreads[best]:.2f} "
-              f"decades over three decades of η_a, against {spreads.get(0.5, float('nan')):.2f} at 0.5): no value "
-              "makes it constant, and the small values that narrow it flag more cells of the chapter 6 maps "
-              "(unbounded or not periodic). We keep 0.5 for the antagonistic joint. Fig. 7.3B reaches the "
-              "thesis's 17° contour at L_min/L_0 = " + (", ".join(f"{v:g}" for v in reach) or "none of these")
-          + ". One value need not fit every figure; we report this rather than choose per figure.", ""]
     return L

@@ -16,13 +16,14 @@ import numpy as np
 from sim import __version__
 
 from sim.analysis import metrics, presets, sweeps
+from sim.analysis.regimes import falls_to
 
 from sim.joints import engine
 from sim.joints.activation import ActivationParams, activation_trace, spike_train
 from sim.joints.groups import physics_joint_groups
 from sim.joints.single_mtu import SingleMTUParams
 from sim.joints.stimuli import Pulses
-from sim.tools.chapter7 import antagonistic_lmin_rows, chapter_7_section
+from sim.tools.chapter7 import chapter_7_section
 from sim.tools.report_format import _pct, _row
 
 
@@ -133,20 +134,52 @@ def gain_after(n: int) -> float:
     return float(tr.g_a[-1])
 
 
-def regime_I_to_II(n: int, eta_a: float, fraction: float = 0.5) -> float:
-    """eta_j at which theta_p2p (Fig. 6.4B set-up, f_hat = 1) falls to ``fraction`` of its
-    low-eta_j value, at active ratio ``eta_a``; eta_j is searched from 0.01 to 10^4."""
-    spec = dataclasses.replace(presets.get("fig6_4B"),
+def regime_I_to_II(n: int, eta_a: float, fraction: float = 0.5, fixed: dict | None = None) -> float:
+    """eta_j at which theta_p2p (Fig. 6.4B set-up, f_hat = 1, with ``fixed`` parameters
+    changed) falls to ``fraction`` of its low-eta_j value, at active ratio ``eta_a``; eta_j is
+    searched from 0.01 to 10^4 (sim.analysis.regimes.falls_to)."""
+    base = presets.get("fig6_4B")
+    spec = dataclasses.replace(base, fixed={**base.fixed, **(fixed or {})},
                                axes=(sweeps.Axis(name="eta_a", start=eta_a, stop=eta_a, count=1),
                                      sweeps.Axis(name="eta_j", start=1e-2, stop=1e4, count=n)))
     r = sweeps.run_sweep(spec)
-    eta_j, p2p = r.axes["eta_j"], r.values[0]
-    below = np.nonzero(p2p < fraction * p2p[0])[0]
-    if not below.size or below[0] == 0:
-        return float("nan")
-    i = below[0]
-    x = np.interp(fraction * p2p[0], [p2p[i], p2p[i - 1]], [math.log10(eta_j[i]), math.log10(eta_j[i - 1])])
-    return float(10 ** x)
+    return falls_to(r.axes["eta_j"], r.values[0], fraction)
+
+
+def antagonistic_lmin_rows(small: bool) -> list[str]:
+    """A one-parameter scan of the antagonistic joint's L_min/L_0 against Fig. 6.4B's statement
+    that the I -> II boundary sits at an approximately constant eta_j ~ 10, with the cells it
+    leaves flagged (unbounded, not periodic) on the chapter 6 maps, and Fig. 7.3B's 17 deg."""
+    values = (0.1, 0.5) if small else (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7)
+    n, m = (9, 6) if small else (33, 12)
+    L = ["### L_min/L_0 of the antagonistic joint: a one-parameter scan against Fig. 6.4B", "",
+         f"The I → II boundary (half criterion) at η_a = 1, 10, 100, 1000 from {n}-cell η_j scans; flagged "
+         f"cells of Figs. 6.4C, 6.4D and 6.6A on {m}² grids; the largest θ_p2p of Fig. 7.3B.", "",
+         _row(["L_min/L_0", "boundary η_j at η_a = 1 / 10 / 100 / 1000", "spread [decades]",
+               "flagged cells 6.4C / 6.4D / 6.6A (γ = 1)", "Fig. 7.3B largest θ_p2p [deg]"]), _row(["---"] * 5)]
+    rows = []
+    for v in values:
+        b = np.array([regime_I_to_II(n, eta_a, fixed={"lmin_ratio": v}) for eta_a in (1.0, 10.0, 100.0, 1000.0)])
+        spread = np.nanmax(np.log10(b)) - np.nanmin(np.log10(b)) if np.isfinite(b).any() else float("nan")
+
+        def at_v(name):  # the preset at m cells per axis under this L_min/L_0
+            base = presets.get(name).with_count(m)
+            return sweeps.run_sweep(dataclasses.replace(base, fixed={**base.fixed, "lmin_ratio": v}))
+        flagged = [int(np.sum(at_v(name).flags != 0)) for name in ("fig6_4C", "fig6_4D", "fig6_6A_gamma1")]
+        top = np.nanmax(at_v("fig7_3B").values)
+        rows.append((v, spread, top))
+        L.append(_row([f"{v:g}" + (" (default)" if v == 0.5 else ""), " / ".join(f"{x:.3g}" for x in b),
+                       f"{spread:.2f}", " / ".join(map(str, flagged)), f"{top:.1f}"]))
+    spreads = {v: sp for v, sp, _ in rows}
+    reach = [v for v, _, top in rows if top >= 17.0]
+    best = min(spreads, key=lambda v: spreads[v] if np.isfinite(spreads[v]) else np.inf)
+    L += ["", f"The boundary is most nearly constant at L_min/L_0 = {best:g} (a spread of {spreads[best]:.2f} "
+              f"decades over three decades of η_a, against {spreads.get(0.5, float('nan')):.2f} at 0.5): no value "
+              "makes it constant, and the small values that narrow it flag more cells of the chapter 6 maps "
+              "(unbounded or not periodic). We keep 0.5 for the antagonistic joint. Fig. 7.3B reaches the "
+              "thesis's 17° contour at L_min/L_0 = " + (", ".join(f"{v:g}" for v in reach) or "none of these")
+          + ". One value need not fit every figure; we report this rather than choose per figure.", ""]
+    return L
 
 
 def best_eta_j_under_asymmetry(n: int, mu_m: float, gamma: float) -> float:
