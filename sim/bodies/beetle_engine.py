@@ -114,6 +114,7 @@ def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, k
     for b in range(qpos.shape[0]):
         t = time_[b]
         ramp = 1.0 if gait[b, 6] <= 0.0 else min(1.0, t / gait[b, 6])
+        lift = 0.0  # the leg's swing phase, set at its CFe and used again at its FeTi
         for j in range(qadr.shape[0]):
             leg, kind = j // 3, j % 3
             if mode[b] == 0:
@@ -126,7 +127,6 @@ def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, k
                 lift = _shaped(2.0 * math.pi * gait[b, 0] * t + phases[leg] + math.pi / 2, gait[b, 5])
                 tg = ramp * ((gait[b, 2] * max(lift, 0.0) + gait[b, 3] * min(lift, 0.0)) * deg)
             else:
-                lift = _shaped(2.0 * math.pi * gait[b, 0] * t + phases[leg] + math.pi / 2, gait[b, 5])
                 tg = (gait[b, 4] - ramp * gait[b, 7] * max(lift, 0.0)) * deg
             target[b, j] = tg
             q = qpos[b, qadr[j]]
