@@ -21,8 +21,6 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from sim.analysis import presets
-
 
 @dataclass(frozen=True, kw_only=True)
 class Claim:
@@ -226,10 +224,9 @@ def _build() -> dict[str, Figure]:
     for C_a in ("175", "210", "250"):
         f[f"fig5_8_Ca{C_a}"] = Figure(figure="Fig. 5.8", caption=f"Activation parameters: peak angle over τ_s × g_u "
                                                                  f"(C_a = {C_a})")
-    if "fig7_3B" in presets.PRESETS:
-        f["fig7_3B"] = Figure(figure="Fig. 7.3B", caption="Antagonistic joint driven by the beetle's optimised "
-                                                           "activation profiles: amplitude over η_a × η_j",
-                              claims=(CONTOUR_17_NONDIM, DEFAULT_7_3B), regimes=REGIMES_I_III)
+    f["fig7_3B"] = Figure(figure="Fig. 7.3B", caption="Antagonistic joint driven by the beetle's optimised "
+                                                       "activation profiles: amplitude over η_a × η_j",
+                          claims=(CONTOUR_17_NONDIM, DEFAULT_7_3B), regimes=REGIMES_I_III)
     for panel, limbs in (("C", "FeTi joint actuated"), ("D", "CFe and FeTi joints free")):
         f[f"fig7_3{panel}"] = Figure(figure=f"Fig. 7.3{panel}",
                                      caption=f"Fixed-body beetle leg, {limbs}: FeTi amplitude over η_a × η_j",

@@ -41,9 +41,11 @@ class GalleryOut(BaseModel):
     items: list[GalleryItem]
 
 
-def _thumbnail(job_id: str, result, size: int) -> dict:
+def _thumbnail(job_id: str, load, size: int) -> dict:
+    """The thumbnail of a finished sweep, its result read by ``load()`` only the first time."""
     key = (job_id, size)
     if key not in _THUMBS:
+        result = load()
         pick = lambda n: np.unique(np.linspace(0, n - 1, min(n, size)).round().astype(int))  # noqa: E731
         names = [a.name for a in result.spec.axes]
         v = np.asarray(result.values, dtype=float)
@@ -70,6 +72,6 @@ def gallery(request: Request, size: int = Query(24, ge=2, le=64, description="th
                 "status": job["status"] if job else None, "sweep_id": job["id"] if job else None,
                 "done": job["done"] if job else 0, "eta_s": jobs.eta_s(job) if job else None}
         if job and job["status"] == "done":
-            item["thumbnail"] = _thumbnail(job["id"], jobs.sweep_result(job), size)
+            item["thumbnail"] = _thumbnail(job["id"], lambda: jobs.sweep_result(job), size)
         items.append(item)
     return {"reference": thesis_claims.REFERENCE, "items": items}
