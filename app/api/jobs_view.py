@@ -33,10 +33,10 @@ def view(job: dict, cached: bool = False, eta_s: float | None = None) -> dict:
             "code_version": job["code_version"]}
 
 
-def submitted(job: dict, cached: bool) -> JSONResponse:
+def submitted(job: dict, cached: bool, eta_s: float | None = None) -> JSONResponse:
     """The answer to a POST that made or found ``job``: 200 when a finished job answers it, else
     202 (queued, or joined to the identical job already queued or running)."""
-    return JSONResponse(view(job, cached), status_code=200 if cached and job["status"] == "done" else 202)
+    return JSONResponse(view(job, cached, eta_s), status_code=200 if cached and job["status"] == "done" else 202)
 
 
 def request_of(job: dict) -> dict:

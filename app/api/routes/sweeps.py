@@ -81,12 +81,9 @@ def _view(request: Request, job: dict, cached: bool = False) -> dict:
              responses={200: {"model": JobOut, "description": "answered from an identical earlier sweep"},
                         **INVALID, **BUSY})
 def create_sweep(body: SweepRequest, request: Request):
-    job, cached = manager(request).submit_sweep(_spec(body, request))
-    resp = submitted(job, cached)
-    eta = manager(request).eta_s(job)
-    if eta is not None:
-        return JSONResponse({**view(job, cached, eta_s=eta)}, status_code=resp.status_code)
-    return resp
+    jobs = manager(request)
+    job, cached = jobs.submit_sweep(_spec(body, request))
+    return submitted(job, cached, jobs.eta_s(job))
 
 
 @router.get("", response_model=JobList)
