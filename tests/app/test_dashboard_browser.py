@@ -468,6 +468,8 @@ def run_custom_form(tab, fixed: dict | None = None, axis0: dict | None = None):
 
 
 def drawn_options(page) -> list[dict]:
+    # The form is filled on the card's "toggle" event, which fires after the click returns.
+    page.wait_for_function("document.querySelectorAll('#compare-reading option').length > 0")
     return page.evaluate("[...document.querySelectorAll('#compare-reading optgroup')]"
                          ".filter(g => g.label.startsWith('A map drawn before'))"
                          ".flatMap(g => [...g.querySelectorAll('option')].map(o => ({value: o.value, text: o.textContent})))")
