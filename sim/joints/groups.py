@@ -19,6 +19,7 @@ Two conventions, because the thesis's Table 4.1 and its own equations disagree t
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
@@ -150,6 +151,23 @@ def _muscle(values: dict, base: MTUParams, suffix: str = "") -> MTUParams:
     return dataclasses.replace(base, **kw)
 
 
+def _finite(fn):
+    """A converter whose input overflows its arithmetic (Python floats raise OverflowError on
+    ``x ** 2``; products go to inf) refuses it as ``physical`` instead of failing or returning
+    non-finite numbers."""
+    @functools.wraps(fn)
+    def checked(*args, **kwargs) -> dict:
+        try:
+            out = fn(*args, **kwargs)
+        except OverflowError:
+            out = None
+        if out is None or not all(math.isfinite(v) for v in out.values() if isinstance(v, (int, float))):
+            raise ParameterError("physical", "values too large or too small: the conversion is not finite")
+        return out
+    return checked
+
+
+@_finite
 def groups_from_flat(model: str, physical: dict, convention: str = "exact") -> dict:
     """Groups of a physical joint given by flat names (CGS, ``tau`` [s]): for ``antagonistic``
     kappa_j, beta_j, m, l, J, g and the muscles' kappa_max, beta_max, L0, lmin_ratio (both
@@ -181,6 +199,7 @@ def groups_from_flat(model: str, physical: dict, convention: str = "exact") -> d
     return single_mtu_groups(SingleMTUPhysical(muscle=_muscle(physical, d.muscle), **link), tau, convention)
 
 
+@_finite
 def physical_from_groups(model: str, groups: dict, scales: dict) -> dict:
     """A physical joint (flat names, CGS) whose groups are ``groups`` (unset ones: the model's
     defaults), given the scales L0 [cm], beta_max [dyn s/cm], tau [s], l [cm], g [cm/s^2]."""

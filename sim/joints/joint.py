@@ -60,5 +60,8 @@ class DistalLink(Validated):
 
     def __post_init__(self):
         if self.J is None:
-            object.__setattr__(self, "J", self.m * self.l ** 2 / 3.0)
+            J = self.m * self.l * self.l / 3.0  # inf, not an OverflowError, for a huge l
+            if not math.isfinite(J):
+                raise ParameterError("l", "too large: the inertia m l^2 / 3 is not a finite number")
+            object.__setattr__(self, "J", J)
         super().__post_init__()
