@@ -25,7 +25,7 @@ from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
 from sim import code_version
-from sim.joints.engine import UNDEFINED
+from sim.flags import UNDEFINED
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
 from sim.analysis.sweeps.runner import extra_metrics, metric_unit
@@ -98,9 +98,7 @@ class JobManager:
     def submit_sweep(self, spec: SweepSpec, *, background: bool = False) -> tuple[dict, bool]:
         """(job, answered from an earlier job). A ``background`` sweep's tasks wait behind every
         other task (app.pool.Task.background)."""
-        if spec.n_cells > self.settings.max_cells:
-            from sim.params import ParameterError
-            raise ParameterError("spec.axes", f"{spec.n_cells} cells; at most {self.settings.max_cells}")
+        self.settings.limits.check_sweep(spec)
         request = spec.to_dict()
         return self._submit("sweep", request, spec.n_cells,
                             lambda job: self._queue_cells(job["id"], spec, np.arange(spec.n_cells),

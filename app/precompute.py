@@ -17,9 +17,9 @@ IDLE_POLL_S = 0.5
 
 
 def cheap_presets() -> list[str]:
-    """The presets whose model is a nondimensional one (the JIT engine's), the reference map
+    """The presets whose model is not costly (seconds per map, not minutes), the reference map
     a first visit shows first."""
-    names = [n for n, s in presets.PRESETS.items() if models.MODELS[s.model].kind == "nondimensional"]
+    names = [n for n, s in presets.PRESETS.items() if not models.MODELS[s.model].costly]
     return sorted(names, key=lambda n: n != thesis_claims.REFERENCE)
 
 

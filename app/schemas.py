@@ -8,7 +8,7 @@ from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, Strict
 
 from sim import models
 from sim.analysis import presets, readings
-from sim.analysis.metric_registry import ALL as METRICS, MetricOptions
+from sim.contract import MetricOptions
 from sim.joints.engine import EngineOptions
 from sim.params import field_type, infos, schema
 from sim.requests import request_schema
@@ -20,7 +20,7 @@ Name = Annotated[str, Field(min_length=1, max_length=64)]
 Status = Literal["queued", "running", "done", "failed", "cancelled"]
 # The registries' names as enums, so the OpenAPI document lists what the service runs.
 SweepModelName = Literal[tuple(m.name for m in models.MODELS.values() if m.sweepable)]
-MetricName = Literal[tuple(METRICS)]
+MetricName = Literal[tuple(dict.fromkeys(m.name for s in models.MODELS.values() for m in s.metrics))]
 PresetName = Literal[tuple(presets.PRESETS)]
 
 
@@ -100,7 +100,7 @@ class TraceIn(Strict):
 
 
 class MetricOptionsIn(schema("MetricOptionsParams", infos(MetricOptions))):
-    """Options of the metric (sim.analysis.metric_registry.MetricOptions); unset ones take its defaults."""
+    """Options of the metric (sim.contract.MetricOptions); unset ones take its defaults."""
 
     trace: TraceIn | None = Field(None, description="rmse: the reference trace")
 
@@ -124,6 +124,8 @@ class SweepSpecIn(Strict):
     h_max: field_type(_ENGINE["h_max"]) = None
     metric_options: MetricOptionsIn = Field(default_factory=lambda: MetricOptionsIn())
     title: Annotated[str, Field(max_length=200)] = ""
+    preset: PresetName | Literal[""] = Field("", description="the thesis map this spec draws (its overlay); "
+                                                             "empty for a map of one's own")
 
 
 class ReadingIn(Strict):
@@ -186,7 +188,9 @@ class MetricOut(BaseModel):
     symbol: str
     unit: str
     description: str
-    needs: Literal["sine", "trace"] | None = Field(None, description="sine: a sine stimulus; trace: a reference trace")
+    needs: str | None = Field(None, description="what the metric needs, in words (a stimulus parameter or a trace)")
+    needs_trace: bool = Field(description="a reference trace (metric_options.trace or a trace_id)")
+    stimuli: list[str] = Field(description="the sweep stimulus kinds under which this metric has a meaning")
 
 
 class ModelOut(BaseModel):
@@ -196,10 +200,17 @@ class ModelOut(BaseModel):
     description: str
     kind: Literal["nondimensional", "dimensional", "mujoco"]
     time_unit: str
+    time_unit_symbol: str = Field(description="the time unit as written (τ for tau)")
     has_replay: bool
     default_duration: float
     sweepable: bool
     sweep_chunk: int = Field(description="cells per sweep task")
+    batched: bool = Field(description="a sweep task steps its cells together on threads")
+    costly: bool = Field(description="each simulated second costs real time: own duration and sweep limits")
+    sweep_stimuli: list[str] = Field(description="the stimulus kinds a sweep of this model takes")
+    sweep_axes: dict[str, list[str]] = Field(description="per sweep stimulus kind, the parameters that can be axes")
+    scalable: bool = Field(description="POST /api/scale places a physical joint on this model's groups")
+    physical_inputs: list[ParamOut] = Field(description="the physical inputs of POST /api/scale for this model")
     stimuli: list[str] = Field(description="the stimulus kinds the model takes")
     default_stimulus: dict[str, Any]
     params: list[ParamOut]
@@ -224,8 +235,16 @@ class ReadingOut(BaseModel):
     switchable: bool
 
 
+class FlagOut(BaseModel):
+    code: int
+    name: str
+    description: str
+
+
 class ModelsOut(BaseModel):
     models: list[ModelOut]
+    flags: list[FlagOut] = Field(description="what a cell's or run's flag code means (sim.flags)")
+    flag_codes: dict[str, int] = Field(description="flag name -> code")
     stimuli: list[StimulusOut]
     protocols: list[str]
     readings: list[ReadingOut] = Field(description="where the thesis can be read two ways (sim.analysis.readings)")

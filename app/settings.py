@@ -27,13 +27,20 @@ class Settings(BaseSettings):
     job_timeout_s: float = Field(900.0, gt=0, description="wall-clock limit of one job")
     max_cells: int = Field(65536, ge=1, description="cells in one sweep")
     max_duration: float = Field(100.0, gt=0, description="longest simulated time of one run [model time unit]")
-    max_duration_mujoco_s: float = Field(60.0, gt=0, description="longest locust_joint or beetle run [s]")
-    max_mujoco_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one MuJoCo sweep [s]")
+    max_duration_mujoco_s: float = Field(60.0, gt=0, description="longest run of a costly model (the MuJoCo locust joint and beetle) [s]")
+    max_mujoco_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one sweep of a costly model [s]")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
     max_trace_bytes: int = Field(1_000_000, ge=1, description="largest uploaded trace")
     precompute: bool = Field(True, description="at start-up, compute in the background the cheap (nondimensional) "
                                                "thesis maps the store lacks")
     cors_origins: list[str] = Field(default_factory=list, description="allowed CORS origins (empty: CORS off)")
+
+    @property
+    def limits(self):
+        """The one :class:`sim.requests.Limits` every door applies (runs, sweeps, live runs)."""
+        from sim.requests import Limits
+        return Limits(max_duration=self.max_duration, max_duration_costly_s=self.max_duration_mujoco_s,
+                      max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s)
 
     @field_validator("executor")
     @classmethod

@@ -16,7 +16,7 @@ def warm_up() -> None:
     from sim.requests import RunRequest
     from sim import models
     for spec in models.MODELS.values():
-        if spec.kind == "nondimensional":
+        if not spec.costly:
             RunRequest.parse({"model": spec.name, "duration": 0.01}).run()
 
 

@@ -24,7 +24,7 @@ def check_live_request(params: Mapping, duration: float) -> None:
     beetle parameters (sim.bodies.beetle.run_flat) and ``duration`` [s] is in (0, MAX_LIVE_S]."""
     from sim.requests import Limits, RunRequest
     RunRequest.parse({"model": LIVE_MODEL, "params": dict(params), "duration": duration},
-                     Limits(max_duration_mujoco_s=MAX_LIVE_S))
+                     Limits(max_duration_costly_s=MAX_LIVE_S))
 
 
 def live_worker(params: dict, duration: float, fps: float, queue) -> None:

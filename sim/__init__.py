@@ -30,7 +30,7 @@ __version__ = "0.1.0"
 
 #: Public names, imported on first use so that ``import sim.params`` stays light.
 _LAZY = {
-    "MODELS": ("sim.models", "MODELS"), "run": ("sim.models", "run"), "RunResult": ("sim.results", "RunResult"),
+    "MODELS": ("sim.models", "MODELS"), "run": ("sim.requests", "run"), "RunResult": ("sim.results", "RunResult"),
     "RunRequest": ("sim.requests", "RunRequest"), "ParameterError": ("sim.params", "ParameterError"),
     "SweepSpec": ("sim.analysis.sweeps", "SweepSpec"), "Axis": ("sim.analysis.sweeps", "Axis"),
     "SweepResult": ("sim.analysis.sweeps", "SweepResult"), "run_sweep": ("sim.analysis.sweeps", "run_sweep"),

@@ -3,10 +3,11 @@ the schema generated from the model's declarations (:func:`request_schema`), the
 
 The same schema serves every door: the HTTP body (``app.schemas.SimulationRequest`` is the
 union of these models), the CLI (``python -m sim simulate``, whose ``--set NAME=VALUE``
-strings it parses), :func:`sim.models.run` and a sweep cell's
+strings it parses), :func:`run` (Python) and a sweep cell's
 :meth:`sim.analysis.sweeps.SweepSpec.cell_request`, so a click on a map re-runs exactly that cell.
 Unset fields take the declared defaults: parameters, the model's default stimulus and
-default duration (:class:`sim.models.ModelSpec`).
+default duration (:class:`sim.contract.ModelSpec`). One :class:`Limits` bounds what a service
+accepts, for runs and sweeps alike.
 
 Stimuli: ``{"kind": name, **parameters}`` with a kind the model takes (times in the model's
 time unit: tau for the nondimensional models, s for the others); the locust joint also
@@ -22,6 +23,7 @@ from dataclasses import dataclass, field
 from typing import Annotated, Literal, Optional, Union
 
 from sim import models
+from sim.contract import ModelSpec
 from sim.params import ParameterError, error_of, field_type, schema, under
 from sim.results import RunResult
 
@@ -32,7 +34,7 @@ def _camel(name: str) -> str:
     return "".join(p.capitalize() for p in name.split("_"))
 
 
-def stimulus_schema(spec: models.ModelSpec, kind: str):
+def stimulus_schema(spec: ModelSpec, kind: str):
     """The pydantic model of one stimulus kind: ``kind`` and its declared parameters."""
     from pydantic import ConfigDict, Field, create_model
     key = ("stimulus", kind)
@@ -73,11 +75,44 @@ def request_schema(name: str):
 
 @dataclass(frozen=True, kw_only=True)
 class Limits:
-    """What a service allows in one run (the CLI and Python allow anything finite)."""
+    """What a service allows (the CLI and Python allow anything finite). ``costly`` models
+    (:attr:`sim.contract.ModelSpec.costly`: each simulated second costs real time) have their
+    own duration and sweep-size bounds. The service builds this from its settings
+    (``app.settings.Settings.limits``); docs/service.md lists it."""
 
-    max_duration: float = math.inf  # nondimensional and dimensional joints [tau or s]
-    max_duration_mujoco_s: float = math.inf
-    max_samples: int = 2_000_000
+    max_duration: float = math.inf  # a run or a sweep cell [the model's time unit]
+    max_duration_costly_s: float = math.inf  # a run or a sweep cell of a costly model [s]
+    max_samples: int = 2_000_000  # output samples of one run
+    max_samples_per_cell: int = 50_000  # output samples of one sweep cell (a task holds its cells' samples)
+    max_cells: int = 2 ** 31  # cells in one sweep
+    max_costly_sweep_s: float = math.inf  # cells x duration of one sweep of a costly model [s]
+
+    def duration_limit(self, spec: ModelSpec) -> float:
+        return self.max_duration_costly_s if spec.costly else self.max_duration
+
+    def check_duration(self, spec: ModelSpec, duration: float, field: str = "duration") -> None:
+        limit = self.duration_limit(spec)
+        if not 0 < duration <= limit:
+            raise ParameterError(field, f"must be in (0, {limit:g}]")
+
+    def check_samples(self, duration: float, dt_out: float, limit: int, field: str, too_coarse: str) -> None:
+        if dt_out > duration:
+            raise ParameterError(too_coarse, f"the output interval {dt_out:g} must not exceed the duration")
+        if duration / dt_out > limit:
+            raise ParameterError(field, f"more than {limit} output samples")
+
+    def check_sweep(self, sweep) -> None:
+        """A sweep (:class:`sim.analysis.sweeps.SweepSpec`): its size, each cell's duration and,
+        for models that record samples (an output interval), each cell's samples."""
+        spec = sweep.model_spec
+        if sweep.n_cells > self.max_cells:
+            raise ParameterError("spec.axes", f"{sweep.n_cells} cells; at most {self.max_cells}")
+        self.check_duration(spec, sweep.duration, "spec.duration")
+        if spec.costly and sweep.n_cells * sweep.duration > self.max_costly_sweep_s:
+            raise ParameterError("spec.axes", f"{sweep.n_cells} cells x {sweep.duration:g} s of simulated time; at "
+                                              f"most {self.max_costly_sweep_s:g} s in one sweep")
+        if "dt_out" in spec.option_infos:
+            self.check_samples(sweep.duration, sweep.dt_out, self.max_samples_per_cell, "spec.dt_out", "spec.dt_out")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -92,7 +127,7 @@ class RunRequest:
     options: dict = field(default_factory=dict)
 
     @property
-    def spec(self) -> models.ModelSpec:
+    def spec(self) -> ModelSpec:
         return models.get(self.model)
 
     @classmethod
@@ -122,16 +157,11 @@ class RunRequest:
 
     def _check_limits(self, limits: Limits) -> None:
         spec = self.spec
-        limit = limits.max_duration_mujoco_s if spec.kind == "mujoco" else limits.max_duration
-        if self.duration > limit:
-            raise ParameterError("duration", f"must be <= {limit:g}")
+        limits.check_duration(spec, self.duration)
         if "dt_out" in spec.option_infos:
             dt = self.options.get("dt_out", spec.option_infos["dt_out"].default)
-            if dt > self.duration:
-                raise ParameterError("options.dt_out" if "dt_out" in self.options else "duration",
-                                     f"the output interval {dt:g} must not exceed the duration")
-            if self.duration / dt > limits.max_samples:
-                raise ParameterError("options.dt_out", f"more than {limits.max_samples} output samples")
+            limits.check_samples(self.duration, dt, limits.max_samples, "options.dt_out",
+                                 "options.dt_out" if "dt_out" in self.options else "duration")
 
     def build(self):
         """(checked parameters, stimulus object, options object) of this request; the model's
@@ -156,3 +186,26 @@ class RunRequest:
     def run(self) -> RunResult:
         params, stimulus, opts = self.build()
         return self.spec.run(params, stimulus, self.duration, opts)
+
+
+def stimulus_request(stimulus) -> dict:
+    """A stimulus object as request data ``{"kind": ..., **values}`` (a nested parameter set,
+    such as the spikes' activation model, flattened into its request names)."""
+    import dataclasses
+    out = {"kind": getattr(stimulus, "kind", None)}
+    for f in dataclasses.fields(stimulus):
+        v = getattr(stimulus, f.name)
+        out.update(dataclasses.asdict(v) if dataclasses.is_dataclass(v) else {f.name: v})
+    return out
+
+
+def run(name: str, params: dict | None = None, stimulus=None, duration: float | None = None,
+        **options) -> RunResult:
+    """Run one trajectory of model ``name``: ``params`` by flat name (unset: the defaults),
+    ``stimulus`` as ``{"kind": ..., **values}`` or a stimulus object (unset: the model's
+    default), ``duration`` in the model's time unit (unset: its default), ``options`` of its
+    options dataclass. Every value is checked by the request schema first, as over HTTP."""
+    if stimulus is not None and not isinstance(stimulus, dict):
+        stimulus = stimulus_request(stimulus)
+    return RunRequest.parse({"model": name, "params": params or {}, "stimulus": stimulus,
+                             "duration": duration, "options": options}).run()

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sim.joints.engine import FLAG_NAMES
+from sim.flags import FLAG_NAMES
 
 
 def jsonable(x):
@@ -39,7 +39,7 @@ class RunResult:
     ``torque`` (``torque_unit``). The beetle gives per sample its 18 joint angles and
     targets [deg] (``joint_deg``, ``target_deg``: (T, 18), joints named ``joint_names``),
     activations (T, 18, 2), per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
-    ``metrics``. ``flag`` is one of :data:`sim.joints.engine.FLAG_NAMES`; MuJoCo runs count
+    ``metrics``. ``flag`` is one of :data:`sim.flags.FLAG_NAMES`; MuJoCo runs count
     MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`)."""
 
     model: str

@@ -1,8 +1,6 @@
-"""What the models are used for: :mod:`~sim.analysis.metrics` (what a run is measured by:
-peak angle, relaxation time, peak-to-peak amplitude, RMSE against a trace, eq. 5.1),
-:mod:`~sim.analysis.sweeps` (regime maps: a spec in, a gridded result out),
+"""What the models are used for: :mod:`~sim.analysis.sweeps` (regime maps: a spec in, a gridded result out),
 :mod:`~sim.analysis.presets` (the thesis's maps as sweep specs, by figure) and
 :mod:`~sim.analysis.calibration` (fitting the single-MTU groups to a recorded trace,
 section 5.3.1). Import the submodules (``from sim.analysis import sweeps``)."""
 
-__all__ = ["metrics", "sweeps", "presets", "calibration"]
+__all__ = ["sweeps", "presets", "calibration"]

@@ -11,6 +11,9 @@ choices are listed in docs/model.md ("Sweep presets").
 
 from __future__ import annotations
 
+import dataclasses
+
+from sim import models
 from sim.analysis.sweeps import Axis, SweepSpec
 
 N = 64  # default cells per axis
@@ -98,8 +101,7 @@ def _chapter_7() -> dict[str, SweepSpec]:
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
             fixed={"mode": "fixed", "drive": "profile", "limb": limb}, model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
-    from sim.analysis.metric_registry import BEETLE
-    symbol = {m.name: m.symbol for m in BEETLE}
+    symbol = {m.name: m.symbol for m in models.get("beetle").metrics}
     for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
         p[f"fig7_6_{metric}"] = SweepSpec(
             title=f"Fig. 7.6: {symbol[metric]} over f × S_mass (beetle, flat ground, 10 s)", metric=metric,
@@ -144,7 +146,9 @@ def _chapter_5() -> dict[str, SweepSpec]:
     return p
 
 
-PRESETS: dict[str, SweepSpec] = _build()
+#: Each preset names itself in its spec (``preset``): what identifies it when resized, read
+#: another way or sent back by a client, never its title.
+PRESETS: dict[str, SweepSpec] = {name: dataclasses.replace(s, preset=name) for name, s in _build().items()}
 
 
 def get(name: str) -> SweepSpec:

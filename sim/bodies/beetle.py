@@ -10,12 +10,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.bodies import beetle_engine
-from sim.bodies.beetle_body import LEGS, BeetleParams
+from sim import flags
+from sim.bodies import beetle_engine, beetle_metrics
+from sim.bodies.beetle_body import JOINTS, LEGS, BeetleParams
 from sim.bodies.beetle_engine import BeetleRun, Cell
 from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.terrain import TERRAINS, UnevenBoxes
+from sim.bodies.replay import ReplayOptions
+from sim.contract import CellBatch, ModelSpec, StimulusKind, measured_runs
+from sim.joints.stimuli import NoStimulus
 from sim.params import Validated, check_flat, infos, param, pick, renamed
+from sim.results import RunResult
 
 
 def simulate(p: BeetleParams = BeetleParams(), gait=TripodGait(),
@@ -131,8 +136,44 @@ def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,
     return beetle_engine.run([cell_of(values)], duration, replay_fps=replay_fps, on_frame=on_frame, stop=stop)[0]
 
 
-def run_cells(cells: list[dict], duration: float, *, nthread: int = 1) -> list[dict]:
-    """Metrics of one beetle run per flat parameter set, all in one batch on ``nthread``
-    threads (a sweep task)."""
-    runs = beetle_engine.run([cell_of(v) for v in cells], duration, nthread=nthread)
-    return [{**r.metrics, "warnings": float(r.warnings)} for r in runs]
+def _simulate_cells(batch: CellBatch) -> list[BeetleRun]:
+    """Every cell of a sweep task in one batch on the task's threads."""
+    return beetle_engine.run([cell_of(batch.cell(i)) for i in range(batch.n)], batch.duration,
+                             nthread=batch.nthread)
+
+
+def _run(params: dict, stimulus, duration: float, options: ReplayOptions) -> RunResult:
+    run = run_flat(params, duration, replay_fps=options.replay_fps)
+    flag = flags.OK if np.all(np.isfinite(run.path)) else flags.NONFINITE
+    n = len(run.t)
+    used = {**{k: i.default for k, i in parameter_infos().items()}, **params}
+    return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=used,
+                     mujoco_warnings=run.warnings, replay=run.replay,
+                     joint_names=[f"{leg}_{j}" for leg in LEGS for j in JOINTS],
+                     joint_deg=run.q_deg.reshape(n, -1), target_deg=run.target_deg.reshape(n, -1),
+                     activation=run.activation.reshape(n, -1, 2),
+                     stance={leg: run.stance[:, i] for i, leg in enumerate(LEGS)}, path=run.path,
+                     metrics=run.metrics)
+
+
+#: Beetles per sweep task: one batch. Measured on 2 cores (docs/benchmarks.md, 64 cells of the
+#: Fig. 7.6 map): 2 threads over 1 gave 1.64x at 8 beetles a batch, 1.67x at 16, 1.82x at 32
+#: (MuJoCo's threads share the steps of a batch; few simulations balance badly); the time
+#: outside MuJoCo is 5-6 % at each. More per task would only coarsen progress and what a
+#: killed worker loses.
+BEETLE_BATCH = 32
+
+
+def _axis(name, start, stop, count, scale):
+    return {"name": name, "start": start, "stop": stop, "count": count, "scale": scale}
+
+
+SPEC = ModelSpec(
+    name="beetle", description="MuJoCo dung beetle, 6 legs x 3 joints, antagonistic MTUs under PD control, tripod "
+                               "gait (sec. 4.7, 7)",
+    kind="mujoco", time_unit="s", params=parameter_infos(), options=ReplayOptions, run=_run, build=setup_flat,
+    stimulus_kinds={"none": StimulusKind.of(NoStimulus)}, default_stimulus={"kind": "none"}, default_duration=10.0,
+    has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH,
+    run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS), batched=True, costly=True,
+    sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4, "log"), _axis("S_mass", 1.0, 20.0, 4, "linear")],
+                   "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})

@@ -34,7 +34,8 @@ from numba import njit
 
 from sim.bodies.beetle_body import JOINTS, LEGS, PAIRS, S_M, BeetleParams, compile_model, total_mass
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
-from sim.bodies.gait_analysis import debounce, debounce_window, gait_metrics
+from sim.bodies import beetle_metrics
+from sim.bodies.gait_analysis import debounce, debounce_window
 from sim.bodies.replay import body_replay
 from sim.joints.antagonistic import mtu_pair_torque_hat
 from sim.params import ParameterError
@@ -78,8 +79,9 @@ class Cell:
 class BeetleRun:
     """A run: times [s]; joint angles and targets [deg] (T, 6, 3); activations (T, 6, 3, 2)
     (flexor-side, extensor-side); stance (T, 6) booleans; thorax and abdomen centre paths [cm];
-    the body's z axis in the world (T, 3); metrics; MuJoCo warnings; optional replay; seconds
-    spent inside MuJoCo's step (shared by the cells of a batch)."""
+    the body's z and x axes in the world (T, 3); the gait's stride frequency [Hz] (None without
+    a gait); metrics (:func:`sim.bodies.beetle_metrics.record`); MuJoCo warnings; optional
+    replay; seconds spent inside MuJoCo's step (shared by the cells of a batch)."""
 
     t: np.ndarray
     q_deg: np.ndarray
@@ -89,6 +91,8 @@ class BeetleRun:
     path: np.ndarray
     abdomen_path: np.ndarray
     up: np.ndarray
+    heading: np.ndarray
+    f_hz: float | None
     metrics: dict
     warnings: int
     replay: dict | None = None
@@ -185,8 +189,8 @@ def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, repla
     ``on_frame(t [s], pos (nb, 3) [cm], quat (nb, 4) wxyz)`` is called at each replay frame of
     the first cell (needs ``replay_fps``), for viewers that stream a run while it simulates;
     ``stop()`` is asked every record interval and ends the batch with :class:`RunCancelled`."""
-    if not (math.isfinite(duration) and 0 < duration <= 600):
-        raise ParameterError("duration", "must be in (0, 600] s")
+    if not (math.isfinite(duration) and duration > 0):
+        raise ParameterError("duration", "must be a positive finite number [s]")
     if not cells:
         return []
     models = [compile_model(c.body, c.terrain) for c in cells]
@@ -302,32 +306,11 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
         q, tg = q_rec[b].reshape(nrec, 6, 3), tg_rec[b].reshape(nrec, 6, 3)
         f_hz = c.gait.f_hz if isinstance(c.gait, TripodGait) else None
         stance = debounce(st_rec[b], record_every * h, debounce_window(f_hz))
-        metrics = {**run_metrics(t_rec, q, tg, path[b], apath[b], c.body, up[b]),
-                   **gait_metrics(t_rec, stance, f_hz, path[b], heading[b])}
-        runs.append(BeetleRun(
+        run = BeetleRun(
             t=t_rec.copy(), q_deg=q, target_deg=tg, activation=a_rec[b].reshape(nrec, 6, 3, 2), stance=stance,
-            path=path[b], abdomen_path=apath[b], up=up[b], metrics=metrics, warnings=int(warnings[b]),
-            replay=body_replay(m, frames) if (stride and b == 0) else None, mujoco_s=mujoco_s))
+            path=path[b], abdomen_path=apath[b], up=up[b], heading=heading[b], f_hz=f_hz, metrics={},
+            warnings=int(warnings[b]), replay=body_replay(m, frames) if (stride and b == 0) else None,
+            mujoco_s=mujoco_s)
+        run.metrics.update(beetle_metrics.record(run, total_mass(c.body)))
+        runs.append(run)
     return runs
-
-
-def run_metrics(t, q, tg, path, apath, p: BeetleParams, up) -> dict:
-    """The metrics of a run (right-hind leg, steady state after the first 2 s or half the run)."""
-    steady = t >= min(t[-1] / 2, 2.0)
-    rh = LEGS.index("R3")
-    err = q[steady, rh, 1] - tg[steady, rh, 1]
-    p2p_t = np.ptp(tg[steady, rh, 1]) if steady.any() else float("nan")
-    p2p = np.ptp(q[steady, rh, 1]) if steady.any() else float("nan")
-    # Speed of the abdomen's centre in the horizontal plane over 0.1 s windows: at the 10 ms
-    # record interval the leg-contact vibration of the body would dominate the mean.
-    w = max(1, int(round(0.1 / np.median(np.diff(t))))) if len(t) > 1 else 1
-    seg = apath[::w, :2]
-    v = np.linalg.norm(np.diff(seg, axis=0), axis=1) / (w * np.median(np.diff(t))) if len(seg) > 1 else np.zeros(0)
-    return {"total_mass_g": total_mass(p), "forward_distance_cm": float(path[-1, 0] - path[0, 0]),
-            "mean_speed_cm_s": float(np.nanmean(v)) if v.size else 0.0,
-            "cfe_rmse_deg": float(np.sqrt(np.mean(err ** 2))) if err.size else float("nan"),
-            "p2p_ratio": float(p2p / p2p_t) if p2p_t > 0 else float("nan"),
-            "min_thorax_height_cm": float(path[:, 2].min()),
-            "max_tilt_deg": float(np.degrees(np.arccos(np.clip(up[:, 2], -1, 1))).max()),
-            "lateral_drift_cm": float(path[-1, 1] - path[0, 1]),
-            "feti_p2p_deg": float(np.ptp(q[steady, rh, 2])) if steady.any() else float("nan")}

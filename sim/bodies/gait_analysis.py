@@ -64,38 +64,57 @@ def stance_bars(stance: np.ndarray) -> list[int]:
     return [sum(1 for _, _, v in _runs(stance[:, i]) if v) for i in range(stance.shape[1])]
 
 
-def gait_metrics(t: np.ndarray, stance: np.ndarray, f_hz: float | None, path: np.ndarray,
-                 heading: np.ndarray) -> dict:
-    """Over the steady state (after the first 2 s, or half the run):
+def steady_state(t: np.ndarray) -> np.ndarray:
+    """The samples after the first 2 s, or after half the run if it is shorter than 4 s."""
+    return t >= min(t[-1] / 2, 2.0)
 
-    * ``duty_factor`` per leg: the fraction of time in stance;
-    * ``phase_deg`` per leg relative to L1 (0 deg): the phase of the stance signal's component
-      at the stride frequency, in [0, 360);
-    * ``tripod_index``: the mean over the other five legs of cos(phase - expected), expected
-      0 deg for R2 and L3 and 180 deg for R1, L2, R3; 1 is a perfect tripod, 0 no coordination;
-    * ``stride_length_cm``: the thorax's horizontal displacement per stride;
-    * ``heading_drift_deg``: the change of the body's heading (its x axis in the horizontal
-      plane), positive to the left.
 
-    Without a stride frequency (no gait) the phases, the index and the stride length are NaN."""
-    steady = t >= min(t[-1] / 2, 2.0)
+def leg_phases(t: np.ndarray, stance: np.ndarray, f_hz: float | None) -> dict:
+    """Per leg, the phase [deg, 0-360) of its steady stance signal's component at the stride
+    frequency relative to L1's; NaN without a stride frequency or without L1's component."""
+    steady = steady_state(t)
     ts, st = t[steady], stance[steady].astype(float)
-    duty = {leg: float(st[:, i].mean()) for i, leg in enumerate(LEGS)}
     nan = float("nan")
-    phase = {leg: nan for leg in LEGS}
-    index = stride = nan
-    if f_hz and len(ts) > 1:
-        z = (st - st.mean(axis=0)).T @ np.exp(-2j * math.pi * f_hz * ts)
-        ref = z[LEGS.index("L1")]
-        if abs(ref) > 0:
-            phase = {leg: float(np.degrees(np.angle(z[i] / ref)) % 360.0) if abs(z[i]) > 0 else nan
-                     for i, leg in enumerate(LEGS)}
-            others = [leg for leg in LEGS if leg != "L1"]
-            index = float(np.mean([math.cos(math.radians(phase[leg] - EXPECTED_PHASE_DEG[leg])) for leg in others]))
-        strides = f_hz * (ts[-1] - ts[0])
-        if strides > 0:
-            stride = float(np.linalg.norm(path[steady][-1, :2] - path[steady][0, :2]) / strides)
+    if not f_hz or len(ts) <= 1:
+        return {leg: nan for leg in LEGS}
+    z = (st - st.mean(axis=0)).T @ np.exp(-2j * math.pi * f_hz * ts)
+    ref = z[LEGS.index("L1")]
+    if not abs(ref) > 0:
+        return {leg: nan for leg in LEGS}
+    return {leg: float(np.degrees(np.angle(z[i] / ref)) % 360.0) if abs(z[i]) > 0 else nan
+            for i, leg in enumerate(LEGS)}
+
+
+def tripod_index(phase: dict) -> float:
+    """The mean over the legs other than L1 of cos(phase - expected tripod phase): 1 a perfect
+    tripod, 0 no coordination; NaN where the phases are."""
+    if not math.isfinite(phase["L1"]):
+        return float("nan")
+    others = [leg for leg in LEGS if leg != "L1"]
+    return float(np.mean([math.cos(math.radians(phase[leg] - EXPECTED_PHASE_DEG[leg])) for leg in others]))
+
+
+def stride_length(t: np.ndarray, f_hz: float | None, path: np.ndarray) -> float:
+    """The thorax's steady horizontal displacement per stride [cm]; NaN without a gait."""
+    steady = steady_state(t)
+    ts = t[steady]
+    if not f_hz or len(ts) <= 1:
+        return float("nan")
+    strides = f_hz * (ts[-1] - ts[0])
+    if not strides > 0:
+        return float("nan")
+    return float(np.linalg.norm(path[steady][-1, :2] - path[steady][0, :2]) / strides)
+
+
+def heading_drift(t: np.ndarray, heading: np.ndarray) -> float:
+    """The steady change of the body's heading (its x axis in the horizontal plane) [deg],
+    positive to the left."""
+    steady = steady_state(t)
     yaw = np.unwrap(np.arctan2(heading[:, 1], heading[:, 0]))
-    drift = float(np.degrees(yaw[steady][-1] - yaw[steady][0])) if steady.any() else nan
-    return {"duty_factor": duty, "phase_deg": phase, "tripod_index": index, "stride_length_cm": stride,
-            "heading_drift_deg": drift}
+    return float(np.degrees(yaw[steady][-1] - yaw[steady][0])) if steady.any() else float("nan")
+
+
+def duty_factors(t: np.ndarray, stance: np.ndarray) -> dict:
+    """Per leg, the steady fraction of time in stance."""
+    st = stance[steady_state(t)].astype(float)
+    return {leg: float(st[:, i].mean()) for i, leg in enumerate(LEGS)}

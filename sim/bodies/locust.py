@@ -267,7 +267,7 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
     return PhysicsRun(t=t, theta=theta, omega=omega, a=a_ext, torque=torque, warnings=warnings, replay=rep)
 
 
-# --- flat parameter names (CLI, sweeps, HTTP) and per-run metrics ---
+# --- flat parameter names (CLI, sweeps, HTTP) ---
 
 def parameter_infos() -> dict:
     """Every parameter of the physics joint under its flat name: the joint (LocustFeTi), the
@@ -286,37 +286,3 @@ def from_flat(values: dict) -> tuple[LocustFeTi, PhysicsJointOptions]:
     if opts.theta_min_deg >= opts.theta_max_deg:
         raise ParameterError("theta_min_deg", "must be below theta_max_deg")
     return joint, opts
-
-
-def run_metrics(run: PhysicsRun, o: PhysicsJointOptions, trace=None) -> dict:
-    """theta_peak [deg], peak_velocity [deg/s], tau_relax [s] (from the peak to 1/e of the
-    peak deviation from the initial angle, section 5.3.1), theta_final [deg] and, with a
-    reference ``trace`` (t [s], theta [deg]), rmse [deg] (eq. 5.1)."""
-    from sim.analysis import metrics
-    out = {"theta_peak": float(metrics.theta_peak(run.t, run.theta)[0]),
-           "peak_velocity": float(metrics.peak_velocity(run.t, run.omega)[0]),
-           "theta_final": float(math.degrees(run.theta[-1]))}
-    tau, _ = metrics.tau_relax(run.t, run.theta, math.radians(o.theta0_deg), start="peak")
-    out["tau_relax"] = float(tau[0])
-    if trace is not None:
-        out["rmse"] = float(metrics.rmse(run.t, run.theta, trace[0], trace[1])[0])
-    return out
-
-
-def run_cells(cells: list[dict], protocol_name: str, drive: str, duration: float, trace=None) -> list[dict]:
-    """Metrics of one physics run per flat parameter set (a sweep worker's job)."""
-    out = []
-    models: dict = {}
-    for values in cells:
-        joint, opts = from_flat(values)
-        # Cells of a (kappa_pass, beta_pass) map share their geometry: compile once, then set
-        # the joint's stiffness and damping in place.
-        key = (opts, joint.tibia_length, joint.tibia_mass)
-        if key not in models:
-            models[key] = compile_model(joint, opts)
-        m = models[key]
-        m.jnt_stiffness[0] = joint.kappa_pass_cgs
-        m.dof_damping[0] = joint.beta_pass_cgs
-        run = simulate(joint, protocol(protocol_name, drive, joint.activation), duration, opts, model=m)
-        out.append({**run_metrics(run, opts, trace), "warnings": float(run.warnings)})
-    return out

@@ -21,7 +21,7 @@ Schemes
     small J_hat is; made for the heavily overdamped single-MTU fits (J_hat down to 1e-5),
     where RK4 needs steps of 1e-6. Agreement with RK4 is tested.
 
-Flags (per cell, never raised): see :data:`FLAG_NAMES`.
+Flags (per cell, never raised): :mod:`sim.flags`.
 """
 
 from __future__ import annotations
@@ -34,18 +34,10 @@ from numba import njit, prange
 
 from sim.joints import antagonistic, single_mtu
 from sim.joints.mtu import FAST_MATH as _FAST, length_offsets
+from sim.flags import NONFINITE, OK, UNBOUNDED
 from sim.params import ParameterError, Validated, check_batch, param
 from sim.joints.stimuli import (KIND_NONE, KIND_PULSES, KIND_SAMPLED, KIND_SINE, S_AMP, S_COUNT, S_FREQ,
                          S_ONSET, S_PHASE, S_SHAPE, S_TARGET, S_WIDTH, Stimulus, kernel_inputs)
-
-OK, NONFINITE, UNBOUNDED, UNDEFINED, NOT_PERIODIC = 0, 1, 2, 3, 4
-FLAG_NAMES = {
-    OK: "ok",
-    NONFINITE: "nonfinite: the integration produced NaN or infinity (numerically unstable)",
-    UNBOUNDED: "unbounded: the angle left the valid range [valid_min_deg, valid_max_deg]",
-    UNDEFINED: "undefined: the metric's event never happened within the duration",
-    NOT_PERIODIC: "not_periodic: the last two cycles differ; the response has not settled",
-}
 
 MODEL_SINGLE, MODEL_ANTAGONISTIC = 0, 1
 MODELS = {"single_mtu": (MODEL_SINGLE, single_mtu.SingleMTUParams),
@@ -230,7 +222,7 @@ class Trajectories:
     """A batch of trajectories on a common output grid.
 
     ``t`` [tau], shape (T,); ``theta`` [rad] and ``omega`` [rad/tau], shape (B, T);
-    ``flags`` per cell (see FLAG_NAMES); ``params`` the per-cell parameter arrays used;
+    ``flags`` per cell (:mod:`sim.flags`); ``params`` the per-cell parameter arrays used;
     ``steps`` the internal step of each cell [tau].
     """
 

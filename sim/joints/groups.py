@@ -24,7 +24,8 @@ import math
 
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
 from sim.joints.mtu import MTUParams
-from sim.params import ParameterError
+from sim.joints.joint import DistalLink
+from sim.params import ParameterError, ParamInfo, Validated, infos, param, renamed
 from sim.joints.single_mtu import SingleMTUParams, SingleMTUPhysical
 
 CONVENTIONS = ("exact", "table_4_1")
@@ -229,3 +230,30 @@ def physical_from_groups(model: str, groups: dict, scales: dict) -> dict:
         raise ParameterError("model", "must be single_mtu or antagonistic")
     out.update({"m": q.m, "l": q.l, "J": q.J, "g": q.g, "tau": s.get("tau", 1.0)})
     return out
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class TimeScale(Validated):
+    """The time scale the groups are taken at (Table 4.1: tau = beta_max / kappa_max by default)."""
+
+    tau: float = param(1.0, symbol="τ", unit="s", lo=0.0, lo_open=True, doc="time scale of the groups")
+
+
+def scale_inputs(model: str) -> dict[str, ParamInfo]:
+    """The physical joint a user places on the maps of ``model`` ("place my joint"), by flat
+    name with its declaration and the physical model's default: for ``antagonistic`` the joint's
+    kappa_j, beta_j, the link's m and l, both muscles' L0 and beta_max, and tau; for
+    ``single_mtu`` the link's m and l, the muscle's kappa_max, beta_max, kappa_p, beta_p, L0,
+    and tau (:func:`groups_from_flat` takes them)."""
+    link = {k: i for k, i in infos(DistalLink).items() if k in ("m", "l")}
+    tau = infos(TimeScale)
+    if model == "antagonistic":
+        q = AntagonisticPhysical()
+        joint = {k: i for k, i in infos(AntagonisticPhysical).items() if k in ("kappa_j", "beta_j")}
+        muscle = renamed({k: i for k, i in infos(MTUParams).items() if k in ("L0", "beta_max")},
+                         defaults=q.flexor.as_dict())
+        return {**joint, **link, **muscle, **tau}
+    q = SingleMTUPhysical()
+    muscle = renamed({k: i for k, i in infos(MTUParams).items()
+                      if k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")}, defaults=q.muscle.as_dict())
+    return {**link, **muscle, **tau}

@@ -28,6 +28,7 @@ from typing import ClassVar, Union
 
 import numpy as np
 
+from sim.contract import StimulusKind
 from sim.data import PROFILE_JOINTS, PROFILE_PAIRS, optimised_profile, profile_at
 from sim.joints.activation import ActivationParams, activation_trace, spike_train
 from sim.params import ParameterError, Validated, param
@@ -233,3 +234,8 @@ def activation_of(stim: Stimulus, t: np.ndarray, duration: float | None = None) 
         a_fl = zero if stim.a_fl is None else np.interp(t, stim.t, stim.a_fl, left=0.0, right=0.0)
         return a_fl, a_ext
     raise TypeError(f"not a stimulus: {stim!r}")
+
+
+def kinds() -> dict:
+    """The joint stimuli as the model contract names them (:class:`sim.contract.StimulusKind`)."""
+    return {k: StimulusKind(infos=lambda k=k: stimulus_infos(k), build=lambda v, k=k: build(k, v)) for k in STIMULI}

@@ -24,9 +24,10 @@ import numpy as np
 
 from sim import __version__
 
-from sim.analysis import metrics, presets, sweeps
+from sim.analysis import presets, sweeps
+from sim.contract import settled
 
-from sim.joints import engine
+from sim.joints import engine, measures as metrics
 from sim.joints.antagonistic import AntagonisticParams
 from sim.joints.reference import euler_antagonistic
 
@@ -43,6 +44,13 @@ def _machine() -> str:
         pass
     return (f"{cpu}, {os.cpu_count()} logical cores, numba threads {numba.get_num_threads()}; "
             f"Python {platform.python_version()}, numpy {np.__version__}, numba {numba.__version__}")
+
+
+def _metric_of(spec, tr, stimulus):
+    """The sweep metric's (values, flags) over reference trajectories ``tr``, as a sweep keeps them."""
+    ctx = dataclasses.replace(spec, dt_out=1e-3).metric_context()
+    v, f = spec.model_spec.metric(spec.metric).compute(tr, stimulus, ctx)
+    return settled(v, f, tr.flags)
 
 
 def cold_compile_seconds() -> float:
@@ -92,13 +100,13 @@ def run(n: int = 64, duration: float = 5.0, n_thesis: int = 6, n_ref: int = 48, 
     ref_cells = rng.choice(spec.n_cells, n_ref, replace=False)
     params, stim = spec.cell_inputs(ref_cells)
     tr = engine.simulate_batch(spec.model, params, stim, duration, dt_out=1e-3, h_max=1e-4, safety=0.05)
-    ref, ref_flags = sweeps.evaluate_metric(dataclasses.replace(spec, dt_out=1e-3), tr, stim)
+    ref, ref_flags = _metric_of(spec, tr, stim)
     ours = result.values.ravel()[ref_cells]
     ok = np.isfinite(ref) & np.isfinite(ours)
     err = float(np.max(np.abs(ours[ok] - ref[ok]))) if ok.any() else float("nan")
     tr2 = engine.simulate_batch(spec.model, spec.cell_inputs(sample)[0], stim, duration, dt_out=1e-3,
                                 h_max=1e-4, safety=0.05)
-    ref_thesis, _ = sweeps.evaluate_metric(dataclasses.replace(spec, dt_out=1e-3), tr2, stim)
+    ref_thesis, _ = _metric_of(spec, tr2, stim)
     thesis_err = float(np.nanmax(np.abs(np.asarray(thesis_p2p) - ref_thesis)))
     compile_s = cold_compile_seconds() if cold else float("nan")
     return {"cells": spec.n_cells, "compile_s": compile_s, "shape": spec.shape, "duration": duration, "cache_before": cached,

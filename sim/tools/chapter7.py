@@ -15,8 +15,9 @@ def _beetles(values: list[dict], duration: float) -> list:
     """Metrics of beetle runs (flat parameters), as one batch on every core."""
     import os
 
-    from sim.bodies import beetle
-    return beetle.run_cells(values, duration, nthread=os.cpu_count() or 1)
+    from sim.bodies import beetle, beetle_engine
+    runs = beetle_engine.run([beetle.cell_of(v) for v in values], duration, nthread=os.cpu_count() or 1)
+    return [{**r.metrics, "warnings": float(r.warnings)} for r in runs]
 
 
 def chapter_7_section(small: bool, fig7_6=None) -> list[str]:

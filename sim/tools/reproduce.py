@@ -15,7 +15,8 @@ import numpy as np
 
 from sim import __version__
 
-from sim.analysis import metrics, presets, sweeps
+from sim.analysis import presets, sweeps
+from sim.joints import measures as metrics
 from sim.analysis.regimes import falls_to
 
 from sim.joints import engine
@@ -319,15 +320,15 @@ def lmin_scan(p, o, values=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5)) -> list[str]:
     """A one-parameter scan of L_min/L_0 (the thesis gives none) against Table 5.5's own peaks."""
     import dataclasses as dc
 
-    from sim.bodies import locust
+    from sim.bodies import locust, locust_model
     L = ["### L_min/L_0 of the locust joint: a one-parameter scan against Table 5.5", "",
          _row(["L_min/L_0", "θ_peak, 1 spike [deg] (thesis 121.71)", "τ_relax, 1 spike [s] (0.2190)",
                "θ_peak, 5 spikes [deg] (155.9)", "τ_relax, 5 spikes [s] (0.4980)"]), _row(["---"] * 5)]
     peaks = []
     for v in values:
         ov = dc.replace(o, lmin_ratio=v)
-        a = locust.run_metrics(locust.simulate(p, locust.protocol("single_spike"), 2.0, ov), ov)
-        b = locust.run_metrics(locust.simulate(p, locust.protocol("spikes_5_at_20hz"), 2.0, ov), ov)
+        a = locust_model.run_metrics(locust.simulate(p, locust.protocol("single_spike"), 2.0, ov), ov)
+        b = locust_model.run_metrics(locust.simulate(p, locust.protocol("spikes_5_at_20hz"), 2.0, ov), ov)
         peaks.append(a["theta_peak"])
         L.append(_row([f"{v:g}" + (" (default)" if v == o.lmin_ratio else ""), f"{a['theta_peak']:.2f}",
                        f"{a['tau_relax']:.4f}", f"{b['theta_peak']:.2f}", f"{b['tau_relax']:.4f}"]))
@@ -345,7 +346,7 @@ def kappa_transition(drive: str, n: int, beta_pass: float = 0.29) -> float:
     """kappa_pass [mN mm/rad] where the single-spike excursion (theta_peak - 90 deg) of the
     MuJoCo joint falls to 90% of its low-stiffness value, at ``beta_pass`` [mN mm s/rad]:
     the end of the damping-dominated regime (sections 5.3.2-5.3.3)."""
-    from sim.bodies import locust
+    from sim.bodies import locust, locust_model
     ks = np.logspace(-4, 2, n)
     exc = np.array([math.degrees(locust.simulate(locust.LocustFeTi(kappa_pass=k, beta_pass=beta_pass),
                                                  locust.protocol("single_spike", drive), 1.0).theta.max()) - 90.0
@@ -362,7 +363,7 @@ def physics_section(n: int) -> list[str]:
     """Table 5.5 and the stiffness transitions of the MuJoCo locust joint."""
     import dataclasses as dc
 
-    from sim.bodies import locust
+    from sim.bodies import locust, locust_model
     p, o = locust.LocustFeTi.table_5_3(), locust.PhysicsJointOptions()
     thesis = {"single_spike": (121.71, 0.2190), "spikes_5_at_20hz": (155.9, 0.4980)}
     L = ["## Table 5.5: neuromechanical MuJoCo joint (Table 5.3, adaptive activation)", "",
@@ -372,9 +373,9 @@ def physics_section(n: int) -> list[str]:
          _row(["protocol", "metric", "thesis (simulated)", "ours (L_min/L_0 = 0.5)", "difference",
                "sensitivity: L_min/L_0 = 0.1"]), _row(["---"] * 6)]
     for name, (tp, tt) in thesis.items():
-        ours = locust.run_metrics(locust.simulate(p, locust.protocol(name), 2.0, o), o)
+        ours = locust_model.run_metrics(locust.simulate(p, locust.protocol(name), 2.0, o), o)
         o1 = dc.replace(o, lmin_ratio=0.1)
-        alt = locust.run_metrics(locust.simulate(p, locust.protocol(name), 2.0, o1), o1)
+        alt = locust_model.run_metrics(locust.simulate(p, locust.protocol(name), 2.0, o1), o1)
         label = "1 spike" if name == "single_spike" else "5 spikes at 20 Hz"
         L.append(_row([label, "θ_peak [deg]", f"{tp:.2f}", f"{ours['theta_peak']:.2f}",
                        _pct(ours["theta_peak"], tp), f"{alt['theta_peak']:.2f}"]))

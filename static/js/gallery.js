@@ -59,7 +59,7 @@ function statusText(it) {
     const eta = etaText(it.eta_s);
     return `computing ${it.done} / ${it.n_cells}${eta ? ` · ${eta}` : ""}`;
   }
-  return it.model_kind === "nondimensional" ? "not computed (seconds)" : `not computed (${it.n_cells} MuJoCo runs, on demand)`;
+  return it.costly ? `not computed (${it.n_cells} MuJoCo runs, on demand)` : "not computed (seconds)";
 }
 
 export class Gallery {

@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from sim import flags as flag_codes
 from sim import models
 
 from sim.analysis import presets
@@ -127,7 +128,7 @@ def test_sweep_grid_equals_the_direct_sweep_and_cells_rerun(client):
     cell = client.get(f"{r.json()['url']}/cells/{3 * 8 + 5}").json()
     assert cell["params"]["eta_a"] == pytest.approx(spec.axes[0].values()[3])
     sim = wait_job(client, client.post("/api/simulations", json=cell).json()["url"])
-    from sim.analysis import metrics
+    from sim.joints import measures as metrics
     th = np.radians(sim["result"]["theta_deg"])
     p2p = metrics.theta_p2p(np.array(sim["result"]["t"]), th[None, :], 1.0)[0][0]
     assert p2p == pytest.approx(want[3, 5], abs=1e-9)
@@ -299,4 +300,4 @@ def test_run_lists_say_model_params_and_replay(client):
 
 def test_mujoco_sweeps_are_bounded_by_their_simulated_time(client):
     r = client.post("/api/sweeps", json={"preset": "fig7_6_mean_speed_cm_s", "count": 100})  # 10^4 x 10 s
-    assert r.status_code == 422 and "MuJoCo time" in r.text
+    assert r.status_code == 422 and "of simulated time" in r.text

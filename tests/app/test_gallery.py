@@ -32,7 +32,7 @@ def test_every_preset_is_in_the_gallery_with_its_figure_and_not_ready(client):
         assert (it["figure"], it["caption"]) == (fig.figure, fig.caption)
         assert it["n_cells"] == presets.PRESETS[name].n_cells
     ref = got[body["reference"]]
-    assert ref["status"] is None and ref["thumbnail"] is None and ref["model_kind"] == "nondimensional"
+    assert ref["status"] is None and ref["thumbnail"] is None and ref["costly"] is False
 
 
 def test_a_finished_preset_shows_ready_with_a_thumbnail_of_its_values(client):

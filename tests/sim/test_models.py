@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from sim import models
+from sim import flags as flag_codes
+from sim import models, requests
 
 from sim.joints import engine
 from sim.joints.antagonistic import AntagonisticPhysical
@@ -22,14 +23,14 @@ RUNS = [
 @pytest.mark.parametrize("name,params,stim,duration,unit", RUNS, ids=[r[0] for r in RUNS])
 def test_every_model_runs_to_finite_trajectory(name, params, stim, duration, unit):
     """Each registered model returns equal-length, finite t, theta, omega and activations in its time unit."""
-    r = models.run(name, params, stim, duration)
+    r = requests.run(name, params, stim, duration)
     n = len(r.t)
     assert n > 10
     for key in ("theta", "omega", "a_fl", "a_ext"):
         assert getattr(r, key).shape == (n,)
         assert np.all(np.isfinite(getattr(r, key)))
     assert r.t[-1] == pytest.approx(duration)
-    assert r.flag == engine.OK and r.time_unit == unit == models.get(name).time_unit
+    assert r.flag == flag_codes.OK and r.time_unit == unit == models.get(name).time_unit
     assert np.ptp(r.theta) > 0.0  # the drive moves the joint
     for k, v in params.items():
         assert r.params[k] == pytest.approx(v)
@@ -78,17 +79,17 @@ def test_registry_carries_each_models_capabilities():
 def test_unknown_model_or_parameter_raises_named_error():
     """An unknown model, an unknown parameter or a bad value raise ParameterError naming it."""
     with pytest.raises(ParameterError) as e:
-        models.run("hexapod", {}, Pulses(), 0.1)
+        requests.run("hexapod", {}, Pulses(), 0.1)
     assert e.value.field == "model"
     for name in models.MODELS:
         with pytest.raises(ParameterError) as e:
-            models.run(name, {"wingspan": 1.0}, Pulses(), 0.01)
+            requests.run(name, {"wingspan": 1.0}, Pulses(), 0.01)
         assert e.value.field == "params.wingspan"
     with pytest.raises(ParameterError) as e:
-        models.run("antagonistic_dimensional", {"beta_j": -3.0}, Pulses(), 0.01)
+        requests.run("antagonistic_dimensional", {"beta_j": -3.0}, Pulses(), 0.01)
     assert e.value.field == "params.beta_j"
     with pytest.raises(ParameterError) as e:
-        models.run("single_mtu", {}, Pulses(), float("nan"))
+        requests.run("single_mtu", {}, Pulses(), float("nan"))
     assert e.value.field == "duration"
 
 
@@ -110,10 +111,10 @@ def test_build_stimulus_validates_fields():
 def test_dimensional_defaults_are_the_documented_physical_joints():
     """Dimensional models run with no parameters simulate SingleMTUPhysical() and AntagonisticPhysical() defaults."""
     # Without the extensor's passive element (kappa_p = 15, beta_p = 5) eq. 4.10 has no mu_j = beta_max / beta_p.
-    used = models.run("single_mtu_dimensional", {}, Pulses(), 0.01).params
+    used = requests.run("single_mtu_dimensional", {}, Pulses(), 0.01).params
     mus = SingleMTUPhysical().muscle
     assert {k: used[k] for k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")} == \
         {k: getattr(mus, k) for k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")}
-    used = models.run("antagonistic_dimensional", {}, Pulses(), 0.01).params
+    used = requests.run("antagonistic_dimensional", {}, Pulses(), 0.01).params
     q = AntagonisticPhysical()
     assert (used["kappa_max_fl"], used["kappa_max_ext"]) == (q.flexor.kappa_max, q.extensor.kappa_max)

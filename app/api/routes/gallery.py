@@ -26,7 +26,7 @@ class GalleryItem(BaseModel):
     figure: str
     caption: str
     model: str
-    model_kind: str = Field(description="nondimensional (seconds per map) or mujoco (minutes)")
+    costly: bool = Field(description="each cell costs real time (MuJoCo runs: minutes per map, not seconds)")
     metric: str
     n_cells: int
     status: str | None = Field(description="our map: done, queued, running, or null (not computed)")
@@ -68,7 +68,7 @@ def gallery(request: Request, size: int = Query(24, ge=2, le=64, description="th
         fig = thesis_claims.figure_of(name, spec.title)
         job = jobs.find_sweep(spec)
         item = {"name": name, "figure": fig.figure, "caption": fig.caption, "model": spec.model,
-                "model_kind": models.MODELS[spec.model].kind, "metric": spec.metric, "n_cells": spec.n_cells,
+                "costly": models.MODELS[spec.model].costly, "metric": spec.metric, "n_cells": spec.n_cells,
                 "status": job["status"] if job else None, "sweep_id": job["id"] if job else None,
                 "done": job["done"] if job else 0, "eta_s": jobs.eta_s(job) if job else None}
         if job and job["status"] == "done":

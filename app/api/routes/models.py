@@ -4,7 +4,7 @@ options with type, unit, default and range, stimuli, metrics, replays, default d
 from fastapi import APIRouter
 
 from app.schemas import ModelsOut
-from sim import models
+from sim import flags, models
 from sim.analysis import readings
 from sim.bodies.locust import PROTOCOLS
 
@@ -15,6 +15,7 @@ router = APIRouter(tags=["models"])
 def list_models() -> dict:
     every = {k: spec for spec in models.MODELS.values() for k in spec.stimuli}
     return {"models": [m.public() for m in models.MODELS.values()],
+            "flags": flags.public(), "flag_codes": {f.name: f.code for f in flags.FLAGS},
             "stimuli": [{"kind": k, "params": [i.public() for i in spec.stimulus_infos(k).values()]}
                         for k, spec in every.items()],
             "protocols": list(PROTOCOLS),

@@ -10,7 +10,7 @@ from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND, MessageOut
 from app.api.jobs_view import Limit, job_or_404, manager, request_of, submitted, summary, view
 from app.schemas import SIMULATION_EXAMPLES, JobList, JobOut, SimulationOut, SimulationRequest
-from sim.requests import Limits, RunRequest
+from sim.requests import RunRequest
 from sim.results import csv_of
 
 router = APIRouter(prefix="/simulations", tags=["simulations"])
@@ -21,9 +21,7 @@ router = APIRouter(prefix="/simulations", tags=["simulations"])
                         **INVALID, **BUSY})
 def create_simulation(body: Annotated[SimulationRequest, Body(openapi_examples=SIMULATION_EXAMPLES)],
                       request: Request):
-    s = request.app.state.settings
-    req = RunRequest.parse(body.model_dump(exclude_unset=True),
-                           Limits(max_duration=s.max_duration, max_duration_mujoco_s=s.max_duration_mujoco_s))
+    req = RunRequest.parse(body.model_dump(exclude_unset=True), request.app.state.settings.limits)
     job, cached = manager(request).submit_simulation(req)
     return submitted(job, cached)
 

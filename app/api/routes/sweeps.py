@@ -4,7 +4,6 @@ import asyncio
 import io
 import json
 
-import numpy as np
 from fastapi import APIRouter, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response, StreamingResponse
 from starlette.concurrency import run_in_threadpool
@@ -14,13 +13,12 @@ from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import Limit, job_or_404, manager, submitted, summary, uploaded_trace, view
 from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
-from sim.analysis import presets, readings, regimes, thesis_claims
+from sim.analysis import presets, readings
+from sim.analysis.overlay import thesis_overlay
 from sim.params import ParameterError, under
 from sim.analysis.sweeps import SweepSpec
 
 router = APIRouter(prefix="/sweeps", tags=["sweeps"])
-#: Output samples of one engine cell (the default dt_out at the longest default duration: 100 / 2e-3).
-MAX_SAMPLES_PER_CELL = 50_000
 
 
 def _spec(body: SweepRequest, request: Request) -> SweepSpec:
@@ -39,21 +37,6 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
             raise ParameterError("spec", str(e)) from None
     if body.reading is not None:
         spec = _with_reading(spec, body.reading.name, body.reading.choice)
-    s = request.app.state.settings
-    mujoco = spec.model_spec.kind == "mujoco"
-    limit = s.max_duration_mujoco_s if mujoco else s.max_duration
-    if not 0 < spec.duration <= limit:
-        raise ParameterError("spec.duration", f"must be in (0, {limit:g}]")
-    if mujoco and spec.n_cells * spec.duration > s.max_mujoco_sweep_s:
-        # MuJoCo cells cost real time (the beetle about 0.15-0.25 s per simulated second).
-        raise ParameterError("spec.axes", f"{spec.n_cells} cells x {spec.duration:g} s of MuJoCo time; at most "
-                                          f"{s.max_mujoco_sweep_s:g} s in one sweep")
-    if not mujoco:
-        # Each task holds every sample of its cells in memory: bound the samples per cell.
-        if spec.dt_out > spec.duration:
-            raise ParameterError("spec.dt_out", "must be at most the duration")
-        if spec.duration / spec.dt_out > MAX_SAMPLES_PER_CELL:
-            raise ParameterError("spec.dt_out", f"more than {MAX_SAMPLES_PER_CELL} output samples per cell")
     if body.trace_id is not None:
         trace = uploaded_trace(request, body.trace_id)
         import dataclasses
@@ -133,36 +116,10 @@ async def sweep_events(job_id: str, request: Request):
 @router.get("/{job_id}/thesis", response_model=ThesisOverlay, responses=NOT_FOUND)
 def sweep_thesis(job_id: str, request: Request):
     """What the thesis states about this map (the claims its axes and metrics can show, from
-    its preset, found by the spec's title) and our regime labels (sim.analysis.regimes) where
+    the preset its spec names) and our regime labels (sim.analysis.regimes) where
     the thesis names regimes on it."""
     job = job_or_404(request, job_id, "sweep")
-    result = manager(request).sweep_result(job)
-    spec = result.spec
-    name = _preset_of(spec)
-    fig = thesis_claims.figure_of(name, spec.title) if name else None
-    axes = [a.name for a in spec.axes]
-    claims = thesis_claims.claims_on(name, axes, {spec.metric, *result.extra}) if name else []
-    labels = []
-    if fig is not None and fig.regimes and len(axes) == 2 and job["status"] == "done":
-        ax = [(a.name, result.axes[a.name], a.scale) for a in spec.axes]
-        labels = [lab.public() for lab in regimes.labels(ax, result.values, result.flags == 0,
-                                                            tuple(r.name for r in fig.regimes))]
-    return {"preset": name, "figure": fig.figure if fig else None, "caption": fig.caption if fig else None,
-            "claims": [c.public() for c in claims],
-            "regimes": {"criterion": regimes.CRITERION, "names": [r.__dict__ for r in fig.regimes] if fig else [],
-                        "labels": labels}}
-
-
-def _preset_of(spec: SweepSpec) -> str | None:
-    """The preset a sweep draws: the one whose title its spec carries (a resized preset or a
-    reading of one keeps it), else one of the same model, metric and axes."""
-    if spec.title:
-        for name, p in presets.PRESETS.items():
-            if p.title == spec.title:
-                return name
-    key = (spec.model, spec.metric, tuple(a.name for a in spec.axes))
-    return next((n for n, p in presets.PRESETS.items()
-                 if (p.model, p.metric, tuple(a.name for a in p.axes)) == key), None)
+    return thesis_overlay(manager(request).sweep_result(job), job["status"] == "done")
 
 
 @router.get("/{job_id}/cells/{index}", response_model=CellRequest, responses={**NOT_FOUND, **INVALID})
@@ -191,22 +148,8 @@ def sweep_export(job_id: str, request: Request, format: str = Query("json", patt
         result.save(buf)
         return Response(buf.getvalue(), media_type="application/octet-stream",
                         headers={"Content-Disposition": f'attachment; filename="{name}.npz"'})
-    return PlainTextResponse(_csv(result), media_type="text/csv",
+    return PlainTextResponse(result.to_csv(), media_type="text/csv",
                              headers={"Content-Disposition": f'attachment; filename="{name}.csv"'})
-
-
-def _csv(result) -> str:
-    names = list(result.axes)
-    grid = result.spec.grid()
-    extra = sorted(result.extra)
-    lines = [",".join(["cell", *names, result.spec.metric, "flag", *extra])]
-    vals, flags = result.values.ravel(), result.flags.ravel()
-    ex = {k: result.extra[k].ravel() for k in extra}
-    f = lambda v: "" if not np.isfinite(v) else f"{v:.9g}"  # noqa: E731
-    for c in range(result.spec.n_cells):
-        lines.append(",".join([str(c), *(f(grid[n][c]) for n in names), f(vals[c]), str(int(flags[c])),
-                               *(f(ex[k][c]) for k in extra)]))
-    return "\n".join(lines) + "\n"
 
 
 @router.delete("/{job_id}", response_model=JobOut, responses=NOT_FOUND)

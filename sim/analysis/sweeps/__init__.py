@@ -2,15 +2,15 @@
 
 :mod:`~sim.analysis.sweeps.spec` (:class:`Axis`, :class:`SweepSpec`: what to sweep, checked
 against the model's declarations), :mod:`~sim.analysis.sweeps.runner` (:func:`run_sweep`:
-engine cells in chunks in process, MuJoCo cells on a process pool),
+each model's ``run_cells`` in chunks, in process or on a process pool),
 :mod:`~sim.analysis.sweeps.result` (:class:`SweepResult` and its files: JSON, NPZ) and
-:mod:`~sim.analysis.sweeps.iso` (iso-lines of a map). What a sweep can map is
-:mod:`sim.analysis.metric_registry`. Nothing here knows about HTTP or plotting.
+:mod:`~sim.analysis.sweeps.iso` (iso-lines of a map). What a sweep can map is each model's
+metrics (:class:`sim.contract.Metric`). Nothing here knows about HTTP or plotting.
 """
 
 from sim.analysis.sweeps.iso import iso_line
 from sim.analysis.sweeps.result import SweepResult
-from sim.analysis.sweeps.runner import evaluate_metric, process_pool, run_sweep
+from sim.analysis.sweeps.runner import process_pool, run_sweep
 from sim.analysis.sweeps.spec import Axis, SweepSpec
 
-__all__ = ["Axis", "SweepSpec", "SweepResult", "run_sweep", "evaluate_metric", "process_pool", "iso_line"]
+__all__ = ["Axis", "SweepSpec", "SweepResult", "run_sweep", "process_pool", "iso_line"]

@@ -9,7 +9,7 @@ import numpy as np
 
 from sim import code_version
 from sim.analysis.sweeps.spec import SweepSpec
-from sim.joints import engine
+from sim.flags import FLAG_NAMES
 
 
 @dataclass
@@ -44,8 +44,23 @@ class SweepResult:
                 "elapsed_s": self.elapsed_s,
                 "axes": {k: v.tolist() for k, v in self.axes.items()},
                 "values": np.where(np.isfinite(self.values), self.values, None).tolist(),
-                "flags": self.flags.tolist(), "flag_names": engine.FLAG_NAMES,
+                "flags": self.flags.tolist(), "flag_names": FLAG_NAMES,
                 "extra": {k: np.where(np.isfinite(v), v, None).tolist() for k, v in self.extra.items()}}
+
+    def to_csv(self) -> str:
+        """One row per cell: its flat index, axis values, the metric, its flag and the other
+        recorded metrics (empty where undefined)."""
+        names = list(self.axes)
+        grid = self.spec.grid()
+        extra = sorted(self.extra)
+        lines = [",".join(["cell", *names, self.spec.metric, "flag", *extra])]
+        vals, flags = self.values.ravel(), self.flags.ravel()
+        ex = {k: self.extra[k].ravel() for k in extra}
+        f = lambda v: "" if not np.isfinite(v) else f"{v:.9g}"  # noqa: E731
+        for c in range(self.spec.n_cells):
+            lines.append(",".join([str(c), *(f(grid[n][c]) for n in names), f(vals[c]), str(int(flags[c])),
+                                   *(f(ex[k][c]) for k in extra)]))
+        return "\n".join(lines) + "\n"
 
     @classmethod
     def load(cls, path) -> "SweepResult":

@@ -1,6 +1,6 @@
-"""Running a sweep: engine cells in chunks through the batched JIT engine (numba's threads),
-MuJoCo cells on a pool of worker processes, each measured by the metrics of the model's
-registry entry. Progress is reported after each chunk."""
+"""Running a sweep: its cells in chunks through the model's ``run_cells`` (the one contract of
+:mod:`sim.contract`), in process on threads for batched models, else spread over a pool of
+worker processes. Progress is reported after each chunk."""
 
 from __future__ import annotations
 
@@ -12,62 +12,43 @@ import numpy as np
 
 from sim.analysis.sweeps.result import SweepResult
 from sim.analysis.sweeps.spec import SweepSpec
-from sim.joints import engine
-from sim.joints.engine import OK, UNDEFINED
+from sim.contract import CellResults
+from sim.flags import UNDEFINED
 from sim.worker_process import die_with_parent
 
 
-def evaluate_metric(spec: SweepSpec, tr: engine.Trajectories, stimulus) -> tuple[np.ndarray, np.ndarray]:
-    """The spec's metric for every cell of ``tr``; returns (values, flags)."""
-    v, flags = spec.model_spec.metric(spec.metric).compute(tr, stimulus, spec.metric_context())
-    flags = np.where(tr.flags != OK, tr.flags, flags)
-    v = np.where(np.isin(flags, (OK, engine.NOT_PERIODIC)), v, np.nan)
-    flags = np.where((flags == OK) & ~np.isfinite(v), UNDEFINED, flags)
-    return v, flags
-
-
-def measured(spec: SweepSpec) -> tuple[str, ...]:
-    """What a MuJoCo sweep records per cell: its metric, the model's other metrics (rmse only
-    with a trace) and MuJoCo's warning count."""
-    names = [m.name for m in spec.model_spec.metrics if m.needs != "trace" or spec.trace() is not None]
-    return (spec.metric, *[n for n in names if n != spec.metric], "warnings")
-
-
 def extra_metrics(spec: SweepSpec) -> tuple[str, ...]:
-    """What a sweep records per cell besides its metric (MuJoCo sweeps; none for the engine's)."""
-    return measured(spec)[1:] if spec.model_spec.kind == "mujoco" else ()
+    """What a sweep records per cell besides its metric: the model's other metrics and
+    MuJoCo's warning count where a run measures every metric at once; none otherwise."""
+    return (*spec.measured()[1:], "warnings") if spec.model_spec.records_every_metric else ()
 
 
-def _mujoco_chunk(spec_dict: dict, cells: list[int], nthread: int = 1) -> list[dict]:
-    """Worker: the run metrics of MuJoCo cells (flat indices)."""
+def run_chunk(spec_dict: dict, cells: list[int], nthread: int = 1) -> CellResults:
+    """Worker: the model's results for the given flat cells."""
     spec = SweepSpec.from_dict(spec_dict)
-    return spec.model_spec.run_cells(spec.cell_values(cells), spec, nthread)
+    return spec.model_spec.run_cells(spec.cell_batch(cells, nthread))
 
 
-def _run_mujoco(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, progress) -> dict[int, dict]:
-    """Cells of a MuJoCo sweep in chunks: batched models run each chunk as one batch on
-    ``workers`` threads in process, the others spread chunks over ``workers`` processes."""
-    got: dict[int, dict] = {}
+def _chunks(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, progress):
+    """(cells, results) per chunk as they finish: batched models one chunk after another on
+    ``workers`` threads in process, the others spread over ``workers`` processes."""
+    model = spec.model_spec
+    if not model.batched:
+        chunk = max(1, min(chunk, -(-len(todo) // (16 * max(workers, 1)))))
     chunks = [todo[i:i + chunk].tolist() for i in range(0, len(todo), chunk)]
     done = 0
-
-    def take(cells, records):
-        nonlocal done
-        got.update(zip(cells, records))
+    if workers <= 1 or model.batched:
+        results = ((c, run_chunk(spec.to_dict(), c, workers)) for c in chunks)
+    else:
+        from concurrent.futures import as_completed
+        pool = process_pool(workers)
+        futures = {pool.submit(run_chunk, spec.to_dict(), c): c for c in chunks}
+        results = ((futures[f], f.result()) for f in as_completed(futures))
+    for cells, res in results:
         done += len(cells)
+        yield cells, res
         if progress:
             progress(done, len(todo))
-
-    if workers <= 1 or spec.model_spec.batched:
-        for c in chunks:
-            take(c, _mujoco_chunk(spec.to_dict(), c, workers))
-        return got
-    from concurrent.futures import as_completed
-    pool = process_pool(workers)
-    futures = {pool.submit(_mujoco_chunk, spec.to_dict(), c): c for c in chunks}
-    for fut in as_completed(futures):
-        take(futures[fut], fut.result())
-    return got
 
 
 _POOLS: dict = {}
@@ -94,42 +75,24 @@ def run_sweep(spec: SweepSpec, *, progress: Callable[[int, int], None] | None = 
               chunk: int | None = None) -> SweepResult:
     """Compute every cell of ``spec`` (or only ``cells``, flat indices; the others stay NaN
     with flag UNDEFINED). ``progress(done, total)`` is called after each chunk of the model's
-    ``sweep_chunk`` cells (or ``chunk``). Engine models use numba's threads; the beetle runs
-    each chunk as one batch on ``workers`` threads, the locust joint its chunks on ``workers``
+    ``sweep_chunk`` cells (or ``chunk``). Batched models step each chunk on ``workers``
+    threads (the engine's models on numba's own), the others spread chunks over ``workers``
     processes (default: every core)."""
     t0 = time.perf_counter()
     model = spec.model_spec
-    chunk = chunk or model.sweep_chunk
     total = spec.n_cells
     todo = np.arange(total) if cells is None else np.asarray(cells, dtype=int)
+    workers = workers if workers is not None else (os.cpu_count() or 1)
     values = np.full(total, np.nan)
     flags = np.full(total, UNDEFINED, dtype=np.int64)
-    extra = {}
-    if model.kind == "mujoco":
-        workers = workers if workers is not None else (os.cpu_count() or 1)
-        per = chunk if model.batched else max(1, min(chunk, -(-len(todo) // (16 * max(workers, 1)))))
-        got = _run_mujoco(spec, todo, per, workers, progress)
-        columns = {m: np.full(total, np.nan) for m in measured(spec)}
-        for cell, record in got.items():
-            for k in columns:
-                columns[k][cell] = record.get(k, np.nan)
-        values = columns.pop(spec.metric)
-        flags[todo] = np.where(np.isfinite(values[todo]), OK, UNDEFINED)
-        extra = {k: v.reshape(spec.shape) for k, v in columns.items()}
-    else:
-        done = 0
-        for i in range(0, len(todo), chunk):
-            idx = todo[i:i + chunk]
-            params, stimulus = spec.cell_inputs(idx)
-            tr = engine.simulate_batch(spec.model, params, stimulus, spec.duration, dt_out=spec.dt_out,
-                                       scheme=spec.scheme, h_max=spec.h_max)
-            values[idx], flags[idx] = evaluate_metric(spec, tr, stimulus)
-            done += len(idx)
-            if progress:
-                progress(done, len(todo))
+    extra = {k: np.full(total, np.nan) for k in extra_metrics(spec)}
+    for idx, res in _chunks(spec, todo, chunk or model.sweep_chunk, workers, progress):
+        values[idx], flags[idx] = res.values[spec.metric], res.flags[spec.metric]
+        for k, column in extra.items():
+            column[idx] = res.values[k] if k in res.values else res.extra[k]
     return SweepResult(spec=spec, values=values.reshape(spec.shape), flags=flags.reshape(spec.shape),
-                       axes=spec.axis_values(), unit=metric_unit(spec),
-                       elapsed_s=time.perf_counter() - t0, extra=extra)
+                       axes=spec.axis_values(), unit=metric_unit(spec), elapsed_s=time.perf_counter() - t0,
+                       extra={k: v.reshape(spec.shape) for k, v in extra.items()})
 
 
 def metric_unit(spec: SweepSpec) -> str:

@@ -1,6 +1,7 @@
 """What to sweep: one or two axes over a model's (or its stimulus's) parameters, the fixed
 parameters, the stimulus and the metric, each checked against the declarations the model's
-registry entry carries (:mod:`sim.models`)."""
+registry entry carries (:mod:`sim.models`); what a sweep may do with a model is the model's
+declared capabilities (:class:`sim.contract.ModelSpec`), never its kind."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from typing import Literal
 import numpy as np
 
 from sim import models
-from sim.analysis.metric_registry import MetricContext, MetricOptions
+from sim.contract import CellBatch, MetricContext, MetricOptions, ModelSpec
 from sim.joints.engine import EngineOptions
 from sim.params import ParameterError, check_flat, check_value, infos, under
 
@@ -52,7 +53,8 @@ class SweepSpec:
     """What to sweep. ``stimulus`` is {"kind": name, **parameters} (unset: the model's default);
     ``duration`` in the model's time unit (unset: its default); ``metric_options`` are
     :class:`~sim.analysis.metric_registry.MetricOptions` plus, for ``rmse``, a ``trace``
-    {t, theta_deg}. ``dt_out``, ``scheme`` and ``h_max`` integrate the engine models."""
+    {t, theta_deg}. ``dt_out``, ``scheme`` and ``h_max`` integrate the cells of models whose
+    options have them (the engine's)."""
 
     model: str
     axes: tuple[Axis, ...]
@@ -65,6 +67,7 @@ class SweepSpec:
     h_max: float | None = None
     metric_options: dict = field(default_factory=dict)
     title: str = ""
+    preset: str = ""  # the thesis map this sweep draws (sim.analysis.presets), kept when resized or re-read
 
     def __post_init__(self):
         spec = models.get(self.model)
@@ -86,27 +89,29 @@ class SweepSpec:
             raise ParameterError("axes", "axis names must differ")
         kind = self.stimulus.get("kind", "none")
         stim_infos = spec.stimulus_infos(kind)
-        if spec.kind == "mujoco" and kind != spec.default_stimulus["kind"]:
-            raise ParameterError("stimulus.kind", f"sweeps of {self.model} take the stimulus kind "
-                                                  f"{spec.default_stimulus['kind']!r}")
+        if kind not in spec.sweep_stimuli:
+            raise ParameterError("stimulus.kind", f"sweeps of {self.model} take the stimulus kind"
+                                                  f"{'s' if len(spec.sweep_stimuli) > 1 else ''} "
+                                                  f"{', '.join(map(repr, spec.sweep_stimuli))}")
         with under("stimulus"):
             values = {k: v for k, v in self.stimulus.items() if k != "kind"}
             check_flat(values, stim_infos, f"stimulus {kind!r}")
         with under("fixed"):
             check_flat(self.fixed, spec.params, self.model)
-        sweepable = {**spec.params, **(stim_infos if spec.kind == "nondimensional" else {})}
+        sweepable = spec.axis_infos(kind)
         for a in self.axes:
             info = sweepable.get(a.name)
-            if info is None or not info.numeric:
+            if info is None:
                 raise ParameterError(f"axes.{a.name}", f"not a numeric parameter of {self.model}"
-                                     + (f" or of stimulus {kind!r}" if spec.kind == "nondimensional" else ""))
+                                     + (f" or of stimulus {kind!r}" if spec.stimulus_axes else ""))
             with under(f"axes.{a.name}", whole=True):
                 check_value(info, self._axis_values(a, info))
         MetricOptions(**self._metric_option_values())
-        if metric.needs == "sine" and "f_hat" not in stim_infos:
-            raise ParameterError("metric", f"{self.metric} needs a periodic stimulus with f_hat, such as the sine "
+        if not metric.accepts(stim_infos):
+            raise ParameterError("metric", f"{self.metric} needs a stimulus with {metric.needs_param}, such as "
+                                           f"{', '.join(spec.metric_stimuli(metric)) or 'none of this model'} "
                                            "(it is measured per period)")
-        if metric.needs == "trace" and self.trace() is None:
+        if metric.needs_trace and self.trace() is None:
             raise ParameterError("metric_options.trace", "rmse needs a reference trace {t, theta_deg}")
         # Build the first cell's model, for the checks only a whole parameter set can make.
         first = {a.name: float(self._axis_values(a, sweepable[a.name])[0]) for a in self.axes}
@@ -126,7 +131,7 @@ class SweepSpec:
         return {k: v for k, v in self.metric_options.items() if k in known}
 
     @property
-    def model_spec(self) -> models.ModelSpec:
+    def model_spec(self) -> ModelSpec:
         return models.get(self.model)
 
     def metric_context(self) -> MetricContext:
@@ -158,7 +163,7 @@ class SweepSpec:
 
     def _stimulus_names(self) -> set[str]:
         spec = self.model_spec
-        if spec.kind != "nondimensional":
+        if not spec.stimulus_axes:
             return set()
         return set(spec.stimulus_infos(self.stimulus.get("kind", "none")))
 
@@ -175,7 +180,8 @@ class SweepSpec:
         return {a.name: self._axis_values(a, known[a.name]) for a in self.axes}
 
     def cell_inputs(self, cells: np.ndarray):
-        """(params, stimulus) of the engine models for the given flat cell indices."""
+        """(params, stimulus) of the given flat cell indices: fixed values as scalars, axis
+        values as arrays, swept stimulus parameters in the built stimulus."""
         stim_names = self._stimulus_names()
         grid = {k: v[cells] for k, v in self.grid().items()}
         params = dict(self.fixed)
@@ -185,9 +191,31 @@ class SweepSpec:
         return params, self.model_spec.build_stimulus(self.stimulus.get("kind", "none"), stim_values)
 
     def cell_values(self, cells) -> list[dict]:
-        """The flat parameters of MuJoCo cells (one dict per flat cell index)."""
+        """The flat parameters of the given cells (one dict per flat cell index)."""
         grid = self.grid()
         return [{**self.fixed, **{k: v[c].item() for k, v in grid.items()}} for c in cells]
+
+    def run_options(self) -> dict:
+        """The sweep's integration settings that the model's run options declare."""
+        given = {"dt_out": self.dt_out, "scheme": self.scheme, "h_max": self.h_max}
+        return {k: v for k, v in given.items() if k in self.model_spec.option_infos}
+
+    def measured(self) -> tuple[str, ...]:
+        """What a cell records: the mapped metric and, for models whose runs measure every
+        metric at once, the others that apply (the RMSE only with a trace)."""
+        spec = self.model_spec
+        if not spec.records_every_metric:
+            return (self.metric,)
+        others = [m.name for m in spec.metrics if m.name != self.metric and (not m.needs_trace or self.trace() is not None)]
+        return (self.metric, *others)
+
+    def cell_batch(self, cells, nthread: int = 1) -> CellBatch:
+        """The model contract's batch of the given flat cell indices."""
+        cells = np.asarray(cells, dtype=int)
+        params, stimulus = self.cell_inputs(cells)
+        return CellBatch(n=len(cells), params=params, stimulus=stimulus, duration=self.duration,
+                         options=self.model_spec.options(**self.run_options()), metrics=self.measured(),
+                         context=self.metric_context(), nthread=nthread)
 
     def cell_request(self, index: int | tuple[int, ...]) -> dict:
         """The single run behind one cell (flat index or one index per axis), as
@@ -202,10 +230,8 @@ class SweepSpec:
         stim_names = self._stimulus_names()
         for k, v in point.items():
             (stimulus if k in stim_names else params)[k] = v
-        nondim = self.model_spec.kind == "nondimensional"
-        options = {"dt_out": self.dt_out, "scheme": self.scheme, "h_max": self.h_max} if nondim else {}
         return {"model": self.model, "params": params, "stimulus": stimulus, "duration": self.duration,
-                "options": options}
+                "options": self.run_options()}
 
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)

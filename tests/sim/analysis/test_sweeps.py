@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from sim.analysis import metrics
+from sim import flags as flag_codes
+from sim.joints import measures as metrics
 
 from sim.joints import engine
 from sim.params import ParameterError
@@ -53,7 +54,7 @@ def test_sweep_result_serialises():
     """A result round-trips through JSON and its spec through to_dict/from_dict."""
     res = run_sweep(tiny_spec(), cells=np.array([0, 5]))
     assert np.isfinite(res.values.flat[5]) and np.isnan(res.values.flat[1])
-    assert res.flags.flat[1] == engine.UNDEFINED
+    assert res.flags.flat[1] == flag_codes.UNDEFINED
     d = json.loads(json.dumps(res.to_json()))
     assert d["values"][0][1] is None
     assert SweepSpec.from_dict(d["spec"]) == res.spec
@@ -73,7 +74,7 @@ def test_reduced_presets_run(name, duration):
     res = run_sweep(reduced(name, 3, duration))
     assert res.values.shape == (3, 3)
     assert np.count_nonzero(np.isfinite(res.values)) >= 6
-    assert np.all(np.isfinite(res.values) == np.isin(res.flags, (engine.OK, engine.NOT_PERIODIC)))
+    assert np.all(np.isfinite(res.values) == np.isin(res.flags, (flag_codes.OK, flag_codes.NOT_PERIODIC)))
 
 
 @pytest.mark.parametrize("gamma", ["0.1", "1", "100"])
@@ -210,7 +211,9 @@ def test_cell_request_reruns_the_cell():
     """cell_request gives the exact run behind a map cell: re-running it reproduces the value."""
     import dataclasses
 
-    from sim.analysis import metrics, presets
+    from sim.joints import measures as metrics
+
+    from sim.analysis import presets
     from sim.analysis.sweeps import run_sweep
 
     spec = presets.get("fig6_4C")

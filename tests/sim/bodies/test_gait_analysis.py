@@ -9,7 +9,8 @@ import pytest
 
 from sim.bodies import beetle, beetle_engine
 from sim.bodies.beetle_body import LEGS, compile_model, BeetleParams
-from sim.bodies.gait_analysis import EXPECTED_PHASE_DEG, debounce, gait_metrics, stance_bars
+from sim.bodies import gait_analysis as gait
+from sim.bodies.gait_analysis import EXPECTED_PHASE_DEG, debounce, stance_bars
 
 
 def test_debounce_closes_short_swings_and_drops_short_stances():
@@ -26,13 +27,13 @@ def test_a_perfect_tripod_has_index_one_and_phases_zero_and_half():
     stance = np.stack([np.sin(2 * np.pi * f * t + np.radians(EXPECTED_PHASE_DEG[leg])) > 0 for leg in LEGS], axis=1)
     heading = np.tile([1.0, 0.0, 0.0], (len(t), 1))
     path = np.column_stack([0.5 * t, 0 * t, 0 * t])
-    m = gait_metrics(t, stance, f, path, heading)
-    assert m["tripod_index"] == pytest.approx(1.0, abs=1e-6)
+    phase = gait.leg_phases(t, stance, f)
+    assert gait.tripod_index(phase) == pytest.approx(1.0, abs=1e-6)
+    duty = gait.duty_factors(t, stance)
     for leg in LEGS:
-        assert min(abs(m["phase_deg"][leg] - EXPECTED_PHASE_DEG[leg]), 360 - abs(m["phase_deg"][leg] -
-                   EXPECTED_PHASE_DEG[leg])) < 1e-6
-        assert m["duty_factor"][leg] == pytest.approx(0.5, abs=0.02)
-    assert m["stride_length_cm"] == pytest.approx(0.5, rel=0.02) and m["heading_drift_deg"] == 0.0
+        assert min(abs(phase[leg] - EXPECTED_PHASE_DEG[leg]), 360 - abs(phase[leg] - EXPECTED_PHASE_DEG[leg])) < 1e-6
+        assert duty[leg] == pytest.approx(0.5, abs=0.02)
+    assert gait.stride_length(t, f, path) == pytest.approx(0.5, rel=0.02) and gait.heading_drift(t, heading) == 0.0
 
 
 @pytest.mark.parametrize("f_hz", [0.8, 1.2, 2.0])

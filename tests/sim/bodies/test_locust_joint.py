@@ -7,11 +7,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import models
+from sim import flags as flag_codes
+from sim import models, requests
 
-from sim.analysis import metrics
+from sim.joints import measures as metrics
 
-from sim.bodies import locust, replay
+from sim.bodies import locust, locust_model, replay
 
 from sim.joints import engine
 from sim.bodies.locust import LocustFeTi, PhysicsJointOptions
@@ -94,7 +95,7 @@ def test_activation_presets_give_the_burst_behaviour():
     one = locust.simulate(p, locust.protocol("single_spike"), 2.0)
     five = locust.simulate(p, locust.protocol("spikes_5_at_20hz"), 2.0)
     o = PhysicsJointOptions()
-    m1, m5 = locust.run_metrics(one, o), locust.run_metrics(five, o)
+    m1, m5 = locust_model.run_metrics(one, o), locust_model.run_metrics(five, o)
     assert m5["theta_peak"] > m1["theta_peak"] + 5.0
     assert m5["tau_relax"] > 1.5 * m1["tau_relax"]
     assert one.warnings == 0 and five.warnings == 0
@@ -131,12 +132,12 @@ def test_replay_round_trip(tmp_path):
 def test_registry_and_bad_parameters():
     """locust_joint runs through the model registry; bad names and values raise ParameterError."""
     from sim.params import ParameterError
-    r = models.run("locust_joint", {"kappa_pass": 0.01}, locust.Protocol(name="single_spike"), 0.3)
+    r = requests.run("locust_joint", {"kappa_pass": 0.01}, locust.Protocol(name="single_spike"), 0.3)
     assert r.mujoco_warnings == 0 and len(r.t) == len(r.theta) == 301
     with pytest.raises(ParameterError, match="beta_pass"):
-        models.run("locust_joint", {"beta_pass": 0.0}, locust.Protocol(), 0.1)
+        requests.run("locust_joint", {"beta_pass": 0.0}, locust.Protocol(), 0.1)
     with pytest.raises(ParameterError, match="nope"):
-        models.run("locust_joint", {"nope": 1.0}, locust.Protocol(), 0.1)
+        requests.run("locust_joint", {"nope": 1.0}, locust.Protocol(), 0.1)
     with pytest.raises(ParameterError, match="drive"):
         locust.Protocol(drive="tetanus")
 
@@ -144,7 +145,7 @@ def test_registry_and_bad_parameters():
 def test_metrics_of_a_run_are_physical():
     """theta_peak lies between rest and the extension limit and tau_relax is positive."""
     run = locust.simulate(LocustFeTi(), locust.protocol("single_spike"), 1.5)
-    m = locust.run_metrics(run, PhysicsJointOptions())
+    m = locust_model.run_metrics(run, PhysicsJointOptions())
     assert 90.0 < m["theta_peak"] < 160.0
     assert 0.0 < m["tau_relax"] < 1.5
     assert metrics.peak_velocity(run.t, run.omega)[0] == pytest.approx(m["peak_velocity"])

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from sim.analysis import metrics
+from sim import flags as flag_codes
+from sim.joints import measures as metrics
 
 from sim.joints import antagonistic, engine, groups
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
@@ -78,7 +79,7 @@ def test_tau_relax_matches_closed_form_first_crossing():
     J_hat = np.array([0.1, 0.1, 0.01, 1.0, 0.5])
     tr = passive(eta_j, J_hat, 6.0)
     tau, flags = metrics.tau_relax(tr.t, tr.theta, REST, start="initial", mode="first")
-    assert np.all(flags == engine.OK)
+    assert np.all(flags == flag_codes.OK)
     expected = [first_relax_time(DTH0, J, k) for k, J in zip(eta_j, J_hat)]
     np.testing.assert_allclose(tau, expected, rtol=1e-3)
 
@@ -88,7 +89,7 @@ def test_symmetric_actuation_oscillates_symmetrically_about_rest():
     p = {"gamma": 0.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "eta_a": [100.0, 1000.0], "eta_j": [1.0, 10.0]}
     tr = engine.simulate_batch("antagonistic", p, Sine(f_hat=1.0), 6.0)
     p2p, ext, fl, flags = metrics.theta_p2p(tr.t, tr.theta, 1.0)
-    assert np.all(flags == engine.OK)
+    assert np.all(flags == flag_codes.OK)
     assert np.all(p2p > 10.0)
     np.testing.assert_allclose(ext - 90.0, 90.0 - fl, atol=1e-3)
 
@@ -136,7 +137,7 @@ def test_mtu_action_is_bounded_by_tension_lengths():
     p = {"gamma": 0.0, "mu_c": 50.0, "eta_a": 1e4, "eta_j": 0.01, "lmin_ratio": 0.5}
     tr = engine.simulate_batch("antagonistic", p, Sine(f_hat=1.0), 3.0, dt_out=5e-3)
     _, ext, fl, flags = metrics.theta_p2p(tr.t, tr.theta, 1.0)
-    assert flags[0] == engine.OK
+    assert flags[0] == flag_codes.OK
     assert ext[0] == pytest.approx(120.0, abs=0.1)
     assert fl[0] == pytest.approx(60.0, abs=0.1)
 

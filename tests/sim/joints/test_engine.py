@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from sim import flags as flag_codes
 from sim.joints import engine, stimuli
 from sim.joints.activation import ActivationParams, activation_trace, spike_train
 from sim.params import ParameterError
@@ -58,12 +59,12 @@ def test_stiff_euler_cell_is_flagged_not_raised():
     """Table 5.1 (J_hat = 1e-4) under Euler at h = 1e-3 blows up: flagged NONFINITE (or UNBOUNDED), not raised."""
     p = SingleMTUParams.table_5_1().as_dict()
     open_range = {"valid_min_deg": -math.inf, "valid_max_deg": math.inf}
-    for extra, allowed in (({}, {engine.NONFINITE, engine.UNBOUNDED}), (open_range, {engine.NONFINITE})):
+    for extra, allowed in (({}, {flag_codes.NONFINITE, flag_codes.UNBOUNDED}), (open_range, {flag_codes.NONFINITE})):
         tr = engine.simulate_batch("single_mtu", {**p, **extra}, Pulses(), 1.0, scheme="euler", h_max=1e-3)
         assert int(tr.flags[0]) in allowed
         assert np.isnan(tr.theta[0, -1]) and np.isnan(tr.omega[0, -1])
     rk = engine.simulate_batch("single_mtu", p, Pulses(), 1.0)  # the adaptive RK4 step is stable
-    assert tr.flags[0] == engine.NONFINITE and rk.flags[0] == engine.OK
+    assert tr.flags[0] == flag_codes.NONFINITE and rk.flags[0] == flag_codes.OK
 
 
 def test_batch_equals_separate_runs():
@@ -116,7 +117,7 @@ def test_spikes_stimulus_is_its_activation_trace():
 def test_range_of_motion_stops_hold_the_joint():
     """Inelastic stops at theta_min/theta_max keep the angle inside them."""
     tr = engine.simulate_batch("antagonistic", {**REF, "theta_min_deg": 75.0, "theta_max_deg": 100.0}, SINE, 3.0)
-    assert tr.flags[0] == engine.OK
+    assert tr.flags[0] == flag_codes.OK
     assert tr.theta_deg.max() == pytest.approx(100.0) and tr.theta_deg.min() == pytest.approx(75.0)
 
 
@@ -125,9 +126,9 @@ def test_unstable_cells_are_flagged_with_nan_trajectories():
     # With L_min = 0 the MTU can pull past 180 deg; with L_min/L_0 = 0.5 the same cells stay bounded.
     p = {**REF, "mu_c": 50.0, "eta_a": 1e4, "eta_j": [0.01, 0.1, 0.01, 0.1], "lmin_ratio": [0.0, 0.0, 0.5, 0.5]}
     tr = engine.simulate_batch("antagonistic", p, SINE, 3.0, dt_out=5e-3, h_max=5e-3)
-    assert set(tr.flags.tolist()) <= set(engine.FLAG_NAMES)
-    assert np.any(tr.flags == engine.UNBOUNDED)
-    bad = np.isin(tr.flags, (engine.NONFINITE, engine.UNBOUNDED))
+    assert set(tr.flags.tolist()) <= set(flag_codes.FLAG_NAMES)
+    assert np.any(tr.flags == flag_codes.UNBOUNDED)
+    bad = np.isin(tr.flags, (flag_codes.NONFINITE, flag_codes.UNBOUNDED))
     assert np.all(np.isnan(tr.theta[bad, -1]))
     assert np.all(np.isfinite(tr.theta[~bad]))
     # before the exit every sample of a flagged cell lies in the valid range
@@ -183,4 +184,4 @@ def test_imex_converges_to_rk4_at_first_order():
     stiff = {"J_hat": 1e-5, "mu_j": 20.0}
     im = engine.simulate_batch("single_mtu", stiff, Sine(f_hat=2.0), 0.5, scheme="imex", h_max=1e-4)
     eu = engine.simulate_batch("single_mtu", stiff, Sine(f_hat=2.0), 0.5, scheme="euler", h_max=1e-4)
-    assert im.flags[0] == engine.OK and eu.flags[0] != engine.OK
+    assert im.flags[0] == flag_codes.OK and eu.flags[0] != flag_codes.OK

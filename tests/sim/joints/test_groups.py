@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from sim import flags as flag_codes
 from sim.joints import engine, groups, reference
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
 from sim.joints.mtu import MTUParams
@@ -46,7 +47,7 @@ def random_single(rng):
 
 def nondim_run(model, p, stim, duration):
     tr = engine.simulate_batch(model, p.as_dict(), stim, duration, dt_out=DT, h_max=DT / N_SUB)
-    assert tr.flags[0] == engine.OK
+    assert tr.flags[0] == flag_codes.OK
     np.testing.assert_allclose(tr.steps, DT / N_SUB)  # same step as the dimensional reference
     return tr
 

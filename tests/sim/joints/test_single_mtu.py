@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from sim.analysis import metrics
+from sim import flags as flag_codes
+from sim.joints import measures as metrics
 
 from sim.joints import engine, groups, single_mtu
 from sim.joints.mtu import MTUParams, length_offsets
@@ -44,7 +45,7 @@ def test_extensor_pulse_extends_then_joint_relaxes_to_rest():
     """A 3 ms extensor pulse extends the joint (sec. 5.3.1); with gamma = 0 the passive MTU returns it to rest."""
     p = SingleMTUParams.table_5_1(gamma=0.0).as_dict()
     tr = engine.simulate_batch("single_mtu", p, Pulses(width=0.003, amplitude=1.0), 3.0)
-    assert tr.flags[0] == engine.OK
+    assert tr.flags[0] == flag_codes.OK
     assert metrics.theta_peak(tr.t, tr.theta)[0] > 92.0
     assert np.all(tr.theta_deg[0] >= 90.0 - 1e-9)
     assert tr.theta_deg[0, -1] == pytest.approx(90.0, abs=0.05)
@@ -56,9 +57,9 @@ def test_refit_eta_p_relaxes_more_slowly():
     p = {k: v for k, v in SingleMTUParams.table_5_1().as_dict().items() if k not in cells}
     tr = engine.simulate_batch("single_mtu", {**p, **cells}, Pulses(width=0.003), 2.0)
     tau, flags = metrics.tau_relax(tr.t, tr.theta, math.pi / 2, start="peak")
-    assert flags[0] == engine.OK and tau[0] < 1.0
+    assert flags[0] == flag_codes.OK and tau[0] < 1.0
     # eta_p = 0.05 has not relaxed to 1/e within the run (time constant ~ 1/eta_p = 20 tau)
-    assert flags[1] == engine.UNDEFINED or tau[1] > 2 * tau[0]
+    assert flags[1] == flag_codes.UNDEFINED or tau[1] > 2 * tau[0]
     dev = np.abs(tr.theta - math.pi / 2)
     remaining = dev[:, -1] / dev.max(axis=1)
     assert remaining[1] > remaining[0]

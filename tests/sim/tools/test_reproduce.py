@@ -4,6 +4,7 @@ import re
 
 import pytest
 
+from sim import flags as flag_codes
 from sim.tools import bench, reproduce
 
 
@@ -111,7 +112,7 @@ def test_reading_without_the_active_velocity_term_is_integrated_like_the_model()
     the pulse's extension, so the peak is higher."""
     import math
 
-    from sim.analysis import metrics
+    from sim.joints import measures as metrics
     from sim.joints import engine
     from sim.joints.single_mtu import SingleMTUParams
     from sim.joints.stimuli import Pulses

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from sim.analysis import metrics
+from sim import flags as flag_codes
+from sim.joints import measures as metrics
 
 from sim.joints import engine
 
@@ -39,7 +40,7 @@ def test_extremes_and_p2p_of_steady_sine():
     """theta_p2p of a steady sine is 2A with extremes rest +/- A; the cell is periodic (OK)."""
     t, th = sampled_sine(dt=0.005, f=2.0, duration=3.0)
     p2p, ext, fl, flags = metrics.theta_p2p(t, th, 0.5)
-    assert flags[0] == engine.OK
+    assert flags[0] == flag_codes.OK
     assert p2p[0] == pytest.approx(60.0, abs=1e-4)
     assert ext[0] == pytest.approx(120.0, abs=1e-4) and fl[0] == pytest.approx(60.0, abs=1e-4)
     e2, f2 = metrics.extremes(t, th, start=1.0)
@@ -50,8 +51,8 @@ def test_growing_oscillation_is_not_periodic():
     """A still-growing oscillation is NOT_PERIODIC; a run shorter than the analysed cycles is UNDEFINED."""
     t = np.arange(0.0, 4.0, 0.005)
     th = math.pi / 2 + 0.1 * t * np.sin(2 * np.pi * t)
-    assert metrics.theta_p2p(t, th, 1.0)[3][0] == engine.NOT_PERIODIC
-    assert metrics.theta_p2p(t, th, 3.0)[3][0] == engine.UNDEFINED
+    assert metrics.theta_p2p(t, th, 1.0)[3][0] == flag_codes.NOT_PERIODIC
+    assert metrics.theta_p2p(t, th, 3.0)[3][0] == flag_codes.UNDEFINED
 
 
 def test_rmse_against_itself_and_shifted_trace():
@@ -70,7 +71,7 @@ def test_tau_relax_of_exponential_is_its_time_constant():
     t = np.arange(0.0, 3.0, 1e-3)
     th = np.stack([1.0 + 0.5 * np.exp(-t / T), 1.0 - 0.2 * np.exp(-t / 0.8)])
     tau, flags = metrics.tau_relax(t, th, 1.0)
-    assert np.all(flags == engine.OK)
+    assert np.all(flags == flag_codes.OK)
     np.testing.assert_allclose(tau, [T, 0.8], rtol=1e-5)
     # a rise before the decay: measured from the peak deviation
     rise = np.where(t < 0.5, 1.0 + t, 1.5 * np.ones_like(t))
@@ -85,7 +86,7 @@ def test_tau_relax_settle_counts_ringing():
     th = np.exp(-t / 3.0) * np.cos(2 * np.pi * t)
     first, _ = metrics.tau_relax(t, th, 0.0, mode="first")
     settle, flags = metrics.tau_relax(t, th, 0.0, mode="settle")
-    assert flags[0] == engine.OK
+    assert flags[0] == flag_codes.OK
     assert first[0] < 0.25 < 2.5 < settle[0] <= 3.0
 
 
@@ -95,7 +96,7 @@ def test_tau_relax_undefined_when_level_never_reached():
     th = np.stack([1.2 + 0.0 * t, 1.0 + 0.5 * np.exp(-t / 10.0)])
     tau, flags = metrics.tau_relax(t, th, 1.0)
     assert np.all(np.isnan(tau))
-    assert np.all(flags == engine.UNDEFINED)
+    assert np.all(flags == flag_codes.UNDEFINED)
 
 
 def test_nan_samples_are_ignored_by_extremes():

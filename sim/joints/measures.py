@@ -1,4 +1,4 @@
-"""Metrics over batched trajectories (chapters 5 and 6).
+"""Measures of batched joint trajectories (chapters 5 and 6): the functions behind the metrics.
 
 Every function takes ``t`` of shape (T,) and angles ``theta`` of shape (B, T) in
 radians (a 1-D trajectory is treated as a batch of one) and returns one value per cell
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.joints.engine import NOT_PERIODIC, OK, UNDEFINED
+from sim.flags import NOT_PERIODIC, OK, UNDEFINED
 
 
 def _batch(theta):

@@ -1,0 +1,86 @@
+"""The beetle's metrics (chapter 7), each measured on one recorded run
+(:class:`sim.bodies.beetle_engine.BeetleRun`): the right-hind leg's tracking over the steady
+state (after the first 2 s, or half the run), the body's path and tilt, and the gait."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sim.bodies import gait_analysis as gait
+from sim.bodies.beetle_body import LEGS
+from sim.contract import Metric
+
+_RH = LEGS.index("R3")
+
+
+def _rh(run, joint: int, which: str) -> np.ndarray:
+    """The right-hind leg's steady angles (``q_deg``) or targets (``target_deg``) of one joint [deg]."""
+    return getattr(run, which)[gait.steady_state(run.t), _RH, joint]
+
+
+def cfe_rmse(run, ctx=None) -> float:
+    err = _rh(run, 1, "q_deg") - _rh(run, 1, "target_deg")
+    return float(np.sqrt(np.mean(err ** 2))) if err.size else float("nan")
+
+
+def p2p_ratio(run, ctx=None) -> float:
+    target = _rh(run, 1, "target_deg")
+    if not target.size:
+        return float("nan")
+    p2p_t = np.ptp(target)
+    return float(np.ptp(_rh(run, 1, "q_deg")) / p2p_t) if p2p_t > 0 else float("nan")
+
+
+def mean_speed(run, ctx=None) -> float:
+    """Speed of the abdomen's centre in the horizontal plane over 0.1 s windows: at the 10 ms
+    record interval the leg-contact vibration of the body would dominate the mean."""
+    t = run.t
+    dt = np.median(np.diff(t)) if len(t) > 1 else 0.0
+    w = max(1, int(round(0.1 / dt))) if len(t) > 1 else 1
+    seg = run.abdomen_path[::w, :2]
+    v = np.linalg.norm(np.diff(seg, axis=0), axis=1) / (w * dt) if len(seg) > 1 else np.zeros(0)
+    return float(np.nanmean(v)) if v.size else 0.0
+
+
+def feti_p2p(run, ctx=None) -> float:
+    q = _rh(run, 2, "q_deg")
+    return float(np.ptp(q)) if q.size else float("nan")
+
+
+def max_tilt(run, ctx=None) -> float:
+    return float(np.degrees(np.arccos(np.clip(run.up[:, 2], -1, 1))).max())
+
+
+METRICS = (
+    Metric(name="cfe_rmse_deg", symbol="ε_CFe", unit="deg", description="right-hind CFe tracking RMSE",
+           of_run=cfe_rmse),
+    Metric(name="p2p_ratio", symbol="P2P/P2P_target", unit="1",
+           description="right-hind CFe amplitude over target amplitude", of_run=p2p_ratio),
+    Metric(name="mean_speed_cm_s", symbol="v̄", unit="cm/s", description="mean horizontal speed of the abdomen",
+           of_run=mean_speed),
+    Metric(name="forward_distance_cm", symbol="d_fwd", unit="cm", description="thorax displacement along +x",
+           of_run=lambda r, ctx=None: float(r.path[-1, 0] - r.path[0, 0])),
+    Metric(name="min_thorax_height_cm", symbol="z_min", unit="cm", description="lowest thorax height",
+           of_run=lambda r, ctx=None: float(r.path[:, 2].min())),
+    Metric(name="max_tilt_deg", symbol="tilt_max", unit="deg", description="largest tilt of the body from upright",
+           of_run=max_tilt),
+    Metric(name="lateral_drift_cm", symbol="d_lat", unit="cm", description="thorax displacement along y",
+           of_run=lambda r, ctx=None: float(r.path[-1, 1] - r.path[0, 1])),
+    Metric(name="feti_p2p_deg", symbol="θ_p2p,FeTi", unit="deg", description="right-hind FeTi peak-to-peak amplitude",
+           of_run=feti_p2p),
+    Metric(name="tripod_index", symbol="TCI", unit="1",
+           description="tripod coordination: mean cos(phase - tripod phase) of the legs, 1 perfect",
+           of_run=lambda r, ctx=None: gait.tripod_index(gait.leg_phases(r.t, r.stance, r.f_hz))),
+    Metric(name="stride_length_cm", symbol="λ", unit="cm", description="thorax displacement per stride",
+           of_run=lambda r, ctx=None: gait.stride_length(r.t, r.f_hz, r.path)),
+    Metric(name="heading_drift_deg", symbol="Δψ", unit="deg", description="change of the body's heading, + to the left",
+           of_run=lambda r, ctx=None: gait.heading_drift(r.t, r.heading)),
+)
+
+
+def record(run, total_mass_g: float) -> dict:
+    """Everything a run reports: every metric by name, the body's total mass [g] and, per
+    leg, the duty factor and the phase relative to L1 [deg]."""
+    return {"total_mass_g": total_mass_g, **{m.name: m.of_run(run) for m in METRICS},
+            "duty_factor": gait.duty_factors(run.t, run.stance),
+            "phase_deg": gait.leg_phases(run.t, run.stance, run.f_hz)}

@@ -1,0 +1,43 @@
+"""What a cell's or a run's flag means: one named code per outcome, never raised.
+
+The codes are small integers because the numba engine writes them per cell; everything else
+(results, metrics, the service, the page through ``GET /api/models``) reads them by name here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Flag:
+    """One outcome: ``code`` (stored per cell), ``name`` (what the API and the page use) and
+    what it means."""
+
+    code: int
+    name: str
+    description: str
+
+    @property
+    def label(self) -> str:
+        return self.name if self.name == "ok" else f"{self.name}: {self.description}"
+
+    def public(self) -> dict:
+        return {"code": self.code, "name": self.name, "description": self.description}
+
+
+OK, NONFINITE, UNBOUNDED, UNDEFINED, NOT_PERIODIC = 0, 1, 2, 3, 4
+FLAGS = (
+    Flag(OK, "ok", "computed"),
+    Flag(NONFINITE, "nonfinite", "the integration produced NaN or infinity (numerically unstable)"),
+    Flag(UNBOUNDED, "unbounded", "the angle left the valid range [valid_min_deg, valid_max_deg]"),
+    Flag(UNDEFINED, "undefined", "the metric's event never happened within the duration"),
+    Flag(NOT_PERIODIC, "not_periodic", "the last two cycles differ; the response has not settled"),
+)
+#: code -> "name: description" (the result JSON's ``flag_names``).
+FLAG_NAMES = {f.code: f.label for f in FLAGS}
+BY_NAME = {f.name: f for f in FLAGS}
+
+
+def public() -> list[dict]:
+    return [f.public() for f in FLAGS]
