@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal, Optional, Union
 
-from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictStr
 
 from sim import models
 from sim.analysis import presets, readings
-from sim.contract import MetricOptions
-from sim.joints.engine import EngineOptions
-from sim.params import field_type, infos, schema
+from sim.analysis.sweeps.schema import sweep_spec_schema
 from sim.requests import request_schema
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -19,8 +17,6 @@ Scalar = Union[StrictBool, Finite, Annotated[StrictStr, Field(max_length=64)]]
 Name = Annotated[str, Field(min_length=1, max_length=64)]
 Status = Literal["queued", "running", "done", "failed", "cancelled"]
 # The registries' names as enums, so the OpenAPI document lists what the service runs.
-SweepModelName = Literal[tuple(m.name for m in models.MODELS.values() if m.sweepable)]
-MetricName = Literal[tuple(dict.fromkeys(m.name for s in models.MODELS.values() for m in s.metrics))]
 PresetName = Literal[tuple(presets.PRESETS)]
 
 
@@ -82,52 +78,6 @@ class JobList(BaseModel):
     items: list[JobSummary]
 
 
-class AxisIn(Strict):
-    """One sweep axis: ``count`` values of a model or stimulus parameter from start to stop."""
-
-    name: Name
-    start: Finite
-    stop: Finite
-    count: StrictInt = Field(ge=1, le=4096)
-    scale: Literal["linear", "log"] = "log"
-
-
-class TraceIn(Strict):
-    """A reference trajectory: times (increasing) and angles [deg]."""
-
-    t: list[Finite] = Field(max_length=100_000)
-    theta_deg: list[Finite] = Field(max_length=100_000)
-
-
-class MetricOptionsIn(schema("MetricOptionsParams", infos(MetricOptions))):
-    """Options of the metric (sim.contract.MetricOptions); unset ones take its defaults."""
-
-    trace: TraceIn | None = Field(None, description="rmse: the reference trace")
-
-
-_ENGINE = infos(EngineOptions)
-
-
-class SweepSpecIn(Strict):
-    """A sweep spec (the ``spec`` of GET /api/presets): unset fields take sim.analysis.sweeps' defaults."""
-
-    model: SweepModelName
-    axes: list[AxisIn] = Field(min_length=1, max_length=2)
-    metric: MetricName
-    fixed: dict[Name, Scalar] = Field(default_factory=dict, max_length=256,
-                                      description="parameters held fixed over the grid")
-    stimulus: dict[Name, Scalar] | None = Field(None, max_length=32,
-                                                description='{"kind": name, ...parameters}; unset: the model\'s')
-    duration: Finite | None = Field(None, gt=0, description="simulated time per cell [tau or s]; unset: the model's")
-    dt_out: field_type(_ENGINE["dt_out"]) = Field(2e-3, description="output interval of the engine models [tau]")
-    scheme: field_type(_ENGINE["scheme"]) = "rk4"
-    h_max: field_type(_ENGINE["h_max"]) = None
-    metric_options: MetricOptionsIn = Field(default_factory=lambda: MetricOptionsIn())
-    title: Annotated[str, Field(max_length=200)] = ""
-    preset: PresetName | Literal[""] = Field("", description="the thesis map this spec draws (its overlay); "
-                                                             "empty for a map of one's own")
-
-
 class ReadingIn(Strict):
     """One reading of an ambiguity of the thesis (GET /api/models ``readings``) for this sweep."""
 
@@ -141,7 +91,8 @@ class SweepRequest(Strict):
 
     preset: PresetName | None = None
     count: int | None = Field(None, ge=2, le=512, description="cells per axis instead of the preset's")
-    spec: SweepSpecIn | None = Field(None, description="a sweep spec as in GET /api/presets")
+    spec: Optional[sweep_spec_schema()] = Field(None, description="a sweep spec as in GET /api/presets (its "
+                                                                 "schema: the model's, sim.analysis.sweeps.schema)")
     trace_id: Annotated[str, Field(max_length=64)] | None = Field(
         None, description="map the RMSE (eq. 5.1) against an uploaded trace (POST /api/traces)")
     reading: ReadingIn | None = Field(None, description="set the reading's parameter of the sweep to ``choice``")

@@ -141,9 +141,25 @@ def settled(values, flags, run_flags=None) -> tuple[np.ndarray, np.ndarray]:
     return values, flags
 
 
-def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, ...]):
+@dataclass(frozen=True)
+class CellRunner:
+    """A model's ``run_cells``: the function and the metrics it can measure, so that the
+    registry can refuse, when the model is declared, a metric that its runs would not give."""
+
+    metrics: tuple[Metric, ...]
+    run: Callable[[CellBatch], CellResults]
+
+    def __call__(self, batch: CellBatch) -> CellResults:
+        return self.run(batch)
+
+
+def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, ...]) -> CellRunner:
     """``run_cells`` of a body that records whole runs: ``simulate(batch)`` gives one run per
     cell (with its ``warnings`` count), then every asked metric's ``of_run`` measures it."""
+    missing = [m.name for m in metrics if m.of_run is None]
+    if missing:
+        raise ValueError(f"metrics {missing} have no of_run: a recorded run cannot measure them")
+
     def run_cells(batch: CellBatch) -> CellResults:
         runs = simulate(batch)
         ok = np.full(len(runs), OK, dtype=np.int64)
@@ -152,7 +168,7 @@ def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, 
         return CellResults(values={k: v for k, (v, _) in measured.items()},
                            flags={k: f for k, (_, f) in measured.items()},
                            extra={"warnings": np.array([float(r.warnings) for r in runs])})
-    return run_cells
+    return CellRunner(tuple(metrics), run_cells)
 
 
 @dataclass(frozen=True)
@@ -204,7 +220,7 @@ class ModelSpec:
     has_replay: bool = False
     metrics: tuple[Metric, ...] = ()
     sweep_chunk: int = 0
-    run_cells: Callable[[CellBatch], CellResults] | None = None
+    run_cells: CellRunner | None = None
     batched: bool = False
     costly: bool = False
     sweep_stimuli: tuple[str, ...] = ()
@@ -218,6 +234,11 @@ class ModelSpec:
             raise ValueError(f"model {self.name!r}: metric names repeat: {names}")
         if self.sweep_chunk > 0 and self.run_cells is None:
             raise ValueError(f"model {self.name!r}: sweepable (sweep_chunk > 0) but no run_cells")
+        if self.run_cells is not None:
+            given = {m.name for m in self.run_cells.metrics}
+            missing = [n for n in names if n not in given]
+            if missing:
+                raise ValueError(f"model {self.name!r} declares metrics {missing} that its run_cells does not measure")
         if not self.sweep_stimuli:
             object.__setattr__(self, "sweep_stimuli", tuple(self.stimuli))
         unknown = set(self.sweep_stimuli) - set(self.stimuli)

@@ -276,24 +276,42 @@ def schema(name: str, known: Mapping[str, ParamInfo]):
     return _SCHEMAS[key]
 
 
-def error_loc(e: dict) -> list:
+def error_loc(e: dict, body: Any = None) -> list:
     """Where a pydantic error points, naming the discriminator (``model``, ``kind``) when the
-    tag of a union is missing or unknown."""
+    tag of a union is missing or unknown. With the validated ``body``, the tags pydantic puts in
+    the path of a tagged union (``spec.antagonistic.axes``) are left out: a path names fields."""
     loc = list(e.get("loc", ()))
+    if body is not None:
+        loc = _without_tags(loc, body)
     if e.get("type") in ("union_tag_invalid", "union_tag_not_found"):
         loc.append(str((e.get("ctx") or {}).get("discriminator", "")).strip("'\""))
     return loc
+
+
+def _without_tags(loc: list, body: Any) -> list:
+    out, node = [], body
+    for part in loc:
+        if isinstance(node, dict) and part not in node and part in (node.get("model"), node.get("kind")):
+            continue  # the union member's tag, not a field
+        out.append(part)
+        if isinstance(node, dict):
+            node = node.get(part)
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            node = node[part]
+        else:
+            node = None
+    return out
 
 
 def error_message(e: dict) -> str:
     return "unknown field" if e.get("type") == "extra_forbidden" else e.get("msg", "invalid")
 
 
-def error_of(exc, prefix: str = "") -> ParameterError:
+def error_of(exc, prefix: str = "", body: Any = None) -> ParameterError:
     """The first error of a pydantic ``ValidationError`` as a ParameterError naming its field
-    (dotted path, e.g. ``params.eta_a``)."""
+    (dotted path, e.g. ``params.eta_a``; ``body``: what was validated, to leave union tags out)."""
     e = exc.errors()[0]
-    loc = ".".join(str(p) for p in (prefix, *error_loc(e)) if p != "")
+    loc = ".".join(str(p) for p in (prefix, *error_loc(e, body)) if p != "")
     return ParameterError(loc or "request", error_message(e))
 
 

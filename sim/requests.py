@@ -145,7 +145,7 @@ class RunRequest:
             m = request_schema(spec.name)
             body = m.model_validate_strings(d, context={"strings": True}) if strings else m.model_validate(d)
         except ValidationError as exc:
-            raise error_of(exc) from None
+            raise error_of(exc, body=d) from None
         got = body.model_dump(exclude_unset=True)
         stimulus = got.get("stimulus") or dict(spec.default_stimulus)
         duration = float(got.get("duration", spec.default_duration))

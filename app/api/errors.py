@@ -59,7 +59,8 @@ def _clean(x):
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError):
-        detail = [{"loc": error_loc(e), "msg": error_message(e), "type": e.get("type", "value_error"),
+        body = {"body": exc.body} if isinstance(exc.body, (dict, list)) else None
+        detail = [{"loc": error_loc(e, body), "msg": error_message(e), "type": e.get("type", "value_error"),
                    **({"input": _clean(e["input"])} if "input" in e else {})} for e in exc.errors()]
         return JSONResponse({"detail": detail}, status_code=422)
 

@@ -11,7 +11,7 @@ import dataclasses
 import numpy as np
 
 from sim import flags
-from sim.contract import CellBatch, CellResults, ModelSpec, settled
+from sim.contract import CellBatch, CellResults, CellRunner, ModelSpec, settled
 from sim.joints import engine, groups, stimuli
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
 from sim.joints.engine import EngineOptions
@@ -68,7 +68,7 @@ def _engine_cells(model: str):
                 measured[m.name] = settled(v, f, tr.flags)
         return CellResults(values={k: v for k, (v, _) in measured.items()},
                            flags={k: f for k, (_, f) in measured.items()})
-    return run_cells
+    return CellRunner(ENGINE, run_cells)
 
 
 def _dimensional_flag(theta, joint: JointCommon) -> int:

@@ -3,7 +3,7 @@ the field it is about, never a 500 or a job that fails later (cases first met by
 
 import pytest
 
-from app.schemas import SweepSpecIn
+from sim.analysis.sweeps.schema import spec_schema
 from sim.analysis.sweeps import SweepSpec
 from tests.app.conftest import make_client, wait_job
 
@@ -63,16 +63,16 @@ def test_bad_sweep_specs_name_the_field(client, extra, loc):
 
 def test_every_preset_spec_is_a_valid_spec(client):
     for p in client.get("/api/presets").json()["presets"]:
-        assert SweepSpec.from_dict(SweepSpecIn.model_validate(p["spec"]).model_dump(exclude_unset=True)).to_dict() \
+        assert SweepSpec.from_dict(spec_schema(p["spec"]["model"]).model_validate(p["spec"]).model_dump(exclude_unset=True)).to_dict() \
             == p["spec"], p["name"]
 
 
 @pytest.mark.parametrize("body, field", [
     ({"model": "antagonistic", "duration": 1e-9}, "duration"),
     ({"model": "single_mtu_dimensional", "params": {"length_convention": "sideways"}},
-     "single_mtu_dimensional.params.length_convention"),
+     "params.length_convention"),
     ({"model": "antagonistic_dimensional", "params": {"length_convention": 5}},
-     "antagonistic_dimensional.params.length_convention"),
+     "params.length_convention"),
     ({"model": "single_mtu_dimensional", "params": {"theta_min_deg": 90, "theta_max_deg": 10}},
      "params.theta_min_deg"),
 ])

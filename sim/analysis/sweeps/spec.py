@@ -13,18 +13,15 @@ from typing import Literal
 import numpy as np
 
 from sim import models
+from sim.analysis.sweeps import schema
+from sim.analysis.sweeps.schema import AXIS_FIELDS, SWEEP_DT_OUT
 from sim.contract import CellBatch, MetricContext, MetricOptions, ModelSpec
-from sim.joints.engine import EngineOptions
-from sim.params import ParameterError, check_flat, check_value, infos, under
-
-#: Output interval of a sweep cell of the engine models [tau]: twice a single run's, which
-#: halves a chunk's memory; every metric refines its extremes between samples.
-SWEEP_DT_OUT = 2e-3
-
+from sim.params import ParameterError, check_value, infos, under
 
 @dataclass(frozen=True, kw_only=True)
 class Axis:
-    """One sweep axis: ``count`` values of parameter ``name`` from ``start`` to ``stop``."""
+    """One sweep axis: ``count`` values of parameter ``name`` from ``start`` to ``stop``
+    (declared in :class:`~sim.analysis.sweeps.schema.AxisFields`)."""
 
     name: str
     start: float
@@ -33,12 +30,11 @@ class Axis:
     scale: Literal["linear", "log"] = "log"
 
     def __post_init__(self):
-        if self.scale not in ("linear", "log"):
-            raise ParameterError(f"axes.{self.name}.scale", "must be 'linear' or 'log'")
-        if isinstance(self.count, bool) or not (isinstance(self.count, int) and 1 <= self.count <= 4096):
-            raise ParameterError(f"axes.{self.name}.count", "must be an integer in 1..4096")
-        if not (math.isfinite(self.start) and math.isfinite(self.stop)):
-            raise ParameterError(f"axes.{self.name}", "start and stop must be finite")
+        with under(f"axes.{self.name}"):
+            for k, info in AXIS_FIELDS.items():
+                if k == "count" and isinstance(self.count, (bool, float)):
+                    raise ParameterError("count", "must be an integer")
+                check_value(info, getattr(self, k))
         if self.scale == "log" and (self.start <= 0 or self.stop <= 0):
             raise ParameterError(f"axes.{self.name}", "log axes need start and stop > 0")
 
@@ -52,7 +48,7 @@ class Axis:
 class SweepSpec:
     """What to sweep. ``stimulus`` is {"kind": name, **parameters} (unset: the model's default);
     ``duration`` in the model's time unit (unset: its default); ``metric_options`` are
-    :class:`~sim.analysis.metric_registry.MetricOptions` plus, for ``rmse``, a ``trace``
+    :class:`~sim.contract.MetricOptions` plus, for ``rmse``, a ``trace``
     {t, theta_deg}. ``dt_out``, ``scheme`` and ``h_max`` integrate the cells of models whose
     options have them (the engine's)."""
 
@@ -81,9 +77,9 @@ class SweepSpec:
             object.__setattr__(self, "duration", spec.default_duration)
         if not (isinstance(self.duration, (int, float)) and math.isfinite(self.duration) and self.duration > 0):
             raise ParameterError("duration", "must be a positive finite number")
-        EngineOptions(dt_out=self.dt_out, scheme=self.scheme, h_max=self.h_max)  # its fields name themselves
         if not 1 <= len(self.axes) <= 2:
             raise ParameterError("axes", "need one or two axes")
+        schema.check(self.to_dict())
         names = [a.name for a in self.axes]
         if len(set(names)) != len(names):
             raise ParameterError("axes", "axis names must differ")
@@ -93,11 +89,6 @@ class SweepSpec:
             raise ParameterError("stimulus.kind", f"sweeps of {self.model} take the stimulus kind"
                                                   f"{'s' if len(spec.sweep_stimuli) > 1 else ''} "
                                                   f"{', '.join(map(repr, spec.sweep_stimuli))}")
-        with under("stimulus"):
-            values = {k: v for k, v in self.stimulus.items() if k != "kind"}
-            check_flat(values, stim_infos, f"stimulus {kind!r}")
-        with under("fixed"):
-            check_flat(self.fixed, spec.params, self.model)
         sweepable = spec.axis_infos(kind)
         for a in self.axes:
             info = sweepable.get(a.name)

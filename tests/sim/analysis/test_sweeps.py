@@ -124,7 +124,7 @@ def test_invalid_specs_raise_named_error():
         (dict(fixed={**REF, "eta_a": -1.0}), "fixed.eta_a"),
         (dict(fixed={**REF, "length_convention": "sideways"}), "fixed.length_convention"),
         (dict(stimulus={"kind": "sine", "f_hat": 0.0}, metric="theta_p2p"), "stimulus.f_hat"),
-        (dict(metric_options={"cycles": 2.5}), "cycles"),
+        (dict(metric_options={"cycles": 2.5}), "metric_options.cycles"),
         (dict(axes=(Axis(name="length_convention", start=1, stop=2, count=2),)), "axes.length_convention"),
         (dict(axes=(Axis(name="eta_j", start=-1, stop=2, count=2, scale="linear"),)), "axes.eta_j"),
         (dict(model="antagonistic_dimensional"), "model"),
