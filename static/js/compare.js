@@ -4,38 +4,17 @@
 // custom sweep) over the same grid; with their difference map (B − A), linked hover and
 // clicks (a click simulates the cell under both and overlays the two runs).
 
-import { api, ApiError, waitForJob, isTerminal } from "./api.js";
+import { api, ApiError, waitForJob } from "./api.js";
 import { axesOf, cellAt, transpose } from "./map.js";
 import { modelInfo, paramInfo, metricInfo, subscripted, textLabel, unitSuffix } from "./registry.js";
 import { PALETTE } from "./trajectories.js";
+import { $, el, PLOT_CONFIG, showProblems, simulateCell, sourceKey, sweepBody } from "./util.js";
 
-const $ = (id) => document.getElementById(id);
-const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 const OTHER = "figure:"; // option values: a reading's name, OTHER + a preset's name,
 const DRAWN = "drawn:"; // or DRAWN + the index of a map drawn before (`drawn()`)
 const DIVS = ["compare-map-a", "compare-map-b", "compare-diff"];
 
-function el(tag, attrs = {}, text) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
-
 const asChoice = (raw) => (raw !== "" && Number.isFinite(Number(raw)) ? Number(raw) : raw);
-
-/** A source as one string: {preset, count} (count null when the figure's own) or {spec}. */
-export function sourceKey(source) {
-  if (!source) return "";
-  return source.preset ? JSON.stringify({ preset: source.preset, count: source.count || null })
-    : JSON.stringify({ spec: source.spec });
-}
-
-/** The POST /api/sweeps body of a source. */
-function sourceBody(source) {
-  return source.preset ? { preset: source.preset, ...(source.count ? { count: source.count } : {}) }
-    : { spec: source.spec };
-}
 
 const same = (u, v) => JSON.stringify(u ?? null) === JSON.stringify(v ?? null);
 const valueText = (v) => (v === undefined || v === null ? "its default"
@@ -291,8 +270,8 @@ export class ComparePanel {
   }
 
   bodies(choice) {
-    const base = sourceBody(choice.source);
-    if (choice.other_source) return [base, sourceBody(choice.other_source)];
+    const base = sweepBody(choice.source);
+    if (choice.other_source) return [base, sweepBody(choice.other_source)];
     if (choice.other) {
       const other = { preset: choice.other, ...(choice.source.count ? { count: choice.source.count } : {}) };
       return [base, other];
@@ -472,13 +451,8 @@ export class ComparePanel {
     this.onChange();
     const [la, lb] = this.labels(job.choice).map((s) => s.replace(/<[^>]+>/g, ""));
     try {
-      const results = await Promise.all([job.a, job.b].map(async (side) => {
-        const request = await api(`/api/sweeps/${side.id}/cells/${index}`);
-        const sim = await api("/api/simulations", { method: "POST", body: request });
-        const done = isTerminal(sim.status) && sim.result ? sim : await waitForJob(`/api/simulations/${sim.id}`);
-        if (done.status !== "done") throw new ApiError(0, [{ field: "", reason: done.error || `simulation ${done.status}` }]);
-        return done.result;
-      }));
+      const results = await Promise.all([job.a, job.b].map(async (side) =>
+        (await simulateCell(side.id, index)).done.result));
       if (this.job !== job || !this.clicked.includes(entry)) return;
       entry.runs = [{ label: `${la}, cell ${index}`, color, dash: "solid", result: results[0] },
                     { label: `${lb}, cell ${index}`, color, dash: "dash", result: results[1] }];
@@ -503,11 +477,6 @@ export class ComparePanel {
   }
 
   error(err) {
-    const ul = $("compare-errors");
-    ul.replaceChildren();
-    if (!err) { ul.hidden = true; return; }
-    const problems = err instanceof ApiError ? err.problems : [{ field: "", reason: String(err.message || err) }];
-    for (const p of problems) ul.append(el("li", {}, p.field ? `${p.field}: ${p.reason}` : p.reason));
-    ul.hidden = false;
+    showProblems("compare-errors", err);
   }
 }

@@ -59,7 +59,7 @@ function statusText(it) {
     const eta = etaText(it.eta_s);
     return `computing ${it.done} / ${it.n_cells}${eta ? ` · ${eta}` : ""}`;
   }
-  return it.model_kind === "nondimensional" ? "not computed (seconds)" : `not computed (${it.n_cells} MuJoCo runs, on demand)`;
+  return `not computed (${it.n_cells} cells, on demand)`;
 }
 
 export class Gallery {
@@ -127,7 +127,7 @@ export class Gallery {
       fig.textContent = it.figure;
       cap.innerHTML = subscripted(it.caption);
       st.textContent = statusText(it);
-      li.dataset.status = it.status || "none";
+      li.dataset.status = it.status || "absent";
       li.querySelector("button").title = `${it.figure}: ${it.caption} (${statusText(it)})`;
       if (it.thumbnail && this.drawn.get(it.name) !== it.sweep_id) {
         drawThumbnail(canvas, it.thumbnail);

@@ -8,9 +8,6 @@ import { subscripted, unitSuffix } from "./registry.js";
 
 export { subscripted };
 
-const OK = 0;
-const UNDEFINED = 3; // sim.joints.engine.UNDEFINED: also the flag of a cell not computed yet
-
 const fmt = (v) => (v === null || v === undefined || !Number.isFinite(v) ? "–" : Number(v).toPrecision(3));
 
 /** Per-axis values, names and scales of a result. */
@@ -63,14 +60,15 @@ function shortFlag(flagNames, code) {
   return s.split(":")[0].replace(/_/g, " "); // "not_periodic: ..." -> "not periodic"
 }
 
-/** Cells worth marking: non-OK flags; while running, not-yet-computed cells are not flagged. */
-function flaggedCells(result, finished) {
+/** Cells worth marking: flags other than `codes.ok` (GET /api/models `flag_codes`); while
+ * running, not-yet-computed cells (`codes.undefined` without a value) are not flagged. */
+function flaggedCells(result, finished, codes) {
   const out = [];
   const ax = axesOf(result);
   const flags = result.flags || [];
   const mark = (code, value, params) => {
-    if (code === OK || code === null || code === undefined) return;
-    if (!finished && code === UNDEFINED && (value === null || value === undefined)) return;
+    if (code === codes.ok || code === null || code === undefined) return;
+    if (!finished && code === codes.undefined && (value === null || value === undefined)) return;
     out.push({ code, params });
   };
   if (ax.length === 1) {
@@ -82,9 +80,10 @@ function flaggedCells(result, finished) {
   return out;
 }
 
-/** Summary line of the flagged cells, e.g. "312 cells flagged: unbounded 200, not_periodic 112". */
-export function flagSummary(result, finished) {
-  const cells = flaggedCells(result, finished);
+/** Summary line of the flagged cells, e.g. "312 cells flagged: unbounded 200, not_periodic 112"
+ * (`codes`: GET /api/models `flag_codes`). */
+export function flagSummary(result, finished, codes) {
+  const cells = flaggedCells(result, finished, codes);
   if (!cells.length) return "";
   const counts = new Map();
   for (const c of cells) {
@@ -117,138 +116,140 @@ function extent(axis) {
 
 const within = (values, v) => values.length && Math.min(...values) <= v && v <= Math.max(...values);
 
-/**
- * The figure ({data, layout}) of a map.
- * @param {object} result   GET /api/sweeps/{id} "result"
- * @param {object} o        {finished, label(name), metricLabel, isoLabel(metric name),
- *                          thesis: GET /api/sweeps/ID/thesis | null, showThesis,
- *                          levels: [number], clicked: [{index, color, label}],
- *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth}
- */
-export function mapFigure(result, o) {
-  const ax = axesOf(result);
-  const spec = result.spec;
-  const unit = unitSuffix(result.unit);
-  const metricTitle = `${o.metricLabel || spec.metric}${unit}`;
-  const axisTitle = (a) => ({ text: o.label(a.name) });
-  const data = [];
-  const shapes = [];
-  const annotations = [];
-  const flagged = flaggedCells(result, o.finished);
-  const flagText = (code) => shortFlag(result.flag_names, code);
 
-  const layout = {
+/** The layout every map starts from (axes added by the two- or one-axis traces). */
+function baseLayout(ax, spec) {
+  return {
     margin: { l: 70, r: 20, t: 10, b: 55 },
     hovermode: "closest",
     showlegend: false,
     legend: { orientation: "h", x: 0, y: -0.16, yanchor: "top", font: { size: 11 }, bgcolor: "rgba(255,255,255,0.6)" },
     // Keep zoom while a running sweep refills the map; a new sweep resets it.
     uirevision: JSON.stringify(spec),
-    xaxis: { type: ax[0].scale === "log" ? "log" : "linear", title: axisTitle(ax[0]), exponentformat: "power",
+    xaxis: { type: ax[0].scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
              zeroline: false },
     font: { family: "system-ui, sans-serif", size: 12 },
     paper_bgcolor: "rgba(0,0,0,0)",
     plot_bgcolor: "#f2f2f2",
   };
+}
 
-  if (ax.length === 2) {
-    const [a, b] = ax;
-    const nx = a.values.length;
-    const ny = b.values.length;
-    const z = transpose(result.values, nx, ny);
-    const flagsT = transpose(result.flags || [], nx, ny);
-    const text = flagsT.map((row) => row.map((c) => (c && c !== OK ? `<br>flag: ${flagText(c)}` : "")));
-    data.push({
-      // A heatmap shows exactly which cells have arrived; contours once the map is complete.
-      type: o.finished ? "contour" : "heatmap",
-      name: "map",
-      x: a.values, y: b.values, z, text,
-      colorscale: "Portland",
-      connectgaps: false,
-      contours: { coloring: "fill", showlines: true },
-      line: { width: 0.5, color: "rgba(0,0,0,0.25)" },
-      ncontours: 18,
-      colorbar: { title: { text: metricTitle, side: "right" }, thickness: 14, exponentformat: "power" },
-      hovertemplate: `${o.label(a.name)} = %{x:.3g}<br>${o.label(b.name)} = %{y:.3g}<br>` +
-        `${o.metricLabel || spec.metric} = %{z:.3g}${result.unit && result.unit !== "1" ? " " + result.unit : ""}%{text}<extra></extra>`,
+/** The map itself over two axes: a heatmap while it fills, contours once complete. */
+function surfaceTrace(result, ax, z, m) {
+  const [a, b] = ax;
+  const flagsT = transpose(result.flags || [], a.values.length, b.values.length);
+  const text = flagsT.map((row) => row.map((c) => (c !== null && c !== m.codes.ok ? `<br>flag: ${m.flagText(c)}` : "")));
+  const unit = result.unit && result.unit !== "1" ? " " + result.unit : "";
+  return {
+    type: m.o.finished ? "contour" : "heatmap",
+    name: "map",
+    x: a.values, y: b.values, z, text,
+    colorscale: "Portland",
+    connectgaps: false,
+    contours: { coloring: "fill", showlines: true },
+    line: { width: 0.5, color: "rgba(0,0,0,0.25)" },
+    ncontours: 18,
+    colorbar: { title: { text: m.metricTitle, side: "right" }, thickness: 14, exponentformat: "power" },
+    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.o.label(b.name)} = %{y:.3g}<br>` +
+      `${m.metricName} = %{z:.3g}${unit}%{text}<extra></extra>`,
+  };
+}
+
+/** The user's contour levels and the server's iso line over two axes. */
+function levelTraces(result, ax, z, o) {
+  const [a, b] = ax;
+  const out = (o.levels || []).map((level) => ({
+    type: "contour", name: `level ${level}`, x: a.values, y: b.values, z,
+    autocontour: false, contours: { start: level, end: level, size: 1, coloring: "lines", showlabels: true,
+                                    labelfont: { color: "white", size: 11 } },
+    colorscale: [[0, "white"], [1, "white"]], showscale: false,
+    line: { width: 2, dash: "dot" }, hoverinfo: "skip",
+  }));
+  const iso = result.iso_line;
+  if (iso && iso.points && iso.points.length) {
+    const isoName = o.isoLabel ? o.isoLabel(iso.metric) : iso.metric;
+    out.push({
+      type: "scatter", mode: "markers", name: `${iso.metric} = ${iso.level}`,
+      x: iso.points.map((p) => p[0]), y: iso.points.map((p) => p[1]),
+      marker: { size: 3, color: "black" },
+      hovertemplate: `${isoName} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
     });
-    layout.yaxis = { type: b.scale === "log" ? "log" : "linear", title: axisTitle(b), exponentformat: "power",
-                     zeroline: false };
+  }
+  return out;
+}
 
-    if (flagged.length) {
-      const cellPx = Math.max(4, Math.min(16, (o.plotWidth || 480) / Math.max(nx, ny)));
-      data.push({
-        type: "scatter", mode: "markers", name: "flagged",
-        x: flagged.map((c) => c.params[0]), y: flagged.map((c) => c.params[1]),
-        text: flagged.map((c) => flagText(c.code)),
-        marker: { symbol: "line-ne", size: cellPx, line: { width: 1, color: "rgba(40,40,40,0.55)" } },
-        hovertemplate: "%{text}<extra>flagged</extra>",
-      });
-    }
-    for (const level of o.levels || []) {
-      data.push({
-        type: "contour", name: `level ${level}`, x: a.values, y: b.values, z,
-        autocontour: false, contours: { start: level, end: level, size: 1, coloring: "lines", showlabels: true,
-                                        labelfont: { color: "white", size: 11 } },
-        colorscale: [[0, "white"], [1, "white"]], showscale: false,
-        line: { width: 2, dash: "dot" }, hoverinfo: "skip",
-      });
-    }
-    const iso = result.iso_line;
-    if (iso && iso.points && iso.points.length) {
-      const isoName = o.isoLabel ? o.isoLabel(iso.metric) : iso.metric;
-      data.push({
-        type: "scatter", mode: "markers", name: `${iso.metric} = ${iso.level}`,
-        x: iso.points.map((p) => p[0]), y: iso.points.map((p) => p[1]),
-        marker: { size: 3, color: "black" },
-        hovertemplate: `${isoName} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
-      });
-    }
-    annotations.push(...regimeAnnotations(o.thesis && o.thesis.regimes, ax));
-    if (o.showThesis && o.thesis) {
-      const grid = (metric) => {
-        const values = metric === spec.metric ? result.values : (result.extra || {})[metric];
-        return values ? transpose(values, nx, ny) : null;
-      };
-      data.push(...thesisTraces(o.thesis.claims, ax, { grid, label: o.label, metricLabel: o.isoLabel || ((m) => m) }));
-    }
-    if (within(b.values, 1)) {
-      shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: "y", y0: 1, y1: 1,
-                    line: { dash: "dash", width: 1.2, color: "black" } });
-    }
-  } else {
-    const [a] = ax;
-    data.push({
-      type: "scatter", mode: "lines+markers", name: "map", x: a.values, y: result.values,
-      line: { color: "#1f4e9c" }, marker: { size: 6 },
-      hovertemplate: `${o.label(a.name)} = %{x:.3g}<br>${o.metricLabel || spec.metric} = %{y:.3g}<extra></extra>`,
+/** The thesis's layer over two axes (its claims as traces), when shown. */
+function thesisLayer(result, ax, o) {
+  if (!o.showThesis || !o.thesis) return [];
+  const [a, b] = ax;
+  const grid = (metric) => {
+    const values = metric === result.spec.metric ? result.values : (result.extra || {})[metric];
+    return values ? transpose(values, a.values.length, b.values.length) : null;
+  };
+  return thesisTraces(o.thesis.claims, ax, { grid, label: o.label, metricLabel: o.isoLabel || ((name) => name) });
+}
+
+/** Traces, shapes and annotations of a map over two axes. */
+function twoAxisMap(result, ax, m, fig) {
+  const [a, b] = ax;
+  const nx = a.values.length;
+  const ny = b.values.length;
+  const z = transpose(result.values, nx, ny);
+  fig.data.push(surfaceTrace(result, ax, z, m));
+  fig.layout.yaxis = { type: b.scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
+                       zeroline: false };
+  if (m.flagged.length) {
+    const cellPx = Math.max(4, Math.min(16, (m.o.plotWidth || 480) / Math.max(nx, ny)));
+    fig.data.push({
+      type: "scatter", mode: "markers", name: "flagged",
+      x: m.flagged.map((c) => c.params[0]), y: m.flagged.map((c) => c.params[1]),
+      text: m.flagged.map((c) => m.flagText(c.code)),
+      marker: { symbol: "line-ne", size: cellPx, line: { width: 1, color: "rgba(40,40,40,0.55)" } },
+      hovertemplate: "%{text}<extra>flagged</extra>",
     });
-    layout.yaxis = { title: { text: metricTitle }, exponentformat: "power" };
-    if (flagged.length) {
-      const ys = flagged.map((c) => result.values[a.values.indexOf(c.params[0])]);
-      data.push({
-        type: "scatter", mode: "markers", name: "flagged", x: flagged.map((c) => c.params[0]),
-        y: ys.map((v) => v ?? 0), text: flagged.map((c) => flagText(c.code)),
-        marker: { symbol: "x", size: 10, color: "rgba(60,60,60,0.8)" },
-        hovertemplate: "%{text}<extra>flagged</extra>",
-      });
-    }
-    for (const level of o.levels || []) {
-      shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: "y", y0: level, y1: level,
-                    line: { dash: "dot", width: 2, color: "#444" } });
-    }
   }
-  if (within(ax[0].values, 1)) {
-    shapes.push({ type: "line", yref: "paper", y0: 0, y1: 1, xref: "x", x0: 1, x1: 1,
-                  line: { dash: "dash", width: 1.2, color: "black" } });
+  fig.data.push(...levelTraces(result, ax, z, m.o));
+  fig.annotations.push(...regimeAnnotations(m.o.thesis && m.o.thesis.regimes, ax));
+  fig.data.push(...thesisLayer(result, ax, m.o));
+  if (within(b.values, 1)) {
+    fig.shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: "y", y0: 1, y1: 1,
+                      line: { dash: "dash", width: 1.2, color: "black" } });
   }
+}
 
+/** Traces and shapes of a map over one axis (a line). */
+function oneAxisMap(result, ax, m, fig) {
+  const [a] = ax;
+  fig.data.push({
+    type: "scatter", mode: "lines+markers", name: "map", x: a.values, y: result.values,
+    line: { color: "#1f4e9c" }, marker: { size: 6 },
+    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.metricName} = %{y:.3g}<extra></extra>`,
+  });
+  fig.layout.yaxis = { title: { text: m.metricTitle }, exponentformat: "power" };
+  if (m.flagged.length) {
+    const ys = m.flagged.map((c) => result.values[a.values.indexOf(c.params[0])]);
+    fig.data.push({
+      type: "scatter", mode: "markers", name: "flagged", x: m.flagged.map((c) => c.params[0]),
+      y: ys.map((v) => v ?? 0), text: m.flagged.map((c) => m.flagText(c.code)),
+      marker: { symbol: "x", size: 10, color: "rgba(60,60,60,0.8)" },
+      hovertemplate: "%{text}<extra>flagged</extra>",
+    });
+  }
+  for (const level of m.o.levels || []) {
+    fig.shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: "y", y0: level, y1: level,
+                      line: { dash: "dot", width: 2, color: "#444" } });
+  }
+}
+
+/** The user's overlays: the clicked cells (numbered, in their colours) and "my joint". */
+function userOverlays(result, ax, o) {
+  const out = [];
   const clicked = o.clicked || [];
   if (clicked.length) {
     const cells = clicked.map((c) => cellAt(result, c.index));
     const xs = cells.map((c) => c.params[ax[0].name]);
     const ys = ax.length === 2 ? cells.map((c) => c.params[ax[1].name]) : cells.map((c) => c.value ?? 0);
-    data.push({
+    out.push({
       type: "scatter", mode: "markers+text", name: "clicked", x: xs, y: ys,
       text: clicked.map((c, k) => String(k + 1)), textposition: "top right",
       textfont: { color: "black", size: 12 },
@@ -257,13 +258,21 @@ export function mapFigure(result, o) {
     });
   }
   if (o.joint) {
-    data.push({
+    out.push({
       type: "scatter", mode: "markers", name: "my joint", x: [o.joint.x],
       y: [ax.length === 2 ? o.joint.y : 0],
       marker: { symbol: "diamond", size: 14, color: "#e0218a", line: { width: 1.5, color: "white" } },
       hovertemplate: `${o.joint.text}<extra>my joint</extra>`,
     });
   }
+  return out;
+}
+
+/** Axis titles and ranges (the grid's extent, or the user's zoom) and the legend. */
+function finishLayout(fig, ax, o) {
+  const { layout, data } = fig;
+  layout.xaxis.title = { text: o.label(ax[0].name) };
+  if (ax.length === 2) layout.yaxis.title = { text: o.label(ax[1].name) };
   // The grid's extent (overlay markers would otherwise pad the autorange).
   layout.xaxis.range = extent(ax[0]);
   if (ax.length === 2) layout.yaxis.range = extent(ax[1]);
@@ -271,11 +280,39 @@ export function mapFigure(result, o) {
     layout.xaxis.range = o.view.slice(0, 2);
     if (o.view.length === 4) layout.yaxis.range = o.view.slice(2, 4);
   }
+  if (within(ax[0].values, 1)) {
+    fig.shapes.push({ type: "line", yref: "paper", y0: 0, y1: 1, xref: "x", x0: 1, x1: 1,
+                      line: { dash: "dash", width: 1.2, color: "black" } });
+  }
   // Only the thesis's entries go into the legend: our own traces are named on hover.
   for (const t of data) if (t.legendgroup !== "thesis") t.showlegend = false;
   layout.showlegend = data.some((t) => t.showlegend);
   if (layout.showlegend) layout.margin.b = 110;
-  layout.shapes = shapes;
-  layout.annotations = annotations;
-  return { data, layout };
+  layout.shapes = fig.shapes;
+  layout.annotations = fig.annotations;
+}
+
+/**
+ * The figure ({data, layout}) of a map.
+ * @param {object} result   GET /api/sweeps/{id} "result"
+ * @param {object} o        {finished, label(name), metricLabel, isoLabel(metric name),
+ *                          flagCodes: GET /api/models "flag_codes",
+ *                          thesis: GET /api/sweeps/ID/thesis | null, showThesis,
+ *                          levels: [number], clicked: [{index, color, label}],
+ *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth}
+ */
+export function mapFigure(result, o) {
+  const ax = axesOf(result);
+  const spec = result.spec;
+  const metricName = o.metricLabel || spec.metric;
+  const m = {
+    o, codes: o.flagCodes, metricName, metricTitle: `${metricName}${unitSuffix(result.unit)}`,
+    flagged: flaggedCells(result, o.finished, o.flagCodes), flagText: (code) => shortFlag(result.flag_names, code),
+  };
+  const fig = { data: [], shapes: [], annotations: [], layout: baseLayout(ax, spec) };
+  if (ax.length === 2) twoAxisMap(result, ax, m, fig);
+  else oneAxisMap(result, ax, m, fig);
+  fig.data.push(...userOverlays(result, ax, o));
+  finishLayout(fig, ax, o);
+  return { data: fig.data, layout: fig.layout };
 }

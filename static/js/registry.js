@@ -17,11 +17,6 @@ export function unitSuffix(unit) {
   return unit && unit !== "1" ? ` [${unit}]` : "";
 }
 
-/** A model's time unit as written on screen: the characteristic time "tau" is τ. */
-export function timeUnitText(unit) {
-  return unit === "tau" ? "τ" : unit || "";
-}
-
 export function modelInfo(catalog, model) {
   return (catalog && catalog.models && catalog.models[model]) || null;
 }
@@ -59,27 +54,39 @@ export function textLabel(info, name, { unit = true } = {}) {
   return unit && info ? sym + unitSuffix(info.unit) : sym;
 }
 
-/** The stimulus kinds a sweep of model `m` takes: the model's own for the engine's
- * (nondimensional) models; MuJoCo sweeps take only the model's default stimulus kind
- * (sim.analysis.sweeps.spec: the API lists every kind a single run takes). */
+/** The stimulus kinds a sweep of model `m` takes (GET /api/models `sweep_stimuli`). */
 export function sweepStimulusKinds(m) {
-  if (!m) return [];
-  if (m.kind === "nondimensional") return [...(m.stimuli || [])];
-  const k = m.default_stimulus && m.default_stimulus.kind;
-  return k ? [k] : [...(m.stimuli || []).slice(0, 1)];
+  return m ? [...m.sweep_stimuli] : [];
 }
 
-/** Whether the stimulus's own parameters can be sweep axes (the engine's models only). */
-export function stimulusParamsSweepable(m) {
-  return !!m && m.kind === "nondimensional";
+/** The names of the parameters that can be a sweep axis of model `m` under stimulus `kind`
+ * (GET /api/models `sweep_axes`: the model's, and where allowed the stimulus's). */
+export function sweepAxisNames(m, kind) {
+  return (m && m.sweep_axes[kind]) || [];
 }
 
-/** Whether metric `info` can be computed for a sweep with stimulus `kind` (and a reference
- * trace or not). `needs` is null, a stimulus kind, or "trace". */
-export function metricUsable(catalog, info, kind, hasTrace) {
-  if (!info || !info.needs) return true;
-  if ((catalog.stimuli || []).some((s) => s.kind === info.needs)) return info.needs === kind;
-  return hasTrace; // not a stimulus: a reference trace (metric_options.trace)
+/** Whether metric `info` can be computed for a sweep with stimulus `kind` (GET /api/models:
+ * the metric's `stimuli`) and, if it needs one (`needs_trace`), a reference trace. */
+export function metricUsable(info, kind, hasTrace) {
+  return !!info && info.stimuli.includes(kind) && (!info.needs_trace || hasTrace);
+}
+
+/** Why metric `info` cannot be computed here, in words ("" when it can). */
+export function metricNeeds(info, kind, hasTrace) {
+  if (!info.stimuli.includes(kind)) return `needs a stimulus of kind ${info.stimuli.join(" or ") || "(none)"}`;
+  return info.needs_trace && !hasTrace ? "needs a reference trace" : "";
+}
+
+/** The code of flag `name` (GET /api/models `flag_codes`, e.g. "ok"); undefined when the
+ * registry has no such flag. */
+export function flagCode(catalog, name) {
+  return catalog.flag_codes[name];
+}
+
+/** A model's time unit as written on screen (GET /api/models `time_unit_symbol`), or "". */
+export function timeSymbol(catalog, model) {
+  const m = modelInfo(catalog, model);
+  return m ? m.time_unit_symbol : "";
 }
 
 /** The option that asks a model with replays to record one (an optional frame rate), or null. */

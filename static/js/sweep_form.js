@@ -1,23 +1,15 @@
 // The two ways to ask for a map: a thesis preset (grouped by chapter) or a custom sweep
 // spec built from GET /api/models.
 
-import { modelInfo, textLabel, timeUnitText, sweepStimulusKinds, stimulusParamsSweepable,
-         metricUsable } from "./registry.js";
+import { modelInfo, paramInfo, textLabel, sweepStimulusKinds, sweepAxisNames, metricUsable,
+         metricNeeds } from "./registry.js";
+import { $, el } from "./util.js";
 
 export const CHAPTERS = [
   ["fig5_", "Chapter 5: locust joint (MuJoCo)"],
   ["fig6_", "Chapter 6: antagonistic joint"],
   ["fig7_", "Chapter 7: dung beetle"],
 ];
-
-const $ = (id) => document.getElementById(id);
-
-function el(tag, attrs = {}, text) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
 
 function parseValue(v) {
   if (v === "true" || v === "false") return v === "true";
@@ -132,14 +124,11 @@ export class CustomSweepForm {
     fs.append(scale);
   }
 
-  /** Numeric parameters a sweep of `model` can vary: the model's, and for the engine's
-   * models its stimulus's. */
-  sweepParams(model, stimulusKind) {
+  /** The parameters a sweep of `model` with stimulus `kind` can vary (GET /api/models
+   * `sweep_axes`), by their declarations. */
+  sweepParams(model, kind) {
     const m = modelInfo(this.catalog, model);
-    const params = [...(m ? m.params : [])];
-    const stim = this.catalog.stimuli.find((s) => s.kind === stimulusKind);
-    if (stim && stimulusParamsSweepable(m)) params.push(...stim.params);
-    return params.filter((p) => p.type === "float" || p.type === "int");
+    return sweepAxisNames(m, kind).map((name) => paramInfo(this.catalog, model, name, kind) || { name });
   }
 
   /** The axis parameter choices of `model` with stimulus `kind`, keeping what is chosen. */
@@ -167,8 +156,9 @@ export class CustomSweepForm {
     sel.replaceChildren();
     const hasTrace = !!(this.extras.metric_options && this.extras.metric_options.trace);
     for (const mtr of (m && m.metrics) || []) {
-      const usable = metricUsable(this.catalog, mtr, kind, hasTrace);
-      const text = `${textLabel(mtr, mtr.name)}: ${mtr.description || mtr.name}` + (usable ? "" : ` (needs ${mtr.needs})`);
+      const usable = metricUsable(mtr, kind, hasTrace);
+      const text = `${textLabel(mtr, mtr.name)}: ${mtr.description || mtr.name}` +
+        (usable ? "" : ` (${metricNeeds(mtr, kind, hasTrace)})`);
       const opt = el("option", { value: mtr.name }, text);
       opt.disabled = !usable;
       sel.append(opt);
@@ -231,7 +221,7 @@ export class CustomSweepForm {
     const duration = d.duration ?? (m && m.default_duration);
     $("custom-duration").value = duration ?? "";
     this.stimulusHint(stimSel.value);
-    $("custom-duration-unit").textContent = m ? `[${timeUnitText(m.time_unit)}]` : "";
+    $("custom-duration-unit").textContent = m ? `[${m.time_unit_symbol}]` : "";
   }
 
   /** Load `spec` (e.g. a preset's) into the form, keeping the fields the form does not show. */

@@ -17,8 +17,6 @@ function thin(arr, s) {
   return out;
 }
 
-const timeLabel = (unit) => (unit === "tau" ? "t [τ]" : `t [${unit || "s"}]`);
-
 /**
  * What to draw of a result: {t, angle, angleName, a_fl, a_ext, torque, torqueUnit}. A
  * whole-body beetle run has 18 joints: the L1 joint of type `joint` ("ThC", "CFe", "FeTi")
@@ -44,8 +42,9 @@ export function seriesOf(result, joint = "CFe") {
 
 const ACT_LABEL = { a_ext: "A<sup>ext</sup>", a_fl: "A<sup>fl</sup>" };
 
-/** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw. */
-export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
+/** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw;
+ * `timeSymbol`: the runs' time unit as written (GET /api/models `time_unit_symbol`). */
+export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) {
   const series = runs.map((r) => seriesOf(r.result, joint));
   const hasTorque = series.some((s) => Array.isArray(s.torque) && s.torque.length);
   const hasAct = series.some((s) => Array.isArray(s.a_fl) || Array.isArray(s.a_ext));
@@ -102,7 +101,6 @@ export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
     }
   });
   const torqueUnit = (series.find((s) => s.torqueUnit) || {}).torqueUnit;
-  const unit = runs.length ? runs[0].result.time_unit : "tau";
   const lowest = panels[panels.length - 1];
   const layout = {
     margin: { l: 60, r: 15, t: 10, b: 45 },
@@ -111,7 +109,7 @@ export function trajectoryFigure(runs, { joint = "CFe" } = {}) {
     hovermode: "x unified",
     font: { family: "system-ui, sans-serif", size: 12 },
     paper_bgcolor: "rgba(0,0,0,0)",
-    xaxis: { title: { text: timeLabel(unit) }, anchor: axisOf[lowest], zeroline: false },
+    xaxis: { title: { text: timeSymbol ? `t [${timeSymbol}]` : "t" }, anchor: axisOf[lowest], zeroline: false },
     yaxis: { title: { text: "θ [deg]" }, domain: domains.theta, zeroline: false },
   };
   if (hasAct) {

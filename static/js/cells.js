@@ -1,0 +1,164 @@
+// Clicked cells of the map: each is simulated as a single run and drawn in the trajectory
+// panel (and the body path panel, and the 3D view where its model records replays).
+
+import { cellIndexAt, cellAt } from "./map.js";
+import { trajectoryFigure, PALETTE } from "./trajectories.js";
+import { pathFigures, hasPath } from "./body_path.js";
+import { modelInfo, metricInfo, replayOption } from "./registry.js";
+import { $, PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
+import { catalog, view, panels, currentSpec, shortLabel, saveUrl } from "./page.js";
+import { drawMap } from "./map_panel.js";
+
+const REPLAY_FPS = 30; // frame rate of the replays recorded for clicked cells of models with replays
+
+let pendingPoints = []; // clicked cells to restore once the map's axes are known
+
+/** Cells (flat indices) to click once the map's result is there (a shared URL's). */
+export function setPendingPoints(indices) {
+  pendingPoints = [...indices];
+}
+
+/** A click on the map: simulate the cell under it (once). */
+export function onMapClick(ev) {
+  const result = view.sweep && view.sweep.result;
+  if (!result) return;
+  let x, y;
+  if (ev.points && ev.points.length) {
+    x = ev.points[0].x;
+    y = ev.points[0].y;
+  } else if (ev.xvals && ev.xvals.length) {
+    x = ev.xvals[0];
+    y = ev.yvals && ev.yvals[0];
+  }
+  if (!Number.isFinite(x)) return;
+  const index = cellIndexAt(result, x, y);
+  if (view.clicked.some((c) => c.index === index)) return;
+  addClicked(index);
+}
+
+export function restorePendingPoints() {
+  if (!pendingPoints.length || !view.sweep.result) return;
+  const pts = pendingPoints;
+  pendingPoints = [];
+  for (const index of pts) addClicked(index);
+}
+
+function nextColour() {
+  const used = new Set(view.clicked.map((c) => c.color));
+  return PALETTE.find((c) => !used.has(c)) || PALETTE[view.clicked.length % PALETTE.length];
+}
+
+/** The options a clicked cell's run takes: a model with replays records one only when asked
+ * (its replay option is null by default). */
+function runOptions(model) {
+  const replay = replayOption(modelInfo(catalog, model));
+  return replay ? { [replay.name]: REPLAY_FPS } : null;
+}
+
+/** A finished run in the 3D view: a run with a replay plays at once (its panels follow it). */
+function showInViewer(request, job, done) {
+  const viewer = panels.viewer;
+  if (!viewer) return;
+  viewer.noteRun(done);
+  viewer.useCell(request);
+  if (done.result && done.result.has_replay) {
+    viewer.refreshRuns();
+    viewer.replay(job.id, { play: true });
+  }
+}
+
+async function addClicked(index) {
+  const result = view.sweep.result;
+  const sweepId = view.sweep.id;
+  const cell = cellAt(result, index);
+  const model = result.spec.model;
+  const entry = { index, color: nextColour(), params: cell.params, label: shortLabel(model, cell.params, result.spec),
+                  status: "pending", result: null };
+  view.clicked.push(entry);
+  drawMap();
+  saveUrl();
+  setTrajStatus();
+  try {
+    const { request, job, done } = await simulateCell(sweepId, index, {
+      options: runOptions(model), onJob: (j) => { entry.simId = j.id; } });
+    if (!view.clicked.includes(entry)) return; // cleared meanwhile
+    entry.result = done.result;
+    entry.status = "done";
+    drawTrajectories();
+    showInViewer(request, job, done);
+  } catch (err) {
+    entry.status = "failed";
+    showProblems("traj-errors", err);
+  }
+  setTrajStatus();
+}
+
+function setTrajStatus() {
+  const pending = view.clicked.filter((c) => c.status === "pending").length;
+  const n = view.clicked.length;
+  $("traj-status").textContent = !n ? "Click a point on the map."
+    : pending ? `Simulating ${pending} of ${n} clicked cell${n > 1 ? "s" : ""}…`
+    : `${n} trajectory${n > 1 ? "ies" : ""}.`.replace("trajectoryies", "trajectories");
+}
+
+/** The time unit's symbol of the runs (GET /api/models `time_unit_symbol` of their model). */
+function timeSymbolOf(runs) {
+  const m = runs.length ? modelInfo(catalog, runs[0].result.model) : null;
+  return m ? m.time_unit_symbol : (runs.length ? runs[0].result.time_unit : "");
+}
+
+/** The trajectory panel: the clicked cells' runs and the compared ones. */
+export function drawTrajectories() {
+  const runs = view.clicked.filter((c) => c.result).map((c, k) => ({
+    label: `${view.clicked.indexOf(c) + 1}: ${c.label}`, color: c.color, result: c.result, k,
+  })).concat(panels.compare ? panels.compare.runs() : []);
+  const div = $("traj");
+  drawPaths(runs);
+  if (!runs.length) {
+    Plotly.purge(div);
+    div.replaceChildren();
+    return;
+  }
+  // A multi-joint body draws the joint type its map's metric is about (e.g. a FeTi amplitude,
+  // Fig. 7.3), named in the metric's symbol or description; otherwise the figure's default.
+  const spec = currentSpec();
+  const metric = spec && metricInfo(catalog, spec.model, spec.metric);
+  const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs), timeSymbol: timeSymbolOf(runs) });
+  Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
+}
+
+/** The body path panel (top and side view) of the runs whose result carries a `path`; hidden
+ * when none does (a single joint's runs). */
+function drawPaths(runs) {
+  const panel = $("path-panel");
+  const withPath = runs.filter((r) => hasPath(r.result));
+  if (!withPath.length) {
+    panel.hidden = true;
+    for (const id of ["path-xy", "path-xz"]) Plotly.purge($(id));
+    return;
+  }
+  panel.hidden = false; // shown first: plotly sizes a plot by its visible container
+  const figs = pathFigures(withPath);
+  Plotly.react($("path-xy"), figs.xy.data, figs.xy.layout, PLOT_CONFIG);
+  Plotly.react($("path-xz"), figs.xz.data, figs.xz.layout, PLOT_CONFIG);
+}
+
+/** The joint type ("ThC", "CFe", "FeTi", ... from the results' joint names "L1_FeTi") that
+ * `metric`'s symbol or description names, or undefined. */
+function jointOfMetric(metric, runs) {
+  if (!metric) return undefined;
+  const types = new Set();
+  for (const r of runs) for (const n of r.result.joint_names || []) types.add(n.split("_").slice(1).join("_"));
+  const words = `${metric.symbol || ""} ${metric.description || ""}`;
+  return [...types].find((t) => t && new RegExp(`(^|[^A-Za-z])${t}([^A-Za-z]|$)`).test(words));
+}
+
+/** Forget the clicked cells (a new map, or the Clear button). */
+export function clearTrajectories() {
+  view.clicked = [];
+  showProblems("traj-errors", null);
+  drawTrajectories();
+  drawMap();
+  setTrajStatus();
+  saveUrl();
+}

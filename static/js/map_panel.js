@@ -1,0 +1,139 @@
+// The map panel: the regime map of the sweep shown, its title, flags, downloads, progress bar
+// and the thesis's claims on it.
+
+import { api, isTerminal } from "./api.js";
+import { mapFigure, flagSummary } from "./map.js";
+import { etaText } from "./gallery.js";
+import { modelInfo, metricInfo, htmlLabel, unitSuffix, subscripted } from "./registry.js";
+import { $, PLOT_CONFIG } from "./util.js";
+import { catalog, view, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
+
+let clickHandler = () => {};
+
+/** What a click on the map does (a plotly_click event). */
+export function onMapClick(fn) {
+  clickHandler = fn;
+}
+
+function mapOptions(result, div) {
+  const spec = result.spec;
+  return {
+    finished: view.sweep.status === "done",
+    label: (name) => labelOf(spec.model, name, spec),
+    metricLabel: metricLabel(spec.model, spec.metric),
+    isoLabel: (name) => metricLabel(spec.model, name),
+    flagCodes: catalog.flag_codes,
+    thesis: view.thesis,
+    showThesis: view.showThesis,
+    levels: view.levels,
+    clicked: view.clicked,
+    joint: view.joint,
+    view: view.range,
+    plotWidth: div.clientWidth - 130,
+  };
+}
+
+/** Draw (or redraw) the map of the sweep shown, with its overlays. */
+export function drawMap() {
+  const result = view.sweep && view.sweep.result;
+  const div = $("map");
+  if (!result) return;
+  const spec = result.spec;
+  const fig = mapFigure(result, mapOptions(result, div));
+  fig.layout.clickanywhere = true;
+  Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
+  if (window.__firstMapMs === undefined) window.__firstMapMs = performance.now();
+  if (!div.dataset.bound) {
+    div.dataset.bound = "1";
+    div.on("plotly_click", (ev) => clickHandler(ev));
+    div.on("plotly_relayout", onMapRelayout);
+  }
+  const finished = view.sweep.status === "done";
+  const metric = metricInfo(catalog, spec.model, spec.metric);
+  $("map-title").innerHTML = mapTitle(spec);
+  $("map-flags").textContent = flagSummary(result, finished, catalog.flag_codes);
+  $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
+  for (const fmt of ["csv", "json"]) {
+    const a = $(`map-download-${fmt}`);
+    a.href = `/api/sweeps/${view.sweep.id}/result?format=${fmt}`;
+    a.setAttribute("download", `sweep-${view.sweep.id}.${fmt}`);
+    a.hidden = !finished;
+  }
+}
+
+/** "Fig. 6.4B: caption — θ<sub>p2p</sub> [deg] over η<sub>a</sub> × η<sub>j</sub>" (HTML): the
+ * figure's words, then the metric and axes by their symbols (never the internal names). */
+function mapTitle(spec) {
+  const metric = metricInfo(catalog, spec.model, spec.metric);
+  const axisText = spec.axes.map((a) => htmlLabel(paramInfo(spec.model, a.name, spec), a.name, { unit: false }));
+  const what = `${htmlLabel(metric, spec.metric)} over ${axisText.join(" × ")}`;
+  const t = view.thesis;
+  if (t && t.figure) return `${subscripted(t.figure)}: ${subscripted(t.caption)} — ${what}`;
+  const m = modelInfo(catalog, spec.model);
+  return `${what} (${subscripted(m ? m.description : spec.model)})`;
+}
+
+function onMapRelayout(ev) {
+  const gd = $("map");
+  if (ev["xaxis.autorange"] || ev["yaxis.autorange"]) {
+    view.range = null;
+  } else if ("xaxis.range[0]" in ev || "xaxis.range" in ev || "yaxis.range[0]" in ev) {
+    const xr = gd.layout.xaxis && gd.layout.xaxis.range;
+    const yr = gd.layout.yaxis && gd.layout.yaxis.range;
+    if (!xr) return;
+    view.range = currentSpec() && currentSpec().axes.length === 2 && yr ? [...xr, ...yr] : [...xr];
+  } else {
+    return;
+  }
+  saveUrl();
+}
+
+/** The progress bar and ETA of the sweep shown. */
+export function progress(done, total, status, eta) {
+  const box = $("sweep-progress");
+  const bar = $("sweep-progress-bar");
+  box.hidden = isTerminal(status) && status === "done";
+  bar.max = Math.max(1, total || 1);
+  bar.value = done || 0;
+  const pct = total ? Math.round((100 * done) / total) : 0;
+  const left = isTerminal(status) ? "" : etaText(eta);
+  $("sweep-eta").textContent = left ? `ETA: ${left} (from the measured time per cell)`
+    : isTerminal(status) ? "" : "ETA: once the first cells have been timed";
+  $("sweep-progress-label").textContent = status === "queued" ? `Queued: ${total} cells…`
+    : isTerminal(status) ? `Sweep ${status}` : `Computing: ${done} / ${total} cells (${pct}%)`;
+}
+
+/** The thesis's layer of the sweep shown (claims, and our regime labels once it is done). */
+export async function loadThesis(id) {
+  try {
+    const t = await api(`/api/sweeps/${id}/thesis`);
+    if (!view.sweep || view.sweep.id !== id) return;
+    view.thesis = t;
+    renderClaims();
+    drawMap();
+  } catch { /* a map without its layer is still a map */ }
+}
+
+function claimItem(c) {
+  const li = document.createElement("li");
+  const b = document.createElement("strong");
+  b.textContent = `Thesis: ${c.label}`;
+  const q = document.createElement("q");
+  q.textContent = c.quote;
+  const sec = document.createElement("span");
+  sec.className = "hint";
+  sec.textContent = ` (${c.section})`;
+  li.append(b, " ", q, sec);
+  return li;
+}
+
+/** The list of the thesis's claims on the map shown, each with its quoted sentence. */
+export function renderClaims() {
+  const t = view.thesis;
+  const claims = (t && t.claims) || [];
+  $("thesis-claims").replaceChildren(...claims.map(claimItem));
+  const regimes = t && t.regimes;
+  $("thesis-none").hidden = claims.length > 0;
+  $("regime-criterion").textContent = regimes && regimes.labels.length
+    ? `Our regime labels (${regimes.labels.map((r) => r.name).join(", ")}) are read off our map: ${regimes.criterion}.` : "";
+}
