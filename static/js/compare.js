@@ -390,24 +390,7 @@ export class ComparePanel {
         bar: `Δ${metric}${unit}`, reversescale: true },
     ];
     figs.forEach((f, k) => {
-      const data = [{
-        type: "heatmap", name: f.title, x: x.values, y: y.values, z: f.z, zmin: f.zmin, zmax: f.zmax,
-        colorscale: f.colorscale, reversescale: !!f.reversescale, hovertemplate: hover(f.what),
-        colorbar: { title: { text: f.bar, side: "right" }, thickness: 10, exponentformat: "power" },
-      }];
-      if (marks.length) {
-        data.push({ type: "scatter", mode: "markers", name: "clicked", showlegend: false,
-                    x: marks.map((c) => c.params[x.name]), y: marks.map((c) => c.params[y.name]),
-                    marker: { symbol: "circle-open", size: 12, color: this.clicked.map((c) => c.color), line: { width: 3 } },
-                    hoverinfo: "skip" });
-      }
-      const layout = {
-        title: { text: f.title, font: { size: 13 }, x: 0.02 }, margin: { l: 60, r: 10, t: 30, b: 45 },
-        xaxis: { type: x.scale === "log" ? "log" : "linear", title: { text: xl }, exponentformat: "power" },
-        yaxis: { type: y.scale === "log" ? "log" : "linear", title: { text: yl }, exponentformat: "power" },
-        font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)", showlegend: false,
-        uirevision: `${job.a.id}|${job.b.id}`,
-      };
+      const { data, layout } = this.panelFigure(f, { x, y, xl, yl, hover, marks, uirevision: `${job.a.id}|${job.b.id}` });
       const gd = $(DIVS[k]);
       Plotly.react(gd, data, layout, PLOT_CONFIG);
       if (!gd.dataset.bound) {
@@ -417,6 +400,29 @@ export class ComparePanel {
         gd.on("plotly_click", (ev) => this.click(ev));
       }
     });
+  }
+
+  /** One of the three maps: its heatmap `f` over axes `x`, `y`, with the clicked cells. */
+  panelFigure(f, { x, y, xl, yl, hover, marks, uirevision }) {
+    const data = [{
+      type: "heatmap", name: f.title, x: x.values, y: y.values, z: f.z, zmin: f.zmin, zmax: f.zmax,
+      colorscale: f.colorscale, reversescale: !!f.reversescale, hovertemplate: hover(f.what),
+      colorbar: { title: { text: f.bar, side: "right" }, thickness: 10, exponentformat: "power" },
+    }];
+    if (marks.length) {
+      data.push({ type: "scatter", mode: "markers", name: "clicked", showlegend: false,
+                  x: marks.map((c) => c.params[x.name]), y: marks.map((c) => c.params[y.name]),
+                  marker: { symbol: "circle-open", size: 12, color: this.clicked.map((c) => c.color), line: { width: 3 } },
+                  hoverinfo: "skip" });
+    }
+    const layout = {
+      title: { text: f.title, font: { size: 13 }, x: 0.02 }, margin: { l: 60, r: 10, t: 30, b: 45 },
+      xaxis: { type: x.scale === "log" ? "log" : "linear", title: { text: xl }, exponentformat: "power" },
+      yaxis: { type: y.scale === "log" ? "log" : "linear", title: { text: yl }, exponentformat: "power" },
+      font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)", showlegend: false,
+      uirevision,
+    };
+    return { data, layout };
   }
 
   linkHover(from, ev) {

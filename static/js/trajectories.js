@@ -42,13 +42,10 @@ export function seriesOf(result, joint = "CFe") {
 
 const ACT_LABEL = { a_ext: "A<sup>ext</sup>", a_fl: "A<sup>fl</sup>" };
 
-/** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw;
- * `timeSymbol`: the runs' time unit as written (GET /api/models `time_unit_symbol`). */
-export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) {
-  const series = runs.map((r) => seriesOf(r.result, joint));
-  const hasTorque = series.some((s) => Array.isArray(s.torque) && s.torque.length);
-  const hasAct = series.some((s) => Array.isArray(s.a_fl) || Array.isArray(s.a_ext));
-  const panels = ["theta", ...(hasAct ? ["act"] : []), ...(hasTorque ? ["torque"] : [])];
+const AXIS_OF = { theta: "y", act: "y2", torque: "y3" };
+
+/** The vertical domain of each panel (theta twice the height of the others). */
+function panelDomains(panels) {
   const gap = 0.06;
   const weights = { theta: 2, act: 1, torque: 1 };
   const total = panels.reduce((sum, p) => sum + weights[p], 0);
@@ -60,48 +57,73 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) 
     domains[p] = [Math.max(0, top - h), top];
     top -= h + gap;
   }
-  const axisOf = { theta: "y", act: "y2", torque: "y3" };
-  const data = [];
-  runs.forEach((run, k) => {
-    const sr = series[k];
-    const s = stride((sr.t || []).length);
-    const t = thin(sr.t, s);
-    const group = run.label;
-    data.push({
-      type: "scatter", mode: "lines", x: t, y: thin(sr.angle, s), name: run.label, legendgroup: group,
-      line: { color: run.color, width: 1.8, dash: run.dash || "solid" }, yaxis: axisOf.theta,
-      hovertemplate: `${sr.angleName} = %{y:.2f}°<extra>${run.label}</extra>`,
-    });
-    if (Array.isArray(sr.target)) {
-      data.push({
-        type: "scatter", mode: "lines", x: t, y: thin(sr.target, s), name: `${sr.angleName} target ${run.label}`,
-        legendgroup: group, showlegend: false, yaxis: axisOf.theta,
-        line: { color: run.color, width: 1.2, dash: "dash" },
-        hovertemplate: `${sr.angleName} target = %{y:.2f}°<extra>${run.label}</extra>`,
-      });
-    }
-    if (hasAct) {
-      for (const [key, dash] of [["a_ext", "solid"], ["a_fl", "dot"]]) {
-        if (!Array.isArray(sr[key])) continue;
-        data.push({
-          type: "scatter", mode: "lines", x: t, y: thin(sr[key], s), name: `${key} ${run.label}`,
-          legendgroup: group, showlegend: false, yaxis: axisOf.act,
-          line: { color: run.color, width: 1.2, dash },
-          hovertemplate: `${ACT_LABEL[key]} = %{y:.3f}<extra>${run.label}</extra>`,
-        });
-      }
-    }
-    if (hasTorque && Array.isArray(sr.torque)) {
-      data.push({
-        type: "scatter", mode: "lines", x: t, y: thin(sr.torque, s), name: `torque ${run.label}`,
-        legendgroup: group, showlegend: false, yaxis: axisOf.torque,
-        line: { color: run.color, width: 1.2 },
-        hovertemplate: `T = %{y:.3g}<extra>${run.label}</extra>`,
-      });
-    }
-  });
+  return domains;
+}
+
+/** The traces of one run: its angle (and target), activations and torque, thinned. */
+function runTraces(run, sr, { hasAct, hasTorque }) {
+  const out = [];
+  const s = stride((sr.t || []).length);
+  const t = thin(sr.t, s);
+  const group = run.label;
+  const line = (extra) => ({ type: "scatter", mode: "lines", x: t, legendgroup: group, showlegend: false, ...extra });
+  out.push(line({
+    y: thin(sr.angle, s), name: run.label, showlegend: true,
+    line: { color: run.color, width: 1.8, dash: run.dash || "solid" }, yaxis: AXIS_OF.theta,
+    hovertemplate: `${sr.angleName} = %{y:.2f}°<extra>${run.label}</extra>`,
+  }));
+  if (Array.isArray(sr.target)) {
+    out.push(line({
+      y: thin(sr.target, s), name: `${sr.angleName} target ${run.label}`, yaxis: AXIS_OF.theta,
+      line: { color: run.color, width: 1.2, dash: "dash" },
+      hovertemplate: `${sr.angleName} target = %{y:.2f}°<extra>${run.label}</extra>`,
+    }));
+  }
+  for (const [key, dash] of hasAct ? [["a_ext", "solid"], ["a_fl", "dot"]] : []) {
+    if (!Array.isArray(sr[key])) continue;
+    out.push(line({
+      y: thin(sr[key], s), name: `${key} ${run.label}`, yaxis: AXIS_OF.act, line: { color: run.color, width: 1.2, dash },
+      hovertemplate: `${ACT_LABEL[key]} = %{y:.3f}<extra>${run.label}</extra>`,
+    }));
+  }
+  if (hasTorque && Array.isArray(sr.torque)) {
+    out.push(line({
+      y: thin(sr.torque, s), name: `torque ${run.label}`, yaxis: AXIS_OF.torque, line: { color: run.color, width: 1.2 },
+      hovertemplate: `T = %{y:.3g}<extra>${run.label}</extra>`,
+    }));
+  }
+  return out;
+}
+
+const note = (x, y, xanchor, text, color = "#555") => ({
+  xref: "paper", yref: "paper", x, y, xanchor, yanchor: "bottom", showarrow: false, font: { size: 10, color }, text,
+});
+
+/** The notes above the panels: which line is which, and a body run's duty factors. */
+function annotationsOf(series, domains, hasAct) {
+  const out = [];
+  if (hasAct) out.push(note(1, domains.act[1], "right", "solid: A<sup>ext</sup>, dotted: A<sup>fl</sup>"));
+  const targets = series.filter((sr) => Array.isArray(sr.target));
+  if (!targets.length) return out;
+  out.push(note(1, 1, "right", `solid: ${targets[0].angleName}, dashed: its target`));
+  const duty = series.find((sr) => sr.duty);
+  if (duty) {
+    const text = Object.entries(duty.duty).map(([leg, d]) => `${leg} ${Number(d).toFixed(2)}`).join("  ");
+    out.push(note(0, 1, "left", `duty factor: ${text}`, "#333"));
+  }
+  return out;
+}
+
+/** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw;
+ * `timeSymbol`: the runs' time unit as written (GET /api/models `time_unit_symbol`). */
+export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) {
+  const series = runs.map((r) => seriesOf(r.result, joint));
+  const hasTorque = series.some((s) => Array.isArray(s.torque) && s.torque.length);
+  const hasAct = series.some((s) => Array.isArray(s.a_fl) || Array.isArray(s.a_ext));
+  const panels = ["theta", ...(hasAct ? ["act"] : []), ...(hasTorque ? ["torque"] : [])];
+  const domains = panelDomains(panels);
+  const data = runs.flatMap((run, k) => runTraces(run, series[k], { hasAct, hasTorque }));
   const torqueUnit = (series.find((s) => s.torqueUnit) || {}).torqueUnit;
-  const lowest = panels[panels.length - 1];
   const layout = {
     margin: { l: 60, r: 15, t: 10, b: 45 },
     showlegend: true,
@@ -109,7 +131,8 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) 
     hovermode: "x unified",
     font: { family: "system-ui, sans-serif", size: 12 },
     paper_bgcolor: "rgba(0,0,0,0)",
-    xaxis: { title: { text: timeSymbol ? `t [${timeSymbol}]` : "t" }, anchor: axisOf[lowest], zeroline: false },
+    xaxis: { title: { text: timeSymbol ? `t [${timeSymbol}]` : "t" }, anchor: AXIS_OF[panels[panels.length - 1]],
+             zeroline: false },
     yaxis: { title: { text: "θ [deg]" }, domain: domains.theta, zeroline: false },
   };
   if (hasAct) {
@@ -119,24 +142,8 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) 
   if (hasTorque) {
     layout.yaxis3 = { title: { text: torqueUnit ? `T [${torqueUnit}]` : "T" }, domain: domains.torque, anchor: "x", zeroline: false };
   }
-  if (hasAct) {
-    layout.annotations = [{ xref: "paper", yref: "paper", x: 1, y: domains.act[1], xanchor: "right",
-                            yanchor: "bottom", showarrow: false, font: { size: 10, color: "#555" },
-                            text: "solid: A<sup>ext</sup>, dotted: A<sup>fl</sup>" }];
-  }
-  const targets = series.filter((sr) => Array.isArray(sr.target));
-  if (targets.length) {
-    layout.margin.t = 30;
-    layout.annotations = layout.annotations || [];
-    layout.annotations.push({ xref: "paper", yref: "paper", x: 1, y: 1, xanchor: "right", yanchor: "bottom",
-                              showarrow: false, font: { size: 10, color: "#555" },
-                              text: `solid: ${targets[0].angleName}, dashed: its target` });
-    const duty = series.find((sr) => sr.duty);
-    if (duty) {
-      const text = Object.entries(duty.duty).map(([leg, d]) => `${leg} ${Number(d).toFixed(2)}`).join("  ");
-      layout.annotations.push({ xref: "paper", yref: "paper", x: 0, y: 1, xanchor: "left", yanchor: "bottom",
-                                showarrow: false, font: { size: 10, color: "#333" }, text: `duty factor: ${text}` });
-    }
-  }
+  const annotations = annotationsOf(series, domains, hasAct);
+  if (annotations.length) layout.annotations = annotations;
+  if (series.some((sr) => Array.isArray(sr.target))) layout.margin.t = 30;
   return { data, layout };
 }
