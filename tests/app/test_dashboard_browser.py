@@ -289,6 +289,50 @@ def test_api_errors_show_next_to_the_form(tab, live_server):
     assert [e for e in tab.errors if "422" not in e] == []
 
 
+def test_edit_as_custom_sweep_keeps_a_presets_metric_and_stimulus(tab, live_server):
+    """Fig. 7.3B maps a sine metric (theta_p2p) under the beetle's FeTi profile, which has an
+    f_hat: the form offers that metric under that stimulus (GET /api/models: the metric's
+    `stimuli`), instead of disabling it and quietly picking another."""
+    spec = preset(live_server, "fig7_3B")["spec"]
+    with live_server.api() as c:
+        model = next(m for m in c.get("/api/models").json()["models"] if m["name"] == spec["model"])
+    metric = next(m for m in model["metrics"] if m["name"] == spec["metric"])
+    assert spec["stimulus"]["kind"] in metric["stimuli"]
+    tab.open(live_server, "#preset=fig7_3B")
+    page = tab.page
+    page.select_option("#preset-select", "fig7_3B")
+    page.click("#preset-edit")
+    assert page.input_value("#custom-model") == spec["model"]
+    assert page.input_value("#custom-stimulus") == spec["stimulus"]["kind"]
+    assert page.input_value("#custom-metric") == spec["metric"]
+    assert not page.locator(f"#custom-metric option[value='{spec['metric']}']").is_disabled()
+    # Every metric offered is one the registry computes under the stimulus shown.
+    offered = page.evaluate("[...document.querySelectorAll('#custom-metric option')].filter(o => !o.disabled).map(o => o.value)")
+    assert set(offered) == {m["name"] for m in model["metrics"]
+                            if spec["stimulus"]["kind"] in m["stimuli"] and not m["needs_trace"]}
+    axes = page.evaluate("[...document.querySelectorAll('#axis-0-name option')].map(o => o.value)")
+    assert axes == model["sweep_axes"][spec["stimulus"]["kind"]]
+    assert tab.errors == []
+
+
+def test_place_my_joint_is_built_from_the_models_physical_inputs(tab, live_server):
+    with live_server.api() as c:
+        models = c.get("/api/models").json()["models"]
+    scalable = [m for m in models if m["scalable"]]
+    assert scalable and all(m["physical_inputs"] for m in scalable)
+    tab.open(live_server, "#thesis=1")  # no map: the form shows the first scalable model
+    page = tab.page
+    page.click("#scale-card summary")
+    assert page.evaluate("[...document.getElementById('scale-model').options].map(o => o.value)") == \
+        [m["name"] for m in scalable]
+    for m in scalable:
+        page.select_option("#scale-model", m["name"])
+        fields = page.evaluate("""[...document.querySelectorAll('#scale-fields input')]
+            .map(i => [i.name, i.value === '' ? null : Number(i.value)])""")
+        assert fields == [[p["name"], p["default"]] for p in m["physical_inputs"]]
+    assert tab.errors == []
+
+
 def test_contour_level_and_my_joint_overlay_the_map(tab, live_server):
     tab.open(live_server, f"#preset={PRESET}")
     tab.wait_map_done()
