@@ -1,6 +1,9 @@
 // What the page knows about the models comes from GET /api/models (the model registry): names,
-// kinds, parameters with type, symbol and unit, stimuli, metrics and sweep examples. These
-// helpers read that catalog; nothing here names a model or a metric.
+// parameters with type, symbol and unit, stimuli, metrics (and the stimuli each is computed
+// with), what a sweep of each model takes, the time unit's symbol, the flags' codes and the
+// physical inputs of "place my joint". These helpers read that catalog; nothing here names a
+// model, a metric, a parameter, a stimulus kind or a flag code, and nothing branches on a
+// model's kind.
 
 const ESCAPES = { "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" };
 const escapeHtml = (s) => String(s).replace(/[&<>"]/g, (c) => ESCAPES[c]);
