@@ -59,7 +59,7 @@ function statusText(it) {
     const eta = etaText(it.eta_s);
     return `computing ${it.done} / ${it.n_cells}${eta ? ` · ${eta}` : ""}`;
   }
-  return `not computed (${it.n_cells} cells, on demand)`;
+  return it.costly ? `not computed (${it.n_cells} costly runs, on demand)` : "not computed (seconds)";
 }
 
 export class Gallery {
