@@ -20,11 +20,12 @@ function buildFields(model) {
     const id = `scale-${p.name}`;
     const label = el("label", { for: id });
     label.innerHTML = htmlLabel(p, p.name);
-    if (p.description || p.doc) label.title = p.description || p.doc;
+    if (p.description) label.title = p.description;
     const input = el("input", { id, name: p.name, type: "number", step: p.type === "int" ? "1" : "any", required: "" });
     if (p.default !== null && p.default !== undefined) input.value = String(p.default);
-    if (p.lo !== null && p.lo !== undefined) input.min = String(p.lo);
-    if (p.hi !== null && p.hi !== undefined) input.max = String(p.hi);
+    // An exclusive minimum (a length, a mass) is left to the server, which names it.
+    if (p.min !== null && p.min !== undefined && !p.min_exclusive) input.min = String(p.min);
+    if (p.max !== null && p.max !== undefined) input.max = String(p.max);
     box.append(label, input);
   }
 }

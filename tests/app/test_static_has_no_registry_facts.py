@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from sim import models
-from sim.joints import engine
+from sim import flags
 
 STATIC = Path(__file__).resolve().parents[2] / "static"
 TEXT_SUFFIXES = {".js", ".mjs", ".html", ".css", ".json", ".svg", ".txt"}
@@ -157,7 +157,7 @@ def test_no_parameter_default_in_a_form(path: Path):
 # ---------- flag codes ----------
 
 def flag_names() -> set[str]:
-    return {text.split(":")[0] for text in engine.FLAG_NAMES.values()}
+    return {f.name for f in flags.FLAGS}
 
 
 def flag_offences(text: str) -> list[str]:
