@@ -4,38 +4,17 @@
 // custom sweep) over the same grid; with their difference map (B − A), linked hover and
 // clicks (a click simulates the cell under both and overlays the two runs).
 
-import { api, ApiError, waitForJob, isTerminal } from "./api.js";
+import { api, ApiError, waitForJob } from "./api.js";
 import { axesOf, cellAt, transpose } from "./map.js";
 import { modelInfo, paramInfo, metricInfo, subscripted, textLabel, unitSuffix } from "./registry.js";
 import { PALETTE } from "./trajectories.js";
+import { $, el, PLOT_CONFIG, showProblems, simulateCell, sourceKey, sweepBody } from "./util.js";
 
-const $ = (id) => document.getElementById(id);
-const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 const OTHER = "figure:"; // option values: a reading's name, OTHER + a preset's name,
 const DRAWN = "drawn:"; // or DRAWN + the index of a map drawn before (`drawn()`)
 const DIVS = ["compare-map-a", "compare-map-b", "compare-diff"];
 
-function el(tag, attrs = {}, text) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
-
 const asChoice = (raw) => (raw !== "" && Number.isFinite(Number(raw)) ? Number(raw) : raw);
-
-/** A source as one string: {preset, count} (count null when the figure's own) or {spec}. */
-export function sourceKey(source) {
-  if (!source) return "";
-  return source.preset ? JSON.stringify({ preset: source.preset, count: source.count || null })
-    : JSON.stringify({ spec: source.spec });
-}
-
-/** The POST /api/sweeps body of a source. */
-function sourceBody(source) {
-  return source.preset ? { preset: source.preset, ...(source.count ? { count: source.count } : {}) }
-    : { spec: source.spec };
-}
 
 const same = (u, v) => JSON.stringify(u ?? null) === JSON.stringify(v ?? null);
 const valueText = (v) => (v === undefined || v === null ? "its default"
@@ -291,8 +270,8 @@ export class ComparePanel {
   }
 
   bodies(choice) {
-    const base = sourceBody(choice.source);
-    if (choice.other_source) return [base, sourceBody(choice.other_source)];
+    const base = sweepBody(choice.source);
+    if (choice.other_source) return [base, sweepBody(choice.other_source)];
     if (choice.other) {
       const other = { preset: choice.other, ...(choice.source.count ? { count: choice.source.count } : {}) };
       return [base, other];
@@ -411,24 +390,7 @@ export class ComparePanel {
         bar: `Δ${metric}${unit}`, reversescale: true },
     ];
     figs.forEach((f, k) => {
-      const data = [{
-        type: "heatmap", name: f.title, x: x.values, y: y.values, z: f.z, zmin: f.zmin, zmax: f.zmax,
-        colorscale: f.colorscale, reversescale: !!f.reversescale, hovertemplate: hover(f.what),
-        colorbar: { title: { text: f.bar, side: "right" }, thickness: 10, exponentformat: "power" },
-      }];
-      if (marks.length) {
-        data.push({ type: "scatter", mode: "markers", name: "clicked", showlegend: false,
-                    x: marks.map((c) => c.params[x.name]), y: marks.map((c) => c.params[y.name]),
-                    marker: { symbol: "circle-open", size: 12, color: this.clicked.map((c) => c.color), line: { width: 3 } },
-                    hoverinfo: "skip" });
-      }
-      const layout = {
-        title: { text: f.title, font: { size: 13 }, x: 0.02 }, margin: { l: 60, r: 10, t: 30, b: 45 },
-        xaxis: { type: x.scale === "log" ? "log" : "linear", title: { text: xl }, exponentformat: "power" },
-        yaxis: { type: y.scale === "log" ? "log" : "linear", title: { text: yl }, exponentformat: "power" },
-        font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)", showlegend: false,
-        uirevision: `${job.a.id}|${job.b.id}`,
-      };
+      const { data, layout } = this.panelFigure(f, { x, y, xl, yl, hover, marks, uirevision: `${job.a.id}|${job.b.id}` });
       const gd = $(DIVS[k]);
       Plotly.react(gd, data, layout, PLOT_CONFIG);
       if (!gd.dataset.bound) {
@@ -438,6 +400,29 @@ export class ComparePanel {
         gd.on("plotly_click", (ev) => this.click(ev));
       }
     });
+  }
+
+  /** One of the three maps: its heatmap `f` over axes `x`, `y`, with the clicked cells. */
+  panelFigure(f, { x, y, xl, yl, hover, marks, uirevision }) {
+    const data = [{
+      type: "heatmap", name: f.title, x: x.values, y: y.values, z: f.z, zmin: f.zmin, zmax: f.zmax,
+      colorscale: f.colorscale, reversescale: !!f.reversescale, hovertemplate: hover(f.what),
+      colorbar: { title: { text: f.bar, side: "right" }, thickness: 10, exponentformat: "power" },
+    }];
+    if (marks.length) {
+      data.push({ type: "scatter", mode: "markers", name: "clicked", showlegend: false,
+                  x: marks.map((c) => c.params[x.name]), y: marks.map((c) => c.params[y.name]),
+                  marker: { symbol: "circle-open", size: 12, color: this.clicked.map((c) => c.color), line: { width: 3 } },
+                  hoverinfo: "skip" });
+    }
+    const layout = {
+      title: { text: f.title, font: { size: 13 }, x: 0.02 }, margin: { l: 60, r: 10, t: 30, b: 45 },
+      xaxis: { type: x.scale === "log" ? "log" : "linear", title: { text: xl }, exponentformat: "power" },
+      yaxis: { type: y.scale === "log" ? "log" : "linear", title: { text: yl }, exponentformat: "power" },
+      font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)", showlegend: false,
+      uirevision,
+    };
+    return { data, layout };
   }
 
   linkHover(from, ev) {
@@ -472,13 +457,8 @@ export class ComparePanel {
     this.onChange();
     const [la, lb] = this.labels(job.choice).map((s) => s.replace(/<[^>]+>/g, ""));
     try {
-      const results = await Promise.all([job.a, job.b].map(async (side) => {
-        const request = await api(`/api/sweeps/${side.id}/cells/${index}`);
-        const sim = await api("/api/simulations", { method: "POST", body: request });
-        const done = isTerminal(sim.status) && sim.result ? sim : await waitForJob(`/api/simulations/${sim.id}`);
-        if (done.status !== "done") throw new ApiError(0, [{ field: "", reason: done.error || `simulation ${done.status}` }]);
-        return done.result;
-      }));
+      const results = await Promise.all([job.a, job.b].map(async (side) =>
+        (await simulateCell(side.id, index)).done.result));
       if (this.job !== job || !this.clicked.includes(entry)) return;
       entry.runs = [{ label: `${la}, cell ${index}`, color, dash: "solid", result: results[0] },
                     { label: `${lb}, cell ${index}`, color, dash: "dash", result: results[1] }];
@@ -503,11 +483,6 @@ export class ComparePanel {
   }
 
   error(err) {
-    const ul = $("compare-errors");
-    ul.replaceChildren();
-    if (!err) { ul.hidden = true; return; }
-    const problems = err instanceof ApiError ? err.problems : [{ field: "", reason: String(err.message || err) }];
-    for (const p of problems) ul.append(el("li", {}, p.field ? `${p.field}: ${p.reason}` : p.reason));
-    ul.hidden = false;
+    showProblems("compare-errors", err);
   }
 }
