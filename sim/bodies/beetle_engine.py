@@ -206,6 +206,87 @@ def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, repla
     return out
 
 
+def _per_cell_controls(cells, h: float) -> dict:
+    """Per cell: the gait's numbers, the drive mode, PD gains, the activation filter's weight
+    per step, eta_a per joint and L_min/L_0 (arrays over the batch, as :func:`_control` takes them)."""
+    N = len(cells)
+    out = {"gait": np.zeros((N, 8)), "mode": np.zeros(N, dtype=np.int64), "kp": np.zeros((N, N_J)),
+           "kd": np.zeros((N, N_J)), "a0": np.zeros(N), "w": np.ones(N), "eta": np.zeros((N, N_J)),
+           "lmin": np.array([c.lmin_ratio for c in cells], dtype=float)}
+    for b, c in enumerate(cells):
+        g = c.gait
+        if isinstance(g, TripodGait):
+            out["gait"][b] = [g.f_hz, g.thc_amp_deg, g.cfe_lift_deg, g.cfe_press_deg, g.feti_deg, g.sharpness,
+                              g.ramp_s, g.feti_swing_deg]
+        out["mode"][b] = 2 if c.profile is not None else 0 if g is None else 1 if isinstance(g, TripodGait) else 3
+        out["kp"][b], out["kd"][b] = c.controller.gains()
+        out["a0"][b] = c.controller.a0
+        out["w"][b] = 1.0 if c.controller.tau_filter <= 0 else min(1.0, h / c.controller.tau_filter)
+        out["eta"][b] = c.eta_a
+        if c.feti_eta_a is not None:
+            out["eta"][b, 2::3] = c.feti_eta_a  # joints are ordered ThC, CFe, FeTi per leg
+    return out
+
+
+def _prescribed(cells, mode: np.ndarray, n: int, h: float) -> np.ndarray:
+    """Prescribed activations or targets, sampled at every step before the loop: (steps, N, 18, 2)
+    (one step of zeros when no cell has any)."""
+    prof = np.zeros((n + 1 if (mode >= 2).any() else 1, len(cells), N_J, 2))
+    for b, c in enumerate(cells):
+        for i in range(n + 1 if mode[b] >= 2 else 0):
+            if mode[b] == 2:
+                prof[i, b] = np.asarray(c.profile(i * h), dtype=float).reshape(N_J, 2)
+            else:
+                prof[i, b, :, 0] = np.asarray(c.gait.targets(i * h), dtype=float).ravel()
+    return prof
+
+
+class _Recorder:
+    """What a batch records every ``record_every`` steps: time, joint angles and targets [deg],
+    activations, stance (any step of the interval above the threshold), the thorax's and
+    abdomen's centres [cm] and the thorax's z and x axes in the world."""
+
+    def __init__(self, N: int, n: int, record_every: int):
+        self.k = 0
+        nrec = self.nrec = n // record_every + 1
+        self.t = np.zeros(nrec)
+        self.q, self.tg = np.zeros((N, nrec, N_J)), np.zeros((N, nrec, N_J))
+        self.a = np.zeros((N, nrec, N_J, 2))
+        self.stance = np.zeros((N, nrec, len(LEGS)), dtype=bool)
+        self.path, self.apath = np.zeros((N, nrec, 3)), np.zeros((N, nrec, 3))
+        self.up, self.heading = np.zeros((N, nrec, 3)), np.zeros((N, nrec, 3))
+        self.touching = np.zeros((N, len(LEGS)), dtype=bool)
+
+    def record(self, t, q_deg, target_deg, act, xipos, xmat, thorax: int, abdomen: int) -> None:
+        k = self.k
+        self.t[k] = t
+        self.q[:, k], self.tg[:, k] = q_deg, target_deg
+        self.a[:, k] = act.transpose(0, 2, 1)
+        self.stance[:, k] = self.touching
+        self.touching[:] = False
+        self.path[:, k], self.apath[:, k] = xipos[:, thorax], xipos[:, abdomen]
+        self.up[:, k] = xmat[:, thorax, 2::3]  # the body's z axis in the world
+        self.heading[:, k] = xmat[:, thorax, 0::3]  # and its x axis
+        self.k += 1
+
+    def runs(self, cells, m, h: float, record_every: int, warnings, frames, stride: int,
+             mujoco_s: float) -> list[BeetleRun]:
+        out = []
+        nrec = self.nrec
+        for b, c in enumerate(cells):
+            f_hz = c.gait.f_hz if isinstance(c.gait, TripodGait) else None
+            stance = debounce(self.stance[b], record_every * h, debounce_window(f_hz))
+            run = BeetleRun(
+                t=self.t.copy(), q_deg=self.q[b].reshape(nrec, 6, 3), target_deg=self.tg[b].reshape(nrec, 6, 3),
+                activation=self.a[b].reshape(nrec, 6, 3, 2), stance=stance, path=self.path[b],
+                abdomen_path=self.apath[b], up=self.up[b], heading=self.heading[b], f_hz=f_hz, metrics={},
+                warnings=int(warnings[b]), replay=body_replay(m, frames) if (stride and b == 0) else None,
+                mujoco_s=mujoco_s)
+            run.metrics.update(beetle_metrics.record(run, total_mass(c.body)))
+            out.append(run)
+        return out
+
+
 def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthread, stop) -> list[BeetleRun]:
     m = models[0]
     N = len(cells)
@@ -218,75 +299,27 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     aids = np.array([m.actuator(f"{leg}_{j}").id for leg in LEGS for j in JOINTS], dtype=np.int64)
     beta0 = np.ascontiguousarray(damping[:, vadr])
     h = float(m.opt.timestep)
-    # Per cell: gait, mode, gains, filter, eta_a.
-    gait = np.zeros((N, 8))
-    mode = np.zeros(N, dtype=np.int64)
-    kp = np.zeros((N, N_J))
-    kd = np.zeros((N, N_J))
-    a0 = np.zeros(N)
-    w = np.ones(N)
-    eta = np.zeros((N, N_J))
-    lmin = np.array([c.lmin_ratio for c in cells], dtype=float)
-    for b, c in enumerate(cells):
-        g = c.gait
-        if isinstance(g, TripodGait):
-            gait[b] = [g.f_hz, g.thc_amp_deg, g.cfe_lift_deg, g.cfe_press_deg, g.feti_deg, g.sharpness, g.ramp_s,
-                       g.feti_swing_deg]
-        mode[b] = 2 if c.profile is not None else 0 if g is None else 1 if isinstance(g, TripodGait) else 3
-        kp[b], kd[b] = c.controller.gains()
-        a0[b] = c.controller.a0
-        w[b] = 1.0 if c.controller.tau_filter <= 0 else min(1.0, h / c.controller.tau_filter)
-        eta[b] = c.eta_a
-        if c.feti_eta_a is not None:
-            eta[b, 2::3] = c.feti_eta_a  # joints are ordered ThC, CFe, FeTi per leg
+    c = _per_cell_controls(cells, h)
     n = int(round(duration / h))
-    # Prescribed activations or targets, sampled at every step before the loop: (steps, N, 18, 2).
-    prof = np.zeros((n + 1 if (mode >= 2).any() else 1, N, N_J, 2))
-    for b, c in enumerate(cells):
-        for i in range(n + 1 if mode[b] >= 2 else 0):
-            if mode[b] == 2:
-                prof[i, b] = np.asarray(c.profile(i * h), dtype=float).reshape(N_J, 2)
-            else:
-                prof[i, b, :, 0] = np.asarray(c.gait.targets(i * h), dtype=float).ravel()
+    prof = _prescribed(cells, c["mode"], n, h)
     qpos, qvel, ctrl, time_ = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl"), batch.bind("time")
     touch, xipos, xmat = batch.bind("sensordata"), batch.bind("xipos"), batch.bind("xmat")
     touch_ids = np.array([m.sensor(f"{leg}_touch").adr[0] for leg in LEGS])
-    threshold = np.array([STANCE_FRACTION * total_mass(c.body) * 981.0 for c in cells])[:, None]
+    threshold = np.array([STANCE_FRACTION * total_mass(cell.body) * 981.0 for cell in cells])[:, None]
     thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
     act = np.zeros((N, 2, N_J))
     target = np.zeros((N, N_J))
-    nrec = n // record_every + 1
-    t_rec = np.zeros(nrec)
-    q_rec = np.zeros((N, nrec, N_J))
-    tg_rec = np.zeros((N, nrec, N_J))
-    a_rec = np.zeros((N, nrec, N_J, 2))
-    st_rec = np.zeros((N, nrec, len(LEGS)), dtype=bool)
-    path = np.zeros((N, nrec, 3))
-    apath = np.zeros((N, nrec, 3))
-    up = np.zeros((N, nrec, 3))
-    heading = np.zeros((N, nrec, 3))
-    touching = np.zeros((N, len(LEGS)), dtype=bool)
+    rec = _Recorder(N, n, record_every)
     frames = []
     stride = max(1, int(round(1.0 / (replay_fps * h)))) if replay_fps else 0
     batch.forward()
     mujoco_s = 0.0
-    k = 0
     for i in range(n + 1):
-        _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, _PHASES, mode, prof[i if len(prof) > 1 else 0],
-                 kp, kd, a0, w, eta, lmin, _S, beta0, act, target, ctrl, damping)
-        touching |= touch[:, touch_ids] > threshold  # stance: any step of the record interval
+        _control(time_, h, qpos, qvel, qadr, vadr, aids, c["gait"], _PHASES, c["mode"], prof[i if len(prof) > 1 else 0],
+                 c["kp"], c["kd"], c["a0"], c["w"], c["eta"], c["lmin"], _S, beta0, act, target, ctrl, damping)
+        rec.touching |= touch[:, touch_ids] > threshold  # stance: any step of the record interval
         if i % record_every == 0:
-            t_rec[k] = time_[0]
-            q_rec[:, k] = np.degrees(qpos[:, qadr])
-            tg_rec[:, k] = np.degrees(target)
-            a_rec[:, k] = act.transpose(0, 2, 1)
-            st_rec[:, k] = touching
-            touching[:] = False
-            path[:, k] = xipos[:, thorax]
-            apath[:, k] = xipos[:, abdomen]
-            up[:, k] = xmat[:, thorax, 2::3]  # the body's z axis in the world
-            heading[:, k] = xmat[:, thorax, 0::3]  # and its x axis
-            k += 1
+            rec.record(time_[0], np.degrees(qpos[:, qadr]), np.degrees(target), act, xipos, xmat, thorax, abdomen)
             if stop is not None and stop():
                 raise RunCancelled()
         if stride and i % stride == 0:
@@ -300,17 +333,4 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
         t0 = time.perf_counter()
         batch.step()
         mujoco_s += time.perf_counter() - t0
-    warnings = batch.warning[:, :, 1].sum(axis=1)
-    runs = []
-    for b, c in enumerate(cells):
-        q, tg = q_rec[b].reshape(nrec, 6, 3), tg_rec[b].reshape(nrec, 6, 3)
-        f_hz = c.gait.f_hz if isinstance(c.gait, TripodGait) else None
-        stance = debounce(st_rec[b], record_every * h, debounce_window(f_hz))
-        run = BeetleRun(
-            t=t_rec.copy(), q_deg=q, target_deg=tg, activation=a_rec[b].reshape(nrec, 6, 3, 2), stance=stance,
-            path=path[b], abdomen_path=apath[b], up=up[b], heading=heading[b], f_hz=f_hz, metrics={},
-            warnings=int(warnings[b]), replay=body_replay(m, frames) if (stride and b == 0) else None,
-            mujoco_s=mujoco_s)
-        run.metrics.update(beetle_metrics.record(run, total_mass(c.body)))
-        runs.append(run)
-    return runs
+    return rec.runs(cells, m, h, record_every, batch.warning[:, :, 1].sum(axis=1), frames, stride, mujoco_s)
