@@ -12,12 +12,13 @@ choices are listed in docs/model.md ("Sweep presets").
 from __future__ import annotations
 
 from sim.analysis.sweeps import Axis, SweepSpec
+from sim.data.thesis import CHAPTER_6_REFERENCE, TABLE_5_2_EXPERIMENTAL
 
 N = 64  # default cells per axis
 # Chapter 6 reference point. Chapter 6 describes gravity as a torque *restoring* the joint to
 # rest that makes passive flexion and extension identical (section 6.2.1), which holds only
 # when the gravity torque vanishes at theta_rest: theta_g = 90 deg (docs/model.md, gravity).
-REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0}
+REF = CHAPTER_6_REFERENCE.as_dict()
 SINE = {"kind": "sine", "f_hat": 1.0, "amplitude": 1.0}
 
 
@@ -117,7 +118,7 @@ def _chapter_7() -> dict[str, SweepSpec]:
 
 #: The experimental single-spike peak of Table 5.2 [deg], the default target of the
 #: equal-peak contour of the chapter 5 maps.
-TARGET_PEAK_DEG = 121.62
+TARGET_PEAK_DEG = TABLE_5_2_EXPERIMENTAL["1"].theta_peak
 
 
 def _physics(title, fixed, axes, drive, adaptive=False) -> SweepSpec:

@@ -21,6 +21,8 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from sim.data import thesis
+
 
 @dataclass(frozen=True, kw_only=True)
 class Claim:
@@ -120,30 +122,38 @@ REGIMES_I_III = (
 )
 
 I_II_BOUNDARY = Line(
-    label="I → II boundary, η_j ≈ 10", param="eta_j", value=10.0, section="sec. 7.2.2 (Fig. 7.3A, adapted from Fig. 6.4)",
+    label="I → II boundary, η_j ≈ 10", param="eta_j", value=thesis.I_II_BOUNDARY_ETA_J,
+    section="sec. 7.2.2 (Fig. 7.3A, adapted from Fig. 6.4)",
     quote="Under sinusoidal activation, the transition from Regime I to Regime II occurred at an approximately "
           "constant passive stiffness-to-damping ratio (η_j ≈ 10), resulting in an almost horizontal transition "
           "boundary (see dark blue dotted line in Fig. 7.3A).")
 
 STAR = Point(
-    label="Fig. 6.4 star", at={"eta_a": 1000.0, "eta_j": 1.0, "f_hat": 1.0}, section=_SEC_622,
+    label="Fig. 6.4 star", at=dict(thesis.FIG6_4_STAR), section=_SEC_622,
     quote="The point η_a = 1000, η_p = 1, and f̂ = 1 is represented with a yellow star.")
 
 _CIRCLES_QUOTE = ("A strongly active-driven response characteristic of regime I is illustrated for η_a = 100 and "
                   "η_p = 0.1 (see green circle). Regime II, corresponding to balanced active-passive dynamics, is "
                   "represented by η_a = 100 and η_p = 10 (see magenta circle). Finally, a heavily attenuated "
                   "response characteristic of regime III is shown for η_a = 1 and η_p = 10 (see red circle).")
+
+
+def _circle(regime: str) -> dict[str, float]:
+    a, j = thesis.FIG6_5_CIRCLES[regime]
+    return {"eta_a": a, "eta_j": j}
+
+
 CIRCLES = (
-    Point(label="regime I circle", at={"eta_a": 100.0, "eta_j": 0.1}, section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime I circle", at=_circle("I"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
-    Point(label="regime II circle", at={"eta_a": 100.0, "eta_j": 10.0}, section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime II circle", at=_circle("II"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
-    Point(label="regime III circle", at={"eta_a": 1.0, "eta_j": 10.0}, section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime III circle", at=_circle("III"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
 )
 
 CONTOUR_17 = Contour(
-    label="17° contour", metric="feti_p2p_deg", level=17.0, section=_SEC_722,
+    label="17° contour", metric="feti_p2p_deg", level=thesis.FETI_P2P_CONTOUR_DEG, section=_SEC_722,
     quote="In Fig. 7.3B–D, we overlay a white dotted contour line corresponding to a peak-to-peak FeTi joint "
           "amplitude of 17°, approximately matching the joint excursion reported in [108].")
 
@@ -155,12 +165,13 @@ _DEFAULTS_QUOTE = ("Notably, the default parameter set lies close to the transit
                    "the nondimensional model driven by optimised dung beetle activation profiles (Fig. 7.3B), the "
                    "default values are η_a = 500, η_j = 5, whereas for the physics-based framework (Fig. 7.3C–D) the "
                    "default values are η_a = 100, η_j = 5.")
-DEFAULT_7_3B = Point(label="default parameter set (cross)", at={"eta_a": 500.0, "eta_j": 5.0}, section=_SEC_722,
+DEFAULT_7_3B = Point(label="default parameter set (cross)", at=dict(zip(("eta_a", "eta_j"), thesis.FIG7_3_DEFAULTS["B"])),
+                     section=_SEC_722,
                      quote=_DEFAULTS_QUOTE)
-DEFAULT_7_3CD = Point(label="default parameter set (cross)", at={"feti_eta_a": 100.0, "feti_eta_j": 5.0},
+DEFAULT_7_3CD = Point(label="default parameter set (cross)", at=dict(zip(("feti_eta_a", "feti_eta_j"), thesis.FIG7_3_DEFAULTS["C"])),
                       section=_SEC_722, quote=_DEFAULTS_QUOTE)
 EPSILON_3 = Contour(
-    label="ε = 3° contour", metric="cfe_rmse_deg", level=3.0, section=_SEC_723,
+    label="ε = 3° contour", metric="cfe_rmse_deg", level=thesis.CFE_RMSE_CONTOUR_DEG, section=_SEC_723,
     quote="To highlight the transition between accurate and degraded tracking, a contour line at RMSE(ε) = 3° "
           "is included (white dashed line).")
 
@@ -170,22 +181,24 @@ P2P_1 = Contour(
           "reproduction of the target amplitude.")
 
 REGION_OF_INTEREST = Region(
-    label="region of interest", bounds={"f_hz": (0.8, 2.0), "S_mass": (1.0, 10.0)}, section=_SEC_723,
+    label="region of interest", bounds={"f_hz": thesis.ROI_F_HZ, "S_mass": thesis.ROI_S_MASS}, section=_SEC_723,
     quote="This region of interest occurs at the intersection roughly between f = 0.8–2 Hz and S_mass = 1–10 "
           "(indicated by cyan dashed lines in Fig. 7.6C and D).")
 
 BLUE_CROSS = Point(
-    label="stable run (blue cross)", at={"f_hz": 1.0, "S_mass": 1.0}, section=_SEC_723,
+    label="stable run (blue cross)", at=dict(thesis.FIG7_6_BLUE_CROSS), section=_SEC_723,
     quote="Simulations outside the region of interest show increasingly erratic and curved trajectories as "
           "frequency rises or load increases, whereas the simulation marked by the blue cross (f = 1 Hz and "
           "S_mass = 1) exhibits a stable locomotor path.")
 
 FIG59_CROSSES = (
-    Point(label="green cross", at={"kappa_pass": 2.0, "beta_pass": 0.1}, section="sec. 5.3.3",
+    Point(label="green cross", at=dict(zip(("kappa_pass", "beta_pass"), thesis.FIG5_9_CROSSES["green"])),
+          section="sec. 5.3.3",
           quote="However, the motion generated with values of κ_pass = 2.0, β_pass = 0.1 (green cross) exhibit "
                 "slightly faster extension and flexion phases than the trajectory with κ_pass = 0.001, "
                 "β_pass = 0.29 (red cross)."),
-    Point(label="red cross (adopted)", at={"kappa_pass": 0.001, "beta_pass": 0.29}, section="sec. 5.3.3",
+    Point(label="red cross (adopted)", at=dict(zip(("kappa_pass", "beta_pass"), thesis.FIG5_9_CROSSES["red"])),
+          section="sec. 5.3.3",
           quote="For subsequent analysis in this section, we adopt κ_pass = 0.001, β_pass = 0.29, as this "
                 "parameter set yields the lowest RMSE."),
 )

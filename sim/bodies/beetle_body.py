@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from sim.data.thesis import G_CGS, RANGE_DEG, TABLE_4_2_BODY, TABLE_4_2_LEGS, TABLE_4_3, TABLE_7_1
 from sim.joints.groups import MN_MM_IN_DYN_CM
 from sim.params import ParameterError, Validated, param
 
@@ -41,28 +42,14 @@ class Segment:
 
 
 #: Table 4.2: thorax and abdomen (length, width, height [cm], mass [g]).
-THORAX = (0.51, 0.91, 0.43, 0.0238)
-ABDOMEN = (0.90, 1.03, 0.40, 0.0304)
+THORAX, ABDOMEN = TABLE_4_2_BODY["thorax"], TABLE_4_2_BODY["abdomen"]
 #: Table 4.2: coxa, femur, tibia per leg pair.
-SEGMENTS = {
-    "front": (Segment(length=0.24, width=0.16, mass=0.0012), Segment(length=0.32, width=0.18, mass=0.0028),
-              Segment(length=0.46, width=0.10, mass=0.0015)),
-    "middle": (Segment(length=0.21, width=0.16, mass=0.0015), Segment(length=0.42, width=0.20, mass=0.0022),
-               Segment(length=0.37, width=0.09, mass=0.0013)),
-    "hind": (Segment(length=0.40, width=0.16, mass=0.0030), Segment(length=0.46, width=0.24, mass=0.0026),
-             Segment(length=0.55, width=0.09, mass=0.0021)),
-}
+SEGMENTS = {pair: tuple(Segment(length=l, width=w, mass=m) for l, w, m in segs)
+            for pair, segs in TABLE_4_2_LEGS.items()}
 #: Table 4.3: torque scale S_m [dyn cm] per joint and pair.
-S_M = {"front": {"ThC": 27.0, "CFe": 9.0, "FeTi": 4.0}, "middle": {"ThC": 25.0, "CFe": 8.0, "FeTi": 3.0},
-       "hind": {"ThC": 30.0, "CFe": 10.0, "FeTi": 5.0}}
+S_M = TABLE_4_3
 #: Table 7.1: passive stiffness [mN mm/rad] and damping [mN mm s/rad] per joint and pair.
-PASSIVE = {"front": {"ThC": (5.1, 0.51), "CFe": (5.0, 0.45), "FeTi": (1.0, 0.25)},
-           "middle": {"ThC": (6.4, 0.64), "CFe": (5.0, 0.45), "FeTi": (1.0, 0.25)},
-           "hind": {"ThC": (7.9, 0.79), "CFe": (7.0, 0.65), "FeTi": (1.5, 0.30)}}
-#: Ranges of motion [deg] (sec. 4.7): ThC per pair, CFe 90, FeTi 170.
-RANGE_DEG = {"front": {"ThC": 95.0, "CFe": 90.0, "FeTi": 170.0},
-             "middle": {"ThC": 115.0, "CFe": 90.0, "FeTi": 170.0},
-             "hind": {"ThC": 160.0, "CFe": 90.0, "FeTi": 170.0}}
+PASSIVE = TABLE_7_1
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -165,7 +152,7 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
     o = spec.option
     o.timestep = p.timestep
     o.integrator = mujoco.mjtIntegrator.mjINT_EULER
-    o.gravity = [0.0, 0.0, -981.0]
+    o.gravity = [0.0, 0.0, -G_CGS]
     o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     o.noslip_iterations = int(p.noslip_iterations)
     friction = [p.friction, 0.005, 0.0001]

@@ -32,6 +32,7 @@ import numpy as np
 from mujoco.batch import MODEL_FIELDS, Batch
 from numba import njit
 
+from sim.data.thesis import G_CGS
 from sim.bodies.beetle_body import JOINTS, LEGS, PAIRS, S_M, BeetleParams, compile_model, total_mass
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.bodies.gait_analysis import debounce, debounce_window, gait_metrics
@@ -247,7 +248,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     qpos, qvel, ctrl, time_ = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl"), batch.bind("time")
     touch, xipos, xmat = batch.bind("sensordata"), batch.bind("xipos"), batch.bind("xmat")
     touch_ids = np.array([m.sensor(f"{leg}_touch").adr[0] for leg in LEGS])
-    threshold = np.array([STANCE_FRACTION * total_mass(c.body) * 981.0 for c in cells])[:, None]
+    threshold = np.array([STANCE_FRACTION * total_mass(c.body) * G_CGS for c in cells])[:, None]
     thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
     act = np.zeros((N, 2, N_J))
     target = np.zeros((N, N_J))

@@ -16,6 +16,7 @@ from typing import ClassVar
 import mujoco
 import numpy as np
 
+from sim.data import thesis
 from sim.joints.activation import ActivationParams
 from sim.joints.groups import MN_MM_IN_DYN_CM, physics_joint_groups
 from sim.joints.mtu import active_force_hat
@@ -28,21 +29,21 @@ from sim.bodies.replay import static_geometry
 class LocustFeTi(Validated):
     """The neuromechanical locust FeTi joint (Tables 5.3 and 5.4, section 4.6.1)."""
 
-    eta_a: float = param(66.0, symbol="η_a^ext", unit="1", lo=0.0,
+    eta_a: float = param(thesis.TABLE_5_3.eta_a, symbol="η_a^ext", unit="1", lo=0.0,
                          doc="extensor active stiffness-to-damping ratio (Table 5.1/5.3)")
-    kappa_pass: float = param(0.001, symbol="κ_pass", unit="mN mm/rad", lo=0.0,
+    kappa_pass: float = param(thesis.TABLE_5_3.kappa_pass, symbol="κ_pass", unit="mN mm/rad", lo=0.0,
                               doc="passive joint stiffness (Table 5.3)")
-    beta_pass: float = param(0.29, symbol="β_pass", unit="mN mm s/rad", lo=0.0, lo_open=True,
+    beta_pass: float = param(thesis.TABLE_5_3.beta_pass, symbol="β_pass", unit="mN mm s/rad", lo=0.0, lo_open=True,
                              doc="passive joint damping (Table 5.3)")
-    tibia_length: float = param(2.28, symbol="l_tibia", unit="cm", lo=0.0, lo_open=True,
+    tibia_length: float = param(thesis.TIBIA_LENGTH_CM, symbol="l_tibia", unit="cm", lo=0.0, lo_open=True,
                                 doc="tibia length (sec. 4.6.1)")
-    tibia_mass: float = param(0.0149, symbol="m_tibia", unit="g", lo=0.0, lo_open=True,
+    tibia_mass: float = param(thesis.TIBIA_MASS_G, symbol="m_tibia", unit="g", lo=0.0, lo_open=True,
                               doc="tibia mass (sec. 4.6.1)")
-    L0: float = param(2.052, symbol="L_0^ext", unit="cm", lo=0.0, lo_open=True,
+    L0: float = param(thesis.EXTENSOR_L0_CM, symbol="L_0^ext", unit="cm", lo=0.0, lo_open=True,
                       doc="extensor resting length (sec. 4.6.1)")
-    beta_max: float = param(20.0, symbol="β_max^ext", unit="dyn s/cm", lo=0.0, lo_open=True,
+    beta_max: float = param(thesis.EXTENSOR_BETA_MAX, symbol="β_max^ext", unit="dyn s/cm", lo=0.0, lo_open=True,
                             doc="extensor maximal damping (sec. 4.6.1)")
-    tau: float = param(1.0, symbol="τ", unit="s", lo=0.0, lo_open=True, doc="characteristic time")
+    tau: float = param(thesis.TAU_S, symbol="τ", unit="s", lo=0.0, lo_open=True, doc="characteristic time")
     activation: ActivationParams = field(default_factory=lambda: ActivationParams.table_5_3(adaptive=True))
 
     @classmethod
@@ -118,7 +119,7 @@ class PhysicsJointOptions(Validated):
 
     timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,
                             doc="MuJoCo time step (sec. 4.6.1: 1 ms, semi-implicit Euler)")
-    gravity: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravity along -z")
+    gravity: float = param(thesis.G_CGS, symbol="g", unit="cm/s^2", lo=0.0, doc="gravity along -z")
     tibia_radius: float = param(0.05, symbol="r_tibia", unit="cm", lo=0.0, lo_open=True,
                                 doc="capsule radius of the tibia (geometry only; mass is fixed)")
     theta_rest_deg: float = param(90.0, symbol="θ_rest", unit="deg", lo=0.0, hi=180.0,

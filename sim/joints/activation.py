@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from sim.data.thesis import TABLE_5_3
 from sim.params import Validated, param
 
 
@@ -33,13 +34,13 @@ from sim.params import Validated, param
 class ActivationParams(Validated):
     """Parameters of the spike-to-activation model (Table 5.3 defaults)."""
 
-    C_a: float = param(210.0, symbol="C_a", unit="ms", lo=0.0, lo_open=True,
+    C_a: float = param(TABLE_5_3.C_a, symbol="C_a", unit="ms", lo=0.0, lo_open=True,
                        doc="activation capacity constant (Table 5.3)")
     g_a: float = param(1.0, symbol="g_a", unit="1", lo=0.0,
                        doc="deactivation gain when not adaptive; initial gain when adaptive")
-    g_u: float = param(9.8, symbol="g_u", unit="1", lo=0.0,
+    g_u: float = param(TABLE_5_3.g_u, symbol="g_u", unit="1", lo=0.0,
                        doc="neuromuscular transmission gain (Table 5.3)")
-    tau_s: float = param(7.1, symbol="τ_s", unit="ms", lo=0.0, lo_open=True,
+    tau_s: float = param(TABLE_5_3.tau_s, symbol="τ_s", unit="ms", lo=0.0, lo_open=True,
                          doc="time scale of the alpha-kernel spike response (Table 5.3)")
     A_max: float = param(1.0, symbol="A_m,max", unit="1", lo=0.0, lo_open=True,
                          doc="saturation level of the activation")
@@ -60,7 +61,7 @@ class ActivationParams(Validated):
     @classmethod
     def table_5_3(cls, *, adaptive: bool = True) -> "ActivationParams":
         """Table 5.3 (neuromechanical locust joint), with the adaptive gain of section 5.3.3."""
-        return cls(C_a=210.0, g_a=1.0, g_u=9.8, tau_s=7.1, adaptive=adaptive)
+        return cls(C_a=TABLE_5_3.C_a, g_a=TABLE_5_3.g_a, g_u=TABLE_5_3.g_u, tau_s=TABLE_5_3.tau_s, adaptive=adaptive)
 
     @classmethod
     def table_5_3_infos(cls) -> dict:

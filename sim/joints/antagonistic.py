@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from sim.data.thesis import CHAPTER_6_REFERENCE
 from sim.joints.joint import DistalLink, JointCommon
 from sim.joints.mtu import FAST_MATH as _FAST, MTUParams, active_force, active_force_hat, length_offsets
 from sim.params import param
@@ -40,21 +41,20 @@ class AntagonisticParams(JointCommon):
                              doc="if > 0, fixed total capacity: η_a = 2 η_a^eff / (1 + μ_m) (sec. 6.2.3)")
     eta_j: float = param(1.0, symbol="η_j", unit="1", lo=0.0,
                          doc="passive joint stiffness-to-damping ratio κ_j τ / β_j")
-    mu_c: float = param(1.0, symbol="μ_c", unit="1", lo=0.0,
+    mu_c: float = param(CHAPTER_6_REFERENCE.mu_c, symbol="μ_c", unit="1", lo=0.0,
                         doc="active-to-passive ratio (L_0^fl)^2 β_max^fl / β_j (see docs/model.md)")
-    mu_m: float = param(1.0, symbol="μ_m", unit="1", lo=0.0,
+    mu_m: float = param(CHAPTER_6_REFERENCE.mu_m, symbol="μ_m", unit="1", lo=0.0,
                         doc="MTU asymmetry (L_0^ext)^2 β_max^ext / ((L_0^fl)^2 β_max^fl)")
-    gamma: float = param(1.0, symbol="γ", unit="1", lo=0.0,
+    gamma: float = param(CHAPTER_6_REFERENCE.gamma, symbol="γ", unit="1", lo=0.0,
                          doc="gravitational-to-viscous torque ratio m g l τ / (2 β_j)")
-    J_hat: float = param(0.1, symbol="Ĵ", unit="1", lo=0.0, lo_open=True,
+    J_hat: float = param(CHAPTER_6_REFERENCE.J_hat, symbol="Ĵ", unit="1", lo=0.0, lo_open=True,
                          doc="dimensionless moment of inertia J / (β_j τ)")
 
     @classmethod
     def chapter_6_reference(cls, **overrides) -> "AntagonisticParams":
         """The chapter 6 reference point: gamma = 1, J_hat = 0.1, mu_c = 1, mu_m = 1, with gravity
         restoring the joint to rest (theta_g = 90 deg, as chapter 6 describes it)."""
-        return cls(**{"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0,
-                      **overrides})
+        return cls(**{**CHAPTER_6_REFERENCE.as_dict(), **overrides})
 
 
 def effective_eta_a(eta_a, eta_a_eff, mu_m):

@@ -22,6 +22,7 @@ import dataclasses
 import functools
 import math
 
+from sim.data.thesis import EXTENSOR_BETA_MAX, EXTENSOR_L0_CM, G_CGS, TAU_S, TIBIA_LENGTH_CM, TIBIA_MASS_G
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
 from sim.joints.mtu import MTUParams
 from sim.params import ParameterError
@@ -38,7 +39,7 @@ def _check_convention(convention):
         raise ParameterError("convention", f"must be one of {CONVENTIONS}")
 
 
-def single_mtu_groups(q: SingleMTUPhysical, tau: float = 1.0, convention: str = "exact") -> dict:
+def single_mtu_groups(q: SingleMTUPhysical, tau: float = TAU_S, convention: str = "exact") -> dict:
     """Groups (eta_a, eta_p, mu_j, gamma, J_hat, lmin_ratio) of a physical single-MTU joint.
 
     ``tau`` [s] is the characteristic time."""
@@ -57,8 +58,8 @@ def single_mtu_groups(q: SingleMTUPhysical, tau: float = 1.0, convention: str = 
     }
 
 
-def single_mtu_physical(p: SingleMTUParams, *, L0: float = 2.052, beta_max: float = 20.0,
-                        tau: float = 1.0, l: float = 2.28, g: float = 981.0) -> SingleMTUPhysical:
+def single_mtu_physical(p: SingleMTUParams, *, L0: float = EXTENSOR_L0_CM, beta_max: float = EXTENSOR_BETA_MAX,
+                        tau: float = TAU_S, l: float = TIBIA_LENGTH_CM, g: float = G_CGS) -> SingleMTUPhysical:
     """A physical joint (exact convention) whose groups are ``p``, given the scales L_0 [cm],
     beta_max [dyn s/cm], tau [s], link length l [cm] and g [cm/s^2]."""
     beta_p = beta_max / p.mu_j
@@ -69,7 +70,7 @@ def single_mtu_physical(p: SingleMTUParams, *, L0: float = 2.052, beta_max: floa
     return SingleMTUPhysical(muscle=muscle, m=m, l=l, J=J, g=g)
 
 
-def antagonistic_groups(q: AntagonisticPhysical, tau: float = 1.0, convention: str = "exact") -> dict:
+def antagonistic_groups(q: AntagonisticPhysical, tau: float = TAU_S, convention: str = "exact") -> dict:
     """Groups (eta_a, eta_j, mu_c, mu_m, gamma, J_hat, lmin_ratio) of a physical joint.
 
     The nondimensional model has one eta_a and one L_min/L_0 for both MTUs, so the two
@@ -95,9 +96,9 @@ def antagonistic_groups(q: AntagonisticPhysical, tau: float = 1.0, convention: s
     }
 
 
-def antagonistic_physical(p: AntagonisticParams, *, L0_fl: float = 2.052, beta_max_fl: float = 20.0,
-                          L0_ext: float = 2.052, tau: float = 1.0, l: float = 2.28,
-                          g: float = 981.0) -> AntagonisticPhysical:
+def antagonistic_physical(p: AntagonisticParams, *, L0_fl: float = EXTENSOR_L0_CM, beta_max_fl: float = EXTENSOR_BETA_MAX,
+                          L0_ext: float = EXTENSOR_L0_CM, tau: float = TAU_S, l: float = TIBIA_LENGTH_CM,
+                          g: float = G_CGS) -> AntagonisticPhysical:
     """A physical joint (exact convention) whose groups are ``p``, given the flexor's scales
     L_0 [cm], beta_max [dyn s/cm], the extensor's L_0 [cm], tau [s], l [cm] and g [cm/s^2]."""
     from sim.joints.antagonistic import effective_eta_a
@@ -116,8 +117,8 @@ def antagonistic_physical(p: AntagonisticParams, *, L0_fl: float = 2.052, beta_m
 
 
 def physics_joint_groups(kappa_pass: float, beta_pass: float, *, unit: str = "mN mm",
-                         m: float = 0.0149, l: float = 2.28, L0: float = 2.052,
-                         beta_max: float = 20.0, tau: float = 1.0) -> dict:
+                         m: float = TIBIA_MASS_G, l: float = TIBIA_LENGTH_CM, L0: float = EXTENSOR_L0_CM,
+                         beta_max: float = EXTENSOR_BETA_MAX, tau: float = TAU_S) -> dict:
     """Table 5.4's groups of the MuJoCo locust joint from its passive stiffness and damping.
 
     ``unit`` is the unit of ``kappa_pass`` [unit/rad] and ``beta_pass`` [unit s/rad]:
@@ -132,7 +133,7 @@ def physics_joint_groups(kappa_pass: float, beta_pass: float, *, unit: str = "mN
     return {
         "eta_pass": k * tau / b,
         "mu_j": beta_max * L0 ** 2 / b,
-        "gamma": m * 981.0 * l * tau / (2.0 * b),
+        "gamma": m * G_CGS * l * tau / (2.0 * b),
         "J_hat": J / (b * tau),
         "kappa_pass_dyn_cm": k,
         "beta_pass_dyn_cm_s": b,
@@ -174,7 +175,7 @@ def groups_from_flat(model: str, physical: dict, convention: str = "exact") -> d
     muscles, or one with a ``_fl``/``_ext`` suffix); for ``single_mtu`` m, l, J, g and the
     muscle's kappa_max, beta_max, kappa_p, beta_p, L0, lmin_ratio. Unset names take the
     defaults of :class:`AntagonisticPhysical` or :class:`SingleMTUPhysical`."""
-    tau = float(physical.get("tau", 1.0))
+    tau = float(physical.get("tau", TAU_S))
     if not tau > 0:
         raise ParameterError("tau", "must be > 0 s")
     mtu_names = {f.name for f in dataclasses.fields(MTUParams)}
@@ -212,9 +213,9 @@ def physical_from_groups(model: str, groups: dict, scales: dict) -> dict:
         from sim.params import check_batch
         check_batch(AntagonisticParams, groups)
         p = AntagonisticParams(**{k: float(v) for k, v in groups.items()})
-        q = antagonistic_physical(p, L0_fl=s.get("L0", 2.052), L0_ext=s.get("L0", 2.052),
-                                  beta_max_fl=s.get("beta_max", 20.0), tau=s.get("tau", 1.0),
-                                  l=s.get("l", 2.28), g=s.get("g", 981.0))
+        q = antagonistic_physical(p, L0_fl=s.get("L0", EXTENSOR_L0_CM), L0_ext=s.get("L0", EXTENSOR_L0_CM),
+                                  beta_max_fl=s.get("beta_max", EXTENSOR_BETA_MAX), tau=s.get("tau", TAU_S),
+                                  l=s.get("l", TIBIA_LENGTH_CM), g=s.get("g", G_CGS))
         out = {"kappa_j": q.kappa_j, "beta_j": q.beta_j}
         out.update({f"{k}_fl": getattr(q.flexor, k) for k in ("kappa_max", "beta_max", "L0")})
         out.update({f"{k}_ext": getattr(q.extensor, k) for k in ("kappa_max", "beta_max", "L0")})
@@ -222,10 +223,10 @@ def physical_from_groups(model: str, groups: dict, scales: dict) -> dict:
         from sim.params import check_batch
         check_batch(SingleMTUParams, groups)
         p = SingleMTUParams(**{k: float(v) for k, v in groups.items()})
-        q = single_mtu_physical(p, L0=s.get("L0", 2.052), beta_max=s.get("beta_max", 20.0),
-                                tau=s.get("tau", 1.0), l=s.get("l", 2.28), g=s.get("g", 981.0))
+        q = single_mtu_physical(p, L0=s.get("L0", EXTENSOR_L0_CM), beta_max=s.get("beta_max", EXTENSOR_BETA_MAX),
+                                tau=s.get("tau", TAU_S), l=s.get("l", TIBIA_LENGTH_CM), g=s.get("g", G_CGS))
         out = {k: getattr(q.muscle, k) for k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")}
     else:
         raise ParameterError("model", "must be single_mtu or antagonistic")
-    out.update({"m": q.m, "l": q.l, "J": q.J, "g": q.g, "tau": s.get("tau", 1.0)})
+    out.update({"m": q.m, "l": q.l, "J": q.J, "g": q.g, "tau": s.get("tau", TAU_S)})
     return out

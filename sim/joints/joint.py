@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from sim.data.thesis import G_CGS, TIBIA_LENGTH_CM, TIBIA_MASS_G
 from sim.joints.mtu import LENGTH_CONVENTIONS, LMIN_RATIO_DEFAULT
 from sim.params import ParameterError, Validated, param
 
@@ -52,11 +53,12 @@ class DistalLink(Validated):
     """The moving segment of a dimensional joint (CGS): a uniform rod about one end.
     Defaults: the locust tibia of section 4.6.1."""
 
-    m: float = param(0.0149, symbol="m", unit="g", lo=0.0, doc="distal link mass (locust tibia 14.9 mg)")
-    l: float = param(2.28, symbol="l", unit="cm", lo=0.0, lo_open=True, doc="distal link length")
+    m: float = param(TIBIA_MASS_G, symbol="m", unit="g", lo=0.0,
+                     doc=f"distal link mass (locust tibia {TIBIA_MASS_G * 1e3:g} mg)")
+    l: float = param(TIBIA_LENGTH_CM, symbol="l", unit="cm", lo=0.0, lo_open=True, doc="distal link length")
     J: float | None = param(None, symbol="J", unit="g cm^2", lo=0.0, lo_open=True, kind="float", optional=True,
                             doc="moment of inertia about the joint; null means m l^2 / 3 (uniform rod)")
-    g: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
+    g: float = param(G_CGS, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
 
     def __post_init__(self):
         if self.J is None:

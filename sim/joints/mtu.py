@@ -27,6 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from sim.data.thesis import EXTENSOR_BETA_MAX, EXTENSOR_L0_CM
+
 #: Floating-point licences for the JIT kernels: fused multiply-add, reassociation and
 #: reciprocals, but no assumption that NaN or infinity never occur (the engine flags them).
 FAST_MATH = {"contract", "arcp", "reassoc", "nsz"}
@@ -104,14 +106,14 @@ class MTUParams(Validated):
 
     kappa_max: float = param(1320.0, symbol="κ_max", unit="dyn/cm", lo=0.0,
                              doc="active stiffness at full activation")
-    beta_max: float = param(20.0, symbol="β_max", unit="dyn s/cm", lo=0.0, lo_open=True,
-                            doc="active damping at full activation (locust extensor: 20, sec. 4.6.1)")
+    beta_max: float = param(EXTENSOR_BETA_MAX, symbol="β_max", unit="dyn s/cm", lo=0.0, lo_open=True,
+                            doc=f"active damping at full activation (locust extensor: {EXTENSOR_BETA_MAX:g}, sec. 4.6.1)")
     kappa_p: float = param(0.0, symbol="κ_p", unit="dyn/cm", lo=0.0,
                            doc="passive stiffness (single-MTU model only)")
     beta_p: float = param(0.0, symbol="β_p", unit="dyn s/cm", lo=0.0,
                           doc="passive damping (single-MTU model only)")
-    L0: float = param(2.052, symbol="L_0", unit="cm", lo=0.0, lo_open=True,
-                      doc="resting length (locust extensor tibiae: 2.052 cm)")
+    L0: float = param(EXTENSOR_L0_CM, symbol="L_0", unit="cm", lo=0.0, lo_open=True,
+                      doc=f"resting length (locust extensor tibiae: {EXTENSOR_L0_CM:g} cm)")
     lmin_ratio: float = param(LMIN_RATIO_DEFAULT, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
                               doc="shortest length at full activation over resting length")
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from sim.data.thesis import TABLE_5_1, TABLE_5_2_REFIT_ETA_P
 from sim.joints.joint import DistalLink, JointCommon
 from sim.joints.mtu import FAST_MATH as _FAST, MTUParams, active_force_hat, length_offsets, passive_force_hat, total_force
 from sim.params import param
@@ -26,29 +27,28 @@ from sim.params import param
 
 @dataclass(frozen=True, kw_only=True)
 class SingleMTUParams(JointCommon):
-    """Dimensionless groups of the single-MTU joint (Table 4.1, upper half)."""
+    """Dimensionless groups of the single-MTU joint (Table 4.1, upper half); defaults: Table 5.1."""
 
-    eta_a: float = param(66.0, symbol="η_a", unit="1", lo=0.0,
+    eta_a: float = param(TABLE_5_1.eta_a, symbol="η_a", unit="1", lo=0.0,
                          doc="active stiffness-to-damping ratio κ_max τ / β_max")
-    eta_p: float = param(3.0, symbol="η_p", unit="1", lo=0.0,
+    eta_p: float = param(TABLE_5_1.eta_p, symbol="η_p", unit="1", lo=0.0,
                          doc="passive stiffness-to-damping ratio κ_p τ / β_p")
-    mu_j: float = param(4.0, symbol="μ_j", unit="1", lo=0.0,
+    mu_j: float = param(TABLE_5_1.mu_j, symbol="μ_j", unit="1", lo=0.0,
                         doc="MTU active-to-passive damping ratio β_max / β_p")
-    gamma: float = param(0.4, symbol="γ", unit="1", lo=0.0,
+    gamma: float = param(TABLE_5_1.gamma, symbol="γ", unit="1", lo=0.0,
                          doc="gravitational-to-viscous torque ratio")
-    J_hat: float = param(1e-4, symbol="Ĵ", unit="1", lo=0.0, lo_open=True,
+    J_hat: float = param(TABLE_5_1.J_hat, symbol="Ĵ", unit="1", lo=0.0, lo_open=True,
                          doc="dimensionless moment of inertia")
 
     @classmethod
     def table_5_1(cls, **overrides) -> "SingleMTUParams":
         """Table 5.1: single-MTU fit to the single-spike locust trace (eta_p = 3)."""
-        return cls(**{"eta_a": 66.0, "eta_p": 3.0, "mu_j": 4.0, "gamma": 0.4, "J_hat": 1e-4,
-                      **overrides})
+        return cls(**{**TABLE_5_1.as_dict(), **overrides})
 
     @classmethod
     def table_5_2_refit(cls, **overrides) -> "SingleMTUParams":
         """Table 5.2: the refit to five spikes at 20 Hz, which changed only eta_p to 0.05."""
-        return cls.table_5_1(**{"eta_p": 0.05, **overrides})
+        return cls.table_5_1(**{"eta_p": TABLE_5_2_REFIT_ETA_P, **overrides})
 
 
 @njit(cache=True, error_model="numpy", fastmath=_FAST)
