@@ -3,6 +3,8 @@ peak angle, relaxation time, peak-to-peak amplitude, RMSE against a trace, eq. 5
 :mod:`~sim.analysis.sweeps` (regime maps: a spec in, a gridded result out),
 :mod:`~sim.analysis.presets` (the thesis's maps as sweep specs, by figure) and
 :mod:`~sim.analysis.calibration` (fitting the single-MTU groups to a recorded trace,
-section 5.3.1). Import the submodules (``from sim.analysis import sweeps``)."""
+section 5.3.1) and :mod:`~sim.analysis.report` (the reproduction report's experiments and
+checks, one row per claim of the thesis). Import the submodules (``from sim.analysis import
+sweeps``)."""
 
-__all__ = ["metrics", "sweeps", "presets", "calibration"]
+__all__ = ["metrics", "sweeps", "presets", "calibration", "report"]

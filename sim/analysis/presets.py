@@ -12,7 +12,7 @@ choices are listed in docs/model.md ("Sweep presets").
 from __future__ import annotations
 
 from sim.analysis.sweeps import Axis, SweepSpec
-from sim.data.thesis import CHAPTER_6_REFERENCE, TABLE_5_2_EXPERIMENTAL
+from sim.data.thesis import CHAPTER_6_REFERENCE, FIG6_6_ETA_A_EFF, TABLE_5_2_EXPERIMENTAL
 
 N = 64  # default cells per axis
 # Chapter 6 reference point. Chapter 6 describes gravity as a torque *restoring* the joint to
@@ -70,11 +70,11 @@ def _build() -> dict[str, SweepSpec]:
     for g in (1.0, 100.0):
         p[f"fig6_6A_gamma{g:g}"] = _p2p(
             f"Fig. 6.6A: θ_p2p over μ_m × f̂, η_a^eff = 1000, γ = {g:g} (η_j = 1)",
-            {"eta_a_eff": 1000.0, "eta_j": 1.0, "gamma": g},
+            {"eta_a_eff": FIG6_6_ETA_A_EFF, "eta_j": 1.0, "gamma": g},
             (_log("mu_m", 1e-1, 1e1), _log("f_hat", 1e-1, 1e1)), 30.0)
         p[f"fig6_6B_gamma{g:g}"] = _p2p(
             f"Fig. 6.6B: θ_p2p over μ_m × η_j, η_a^eff = 1000, γ = {g:g} (f̂ = 1)",
-            {"eta_a_eff": 1000.0, "gamma": g},
+            {"eta_a_eff": FIG6_6_ETA_A_EFF, "gamma": g},
             (_log("mu_m", 1e-1, 1e1), _log("eta_j", 1e-2, 1e2)), 5.0)
     p.update(_chapter_5())
     p.update(_chapter_7())

@@ -29,10 +29,12 @@ from sim.bodies import beetle_engine
 from sim.bodies.beetle_body import LEGS, PAIRS, BeetleParams
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.data import optimised_profile, profile_at
+from sim.data.thesis import FETI_P2P_CONTOUR_DEG
 from sim.params import ParameterError
 
 #: The fixed-body target trajectories (docs/model.md, "Fixed body").
-TARGETS = TripodGait(ramp_s=0.0, feti_swing_deg=17.0)
+#: The FeTi flexes by the thesis's 17 deg FeTi excursion (sec. 7.2.2, from [108]).
+TARGETS = TripodGait(ramp_s=0.0, feti_swing_deg=FETI_P2P_CONTOUR_DEG)
 _PAIR_OF_LEG = np.array([int(leg[1]) - 1 for leg in LEGS])
 _PHASE_OF_LEG = np.array([TRIPOD_PHASE[leg] / (2 * math.pi) for leg in LEGS])
 

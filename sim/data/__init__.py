@@ -1,5 +1,8 @@
 """Data shipped with the package, loaded without importing any model level.
 
+:mod:`sim.data.thesis`: the thesis's numbers, each stated once with the table, section or
+equation it comes from (every model default and report value that is the thesis's imports it).
+
 ``optimised_profile.json``: the fixed-body optimiser's activation profiles (sec. 7.2.2),
 fitted by ``python -m sim.tools.fit_profile`` (:mod:`sim.bodies.fixed_body`): knots
 (3 pairs [front, middle, hind], 2 joints [CFe, FeTi], 2 muscles [flexor, extensor], knots),

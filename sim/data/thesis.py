@@ -34,6 +34,8 @@ EXTENSOR_L0_CM = 2.052
 EXTENSOR_BETA_MAX = 20.0
 #: Characteristic time [s]: tau = 1 s (sec. 4.6.1).
 TAU_S = 1.0
+#: The single spike as a square pulse of A_m = 1 for 3 ms [s] (secs. 5.3.1 and 5.3.2).
+PULSE_WIDTH_S = 0.003
 #: Peak tibial velocities [deg/s] Ache and Matheson measured (sec. 5.2.3): one spike, five at 20 Hz.
 MEASURED_PEAK_VELOCITY_DEG_S = {"single_spike": 810.0, "spikes_5_at_20hz": 860.0}
 
@@ -112,8 +114,9 @@ KAPPA_TRANSITION = {"pulse": 10.0, "activation": 1.0}
 @dataclass(frozen=True)
 class Chapter6Reference(Fields):
     """The reference point of chapter 6 (sec. 6.2.2: "we fix the gravitational and inertial
-    parameters to gamma = 1 and J_hat = 0.1 throughout"; mu_c = mu_m = 1, the symmetric case) with theta_g = 90 deg [deg]:
-    gravity restoring the joint to rest, as the chapter describes it (docs/model.md, gravity)."""
+    parameters to gamma = 1 and J_hat = 0.1 throughout"; mu_c = mu_m = 1, the symmetric case)
+    with theta_g = 90 deg [deg]: gravity restoring the joint to rest, as the chapter describes
+    it (docs/model.md, gravity)."""
 
     gamma: float = 1.0
     J_hat: float = 0.1

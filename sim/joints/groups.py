@@ -96,9 +96,9 @@ def antagonistic_groups(q: AntagonisticPhysical, tau: float = TAU_S, convention:
     }
 
 
-def antagonistic_physical(p: AntagonisticParams, *, L0_fl: float = EXTENSOR_L0_CM, beta_max_fl: float = EXTENSOR_BETA_MAX,
-                          L0_ext: float = EXTENSOR_L0_CM, tau: float = TAU_S, l: float = TIBIA_LENGTH_CM,
-                          g: float = G_CGS) -> AntagonisticPhysical:
+def antagonistic_physical(p: AntagonisticParams, *, L0_fl: float = EXTENSOR_L0_CM,
+                          beta_max_fl: float = EXTENSOR_BETA_MAX, L0_ext: float = EXTENSOR_L0_CM,
+                          tau: float = TAU_S, l: float = TIBIA_LENGTH_CM, g: float = G_CGS) -> AntagonisticPhysical:
     """A physical joint (exact convention) whose groups are ``p``, given the flexor's scales
     L_0 [cm], beta_max [dyn s/cm], the extensor's L_0 [cm], tau [s], l [cm] and g [cm/s^2]."""
     from sim.joints.antagonistic import effective_eta_a

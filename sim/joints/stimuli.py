@@ -29,6 +29,7 @@ from typing import ClassVar, Union
 import numpy as np
 
 from sim.data import PROFILE_JOINTS, PROFILE_PAIRS, optimised_profile, profile_at
+from sim.data.thesis import PULSE_WIDTH_S
 from sim.joints.activation import ActivationParams, activation_trace, spike_train
 from sim.params import ParameterError, Validated, param
 
@@ -54,7 +55,7 @@ class Pulses(Validated):
 
     kind: ClassVar[str] = "pulse"
     amplitude: float = param(1.0, symbol="A", unit="1", lo=0.0, doc="pulse height (activation)")
-    width: float = param(0.003, symbol="w", unit="τ", lo=0.0, lo_open=True,
+    width: float = param(PULSE_WIDTH_S, symbol="w", unit="τ", lo=0.0, lo_open=True,
                          doc="pulse length (3 ms for the single-spike protocol, tau = 1 s)")
     count: int = param(1, symbol="N", unit="1", lo=0, hi=10**6, doc="number of pulses")
     rate: float = param(20.0, symbol="F", unit="1/τ", lo=0.0, lo_open=True,

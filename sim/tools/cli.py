@@ -17,6 +17,7 @@ from pathlib import Path
 from sim import models
 from sim.analysis import presets, sweeps
 from sim.bodies.locust import PROTOCOLS
+from sim.data.thesis import PULSE_WIDTH_S
 from sim.joints.stimuli import STIMULI
 from sim.params import ParameterError, validate
 from sim.requests import RunRequest, params_schema
@@ -133,10 +134,15 @@ def cmd_reproduce(a) -> int:
         if fig7_6.spec.model != "beetle" or {ax.name for ax in fig7_6.spec.axes} != {"f_hz", "S_mass"}:
             sys.stderr.write("error: --fig7-6: not a beetle map over f_hz x S_mass (a fig7_6_* preset)\n")
             return 2
-    text = reproduce.report(small=a.small, fig7_6=fig7_6)
-    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(a.out).write_text(text)
-    sys.stderr.write(f"wrote {a.out}\n")
+    from sim.analysis import report
+    results = report.compute(small=a.small, fig7_6=fig7_6)
+    outputs = [(a.out, reproduce.render(results))]
+    if a.json:
+        outputs.append((a.json, json.dumps(reproduce.to_json(results), indent=1, ensure_ascii=False) + "\n"))
+    for path, text in outputs:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(text)
+        sys.stderr.write(f"wrote {path}\n")
     return 0
 
 
@@ -187,7 +193,7 @@ def main(argv=None) -> int:
     w.add_argument("--trace", metavar="CSV", help="map the RMSE (eq. 5.1) against this trace (time s, angle deg)")
     f = sub.add_parser("fit", help="fit the single-MTU groups to a trace (differential evolution, sec. 5.3.1)")
     f.add_argument("trace", metavar="CSV", help="time [s], angle [deg]")
-    f.add_argument("--width", type=float, default=0.003, help="square pulse length [s] (3 ms)")
+    f.add_argument("--width", type=float, default=PULSE_WIDTH_S, help="square pulse length [s] (3 ms)")
     f.add_argument("--count", type=int, default=1, help="number of pulses")
     f.add_argument("--rate", type=float, default=20.0, help="pulse rate [Hz]")
     f.add_argument("--seed", type=int, default=0)
@@ -198,6 +204,7 @@ def main(argv=None) -> int:
     r.add_argument("--out", default="docs/reproduction.md")
     r.add_argument("--small", action="store_true", help="coarse grids (for tests)")
     r.add_argument("--fig7-6", metavar="MAP", help="a saved result of a fig7_6_* sweep to analyse whole")
+    r.add_argument("--json", metavar="FILE", help="also write every check (claim, thesis, ours, verdict) as JSON")
     a = ap.parse_args(argv)
     try:
         return {"presets": cmd_presets, "simulate": cmd_simulate, "sweep": cmd_sweep,

@@ -1,15 +1,56 @@
 """The reproduction report and the benchmark run end to end on small grids."""
 
+import json
 import re
 
 import pytest
 
+from sim.analysis import report as analysis
 from sim.tools import bench, reproduce
 
 
 @pytest.fixture(scope="module")
-def report():
-    return reproduce.report(small=True)
+def results():
+    return analysis.compute(small=True)
+
+
+@pytest.fixture(scope="module")
+def report(results):
+    return reproduce.render(results)
+
+
+def test_every_check_is_a_complete_row_with_a_named_verdict(results):
+    """The JSON holds every check with its claim, section, the thesis's words, both values, the
+    criterion and a verdict from the named set; whether the thesis is reproduced is the data's
+    business, not this test's (many rows honestly are not)."""
+    data = json.loads(json.dumps(reproduce.to_json(results)))
+    assert data["verdicts"] == list(analysis.VERDICTS) == ["reproduced", "partly reproduced", "not reproduced", "n/a"]
+    assert len(data["checks"]) == len(results.checks()) > 40
+    for c in data["checks"]:
+        for key in ("claim", "section", "quote", "thesis", "ours", "criterion", "verdict"):
+            assert isinstance(c[key], str) and c[key].strip(), (key, c)
+        assert c["verdict"] in data["verdicts"], c
+    judged = [c for c in data["checks"] if c["verdict"] != "n/a"]
+    assert len(judged) >= 20  # chapters 6 and 7 state a verdict on each claim they check
+
+
+def test_the_report_shows_each_checks_verdict(results, report):
+    """A check with a verdict column is the row of the Markdown that starts with its claim and
+    ends with its verdict."""
+    lines = report.splitlines()
+    for c in [*results.walking.checks, *results.fig7_6_grid.checks, *results.fig7_8.checks, *results.fig7_3.checks]:
+        assert f"| {c.claim} | " in report
+        assert any(l.startswith(f"| {c.claim} | ") and l.endswith(f" | {c.verdict} |") for l in lines), c.claim
+
+
+def test_reproduce_writes_the_report_and_its_json(results, report, tmp_path, monkeypatch):
+    """`python -m sim reproduce --json FILE` writes the Markdown and the checks from one run."""
+    from sim.tools import cli
+    monkeypatch.setattr(analysis, "compute", lambda small=False, fig7_6=None: results)
+    md, js = tmp_path / "r.md", tmp_path / "r.json"
+    assert cli.main(["reproduce", "--small", "--out", str(md), "--json", str(js)]) == 0
+    assert md.read_text() == report
+    assert json.loads(js.read_text())["checks"] == reproduce.to_json(results)["checks"]
 
 
 def test_report_has_every_section(report):
@@ -62,8 +103,9 @@ def test_the_whole_fig_7_6_map_is_analysed_from_a_saved_sweep(tmp_path):
         dataclasses.replace(spec.axes[1], start=1.0, stop=10.0, count=2)))
     r = sweeps.run_sweep(spec)
     rows = "\n".join(chapter7.fig7_6_map_rows(r))
-    verdicts = [line for line in rows.splitlines() if line.endswith(" reproduced |")]
-    assert "3 × 2 cells" in rows and len(verdicts) == 5
+    checks = analysis.chapter7.fig7_6_map(r).checks
+    assert "3 × 2 cells" in rows and len(checks) == 5
+    assert all(c.verdict in analysis.VERDICTS and f"| {c.claim} | " in rows for c in checks)
     other = tmp_path / "other.json"
     sweeps.run_sweep(presets.get("fig6_4B").with_count(2)).save(other)
     p = subprocess.run([sys.executable, "-m", "sim", "reproduce", "--small", "--fig7-6", str(other),
@@ -118,7 +160,8 @@ def test_reading_without_the_active_velocity_term_is_integrated_like_the_model()
     p, pulse = SingleMTUParams.table_5_1(), Pulses(width=0.003)
     tr = engine.simulate_batch("single_mtu", {**p.as_dict(), "theta0_deg": 90.0}, pulse, 1.0, dt_out=2e-4)
     model_peak = float(metrics.theta_peak(tr.t, tr.theta)[0])
-    kept, _ = reproduce.without_active_velocity_term(p, pulse, 90.0, duration=1.0, keep=True)
-    dropped, tau = reproduce.without_active_velocity_term(p, pulse, 90.0, duration=1.0)
+    from sim.analysis.report.chapter5 import without_active_velocity_term
+    kept, _ = without_active_velocity_term(p, pulse, 90.0, duration=1.0, keep=True)
+    dropped, tau = without_active_velocity_term(p, pulse, 90.0, duration=1.0)
     assert kept == pytest.approx(model_peak, abs=0.05)
     assert dropped > model_peak + 5.0 and math.isfinite(tau)

@@ -1,0 +1,67 @@
+"""The reproduction report as data: every experiment behind ``python -m sim reproduce`` and
+every check it states, one module per chapter (:mod:`.chapter5`, :mod:`.chapter6`,
+:mod:`.chapter7`), each check a :class:`~sim.analysis.report.rows.Check` (claim, section, the
+thesis's words, its value, ours, the criterion, the verdict). :mod:`sim.tools.reproduce`
+renders a :class:`Results` to Markdown and JSON; nothing here writes prose or files.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from sim.analysis.report import chapter5, chapter6, chapter7
+from sim.analysis.report.rows import VERDICTS, Check
+
+__all__ = ["Check", "VERDICTS", "Results", "compute", "chapter5", "chapter6", "chapter7"]
+
+
+def cells_per_axis(small: bool) -> int:
+    """Cells along each scanned axis of chapters 5 and 6."""
+    return 9 if small else 41
+
+
+@dataclass(frozen=True, kw_only=True)
+class Results:
+    """Everything the report states, in its order. ``fig7_6_map`` is None unless a saved whole
+    Fig. 7.6 map was given."""
+
+    small: bool
+    n: int
+    table_5_2: chapter5.Table52
+    readings_5_2: chapter5.Readings52
+    table_5_4: tuple[Check, ...]
+    adaptive_gain: tuple[Check, ...]
+    boundaries: chapter6.Boundaries
+    antagonistic_lmin: chapter6.AntagonisticLminScan
+    table_5_5: tuple[Check, ...]
+    locust_lmin: chapter5.LminScan
+    transitions: tuple[Check, ...]
+    gain_after_5: float
+    walking: chapter7.Walking
+    fig7_6_grid: chapter7.Fig76Grid
+    fig7_6_map: chapter7.Fig76Map | None
+    fig7_8: chapter7.Fig78
+    fig7_3: chapter7.Fig73
+    beetle_lmin: chapter7.BeetleLminScan
+
+    def checks(self) -> list[Check]:
+        """Every check, in the report's order."""
+        return [*self.table_5_2.checks, *self.table_5_4, *self.adaptive_gain, *self.boundaries.checks,
+                *self.table_5_5, *self.transitions, *self.walking.checks, *self.fig7_6_grid.checks,
+                *(self.fig7_6_map.checks if self.fig7_6_map is not None else ()), *self.fig7_8.checks,
+                *self.fig7_3.checks]
+
+
+def compute(small: bool = False, fig7_6=None) -> Results:
+    """Run every experiment of the report (coarse grids when ``small``); ``fig7_6``: a saved
+    whole Fig. 7.6 map (the sweep result of a ``fig7_6_*`` preset) to analyse."""
+    n = cells_per_axis(small)
+    return Results(
+        small=small, n=n, table_5_2=chapter5.table_5_2(), readings_5_2=chapter5.table_5_2_readings(),
+        table_5_4=chapter5.table_5_4(), adaptive_gain=chapter5.adaptive_gain(), boundaries=chapter6.boundaries(n),
+        antagonistic_lmin=chapter6.antagonistic_lmin_scan(small), table_5_5=chapter5.table_5_5(),
+        locust_lmin=chapter5.lmin_scan(), transitions=chapter5.stiffness_transitions(n),
+        gain_after_5=chapter5.gain_after(5), walking=chapter7.walking(small),
+        fig7_6_grid=chapter7.fig7_6_grid(small),
+        fig7_6_map=chapter7.fig7_6_map(fig7_6) if fig7_6 is not None else None,
+        fig7_8=chapter7.fig7_8(small), fig7_3=chapter7.fig7_3(small), beetle_lmin=chapter7.beetle_lmin_scan(small))

@@ -1,0 +1,165 @@
+"""Chapter 6 of the reproduction report: the regime boundaries of sec. 6.2 on the antagonistic
+joint (the I -> II boundary against eta_a, the best eta_j under asymmetry, Fig. 6.6's fall of
+theta_p2p away from mu_m = 1) and the joint's L_min/L_0 scan, as checks and table data."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.analysis import presets, sweeps
+from sim.analysis.regimes import falls_to
+from sim.analysis.report.rows import Check, verdict
+from sim.analysis.thesis_claims import I_II_BOUNDARY
+from sim.data import thesis
+
+_SEC_623 = "sec. 6.2.3"
+_QUOTE_ASYMMETRY = ("In particular, joints with intermediate passive stiffness (1 < η_j < 10) maintain the "
+                    "directional bias imposed by asymmetric actuation whilst recovering nearly the full dynamic range.")
+_QUOTE_FALLS = ("The peak-to-peak amplitude, θ_{p2p}, decreases as the system moves away from the symmetric case, "
+                "as seen in Fig. 6.6A-B. Higher amplitudes, represented by warmer colours, are concentrated near "
+                "μ_m = 1 and gradually diminish with increasing asymmetry.")
+#: eta_a of the boundary rows, and of the L_min/L_0 scan's boundary.
+BOUNDARY_ETA_A = (0.1, 1.0, 3.0, 10.0, 30.0, 100.0, 1000.0)
+SCAN_ETA_A = (1.0, 10.0, 100.0, 1000.0)
+
+
+def regime_I_to_II(n: int, eta_a: float, fraction: float = 0.5, fixed: dict | None = None) -> float:
+    """eta_j at which theta_p2p (Fig. 6.4B set-up, f_hat = 1, with ``fixed`` parameters
+    changed) falls to ``fraction`` of its low-eta_j value, at active ratio ``eta_a``; eta_j is
+    searched from 0.01 to 10^4 (sim.analysis.regimes.falls_to)."""
+    base = presets.get("fig6_4B")
+    spec = dataclasses.replace(base, fixed={**base.fixed, **(fixed or {})},
+                               axes=(sweeps.Axis(name="eta_a", start=eta_a, stop=eta_a, count=1),
+                                     sweeps.Axis(name="eta_j", start=1e-2, stop=1e4, count=n)))
+    r = sweeps.run_sweep(spec)
+    return falls_to(r.axes["eta_j"], r.values[0], fraction)
+
+
+def best_eta_j_under_asymmetry(n: int, mu_m: float, gamma: float) -> float:
+    """eta_j maximising theta_p2p at asymmetry mu_m (Fig. 6.6B/D, eta_a^eff = 1000)."""
+    spec = presets.get(f"fig6_6B_gamma{gamma:g}")
+    spec = dataclasses.replace(spec, axes=(sweeps.Axis(name="mu_m", start=mu_m, stop=mu_m, count=1),
+                                           sweeps.Axis(name="eta_j", start=1e-2, stop=1e2, count=n)))
+    r = sweeps.run_sweep(spec)
+    v = r.values[0]
+    return float(r.axes["eta_j"][int(np.nanargmax(v))]) if np.isfinite(v).any() else float("nan")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Boundaries:
+    """The checks of sec. 6.2 and ``flat``: the eta_a whose boundary (half criterion) lies within
+    a factor 2 of its value at eta_a = 1."""
+
+    checks: tuple[Check, ...]
+    flat: tuple[float, ...]
+
+
+def _boundary_checks(n: int) -> tuple[list[Check], list[float]]:
+    bounds, out = {}, []
+    eta_j = thesis.I_II_BOUNDARY_ETA_J
+    for eta_a in BOUNDARY_ETA_A:
+        x, x90 = regime_I_to_II(n, eta_a), regime_I_to_II(n, eta_a, 0.9)
+        bounds[eta_a] = x
+        out.append(Check(
+            claim=f"regime I → II under sinusoidal input (Fig. 6.4B set-up, η_a = {eta_a:g}, f̂ = 1)",
+            section=I_II_BOUNDARY.section, quote=I_II_BOUNDARY.quote, thesis=f"η_j ≈ {eta_j:g}",
+            ours=f"η_j = {x:.3g} (half); {x90:.3g} (90 %)",
+            criterion="where θ_p2p falls to half, or to 90 %, of its low-η_j value (two criteria, stated)",
+            verdict="n/a"))
+    flat = [a for a, x in bounds.items() if abs(math.log10(x / bounds[1.0])) < math.log10(2.0)]
+    return out, flat
+
+
+def _asymmetry_checks(n: int) -> list[Check]:
+    low, high = thesis.ASYMMETRY_BEST_ETA_J
+    out = []
+    for g in (1.0, 100.0):
+        for mu_m in (0.2, 5.0):
+            b = best_eta_j_under_asymmetry(n, mu_m, g)
+            out.append(Check(claim=f"best η_j under asymmetry μ_m = {mu_m:g}, γ = {g:g} (Fig. 6.6B/D)",
+                             section=_SEC_623, quote=_QUOTE_ASYMMETRY, thesis=f"{low:g} < η_j < {high:g}",
+                             ours=f"η_j = {b:.3g}", criterion="inside the thesis's range",
+                             verdict=verdict(low <= b <= high)))
+    return out
+
+
+def _fig6_6_checks() -> list[Check]:
+    out = []
+    for g, eff in ((1, 1000.0), (100, 1000.0), (1, 100.0), (100, 100.0), (1, 10.0), (100, 10.0)):
+        spec = presets.get(f"fig6_6B_gamma{g}")
+        spec = dataclasses.replace(spec, fixed={**spec.fixed, "eta_a_eff": eff},
+                                   axes=(sweeps.Axis(name="mu_m", start=0.1, stop=10.0, count=3),
+                                         sweeps.Axis(name="eta_j", start=1.0, stop=1.0, count=1)))
+        p2p = sweeps.run_sweep(spec).values[:, 0]
+        out.append(Check(
+            claim=f"θ_p2p falls as μ_m leaves 1 (Fig. 6.6, η_a^eff = {eff:g}, η_j = 1, f̂ = 1, γ = {g})",
+            section=_SEC_623, quote=_QUOTE_FALLS, thesis="largest at μ_m = 1",
+            ours=f"{p2p[0]:.1f}° / {p2p[1]:.1f}° / {p2p[2]:.1f}° at μ_m = 0.1 / 1 / 10",
+            criterion="θ_p2p at μ_m = 1 above both ends", verdict=verdict(bool(p2p[1] > max(p2p[0], p2p[2])))))
+    return out
+
+
+def boundaries(n: int) -> Boundaries:
+    """Sec. 6.2's regime statements on ``n``-cell eta_j scans."""
+    rows, flat = _boundary_checks(n)
+    return Boundaries(checks=tuple(rows + _asymmetry_checks(n) + _fig6_6_checks()), flat=tuple(flat))
+
+
+@dataclass(frozen=True, kw_only=True)
+class AntagonisticLminRow:
+    """One L_min/L_0 of the antagonistic joint's scan: the I -> II boundary eta_j at each of
+    :data:`SCAN_ETA_A`, its spread [decades], flagged cells of Figs. 6.4C, 6.4D, 6.6A and Fig.
+    7.3B's largest theta_p2p [deg]."""
+
+    value: float
+    boundary: tuple[float, ...]
+    spread: float
+    flagged: tuple[int, int, int]
+    top: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class AntagonisticLminScan:
+    """The scan on ``n``-cell eta_j scans and ``m``-cell maps; ``best``: the value whose boundary
+    spread is least; ``reach``: the values whose Fig. 7.3B reaches the 17 deg contour."""
+
+    n: int
+    m: int
+    rows: tuple[AntagonisticLminRow, ...]
+
+    @property
+    def spreads(self) -> dict:
+        return {r.value: r.spread for r in self.rows}
+
+    @property
+    def best(self) -> float:
+        s = self.spreads
+        return min(s, key=lambda v: s[v] if np.isfinite(s[v]) else np.inf)
+
+    @property
+    def reach(self) -> list[float]:
+        return [r.value for r in self.rows if r.top >= thesis.FETI_P2P_CONTOUR_DEG]
+
+
+def antagonistic_lmin_scan(small: bool) -> AntagonisticLminScan:
+    """A one-parameter scan of the antagonistic joint's L_min/L_0 against Fig. 6.4B's statement
+    that the I -> II boundary sits at an approximately constant eta_j ~ 10, with the cells it
+    leaves flagged (unbounded, not periodic) on the chapter 6 maps, and Fig. 7.3B's 17 deg."""
+    values = (0.1, 0.5) if small else (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7)
+    n, m = (9, 6) if small else (33, 12)
+    rows = []
+    for v in values:
+        b = np.array([regime_I_to_II(n, eta_a, fixed={"lmin_ratio": v}) for eta_a in SCAN_ETA_A])
+        spread = np.nanmax(np.log10(b)) - np.nanmin(np.log10(b)) if np.isfinite(b).any() else float("nan")
+
+        def at_v(name):  # the preset at m cells per axis under this L_min/L_0
+            base = presets.get(name).with_count(m)
+            return sweeps.run_sweep(dataclasses.replace(base, fixed={**base.fixed, "lmin_ratio": v}))
+        flagged = tuple(int(np.sum(at_v(name).flags != 0)) for name in ("fig6_4C", "fig6_4D", "fig6_6A_gamma1"))
+        rows.append(AntagonisticLminRow(value=v, boundary=tuple(b), spread=spread, flagged=flagged,
+                                        top=np.nanmax(at_v("fig7_3B").values)))
+    return AntagonisticLminScan(n=n, m=m, rows=tuple(rows))
