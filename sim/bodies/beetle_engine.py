@@ -32,11 +32,11 @@ import numpy as np
 from mujoco.batch import MODEL_FIELDS, Batch
 from numba import njit
 
-from sim.data.thesis import G_CGS
 from sim.bodies.beetle_body import JOINTS, LEGS, PAIRS, S_M, BeetleParams, compile_model, total_mass
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.bodies.gait_analysis import debounce, debounce_window, gait_metrics
 from sim.bodies.replay import body_replay
+from sim.data.thesis import G_CGS
 from sim.joints.antagonistic import mtu_pair_torque_hat
 from sim.params import ParameterError
 

@@ -32,8 +32,8 @@ from sim.data import optimised_profile, profile_at
 from sim.data.thesis import FETI_P2P_CONTOUR_DEG
 from sim.params import ParameterError
 
-#: The fixed-body target trajectories (docs/model.md, "Fixed body").
-#: The FeTi flexes by the thesis's 17 deg FeTi excursion (sec. 7.2.2, from [108]).
+#: The fixed-body target trajectories (docs/model.md, "Fixed body"); the FeTi flexes in swing by
+#: the thesis's FeTi excursion of 17 deg (sec. 7.2.2, from [108]).
 TARGETS = TripodGait(ramp_s=0.0, feti_swing_deg=FETI_P2P_CONTOUR_DEG)
 _PAIR_OF_LEG = np.array([int(leg[1]) - 1 for leg in LEGS])
 _PHASE_OF_LEG = np.array([TRIPOD_PHASE[leg] / (2 * math.pi) for leg in LEGS])
