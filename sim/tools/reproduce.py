@@ -113,19 +113,12 @@ def adaptive_section(checks) -> list[str]:
             "these two values, so this row checks the implementation, not an independent prediction.", ""]
 
 
-def _chapter_6_note(c) -> str:
-    """The note column of a section 6.2 row: the criterion, or the verdict in words."""
-    if c.claim.startswith("best η_j"):
-        return ("inside" if c.verdict == "reproduced" else "outside") + " the thesis's range"
-    if c.claim.startswith("θ_p2p falls"):
-        return "falls" if c.verdict == "reproduced" else "does not fall"
-    return c.criterion
 
 
 def boundaries_section(b: analysis.chapter6.Boundaries, n: int) -> list[str]:
     L = ["## Regime boundaries of section 6.2", "",
          _row(["statement", "thesis", "ours", "note"]), _row(["---"] * 4)]
-    L += [_row([c.claim, c.thesis, c.ours, _chapter_6_note(c)]) for c in b.checks]
+    L += [_row([c.claim, c.thesis, c.ours, c.detail("note")]) for c in b.checks]
     L += ["", f"Grids of {n} cells along η_j, log spaced (0.01 to 10⁴ for the boundary, 0.01 to 100 "
           "for the optimum). The chapter 6 maps themselves are the sweep presets "
           "(`python -m sim presets`). The boundary (half criterion) is flat, within a factor 2 of its "

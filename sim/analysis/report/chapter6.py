@@ -22,6 +22,7 @@ _QUOTE_ASYMMETRY = ("In particular, joints with intermediate passive stiffness (
 _QUOTE_FALLS = ("The peak-to-peak amplitude, θ_{p2p}, decreases as the system moves away from the symmetric case, "
                 "as seen in Fig. 6.6A-B. Higher amplitudes, represented by warmer colours, are concentrated near "
                 "μ_m = 1 and gradually diminish with increasing asymmetry.")
+_BOUNDARY_CRITERION = "where θ_p2p falls to half, or to 90 %, of its low-η_j value (two criteria, stated)"
 #: eta_a of the boundary rows, and of the L_min/L_0 scan's boundary.
 BOUNDARY_ETA_A = (0.1, 1.0, 3.0, 10.0, 30.0, 100.0, 1000.0)
 SCAN_ETA_A = (1.0, 10.0, 100.0, 1000.0)
@@ -68,8 +69,7 @@ def _boundary_checks(n: int) -> tuple[list[Check], list[float]]:
             claim=f"regime I → II under sinusoidal input (Fig. 6.4B set-up, η_a = {eta_a:g}, f̂ = 1)",
             section=I_II_BOUNDARY.section, quote=I_II_BOUNDARY.quote, thesis=f"η_j ≈ {eta_j:g}",
             ours=f"η_j = {x:.3g} (half); {x90:.3g} (90 %)",
-            criterion="where θ_p2p falls to half, or to 90 %, of its low-η_j value (two criteria, stated)",
-            verdict="n/a"))
+            criterion=_BOUNDARY_CRITERION, verdict="n/a", details=(("note", _BOUNDARY_CRITERION),)))
     flat = [a for a, x in bounds.items() if abs(math.log10(x / bounds[1.0])) < math.log10(2.0)]
     return out, flat
 
@@ -80,10 +80,11 @@ def _asymmetry_checks(n: int) -> list[Check]:
     for g in (1.0, 100.0):
         for mu_m in (0.2, 5.0):
             b = best_eta_j_under_asymmetry(n, mu_m, g)
+            inside = low <= b <= high
             out.append(Check(claim=f"best η_j under asymmetry μ_m = {mu_m:g}, γ = {g:g} (Fig. 6.6B/D)",
                              section=_SEC_623, quote=_QUOTE_ASYMMETRY, thesis=f"{low:g} < η_j < {high:g}",
-                             ours=f"η_j = {b:.3g}", criterion="inside the thesis's range",
-                             verdict=verdict(low <= b <= high)))
+                             ours=f"η_j = {b:.3g}", criterion="inside the thesis's range", verdict=verdict(inside),
+                             details=(("note", ("inside" if inside else "outside") + " the thesis's range"),)))
     return out
 
 
@@ -95,11 +96,13 @@ def _fig6_6_checks() -> list[Check]:
                                    axes=(sweeps.Axis(name="mu_m", start=0.1, stop=10.0, count=3),
                                          sweeps.Axis(name="eta_j", start=1.0, stop=1.0, count=1)))
         p2p = sweeps.run_sweep(spec).values[:, 0]
+        falls = bool(p2p[1] > max(p2p[0], p2p[2]))
         out.append(Check(
             claim=f"θ_p2p falls as μ_m leaves 1 (Fig. 6.6, η_a^eff = {eff:g}, η_j = 1, f̂ = 1, γ = {g})",
             section=_SEC_623, quote=_QUOTE_FALLS, thesis="largest at μ_m = 1",
             ours=f"{p2p[0]:.1f}° / {p2p[1]:.1f}° / {p2p[2]:.1f}° at μ_m = 0.1 / 1 / 10",
-            criterion="θ_p2p at μ_m = 1 above both ends", verdict=verdict(bool(p2p[1] > max(p2p[0], p2p[2])))))
+            criterion="θ_p2p at μ_m = 1 above both ends", verdict=verdict(falls),
+            details=(("note", "falls" if falls else "does not fall"),)))
     return out
 
 
