@@ -177,3 +177,10 @@ SPEC = ModelSpec(
     run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS), batched=True, costly=True,
     sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4, "log"), _axis("S_mass", 1.0, 20.0, 4, "linear")],
                    "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})
+
+
+def run_records(cells: list[dict], duration: float, *, nthread: int = 1) -> list[dict]:
+    """Everything each run reports (:func:`sim.bodies.beetle_metrics.record`) and its MuJoCo
+    warning count, one dict per flat parameter set, all in one batch on ``nthread`` threads."""
+    runs = beetle_engine.run([cell_of(v) for v in cells], duration, nthread=nthread)
+    return [{**r.metrics, "warnings": float(r.warnings)} for r in runs]

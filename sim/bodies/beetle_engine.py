@@ -37,6 +37,7 @@ from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.bodies import beetle_metrics
 from sim.bodies.gait_analysis import debounce, debounce_window
 from sim.bodies.replay import body_replay
+from sim.data.thesis import G_CGS
 from sim.joints.antagonistic import mtu_pair_torque_hat
 from sim.params import ParameterError
 
@@ -305,7 +306,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     qpos, qvel, ctrl, time_ = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl"), batch.bind("time")
     touch, xipos, xmat = batch.bind("sensordata"), batch.bind("xipos"), batch.bind("xmat")
     touch_ids = np.array([m.sensor(f"{leg}_touch").adr[0] for leg in LEGS])
-    threshold = np.array([STANCE_FRACTION * total_mass(cell.body) * 981.0 for cell in cells])[:, None]
+    threshold = np.array([STANCE_FRACTION * total_mass(cell.body) * G_CGS for cell in cells])[:, None]
     thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
     act = np.zeros((N, 2, N_J))
     target = np.zeros((N, N_J))

@@ -78,7 +78,7 @@ def test_the_flat_ground_gait_crosses_uneven_ground():
     15 x 15 boxes (0.01-0.35 cm) the beetle walks at least a body length in 10 s on at least 4
     of the terrain seeds 0-4, never lying on its side (tilt < 90 deg). Which seed falls short is
     chaotic (docs/model.md, the engine), so the bound is on the count."""
-    runs = beetle.run_cells([{"terrain": "uneven", "terrain_seed": k} for k in range(5)], 10.0, nthread=2)
+    runs = beetle.run_records([{"terrain": "uneven", "terrain_seed": k} for k in range(5)], 10.0, nthread=2)
     assert sum(r["forward_distance_cm"] > BODY_LENGTH_CM for r in runs) >= 4
     assert all(r["max_tilt_deg"] < 90.0 and r["warnings"] == 0 for r in runs)
 
