@@ -19,7 +19,7 @@ import numpy as np
 from sim.data import thesis
 from sim.joints.activation import ActivationParams
 from sim.joints.groups import MN_MM_IN_DYN_CM, physics_joint_groups
-from sim.joints.mtu import active_force_hat
+from sim.joints.mtu import LENGTH_CONVENTIONS, active_force_hat
 from sim.params import Validated, param
 from sim.joints.stimuli import Pulses, Spikes, Stimulus, activation_of
 from sim.bodies.replay import static_geometry
@@ -133,6 +133,10 @@ class PhysicsJointOptions(Validated):
     lmin_ratio: float = param(0.5, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
                               doc="shortest extensor length at full activation over L_0")
     mtu: bool = param(True, symbol="MTU", doc="drive the joint by the extensor MTU (false: passive joint only)")
+    length_convention: str = param("rest", symbol="L_m origin", choices=LENGTH_CONVENTIONS,
+                                   doc="rest: lengths measured from the rest length (docs/model.md 7a); printed: "
+                                       "L_ext = cos θ as sec. 4.6.1 prints it, the angle measured so that the "
+                                       "extensor extends")
 
 
 def build_spec(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> mujoco.MjSpec:
@@ -177,11 +181,18 @@ def to_mjcf(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointO
 
 
 def extensor_torque(p: LocustFeTi, theta: float, omega: float, a: float, lmin_ratio: float,
-                    theta_rest: float) -> float:
+                    theta_rest: float, printed: bool = False) -> float:
     """Physical extensor torque [dyn cm] at angle ``theta`` [rad], rate ``omega`` [rad/s] and
     activation ``a``: eq. 4.16 (T_in_hat = F_ext_hat r_ext_hat, F from eq. 4.13 with sigma)
-    converted by eq. 4.17 (times L_0^2 beta_max / tau)."""
+    converted by eq. 4.17 (times L_0^2 beta_max / tau).
+
+    ``printed``: sec. 4.6.1's L_ext = cos θ', r_ext = -sin θ' with θ' = π - θ, the angle measured
+    from the side that makes the extensor extend (docs/model.md 7a); in θ that is
+    L = -cos θ and a moment +sin θ. Otherwise the rest convention L = 1 + cos θ - cos θ_rest."""
     s = math.sin(theta)
+    if printed:
+        F = active_force_hat(a, p.eta_a, lmin_ratio, -math.cos(theta), s * omega * p.tau)
+        return F * s * p.torque_scale
     L = 1.0 + math.cos(theta) - math.cos(theta_rest)
     F = active_force_hat(a, p.eta_a, lmin_ratio, L, -s * omega * p.tau)
     return F * (-s) * p.torque_scale
@@ -235,6 +246,7 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
     stride = max(1, int(round(1.0 / (replay_fps * m.opt.timestep)))) if replay_fps else 0
     tibia = m.body("tibia").id
     lmin = o.lmin_ratio
+    printed = o.length_convention == "printed"
     beta0 = float(m.dof_damping[0])
     for i in range(n + 1):
         th, om = d.qpos[0] + rest, d.qvel[0]
@@ -249,7 +261,7 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
             # integrator treats implicitly; applied explicitly through the motor it would be
             # unstable at 1 ms (rate L_0^2 beta_max / J = 3300/s). The motor gets the rest.
             c = extensor_damping(p, th, a_ext[i])
-            tq = extensor_torque(p, th, om, a_ext[i], lmin, rest) + c * om
+            tq = extensor_torque(p, th, om, a_ext[i], lmin, rest, printed) + c * om
             m.dof_damping[0] = beta0 + c
             torque[i] = tq - c * om
         else:
