@@ -18,6 +18,8 @@ from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.terrain import TERRAINS, UnevenBoxes
 from sim.bodies.replay import ReplayOptions
 from sim.contract import CellBatch, ModelSpec, StimulusKind, measured_runs
+from sim.joints.groups import MN_MM_IN_DYN_CM
+from sim.joints.mtu import LENGTH_CONVENTIONS
 from sim.joints.stimuli import NoStimulus
 from sim.params import Validated, check_flat, infos, param, pick, renamed
 from sim.results import RunResult
@@ -43,6 +45,10 @@ DRIVES = ("pd", "profile", "sine")
 LIMBS = ("feti", "cfe_feti")
 
 
+#: Table 4.3's S_m unit -> dyn cm (the MuJoCo models are CGS).
+S_M_UNITS = {"dyn_cm": 1.0, "mN_mm": MN_MM_IN_DYN_CM}
+
+
 @dataclass(frozen=True, kw_only=True)
 class BeetleSetup(Validated):
     """How a run is set up beyond the body, gait and controller: ground, body mode, drive and
@@ -64,6 +70,16 @@ class BeetleSetup(Validated):
     lmin_ratio: float = param(beetle_engine.LMIN_RATIO, symbol="L_min/L_0", lo=0.0, hi=1.0,
                               doc="shortest MTU length at full activation over L_0 (the thesis gives none; "
                                   "chosen by a one-parameter scan, docs/model.md)")
+    length_convention: str = param("rest", symbol="L_m origin", choices=LENGTH_CONVENTIONS,
+                                   doc="rest: MTU lengths from the rest length (docs/model.md 7a); printed: "
+                                       "sec. 4.6.1's L = cos θ, the angle measured so that the extensor extends "
+                                       "(7q)")
+    S_m_unit: str = param("dyn_cm", symbol="[S_m]", choices=tuple(S_M_UNITS),
+                          doc="unit of Table 4.3's torque scales S_m (printed without one): dyn cm, or mN mm "
+                              "as Table 7.1 prints its joint values (10 dyn cm)")
+    replicate: int = param(0, symbol="replicate", lo=0, hi=10_000,
+                           doc="0: the walk as specified; k > 0: its initial joint angles moved by "
+                               "N(0, 1e-6 rad) seeded by k (a replicate of a chaotic walk)")
 
 
 def sine_profile(f_hz: float, joints=(1, 2), amplitude: float = 1.0):
@@ -126,7 +142,9 @@ def cell_of(values: dict) -> Cell:
     else:
         profile = None
     return Cell(body=f.body, gait=f.gait, controller=f.controller, terrain=f.terrain, eta_a=f.setup.eta_a,
-                feti_eta_a=f.setup.feti_eta_a, lmin_ratio=f.setup.lmin_ratio, profile=profile)
+                feti_eta_a=f.setup.feti_eta_a, lmin_ratio=f.setup.lmin_ratio, profile=profile,
+                printed=f.setup.length_convention == "printed", s_m_scale=S_M_UNITS[f.setup.S_m_unit],
+                replicate=f.setup.replicate)
 
 
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,

@@ -79,9 +79,17 @@ class BeetleParams(Validated):
     """Whole-body model options (CGS)."""
 
     S_mass: float = param(1.0, symbol="S_mass", unit="1", lo=0.0, lo_open=True, hi=100.0,
-                          doc="scale of the thorax and abdomen masses (sec. 7.2.3)")
-    stand_height: float = param(0.42, symbol="h", unit="cm", lo=0.1, hi=1.0,
-                                doc="thorax centre above the ground in the rest posture")
+                          doc="load scale (sec. 7.2.3): see mass_scaling")
+    mass_scaling: str = param("trunk", symbol="S_mass of", choices=("trunk", "body_weight"),
+                              doc="trunk: S_mass multiplies the thorax and abdomen masses; body_weight: the "
+                                  "trunk carries (S_mass - 1) whole-body weights more (Fig. 7.6: 'multiples of "
+                                  "the insect body weight')")
+    stand_height_cm: float = param(0.42, symbol="h", unit="cm", lo=0.1, hi=1.0,
+                                   doc="thorax centre above the ground in the rest posture (sec. 7.2.3's blocks "
+                                       "imply about 0.8)")
+    contact_exclusions: str = param("all_pairs", symbol="no contact", choices=("all_pairs", "contralateral"),
+                                    doc="all_pairs: body and leg segments touch only the ground; contralateral: "
+                                        "only contralateral leg-segment pairs never collide (sec. 4.7)")
     timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,
                             doc="MuJoCo time step (1 ms, semi-implicit Euler)")
     friction: float = param(0.5, symbol="μ_s", unit="1", lo=0.0, doc="sliding friction (sec. 4.7)")
@@ -129,18 +137,30 @@ def rest_points(leg: str, p: BeetleParams = BeetleParams()):
     dc, df = math.radians(g.coxa_down_deg), math.radians(g.femur_up_deg)
     cfe = thc + coxa.length * (math.cos(dc) * e - math.sin(dc) * np.array([0, 0, 1.0]))
     feti = cfe + femur.length * (math.cos(df) * e + math.sin(df) * np.array([0, 0, 1.0]))
-    drop = feti[2] + p.stand_height  # the foot must reach z = -stand_height
+    drop = feti[2] + p.stand_height_cm  # the foot must reach z = -stand_height_cm
     if drop > tibia.length:
-        raise ParameterError("stand_height", f"the {pair} tibia cannot reach the ground at this height")
+        raise ParameterError("stand_height_cm", f"the {pair} tibia cannot reach the ground at this height")
     phi = math.asin(max(-1.0, min(1.0, math.sqrt(max(tibia.length ** 2 - drop ** 2, 0.0)) / tibia.length)))
     foot = feti + tibia.length * (math.sin(phi) * e - math.cos(phi) * np.array([0, 0, 1.0]))
     return thc, cfe, feti, foot
 
 
+def trunk_scale(p: BeetleParams = BeetleParams()) -> float:
+    """The factor on Table 4.2's thorax and abdomen masses: S_mass (``mass_scaling="trunk"``),
+    or the one that adds (S_mass - 1) whole-body masses to the trunk (``"body_weight"``)."""
+    trunk = THORAX[3] + ABDOMEN[3]
+    if p.mass_scaling == "trunk":
+        return p.S_mass
+    return 1.0 + (p.S_mass - 1.0) * (trunk + _legs_mass()) / trunk
+
+
+def _legs_mass() -> float:
+    return sum(seg.mass for pair in PAIRS for seg in SEGMENTS[pair]) * 2
+
+
 def total_mass(p: BeetleParams = BeetleParams()) -> float:
-    """Table 4.2's mass [g] with the body scaled by S_mass."""
-    legs = sum(seg.mass for pair in PAIRS for seg in SEGMENTS[pair]) * 2
-    return p.S_mass * (THORAX[3] + ABDOMEN[3]) + legs
+    """Table 4.2's mass [g] with the trunk scaled (:func:`trunk_scale`)."""
+    return trunk_scale(p) * (THORAX[3] + ABDOMEN[3]) + _legs_mass()
 
 
 def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
@@ -163,7 +183,7 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
         terrain = Flat()
     terrain(world, friction=friction, solref=solref)
     # Start above the highest ground under the body (uneven ground), then settle.
-    z0 = p.stand_height + 0.005 + getattr(terrain, "h_max", 0.0)
+    z0 = p.stand_height_cm + 0.005 + getattr(terrain, "h_max", 0.0)
     body = world.add_body(name="thorax", pos=[0, 0, z0])
     if p.fixed_body:
         body.pos = [0, 0, z0 + 0.5]
@@ -171,16 +191,35 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
         body.add_freejoint(name="root")
     lt, wt, ht, mt = THORAX
     body.add_geom(name="thorax", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[lt / 2, wt / 2, ht / 2],
-                  mass=mt * p.S_mass, contype=2, conaffinity=1, condim=6, friction=friction,
+                  mass=mt * trunk_scale(p), contype=2, conaffinity=_affinity(p), condim=6, friction=friction,
                   solref=solref, rgba=[0.25, 0.22, 0.3, 1])
     la, wa, ha, ma = ABDOMEN
     abdomen = body.add_body(name="abdomen", pos=[-(lt / 2 + la / 2) + 0.05, 0, 0.02])
     abdomen.add_geom(name="abdomen", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[la / 2, wa / 2, ha / 2],
-                     mass=ma * p.S_mass, contype=2, conaffinity=1, condim=6, friction=friction,
+                     mass=ma * trunk_scale(p), contype=2, conaffinity=_affinity(p), condim=6, friction=friction,
                      solref=solref, rgba=[0.2, 0.3, 0.45, 1])
     for leg in LEGS:
         _add_leg(spec, body, leg, p, friction, solref)
+    if p.contact_exclusions == "contralateral":
+        _exclude_contralateral(spec)
     return spec
+
+
+def _affinity(p: BeetleParams) -> int:
+    """Body and leg geoms have contype 2; the ground contype 1. Affinity 1 lets them touch the
+    ground only; 3 also each other (then the excluded pairs are listed)."""
+    return 1 if p.contact_exclusions == "all_pairs" else 3
+
+
+def _exclude_contralateral(spec) -> None:
+    """Sec. 4.7: contralateral leg-segment pairs never collide (parents and children never do in
+    MuJoCo; each coxa and the thorax are excluded with the leg)."""
+    segments = ("coxa", "femur", "tibia")
+    for left in (leg for leg in LEGS if leg[0] == "L"):
+        for right in (leg for leg in LEGS if leg[0] == "R"):
+            for a in segments:
+                for b in segments:
+                    spec.add_exclude(bodyname1=f"{left}_{a}", bodyname2=f"{right}_{b}")
 
 
 #: The touch site's radius over the tibia capsule's: large enough to hold every contact point
@@ -188,13 +227,13 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
 TOUCH_SITE_SCALE = 1.5
 
 
-def _seg_geom(parent, name, kind, start, end, width, mass, friction, solref, rgba):
+def _seg_geom(parent, name, kind, start, end, width, mass, friction, solref, rgba, affinity: int = 1):
     start, end = np.asarray(start), np.asarray(end)
     if kind == "capsule":
         r = width / 2
         d = _unit(end - start)
         parent.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0, 0],
-                        fromto=[*(start + r * d), *(end - r * d)], mass=mass, contype=2, conaffinity=1,
+                        fromto=[*(start + r * d), *(end - r * d)], mass=mass, contype=2, conaffinity=affinity,
                         condim=6, friction=friction, solref=solref, rgba=rgba)
     else:  # ellipsoid along the segment
         d = end - start
@@ -205,7 +244,7 @@ def _seg_geom(parent, name, kind, start, end, width, mass, friction, solref, rgb
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, np.column_stack([x, y, z]).ravel())
         parent.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[width / 2, width / 2, length / 2],
-                        pos=(start + end) / 2, quat=quat, mass=mass, contype=2, conaffinity=1, condim=6,
+                        pos=(start + end) / 2, quat=quat, mass=mass, contype=2, conaffinity=affinity, condim=6,
                         friction=friction, solref=solref, rgba=rgba)
 
 
@@ -235,7 +274,7 @@ def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
         seg = segs[joint]
         _seg_geom(b, f"{leg}_{names[joint]}", "ellipsoid" if joint == "ThC" else "capsule",
                   np.zeros(3), ends[joint] - points[joint], seg.width, seg.mass, friction, solref,
-                  colours[names[joint]])
+                  colours[names[joint]], _affinity(p))
         spec.add_actuator(name=f"{leg}_{joint}", target=f"{leg}_{joint}", trntype=mujoco.mjtTrn.mjTRN_JOINT)
         if joint == "FeTi":
             # Stance is read from the normal force of the tibia's ground contacts: a touch sensor

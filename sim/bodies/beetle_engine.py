@@ -74,6 +74,9 @@ class Cell:
     feti_eta_a: float | None = None
     lmin_ratio: float = LMIN_RATIO
     profile: Callable | None = None
+    printed: bool = False  # length_convention "printed" (docs/model.md 7q), else "rest"
+    s_m_scale: float = 1.0  # Table 4.3's S_m in dyn cm per its unit (10 for mN mm)
+    replicate: int = 0  # > 0: the initial joint angles perturbed by N(0, 1e-6 rad), seeded by it
 
 
 @dataclass
@@ -109,10 +112,11 @@ def _shaped(phase, k):
 
 @njit(cache=True)
 def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, kp, kd, a0, w, eta, lmin, S,
-             beta0, act, target, ctrl, damping):
+             printed, beta0, act, target, ctrl, damping):
     """One step of every cell: targets, activations, MTU torques and damping (see the module).
     ``gait`` (N, 8): f, ThC amplitude, CFe lift, CFe press [deg], FeTi [deg], sharpness, ramp,
-    FeTi swing flexion [deg];
+    FeTi swing flexion [deg]; ``S`` (N, 18) the torque scale S_m [dyn cm]; ``printed`` per
+    cell, the length reading (1: printed, 0: rest);
     ``mode`` per cell: 0 no activation, 1 PD control of the gait, 2 prescribed activations
     ``prof`` (N, 18, 2), 3 PD control of prescribed targets ``prof[:, :, 0]`` [rad]."""
     deg = math.pi / 180.0
@@ -150,16 +154,28 @@ def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, k
             act[b, 1, j] += w[b] * (goal_ext - act[b, 1, j])
             # tau = 1 s: the nondimensional rate equals the physical one [rad/s].
             theta = math.pi / 2 + q
-            t0 = mtu_pair_torque_hat(theta, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
-            t1 = mtu_pair_torque_hat(theta, 1.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
-            td = mtu_pair_torque_hat(theta + 1e-6, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
+            # The pair's torque in the joint's direction (eq. 4.18's T_in_hat) at omega = 0 and 1
+            # and at theta + 1e-6: rest lengths (offsets 1 at theta_rest = 90 deg), or the
+            # printed lengths with the angle measured as theta' = pi - theta, so that the
+            # extensor extends (docs/model.md 7q).
+            if printed[b] != 0:
+                tp = math.pi - theta
+                t0 = -mtu_pair_torque_hat(tp, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 0.0, 0.0)
+                t1 = -mtu_pair_torque_hat(tp, -1.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 0.0, 0.0)
+                td = -mtu_pair_torque_hat(tp - 1e-6, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b],
+                                          0.0, 0.0)
+            else:
+                t0 = mtu_pair_torque_hat(theta, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
+                t1 = mtu_pair_torque_hat(theta, 1.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b], 1.0, 1.0)
+                td = mtu_pair_torque_hat(theta + 1e-6, 0.0, act[b, 0, j], act[b, 1, j], eta[b, j], 1.0, lmin[b],
+                                         1.0, 1.0)
             c = t0 - t1
             kq = (t0 - td) / 1e-6
             # The muscles' stiffness (up to S_m eta_a, thousands of dyn cm/rad on segments of
             # 1e-4 g cm^2) is unstable explicitly at 1 ms; taken implicitly (backward Euler,
             # q_next = q + h qdot_next) it adds h k to the implicitly integrated damping.
-            damping[b, vadr[j]] = beta0[b, j] + S[j] * (c + h * max(kq, 0.0))
-            ctrl[b, aids[j]] = t0 * S[j]
+            damping[b, vadr[j]] = beta0[b, j] + S[b, j] * (c + h * max(kq, 0.0))
+            ctrl[b, aids[j]] = t0 * S[b, j]
 
 
 def _signature(m: mujoco.MjModel) -> tuple:
@@ -213,20 +229,36 @@ def _per_cell_controls(cells, h: float) -> dict:
     N = len(cells)
     out = {"gait": np.zeros((N, 8)), "mode": np.zeros(N, dtype=np.int64), "kp": np.zeros((N, N_J)),
            "kd": np.zeros((N, N_J)), "a0": np.zeros(N), "w": np.ones(N), "eta": np.zeros((N, N_J)),
-           "lmin": np.array([c.lmin_ratio for c in cells], dtype=float)}
+           "lmin": np.array([c.lmin_ratio for c in cells], dtype=float),
+           "S": np.array([_S * c.s_m_scale for c in cells], dtype=float),
+           "printed": np.array([1 if c.printed else 0 for c in cells], dtype=np.int64)}
     for b, c in enumerate(cells):
         g = c.gait
         if isinstance(g, TripodGait):
             out["gait"][b] = [g.f_hz, g.thc_amp_deg, g.cfe_lift_deg, g.cfe_press_deg, g.feti_deg, g.sharpness,
                               g.ramp_s, g.feti_swing_deg]
         out["mode"][b] = 2 if c.profile is not None else 0 if g is None else 1 if isinstance(g, TripodGait) else 3
-        out["kp"][b], out["kd"][b] = c.controller.gains()
+        out["kp"][b], out["kd"][b] = c.controller.gains("printed" if c.printed else "rest")
         out["a0"][b] = c.controller.a0
         out["w"][b] = 1.0 if c.controller.tau_filter <= 0 else min(1.0, h / c.controller.tau_filter)
         out["eta"][b] = c.eta_a
         if c.feti_eta_a is not None:
             out["eta"][b, 2::3] = c.feti_eta_a  # joints are ordered ThC, CFe, FeTi per leg
     return out
+
+
+#: Standard deviation of a replicate's initial joint angles [rad]: far below anything the
+#: model resolves, so replicates differ only by the walk's chaos.
+REPLICATE_SIGMA_RAD = 1e-6
+
+
+def _perturb(batch: Batch, cells, qadr: np.ndarray) -> None:
+    """Replicates (``Cell.replicate`` > 0): the 18 joint angles' initial values moved by
+    N(0, REPLICATE_SIGMA_RAD), seeded by the replicate number; replicate 0 is unperturbed."""
+    qpos = batch.bind("qpos")
+    for b, cell in enumerate(cells):
+        if cell.replicate > 0:
+            qpos[b, qadr] += np.random.default_rng(cell.replicate).normal(0.0, REPLICATE_SIGMA_RAD, len(qadr))
 
 
 def _prescribed(cells, mode: np.ndarray, n: int, h: float) -> np.ndarray:
@@ -300,6 +332,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     aids = np.array([m.actuator(f"{leg}_{j}").id for leg in LEGS for j in JOINTS], dtype=np.int64)
     beta0 = np.ascontiguousarray(damping[:, vadr])
     h = float(m.opt.timestep)
+    _perturb(batch, cells, qadr)
     c = _per_cell_controls(cells, h)
     n = int(round(duration / h))
     prof = _prescribed(cells, c["mode"], n, h)
@@ -317,7 +350,8 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     mujoco_s = 0.0
     for i in range(n + 1):
         _control(time_, h, qpos, qvel, qadr, vadr, aids, c["gait"], _PHASES, c["mode"], prof[i if len(prof) > 1 else 0],
-                 c["kp"], c["kd"], c["a0"], c["w"], c["eta"], c["lmin"], _S, beta0, act, target, ctrl, damping)
+                 c["kp"], c["kd"], c["a0"], c["w"], c["eta"], c["lmin"], c["S"], c["printed"], beta0, act, target,
+                 ctrl, damping)
         rec.touching |= touch[:, touch_ids] > threshold  # stance: any step of the record interval
         if i % record_every == 0:
             rec.record(time_[0], np.degrees(qpos[:, qadr]), np.degrees(target), act, xipos, xmat, thorax, abdomen)

@@ -51,11 +51,12 @@ def response(t: np.ndarray, q: np.ndarray, goal: float, ramp_s: float, hold_s: f
 
 
 def ramp_responses(controllers: list[PDMuscleController], duration: float = 1.5, nthread: int = 1,
-                   lmin_ratio: float = beetle_engine.LMIN_RATIO) -> list[dict]:
+                   lmin_ratio: float = beetle_engine.LMIN_RATIO, printed: bool = False) -> list[dict]:
     """For each controller, each joint's ramp response: {joint: response}. All ramps of all
-    controllers run as one batch."""
+    controllers run as one batch; ``printed``: the printed length reading (docs/model.md 7q)."""
     body = BeetleParams(fixed_body=True)
-    cells = [beetle_engine.Cell(body=body, gait=Ramp(j, GOALS_DEG[name]), controller=c, lmin_ratio=lmin_ratio)
+    cells = [beetle_engine.Cell(body=body, gait=Ramp(j, GOALS_DEG[name]), controller=c, lmin_ratio=lmin_ratio,
+                                printed=printed)
              for c in controllers for j, name in enumerate(JOINTS)]
     runs = beetle_engine.run(cells, duration, record_every=2, nthread=nthread)
     out = []
@@ -69,10 +70,11 @@ def ramp_responses(controllers: list[PDMuscleController], duration: float = 1.5,
 
 
 def gain_scan(kps=(2.0, 4.0, 6.0, 10.0, 16.0, 25.0), kds=(0.0, 0.02, 0.1), base=PDMuscleController(),
-              nthread: int = 1, lmin_ratio: float = beetle_engine.LMIN_RATIO) -> list[tuple[float, float, dict]]:
+              nthread: int = 1, lmin_ratio: float = beetle_engine.LMIN_RATIO,
+              printed: bool = False) -> list[tuple[float, float, dict]]:
     """Ramp responses with the same K_p and K_d on every joint, over a grid: (K_p, K_d, row)."""
     grid = [(kp, kd) for kp in kps for kd in kds]
     controllers = [replace(base, kp_thc=kp, kp_cfe=kp, kp_feti=kp, kd_thc=kd, kd_cfe=kd, kd_feti=kd)
                    for kp, kd in grid]
-    return [(kp, kd, row) for (kp, kd), row in zip(grid, ramp_responses(controllers, nthread=nthread,
-                                                                         lmin_ratio=lmin_ratio))]
+    rows = ramp_responses(controllers, nthread=nthread, lmin_ratio=lmin_ratio, printed=printed)
+    return [(kp, kd, row) for (kp, kd), row in zip(grid, rows)]

@@ -67,6 +67,15 @@ class TripodGait(Validated):
 _PHASES = np.array([TRIPOD_PHASE[leg] for leg in LEGS])
 
 
+#: The proportional gains per MTU length reading (docs/model.md §10), by the thesis's procedure
+#: (Fig. 7.4's ramps of the right hind leg, body fixed, alpha = 1): the smallest K_p of the grid
+#: 0.25-10/rad (the same on every joint, K_d = 0.02 s/rad) whose settled error on each joint is
+#: within 5 % of its commanded step with at most 5 % overshoot. Printed lengths: 2/rad. Rest
+#: lengths: no K_p of the grid converges (a P controller there pulls only to a length
+#: equilibrium), so the gains chosen before against the walking bounds stay (4, 6, 6).
+TUNED_KP = {"rest": (4.0, 6.0, 6.0), "printed": (2.0, 2.0, 2.0)}
+
+
 @dataclass(frozen=True, kw_only=True)
 class PDMuscleController(Validated):
     """PD control of an antagonistic MTU pair per joint (sec. 7.2.3, Fig. 7.4).
@@ -76,17 +85,25 @@ class PDMuscleController(Validated):
     approaching that value with time constant tau_filter."""
 
     alpha: float = param(1.0, symbol="α", unit="1", lo=0.0, doc="global gain scale")
-    kp_thc: float = param(4.0, symbol="K_p,ThC", unit="1/rad", lo=0.0, doc="ThC proportional gain")
-    kp_cfe: float = param(6.0, symbol="K_p,CFe", unit="1/rad", lo=0.0, doc="CFe proportional gain")
-    kp_feti: float = param(6.0, symbol="K_p,FeTi", unit="1/rad", lo=0.0, doc="FeTi proportional gain")
+    kp_thc: float | None = param(None, symbol="K_p,ThC", unit="1/rad", lo=0.0, kind="float", optional=True,
+                                 doc="ThC proportional gain; null: tuned for the length reading (docs/model.md §10)")
+    kp_cfe: float | None = param(None, symbol="K_p,CFe", unit="1/rad", lo=0.0, kind="float", optional=True,
+                                 doc="CFe proportional gain; null: tuned for the length reading")
+    kp_feti: float | None = param(None, symbol="K_p,FeTi", unit="1/rad", lo=0.0, kind="float", optional=True,
+                                  doc="FeTi proportional gain; null: tuned for the length reading")
     kd_thc: float = param(0.02, symbol="K_d,ThC", unit="s/rad", lo=0.0, doc="ThC derivative gain")
     kd_cfe: float = param(0.02, symbol="K_d,CFe", unit="s/rad", lo=0.0, doc="CFe derivative gain")
     kd_feti: float = param(0.02, symbol="K_d,FeTi", unit="s/rad", lo=0.0, doc="FeTi derivative gain")
     a0: float = param(0.05, symbol="A_0", unit="1", lo=0.0, hi=1.0, doc="baseline co-activation")
     tau_filter: float = param(0.01, symbol="τ_f", unit="s", lo=0.0, doc="activation low-pass time constant")
 
-    def gains(self) -> tuple[np.ndarray, np.ndarray]:
-        kp = self.alpha * np.array([self.kp_thc, self.kp_cfe, self.kp_feti])
+    def proportional(self, length_convention: str = "rest") -> tuple[float, float, float]:
+        """(K_p,ThC, K_p,CFe, K_p,FeTi) [1/rad]: those set, the others tuned for the reading."""
+        tuned = TUNED_KP[length_convention]
+        return tuple(t if k is None else k for k, t in zip((self.kp_thc, self.kp_cfe, self.kp_feti), tuned))
+
+    def gains(self, length_convention: str = "rest") -> tuple[np.ndarray, np.ndarray]:
+        kp = self.alpha * np.array(self.proportional(length_convention))
         kd = self.alpha * np.array([self.kd_thc, self.kd_cfe, self.kd_feti])
         return np.tile(kp, len(LEGS)), np.tile(kd, len(LEGS))
 
