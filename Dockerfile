@@ -14,10 +14,10 @@ RUN useradd --create-home --uid 1000 lab \
 WORKDIR /srv/lab
 # Dependencies first, so that a code change does not reinstall them; the service then runs
 # from this directory's sources (python -m app finds app/, sim/ and static/ here).
-COPY pyproject.toml README.md ./
+COPY pyproject.toml README.md requirements.lock ./
 COPY sim/__init__.py sim/__init__.py
 COPY app/__init__.py app/__init__.py
-RUN pip install . && pip uninstall -y insect-joint-lab
+RUN pip install -c requirements.lock . && pip uninstall -y insect-joint-lab
 COPY sim sim
 COPY app app
 COPY static static

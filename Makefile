@@ -3,15 +3,20 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.install.stamp
 
-.PHONY: venv install run test bench clean chromium
+.PHONY: venv install run test bench clean chromium lock
 
 venv install: $(STAMP)
 
 # Stamp lives inside the venv so deleting .venv also forces a reinstall.
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml requirements.lock
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
-	$(BIN)/pip install -e '.[dev]'
+	$(BIN)/pip install -c requirements.lock -e '.[dev]'
 	touch $@
+
+# Pin what the environment holds now (after changing pyproject.toml's dependencies).
+lock: $(STAMP)
+	{ sed -n '1,3p' requirements.lock; $(BIN)/pip freeze --exclude-editable; } > requirements.lock.new
+	mv requirements.lock.new requirements.lock
 
 run: $(STAMP)
 	$(BIN)/python -m app

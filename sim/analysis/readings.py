@@ -51,7 +51,24 @@ READINGS: tuple[Reading, ...] = (
     Reading(name="length convention", param="length_convention", choices=("rest", "printed"),
             equation="sec. 4.2, 4.4 (L_m = cos θ) and eq. 4.9", doc="docs/model.md 7a",
             why="As printed, the MTU lengths are 0 at the resting angle, not the rest length 1: the passive "
-                "spring is not relaxed at rest and the extensor flexes the joint."),
+                "spring is not relaxed at rest and the extensor flexes the joint. In the MuJoCo models (no "
+                "passive MTU element) the printed lengths hold with the angle measured so the extensor "
+                "extends: activation then sets a force, not a target length."),
+    Reading(name="unit of S_m", param="S_m_unit", choices=("dyn_cm", "mN_mm"),
+            equation="Table 4.3 (S_m, no unit printed) against Table 7.1 (mN mm)", doc="docs/model.md 7q",
+            why="Table 4.3's torque scales carry no unit; Table 7.1's joint values are in mN mm (10 dyn cm)."),
+    Reading(name="what S_mass scales", param="mass_scaling", choices=("trunk", "body_weight"),
+            equation="sec. 7.2.3 and the Fig. 7.6 caption", doc="docs/model.md 7q",
+            why="The text scales the body mass; the caption gives S_mass in 'multiples of the insect body "
+                "weight', which adds (S_mass - 1) whole-body weights to the trunk."),
+    Reading(name="standing height", param="stand_height_cm", choices=(0.42, 0.8),
+            equation="sec. 7.2.3 (obstacle blocks as a share of the centre-of-mass height)", doc="docs/model.md 7q",
+            why="Blocks of 0.01 and 0.35 cm 'correspond to 1.2% and 43.75%' of the torso's centre-of-mass "
+                "height, about 0.8 cm; our rest posture stands at 0.42 cm."),
+    Reading(name="contact exclusions", param="contact_exclusions", choices=("all_pairs", "contralateral"),
+            equation="sec. 4.7", doc="docs/model.md 7q",
+            why="Sec. 4.7 excludes 'contralateral leg-segment pairs' from collision; we excluded every "
+                "body-leg and leg-leg pair."),
 )
 
 BY_NAME = {r.name: r for r in READINGS}

@@ -13,20 +13,38 @@ import numpy as np
 from sim.analysis.sweeps.result import SweepResult
 from sim.analysis.sweeps.spec import SweepSpec
 from sim.contract import CellResults
-from sim.flags import UNDEFINED
+from sim.flags import OK, UNDEFINED
 from sim.worker_process import die_with_parent
 
 
 def extra_metrics(spec: SweepSpec) -> tuple[str, ...]:
     """What a sweep records per cell besides its metric: the model's other metrics and
-    MuJoCo's warning count where a run measures every metric at once; none otherwise."""
-    return (*spec.measured()[1:], "warnings") if spec.model_spec.records_every_metric else ()
+    MuJoCo's warning count where a run measures every metric at once (none otherwise); with
+    replicates, the range of the mapped metric (``<metric>_min``, ``<metric>_max``)."""
+    spread = (f"{spec.metric}_min", f"{spec.metric}_max") if spec.replicates > 1 else ()
+    return (*spec.measured()[1:], "warnings", *spread) if spec.model_spec.records_every_metric else spread
+
+
+def _replicated(spec: SweepSpec, res: CellResults, n: int) -> CellResults:
+    """Per cell, the median over its replicates (flag ok if finite) and the mapped metric's range."""
+    r = spec.replicates
+    if r == 1:
+        return res
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a cell whose replicates are all undefined
+        values = {k: np.nanmedian(v.reshape(n, r), axis=1) for k, v in res.values.items()}
+        extra = {k: np.nanmedian(v.reshape(n, r), axis=1) for k, v in res.extra.items()}
+        own = res.values[spec.metric].reshape(n, r)
+        extra[f"{spec.metric}_min"], extra[f"{spec.metric}_max"] = np.nanmin(own, axis=1), np.nanmax(own, axis=1)
+    flags = {k: np.where(np.isfinite(v), OK, UNDEFINED) for k, v in values.items()}
+    return CellResults(values=values, flags=flags, extra=extra)
 
 
 def run_chunk(spec_dict: dict, cells: list[int], nthread: int = 1) -> CellResults:
     """Worker: the model's results for the given flat cells."""
     spec = SweepSpec.from_dict(spec_dict)
-    return spec.model_spec.run_cells(spec.cell_batch(cells, nthread))
+    return _replicated(spec, spec.model_spec.run_cells(spec.cell_batch(cells, nthread)), len(cells))
 
 
 def _chunks(spec: SweepSpec, todo: np.ndarray, chunk: int, workers: int, progress):
@@ -86,7 +104,8 @@ def run_sweep(spec: SweepSpec, *, progress: Callable[[int, int], None] | None = 
     values = np.full(total, np.nan)
     flags = np.full(total, UNDEFINED, dtype=np.int64)
     extra = {k: np.full(total, np.nan) for k in extra_metrics(spec)}
-    for idx, res in _chunks(spec, todo, chunk or model.sweep_chunk, workers, progress):
+    chunk = chunk or max(1, model.sweep_chunk // spec.replicates)
+    for idx, res in _chunks(spec, todo, chunk, workers, progress):
         values[idx], flags[idx] = res.values[spec.metric], res.flags[spec.metric]
         for k, column in extra.items():
             column[idx] = res.values[k] if k in res.values else res.extra[k]

@@ -35,6 +35,18 @@ class AxisFields(Validated):
 
 
 AXIS_FIELDS = infos(AxisFields)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ReplicateFields(Validated):
+    """How many replicates a sweep runs per cell (models with a ``replicate`` parameter)."""
+
+    replicates: int = param(1, symbol="n_rep", lo=1, hi=32,
+                            doc="runs per cell (replicate = 0 .. n-1); a cell's value is their median, its "
+                                "range the extra columns <metric>_min and <metric>_max")
+
+
+REPLICATE_FIELDS = infos(ReplicateFields)
 _ENGINE = infos(EngineOptions)
 _SCHEMAS: dict = {}
 
@@ -92,6 +104,7 @@ def spec_schema(name: str):
             scheme=(field_type(_ENGINE["scheme"]), _ENGINE["scheme"].default),
             h_max=(field_type(_ENGINE["h_max"]), _ENGINE["h_max"].default),
             metric_options=(_metric_options_schema(), Field(default_factory=dict)),
+            replicates=(field_type(REPLICATE_FIELDS["replicates"]), 1),
             title=(Annotated[str, Field(max_length=200)], ""),
             preset=(Annotated[str, Field(max_length=64, pattern=r"^[A-Za-z0-9_.]*$")],
                     Field("", description="the thesis map this spec draws (its overlay); empty for one's own")))

@@ -62,6 +62,7 @@ class SweepSpec:
     scheme: str = "rk4"
     h_max: float | None = None
     metric_options: dict = field(default_factory=dict)
+    replicates: int = 1
     title: str = ""
     preset: str = ""  # the thesis map this sweep draws (sim.analysis.presets), kept when resized or re-read
 
@@ -80,6 +81,10 @@ class SweepSpec:
         if not 1 <= len(self.axes) <= 2:
             raise ParameterError("axes", "need one or two axes")
         schema.check(self.to_dict())
+        if self.replicates > 1 and "replicate" not in spec.params:
+            raise ParameterError("replicates", f"{self.model} has no replicate parameter: its runs are deterministic")
+        if "replicate" in {a.name for a in self.axes} or (self.replicates > 1 and "replicate" in self.fixed):
+            raise ParameterError("replicates", "replicates set the replicate parameter; do not also fix or sweep it")
         names = [a.name for a in self.axes]
         if len(set(names)) != len(names):
             raise ParameterError("axes", "axis names must differ")
@@ -201,10 +206,14 @@ class SweepSpec:
         return (self.metric, *others)
 
     def cell_batch(self, cells, nthread: int = 1) -> CellBatch:
-        """The model contract's batch of the given flat cell indices."""
+        """The model contract's batch of the given flat cell indices; with replicates, each cell
+        ``replicates`` times in a row (replicate = 0 .. n-1)."""
         cells = np.asarray(cells, dtype=int)
-        params, stimulus = self.cell_inputs(cells)
-        return CellBatch(n=len(cells), params=params, stimulus=stimulus, duration=self.duration,
+        r = self.replicates
+        params, stimulus = self.cell_inputs(np.repeat(cells, r))
+        if r > 1:
+            params["replicate"] = np.tile(np.arange(r), len(cells))
+        return CellBatch(n=len(cells) * r, params=params, stimulus=stimulus, duration=self.duration,
                          options=self.model_spec.options(**self.run_options()), metrics=self.measured(),
                          context=self.metric_context(), nthread=nthread)
 
