@@ -70,10 +70,10 @@ class BeetleSetup(Validated):
     lmin_ratio: float = param(beetle_engine.LMIN_RATIO, symbol="L_min/L_0", lo=0.0, hi=1.0,
                               doc="shortest MTU length at full activation over L_0 (the thesis gives none; "
                                   "chosen by a one-parameter scan, docs/model.md)")
-    length_convention: str = param("rest", symbol="L_m origin", choices=LENGTH_CONVENTIONS,
-                                   doc="rest: MTU lengths from the rest length (docs/model.md 7a); printed: "
-                                       "sec. 4.6.1's L = cos θ, the angle measured so that the extensor extends "
-                                       "(7q)")
+    length_convention: str = param("printed", symbol="L_m origin", choices=LENGTH_CONVENTIONS,
+                                   doc="printed (the default by docs/model.md 7q's rule): sec. 4.6.1's L = cos θ, "
+                                       "the angle measured so that the extensor extends; rest: MTU lengths from "
+                                       "the rest length (7a)")
     S_m_unit: str = param("dyn_cm", symbol="[S_m]", choices=tuple(S_M_UNITS),
                           doc="unit of Table 4.3's torque scales S_m (printed without one): dyn cm, or mN mm "
                               "as Table 7.1 prints its joint values (10 dyn cm)")

@@ -80,14 +80,14 @@ class BeetleParams(Validated):
 
     S_mass: float = param(1.0, symbol="S_mass", unit="1", lo=0.0, lo_open=True, hi=100.0,
                           doc="load scale (sec. 7.2.3): see mass_scaling")
-    mass_scaling: str = param("trunk", symbol="S_mass of", choices=("trunk", "body_weight"),
+    mass_scaling: str = param("body_weight", symbol="S_mass of", choices=("trunk", "body_weight"),
                               doc="trunk: S_mass multiplies the thorax and abdomen masses; body_weight: the "
                                   "trunk carries (S_mass - 1) whole-body weights more (Fig. 7.6: 'multiples of "
                                   "the insect body weight')")
     stand_height_cm: float = param(0.42, symbol="h", unit="cm", lo=0.1, hi=1.0,
                                    doc="thorax centre above the ground in the rest posture (sec. 7.2.3's blocks "
                                        "imply about 0.8)")
-    contact_exclusions: str = param("all_pairs", symbol="no contact", choices=("all_pairs", "contralateral"),
+    contact_exclusions: str = param("contralateral", symbol="no contact", choices=("all_pairs", "contralateral"),
                                     doc="all_pairs: body and leg segments touch only the ground; contralateral: "
                                         "only contralateral leg-segment pairs never collide (sec. 4.7)")
     timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,

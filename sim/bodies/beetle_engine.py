@@ -74,7 +74,7 @@ class Cell:
     feti_eta_a: float | None = None
     lmin_ratio: float = LMIN_RATIO
     profile: Callable | None = None
-    printed: bool = False  # length_convention "printed" (docs/model.md 7q), else "rest"
+    printed: bool = True  # length_convention "printed" (the default, docs/model.md 7q), else "rest"
     s_m_scale: float = 1.0  # Table 4.3's S_m in dyn cm per its unit (10 for mN mm)
     replicate: int = 0  # > 0: the initial joint angles perturbed by N(0, 1e-6 rad), seeded by it
 

@@ -54,7 +54,8 @@ def ramp_responses(controllers: list[PDMuscleController], duration: float = 1.5,
                    lmin_ratio: float = beetle_engine.LMIN_RATIO, printed: bool = False) -> list[dict]:
     """For each controller, each joint's ramp response: {joint: response}. All ramps of all
     controllers run as one batch; ``printed``: the printed length reading (docs/model.md 7q)."""
-    body = BeetleParams(fixed_body=True)
+    # The ramps isolate one joint's controller: no other segment touches the moving leg.
+    body = BeetleParams(fixed_body=True, contact_exclusions="all_pairs")
     cells = [beetle_engine.Cell(body=body, gait=Ramp(j, GOALS_DEG[name]), controller=c, lmin_ratio=lmin_ratio,
                                 printed=printed)
              for c in controllers for j, name in enumerate(JOINTS)]

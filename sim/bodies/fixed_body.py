@@ -68,12 +68,17 @@ def profile_function(knots: np.ndarray, f_hz: float, joints=(1, 2)):
     return profile
 
 
+#: The readings (docs/model.md 7q) the stored profile was fitted under; the Fig. 7.3 presets
+#: that drive the limb with it run under them too (refit under others: sim.tools.fit_profile).
+PROFILE_READINGS = {"length_convention": "rest", "contact_exclusions": "all_pairs"}
+
+
 def tracking_rmse(knot_sets, gait: TripodGait, duration: float, settle: float, body: BeetleParams,
-                  nthread: int = 1) -> np.ndarray:
+                  nthread: int = 1, printed: bool = False) -> np.ndarray:
     """RMSE [deg] of all CFe and FeTi angles against the gait's targets after ``settle`` [s],
-    one per set of knots, all simulated in one batch."""
+    one per set of knots, all simulated in one batch (``printed``: the printed length reading)."""
     cells = [beetle_engine.Cell(body=body, gait=gait, controller=PDMuscleController(),
-                                profile=profile_function(k, gait.f_hz)) for k in knot_sets]
+                                profile=profile_function(k, gait.f_hz), printed=printed) for k in knot_sets]
     runs = beetle_engine.run(cells, duration, record_every=5, nthread=nthread)
     out = []
     for run in runs:
@@ -92,7 +97,7 @@ def optimise(gait: TripodGait = TARGETS, *, budget: int = 200, knots: int = 6,
     import nevergrad as ng
     if not (1 <= budget <= 100_000 and 2 <= knots <= 64 and 1 <= batch <= 256):
         raise ParameterError("budget", "budget must be in 1..100000, knots in 2..64 and batch in 1..256")
-    body = BeetleParams(fixed_body=True, lock_thc=True)
+    body = BeetleParams(fixed_body=True, lock_thc=True, contact_exclusions=PROFILE_READINGS["contact_exclusions"])
     duration = strides / gait.f_hz
     settle = 0.5 / gait.f_hz
     shape = (len(PAIRS), 2, 2, knots)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.analysis.report import chapter5, chapter6, chapter7
+from sim.analysis.report import chapter5, chapter6, chapter7, readings
 from sim.analysis.report.rows import VERDICTS, Check
 
 __all__ = ["Check", "VERDICTS", "Results", "compute", "chapter5", "chapter6", "chapter7"]
@@ -43,13 +43,14 @@ class Results:
     fig7_8: chapter7.Fig78
     fig7_3: chapter7.Fig73
     beetle_lmin: chapter7.BeetleLminScan
+    readings: readings.Readings
 
     def checks(self) -> list[Check]:
         """Every check, in the report's order."""
         return [*self.table_5_2.checks, *self.table_5_4, *self.adaptive_gain, *self.boundaries.checks,
                 *self.table_5_5, *self.transitions, *self.walking.checks, *self.fig7_6_grid.checks,
                 *(self.fig7_6_map.checks if self.fig7_6_map is not None else ()), *self.fig7_8.checks,
-                *self.fig7_3.checks]
+                *self.fig7_3.checks, *readings.checks(self.readings)]
 
 
 def compute(small: bool = False, fig7_6=None) -> Results:
@@ -64,4 +65,5 @@ def compute(small: bool = False, fig7_6=None) -> Results:
         gain_after_5=chapter5.gain_after(5), walking=chapter7.walking(small),
         fig7_6_grid=chapter7.fig7_6_grid(small),
         fig7_6_map=chapter7.fig7_6_map(fig7_6) if fig7_6 is not None else None,
-        fig7_8=chapter7.fig7_8(small), fig7_3=chapter7.fig7_3(small), beetle_lmin=chapter7.beetle_lmin_scan(small))
+        fig7_8=chapter7.fig7_8(small), fig7_3=chapter7.fig7_3(small), beetle_lmin=chapter7.beetle_lmin_scan(small),
+        readings=readings.compute(small))

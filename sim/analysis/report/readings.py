@@ -14,6 +14,7 @@ import numpy as np
 
 from sim.bodies import beetle, controller_tuning, locust
 from sim.bodies.locust import LocustFeTi, PhysicsJointOptions
+from sim.data import thesis
 
 REPLICATES = 5
 #: The beetle works (docs/model.md 7q): body within this tilt of level on at least WORKS_OF
@@ -199,3 +200,79 @@ def compute(small: bool = False) -> Readings:
                     region=region({"rest": {"length_convention": "rest"},
                                    "printed": {"length_convention": "printed"}, "as printed": AS_PRINTED}))
 
+
+
+# --- the checks ---
+
+_QUOTE_7_4 = ("Note that the error consistently converges to zero once the commanded position is reached, which "
+              "indicates accurate and stable tracking.")
+_QUOTE_GAINS = ("The K_p and K_d gains were tuned to produce smooth responses approaching critically damped behaviour, "
+                "ensuring that the joints reached their targets without excessive overshoot or oscillation.")
+_QUOTE_TRACKING = ("Across low mass scales [...] the RMSE(ε) remains small for target frequencies between 0.5 and 2 Hz, "
+                   "consistent with the accurate tracking observed at f = 1.2 Hz in Fig. 7.5.")
+_QUOTE_5_5 = "Table 5.5: Comparison of simulated and experimental joint angle metrics"
+#: A settled ramp error within this share of the commanded step counts as converged (the 5 %
+#: settling band of control engineering; docs/model.md §10).
+CONVERGED_SHARE = 0.05
+MAX_OVERSHOOT_PCT = 5.0
+
+
+def _mostly(values, ok) -> bool:
+    """A verdict's criterion over replicates: the median and at least WORKS_OF of them satisfy it."""
+    v = [x for x in values if math.isfinite(x)]
+    return len(v) > 0 and ok(float(np.median(v))) and sum(1 for x in v if ok(x)) >= WORKS_OF
+
+
+def tuning_checks(r: Readings) -> list:
+    from sim.analysis.report.rows import Check, verdict
+    out = []
+    for conv, (kp, row) in r.tuning.items():
+        goals = controller_tuning.GOALS_DEG
+        converged = all(abs(row[j]["error_deg"]) <= CONVERGED_SHARE * abs(goals[j]) for j in row)
+        smooth = all(row[j]["overshoot_pct"] <= MAX_OVERSHOOT_PCT for j in row)
+        ours = ", ".join(f"{j} {row[j]['error_deg']:+.2f}° ({row[j]['overshoot_pct']:.1f} % overshoot)" for j in row)
+        out.append(Check(claim=f"Fig. 7.4 ramp errors converge, {conv} lengths (K_p = {'/'.join(f'{k:g}' for k in kp)})",
+                         section="sec. 7.2.3, Fig. 7.4", quote=_QUOTE_7_4, thesis="0 once reached", ours=ours,
+                         criterion=f"every joint's settled error within {CONVERGED_SHARE:.0%} of its step, "
+                                   f"overshoot ≤ {MAX_OVERSHOOT_PCT:g} %", verdict=verdict(converged and smooth)))
+    return out
+
+
+def locust_checks(r: Readings) -> list:
+    from sim.analysis.report.rows import Check, verdict
+    out = []
+    for lr in r.locust:
+        for name, tt in thesis.TABLE_5_5.items():
+            ours = lr.metrics[name]["theta_peak"]
+            out.append(Check(claim=f"Table 5.5 θ_peak, {name.replace('_', ' ')}, {lr.convention} lengths",
+                             section="sec. 5.3.3, Table 5.5", quote=_QUOTE_5_5, thesis=f"{tt.theta_peak:.2f}°",
+                             ours=f"{ours:.2f}°", criterion="within 5 % of the thesis's peak",
+                             verdict=verdict(abs(ours - tt.theta_peak) <= 0.05 * tt.theta_peak)))
+    return out
+
+
+def region_checks(r: Readings) -> list:
+    from sim.analysis.report.rows import Check, verdict
+    low, high = thesis.P2P_RATIO_BAND
+    eps = thesis.CFE_RMSE_CONTOUR_DEG
+    out = []
+    for label, pts in r.region.items():
+        s = pts[POINTS.index((thesis.WALK_F_HZ, 1.0))]
+        if s is None:
+            continue
+        ok = (_mostly(s["cfe_rmse_deg"].values, lambda x: x < eps)
+              and _mostly(s["p2p_ratio"].values, lambda x: low <= x <= high)
+              and _mostly(s["max_tilt_deg"].values, lambda x: x <= MAX_TILT_DEG))
+        out.append(Check(claim=f"accurate CFe tracking at {thesis.WALK_F_HZ:g} Hz, readings: {label}",
+                         section="sec. 7.2.3, Fig. 7.5D", quote=_QUOTE_TRACKING,
+                         thesis=f"ε < {eps:g}°, P2P ≈ 1", ours=f"ε {s['cfe_rmse_deg'].text()}°, P2P "
+                         f"{s['p2p_ratio'].text()}, tilt {s['max_tilt_deg'].text(0)}° (median, range of "
+                         f"{REPLICATES})",
+                         criterion=f"median and ≥ {WORKS_OF} of {REPLICATES} replicates: ε < {eps:g}°, "
+                                   f"P2P in [{low:g}, {high:g}], tilt ≤ {MAX_TILT_DEG:g}°",
+                         verdict=verdict(ok)))
+    return out
+
+
+def checks(r: Readings) -> list:
+    return [*tuning_checks(r), *locust_checks(r), *region_checks(r)]

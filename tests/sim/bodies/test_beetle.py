@@ -32,8 +32,9 @@ def test_model_structure_and_total_mass():
     m = B.compile_model()
     assert m.nbody == 21 and m.nu == 18 and m.njnt == 19  # world + 20 bodies; free joint + 18 hinges
     assert m.body_mass.sum() == pytest.approx(0.0906, abs=1e-9)
-    assert B.compile_model(B.BeetleParams(S_mass=3.0)).body_mass.sum() == pytest.approx(
+    assert B.compile_model(B.BeetleParams(S_mass=3.0, mass_scaling="trunk")).body_mass.sum() == pytest.approx(
         0.0906 + 2 * (0.0238 + 0.0304), abs=1e-9)
+    assert B.compile_model(B.BeetleParams(S_mass=3.0)).body_mass.sum() == pytest.approx(3 * 0.0906, abs=1e-9)
     assert math.degrees(np.ptp(m.joint("R3_ThC").range)) == pytest.approx(160.0)
     assert math.degrees(np.ptp(m.joint("L1_ThC").range)) == pytest.approx(95.0)
     assert math.degrees(np.ptp(m.joint("L2_CFe").range)) == pytest.approx(90.0)

@@ -7,7 +7,7 @@ from sim.bodies.controllers import PDMuscleController
 
 
 def test_ramps_are_overdamped_and_a_p_controller_leaves_an_error_that_gain_shrinks():
-    """With the body fixed, at alpha = 1: no joint overshoots by 1 % of its step and each
+    """Rest lengths (gain_scan's default), the body fixed, at alpha = 1: no joint overshoots by 1 % of its step and each
     settles within 50 ms of the ramp's end; the settled error of ThC and CFe falls as K_p rises
     (the muscles' viscosity dominates these light segments, so damping is never the limit)."""
     rows = T.gain_scan(kps=(4.0, 10.0, 25.0), kds=(0.02,))
@@ -30,6 +30,7 @@ def test_feti_flexion_saturates_where_the_flexor_is_fully_active():
     from sim.bodies import beetle_engine
     from sim.bodies.beetle_body import BeetleParams
     c = PDMuscleController(kp_feti=25.0)
-    r = beetle_engine.run([beetle_engine.Cell(body=BeetleParams(fixed_body=True), gait=T.Ramp(2, -40.0),
-                                              controller=c, lmin_ratio=0.5)], 1.0)[0]
+    r = beetle_engine.run([beetle_engine.Cell(body=BeetleParams(fixed_body=True, contact_exclusions="all_pairs"),
+                                              gait=T.Ramp(2, -40.0), controller=c, lmin_ratio=0.5, printed=False)],
+                          1.0)[0]
     assert np.isclose(r.activation[-1, T.R3, 2, 0], 1.0, atol=1e-3)  # (flexor side, extensor side)

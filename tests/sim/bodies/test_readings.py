@@ -78,12 +78,12 @@ def test_replicates_need_a_replicate_parameter():
 
 def test_the_switches_do_what_their_words_say():
     assert beetle.cell_of({"S_m_unit": "mN_mm"}).s_m_scale == 10.0 and beetle.cell_of({}).s_m_scale == 1.0
-    assert beetle.cell_of({"length_convention": "printed"}).printed and not beetle.cell_of({}).printed
+    assert not beetle.cell_of({"length_convention": "rest"}).printed and beetle.cell_of({}).printed
     one = total_mass(BeetleParams())
     assert total_mass(BeetleParams(S_mass=3.0, mass_scaling="body_weight")) == pytest.approx(3.0 * one)
-    assert total_mass(BeetleParams(S_mass=3.0)) < 3.0 * one  # the legs are not scaled
+    assert total_mass(BeetleParams(S_mass=3.0, mass_scaling="trunk")) < 3.0 * one  # the legs are not scaled
     excluded = beetle_body.compile_model(BeetleParams(contact_exclusions="contralateral")).nexclude
-    assert excluded == beetle_body.compile_model(BeetleParams()).nexclude + 3 * 3 * 3 * 3
+    assert excluded == beetle_body.compile_model(BeetleParams(contact_exclusions="all_pairs")).nexclude + 3 ** 4
     with pytest.raises(ParameterError, match="stand_height_cm"):
         beetle_body.compile_model(BeetleParams(stand_height_cm=0.8))
 
@@ -94,3 +94,13 @@ def test_the_gains_follow_the_length_reading_unless_set():
     assert c.proportional("printed") == TUNED_KP["printed"] and c.proportional("rest") == TUNED_KP["rest"]
     assert PDMuscleController(kp_cfe=9.0).proportional("printed") == (TUNED_KP["printed"][0], 9.0,
                                                                       TUNED_KP["printed"][2])
+
+
+@pytest.mark.slow
+def test_the_printed_default_walks_a_tripod_upright():
+    """The default (printed lengths, its tuned gains) at 1.2 Hz: a tripod-like gait, the body
+    within 30 deg of level, the CFe tracking its target within 3 deg RMSE."""
+    r = beetle.run_flat({"f_hz": 1.2}, 6.0)
+    m = r.metrics
+    assert m["tripod_index"] > 0.9 and all(0.3 < d < 0.8 for d in m["duty_factor"].values())
+    assert m["max_tilt_deg"] < 30.0 and m["cfe_rmse_deg"] < 3.0 and m["forward_distance_cm"] > 0
