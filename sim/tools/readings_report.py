@@ -30,7 +30,7 @@ def rule_section(r: rd.Readings) -> list[str]:
     for lr in r.locust:
         L.append(_row([lr.convention, f"{lr.final_deg['single_spike']:.2f}°",
                        f"{lr.final_deg['spikes_5_at_20hz']:.2f}°", "yes" if lr.works else "no"]))
-    L += ["", f"Beetle: the 1.2 Hz flat walk (10 s, replicates 0-{rd.REPLICATES - 1}, median (range)), each "
+    L += ["", f"Beetle: the 1.2 Hz flat walk ({r.duration:g} s, replicates 0-{rd.REPLICATES - 1}, median (range)), each "
               "reading's printed choice beside the other, with the choices kept before it:", "",
           _row(["reading", "printed choice", "its walk", "other", "its walk", "kept"]), _row(["---"] * 6)]
     for st in r.rule:
@@ -40,11 +40,11 @@ def rule_section(r: rd.Readings) -> list[str]:
 
 def region_section(r: rd.Readings) -> list[str]:
     L = ["### The region of interest under each set of readings", "",
-         "Flat ground, 10 s, median (range) over replicates 0-4. \"as printed\": " +
+         f"Flat ground, {r.duration:g} s, median (range) over replicates 0-4. \"as printed\": " +
          ", ".join(f"{k} = {v}" for k, v in rd.AS_PRINTED.items()) + ".", "",
          _row(["readings", "(f [Hz], S_mass)", *[m[1] for m in _METRICS]]), _row(["---"] * (2 + len(_METRICS)))]
     for label, pts in r.region.items():
-        for (f, s), p in zip(rd.POINTS, pts):
+        for (f, s), p in zip(r.points, pts):
             cells = [p[k].text(d) if p is not None else "cannot stand" for k, _, d in _METRICS]
             L.append(_row([label, f"({f:g}, {s:g})", *cells]))
     return L + [""]

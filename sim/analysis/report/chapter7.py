@@ -25,7 +25,13 @@ _QUOTE_TRIPOD = ("A gait diagram (Fig. 7.5C) confirms that the model reproduces 
 _QUOTE_LINEAR = ("Across low to moderate mass scales, v̄ increases with f and exhibits an approximately linear trend "
                  "between f ≈ 0.1–4 Hz.")
 _QUOTE_MASS = "As S_mass increases, v̄ declines because the additional load slows the system"
-_QUOTE_BACKWARD = "Notably, around f ≈ 4 − 5 Hz, d_fwd becomes negative"
+_QUOTE_BACKWARD = ("Notably, around f ≈ 4 − 5 Hz, d_fwd becomes negative, indicating that the model ends the simulation "
+                   "behind its initial position. This does not imply backward walking; instead, the model follows a "
+                   "curved trajectory due to the rightward tilt observed earlier in Fig. 7.5B (top panel), and its "
+                   "final position lies behind the starting point.")
+#: A path that curves back: its heading turned by more than this [deg] (the thesis: negative
+#: distances "reflect lateral drift and curved motion rather than backward stepping").
+CURVED_BACK_DEG = 90.0
 _QUOTE_ROI = ("This region of interest occurs at the intersection roughly between f = 0.8–2 Hz and S_mass = 1–10 "
               "(indicated by cyan dashed lines in Fig. 7.6C and D).")
 _QUOTE_EPS = ("To highlight the transition between accurate and degraded tracking, a contour line at RMSE(ε) = 3° "
@@ -121,8 +127,9 @@ def fig7_6_grid(small: bool) -> Fig76Grid:
     lin = [f for f in fs if f <= thesis.SPEED_LINEAR_F_HZ[1]]
     slope, r2 = _speed_fit(lin, np.array([m[(f, 1.0)]["mean_speed_cm_s"] for f in lin]))
     slower = sum(m[(f, ss[-1])]["mean_speed_cm_s"] < m[(f, 1.0)]["mean_speed_cm_s"] for f in fs)
-    fast = [f for f in fs if f >= thesis.BACKWARD_F_HZ[0]]
-    back = [f for f in fast if m[(f, 1.0)]["forward_distance_cm"] < 0]
+    fast = [(f, sm) for sm in ss for f in fs if f >= thesis.BACKWARD_F_HZ[0]]
+    curved_back = [(f, sm) for f, sm in fast if m[(f, sm)]["forward_distance_cm"] < 0
+                   and abs(m[(f, sm)]["heading_drift_deg"]) > CURVED_BACK_DEG]
     roi = [(f, sm) for f, sm in grid if m[(f, sm)]["cfe_rmse_deg"] < _EPS and _in_band(m[(f, sm)])]
     (f0, f1), (s0, s1) = thesis.ROI_F_HZ, thesis.ROI_S_MASS
     checks = (
@@ -133,10 +140,13 @@ def fig7_6_grid(small: bool) -> Fig76Grid:
         Check(claim="speed falls with S_mass (Fig. 7.6C)", section=_SEC, quote=_QUOTE_MASS, thesis="falls",
               ours=f"S_mass {ss[-1]:g} slower than 1 at {slower} of {len(fs)} frequencies",
               criterion="slower at every frequency", verdict=verdict(slower == len(fs))),
-        Check(claim="d_fwd turns negative near 4-5 Hz (Fig. 7.6D)", section=_SEC, quote=_QUOTE_BACKWARD,
-              thesis="negative",
-              ours=", ".join(f"{m[(f, 1.0)]['forward_distance_cm']:.2f} cm at {f:g} Hz" for f in fast),
-              criterion="negative at one of the grid's frequencies from 4 Hz, S_mass = 1", verdict=verdict(bool(back))),
+        Check(claim="d_fwd turns negative near 4-5 Hz on a path that curves back (Fig. 7.6D)", section=_SEC,
+              quote=_QUOTE_BACKWARD, thesis="behind the start, on a curved path",
+              ours=", ".join(f"{m[(f, sm)]['forward_distance_cm']:.2f} cm, heading {m[(f, sm)]['heading_drift_deg']:+.0f}° "
+                             f"at ({f:g} Hz, {sm:g})" for f, sm in fast),
+              criterion=f"at a grid frequency from 4 Hz and S_mass 1-10: behind the start with the heading turned by "
+                        f"more than {CURVED_BACK_DEG:g}° (single walks: a hint, not a median)",
+              verdict=verdict(bool(curved_back))),
         Check(claim=f"region of interest f = {f0:g}-{f1:g} Hz, S_mass = {s0:g}-{s1:g} with ε < {_EPS:g}° and "
                     "P2P ≈ 1 (Fig. 7.6)", section=_SEC, quote=_QUOTE_ROI, thesis="inside that region",
               ours=(", ".join(f"({f:g} Hz, {sm:g})" for f, sm in roi) or "no cell")
@@ -221,8 +231,8 @@ def _map_speed_checks(f, sm, v, d) -> tuple[Check, Check, Check]:
               ours=f"speed falls with S_mass (rank correlation < 0) at {sum(falls)} of {len(f)} frequencies",
               criterion="at 80 % of the frequencies", verdict=verdict(sum(falls) >= 0.8 * len(f))),
         Check(claim="d_fwd turns negative near 4-5 Hz", section=_SEC, quote=_QUOTE_BACKWARD, thesis="negative",
-              ours=f"{int((neg & band[:, None]).sum())} of {int(band.sum() * len(sm))} cells at f = 3.5-5.5 Hz walk "
-                   f"backward; {int(neg.sum())} on the whole map, at f = "
+              ours=f"{int((neg & band[:, None]).sum())} of {int(band.sum() * len(sm))} cells at f = 3.5-5.5 Hz end "
+                   f"behind their start; {int(neg.sum())} on the whole map, at f = "
                    + (", ".join(f"{x:.2g}" for x in np.unique(f[np.nonzero(neg)[0]])) or "none") + " Hz",
               criterion="over half of the cells at f = 3.5-5.5 Hz",
               verdict=verdict(bool((neg & band[:, None]).sum() > 0.5 * band.sum() * len(sm)))))
@@ -491,7 +501,9 @@ def _fig7_3_checks(panels: dict, maps: dict) -> tuple[Check, ...]:
               verdict(near)),
         check("D", "D: the structure of C persists; more θ_p2p at low η_a", f"correlation of log θ_p2p with C "
               f"{c_d:.2f}; lowest η_a column {low:+.1f}° against C",
-              "correlation above 0.8 and a positive difference", verdict(c_d > 0.8 and low > 0)))
+              "correlation above 0.8 and the lowest column at least 1° above C's (above C's by less: partly)",
+              "reproduced" if c_d > 0.8 and low >= 1.0 else ("partly reproduced" if c_d > 0.8 and low > 0
+                                                              else "not reproduced")))
 
 
 def fig7_3(small: bool) -> Fig73:

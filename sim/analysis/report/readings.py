@@ -162,23 +162,23 @@ class RuleStep:
     chosen: object
 
 
-def beetle_rule() -> list[RuleStep]:
+def beetle_rule(duration: float = 10.0) -> list[RuleStep]:
     """docs/model.md 7q's rule, reading by reading in its order: each printed choice walks the
     1.2 Hz flat gait (5 replicates) beside the other, with the choices kept so far."""
     kept: dict = {}
     steps = []
     for name, printed, other in BEETLE_READINGS:
         base = {"f_hz": 1.2, "terrain": "flat", **kept}
-        walk_p, walk_o = replicated([{**base, name: printed}, {**base, name: other}])
+        walk_p, walk_o = replicated([{**base, name: printed}, {**base, name: other}], duration)
         chosen = printed if upright(walk_p)[0] else other
         kept[name] = chosen
         steps.append(RuleStep(name, printed, other, walk_p, walk_o, chosen))
     return steps
 
 
-def region(readings: dict[str, dict]) -> dict[str, list[dict[str, Spread] | None]]:
-    """The five region-of-interest points (10 s, flat, 5 replicates) under each named set of readings."""
-    return {label: replicated([{**r, "f_hz": f, "S_mass": s, "terrain": "flat"} for f, s in POINTS])
+def region(readings: dict[str, dict], points=POINTS, duration: float = 10.0) -> dict[str, list]:
+    """The region-of-interest points (flat, 5 replicates) under each named set of readings."""
+    return {label: replicated([{**r, "f_hz": f, "S_mass": s, "terrain": "flat"} for f, s in points], duration)
             for label, r in readings.items()}
 
 
@@ -189,16 +189,20 @@ class Readings:
     tuning: dict[str, tuple]
     rule: tuple[RuleStep, ...]
     region: dict[str, list]
+    points: tuple = POINTS
+    duration: float = 10.0
 
 
 def compute(small: bool = False) -> Readings:
+    """Everything above; ``small``: 4 s walks and only the 1.2 Hz point (the rule's walks are
+    10 s in the full report, which set the defaults)."""
     convs = ("rest", "printed")
+    duration, points = (4.0, POINTS[:1]) if small else (10.0, POINTS)
+    sets = {"rest": {"length_convention": "rest"}, "printed": {"length_convention": "printed"}, "as printed": AS_PRINTED}
     return Readings(locust=tuple(locust_reading(c) for c in convs),
                     locust_lmin={c: locust_lmin_scan(c) for c in convs},
-                    tuning={c: ramp_tuning(c) for c in convs},
-                    rule=tuple(beetle_rule()),
-                    region=region({"rest": {"length_convention": "rest"},
-                                   "printed": {"length_convention": "printed"}, "as printed": AS_PRINTED}))
+                    tuning={c: ramp_tuning(c) for c in convs}, rule=tuple(beetle_rule(duration)),
+                    region=region(sets, points, duration), points=points, duration=duration)
 
 
 
@@ -257,7 +261,7 @@ def region_checks(r: Readings) -> list:
     eps = thesis.CFE_RMSE_CONTOUR_DEG
     out = []
     for label, pts in r.region.items():
-        s = pts[POINTS.index((thesis.WALK_F_HZ, 1.0))]
+        s = pts[r.points.index((thesis.WALK_F_HZ, 1.0))]
         if s is None:
             continue
         ok = (_mostly(s["cfe_rmse_deg"].values, lambda x: x < eps)
