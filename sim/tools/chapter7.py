@@ -132,6 +132,8 @@ def chapter_7_section(r) -> list[str]:
     L = walking_section(r.walking, r.fig7_6_grid, r.small)
     if r.fig7_6_map is not None:
         L += fig7_6_map_section(r.fig7_6_map)
+        for title, m in r.fig7_6_more:
+            L += [f"Beside it, the saved map \"{title}\":", ""] + fig7_6_map_section(m)
     else:
         L += ["The whole Fig. 7.6 map (400 cells, about 8 minutes on 2 cores) is analysed by "
               "`python -m sim reproduce --fig7-6 MAP.json`, MAP.json a saved result of "

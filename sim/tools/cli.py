@@ -127,13 +127,15 @@ def cmd_presets(a) -> int:
 
 def cmd_reproduce(a) -> int:
     from sim.tools import reproduce
-    fig7_6 = None
-    if a.fig7_6:
+    maps = []
+    for path in a.fig7_6 or ():
         from sim.analysis.sweeps import SweepResult
-        fig7_6 = SweepResult.load(a.fig7_6)
-        if fig7_6.spec.model != "beetle" or {ax.name for ax in fig7_6.spec.axes} != {"f_hz", "S_mass"}:
-            sys.stderr.write("error: --fig7-6: not a beetle map over f_hz x S_mass (a fig7_6_* preset)\n")
+        m = SweepResult.load(path)
+        if m.spec.model != "beetle" or {ax.name for ax in m.spec.axes} != {"f_hz", "S_mass"}:
+            sys.stderr.write(f"error: --fig7-6: {path} is not a beetle map over f_hz x S_mass (a fig7_6_* preset)\n")
             return 2
+        maps.append(m)
+    fig7_6 = maps or None
     from sim.analysis import report
     results = report.compute(small=a.small, fig7_6=fig7_6)
     outputs = [(a.out, reproduce.render(results))]
@@ -203,7 +205,9 @@ def main(argv=None) -> int:
     r = sub.add_parser("reproduce", help="write the reproduction report")
     r.add_argument("--out", default="docs/reproduction.md")
     r.add_argument("--small", action="store_true", help="coarse grids (for tests)")
-    r.add_argument("--fig7-6", metavar="MAP", help="a saved result of a fig7_6_* sweep to analyse whole")
+    r.add_argument("--fig7-6", metavar="MAP", nargs="+",
+                   help="saved results of fig7_6_* sweeps to analyse whole (the first: the default readings; "
+                        "the others, e.g. under another length reading, beside it)")
     r.add_argument("--json", metavar="FILE", help="also write every check (claim, thesis, ours, verdict) as JSON")
     a = ap.parse_args(argv)
     try:

@@ -40,6 +40,7 @@ class Results:
     walking: chapter7.Walking
     fig7_6_grid: chapter7.Fig76Grid
     fig7_6_map: chapter7.Fig76Map | None
+    fig7_6_more: tuple  # (title, Fig76Map) of further saved maps, e.g. under another reading
     fig7_8: chapter7.Fig78
     fig7_3: chapter7.Fig73
     beetle_lmin: chapter7.BeetleLminScan
@@ -57,6 +58,7 @@ def compute(small: bool = False, fig7_6=None) -> Results:
     """Run every experiment of the report (coarse grids when ``small``); ``fig7_6``: a saved
     whole Fig. 7.6 map (the sweep result of a ``fig7_6_*`` preset) to analyse."""
     n = cells_per_axis(small)
+    maps = list(fig7_6) if isinstance(fig7_6, (list, tuple)) else ([fig7_6] if fig7_6 is not None else [])
     return Results(
         small=small, n=n, table_5_2=chapter5.table_5_2(), readings_5_2=chapter5.table_5_2_readings(),
         table_5_4=chapter5.table_5_4(), adaptive_gain=chapter5.adaptive_gain(), boundaries=chapter6.boundaries(n),
@@ -64,6 +66,7 @@ def compute(small: bool = False, fig7_6=None) -> Results:
         locust_lmin=chapter5.lmin_scan(), transitions=chapter5.stiffness_transitions(n),
         gain_after_5=chapter5.gain_after(5), walking=chapter7.walking(small),
         fig7_6_grid=chapter7.fig7_6_grid(small),
-        fig7_6_map=chapter7.fig7_6_map(fig7_6) if fig7_6 is not None else None,
+        fig7_6_map=chapter7.fig7_6_map(maps[0]) if maps else None,
+        fig7_6_more=tuple((m.spec.title, chapter7.fig7_6_map(m)) for m in maps[1:]),
         fig7_8=chapter7.fig7_8(small), fig7_3=chapter7.fig7_3(small), beetle_lmin=chapter7.beetle_lmin_scan(small),
         readings=readings.compute(small))
