@@ -10,6 +10,9 @@ import os
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Callable
+
+from app.polling import wait_for
 
 DEFAULT_CHROMIUM = "/usr/bin/chromium"
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
@@ -36,3 +39,17 @@ def launch_browser(playwright):
         viewport={"width": 1024, "height": 720})
     context.on("close", lambda _: shutil.rmtree(profile, ignore_errors=True))
     return context
+
+
+def stable_screenshot(shoot: Callable[[], bytes], timeout: float = 10.0, interval: float = 0.25,
+                      what: str = "the 3D view to settle") -> bytes:
+    """``shoot()`` (a screenshot) once two in a row agree: the 3D view has finished drawing.
+    Raises TimeoutError when it still changes after ``timeout`` seconds."""
+    shots = [shoot()]
+
+    def settled() -> bool:
+        shots[:] = [shots[-1], shoot()]
+        return shots[0] == shots[1]
+
+    wait_for(settled, timeout, interval, what)
+    return shots[-1]

@@ -18,7 +18,7 @@ from pathlib import Path
 from playwright.sync_api import sync_playwright
 
 from app.polling import wait_for
-from tests.app.browser import launch_browser
+from tests.app.browser import launch_browser, stable_screenshot
 from tests.app.live_server import REPO_ROOT, running_server
 
 PRESET = "fig6_4B"
@@ -33,15 +33,7 @@ def _wait_job(client, url: str, timeout: float = 300.0) -> dict:
     return body
 
 
-def _settle(page, locator, tries: int = 40) -> None:
-    """Wait until two screenshots of `locator` in a row agree (the 3D view has drawn)."""
-    last = locator.screenshot()
-    for _ in range(tries):
-        page.wait_for_timeout(300)
-        shot = locator.screenshot()
-        if shot == last:
-            return
-        last = shot
+NO_HOVER_LABEL = "!document.querySelector('.hoverlayer .hovertext')"  # plotly's, once the mouse left
 
 
 def take(out: Path) -> list[Path]:
@@ -73,7 +65,7 @@ def take(out: Path) -> list[Path]:
             page.wait_for_function(f"window.dashboardState().clicked.length === {len(cells)} && "
                                    "window.dashboardState().clicked.every(c => c.status === 'done')")
             page.mouse.move(0, 0)  # no hover label in the picture
-            page.wait_for_timeout(500)
+            page.wait_for_function(NO_HOVER_LABEL)
             shots = [out / "dashboard.png"]
             page.screenshot(path=shots[0], clip={"x": 0, "y": 0, "width": 1440, "height": 960})
 
@@ -85,7 +77,7 @@ def take(out: Path) -> list[Path]:
             page.wait_for_function("window.dashboardState().compare.done")
             page.locator("#compare-panel").scroll_into_view_if_needed()
             page.mouse.move(0, 0)
-            page.wait_for_timeout(500)
+            page.wait_for_function(NO_HOVER_LABEL)
             shots.append(out / "compare.png")
             page.locator("#compare-panel").screenshot(path=shots[-1])
 
@@ -99,7 +91,8 @@ def take(out: Path) -> list[Path]:
             card = page.locator(".viewer-card")
             card.scroll_into_view_if_needed()
             page.mouse.move(0, 0)
-            _settle(page, page.locator("#viewer-frame"))
+            frame_box = page.locator("#viewer-frame")
+            stable_screenshot(lambda: frame_box.screenshot(), timeout=12.0)
             shots.append(out / "beetle.png")
             card.screenshot(path=shots[-1])
             return shots

@@ -13,7 +13,7 @@ import pytest
 from playwright.sync_api import sync_playwright
 
 from app.polling import wait_for
-from tests.app.browser import launch_browser
+from tests.app.browser import launch_browser, stable_screenshot
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 
 # Each test drives a real page against a real server: 2-12 s on two cores.
@@ -99,16 +99,10 @@ def viewer_state(server) -> dict:
         return c.get("/api/viewer/state").json()
 
 
-def stable_screenshot(page, clip: dict, tries: int = 40) -> bytes:
-    """A screenshot of `clip` once two in a row agree (the 3D view has finished drawing)."""
-    last = page.screenshot(clip=clip)
-    for _ in range(tries):
-        page.wait_for_timeout(250)
-        shot = page.screenshot(clip=clip)
-        if shot == last:
-            return shot
-        last = shot
-    raise AssertionError("the 3D view never settled")
+def scene_shot(page) -> bytes:
+    """A screenshot of the 3D scene once it has finished drawing."""
+    clip = scene_clip(page)
+    return stable_screenshot(lambda: page.screenshot(clip=clip))
 
 
 def scene_clip(page) -> dict:
@@ -139,9 +133,11 @@ def test_dashboard_loads_without_console_errors(tab, live_server):
     assert unlabelled == []
     src = tab.page.get_attribute("#viewer-frame", "src")
     assert src.startswith(viewer_url) and "hideViserLogo" in src
-    # Wait for the viewer to connect and draw, so its console output is in too.
-    tab.page.frame_locator("#viewer-frame").locator("canvas").first.wait_for()
-    tab.page.wait_for_timeout(500)
+    # Wait for the viewer to connect and draw, so its console output is in too: its panel's
+    # play button comes from the server over the websocket, after the page's scripts ran.
+    viewer = tab.page.frame_locator("#viewer-frame")
+    viewer.locator("canvas").first.wait_for()
+    viewer.locator("button", has_text=re.compile(r"^(Play|Pause)$")).first.wait_for(state="attached")
     assert tab.errors == []
     assert tab.dialogs == []
 
@@ -706,7 +702,7 @@ def test_beetle_replay_loads_plays_and_seeks_in_the_3d_view(tab, live_server):
     tab.open(live_server)
     page = tab.page
     page.frame_locator("#viewer-frame").locator("canvas").first.wait_for()
-    empty = stable_screenshot(page, scene_clip(page))
+    empty = scene_shot(page)
     page.click("#runs-refresh")
     item = page.locator(f"#runs-list li[data-id='{sim}']")
     item.locator(".run-replay").click()
@@ -720,7 +716,7 @@ def test_beetle_replay_loads_plays_and_seeks_in_the_3d_view(tab, live_server):
     page.evaluate("""(() => { const s = document.getElementById('play-time'); s.value = '0';
                      s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change')); })()""")
     wait_for(lambda: viewer_state(live_server), 10, 0.1, "the seek to 0", until=lambda v: v["frame"] == 0)
-    at_start = stable_screenshot(page, scene_clip(page))
+    at_start = scene_shot(page)
     assert at_start != empty  # the beetle is drawn
 
     # Play: the replay time advances; pause stops it.
@@ -737,7 +733,7 @@ def test_beetle_replay_loads_plays_and_seeks_in_the_3d_view(tab, live_server):
     assert late["frame"] > 0 and not late["playing"]
     page.wait_for_function(
         f"Math.abs(document.getElementById('gait').layout.shapes[0].x0 - {late['t']}) < 1e-6")
-    seeked = stable_screenshot(page, scene_clip(page))
+    seeked = scene_shot(page)
     assert seeked != at_start  # the pose changed
     assert tab.state()["run"] == sim
     assert tab.errors == []

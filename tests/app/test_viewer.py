@@ -118,7 +118,9 @@ def test_playback_moves_time_forward_and_pause_holds_it(viewer, beetle_replay):
     # Paused, the time and the poses stay where they are; play goes on from there.
     s = viewer.pause()
     updates = viewer.perf()["pose_updates"]
-    time.sleep(0.3)  # several play-loop periods
+    # Kept sleep: the claim is that time passing while paused moves nothing, so time must pass
+    # (several play-loop periods); there is no event to wait for, only nothing to happen.
+    time.sleep(0.3)
     assert viewer.state()["t"] == s["t"] and not viewer.state()["playing"]
     assert viewer.perf()["pose_updates"] == updates
     viewer.play()
@@ -194,8 +196,7 @@ def test_standalone_html_plays_offline_in_a_browser(beetle_replay, tmp_path):
             page.goto(path.as_uri())
             page.wait_for_selector("canvas", timeout=30_000)
             wait_for(lambda: any("Embedded data loaded" in m for m in logs), 30.0, 0.05, "the embedded recording")
-            page.wait_for_timeout(1000)
-            assert non_blank(page.screenshot())
+            wait_for(lambda: non_blank(page.screenshot()), 30.0, 0.25, "the replay to be drawn")
         finally:
             ctx.close()
     assert [u for u in requested if u.startswith("http")] == []
@@ -304,8 +305,7 @@ def test_viewer_page_renders_in_a_browser(viewer, beetle_replay):
             page.goto(viewer.url)
             wait_for(viewer.server.get_clients, 30.0, 0.05, "the browser's websocket")
             page.wait_for_selector("canvas", timeout=30_000)
-            page.wait_for_timeout(1000)
-            assert non_blank(page.screenshot())
+            wait_for(lambda: non_blank(page.screenshot()), 30.0, 0.25, "the scene to be drawn")
             # the panel's play button reaches the viewer through viser's callbacks
             page.get_by_role("button", name="Play").click(timeout=30_000)
             wait_for(viewer.state, 30.0, 0.05, "play from the panel", until=lambda v: v["playing"] or v["t"] > 0)

@@ -230,22 +230,34 @@ def test_workers_die_with_their_parent(tmp_path):
     import signal
     import subprocess
     import sys
-    import time
+    import textwrap
 
     from app.polling import wait_for
 
-    code = ("import dataclasses; from sim.analysis import presets, sweeps; "
-            "s = presets.get('fig5_9'); "
-            "s = dataclasses.replace(s, duration=5.0); "
-            "pool = sweeps.process_pool(2); "
-            "import os; print(' '.join(str(p) for p in pool._processes) if pool._processes else '', flush=True); "
-            "sweeps.run_sweep(s, workers=2)")
+    # The sweep process prints its two workers' pids once each has run a task (so each is past
+    # its initializer, die_with_parent), then a line per finished chunk of the sweep.
+    code = textwrap.dedent("""
+        import dataclasses, os
+        from sim.analysis import presets, sweeps
+        spec = dataclasses.replace(presets.get('fig5_9'), duration=5.0)
+        pool = sweeps.process_pool(2)
+        pids = set()
+        while len(pids) < 2:
+            pids.update(f.result() for f in [pool.submit(os.getpid) for _ in range(8)])
+        print(*sorted(pids), flush=True)
+        sweeps.run_sweep(spec, workers=2, progress=lambda done, total: print(done, total, flush=True))
+    """)
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
-    time.sleep(6.0)  # workers started and busy
-    children = subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True, text=True).stdout.split()
-    assert children, "the sweep should have worker processes"
-    os.kill(p.pid, signal.SIGKILL)
-    p.wait()
+    try:
+        children = p.stdout.readline().split()  # blocks until both workers answered (or the process ended)
+        assert len(children) == 2, "the sweep should have two worker processes"
+        assert set(children) <= set(subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True,
+                                                   text=True).stdout.split())
+        assert p.stdout.readline(), "the sweep should have finished a first chunk"  # its workers are busy
+    finally:
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+        p.stdout.close()
 
     def alive() -> list[str]:
         return [c for c in children if os.path.exists(f"/proc/{c}") and
