@@ -3,11 +3,13 @@ cancel and time limits stop the work, a full queue pushes back."""
 
 import os
 import signal
+import threading
 
 import httpx
 import numpy as np
 import pytest
 
+from app.jobs import JobManager
 from app.polling import wait_for
 from sim.analysis import presets
 from sim.analysis.sweeps import SweepSpec, run_sweep
@@ -23,6 +25,39 @@ def _alive(pid: int) -> bool:
         return open(f"/proc/{pid}/stat").read().split()[2] != "Z"
     except FileNotFoundError:
         return False
+
+
+class HeldResults:
+    """Holds back every finished task's report (JobManager._on_done) until :meth:`release`: a
+    job that is running stays running, however fast its worker is, until the test lets it end
+    (or cancels it). The workers compute as usual; only the report of the end waits."""
+
+    def __init__(self, monkeypatch):
+        self._gate = threading.Event()
+        self._held: list[threading.Thread] = []
+        on_done = JobManager._on_done
+
+        def held(manager, task, ok, value):  # on the pool's thread: it goes on dispatching
+            t = threading.Thread(target=lambda: self._gate.wait() and on_done(manager, task, ok, value),
+                                 name="held-result", daemon=True)
+            self._held.append(t)
+            t.start()
+
+        # Before the client is made: the manager hands its bound _on_done to the pool when built.
+        monkeypatch.setattr(JobManager, "_on_done", held)
+
+    def release(self) -> None:
+        """Deliver the held reports (call it while the client is still open)."""
+        self._gate.set()
+        for t in self._held:
+            t.join(timeout=30)
+
+
+@pytest.fixture
+def held_results(monkeypatch):
+    held = HeldResults(monkeypatch)
+    yield held
+    held.release()
 
 
 # A beetle map of 160 cells of 0.25 s: five tasks of one batch of 32 (sim.models.BEETLE_BATCH).
@@ -75,7 +110,9 @@ def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path, model):
 def test_a_dying_worker_fails_its_job_and_the_server_goes_on(tmp_path):
     with make_client(tmp_path, workers=1) as c:
         wait_job(c, c.post("/api/simulations", json={**BEETLE, "duration": 0.05}).json()["url"])  # warm
-        job = c.post("/api/simulations", json=BEETLE).json()
+        # 60 s of beetle: seconds of work, so that it is still computing when its worker is
+        # killed a poll after it started (10 s, under a second here, left that to chance).
+        job = c.post("/api/simulations", json={**BEETLE, "duration": 60}).json()
         wait_job(c, job["url"], until=("running",))
         for pid in c.app.state.jobs.pool.worker_pids():
             os.kill(pid, signal.SIGKILL)
@@ -110,35 +147,48 @@ def test_cancel_stops_the_work(tmp_path):
 @pytest.mark.slow
 def test_time_limit_fails_the_job(tmp_path):
     with make_client(tmp_path, workers=1, job_timeout_s=1.0) as c:
-        body = wait_job(c, c.post("/api/simulations", json={**BEETLE, "duration": 30}).json()["url"])
+        # 60 s of beetle: several times the 1 s limit here (30 s took about 2 s, near enough to 1 s
+        # that a faster machine could finish it in time)
+        body = wait_job(c, c.post("/api/simulations", json={**BEETLE, "duration": 60}).json()["url"])
         assert body["status"] == "failed" and "time limit" in body["error"]
         ok = wait_job(c, c.post("/api/simulations", json={"model": "single_mtu", "duration": 1}).json()["url"])
         assert ok["status"] == "done"
 
 
-def test_full_queue_answers_429_with_retry_after(tmp_path):
+def test_full_queue_answers_429_with_retry_after(tmp_path, held_results):
+    # held_results: neither accepted run can end (and free its place) before the third request.
     with make_client(tmp_path, workers=1, max_queue=2) as c:
         codes = [c.post("/api/simulations", json={**BEETLE, "params": {"f_hz": 1.0 + i / 10}}) for i in range(3)]
         assert [r.status_code for r in codes[:2]] == [202, 202]
         assert codes[2].status_code == 429 and int(codes[2].headers["retry-after"]) >= 1
         for r in codes[:2]:
             c.delete(r.json()["url"])
+        held_results.release()
 
 
-def test_api_stays_responsive_while_both_workers_compute(tmp_path):
+def test_api_stays_responsive_while_both_workers_are_busy(tmp_path, held_results):
     with make_client(tmp_path, workers=2) as c:
-        # Two 60 s beetle runs: many seconds of work for each worker.
+        # Two 60 s beetle runs: seconds of work for each worker. Their ends are held back
+        # (held_results), so both stay running until cancelled, however fast the workers are.
         jobs = [c.post("/api/simulations", json={**BEETLE, "duration": 60, "params": {"f_hz": 1.1 + i / 10}}).json()
                 for i in range(2)]
         for job in jobs:
             wait_job(c, job["url"], until=("running",))
-        for _ in range(10):
-            assert c.get("/api/health").status_code == 200
-            assert c.get("/api/presets").status_code == 200
-        # The API answered while both runs went on: it did not wait for the workers.
-        assert [c.get(job["url"]).json()["status"] for job in jobs] == ["running", "running"]
-        for job in jobs:
-            c.delete(job["url"])
+        # Both workers stopped mid-run: an API that waited for a run would never answer now.
+        workers = c.app.state.jobs.pool.worker_pids()
+        for pid in workers:
+            os.kill(pid, signal.SIGSTOP)
+        try:
+            for _ in range(10):
+                assert c.get("/api/health").status_code == 200
+                assert c.get("/api/presets").status_code == 200
+            assert [c.get(job["url"]).json()["status"] for job in jobs] == ["running", "running"]
+        finally:
+            for pid in workers:
+                os.kill(pid, signal.SIGCONT)
+        assert [c.delete(job["url"]).json()["status"] for job in jobs] == ["cancelled", "cancelled"]
+        held_results.release()  # the cancelled runs' late reports are dropped
+        assert [c.get(job["url"]).json()["status"] for job in jobs] == ["cancelled", "cancelled"]
 
 
 @pytest.mark.parametrize("kind", ["simulation", "sweep"])
