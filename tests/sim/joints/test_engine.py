@@ -102,6 +102,21 @@ def test_engine_activation_matches_numpy_stimulus():
         np.testing.assert_allclose(got[:, 1], a_ext, atol=1e-12)
 
 
+@pytest.mark.parametrize("scheme", ["rk4", "imex"])
+def test_a_sine_from_t0_advanced_by_rotation_equals_the_sine_evaluated_each_step(scheme):
+    """A sine that starts at t = 0 does not go through _activation in the kernel: it is advanced
+    by rotation (the test above covers _activation only). The same sine, started an
+    indistinguishable 1e-300 later, is evaluated afresh at each step: both runs agree."""
+    p = {**REF, "eta_a": [1.0, 30.0, 100.0]}
+    f = np.array([0.3, 1.7, 3.0])
+    rotated = engine.simulate_batch("antagonistic", p, Sine(f_hat=f, shape="rectified"), 3.0, scheme=scheme)
+    evaluated = engine.simulate_batch("antagonistic", p, Sine(f_hat=f, shape="rectified", onset=1e-300), 3.0,
+                                      scheme=scheme)
+    assert list(rotated.flags) == [engine.OK] * 3 and np.ptp(rotated.theta_deg, axis=1).min() > 10.0  # driven
+    np.testing.assert_allclose(rotated.theta, evaluated.theta, rtol=0, atol=1e-10)
+    assert not np.array_equal(rotated.theta, evaluated.theta)  # two paths, not one
+
+
 def test_spikes_stimulus_is_its_activation_trace():
     """A Spikes stimulus drives the extensor with the activation of eqs. 4.19-4.21."""
     act = ActivationParams.table_5_3()
