@@ -46,6 +46,7 @@ def test_presets_list_every_map_with_its_spec(client):
     assert client.get("/api/presets/nope").status_code == 404
 
 
+@pytest.mark.slow
 def test_simulation_result_is_the_models_run(client):
     r = client.post("/api/simulations", json=SINE)
     assert r.status_code in (200, 202) and r.json()["url"].endswith(r.json()["id"])

@@ -12,7 +12,12 @@ from sim import models
 from tests.app.conftest import wait_job
 
 
-@pytest.mark.parametrize("name", list(models.MODELS))
+# Over about 3 s each on two cores (their default runs are long).
+SLOW_DEFAULTS = {"beetle", "single_mtu_dimensional", "antagonistic_dimensional"}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_DEFAULTS else n
+                                  for n in models.MODELS])
 def test_cli_and_http_runs_of_the_defaults_agree(client, name):
     p = subprocess.run([sys.executable, "-m", "sim", "simulate", name], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr

@@ -1,6 +1,7 @@
 """Liveness, in process and over real HTTP."""
 
 import httpx
+import pytest
 from fastapi.testclient import TestClient
 
 from app.main import create_app
@@ -21,6 +22,7 @@ def test_unknown_path_is_404():
     assert client.get("/api/no-such-thing").status_code == 404
 
 
+@pytest.mark.slow
 def test_health_over_http(tmp_path):
     with running_server(tmp_path, env={"IJL_VIEWER": "false"}) as server:
         resp = httpx.get(server.url + "api/health", timeout=5)

@@ -191,6 +191,7 @@ def test_api_stays_responsive_while_both_workers_are_busy(tmp_path, held_results
         assert [c.get(job["url"]).json()["status"] for job in jobs] == ["cancelled", "cancelled"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["simulation", "sweep"])
 def test_results_survive_a_restart(tmp_path, kind):
     body = ({"model": "antagonistic", "duration": 2} if kind == "simulation" else {"preset": "fig6_4B", "count": 4})

@@ -6,6 +6,8 @@ import os
 import signal
 import threading
 
+import pytest
+
 from app.pool import LocalPool, Task
 
 # One numba kernel: about 0.25 s of engine time per simulated second here.
@@ -70,6 +72,7 @@ def test_a_task_starts_when_a_worker_takes_it_not_when_it_is_submitted():
         pool.close()
 
 
+@pytest.mark.slow
 def test_a_killed_worker_fails_only_its_task_busy_or_idle():
     pool, log = _pool(2)
     try:
@@ -102,6 +105,7 @@ def test_a_killed_worker_fails_only_its_task_busy_or_idle():
         pool.close()
 
 
+@pytest.mark.slow
 def test_cancel_drops_the_queued_tasks_and_replaces_one_worker():
     pool, log = _pool(1)
     try:
@@ -123,6 +127,7 @@ def test_cancel_drops_the_queued_tasks_and_replaces_one_worker():
         pool.close()
 
 
+@pytest.mark.slow
 def test_background_tasks_wait_behind_tasks_submitted_after_them():
     pool, log = _pool(1)
     try:

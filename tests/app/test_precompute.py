@@ -16,6 +16,7 @@ def test_cheap_presets_are_the_nondimensional_ones_reference_first():
     assert set(names) == {n for n, s in presets.PRESETS.items() if models.MODELS[s.model].kind == "nondimensional"}
 
 
+@pytest.mark.slow
 def test_off_in_tests_and_by_the_setting(tmp_path):
     with make_client(tmp_path) as c:
         assert c.app.state.precompute is None

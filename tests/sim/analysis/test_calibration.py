@@ -34,6 +34,7 @@ def test_fit_recovers_known_parameters(noisy_trace):
     assert drive(p) == pytest.approx(drive(TRUTH), rel=0.02)
 
 
+@pytest.mark.slow
 def test_fit_is_reproducible_with_a_seed_and_ensemble_keeps_the_best(noisy_trace):
     """The same seed gives the same answer; an ensemble of two keeps the better member."""
     kw = dict(maxiter=15, polish=False)

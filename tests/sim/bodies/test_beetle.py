@@ -153,6 +153,7 @@ def test_beetle_sweep_runs_cells_in_parallel():
     assert np.all(par.extra["warnings"] == 0)
 
 
+@pytest.mark.slow
 def test_fig_7_3_limb_regimes():
     """Fig. 7.3C: in the fixed-body limb driven by the optimised profiles, the FeTi excursion
     grows with the active ratio eta_a and shrinks with the passive ratio eta_j (regimes I-III)."""

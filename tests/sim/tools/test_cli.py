@@ -61,6 +61,7 @@ def test_help_lists_parameters_with_units_and_defaults():
     assert "default 66" in p.stdout  # eta_a of Table 5.1
 
 
+@pytest.mark.slow
 def test_presets_and_sweep_to_file(tmp_path):
     """presets lists the chapter 6 maps; sweep writes an npz with axes, values and flags."""
     p = sim("presets")
@@ -122,6 +123,7 @@ def test_bad_trace_file_exits_2(tmp_path):
     assert p.returncode == 2 and "increasing" in p.stderr
 
 
+@pytest.mark.slow
 def test_beetle_cli_json_and_replay(tmp_path):
     """`simulate beetle` prints t, the metrics and per-leg stance arrays, and writes a replay."""
     rep = tmp_path / "b.npz"

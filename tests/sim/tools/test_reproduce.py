@@ -7,11 +7,13 @@ import pytest
 from sim.tools import bench, reproduce
 
 
+# The report takes about 45 s on two cores: every test that reads it is slow.
 @pytest.fixture(scope="module")
 def report():
     return reproduce.report(small=True)
 
 
+@pytest.mark.slow
 def test_report_has_every_section(report):
     """The report covers Table 5.2, Table 5.4, the adaptive gain and the section 6.2 boundaries."""
     for heading in ("Table 5.2", "Table 5.4", "Adaptive deactivation", "Regime boundaries"):
@@ -23,6 +25,7 @@ def test_report_has_every_section(report):
     assert "readings, not the model" in report and readings.count("| B: pulses of") == 5
 
 
+@pytest.mark.slow
 def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
     """Chapter 7: walking, Fig. 7.6 and Fig. 7.8's five statements, each with our verdict."""
     part = report.split("## Chapter 7")[1].split("\n## ")[0]
@@ -37,6 +40,7 @@ def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
     assert all(f"| {p} | " in fig7_3 for p in "ABCD") and "17° contour" in fig7_3
 
 
+@pytest.mark.slow
 def test_report_shows_each_models_lmin_scan_with_the_chosen_and_the_old_value(report):
     from sim.bodies import beetle_engine
     beetle_scan = report.split("### L_min/L_0 of the beetle")[1].split("\n#")[0]
@@ -71,6 +75,7 @@ def test_the_whole_fig_7_6_map_is_analysed_from_a_saved_sweep(tmp_path):
     assert p.returncode == 2 and "--fig7-6" in p.stderr
 
 
+@pytest.mark.slow
 def test_table_5_4_reproduced_from_table_5_3_in_mN_mm(report):
     """Read in mN mm, Table 5.3 gives Table 5.4's mu_j = 29 and gamma = 6 (one significant figure)."""
     row = next(l for l in report.splitlines() if l.startswith("| μ_j |"))
@@ -80,6 +85,7 @@ def test_table_5_4_reproduced_from_table_5_3_in_mN_mm(report):
     assert round(float(row.split("|")[3])) == 6
 
 
+@pytest.mark.slow
 def test_gaps_are_stated_not_hidden(report):
     """Where we do not match, the report says so."""
     assert report.count("**Gap.**") >= 2
@@ -105,6 +111,7 @@ def test_beetle_benchmark_reports_its_ratios_against_mujoco():
     assert n["run_overhead"] == pytest.approx(n["run_s"] / n["mujoco_s"])
 
 
+@pytest.mark.slow
 def test_reading_without_the_active_velocity_term_is_integrated_like_the_model():
     """Reading C of Table 5.2 integrates the single-MTU joint by scipy's Radau. Keeping the
     velocity term it gives the engine's peak; dropping it, the active element no longer damps
