@@ -23,7 +23,8 @@ import numpy as np
 from numba import njit
 
 from sim.joints.joint import DistalLink, JointCommon
-from sim.joints.mtu import FAST_MATH as _FAST, MTUParams, active_force, active_force_hat, length_offsets
+from sim.joints.mtu import (FAST_MATH as _FAST, MTUParams, active_force, active_force_hat, extensor_length_hat,
+                            flexor_length_hat, length_offsets)
 from sim.params import param
 
 
@@ -68,9 +69,8 @@ def mtu_pair_torque_hat(theta, omega, a_fl, a_ext, eta_a, mu_m, lmin_ratio, off_
     """Nondimensional torque of the two MTUs, F_fl r_fl + mu_m F_ext r_ext (T_in_hat of eq. 4.18),
     at angle ``theta`` [rad] and rate ``omega`` [rad/tau]."""
     s = math.sin(theta)
-    c = math.cos(theta)
-    F_ext = active_force_hat(a_ext, eta_a, lmin_ratio, off_ext + c, -s * omega)
-    F_fl = active_force_hat(a_fl, eta_a, lmin_ratio, off_fl - c, s * omega)
+    F_ext = active_force_hat(a_ext, eta_a, lmin_ratio, extensor_length_hat(theta, off_ext), -s * omega)
+    F_fl = active_force_hat(a_fl, eta_a, lmin_ratio, flexor_length_hat(theta, off_fl), s * omega)
     return F_fl * s - mu_m * F_ext * s
 
 

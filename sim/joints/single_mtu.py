@@ -20,7 +20,8 @@ import numpy as np
 from numba import njit
 
 from sim.joints.joint import DistalLink, JointCommon
-from sim.joints.mtu import FAST_MATH as _FAST, MTUParams, active_force_hat, length_offsets, passive_force_hat, total_force
+from sim.joints.mtu import (FAST_MATH as _FAST, MTUParams, active_force_hat, extensor_length_hat, length_offsets,
+                            passive_force_hat, total_force)
 from sim.params import param
 
 
@@ -57,7 +58,7 @@ def torque_hat(theta, omega, a_ext, eta_a, eta_p, mu_j, gamma, lmin_ratio, off_e
     ``sin_g`` are cos and sin of the gravity-zero angle theta_g."""
     s = math.sin(theta)
     c = math.cos(theta)
-    L = off_ext + c
+    L = extensor_length_hat(theta, off_ext)
     Ldot = -s * omega
     F = mu_j * active_force_hat(a_ext, eta_a, lmin_ratio, L, Ldot) + passive_force_hat(eta_p, L, Ldot)
     return -F * s - gamma * (s * cos_g - c * sin_g)
