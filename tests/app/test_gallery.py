@@ -4,7 +4,6 @@ finished map; GET /api/presets carries the thesis's claims; the ETA of a MuJoCo 
 import numpy as np
 import pytest
 
-from app.polling import wait_for
 from sim.analysis import presets, thesis_claims
 from tests.app.conftest import make_client, wait_job
 
@@ -69,11 +68,11 @@ def test_a_mujoco_sweep_has_an_eta_from_the_measured_time_per_cell(client):
     # A first sweep measures the model's time per cell; the next one's ETA comes from it.
     first = client.post("/api/sweeps", json={"preset": "fig5_5", "count": 2}).json()
     wait_job(client, first["url"])
+    # The answer to the POST carries it: true however soon the sweep ends afterwards.
     job = client.post("/api/sweeps", json={"preset": "fig5_5", "count": 3}).json()
-    assert job["status"] in ("queued", "running")
-    seen = wait_for(lambda: client.get(job["url"]).json(), 60, 0.05, "an ETA",
-                    until=lambda b: b["progress"]["eta_s"] is not None or b["status"] == "done")
-    assert seen["status"] != "done", "the sweep ended before it was seen"
-    assert seen["progress"]["eta_s"] > 0
+    assert job["status"] in ("queued", "running") and job["progress"]["eta_s"] > 0
+    later = client.get(job["url"]).json()  # still computing, with an ETA, or done, without one
+    assert later["progress"]["eta_s"] > 0 if later["status"] in ("queued", "running") else \
+        later["status"] == "done" and later["progress"]["eta_s"] is None
     done = wait_job(client, job["url"])
-    assert done["progress"]["eta_s"] is None
+    assert done["status"] == "done" and done["progress"]["eta_s"] is None
