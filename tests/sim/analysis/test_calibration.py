@@ -20,6 +20,7 @@ def noisy_trace():
     return C.Trace(t=t, theta_deg=clean + rng.normal(0.0, 0.1, t.size))
 
 
+@pytest.mark.slow
 def test_fit_recovers_known_parameters(noisy_trace):
     """With the thesis's DE settings and a seed, the fit reaches the noise floor and recovers
     eta_p, gamma and J_hat. A pulse response identifies eta_a and mu_j only through the
