@@ -137,7 +137,7 @@ def test_dashboard_loads_without_console_errors(tab, live_server):
     # play button comes from the server over the websocket, after the page's scripts ran.
     viewer = tab.page.frame_locator("#viewer-frame")
     viewer.locator("canvas").first.wait_for()
-    viewer.locator("button", has_text=re.compile(r"^(Play|Pause)$")).first.wait_for(state="attached")
+    viewer.get_by_role("button", name=re.compile(r"^(Play|Pause)$")).wait_for()
     assert tab.errors == []
     assert tab.dialogs == []
 
