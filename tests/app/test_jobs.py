@@ -174,7 +174,7 @@ def test_api_stays_responsive_while_both_workers_are_busy(tmp_path, held_results
                 for i in range(2)]
         for job in jobs:
             wait_job(c, job["url"], until=("running",))
-        # Both workers stopped mid-run: an API that waited for a run would never answer now.
+        # Both workers stopped: their runs cannot go on, so an API that waited for one would never answer now.
         workers = c.app.state.jobs.pool.worker_pids()
         for pid in workers:
             os.kill(pid, signal.SIGSTOP)
