@@ -589,7 +589,8 @@ def test_a_mujoco_map_shows_an_eta_and_a_new_map_cancels_it(tab, live_server):
         first = c.post("/api/sweeps", json={"preset": "fig7_6_mean_speed_cm_s", "count": 2}).json()
         wait_for(lambda: c.get(first["url"]).json(), 300, 0.2, "the first beetle map",
                  until=lambda b: b["status"] == "done")
-    tab.open(live_server, "#preset=fig7_6_p2p_ratio&count=3")
+    # 36 beetles of 10 s (tens of seconds of work): still computing when the new map cancels it.
+    tab.open(live_server, "#preset=fig7_6_p2p_ratio&count=6")
     tab.page.wait_for_function("/^ETA: \\d+ (s|min|h)/.test(document.getElementById('sweep-eta').textContent)")
     own = tab.state()["sweepId"]
     assert tab.state()["sweepStatus"] in ("queued", "running")
