@@ -75,8 +75,11 @@ def test_the_toy_model_sweeps(toy_server):
         res = _finished(c, f"/api/sweeps/{r.json()['id']}")["result"]
         values = np.asarray(res["values"], dtype=float)
         assert values.shape == (6, 5) and np.all(np.isfinite(values))
-        # Undamped (zeta = 0), a pendulum released at 30 deg swings between +30 and -30 deg.
-        assert values[:, 0] == pytest.approx(60.0, rel=0.01)
+        # Undamped (zeta = 0), a pendulum released at 30 deg swings between +30 and -30 deg once
+        # the run lasts half a period (pi / omega0 <= 2 s: every omega0 of the axis but its first, 1 rad/s).
+        omega0 = np.asarray(res["axes"]["omega0"])
+        assert values[omega0 >= math.pi / 2, 0] == pytest.approx(60.0, rel=0.01)
+        assert values[0, 0] < 60.0
         assert np.all(np.diff(values, axis=1) < 0)  # more damping, less swing
 
 
