@@ -12,6 +12,7 @@ from fastapi.staticfiles import StaticFiles
 
 from app.api.errors import install_error_handlers
 from app.api.limits import BodySizeLimit
+from app.api.security import EdgeGuard, default_hosts, viewer_origin
 from app.api.routes import fits, gallery, health, models, presets, scale, simulations, sweeps, traces, viewer
 from app.jobs import JobManager
 from app.settings import Settings, get_settings
@@ -54,6 +55,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     install_error_handlers(app)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(EdgeGuard, allowed_hosts=settings.allowed_hosts or default_hosts(settings.host),
+                       cors_origins=settings.cors_origins, frame_origin=lambda: viewer_origin(app))
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
                            allow_headers=["*"])

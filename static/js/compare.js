@@ -6,7 +6,7 @@
 
 import { api, ApiError, waitForJob } from "./api.js";
 import { axesOf, cellAt, transpose } from "./map.js";
-import { modelInfo, paramInfo, metricInfo, subscripted, textLabel, unitSuffix } from "./registry.js";
+import { escapeHtml, modelInfo, paramInfo, metricInfo, setMarkup, subscripted, textLabel, unitSuffix } from "./registry.js";
 import { PALETTE } from "./trajectories.js";
 import { $, el, PLOT_CONFIG, showProblems, simulateCell, sourceKey, sweepBody } from "./util.js";
 
@@ -287,20 +287,20 @@ export class ComparePanel {
       const figure = (s) => { const p = s.preset && this.catalog.presets.find((q) => q.name === s.preset); return p ? subscripted(p.figure) : ""; };
       const diffs = a && b ? this.differences(a, b).slice(0, 3) : [];
       const side = (s, k) => {
-        const words = diffs.map((d) => `${d.html} = ${d[k]}`).join(", ");
+        const words = diffs.map((d) => `${d.html} = ${escapeHtml(d[k])}`).join(", ");
         return [figure(s), words].filter(Boolean).join(", ") || (k === "a" ? "the map shown" : "the map drawn before");
       };
       return [`A: ${side(choice.source, "a")}`, `B: ${side(choice.other_source, "b")}`];
     }
     if (choice.other) {
-      const name = (n) => { const p = this.catalog.presets.find((q) => q.name === n); return p ? p.figure : n; };
+      const name = (n) => { const p = this.catalog.presets.find((q) => q.name === n); return escapeHtml(p ? p.figure : n ?? ""); };
       return [`A: ${name(choice.source.preset) || "the map shown"}`, `B: ${name(choice.other)}`];
     }
     const r = (this.catalog.readings || []).find((q) => q.name === choice.reading);
     const spec = this.baseSpec(choice.source);
     const info = r && spec && paramInfo(this.catalog, spec.model, r.param, spec.stimulus && spec.stimulus.kind);
     const sym = subscripted(info ? info.symbol : choice.reading);
-    return [`A: ${sym} = ${choice.a}`, `B: ${sym} = ${choice.b}`];
+    return [`A: ${sym} = ${escapeHtml(choice.a)}`, `B: ${sym} = ${escapeHtml(choice.b)}`];
   }
 
   async run(choice) {
@@ -321,7 +321,7 @@ export class ComparePanel {
     $("compare-panel").hidden = false;
     for (const id of DIVS) { Plotly.purge($(id)); $(id).replaceChildren(); }
     const [la, lb] = this.labels(choice);
-    $("compare-title").innerHTML = `${choice.other_source ? "Two maps" : "Two readings"}: ${la} · ${lb}`;
+    setMarkup($("compare-title"), `${choice.other_source ? "Two maps" : "Two readings"}: ${la} · ${lb}`);
     let jobs;
     try {
       jobs = await Promise.all(this.bodies(choice).map((body) => api("/api/sweeps", { method: "POST", body })));

@@ -3,7 +3,7 @@
 // our map once computed. A click on a card draws that map.
 
 import { api } from "./api.js";
-import { subscripted } from "./registry.js";
+import { setMarkup, subscripted } from "./registry.js";
 
 const REFRESH_MS = 3000; // while any map is computing
 // Plotly's "Portland" colour scale (the maps'), as [stop, [r, g, b]].
@@ -125,7 +125,7 @@ export class Gallery {
       }
       const [canvas, fig, cap, st] = li.querySelector("button").children;
       fig.textContent = it.figure;
-      cap.innerHTML = subscripted(it.caption);
+      setMarkup(cap, subscripted(it.caption));
       st.textContent = statusText(it);
       li.dataset.status = it.status || "absent";
       li.querySelector("button").title = `${it.figure}: ${it.caption} (${statusText(it)})`;

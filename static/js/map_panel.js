@@ -4,7 +4,7 @@
 import { api, isTerminal } from "./api.js";
 import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
-import { modelInfo, metricInfo, htmlLabel, unitSuffix, subscripted } from "./registry.js";
+import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted } from "./registry.js";
 import { $, PLOT_CONFIG } from "./util.js";
 import { catalog, view, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
 
@@ -50,7 +50,7 @@ export function drawMap() {
   }
   const finished = view.sweep.status === "done";
   const metric = metricInfo(catalog, spec.model, spec.metric);
-  $("map-title").innerHTML = mapTitle(spec);
+  setMarkup($("map-title"), mapTitle(spec));
   $("map-flags").textContent = flagSummary(result, finished, catalog.flag_codes);
   $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {

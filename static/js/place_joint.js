@@ -3,7 +3,7 @@
 // map's axes are among them.
 
 import { api } from "./api.js";
-import { htmlLabel, textLabel } from "./registry.js";
+import { htmlLabel, setMarkup, textLabel } from "./registry.js";
 import { $, el, showProblems } from "./util.js";
 import { catalog, view, currentSpec, paramInfo } from "./page.js";
 import { drawMap } from "./map_panel.js";
@@ -19,7 +19,7 @@ function buildFields(model) {
   for (const p of (m && m.physical_inputs) || []) {
     const id = `scale-${p.name}`;
     const label = el("label", { for: id });
-    label.innerHTML = htmlLabel(p, p.name);
+    setMarkup(label, htmlLabel(p, p.name));
     if (p.description) label.title = p.description;
     const input = el("input", { id, name: p.name, type: "number", step: p.type === "int" ? "1" : "any", required: "" });
     if (p.default !== null && p.default !== undefined) input.value = String(p.default);
@@ -51,7 +51,7 @@ function showGroups(model, groups) {
   const rows = Object.entries(groups).map(([name, value]) => {
     const tr = document.createElement("tr");
     const th = el("th", { scope: "row" });
-    th.innerHTML = htmlLabel(paramInfo(model, name), name, { unit: false });
+    setMarkup(th, htmlLabel(paramInfo(model, name), name, { unit: false }));
     tr.append(th, el("td", {}, Number(value).toPrecision(4)));
     return tr;
   });

@@ -5,8 +5,41 @@
 // model, a metric, a parameter, a stimulus kind or a flag code, and nothing branches on a
 // model's kind.
 
-const ESCAPES = { "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" };
-const escapeHtml = (s) => String(s).replace(/[&<>"]/g, (c) => ESCAPES[c]);
+const ESCAPES = { "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" };
+const UNESCAPES = Object.fromEntries(Object.entries(ESCAPES).map(([c, e]) => [e, c]));
+
+/** `s` as text that HTML (and plotly's label markup) shows literally: & < > " ' escaped. Every
+ * value from the URL, the API or a user field goes through this before it joins a label. */
+export const escapeHtml = (s) => String(s).replace(/[&<>"']/g, (c) => ESCAPES[c]);
+
+/**
+ * Show label markup in element `node` without parsing HTML: `markup` is text escaped by
+ * escapeHtml with, at most, the <sub>…</sub>, <sup>…</sup> and <br> that subscripted() and the
+ * labels add. Those tags become elements (document.createElement), everything else a text node
+ * (the five escapes decoded); any other tag shows as its text. This is the page's only way to
+ * put a label with sub/superscripts into the DOM (no innerHTML: see
+ * tests/app/test_static_safety.py).
+ */
+export function setMarkup(node, markup) {
+  const root = document.createDocumentFragment();
+  const stack = [root];
+  for (const part of String(markup ?? "").split(/(<\/?(?:sub|sup)>|<br>)/)) {
+    const top = stack[stack.length - 1];
+    const tag = /^<(\/?)(sub|sup|br)>$/.exec(part);
+    if (!tag) {
+      if (part) top.append(document.createTextNode(part.replace(/&(?:amp|lt|gt|quot|#39);/g, (e) => UNESCAPES[e])));
+    } else if (tag[2] === "br") {
+      top.append(document.createElement("br"));
+    } else if (!tag[1]) {
+      const e = document.createElement(tag[2]);
+      top.append(e);
+      stack.push(e);
+    } else if (stack.length > 1 && top.tagName.toLowerCase() === tag[2]) {
+      stack.pop();
+    }
+  }
+  node.replaceChildren(root);
+}
 
 /** "η_a" -> "η<sub>a</sub>", "η_a^eff" -> "η<sub>a</sub><sup>eff</sup>", "L_min/L_0" ->
  * "L<sub>min</sub>/L<sub>0</sub>": HTML for plotly labels and the page (escaped). */

@@ -3,7 +3,7 @@
 // that follow the replay time and seek it when clicked.
 
 import { api, ApiError } from "./api.js";
-import { htmlLabel, modelInfo, paramInfo, replayableModels, textLabel } from "./registry.js";
+import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel } from "./registry.js";
 
 const LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"];
 const JOINTS = ["ThC", "CFe", "FeTi"];
@@ -292,7 +292,7 @@ export class ViewerPanel {
       const id = `live-${name}`;
       const label = document.createElement("label");
       label.htmlFor = id;
-      label.innerHTML = htmlLabel(info, name);
+      setMarkup(label, htmlLabel(info, name));
       label.title = info.description || "";
       let input;
       if (info.type === "choice") {

@@ -27,12 +27,17 @@ def chromium_path() -> str:
                        "or point IJL_CHROMIUM at a Chromium binary")
 
 
-def launch_browser(playwright):
+def launch_browser(playwright, *, bypass_csp: bool = True):
     """A persistent Chromium context on a fresh temporary profile (removed when the context
-    closes): use ``context.new_page()``; close with ``context.close()``."""
+    closes): use ``context.new_page()``; close with ``context.close()``.
+
+    Playwright's ``wait_for_function`` evaluates its expression with ``eval``, which the page's
+    Content-Security-Policy forbids, so by default the context bypasses the policy; the tests of
+    the policy itself (tests/app/test_dashboard_security.py) launch with ``bypass_csp=False``
+    and poll with ``page.evaluate``."""
     profile = tempfile.mkdtemp(prefix="ijl-chromium-")
     context = playwright.chromium.launch_persistent_context(
         profile, executable_path=chromium_path(), headless=True, args=list(FLAGS),
-        viewport={"width": 1024, "height": 720})
+        viewport={"width": 1024, "height": 720}, bypass_csp=bypass_csp)
     context.on("close", lambda _: shutil.rmtree(profile, ignore_errors=True))
     return context

@@ -1,0 +1,129 @@
+"""The edge of a loopback service that browsers on other sites can reach (ASGI middleware).
+
+Every response carries a strict Content-Security-Policy (scripts, styles' files, fetches and
+images from the page's own origin only; frames only from the 3D viewer's origin; the page
+itself never framed), ``X-Content-Type-Options: nosniff`` and ``X-Frame-Options: DENY``.
+
+Requests are refused before any route runs when:
+
+* their ``Host`` is not an allowed host (settings ``allowed_hosts``; by default the bound
+  address, ``localhost``, ``127.0.0.1`` and ``[::1]``): 400. A DNS-rebinding page on another
+  site reaches the service under its own host name, so it is turned away here;
+* they change state (POST, PUT, PATCH, DELETE) and send an ``Origin`` that is neither the
+  service's own (``scheme://Host``) nor one of settings ``cors_origins``: 403;
+* they send a body (POST, PUT, PATCH) whose ``Content-Type`` is not ``application/json``
+  (``text/csv`` on trace uploads): 415. Browsers send the content types a cross-site form can
+  (``text/plain``, form encodings) without asking first; JSON and CSV need a CORS preflight,
+  which this service does not grant to other sites.
+"""
+
+from __future__ import annotations
+
+import json
+from urllib.parse import urlsplit
+
+STATE_CHANGING = {b"POST", b"PUT", b"PATCH", b"DELETE"}
+WITH_BODY = {b"POST", b"PUT", b"PATCH"}
+#: Content types a request body may have, by path prefix ("" is every other path).
+BODY_TYPES = (("/api/traces", ("text/csv", "application/json")), ("", ("application/json",)))
+
+
+def default_hosts(bound: str) -> list[str]:
+    """The hosts a loopback service answers to: its bound address and the loopback names."""
+    hosts = ["localhost", "127.0.0.1", "::1"]
+    if bound and bound not in ("0.0.0.0", "::", "") and bound not in hosts:
+        hosts.insert(0, bound)
+    return hosts
+
+
+def _host_name(host: str) -> str:
+    """The name of a Host header without its port ("[::1]:8000" -> "::1")."""
+    host = host.strip().lower()
+    if host.startswith("["):
+        return host[1:host.find("]")] if "]" in host else host
+    return host.rsplit(":", 1)[0] if host.count(":") == 1 else host
+
+
+def content_security_policy(frame_origin: str | None) -> str:
+    frames = frame_origin or "'none'"
+    return "; ".join([
+        "default-src 'self'", "script-src 'self'", "style-src 'self' 'unsafe-inline'",
+        "img-src 'self' data: blob:", "connect-src 'self'", "font-src 'self'", "object-src 'none'",
+        "base-uri 'none'", "form-action 'self'", f"frame-src {frames}", "frame-ancestors 'none'",
+    ])
+
+
+def _refuse(status: int, detail: str):
+    body = json.dumps({"detail": detail}).encode()
+    return [{"type": "http.response.start", "status": status,
+             "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]},
+            {"type": "http.response.body", "body": body}]
+
+
+class EdgeGuard:
+    """The checks and headers of this module's docstring. ``frame_origin()`` gives the viewer's
+    origin ("http://127.0.0.1:8080") or None; it is read per response (the viewer starts in
+    the app's lifespan and may move to another port)."""
+
+    def __init__(self, app, *, allowed_hosts, cors_origins=(), frame_origin=lambda: None):
+        self.app = app
+        self.any_host = "*" in allowed_hosts
+        self.hosts = {_host_name(h) for h in allowed_hosts}
+        self.origins = {o.rstrip("/").lower() for o in cors_origins}
+        self.frame_origin = frame_origin
+
+    def _problem(self, scope, headers) -> tuple[int, str] | None:
+        host = headers.get(b"host", b"").decode("latin-1")
+        if not self.any_host and _host_name(host) not in self.hosts:
+            return 400, f"host {host!r} is not served here (allowed hosts: settings allowed_hosts)"
+        method = scope.get("method", "").encode()
+        if method in STATE_CHANGING and b"origin" in headers:
+            origin = headers[b"origin"].decode("latin-1").rstrip("/").lower()
+            own = f"{scope.get('scheme', 'http')}://{host}".lower()
+            if origin != own and origin not in self.origins:
+                return 403, f"cross-origin {method.decode()} from {origin!r} refused"
+        if method in WITH_BODY and self._has_body(headers):
+            ctype = headers.get(b"content-type", b"").decode("latin-1").split(";")[0].strip().lower()
+            path = scope.get("path", "")
+            allowed = next(types for prefix, types in BODY_TYPES if path.startswith(prefix))
+            if ctype not in allowed:
+                return 415, f"Content-Type {ctype or '(none)'!r} refused here; send {' or '.join(allowed)}"
+        return None
+
+    @staticmethod
+    def _has_body(headers) -> bool:
+        length = headers.get(b"content-length")
+        return b"transfer-encoding" in headers or (length is not None and length.strip() not in (b"", b"0"))
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        extra = [(b"content-security-policy", content_security_policy(self.frame_origin()).encode()),
+                 (b"x-content-type-options", b"nosniff"), (b"x-frame-options", b"DENY"),
+                 (b"referrer-policy", b"same-origin")]
+
+        async def send_with_headers(message):
+            if message["type"] == "http.response.start":
+                names = {k.lower() for k, _ in message.get("headers", [])}
+                message = {**message, "headers": [*message.get("headers", []),
+                                                  *[(k, v) for k, v in extra if k not in names]]}
+            await send(message)
+
+        problem = self._problem(scope, dict(scope.get("headers") or []))
+        if problem is not None:
+            for message in _refuse(*problem):
+                await send_with_headers(message)
+            return
+        await self.app(scope, receive, send_with_headers)
+
+
+def viewer_origin(app) -> str | None:
+    """The origin of the app's viser viewer (None when it is off or not started)."""
+    viewer = getattr(app.state, "viewer", None)
+    if viewer is None:
+        return None
+    try:
+        u = urlsplit(viewer.url)
+    except Exception:  # a viewer that is closing
+        return None
+    return f"{u.scheme}://{u.netloc}"
