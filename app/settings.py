@@ -30,6 +30,8 @@ class Settings(BaseSettings):
     max_duration_mujoco_s: float = Field(60.0, gt=0, description="longest run of a costly model (the MuJoCo locust joint and beetle) [s]")
     max_mujoco_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one sweep of a costly model [s]")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
+    live_runs: int = Field(1, ge=0, le=1, description="live viewer runs at once (the one viewer shows one; "
+                                                       "0: live runs off); another start is refused with 429")
     max_trace_bytes: int = Field(1_000_000, ge=1, description="largest uploaded trace")
     precompute: bool = Field(True, description="at start-up, compute in the background the cheap (nondimensional) "
                                                "thesis maps the store lacks")

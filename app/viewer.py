@@ -26,7 +26,7 @@ import numpy as np
 from app.viewer_live import MAX_LIVE_S, check_live_request, live_worker
 from app.viewer_scene import ROOT, build_scene, camera_pose, check_replay, pose_at, standalone_html
 
-__all__ = ["Viewer", "standalone_html", "MAX_LIVE_S", "SPEED_RANGE"]
+__all__ = ["Viewer", "LiveBusy", "standalone_html", "MAX_LIVE_S", "SPEED_RANGE"]
 
 SPEED_RANGE = (0.01, 100.0)  # playback speed, times real time
 LIVE_FPS = 30.0  # frames per second of simulated time sent by a live run
@@ -68,7 +68,41 @@ class _LiveRun:
         self.stop = threading.Event()
         self.reader: threading.Thread | None = None
         self.frames = 0
+        self.sim_t = 0.0  # simulated time [s] of the last frame that arrived
         self.started = time.monotonic()
+        self._reaping = threading.Lock()  # the reader and a stop may both reap: one waits
+
+    def reap(self, grace_s: float = 2.0) -> None:
+        """End the process and collect its exit status, so that it leaves no zombie:
+        terminate, then kill after ``grace_s``."""
+        with self._reaping:
+            p = self.process
+            if p.pid is None or p.exitcode is not None:  # never started, or already reaped
+                return
+            if p.is_alive():
+                p.terminate()
+            p.join(timeout=grace_s)
+            if p.is_alive():
+                p.kill()
+                p.join(timeout=grace_s)
+
+    def remaining_s(self) -> float:
+        """Wall seconds until the run should end, from its pace so far (its duration before
+        the first frame)."""
+        elapsed = time.monotonic() - self.started
+        if self.sim_t <= 0:
+            return self.duration
+        return max(0.0, elapsed * (self.duration - self.sim_t) / self.sim_t)
+
+
+class LiveBusy(Exception):
+    """A live run is running and may not be replaced; retry after ``retry_after`` seconds."""
+
+    def __init__(self, retry_after: int):
+        super().__init__(f"a live run is running; retry after {retry_after} s")
+        self.retry_after = retry_after
+
+
 
 
 class Viewer:
@@ -94,6 +128,9 @@ class Viewer:
         self._playing = False
         self._speed = 1.0
         self._live: _LiveRun | None = None
+        # One start or stop of a live run at a time (concurrent requests: the second waits for
+        # the first to finish starting, then finds it running). Never taken under self._lock.
+        self._live_gate = threading.Lock()
         self._error: str | None = None
         self._shown_t: float | None = None  # time of the poses last sent (None: none sent)
         self._pose_updates = 0
@@ -127,7 +164,8 @@ class Viewer:
         """Show ``replay`` (see app.viewer_scene) under ``name``, paused at t = 0 unless ``play``;
         ends a live run. Raises ValueError for a malformed replay."""
         check_replay(replay)
-        self._stop_live()
+        with self._live_gate:
+            self._stop_live()
         with self._lock:
             self._load(replay, name)
             self._error = None
@@ -189,12 +227,41 @@ class Viewer:
             return {"pose_updates": n, "ms_per_update": 1e3 * self._pose_seconds / n if n else float("nan"),
                     "live_frames": self._live.frames if self._live is not None else 0}
 
-    def stream_live(self, params: Mapping, duration: float, *, name: str = "live") -> dict:
+    def stream_live(self, params: Mapping, duration: float, *, name: str = "live", replace: bool = True) -> dict:
         """Simulate a beetle run (flat parameters of sim.bodies.beetle.run_flat) for ``duration`` [s]
-        (at most MAX_LIVE_S) in a spawned process and play it as it arrives. Raises
+        (at most MAX_LIVE_S) in a spawned process and play it as it arrives. One live run at a
+        time: a running one is stopped first when ``replace``, else LiveBusy is raised. Raises
         sim.params.ParameterError for invalid parameters."""
         check_live_request(params, duration)
-        self._stop_live()
+        with self._live_gate:
+            if self._closed:
+                raise RuntimeError("the viewer is closed")
+            with self._lock:
+                running = self._live if self._live_running() else None
+            if running is not None and not replace:
+                raise LiveBusy(max(1, math.ceil(running.remaining_s())))
+            self._stop_live()
+            self._start_live(params, duration, name)
+        return self.state()
+
+    def stop_live(self) -> dict:
+        """Stop the live run, if one is running (what arrived stays shown and playable)."""
+        with self._live_gate:
+            self._stop_live()
+        with self._lock:
+            if self._track is not None:
+                self._duration = self._track.end
+            self._sync_gui()
+        return self.state()
+
+    def live_processes(self) -> list[int]:
+        """Process ids of live runs not yet reaped (at most one)."""
+        with self._lock:
+            live = self._live
+        return [live.process.pid] if live is not None and live.process.pid is not None and \
+            live.process.exitcode is None else []
+
+    def _start_live(self, params: Mapping, duration: float, name: str) -> None:
         ctx = mp.get_context("spawn")
         q = ctx.Queue()
         proc = ctx.Process(target=live_worker, args=(dict(params), float(duration), LIVE_FPS, q),
@@ -214,15 +281,15 @@ class Viewer:
         live.reader = threading.Thread(target=self._read_live, args=(live, name), name="viewer-live-reader",
                                        daemon=True)
         live.reader.start()
-        return self.state()
 
     def close(self) -> None:
         """Stop the live run, the playback thread and the server; safe to call twice."""
-        with self._lock:
-            if self._closed:
-                return
-            self._closed = True
-        self._stop_live()
+        with self._live_gate:
+            with self._lock:
+                if self._closed:
+                    return
+                self._closed = True
+            self._stop_live()
         self._stop.set()
         self._wake.set()
         self._thread.join(timeout=2.0)
@@ -329,6 +396,7 @@ class Viewer:
                         break
                     self._track.append(msg[1], msg[2], msg[3])
                     live.frames += 1
+                    live.sim_t = float(msg[1])
             elif kind == "done":
                 break
             elif kind == "error":
@@ -342,17 +410,16 @@ class Viewer:
                     self._duration = self._track.end  # the run as it came, playable afterwards
                 live.stop.set()
                 self._sync_gui()
-        live.process.join(timeout=2.0)
+        live.reap()  # a run that ended (or failed) leaves no zombie
 
     def _stop_live(self) -> None:
+        """Stop and reap the live run (call with self._live_gate held, never self._lock)."""
         with self._lock:
             live = self._live
             if live is None:
                 return
             live.stop.set()
-        if live.process.is_alive():
-            live.process.terminate()
-        live.process.join(timeout=2.0)
+        live.reap()
         if live.reader is not None and live.reader is not threading.current_thread():
             live.reader.join(timeout=2.0)
         live.queue.close()

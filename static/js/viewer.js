@@ -342,8 +342,10 @@ export class ViewerPanel {
     this.error(null);
     try {
       $("live-run").disabled = true;
-      // The form's parameters (the clicked cell's, or the model's defaults), for 10 s.
-      const state = await api("/api/viewer/live", { method: "POST", body: { params: this.liveParams(), duration: 10 } });
+      // The form's parameters (the clicked cell's, or the model's defaults), for 10 s; a live
+      // run still streaming is replaced (the API refuses a second one unless asked to).
+      const body = { params: this.liveParams(), duration: 10, replace: true };
+      const state = await api("/api/viewer/live", { method: "POST", body });
       this.applyState(state);
       $("viewer-status").textContent = "Live run streaming.";
     } catch (err) {

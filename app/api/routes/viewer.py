@@ -12,8 +12,8 @@ from fastapi import APIRouter, HTTPException, Path, Request
 from fastapi.responses import Response
 from pydantic import BaseModel, ConfigDict, Field
 
-from app.api.errors import MessageOut, ValidationErrorOut
-from app.viewer import SPEED_RANGE
+from app.api.errors import BUSY, MessageOut, ValidationErrorOut
+from app.viewer import SPEED_RANGE, LiveBusy
 from app.viewer_live import LIVE_FORM, LIVE_MODEL, MAX_LIVE_S, check_live_request
 from sim.params import ParameterError
 
@@ -63,6 +63,8 @@ class LiveRequest(BaseModel):
                                            description="flat beetle parameters (see GET /api/models)")
     duration: Number = Field(5.0, description="simulated time [s]",
                             json_schema_extra={"exclusiveMinimum": 0, "maximum": MAX_LIVE_S})
+    replace: bool = Field(False, description="stop a running live run first (the dashboard's button does); "
+                                             "without it a start while one runs is refused with 429")
 
 
 DISABLED = {503: {"model": MessageOut, "description": "the 3D viewer is disabled"}}
@@ -136,14 +138,39 @@ def control(body: ControlRequest, request: Request) -> ViewerState:
         raise _invalid("value", str(exc)) from None
 
 
-@router.post("/live", response_model=ViewerState, responses={**INVALID, **DISABLED},
+@router.post("/live", response_model=ViewerState, responses={**INVALID, **DISABLED, **BUSY},
              summary="Simulate a beetle run and stream it to the viewer as it runs")
 def live(body: LiveRequest, request: Request) -> ViewerState:
+    """A live run is admitted like a job: refused (429, Retry-After) while the job queue is full,
+    and while another live run is running unless ``replace`` (settings ``live_runs``: at most
+    one at once; 0 turns live runs off, 503). Stop it with DELETE /api/viewer/live."""
     try:
         check_live_request(body.params, body.duration)  # the request is judged before the viewer's presence
-        return ViewerState(**_viewer(request).stream_live(body.params, body.duration))
     except ParameterError as exc:  # named as in a run's request: params.NAME or duration
         raise _invalid(exc.field, exc.reason) from None
+    viewer = _viewer(request)
+    settings = getattr(request.app.state, "settings", None)
+    limit = settings.live_runs if settings is not None else 1
+    if limit < 1:
+        raise HTTPException(503, detail="live runs are off (settings live_runs = 0)")
+    admit = getattr(getattr(request.app.state, "jobs", None), "_admit", None)
+    if admit is not None:
+        admit()  # app.jobs.QueueFull: the same 429 (and Retry-After) as a job's
+    try:
+        return ViewerState(**viewer.stream_live(body.params, body.duration, replace=body.replace))
+    except LiveBusy as exc:
+        raise HTTPException(429, detail=f"a live run is running (at most {limit} at once); stop it "
+                                        "with DELETE /api/viewer/live, or send replace: true",
+                            headers={"Retry-After": str(exc.retry_after)}) from None
+    except ParameterError as exc:
+        raise _invalid(exc.field, exc.reason) from None
+
+
+@router.delete("/live", response_model=ViewerState, responses=DISABLED, summary="Stop the live run")
+def stop_live(request: Request) -> ViewerState:
+    """Stop the live run (its process ended and reaped); what arrived stays shown. A no-op when
+    none is running."""
+    return ViewerState(**_viewer(request).stop_live())
 
 
 @router.get("/standalone/{simulation_id}", response_class=Response, responses={
