@@ -45,24 +45,51 @@ INVALID = {422: {"model": ValidationErrorOut, "description": "a field and the re
 BUSY = {429: {"model": MessageOut, "description": "queue full; retry after the Retry-After seconds"}}
 
 
-def _clean(x):
-    """JSON-safe echo of refused input (NaN and infinity, which JSON cannot hold, as strings)."""
+#: A refusal lists at most this many errors; a last entry (type "more_errors") says how many
+#: more there were.
+MAX_ERRORS = 5
+#: The echo of refused input keeps this many levels, items and characters (a refusal is small).
+ECHO_DEPTH, ECHO_ITEMS, ECHO_CHARS = 3, 10, 200
+
+
+def _clean(x, depth: int = ECHO_DEPTH):
+    """JSON-safe, bounded echo of refused input (NaN and infinity, which JSON cannot hold, as
+    strings; deeper levels, further items and long strings cut, with "…")."""
     if isinstance(x, float) and not math.isfinite(x):
         return str(x)
+    if isinstance(x, (dict, list, tuple)) and depth <= 0:
+        return "…"
     if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
+        items = list(x.items())
+        out = {str(k)[:ECHO_CHARS]: _clean(v, depth - 1) for k, v in items[:ECHO_ITEMS]}
+        if len(items) > ECHO_ITEMS:
+            out["…"] = f"{len(items) - ECHO_ITEMS} more"
+        return out
     if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    return x if isinstance(x, (str, int, float, bool, type(None))) else str(x)
+        return [_clean(v, depth - 1) for v in x[:ECHO_ITEMS]] + ([f"… {len(x) - ECHO_ITEMS} more"]
+                                                                 if len(x) > ECHO_ITEMS else [])
+    if isinstance(x, str):
+        return x if len(x) <= ECHO_CHARS else x[:ECHO_CHARS] + "…"
+    return x if isinstance(x, (int, float, bool, type(None))) else str(x)[:ECHO_CHARS]
+
+
+def bounded(detail: list[dict], total: int) -> list[dict]:
+    """The first MAX_ERRORS of ``total`` errors, and one entry saying how many more."""
+    shown = detail[:MAX_ERRORS]
+    if total > len(shown):
+        shown.append({"loc": ["body"], "msg": f"and {total - len(shown)} more errors (only the first "
+                                              f"{len(shown)} are listed)", "type": "more_errors"})
+    return shown
 
 
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError):
         body = {"body": exc.body} if isinstance(exc.body, (dict, list)) else None
+        errors = exc.errors()
         detail = [{"loc": error_loc(e, body), "msg": error_message(e), "type": e.get("type", "value_error"),
-                   **({"input": _clean(e["input"])} if "input" in e else {})} for e in exc.errors()]
-        return JSONResponse({"detail": detail}, status_code=422)
+                   **({"input": _clean(e["input"])} if "input" in e else {})} for e in errors[:MAX_ERRORS]]
+        return JSONResponse({"detail": bounded(detail, len(errors))}, status_code=422)
 
     @app.exception_handler(ParameterError)
     async def _parameter(request: Request, exc: ParameterError):
@@ -70,10 +97,19 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException):
+        if exc.status_code == 422 and isinstance(exc.detail, list) and len(exc.detail) > MAX_ERRORS:
+            return JSONResponse({"detail": bounded(list(exc.detail), len(exc.detail))}, status_code=422,
+                                headers=getattr(exc, "headers", None))
         # FastAPI answers a JSON body that is not UTF-8 with a bare 400; it is invalid JSON like any
         # other (RFC 8259 JSON is UTF-8), so it gets the same documented 422 as a JSON syntax error.
         if exc.status_code == 400 and isinstance(exc.__cause__, UnicodeDecodeError):
             return field_error("", "the body is not UTF-8 encoded JSON", type_="json_invalid")
+        # JSON nested deeper than the parser goes (RecursionError) or otherwise unreadable:
+        # invalid JSON too, whatever its depth.
+        if exc.status_code == 400 and exc.__cause__ is not None:
+            reason = ("JSON nested too deeply" if isinstance(exc.__cause__, RecursionError)
+                      else "the body cannot be read as JSON")
+            return field_error("", reason, type_="json_invalid")
         return await http_exception_handler(request, exc)
 
     @app.exception_handler(QueueFull)

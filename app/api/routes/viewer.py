@@ -59,8 +59,8 @@ class ControlRequest(BaseModel):
 
 class LiveRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    params: dict[str, Number | str] = Field(default_factory=dict,
-                                           description="flat beetle parameters (see GET /api/models)")
+    params: dict[Annotated[str, Field(max_length=64)], Number | Annotated[str, Field(max_length=64)]] = Field(
+        default_factory=dict, max_length=64, description="flat beetle parameters (see GET /api/models)")
     duration: Number = Field(5.0, description="simulated time [s]",
                             json_schema_extra={"exclusiveMinimum": 0, "maximum": MAX_LIVE_S})
     replace: bool = Field(False, description="stop a running live run first (the dashboard's button does); "

@@ -57,11 +57,25 @@ def _axis_schema(spec: models.ModelSpec):
                               Field(description="the parameter varied: one of the model's sweep_axes")), **fields)
 
 
+def bounded_list(item, max_length: int):
+    """A list type of at most ``max_length`` items whose length is checked before its items,
+    and whose items are refused at the first bad one (not with one error each)."""
+    from pydantic import BeforeValidator, Field
+    from pydantic_core import PydanticCustomError
+
+    def length_first(v):
+        if isinstance(v, (list, tuple)) and len(v) > max_length:
+            raise PydanticCustomError("too_long", "at most {max_length} items, not {actual_length}",
+                                      {"max_length": max_length, "actual_length": len(v)})
+        return v
+    return Annotated[list[item], Field(max_length=max_length, fail_fast=True), BeforeValidator(length_first)]
+
+
 def _metric_options_schema():
     from pydantic import ConfigDict, Field, create_model
     if "trace" not in _SCHEMAS:
         finite = Annotated[float, Field(allow_inf_nan=False)]
-        samples = Annotated[list[finite], Field(max_length=MAX_TRACE_SAMPLES)]
+        samples = bounded_list(finite, MAX_TRACE_SAMPLES)
         trace = create_model("Trace", __config__=ConfigDict(extra="forbid", strict=True),
                              __doc__="A reference trajectory: times (increasing) and angles [deg].",
                              t=(samples, ...), theta_deg=(samples, ...))
