@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from contextlib import asynccontextmanager
 from pathlib import Path
 
@@ -16,6 +17,7 @@ from app.api.security import EdgeGuard, default_hosts, viewer_origin
 from app.api.routes import fits, gallery, health, models, presets, scale, simulations, sweeps, traces, viewer
 from app.jobs import JobManager
 from app.settings import Settings, get_settings
+from app.store import check_store
 
 STATIC_DIR = Path(__file__).resolve().parents[1] / "static"
 
@@ -27,9 +29,12 @@ def _plotly_js() -> Path:
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
+    # A damaged store ends the start here with one line (app.store.StoreDamaged, a SystemExit).
+    store_state = check_store(settings.data_dir)
 
     @asynccontextmanager
     async def lifespan(app: FastAPI):
+        logging.getLogger("uvicorn.error").info(store_state)
         app.state.jobs = JobManager(settings)
         app.state.precompute = None
         if settings.precompute:

@@ -35,6 +35,46 @@ JOB_COLUMNS = ("id", "kind", "hash", "status", "request", "code_version", "error
                "finished", "elapsed_s", "done", "total")
 
 
+STORE_FILE = "lab.sqlite3"
+
+
+class StoreDamaged(SystemExit):
+    """The store file cannot be used. A SystemExit, so that ``python -m app`` ends with this one
+    line on stderr (status 1) and no traceback; ``path`` and ``what`` say which and why."""
+
+    def __init__(self, path: Path, what: str):
+        self.path, self.what = Path(path), " ".join(str(what).split())
+        aside = f"{self.path}.damaged"
+        super().__init__(f"error: the store {self.path} is damaged ({self.what}); move it aside to start an "
+                         f"empty one (mv {self.path} {aside}, and its -wal and -shm files if any) or restore "
+                         f"a backup, then start again")
+
+
+def check_store(data_dir: Path) -> str:
+    """Open the store of ``data_dir`` and run SQLite's ``PRAGMA quick_check``. Returns a line
+    for the log (a new store, an empty file, or how many jobs it holds); raises StoreDamaged
+    when SQLite cannot read it or finds it damaged."""
+    path = Path(data_dir) / STORE_FILE
+    if not path.exists():
+        return f"store {path}: new, starting an empty history"
+    if path.stat().st_size == 0:
+        return f"store {path}: the file is empty (0 bytes), starting an empty history"
+    try:
+        db = sqlite3.connect(path, isolation_level=None)
+        try:
+            problems = [r[0] for r in db.execute("PRAGMA quick_check").fetchall() if r[0] != "ok"]
+            tables = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+            jobs = db.execute("SELECT count(*) FROM jobs").fetchone()[0] if "jobs" in tables and not problems else 0
+        finally:
+            db.close()
+    except sqlite3.DatabaseError as exc:
+        raise StoreDamaged(path, str(exc)) from None
+    if problems:
+        more = f" and {len(problems) - 2} more problems" if len(problems) > 2 else ""
+        raise StoreDamaged(path, "quick_check: " + "; ".join(problems[:2]) + more)
+    return f"store {path}: {jobs} jobs, quick_check ok" if jobs else f"store {path}: no jobs yet, quick_check ok"
+
+
 def _real(x):
     return None if x is None or not math.isfinite(x) else float(x)
 
@@ -45,7 +85,7 @@ class Store:
         for sub in ("results", "replays", "sweeps"):
             (self.dir / sub).mkdir(parents=True, exist_ok=True)
         self._lock = threading.Lock()
-        self._db = sqlite3.connect(self.dir / "lab.sqlite3", check_same_thread=False, isolation_level=None)
+        self._db = sqlite3.connect(self.dir / STORE_FILE, check_same_thread=False, isolation_level=None)
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=NORMAL")
         self._db.executescript(SCHEMA)

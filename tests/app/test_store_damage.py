@@ -1,0 +1,104 @@
+"""A damaged store is named at start: ``PRAGMA quick_check`` (app.store.check_store) refuses a
+truncated file, a garbage header or garbage in the middle with one line (the path, what is
+wrong, how to move it aside) and no traceback, from ``python -m app`` too; an empty or new
+store says so in the log."""
+
+from __future__ import annotations
+
+import os
+import random
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from app.local_server import REPO_ROOT, free_port, running_server
+from app.store import STORE_FILE, Store, StoreDamaged, check_store
+
+PAGE = 4096
+
+
+def filled_store(data_dir: Path) -> Path:
+    """A store with jobs, cells and traces over many pages, closed (checkpointed)."""
+    store = Store(data_dir)
+    for i in range(40):
+        store.new_job("simulation", f"h{i}", {"n": i, "pad": "x" * 2000}, "v", 1)
+    for i in range(5):
+        store.add_trace([0.01 * k for k in range(2000)], [float(k % 90) for k in range(2000)])
+    store.close()
+    path = data_dir / STORE_FILE
+    assert path.stat().st_size > 40 * PAGE and not Path(f"{path}-wal").exists()
+    return path
+
+
+def truncate(path: Path):
+    with path.open("r+b") as f:
+        f.truncate(path.stat().st_size // 2 + 100)
+
+
+def garbage_header(path: Path):
+    with path.open("r+b") as f:
+        f.write(random.Random(1).randbytes(100))
+
+
+def garbage_middle(path: Path):
+    n = path.stat().st_size // PAGE
+    with path.open("r+b") as f:  # whole pages past the schema page: b-tree pages of the tables
+        f.seek((n // 3) * PAGE)
+        f.write(random.Random(2).randbytes(PAGE * (n // 3)))
+
+
+DAMAGE = {"truncated": truncate, "garbage header": garbage_header, "garbage in the middle": garbage_middle}
+
+
+def assert_one_clear_line(text: str, path: Path):
+    lines = [ln for ln in text.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1, text
+    assert str(path) in lines[0] and "damaged" in lines[0] and f"mv {path} {path}.damaged" in lines[0]
+    assert "Traceback" not in text
+
+
+@pytest.mark.parametrize("damage", list(DAMAGE))
+def test_check_store_names_the_damage(tmp_path, damage):
+    path = filled_store(tmp_path)
+    assert "40 jobs, quick_check ok" in check_store(tmp_path)
+    DAMAGE[damage](path)
+    with pytest.raises(StoreDamaged) as exc:
+        check_store(tmp_path)
+    assert exc.value.path == path and exc.value.what
+    assert_one_clear_line(str(exc.value), path)
+
+
+def test_a_new_and_an_empty_store_say_so(tmp_path):
+    assert "new" in check_store(tmp_path / "none")
+    (tmp_path / STORE_FILE).write_bytes(b"")
+    assert "empty (0 bytes)" in check_store(tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("damage", list(DAMAGE))
+def test_the_server_refuses_a_damaged_store_with_one_line(tmp_path, damage):
+    path = filled_store(tmp_path)
+    DAMAGE[damage](path)
+    before = path.read_bytes()
+    proc = subprocess.run([sys.executable, "-m", "app", "--port", str(free_port()), "--viewer-port",
+                           str(free_port()), "--data-dir", str(tmp_path)],
+                          cwd=REPO_ROOT, capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "IJL_VIEWER": "false"})
+    assert proc.returncode == 1
+    assert_one_clear_line(proc.stdout + proc.stderr, path)
+    assert path.read_bytes() == before  # left as it was, for whoever moves it aside
+
+
+@pytest.mark.slow
+def test_the_server_log_says_a_store_is_empty_or_new(tmp_path):
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "empty" / STORE_FILE).write_bytes(b"")
+    env = {"IJL_VIEWER": "false"}
+    with running_server(tmp_path / "empty", env=env) as server:
+        assert "the file is empty (0 bytes), starting an empty history" in server.log()
+    with running_server(tmp_path / "new", env=env) as server:
+        assert "new, starting an empty history" in server.log()
+    with running_server(tmp_path / "new", env=env) as server:  # restarted: the store it made is fine
+        assert "quick_check ok" in server.log()
