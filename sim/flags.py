@@ -26,13 +26,15 @@ class Flag:
         return {"code": self.code, "name": self.name, "description": self.description}
 
 
-OK, NONFINITE, UNBOUNDED, UNDEFINED, NOT_PERIODIC = 0, 1, 2, 3, 4
+OK, NONFINITE, UNBOUNDED, UNDEFINED, NOT_PERIODIC, OVERFLOW = 0, 1, 2, 3, 4, 5
 FLAGS = (
     Flag(OK, "ok", "computed"),
     Flag(NONFINITE, "nonfinite", "the integration produced NaN or infinity (numerically unstable)"),
     Flag(UNBOUNDED, "unbounded", "the angle left the valid range [valid_min_deg, valid_max_deg]"),
     Flag(UNDEFINED, "undefined", "the metric's event never happened within the duration"),
     Flag(NOT_PERIODIC, "not_periodic", "the last two cycles differ; the response has not settled"),
+    Flag(OVERFLOW, "overflow", "a parameter or stimulus value overflowed the engine (its step, torque or "
+                               "activation is not a finite number); nothing was integrated"),
 )
 #: code -> "name: description" (the result JSON's ``flag_names``).
 FLAG_NAMES = {f.code: f.label for f in FLAGS}

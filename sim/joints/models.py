@@ -42,14 +42,32 @@ def _joint_result(name, t, theta, omega, stimulus, duration, used, flag, time_un
                      a_fl=a_fl, a_ext=a_ext, **extra)
 
 
+def _overflowed(tr) -> np.ndarray:
+    """Per cell: the engine could not integrate it, because a parameter's or the stimulus's
+    value overflowed its step size (the step is not a positive finite number: too stiff or
+    too fast a stimulus to resolve, and the substep count wrapped around). Read after the
+    fact from the trajectories; the kernel is not touched."""
+    h = np.asarray(tr.steps, dtype=float)
+    return ~(np.isfinite(h) & (h > 0))
+
+
+def _with_overflow(tr) -> np.ndarray:
+    """The cells' flags, OVERFLOW where the engine reported ok but overflowed."""
+    return np.where((tr.flags == flags.OK) & _overflowed(tr), flags.OVERFLOW, tr.flags)
+
+
 def _run_nondim(model: str):
     def run(params: dict, stimulus: Stimulus, duration: float, options: EngineOptions) -> RunResult:
         tr = engine.simulate_batch(model, params, stimulus, duration, dt_out=options.dt_out,
                                    scheme=options.scheme, h_max=options.h_max)
         used = {k: (v[0] if isinstance(v, np.ndarray) else v) for k, v in tr.params.items()}
-        a_fl, a_ext = activation_of(stimulus, tr.t, duration)
-        torque = engine.net_torque(model, params, tr.theta[0], tr.omega[0], a_fl, a_ext)
-        return _joint_result(model, tr.t, tr.theta[0], tr.omega[0], stimulus, duration, used, int(tr.flags[0]),
+        with np.errstate(all="ignore"):  # an overflow is flagged below, not warned about
+            a_fl, a_ext = activation_of(stimulus, tr.t, duration)
+            torque = engine.net_torque(model, params, tr.theta[0], tr.omega[0], a_fl, a_ext)
+        flag = int(_with_overflow(tr)[0])
+        if flag == flags.OK and not all(np.all(np.isfinite(x)) for x in (tr.theta[0], tr.omega[0], torque, a_fl, a_ext)):
+            flag = flags.OVERFLOW  # never "ok" with a non-finite state, torque or activation
+        return _joint_result(model, tr.t, tr.theta[0], tr.omega[0], stimulus, duration, used, flag,
                              "tau", torque=torque, torque_unit="1 (scaled)")
     return run
 
@@ -61,11 +79,12 @@ def _engine_cells(model: str):
         o = batch.options
         tr = engine.simulate_batch(model, batch.params, batch.stimulus, batch.duration, dt_out=o.dt_out,
                                    scheme=o.scheme, h_max=o.h_max)
+        run_flags = _with_overflow(tr)  # an overflowed cell's metrics are NaN (settled)
         measured = {}
         for m in ENGINE:
             if m.name in batch.metrics:
                 v, f = m.compute(tr, batch.stimulus, batch.context)
-                measured[m.name] = settled(v, f, tr.flags)
+                measured[m.name] = settled(v, f, run_flags)
         return CellResults(values={k: v for k, (v, _) in measured.items()},
                            flags={k: f for k, (_, f) in measured.items()})
     return CellRunner(ENGINE, run_cells)
