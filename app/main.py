@@ -43,7 +43,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.state.viewer = None
         if settings.viewer:
             from app.viewer import Viewer
-            app.state.viewer = Viewer(host=settings.host, port=settings.viewer_port)
+            app.state.viewer = Viewer(host=settings.host, port=settings.viewer_port,
+                                      allowed_hosts=settings.allowed_hosts)
         try:
             yield
         finally:

@@ -109,8 +109,13 @@ class Viewer:
     """A viser server on ``host``:``port`` (0: a free port; viser moves on when a port is
     taken, so the real one is read back) showing one replay at a time."""
 
-    def __init__(self, host: str = "127.0.0.1", port: int = 8080, *, fps: float = 60.0):
+    def __init__(self, host: str = "127.0.0.1", port: int = 8080, *, fps: float = 60.0,
+                 allowed_hosts=None):
         import viser
+
+        from app.api.security import default_hosts
+        from app.viewer_guard import install
+        install(allowed_hosts or default_hosts(host))  # Host and Origin checks on viser's port
         self._viser = viser
         self._host = host
         self._server = viser.ViserServer(host=host, port=port, label="Insect joint lab", verbose=False)

@@ -36,7 +36,7 @@ def default_hosts(bound: str) -> list[str]:
     return hosts
 
 
-def _host_name(host: str) -> str:
+def host_name(host: str) -> str:
     """The name of a Host header without its port ("[::1]:8000" -> "::1")."""
     host = host.strip().lower()
     if host.startswith("["):
@@ -68,13 +68,13 @@ class EdgeGuard:
     def __init__(self, app, *, allowed_hosts, cors_origins=(), frame_origin=lambda: None):
         self.app = app
         self.any_host = "*" in allowed_hosts
-        self.hosts = {_host_name(h) for h in allowed_hosts}
+        self.hosts = {host_name(h) for h in allowed_hosts}
         self.origins = {o.rstrip("/").lower() for o in cors_origins}
         self.frame_origin = frame_origin
 
     def _problem(self, scope, headers) -> tuple[int, str] | None:
         host = headers.get(b"host", b"").decode("latin-1")
-        if not self.any_host and _host_name(host) not in self.hosts:
+        if not self.any_host and host_name(host) not in self.hosts:
             return 400, f"host {host!r} is not served here (allowed hosts: settings allowed_hosts)"
         method = scope.get("method", "").encode()
         if method in STATE_CHANGING and b"origin" in headers:
