@@ -7,6 +7,10 @@ from app.api.jobs_view import job_or_404, manager, submitted, uploaded_trace, vi
 from app.schemas import FitOut, FitRequest, JobOut
 from sim.analysis.calibration import FIT_PARAMS
 from sim.params import ParameterError
+from sim.requests import RunRequest
+
+#: The model a fit fits (sim.analysis.calibration.fit_single_mtu).
+FIT_MODEL = "single_mtu"
 
 router = APIRouter(prefix="/fits", tags=["calibration"])
 
@@ -15,16 +19,35 @@ router = APIRouter(prefix="/fits", tags=["calibration"])
              responses={200: {"model": JobOut, "description": "answered from an identical earlier fit"},
                         **INVALID, **BUSY})
 def create_fit(body: FitRequest, request: Request):
-    trace = uploaded_trace(request, body.trace_id)
     for k in body.fixed:
         if k not in FIT_PARAMS and k != "theta0_deg":
             raise ParameterError(f"fixed.{k}", f"fits fix one of {', '.join(FIT_PARAMS)} or theta0_deg")
+    check_fixed(body.fixed)
+    trace = uploaded_trace(request, body.trace_id)
     options = {"seed": body.seed, "ensemble": body.ensemble, "maxiter": body.maxiter, "fixed": body.fixed}
     job, cached = manager(request).submit_fit(trace, options)
     return submitted(job, cached)
+
+
+def check_fixed(fixed: dict) -> None:
+    """Check a fit's ``fixed`` values by the declarations of the model it fits (the single-MTU
+    joint's run parameters, as POST /api/simulations does); a ParameterError names
+    ``fixed.NAME``."""
+    try:
+        RunRequest.parse({"model": FIT_MODEL, "params": dict(fixed), "duration": 1.0})
+    except ParameterError as exc:
+        name = exc.field.split(".", 1)[1] if exc.field.startswith("params.") else exc.field
+        raise ParameterError(f"fixed.{name}" if name in fixed else "fixed", exc.reason) from None
 
 
 @router.get("/{job_id}", response_model=FitOut, responses=NOT_FOUND)
 def get_fit(job_id: str, request: Request):
     job = job_or_404(request, job_id, "fit")
     return {**view(job), "result": manager(request).result(job) if job["status"] == "done" else None}
+
+
+@router.delete("/{job_id}", response_model=JobOut, responses=NOT_FOUND)
+def cancel_fit(job_id: str, request: Request):
+    """Cancel a fit: queued, it never starts; running, its worker is stopped (and replaced)."""
+    job_or_404(request, job_id, "fit")
+    return view(manager(request).cancel(job_id))

@@ -1,0 +1,60 @@
+"""Fits are jobs like sweeps: ``fixed`` values are checked by the declarations of the fitted
+model's run parameters (a 422 naming ``fixed.NAME`` before anything is queued) and
+DELETE /api/fits/{id} cancels a fit, stopping its worker, so other work goes on."""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.app.conftest import make_client, wait_job
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory):
+    with make_client(tmp_path_factory.mktemp("fits"), workers=1) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def trace_id(client):
+    csv = "\n".join(f"{0.002 * k:.4f},{90 + 10 * (k % 50) / 50:.3f}" for k in range(2000))
+    r = client.post("/api/traces", content=csv, headers={"content-type": "text/csv"})
+    assert r.status_code == 201, r.text
+    return r.json()["id"]
+
+
+@pytest.mark.parametrize("fixed, loc", [
+    ({"eta_a": -5}, ["body", "fixed", "eta_a"]),
+    ({"theta0_deg": 1e6}, ["body", "fixed", "theta0_deg"]),
+    ({"J_hat": 0}, ["body", "fixed", "J_hat"]),
+    ({"lmin_ratio": 0.5}, ["body", "fixed", "lmin_ratio"]),
+])
+def test_fixed_values_are_checked_by_the_run_declarations(client, trace_id, fixed, loc):
+    before = len(client.get("/api/fits").json()["items"]) if client.get("/api/fits").status_code == 200 else None
+    r = client.post("/api/fits", json={"trace_id": trace_id, "fixed": fixed})
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"][0]["loc"] == loc
+    if before is not None:
+        assert len(client.get("/api/fits").json()["items"]) == before
+
+
+def test_valid_fixed_values_are_accepted(client, trace_id):
+    r = client.post("/api/fits", json={"trace_id": trace_id, "fixed": {"theta0_deg": 90, "J_hat": 1e-3},
+                                       "maxiter": 1})
+    assert r.status_code == 202, r.text
+    client.delete(f"/api/fits/{r.json()['id']}")
+
+
+@pytest.mark.slow
+def test_delete_cancels_a_running_fit_and_frees_its_worker(client, trace_id):
+    r = client.post("/api/fits", json={"trace_id": trace_id, "ensemble": 10, "maxiter": 1000, "seed": 7})
+    assert r.status_code == 202, r.text
+    url = f"/api/fits/{r.json()['id']}"
+    wait_job(client, url, until=("running",))
+    cancelled = client.delete(url)
+    assert cancelled.status_code == 200 and cancelled.json()["status"] == "cancelled"
+    # The only worker was the fit's: a small run finishes now, not after the fit.
+    run = client.post("/api/simulations", json={"model": "single_mtu", "duration": 0.3})
+    assert wait_job(client, run.json()["url"])["status"] == "done"
+    assert client.get(url).json()["status"] == "cancelled"
+    assert client.delete("/api/fits/nope").status_code == 404
