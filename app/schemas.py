@@ -12,6 +12,8 @@ from sim.analysis.sweeps.schema import sweep_spec_schema
 from sim.requests import request_schema
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
+#: A number given as a JSON number (the string "1" is refused, not read as 1).
+StrictFinite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 #: A parameter value: a number (never NaN or infinity), a word (an enum) or a switch.
 Scalar = Union[StrictBool, Finite, Annotated[StrictStr, Field(max_length=64)]]
 Name = Annotated[str, Field(min_length=1, max_length=64)]
@@ -270,7 +272,7 @@ class FitRequest(Strict):
     seed: int = Field(0, ge=0, le=2**31 - 1)
     ensemble: int = Field(1, ge=1, le=10)
     maxiter: int = Field(200, ge=1, le=1000)
-    fixed: dict[Name, Finite] = Field(default_factory=dict, max_length=16)
+    fixed: dict[Name, StrictFinite] = Field(default_factory=dict, max_length=16)
 
 
 class FitOut(JobOut):
@@ -281,9 +283,9 @@ class ScaleRequest(Strict):
     """Physical parameters (CGS) to the nondimensional groups (Table 4.1), or back."""
 
     model: Literal["single_mtu", "antagonistic"] = "antagonistic"
-    physical: dict[Name, Finite] = Field(default_factory=dict, max_length=64,
+    physical: dict[Name, StrictFinite] = Field(default_factory=dict, max_length=64,
                                          description="kappa_j, beta_j, m, l, L0, beta_max, tau, ... (CGS, s)")
-    groups: dict[Name, Finite] | None = Field(None, max_length=64,
+    groups: dict[Name, StrictFinite] | None = Field(None, max_length=64,
                                               description="groups to convert back to a physical joint")
     convention: Literal["exact", "table_4_1"] = "exact"
 

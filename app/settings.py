@@ -33,6 +33,7 @@ class Settings(BaseSettings):
     live_runs: int = Field(1, ge=0, le=1, description="live viewer runs at once (the one viewer shows one; "
                                                        "0: live runs off); another start is refused with 429")
     max_trace_bytes: int = Field(1_000_000, ge=1, description="largest uploaded trace")
+    max_traces: int = Field(100, ge=1, description="uploaded traces kept at once (another upload: 409)")
     precompute: bool = Field(True, description="at start-up, compute in the background the cheap (nondimensional) "
                                                "thesis maps the store lacks")
     cors_origins: list[str] = Field(default_factory=list, description="allowed CORS origins (empty: CORS off)")

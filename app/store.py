@@ -50,6 +50,15 @@ class StoreDamaged(SystemExit):
                          f"a backup, then start again")
 
 
+class TraceQuotaFull(Exception):
+    """As many traces as settings ``max_traces`` are kept already."""
+
+    def __init__(self, limit: int):
+        super().__init__(f"{limit} traces are kept already (settings max_traces); "
+                         "DELETE /api/traces/{id} one you no longer need")
+        self.limit = limit
+
+
 def check_store(data_dir: Path) -> str:
     """Open the store of ``data_dir`` and run SQLite's ``PRAGMA quick_check``. Returns a line
     for the log (a new store, an empty file, or how many jobs it holds); raises StoreDamaged
@@ -170,12 +179,20 @@ class Store:
 
     # --- traces ---
 
-    def add_trace(self, t: list, theta_deg: list) -> str:
+    def add_trace(self, t: list, theta_deg: list, *, limit: int | None = None) -> str:
+        """Keep a trace; TraceQuotaFull when ``limit`` traces are kept already."""
         tid = uuid.uuid4().hex
+        data = json.dumps({"t": t, "theta_deg": theta_deg})
         with self._lock:
-            self._db.execute("INSERT INTO traces VALUES (?, ?, ?, ?)",
-                             (tid, time.time(), len(t), json.dumps({"t": t, "theta_deg": theta_deg})))
+            if limit is not None and self._db.execute("SELECT count(*) FROM traces").fetchone()[0] >= limit:
+                raise TraceQuotaFull(limit)
+            self._db.execute("INSERT INTO traces VALUES (?, ?, ?, ?)", (tid, time.time(), len(t), data))
         return tid
+
+    def delete_trace(self, trace_id: str) -> bool:
+        """Remove a trace (jobs made from it keep their own copy); False when there is none."""
+        with self._lock:
+            return self._db.execute("DELETE FROM traces WHERE id = ?", (trace_id,)).rowcount > 0
 
     def trace(self, trace_id: str) -> dict | None:
         with self._lock:

@@ -31,13 +31,17 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
     else:
         if body.count is not None:
             raise ParameterError("count", "count resizes a preset; a spec gives its own counts")
+        d = body.spec.model_dump(exclude_unset=True)
+        if body.trace_id is not None:  # the uploaded trace is the spec's reference before it is checked
+            d["metric"] = "rmse"
+            d["metric_options"] = {**d.get("metric_options", {}), "trace": uploaded_trace(request, body.trace_id)}
         try:
-            spec = SweepSpec.from_dict(body.spec.model_dump(exclude_unset=True))
+            spec = SweepSpec.from_dict(d)
         except TypeError as e:  # a spec field of the wrong type or missing
             raise ParameterError("spec", str(e)) from None
     if body.reading is not None:
         spec = _with_reading(spec, body.reading.name, body.reading.choice)
-    if body.trace_id is not None:
+    if body.trace_id is not None and body.preset is not None:
         trace = uploaded_trace(request, body.trace_id)
         import dataclasses
         spec = dataclasses.replace(spec, metric="rmse", metric_options={**spec.metric_options, "trace": trace})
