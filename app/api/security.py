@@ -44,6 +44,18 @@ def host_name(host: str) -> str:
     return host.rsplit(":", 1)[0] if host.count(":") == 1 else host
 
 
+#: FastAPI's interactive API pages: their HTML starts Swagger UI and ReDoc with an inline
+#: script (and FastAPI's default loads them from jsDelivr), so they get a policy of their own
+#: that allows those. They show no request data: the page's own policy stays strict.
+DOCS_PATHS = ("/docs", "/docs/oauth2-redirect", "/redoc")
+DOCS_POLICY = "; ".join([
+    "default-src 'self'", "script-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net",
+    "style-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net", "img-src 'self' data: https:",
+    "connect-src 'self'", "font-src 'self' https://fonts.gstatic.com https://cdn.jsdelivr.net",
+    "worker-src 'self' blob:", "object-src 'none'", "base-uri 'none'", "frame-ancestors 'none'",
+])
+
+
 def content_security_policy(frame_origin: str | None) -> str:
     frames = frame_origin or "'none'"
     return "; ".join([
@@ -98,7 +110,8 @@ class EdgeGuard:
     async def __call__(self, scope, receive, send):
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
-        extra = [(b"content-security-policy", content_security_policy(self.frame_origin()).encode()),
+        policy = DOCS_POLICY if scope.get("path") in DOCS_PATHS else content_security_policy(self.frame_origin())
+        extra = [(b"content-security-policy", policy.encode()),
                  (b"x-content-type-options", b"nosniff"), (b"x-frame-options", b"DENY"),
                  (b"referrer-policy", b"same-origin")]
 

@@ -42,6 +42,13 @@ def test_every_response_carries_the_policy(client, path):
     assert r.headers["x-frame-options"] == "DENY"
 
 
+def test_the_api_pages_get_their_own_policy_and_the_page_keeps_its_own(client):
+    docs = directives(client.get("/docs").headers["content-security-policy"])
+    assert "'unsafe-inline'" in docs["script-src"] and docs["frame-ancestors"] == ["'none'"]
+    page = directives(client.get("/").headers["content-security-policy"])
+    assert "'unsafe-inline'" not in page["script-src"] and "'unsafe-eval'" not in page["script-src"]
+
+
 @pytest.mark.parametrize("headers, status", [
     ({"origin": "http://evil.example"}, 403),
     ({"origin": "null"}, 403),
