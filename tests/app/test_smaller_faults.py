@@ -69,3 +69,13 @@ def test_a_fits_fixed_takes_numbers_only(client):
     r = client.post("/api/fits", json={"trace_id": tid, "fixed": {"theta0_deg": "90"}})
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "fixed", "theta0_deg"]
     assert client.delete(f"/api/traces/{tid}").status_code == 204
+
+
+def test_a_bad_cell_index_is_located_in_the_path(client):
+    spec = {"model": "antagonistic", "metric": "theta_final", "duration": 0.05,
+            "axes": [{"name": "eta_a", "start": 1, "stop": 10, "count": 2}]}
+    sweep = client.post("/api/sweeps", json={"spec": spec}).json()
+    r = client.get(f"/api/sweeps/{sweep['id']}/cells/2")
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["path", "index"]
+    assert client.get(f"/api/sweeps/{sweep['id']}/cells/-1").json()["detail"][0]["loc"] == ["path", "index"]
+    assert client.get(f"/api/sweeps/{sweep['id']}/cells/1").status_code == 200

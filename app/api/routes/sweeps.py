@@ -4,7 +4,7 @@ import asyncio
 import io
 import json
 
-from fastapi import APIRouter, Path, Query, Request
+from fastapi import APIRouter, HTTPException, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response, StreamingResponse
 from starlette.concurrency import run_in_threadpool
 
@@ -131,8 +131,9 @@ def sweep_cell(request: Request, job_id: str, index: int = Path(ge=0)):
     """The exact run behind one cell (flat index, last axis fastest): POST it to /api/simulations."""
     job = job_or_404(request, job_id, "sweep")
     spec = manager(request).spec(job)
-    if index >= spec.n_cells:
-        raise ParameterError("index", f"must be in 0..{spec.n_cells - 1}")
+    if index >= spec.n_cells:  # a path parameter: located as pydantic locates one
+        raise HTTPException(422, detail=[{"loc": ["path", "index"], "msg": f"must be in 0..{spec.n_cells - 1}",
+                                          "type": "value_error", "input": index}])
     req = spec.cell_request(index)
     req["options"] = {k: v for k, v in req["options"].items() if v is not None}
     return req
