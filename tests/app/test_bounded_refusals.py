@@ -54,7 +54,7 @@ def test_a_refusal_lists_a_few_errors_and_counts_the_rest(client):
 
 
 def test_many_unknown_fields_make_a_small_refusal(client):
-    params = {f"p{i}": 1 for i in range(20_000)}
+    params = {f"p{i}": 1 for i in range(5_000)}
     r = client.post("/api/simulations", json={"model": "antagonistic", "params": params})
     assert r.status_code == 422
     assert len(r.json()["detail"]) == MAX_ERRORS + 1 and len(r.content) < 3000

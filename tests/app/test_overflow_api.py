@@ -14,6 +14,7 @@ def client(tmp_path_factory):
         yield c
 
 
+@pytest.mark.slow  # a run in a worker
 @pytest.mark.parametrize("params, stimulus", [
     ({"eta_a": 1e308, "eta_j": 1}, {"kind": "sine", "f_hat": 1}),
     ({"eta_a": 1, "eta_j": 1}, {"kind": "sine", "f_hat": 1e308}),

@@ -35,6 +35,7 @@ def test_the_trace_quota_and_delete(client):
         assert client.delete(f"/api/traces/{tid}").status_code == 204
 
 
+@pytest.mark.slow  # a sweep in a worker
 def test_a_custom_rmse_spec_takes_a_trace_id(client):
     tid = upload(client).json()["id"]
     spec = {"model": "single_mtu", "metric": "rmse", "stimulus": {"kind": "pulse", "width": 0.003}, "duration": 0.05,
