@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import logging
 import math
+import sqlite3
+from pathlib import Path
 
 from fastapi import FastAPI, Request
 from fastapi.exception_handlers import http_exception_handler
@@ -14,6 +16,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from pydantic import BaseModel
 
 from app.jobs import QueueFull
+from app.store import STORE_FILE
 from sim.params import ParameterError, error_loc, error_message
 
 log = logging.getLogger("app")
@@ -116,6 +119,14 @@ def install_error_handlers(app: FastAPI) -> None:
     async def _full(request: Request, exc: QueueFull):
         return JSONResponse({"detail": "the job queue is full; retry later"}, status_code=429,
                             headers={"Retry-After": str(exc.retry_after)})
+
+    @app.exception_handler(sqlite3.DatabaseError)
+    async def _store(request: Request, exc: sqlite3.DatabaseError):
+        # Damage found while serving (the start's quick_check found none): named, not a bare 500.
+        path = Path(request.app.state.settings.data_dir) / STORE_FILE
+        log.error("store %s: %s on %s %s", path, exc, request.method, request.url.path)
+        return JSONResponse({"detail": f"the store {path} cannot be read ({exc}); stop the server, move the file "
+                                       f"aside (mv {path} {path}.damaged) and start again"}, status_code=503)
 
     @app.exception_handler(Exception)
     async def _unexpected(request: Request, exc: Exception):

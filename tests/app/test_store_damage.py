@@ -102,3 +102,17 @@ def test_the_server_log_says_a_store_is_empty_or_new(tmp_path):
         assert "new, starting an empty history" in server.log()
     with running_server(tmp_path / "new", env=env) as server:  # restarted: the store it made is fine
         assert "quick_check ok" in server.log()
+
+
+@pytest.mark.slow  # a worker pool starts
+def test_damage_found_while_serving_is_a_named_503(tmp_path):
+    import sqlite3
+
+    from tests.app.conftest import make_client
+    with make_client(tmp_path, workers=1) as client:
+        def broken(*args, **kwargs):
+            raise sqlite3.DatabaseError("database disk image is malformed")
+        client.app.state.jobs.store.job = broken
+        r = client.get("/api/simulations/" + "0" * 32)
+        assert r.status_code == 503
+        assert "malformed" in r.json()["detail"] and str(tmp_path / STORE_FILE) in r.json()["detail"]
