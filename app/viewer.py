@@ -72,13 +72,16 @@ class _LiveRun:
         self.started = time.monotonic()
         self._reaping = threading.Lock()  # the reader and a stop may both reap: one waits
 
-    def reap(self, grace_s: float = 2.0) -> None:
-        """End the process and collect its exit status, so that it leaves no zombie:
-        terminate, then kill after ``grace_s``."""
+    def reap(self, *, ended: bool = False, grace_s: float = 2.0) -> None:
+        """End the process and collect its exit status, so that it leaves no zombie: a run
+        that has ``ended`` gets ``grace_s`` to exit by itself; then terminate, then kill after
+        ``grace_s``."""
         with self._reaping:
             p = self.process
             if p.pid is None or p.exitcode is not None:  # never started, or already reaped
                 return
+            if ended:
+                p.join(timeout=grace_s)
             if p.is_alive():
                 p.terminate()
             p.join(timeout=grace_s)
@@ -101,8 +104,6 @@ class LiveBusy(Exception):
     def __init__(self, retry_after: int):
         super().__init__(f"a live run is running; retry after {retry_after} s")
         self.retry_after = retry_after
-
-
 
 
 class Viewer:
@@ -259,13 +260,6 @@ class Viewer:
             self._sync_gui()
         return self.state()
 
-    def live_processes(self) -> list[int]:
-        """Process ids of live runs not yet reaped (at most one)."""
-        with self._lock:
-            live = self._live
-        return [live.process.pid] if live is not None and live.process.pid is not None and \
-            live.process.exitcode is None else []
-
     def _start_live(self, params: Mapping, duration: float, name: str) -> None:
         ctx = mp.get_context("spawn")
         q = ctx.Queue()
@@ -415,7 +409,7 @@ class Viewer:
                     self._duration = self._track.end  # the run as it came, playable afterwards
                 live.stop.set()
                 self._sync_gui()
-        live.reap()  # a run that ended (or failed) leaves no zombie
+        live.reap(ended=True)  # a run that ended (or failed) leaves no zombie
 
     def _stop_live(self) -> None:
         """Stop and reap the live run (call with self._live_gate held, never self._lock)."""
