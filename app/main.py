@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from contextlib import asynccontextmanager
 from pathlib import Path
 
@@ -12,9 +13,11 @@ from fastapi.staticfiles import StaticFiles
 
 from app.api.errors import install_error_handlers
 from app.api.limits import BodySizeLimit
+from app.api.security import EdgeGuard, default_hosts, viewer_origin
 from app.api.routes import fits, gallery, health, models, presets, scale, simulations, sweeps, traces, viewer
 from app.jobs import JobManager
 from app.settings import Settings, get_settings
+from app.store import check_store
 
 STATIC_DIR = Path(__file__).resolve().parents[1] / "static"
 
@@ -26,9 +29,12 @@ def _plotly_js() -> Path:
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
+    # A damaged store ends the start here with one line (app.store.StoreDamaged, a SystemExit).
+    store_state = check_store(settings.data_dir)
 
     @asynccontextmanager
     async def lifespan(app: FastAPI):
+        logging.getLogger("uvicorn.error").info(store_state)
         app.state.jobs = JobManager(settings)
         app.state.precompute = None
         if settings.precompute:
@@ -37,7 +43,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.state.viewer = None
         if settings.viewer:
             from app.viewer import Viewer
-            app.state.viewer = Viewer(host=settings.host, port=settings.viewer_port)
+            app.state.viewer = Viewer(host=settings.host, port=settings.viewer_port,
+                                      allowed_hosts=settings.allowed_hosts)
         try:
             yield
         finally:
@@ -54,6 +61,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     install_error_handlers(app)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(EdgeGuard, allowed_hosts=settings.allowed_hosts or default_hosts(settings.host),
+                       cors_origins=settings.cors_origins, frame_origin=lambda: viewer_origin(app))
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
                            allow_headers=["*"])

@@ -35,6 +35,55 @@ JOB_COLUMNS = ("id", "kind", "hash", "status", "request", "code_version", "error
                "finished", "elapsed_s", "done", "total")
 
 
+STORE_FILE = "lab.sqlite3"
+
+
+class StoreDamaged(SystemExit):
+    """The store file cannot be used. A SystemExit, so that ``python -m app`` ends with this one
+    line on stderr (status 1) and no traceback; ``path`` and ``what`` say which and why."""
+
+    def __init__(self, path: Path, what: str):
+        self.path, self.what = Path(path), " ".join(str(what).split())
+        aside = f"{self.path}.damaged"
+        super().__init__(f"error: the store {self.path} is damaged ({self.what}); move it aside to start an "
+                         f"empty one (mv {self.path} {aside}, and its -wal and -shm files if any) or restore "
+                         f"a backup, then start again")
+
+
+class TraceQuotaFull(Exception):
+    """As many traces as settings ``max_traces`` are kept already."""
+
+    def __init__(self, limit: int):
+        super().__init__(f"{limit} traces are kept already (settings max_traces); "
+                         "DELETE /api/traces/{id} one you no longer need")
+        self.limit = limit
+
+
+def check_store(data_dir: Path) -> str:
+    """Open the store of ``data_dir`` and run SQLite's ``PRAGMA quick_check``. Returns a line
+    for the log (a new store, an empty file, or how many jobs it holds); raises StoreDamaged
+    when SQLite cannot read it or finds it damaged."""
+    path = Path(data_dir) / STORE_FILE
+    if not path.exists():
+        return f"store {path}: new, starting an empty history"
+    if path.stat().st_size == 0:
+        return f"store {path}: the file is empty (0 bytes), starting an empty history"
+    try:
+        db = sqlite3.connect(path, isolation_level=None)
+        try:
+            problems = [r[0] for r in db.execute("PRAGMA quick_check").fetchall() if r[0] != "ok"]
+            tables = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+            jobs = db.execute("SELECT count(*) FROM jobs").fetchone()[0] if "jobs" in tables and not problems else 0
+        finally:
+            db.close()
+    except sqlite3.DatabaseError as exc:
+        raise StoreDamaged(path, str(exc)) from None
+    if problems:
+        more = f" and {len(problems) - 2} more problems" if len(problems) > 2 else ""
+        raise StoreDamaged(path, "quick_check: " + "; ".join(problems[:2]) + more)
+    return f"store {path}: {jobs} jobs, quick_check ok" if jobs else f"store {path}: no jobs yet, quick_check ok"
+
+
 def _real(x):
     return None if x is None or not math.isfinite(x) else float(x)
 
@@ -45,7 +94,7 @@ class Store:
         for sub in ("results", "replays", "sweeps"):
             (self.dir / sub).mkdir(parents=True, exist_ok=True)
         self._lock = threading.Lock()
-        self._db = sqlite3.connect(self.dir / "lab.sqlite3", check_same_thread=False, isolation_level=None)
+        self._db = sqlite3.connect(self.dir / STORE_FILE, check_same_thread=False, isolation_level=None)
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=NORMAL")
         self._db.executescript(SCHEMA)
@@ -130,12 +179,20 @@ class Store:
 
     # --- traces ---
 
-    def add_trace(self, t: list, theta_deg: list) -> str:
+    def add_trace(self, t: list, theta_deg: list, *, limit: int | None = None) -> str:
+        """Keep a trace; TraceQuotaFull when ``limit`` traces are kept already."""
         tid = uuid.uuid4().hex
+        data = json.dumps({"t": t, "theta_deg": theta_deg})
         with self._lock:
-            self._db.execute("INSERT INTO traces VALUES (?, ?, ?, ?)",
-                             (tid, time.time(), len(t), json.dumps({"t": t, "theta_deg": theta_deg})))
+            if limit is not None and self._db.execute("SELECT count(*) FROM traces").fetchone()[0] >= limit:
+                raise TraceQuotaFull(limit)
+            self._db.execute("INSERT INTO traces VALUES (?, ?, ?, ?)", (tid, time.time(), len(t), data))
         return tid
+
+    def delete_trace(self, trace_id: str) -> bool:
+        """Remove a trace (jobs made from it keep their own copy); False when there is none."""
+        with self._lock:
+            return self._db.execute("DELETE FROM traces WHERE id = ?", (trace_id,)).rowcount > 0
 
     def trace(self, trace_id: str) -> dict | None:
         with self._lock:

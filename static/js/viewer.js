@@ -3,7 +3,7 @@
 // that follow the replay time and seek it when clicked.
 
 import { api, ApiError } from "./api.js";
-import { htmlLabel, modelInfo, paramInfo, replayableModels, textLabel } from "./registry.js";
+import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel } from "./registry.js";
 
 const LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"];
 const JOINTS = ["ThC", "CFe", "FeTi"];
@@ -292,7 +292,7 @@ export class ViewerPanel {
       const id = `live-${name}`;
       const label = document.createElement("label");
       label.htmlFor = id;
-      label.innerHTML = htmlLabel(info, name);
+      setMarkup(label, htmlLabel(info, name));
       label.title = info.description || "";
       let input;
       if (info.type === "choice") {
@@ -342,8 +342,10 @@ export class ViewerPanel {
     this.error(null);
     try {
       $("live-run").disabled = true;
-      // The form's parameters (the clicked cell's, or the model's defaults), for 10 s.
-      const state = await api("/api/viewer/live", { method: "POST", body: { params: this.liveParams(), duration: 10 } });
+      // The form's parameters (the clicked cell's, or the model's defaults), for 10 s; a live
+      // run still streaming is replaced (the API refuses a second one unless asked to).
+      const body = { params: this.liveParams(), duration: 10, replace: true };
+      const state = await api("/api/viewer/live", { method: "POST", body });
       this.applyState(state);
       $("viewer-status").textContent = "Live run streaming.";
     } catch (err) {

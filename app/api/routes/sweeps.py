@@ -4,7 +4,7 @@ import asyncio
 import io
 import json
 
-from fastapi import APIRouter, Path, Query, Request
+from fastapi import APIRouter, HTTPException, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response, StreamingResponse
 from starlette.concurrency import run_in_threadpool
 
@@ -31,13 +31,17 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
     else:
         if body.count is not None:
             raise ParameterError("count", "count resizes a preset; a spec gives its own counts")
+        d = body.spec.model_dump(exclude_unset=True)
+        if body.trace_id is not None:  # the uploaded trace is the spec's reference before it is checked
+            d["metric"] = "rmse"
+            d["metric_options"] = {**d.get("metric_options", {}), "trace": uploaded_trace(request, body.trace_id)}
         try:
-            spec = SweepSpec.from_dict(body.spec.model_dump(exclude_unset=True))
+            spec = SweepSpec.from_dict(d)
         except TypeError as e:  # a spec field of the wrong type or missing
             raise ParameterError("spec", str(e)) from None
     if body.reading is not None:
         spec = _with_reading(spec, body.reading.name, body.reading.choice)
-    if body.trace_id is not None:
+    if body.trace_id is not None and body.preset is not None:
         trace = uploaded_trace(request, body.trace_id)
         import dataclasses
         spec = dataclasses.replace(spec, metric="rmse", metric_options={**spec.metric_options, "trace": trace})
@@ -127,8 +131,9 @@ def sweep_cell(request: Request, job_id: str, index: int = Path(ge=0)):
     """The exact run behind one cell (flat index, last axis fastest): POST it to /api/simulations."""
     job = job_or_404(request, job_id, "sweep")
     spec = manager(request).spec(job)
-    if index >= spec.n_cells:
-        raise ParameterError("index", f"must be in 0..{spec.n_cells - 1}")
+    if index >= spec.n_cells:  # a path parameter: located as pydantic locates one
+        raise HTTPException(422, detail=[{"loc": ["path", "index"], "msg": f"must be in 0..{spec.n_cells - 1}",
+                                          "type": "value_error", "input": index}])
     req = spec.cell_request(index)
     req["options"] = {k: v for k, v in req["options"].items() if v is not None}
     return req
