@@ -73,7 +73,7 @@ def lmin_section(r: rd.Readings) -> list[str]:
     return L + [""]
 
 
-def readings_section(r: rd.Readings) -> list[str]:
+def structural_readings_section(r: rd.Readings) -> list[str]:
     return (["## The MuJoCo models under their structural readings", "",
              "Each reading is a switch (docs/model.md 7q). The defaults follow the rule written there before this "
              "comparison; every beetle number is a median and range over 5 replicates.", ""]

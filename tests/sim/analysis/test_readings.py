@@ -38,9 +38,15 @@ def test_a_reading_without_a_parameter_is_listed_but_not_switchable():
         readings.apply({}, r, r.choices[0])
 
 
+def _preset_for(reading) -> str:
+    """Fig. 6.4B for the joints' readings; Fig. 7.6A for those only the beetle has."""
+    return "fig6_4B" if reading.param in models.MODELS["antagonistic"].params or reading.where == "stimulus" \
+        else "fig7_6_cfe_rmse_deg"
+
+
 @pytest.mark.parametrize("reading", [r for r in readings.READINGS if r.param], ids=lambda r: r.name)
-def test_applying_a_choice_to_fig6_4B_gives_a_valid_sweep_that_differs_only_there(reading):
-    spec = presets.PRESETS["fig6_4B"]
+def test_applying_a_choice_to_a_preset_gives_a_valid_sweep_that_differs_only_there(reading):
+    spec = presets.PRESETS[_preset_for(reading)]
     m = models.MODELS[spec.model]
     stim = {k: set(m.stimulus_infos(k)) for k in m.stimuli}
     assert readings.applies(reading, set(m.params), spec.stimulus.get("kind"), stim, {a.name for a in spec.axes})
