@@ -13,6 +13,7 @@ from fastapi.staticfiles import StaticFiles
 from app.api.errors import install_error_handlers
 from app.api.limits import BodySizeLimit
 from app.api.routes import fits, gallery, health, models, presets, scale, simulations, sweeps, traces, viewer
+from app.docs_pages import install_docs
 from app.jobs import JobManager
 from app.settings import Settings, get_settings
 
@@ -50,8 +51,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(title="Insect joint lab", version=health.package_version(), lifespan=lifespan,
                   description="Simulations and regime maps of insect joint neuromechanics "
                               "(muscle-tendon units, antagonistic joints, a MuJoCo locust joint and "
-                              "a walking dung beetle). Jobs run in worker processes; results persist.")
+                              "a walking dung beetle). Jobs run in worker processes; results persist.",
+                  docs_url=None, redoc_url=None)  # served from installed files: app/docs_pages.py
     app.state.settings = settings
+    install_docs(app)
     install_error_handlers(app)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     if settings.cors_origins:
