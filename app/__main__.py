@@ -1,6 +1,7 @@
 """Entry point: ``python -m app [--host H] [--port P] [--viewer-port V] [--data-dir DIR]``.
 
-Every other setting comes from the environment (``IJL_*``, see app/settings.py)."""
+Every other setting comes from the environment (``IJL_*``, see app/settings.py); ``--help``
+lists them all with their variable and default."""
 
 import argparse
 import os
@@ -8,15 +9,34 @@ import os
 import uvicorn
 
 
+def settings_help() -> str:
+    """Every setting of :class:`app.settings.Settings`: its ``IJL_`` variable, default and meaning."""
+    from pydantic_core import PydanticUndefined
+
+    from app.settings import Settings
+    prefix = Settings.model_config.get("env_prefix", "")
+    rows = []
+    for name, f in Settings.model_fields.items():
+        default = f.default_factory() if f.default is PydanticUndefined and f.default_factory else f.default
+        shown = "(empty)" if default in ([], "") else str(default).lower() if isinstance(default, bool) else default
+        rows.append((f"{prefix}{name}".upper(), f"default {shown}", f.description or ""))
+    w0, w1 = (max(len(r[i]) for r in rows) for i in (0, 1))
+    lines = [f"  {v:<{w0}}  {d:<{w1}}  {desc}".rstrip() for v, d, desc in rows]
+    return ("settings (environment variables; the options above override the first four):\n"
+            + "\n".join(lines))
+
+
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m app", description="Serve the insect joint lab.")
+    parser = argparse.ArgumentParser(prog="python -m app", description="Serve the insect joint lab.",
+                                     epilog=settings_help(), formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--host", default=os.environ.get("IJL_HOST", "127.0.0.1"),
-                        help="interface to bind (default 127.0.0.1: this machine only)")
-    parser.add_argument("--port", type=int, default=int(os.environ.get("IJL_PORT", 8000)))
+                        help="interface to bind (IJL_HOST; default %(default)s: this machine only)")
+    parser.add_argument("--port", type=int, default=int(os.environ.get("IJL_PORT", 8000)),
+                        help="port of the dashboard and the API (IJL_PORT; default %(default)s)")
     parser.add_argument("--viewer-port", type=int, default=int(os.environ.get("IJL_VIEWER_PORT", 8080)),
-                        help="port of the viser 3D viewer")
+                        help="port of the viser 3D viewer (IJL_VIEWER_PORT; default %(default)s)")
     parser.add_argument("--data-dir", default=os.environ.get("IJL_DATA_DIR", "data"),
-                        help="where the job database and result files live")
+                        help="where the job database and result files live (IJL_DATA_DIR; default %(default)s)")
     args = parser.parse_args(argv)
     from pydantic import ValidationError
 

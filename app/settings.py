@@ -14,11 +14,11 @@ class Settings(BaseSettings):
 
     model_config = SettingsConfigDict(env_prefix="IJL_", frozen=True)
 
-    host: str = "127.0.0.1"
-    port: int = Field(8000, ge=0, le=65535)
+    host: str = Field("127.0.0.1", description="interface to bind (127.0.0.1: this machine only)")
+    port: int = Field(8000, ge=0, le=65535, description="port of the dashboard and the API")
     viewer_port: int = Field(8080, ge=0, le=65535, description="viser 3D viewer port (0: any free port)")
     viewer: bool = Field(True, description="start the viser 3D viewer")
-    data_dir: Path = Path("data")
+    data_dir: Path = Field(Path("data"), description="where the job database and result files live")
     executor: str = Field("local", description="'local' (embedded process pool) or a Dask scheduler address")
     workers: int = Field(2, ge=1, le=256, description="worker processes of the local executor")
     threads_per_worker: int = Field(1, ge=1, le=256, description="threads of each worker: numba's, and those "
