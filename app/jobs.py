@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import heapq
 import importlib.metadata
 import io
 import json
@@ -20,7 +21,7 @@ import time
 
 import numpy as np
 
-from app.pool import DaskPool, LocalPool, Task
+from app.pool import BACKGROUND, INTERACTIVE, SWEEP, DaskPool, LocalPool, Task
 from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
@@ -64,9 +65,12 @@ class JobManager:
         self._lock = threading.Lock()
         self._task_s = 1.0  # running mean of a task's wall time [s], for Retry-After
         self._cell_s: dict[str, float] = {}  # model -> running mean of a sweep cell's wall time [s]
+        self._run_rate: dict[str, float] = {}  # model -> a run's wall time per simulated time [s/unit]
+        self._fn_s: dict[str, float] = {}  # task function -> running mean of its wall time [s] (fits)
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
-                                  threads_per_worker=settings.threads_per_worker)
+                                  threads_per_worker=settings.threads_per_worker,
+                                  reserve=settings.interactive_reserve)
         else:
             self.pool = DaskPool(settings.executor, self._on_start, self._on_done, client=dask_client)
         self._recover()
@@ -126,6 +130,45 @@ class JobManager:
         tasks = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
         return left * per_cell / max(1, min(self.settings.workers, tasks))
 
+    def _task_cost(self, t: Task) -> float:
+        """Expected wall time of a task [s]: its model's measured time per cell or per simulated
+        second, else the running mean of any task."""
+        if t.fn == "sweep_cells":
+            per = self._cell_s.get(t.args[0].get("model"))
+            return per * len(t.args[1]) if per is not None else self._task_s
+        if t.fn == "simulation":
+            rate = self._run_rate.get(t.args[0].get("model"))
+            return rate * float(t.args[0].get("duration") or 0) if rate is not None else self._task_s
+        return self._fn_s.get(t.fn, self._task_s)
+
+    def queue_state(self, job: dict) -> tuple[int | None, float | None]:
+        """(position, eta_s) of an active job. ``position``: how many queued tasks start before
+        the job's first queued one (0: it is next), None once a task of it runs. ``eta_s`` of a
+        run or a fit: seconds until it is done, the pool's running and queued tasks ahead of it
+        laid on its workers with their expected times (:meth:`_task_cost`); of a sweep,
+        :meth:`eta_s`."""
+        if job["status"] not in ACTIVE:
+            return None, None
+        snap = self.pool.snapshot()
+        mine_running = [(t, ran) for t, ran in snap["running"] if t.job_id == job["id"]]
+        queued = snap["queued"]
+        position = None
+        if not mine_running:
+            position = next((k for k, t in enumerate(queued) if t.job_id == job["id"]), None)
+        if job["kind"] == "sweep":
+            return position, self.eta_s(job)
+        if mine_running:
+            t, ran = mine_running[0]
+            return None, max(0.0, self._task_cost(t) - ran)
+        if position is None:
+            return None, None
+        free = sorted(max(0.0, self._task_cost(t) - ran) for t, ran in snap["running"])
+        free += [0.0] * max(0, snap["workers"] - len(free))
+        heapq.heapify(free)
+        for t in queued[:position]:
+            heapq.heappush(free, heapq.heappop(free) + self._task_cost(t))
+        return position, free[0] + self._task_cost(queued[position])
+
     def submit_fit(self, trace: dict, options: dict) -> tuple[dict, bool]:
         request = {"trace": trace, "options": options}
         return self._submit("fit", request, 1, lambda job: self._queue_fit(job["id"], request))
@@ -144,20 +187,39 @@ class JobManager:
     def _timeout(self) -> float:
         return self.settings.job_timeout_s
 
+    # Priorities (app.pool; docs/service.md, Priorities): runs (map clicks among them) and fits
+    # are interactive and start ahead of any queued sweep task; sweeps' tasks come next, the
+    # start-up precompute's last. A costly model's sweep task is ``long``: while the local
+    # pool keeps ``IJL_INTERACTIVE_RESERVE`` workers for interactive work, long tasks hold the
+    # others only, and a batched model's batch is stepped on the threads of the kept workers.
+
     def _queue_simulation(self, job_id: str, request: dict) -> None:
-        self.pool.submit(Task(job_id=job_id, fn="simulation", args=(request,), timeout_s=self._timeout()))
+        self.pool.submit(Task(job_id=job_id, fn="simulation", args=(request,), timeout_s=self._timeout(),
+                              priority=INTERACTIVE))
 
     def _queue_fit(self, job_id: str, request: dict) -> None:
         self.pool.submit(Task(job_id=job_id, fn="fit", args=(request["trace"], request["options"]),
-                              timeout_s=self._timeout()))
+                              timeout_s=self._timeout(), priority=INTERACTIVE))
+
+    def _batch_threads(self, spec: SweepSpec) -> int | None:
+        """Threads a long task of a batched model steps its batch on: its worker's and a share
+        of the reserved workers' (which stay idle until interactive work comes); None: the worker's."""
+        reserve = getattr(self.pool, "reserve", 0)
+        if not (spec.model_spec.batched and spec.model_spec.costly and reserve):
+            return None
+        w = self.settings.workers
+        return self.settings.threads_per_worker * max(1, w // (w - reserve))
 
     def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
         self._specs[job_id] = spec
         chunk = spec.model_spec.sweep_chunk
         d = spec.to_dict()
+        threads = self._batch_threads(spec)
+        extra = () if threads is None else (threads,)
         for i in range(0, len(todo), chunk):
-            self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist()),
-                                  timeout_s=self._timeout(), background=background))
+            self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist(), *extra),
+                                  timeout_s=self._timeout(), priority=BACKGROUND if background else SWEEP,
+                                  long=spec.model_spec.costly))
 
     def _recover(self) -> None:
         """Requeue what a previous server left queued or running: a sweep only its missing cells."""
@@ -180,6 +242,11 @@ class JobManager:
     # --- callbacks from the executor's thread ---
 
     def _on_start(self, task: Task) -> None:
+        try:
+            task.log_id = self.store.task_started(task.job_id, task.fn,
+                                                  task.args[1] if task.fn == "sweep_cells" else None, time.time())
+        except Exception:  # the log is for reading; a task runs without its row
+            task.log_id = None
         job = self.store.job(task.job_id)
         if job and job["status"] == "queued":
             self.store.update(task.job_id, status="running", started=job["started"] or time.time())
@@ -187,6 +254,11 @@ class JobManager:
             self._fail(task.job_id, "time limit exceeded")
 
     def _on_done(self, task: Task, ok: bool, value) -> None:
+        if task.log_id is not None:
+            try:
+                self.store.task_finished(task.log_id, time.time(), ok)
+            except Exception:
+                pass
         if ok and math.isfinite(task.deadline):
             took = max(0.0, time.time() - (task.deadline - task.timeout_s))
             self._task_s = 0.9 * self._task_s + 0.1 * took
@@ -194,6 +266,13 @@ class JobManager:
                 model, per_cell = task.args[0].get("model"), took / len(task.args[1])
                 old = self._cell_s.get(model)
                 self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
+            elif task.fn == "simulation" and float(task.args[0].get("duration") or 0) > 0:
+                model, rate = task.args[0].get("model"), took / float(task.args[0]["duration"])
+                old = self._run_rate.get(model)
+                self._run_rate[model] = rate if old is None else 0.7 * old + 0.3 * rate
+            else:
+                old = self._fn_s.get(task.fn)
+                self._fn_s[task.fn] = took if old is None else 0.7 * old + 0.3 * took
         job = self.store.job(task.job_id)
         if job is None or job["status"] not in ACTIVE:
             return  # cancelled or failed meanwhile: the late result is dropped

@@ -24,11 +24,19 @@ from multiprocessing.connection import wait
 from typing import Any, Callable
 
 
+#: Task priorities, highest first: what a person waits for (a run, a map click, a fit), a
+#: sweep's cells, the start-up computation of the cheap maps (docs/service.md, Priorities).
+INTERACTIVE, SWEEP, BACKGROUND = 2, 1, 0
+
+
 @dataclass
 class Task:
     """``fn`` (a name in app.tasks) applied to ``args``, for job ``job_id``; stopped when it
-    has run for ``timeout_s`` [s]. A ``background`` task waits behind every other queued task
-    (the start-up computation of the cheap maps)."""
+    has run for ``timeout_s`` [s]. Queued tasks start highest ``priority`` first, in
+    submission order within one priority: by default a ``sweep_cells`` task is a SWEEP task,
+    a ``background`` one BACKGROUND (the start-up computation of the cheap maps), any other
+    INTERACTIVE. A ``long`` task (a sweep task of a costly model: a minute or more) may be
+    kept off the workers the pool reserves for interactive work."""
 
     job_id: str
     fn: str
@@ -38,6 +46,14 @@ class Task:
     deadline: float = math.inf
     meta: Any = None
     background: bool = False
+    priority: int | None = None
+    long: bool = False
+    log_id: int | None = None  # the job manager's record of this task (app.store tasks)
+
+    def __post_init__(self):
+        if self.priority is None:
+            self.priority = BACKGROUND if self.background else SWEEP if self.fn == "sweep_cells" else INTERACTIVE
+        self.background = self.priority <= BACKGROUND
 
 
 def _worker_main(conn, threads: int) -> None:
@@ -96,10 +112,14 @@ class _Worker:
 
 
 class LocalPool:
-    """``workers`` processes; tasks queue in submission order, background tasks behind the rest."""
+    """``workers`` processes; queued tasks start by priority, then in submission order. While
+    ``reserve`` workers (at most all but one) are kept for interactive tasks, ``long`` tasks
+    hold at most the other workers: an interactive task then finds a free worker at once."""
 
-    def __init__(self, workers: int, on_start: Callable, on_done: Callable, threads_per_worker: int = 1):
+    def __init__(self, workers: int, on_start: Callable, on_done: Callable, threads_per_worker: int = 1,
+                 reserve: int = 0):
         self._ctx = multiprocessing.get_context("spawn")
+        self.reserve = max(0, min(reserve, workers - 1))
         self._threads = threads_per_worker
         self._on_start, self._on_done = on_start, on_done
         self._lock = threading.Lock()
@@ -113,12 +133,9 @@ class LocalPool:
     # --- the API the job manager uses ---
 
     def submit(self, task: Task) -> None:
-        with self._lock:
-            if task.background:
-                self._queue.append(task)
-            else:  # before the first background task
-                k = next((i for i, t in enumerate(self._queue) if t.background), len(self._queue))
-                self._queue.insert(k, task)
+        with self._lock:  # behind every task of its priority or higher, before the lower ones
+            k = next((i for i, t in enumerate(self._queue) if t.priority < task.priority), len(self._queue))
+            self._queue.insert(k, task)
         self._wake()
 
     def cancel_job(self, job_id: str) -> None:
@@ -134,6 +151,15 @@ class LocalPool:
     def pending(self) -> int:
         with self._lock:
             return len(self._queue) + sum(w.task is not None for w in self._workers)
+
+    def snapshot(self) -> dict:
+        """What the pool holds now: ``running`` [(task, seconds it has run)], ``queued`` (in the
+        order they will start) and the number of ``workers``."""
+        now = time.time()
+        with self._lock:
+            running = [(w.task, max(0.0, now - (w.task.deadline - w.task.timeout_s)))
+                       for w in self._workers if w.task is not None]
+            return {"running": running, "queued": list(self._queue), "workers": len(self._workers)}
 
     def worker_pids(self) -> list[int]:
         with self._lock:
@@ -168,12 +194,24 @@ class LocalPool:
             self._collect(ready)
             self._enforce_deadlines()
 
+    def _next(self) -> Task | None:
+        """Take the first queued task that may start now: an interactive one always; a long one
+        only while fewer than ``workers - reserve`` long tasks run (called with the lock held)."""
+        long_running = sum(w.task is not None and w.task.long for w in self._workers)
+        for i, t in enumerate(self._queue):
+            if t.priority >= INTERACTIVE or not t.long or long_running < len(self._workers) - self.reserve:
+                del self._queue[i]
+                return t
+        return None
+
     def _dispatch(self) -> None:
         started = []
         with self._lock:
             for w in self._workers:
                 if w.ready and w.task is None and self._queue:
-                    task = self._queue.popleft()
+                    task = self._next()
+                    if task is None:
+                        break
                     task.deadline = time.time() + task.timeout_s
                     try:
                         w.conn.send((task.fn, task.args))
@@ -246,8 +284,9 @@ class DaskPool:
     def submit(self, task: Task) -> None:
         from app import tasks
         task.deadline = time.time() + task.timeout_s
+        # Dask runs higher priorities first: interactive +1, sweeps 0, background -1.
         fut = self._client.submit(getattr(tasks, task.fn), *task.args, pure=False,
-                                  priority=-1 if task.background else 0)
+                                  priority=task.priority - SWEEP)
         with self._lock:
             self._futures[task.id] = (task, fut)
         self._on_start(task)
@@ -282,6 +321,19 @@ class DaskPool:
     def pending(self) -> int:
         with self._lock:
             return len(self._futures)
+
+    def snapshot(self) -> dict:
+        """As LocalPool's, from what this client knows: the futures not yet finished, as many
+        running as the cluster has threads (highest priority, earliest first)."""
+        with self._lock:
+            tasks = sorted((t for t, _ in self._futures.values()), key=lambda t: (-t.priority, t.id))
+        try:
+            workers = max(1, sum(self._client.nthreads().values()))
+        except Exception:  # a cluster that does not answer: count one
+            workers = 1
+        now = time.time()
+        running = [(t, max(0.0, now - (t.deadline - t.timeout_s))) for t in tasks[:workers]]
+        return {"running": running, "queued": tasks[workers:], "workers": workers}
 
     def _watch(self) -> None:
         while not self._closed:

@@ -44,8 +44,11 @@ SIMULATION_EXAMPLES = {
 class Progress(BaseModel):
     done: int
     total: int
-    eta_s: float | None = Field(None, description="a queued or running sweep: seconds left, from the measured "
-                                                 "time per cell (null: not measured yet)")
+    eta_s: float | None = Field(None, description="a queued or running job: seconds until it is done (a sweep: "
+                                                 "from the measured time per cell; a run or fit: from the tasks "
+                                                 "ahead of it and the measured task times; null: not known)")
+    position: int | None = Field(None, description="a queued job: how many queued tasks start before its first "
+                                                   "(0: it is next); null once it runs")
 
 
 class JobOut(BaseModel):

@@ -21,6 +21,9 @@ class Settings(BaseSettings):
     data_dir: Path = Field(Path("data"), description="where the job database and result files live")
     executor: str = Field("local", description="'local' (embedded process pool) or a Dask scheduler address")
     workers: int = Field(2, ge=1, le=256, description="worker processes of the local executor")
+    interactive_reserve: int = Field(1, ge=0, description="workers of the local executor kept free of long "
+                                                          "sweep tasks (a costly model's) for runs, map clicks and fits "
+                                                          "(at most all but one)")
     threads_per_worker: int = Field(1, ge=1, le=256, description="threads of each worker: numba's, and those "
                                                                  "a batch of beetles is stepped on")
     max_queue: int = Field(64, ge=1, description="queued + running jobs before new ones get 429")

@@ -28,6 +28,10 @@ CREATE TABLE IF NOT EXISTS cells (
     PRIMARY KEY (job_id, cell));
 CREATE TABLE IF NOT EXISTS traces (
     id TEXT PRIMARY KEY, created REAL NOT NULL, rows INTEGER NOT NULL, data TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS tasks (
+    seq INTEGER PRIMARY KEY AUTOINCREMENT, job_id TEXT NOT NULL, fn TEXT NOT NULL, cells TEXT,
+    started REAL NOT NULL, finished REAL, ok INTEGER);
+CREATE INDEX IF NOT EXISTS tasks_job ON tasks (job_id);
 """
 ACTIVE = ("queued", "running")
 TERMINAL = ("done", "failed", "cancelled")
@@ -127,6 +131,28 @@ class Store:
             rows = self._db.execute("SELECT cell, value, flag, extra FROM cells WHERE job_id = ? ORDER BY cell",
                                     (job_id,)).fetchall()
         return [(c, v, f, json.loads(e) if e else None) for c, v, f, e in rows]
+
+    # --- the task log: one row per task a worker started, in the order they started ---
+
+    def task_started(self, job_id: str, fn: str, cells: list[int] | None, started: float) -> int:
+        with self._lock:
+            cur = self._db.execute("INSERT INTO tasks (job_id, fn, cells, started) VALUES (?, ?, ?, ?)",
+                                   (job_id, fn, None if cells is None else json.dumps([int(c) for c in cells]),
+                                    started))
+        return cur.lastrowid
+
+    def task_finished(self, seq: int, finished: float, ok: bool) -> None:
+        with self._lock:
+            self._db.execute("UPDATE tasks SET finished = ?, ok = ? WHERE seq = ?", (finished, int(ok), seq))
+
+    def tasks(self, job_id: str | None = None) -> list[dict]:
+        """The task log (of one job, or all), in the order the tasks started (``seq``); ``cells``:
+        a sweep task's flat cells, else None."""
+        cols = ("seq", "job_id", "fn", "cells", "started", "finished", "ok")
+        q = f"SELECT {','.join(cols)} FROM tasks" + (" WHERE job_id = ?" if job_id else "") + " ORDER BY seq"
+        with self._lock:
+            rows = self._db.execute(q, (job_id,) if job_id else ()).fetchall()
+        return [{**dict(zip(cols, r)), "cells": json.loads(r[3]) if r[3] else None} for r in rows]
 
     # --- traces ---
 

@@ -31,14 +31,17 @@ def simulation(request: dict) -> dict:
             "elapsed_s": time.perf_counter() - t0}
 
 
-def sweep_cells(spec: dict, cells: list[int]) -> dict:
-    """Value, flag and the other metrics of the given flat cells of a sweep."""
+def sweep_cells(spec: dict, cells: list[int], threads: int | None = None) -> dict:
+    """Value, flag and the other metrics of the given flat cells of a sweep; a batched model's
+    batch is stepped on ``threads`` threads (default: the worker's)."""
     from sim.analysis.sweeps import SweepSpec, run_sweep
     s = SweepSpec.from_dict(spec)
     idx = np.asarray(cells, dtype=int)
     # In this process, on the worker's threads (the pool sets NUMBA_NUM_THREADS to them): a
     # batch of beetles is stepped on them too.
-    threads = int(os.environ.get("NUMBA_NUM_THREADS", "1")) if s.model_spec.batched else 1
+    if threads is None:
+        threads = int(os.environ.get("NUMBA_NUM_THREADS", "1"))
+    threads = threads if s.model_spec.batched else 1
     r = run_sweep(s, cells=idx, workers=threads)
     return {"cells": idx.tolist(), "values": r.values.ravel()[idx].tolist(),
             "flags": r.flags.ravel()[idx].tolist(),

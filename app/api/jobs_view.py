@@ -25,18 +25,27 @@ def job_or_404(request: Request, job_id: str, kind: str) -> dict:
     return job
 
 
-def view(job: dict, cached: bool = False, eta_s: float | None = None) -> dict:
+def view(job: dict, cached: bool = False, eta_s: float | None = None, position: int | None = None) -> dict:
     return {"id": job["id"], "kind": job["kind"], "status": job["status"],
             "url": f"{BASE[job['kind']]}/{job['id']}", "cached": cached, "error": job["error"],
-            "progress": {"done": job["done"], "total": job["total"], "eta_s": eta_s}, "created": job["created"],
+            "progress": {"done": job["done"], "total": job["total"], "eta_s": eta_s, "position": position},
+            "created": job["created"],
             "started": job["started"], "finished": job["finished"], "elapsed_s": job["elapsed_s"],
             "code_version": job["code_version"]}
 
 
-def submitted(job: dict, cached: bool, eta_s: float | None = None) -> JSONResponse:
+def live_view(request: Request, job: dict, cached: bool = False) -> dict:
+    """:func:`view` with an active job's place in the queue and its ETA (JobManager.queue_state)."""
+    position, eta_s = manager(request).queue_state(job)
+    return view(job, cached, eta_s, position)
+
+
+def submitted(job: dict, cached: bool, request: Request | None = None) -> JSONResponse:
     """The answer to a POST that made or found ``job``: 200 when a finished job answers it, else
-    202 (queued, or joined to the identical job already queued or running)."""
-    return JSONResponse(view(job, cached, eta_s), status_code=200 if cached and job["status"] == "done" else 202)
+    202 (queued, or joined to the identical job already queued or running), with its place in
+    the queue and ETA when ``request`` is given."""
+    body = live_view(request, job, cached) if request is not None else view(job, cached)
+    return JSONResponse(body, status_code=200 if cached and job["status"] == "done" else 202)
 
 
 def request_of(job: dict) -> dict:

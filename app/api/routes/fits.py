@@ -3,7 +3,7 @@
 from fastapi import APIRouter, Request
 
 from app.api.errors import BUSY, INVALID, NOT_FOUND
-from app.api.jobs_view import job_or_404, manager, submitted, uploaded_trace, view
+from app.api.jobs_view import job_or_404, live_view, manager, submitted, uploaded_trace
 from app.schemas import FitOut, FitRequest, JobOut
 from sim.analysis.calibration import FIT_PARAMS
 from sim.params import ParameterError
@@ -21,10 +21,10 @@ def create_fit(body: FitRequest, request: Request):
             raise ParameterError(f"fixed.{k}", f"fits fix one of {', '.join(FIT_PARAMS)} or theta0_deg")
     options = {"seed": body.seed, "ensemble": body.ensemble, "maxiter": body.maxiter, "fixed": body.fixed}
     job, cached = manager(request).submit_fit(trace, options)
-    return submitted(job, cached)
+    return submitted(job, cached, request)
 
 
 @router.get("/{job_id}", response_model=FitOut, responses=NOT_FOUND)
 def get_fit(job_id: str, request: Request):
     job = job_or_404(request, job_id, "fit")
-    return {**view(job), "result": manager(request).result(job) if job["status"] == "done" else None}
+    return {**live_view(request, job), "result": manager(request).result(job) if job["status"] == "done" else None}

@@ -8,7 +8,7 @@ from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND, MessageOut
-from app.api.jobs_view import Limit, job_or_404, manager, request_of, submitted, summary, view
+from app.api.jobs_view import Limit, job_or_404, live_view, manager, request_of, submitted, summary, view
 from app.schemas import SIMULATION_EXAMPLES, JobList, JobOut, SimulationOut, SimulationRequest
 from sim.requests import RunRequest
 from sim.results import csv_of
@@ -23,7 +23,7 @@ def create_simulation(body: Annotated[SimulationRequest, Body(openapi_examples=S
                       request: Request):
     req = RunRequest.parse(body.model_dump(exclude_unset=True), request.app.state.settings.limits)
     job, cached = manager(request).submit_simulation(req)
-    return submitted(job, cached)
+    return submitted(job, cached, request)
 
 
 @router.get("", response_model=JobList)
@@ -57,7 +57,7 @@ def _get_simulation(job_id: str, request: Request, format: str):
         if result is None:
             return JSONResponse({"detail": f"simulation {job_id} is {job['status']}; no CSV yet"}, status_code=409)
         return PlainTextResponse(csv_of(result), media_type="text/csv")
-    return {**view(job), "request": request_of(job), "result": result}
+    return {**live_view(request, job), "request": request_of(job), "result": result}
 
 
 @router.get("/{job_id}/replay", responses={**NOT_FOUND, 200: {"content": {"application/octet-stream": {}},

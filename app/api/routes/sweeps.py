@@ -10,7 +10,7 @@ from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND
-from app.api.jobs_view import Limit, job_or_404, manager, submitted, summary, uploaded_trace, view
+from app.api.jobs_view import Limit, job_or_404, live_view, manager, submitted, summary, uploaded_trace, view
 from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
 from sim.analysis import presets, readings
@@ -57,7 +57,7 @@ def _with_reading(spec: SweepSpec, name: str, choice) -> SweepSpec:
 
 
 def _view(request: Request, job: dict, cached: bool = False) -> dict:
-    return view(job, cached, eta_s=manager(request).eta_s(job))
+    return live_view(request, job, cached)
 
 
 @router.post("", status_code=202, response_model=JobOut,
@@ -66,7 +66,7 @@ def _view(request: Request, job: dict, cached: bool = False) -> dict:
 def create_sweep(body: SweepRequest, request: Request):
     jobs = manager(request)
     job, cached = jobs.submit_sweep(_spec(body, request))
-    return submitted(job, cached, jobs.eta_s(job))
+    return submitted(job, cached, request)
 
 
 @router.get("", response_model=JobList)
