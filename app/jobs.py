@@ -29,6 +29,7 @@ from sim import code_version
 from sim.flags import UNDEFINED
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
+from sim.analysis.sweeps.order import coarse_to_fine, region_mask
 from sim.analysis.sweeps.runner import extra_metrics, metric_unit
 
 
@@ -210,8 +211,29 @@ class JobManager:
         w = self.settings.workers
         return self.settings.threads_per_worker * max(1, w // (w - reserve))
 
+    @staticmethod
+    def cell_order(spec: SweepSpec) -> np.ndarray:
+        """Every flat cell of ``spec`` in the order its tasks compute them: coarse to fine
+        (sim.analysis.sweeps.order: every 4th cell along each axis first), and within each
+        level the region of interest its preset's thesis figure names (Fig. 7.6's) first."""
+        first = None
+        if spec.preset:
+            from sim.analysis import thesis_claims
+            names = [a.name for a in spec.axes]
+            regions = [c for c in thesis_claims.claims_on(spec.preset, names, spec.metric)
+                       if isinstance(c, thesis_claims.Region)]
+            if regions:
+                values = spec.axis_values()
+                first = np.logical_or.reduce([region_mask([values[n] for n in names], [r.bounds.get(n) for n in names])
+                                              for r in regions])
+        return coarse_to_fine(spec.shape, first=first)
+
     def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
         self._specs[job_id] = spec
+        rank = np.empty(spec.n_cells, dtype=int)
+        rank[self.cell_order(spec)] = np.arange(spec.n_cells)
+        todo = np.asarray(todo, dtype=int)
+        todo = todo[np.argsort(rank[todo], kind="stable")]  # coarse to fine: the whole map early
         chunk = spec.model_spec.sweep_chunk
         d = spec.to_dict()
         threads = self._batch_threads(spec)
