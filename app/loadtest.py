@@ -11,6 +11,12 @@ Retry-After seconds but goes on reading results); anything else unexpected (a tr
 loopback port with a temporary data directory and stopped at the end.
 
 Prints, per class, requests, errors, 429s, throughput [requests/s] and latency percentiles [ms].
+
+``--scenario interactive-beetle-map``: with a Fig. 7.6 beetle map computing (``--map``, resized
+by ``--count``), ``--runs`` new antagonistic runs and ``--clicks`` clicks on Fig. 6.4B cells (the
+cell's run, as the dashboard POSTs it), one after another as a person would; prints p50 and p99
+from POST to done, the time from the map's POST to its first whole-map coarse picture (every
+4th cell along each axis computed), and cancels the map at the end (unless ``--wait-map``).
 """
 
 from __future__ import annotations
@@ -196,6 +202,105 @@ def report(stats: dict[str, Stats], wall_s: float, clients: int) -> str:
     return "\n".join(lines)
 
 
+BEETLE_MAP = "fig7_6_cfe_rmse_deg"
+CLICK_MAP = {"preset": "fig6_4B"}
+
+
+async def _done(c: httpx.AsyncClient, url: str, timeout_s: float = 600) -> dict:
+    deadline = time.monotonic() + timeout_s
+    while True:
+        body = (await c.get(url)).json()
+        if body["status"] in ("done", "failed", "cancelled") or time.monotonic() > deadline:
+            return body
+        await asyncio.sleep(0.05)
+
+
+def coarse_cells_needed(spec_dict: dict) -> int:
+    """How many cells of the map, in its computing order, the tasks that hold its coarse level
+    (every 4th cell along each axis) add up to: its finished count when the coarse picture is
+    whole, with tasks finishing in start order (one long task at a time)."""
+    import numpy as np
+
+    from app.jobs import JobManager
+    from sim.analysis.sweeps import SweepSpec
+    from sim.analysis.sweeps.order import axis_levels
+    spec = SweepSpec.from_dict(spec_dict)
+    order = JobManager.cell_order(spec)
+    levels = np.max(np.stack(np.meshgrid(*(axis_levels(n) for n in spec.shape), indexing="ij")), axis=0).ravel()
+    last = int(np.nonzero(levels[order] == 0)[0].max())
+    chunk = spec.model_spec.sweep_chunk
+    return min(spec.n_cells, -(-(last + 1) // chunk) * chunk)
+
+
+async def beetle_map_scenario(base: str, runs: int, clicks: int, preset: str = BEETLE_MAP, count: int | None = None,
+                              wait_map: bool = False, seed: int = 0) -> dict:
+    """Interactive work during a beetle map (see the module's doc); returns the measurements."""
+    rng = random.Random(seed)
+    out: dict = {"preset": preset, "count": count}
+    async with httpx.AsyncClient(base_url=base, timeout=60) as c:
+        clicked = (await c.post("/api/sweeps", json=CLICK_MAP)).json()
+        clicked = await _done(c, clicked["url"])  # the map clicked on, computed before the beetle map starts
+        n_click = clicked["progress"]["total"]
+        body = {"preset": preset, **({"count": count} if count else {})}
+        t_map = time.perf_counter()
+        beetle = (await c.post("/api/sweeps", json=body)).json()
+        if "url" not in beetle:
+            raise RuntimeError(f"the map was refused: {beetle}")
+        spec = (await c.get(beetle["url"])).json()["result"]["spec"]
+        need = coarse_cells_needed(spec)
+        out.update(map_cells=beetle["progress"]["total"], coarse_cells_needed=need)
+        while (await c.get(beetle["url"])).json()["status"] == "queued":  # its first task has started
+            await asyncio.sleep(0.05)
+        kinds = ["run"] * runs + ["click"] * clicks
+        cells = rng.sample(range(n_click), clicks)  # distinct cells: none answered from an earlier click
+        rng.shuffle(kinds)
+        lat: dict[str, list[float]] = {"run": [], "click": []}
+        statuses = []
+        for kind in kinds:
+            if kind == "run":
+                req = new_simulation(rng)
+            else:
+                req = (await c.get(f"{clicked['url']}/cells/{cells.pop()}")).json()
+            t0 = time.perf_counter()
+            job = (await c.post("/api/simulations", json=req)).json()
+            done = await _done(c, job["url"])
+            lat[kind].append(time.perf_counter() - t0)
+            statuses.append(done["status"])
+        out.update(latencies_s=lat, failed=sum(s != "done" for s in statuses))
+        m = (await c.get(beetle["url"])).json()
+        out["map_done_after_interactive"] = m["progress"]["done"]
+        # The first whole coarse picture: the tasks that hold the coarse level have finished.
+        while m["progress"]["done"] < need and m["status"] not in ("done", "failed", "cancelled"):
+            await asyncio.sleep(0.2)
+            m = (await c.get(beetle["url"])).json()
+        out["coarse_picture_s"] = time.perf_counter() - t_map if m["progress"]["done"] >= need else None
+        if wait_map:
+            m = await _done(c, beetle["url"], timeout_s=3600)
+            out["map_s"] = time.perf_counter() - t_map
+        else:
+            await c.delete(beetle["url"])
+        out["map_status"] = m["status"]
+    return out
+
+
+def beetle_report(r: dict) -> str:
+    both = r["latencies_s"]["run"] + r["latencies_s"]["click"]
+    lines = [f"interactive during a beetle map ({r['preset']}{', count ' + str(r['count']) if r['count'] else ''}: "
+             f"{r['map_cells']} cells)",
+             f"{'class':<8} {'n':>3} {'p50 s':>7} {'p99 s':>7} {'max s':>7}"]
+    for kind, lat in (*r["latencies_s"].items(), ("all", both)):
+        lines.append(f"{kind:<8} {len(lat):>3} {percentile(lat, 50):>7.2f} {percentile(lat, 99):>7.2f} "
+                     f"{max(lat, default=math.nan):>7.2f}")
+    lines.append(f"failed: {r['failed']}; map cells done when the interactive work ended: "
+                 f"{r['map_done_after_interactive']}")
+    cp = r["coarse_picture_s"]
+    lines.append(f"first whole-map coarse picture ({r['coarse_cells_needed']} cells): "
+                 + (f"{cp:.1f} s after the map's POST" if cp is not None else "not reached"))
+    if "map_s" in r:
+        lines.append(f"whole map: {r['map_s']:.1f} s ({r['map_status']})")
+    return "\n".join(lines)
+
+
 def machine() -> str:
     model = platform.processor() or platform.machine()
     try:
@@ -236,9 +341,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--mix", type=_mix, default=MIX,
                     help="weights of the request classes, e.g. cached_simulation=3,new_simulation=1 "
                          f"(default: {','.join(f'{k}={v}' for k, v in MIX.items())})")
+    ap.add_argument("--scenario", choices=("mix", "interactive-beetle-map"), default="mix",
+                    help="mix: the request mix above; interactive-beetle-map: runs and clicks while a beetle map computes")
+    ap.add_argument("--runs", type=int, default=20, help="interactive-beetle-map: new antagonistic runs")
+    ap.add_argument("--clicks", type=int, default=10, help="interactive-beetle-map: clicks on Fig. 6.4B cells")
+    ap.add_argument("--map", default=BEETLE_MAP, help="interactive-beetle-map: the preset computing meanwhile")
+    ap.add_argument("--count", type=int, help="interactive-beetle-map: resize the map to COUNT per axis")
+    ap.add_argument("--wait-map", action="store_true", help="interactive-beetle-map: time the whole map too")
     a = ap.parse_args(argv)
     print(f"machine: {machine()}")
     cpu0 = time.process_time()
+    if a.scenario == "interactive-beetle-map":
+        go = lambda base: beetle_map_scenario(base, a.runs, a.clicks, a.map, a.count, a.wait_map)  # noqa: E731
+        if a.url:
+            r = asyncio.run(go(a.url.rstrip("/")))
+        else:
+            with own_server(a.workers) as base:
+                print(f"server: {base} (started here, temporary data directory)")
+                r = asyncio.run(go(base))
+        print(beetle_report(r))
+        print(f"load generator CPU: {time.process_time() - cpu0:.1f} s")
+        return 0 if r["failed"] == 0 else 1
     if a.url:
         stats, wall = asyncio.run(run(a.url.rstrip("/"), a.clients, a.seconds, a.mix))
     else:
