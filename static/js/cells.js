@@ -8,6 +8,7 @@ import { modelInfo, metricInfo, replayOption } from "./registry.js";
 import { $, PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
 import { catalog, view, panels, currentSpec, shortLabel, saveUrl } from "./page.js";
 import { drawMap } from "./map_panel.js";
+import { etaText } from "./gallery.js";
 
 const REPLAY_FPS = 30; // frame rate of the replays recorded for clicked cells of models with replays
 
@@ -80,7 +81,9 @@ async function addClicked(index) {
   setTrajStatus();
   try {
     const { request, job, done } = await simulateCell(sweepId, index, {
-      options: runOptions(model), onJob: (j) => { entry.simId = j.id; } });
+      options: runOptions(model),
+      onJob: (j) => { entry.simId = j.id; entry.job = j; setTrajStatus(); },
+      onUpdate: (j) => { entry.job = j; setTrajStatus(); } });
     if (!view.clicked.includes(entry)) return; // cleared meanwhile
     entry.result = done.result;
     entry.status = "done";
@@ -97,8 +100,21 @@ function setTrajStatus() {
   const pending = view.clicked.filter((c) => c.status === "pending").length;
   const n = view.clicked.length;
   $("traj-status").textContent = !n ? "Click a point on the map."
-    : pending ? `Simulating ${pending} of ${n} clicked cell${n > 1 ? "s" : ""}…`
+    : pending ? `Simulating ${pending} of ${n} clicked cell${n > 1 ? "s" : ""}…${queueText()}`
     : `${n} trajectory${n > 1 ? "ies" : ""}.`.replace("trajectoryies", "trajectories");
+}
+
+/** Where the pending clicked cells' runs stand (the API's `progress.position` and `eta_s`):
+ * " queued, 2 tasks ahead · 3 s left", or "" when none is known. */
+function queueText() {
+  const jobs = view.clicked.filter((c) => c.status === "pending" && c.job).map((c) => c.job);
+  const queued = jobs.filter((j) => j.status === "queued" && j.progress && Number.isInteger(j.progress.position));
+  const etas = jobs.map((j) => j.progress && j.progress.eta_s).filter((e) => Number.isFinite(e));
+  const ahead = queued.length ? Math.min(...queued.map((j) => j.progress.position)) : null;
+  const parts = [];
+  if (ahead !== null) parts.push(ahead ? `queued, ${ahead} task${ahead > 1 ? "s" : ""} ahead` : "queued, next");
+  if (etas.length) parts.push(etaText(Math.max(...etas)));
+  return parts.length ? ` ${parts.join(" · ")}` : "";
 }
 
 /** The time unit's symbol of the runs (GET /api/models `time_unit_symbol` of their model). */

@@ -53,16 +53,18 @@ export function sweepBody(source) {
 
 /**
  * Simulate cell `index` of sweep `sweepId` as a single run: GET its request, POST it (with
- * `options` added) and wait. `onJob(job)` hears of the simulation once it is accepted.
+ * `options` added) and wait. `onJob(job)` hears of the simulation once it is accepted, and
+ * `onUpdate(job)` of each poll while it waits (its queue position and ETA in `progress`).
  * Resolves {request, job, done} (done: the finished simulation); throws an ApiError when the
  * run does not finish.
  */
-export async function simulateCell(sweepId, index, { options = null, onJob = null } = {}) {
+export async function simulateCell(sweepId, index, { options = null, onJob = null, onUpdate = null } = {}) {
   const request = await api(`/api/sweeps/${sweepId}/cells/${index}`);
   if (options) request.options = { ...(request.options || {}), ...options };
   const job = await api("/api/simulations", { method: "POST", body: request });
   if (onJob) onJob(job);
-  const done = isTerminal(job.status) && job.result ? job : await waitForJob(`/api/simulations/${job.id}`);
+  const done = isTerminal(job.status) && job.result ? job
+    : await waitForJob(`/api/simulations/${job.id}`, { onUpdate });
   if (done.status !== "done") throw new ApiError(0, [{ field: "", reason: done.error || `simulation ${done.status}` }]);
   return { request, job, done };
 }
