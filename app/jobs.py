@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 
+from app import costs
 from app.pool import BACKGROUND, INTERACTIVE, SWEEP, DaskPool, LocalPool, Task
 from app.results import npz_load, unpack_json
 from app.settings import Settings
@@ -68,6 +69,9 @@ class JobManager:
         self._cell_s: dict[str, float] = {}  # model -> running mean of a sweep cell's wall time [s]
         self._run_rate: dict[str, float] = {}  # model -> a run's wall time per simulated time [s/unit]
         self._fn_s: dict[str, float] = {}  # task function -> running mean of its wall time [s] (fits)
+        self._rate: dict[tuple[str, int], float] = {}  # (model, threads) -> sweep task wall time per cell-unit [s]
+        self._sweep_rate: dict[str, list[float]] = {}  # job -> [wall time of its tasks, their cell-units]
+        self._eta_at: dict[str, tuple[float, tuple]] = {}  # job -> (when it should end, the state it was made at)
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
                                   threads_per_worker=settings.threads_per_worker,
@@ -114,22 +118,47 @@ class JobManager:
         return self._existing("sweep", self._hash("sweep", spec.to_dict()))
 
     def eta_s(self, job: dict) -> float | None:
-        """Seconds until a queued or running sweep is done: the cells left times the time per
-        cell measured on this sweep (its wall time so far over its finished cells), or before
-        its first cells the running mean of earlier tasks of its model, spread over the
-        workers. None when nothing has been measured yet or the job is not active."""
+        """Seconds until a queued or running sweep is done: one estimate (:meth:`_sweep_estimate`)
+        made when the sweep starts and again each time a task of it ends, counting down in
+        between, so that every reader (the gallery card, the map panel, its event stream) gets
+        the same number at the same moment. None when the job is not an active sweep or its
+        model has no cost yet."""
         if job["kind"] != "sweep" or job["status"] not in ACTIVE:
+            self._eta_at.pop(job["id"], None)
+            self._sweep_rate.pop(job["id"], None)
             return None
-        left = job["total"] - job["done"]
-        if job["done"] > 0 and job["started"]:
-            return left * (time.time() - job["started"]) / job["done"]
-        model = json.loads(job["request"]).get("model")
-        per_cell = self._cell_s.get(model)
-        if per_cell is None:
-            return None
+        state = (job["status"], job["done"])
+        at = self._eta_at.get(job["id"])
+        if at is None or at[1] != state:
+            est = self._sweep_estimate(job)
+            if est is None:
+                return None
+            at = self._eta_at[job["id"]] = (time.time() + est, state)
+        return max(0.0, at[0] - time.time())
+
+    def _sweep_threads(self, spec: SweepSpec) -> int:
+        t = self._batch_threads(spec)
+        return t if t is not None else self.settings.threads_per_worker
+
+    def _sweep_estimate(self, job: dict) -> float | None:
+        """The cost model: cells left x their simulated time x the wall time per cell-unit, over
+        the tasks that run at once. The rate is this sweep's own (its finished tasks' wall time
+        over their cell-units), else the model's from earlier sweeps here, else its prior from
+        the benchmark (app.costs)."""
         spec = self.spec(job)
-        tasks = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
-        return left * per_cell / max(1, min(self.settings.workers, tasks))
+        left = job["total"] - job["done"]
+        threads = self._sweep_threads(spec)
+        own = self._sweep_rate.get(job["id"])
+        rate = (own[0] / own[1] if own and own[1] > 0 else
+                self._rate.get((spec.model, threads)) or costs.prior(spec.model, threads))
+        if rate is None:
+            return None
+        if spec.model_spec.costly and isinstance(self.pool, LocalPool):
+            slots = self.settings.workers - self.pool.reserve
+        else:
+            slots = self.pool.snapshot()["workers"]
+        tasks_left = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
+        return left * float(spec.duration) * rate / max(1, min(slots, tasks_left))
 
     def _task_cost(self, t: Task) -> float:
         """Expected wall time of a task [s]: its model's measured time per cell or per simulated
@@ -288,6 +317,14 @@ class JobManager:
                 model, per_cell = task.args[0].get("model"), took / len(task.args[1])
                 old = self._cell_s.get(model)
                 self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
+                units = len(task.args[1]) * float(task.args[0].get("duration") or 0)
+                if units > 0:
+                    key = (model, task.args[2] if len(task.args) > 2 else self.settings.threads_per_worker)
+                    old = self._rate.get(key)
+                    self._rate[key] = took / units if old is None else 0.7 * old + 0.3 * took / units
+                    own = self._sweep_rate.setdefault(task.job_id, [0.0, 0.0])
+                    own[0] += took
+                    own[1] += units
             elif task.fn == "simulation" and float(task.args[0].get("duration") or 0) > 0:
                 model, rate = task.args[0].get("model"), took / float(task.args[0]["duration"])
                 old = self._run_rate.get(model)

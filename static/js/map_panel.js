@@ -97,8 +97,8 @@ export function progress(done, total, status, eta) {
   bar.value = done || 0;
   const pct = total ? Math.round((100 * done) / total) : 0;
   const left = isTerminal(status) ? "" : etaText(eta);
-  $("sweep-eta").textContent = left ? `ETA: ${left} (from the measured time per cell)`
-    : isTerminal(status) ? "" : "ETA: once the first cells have been timed";
+  $("sweep-eta").textContent = left ? `ETA: ${left} (from the model's cost per simulated time, corrected as cells finish)`
+    : isTerminal(status) ? "" : "ETA: once a cell of this model has been timed";
   $("sweep-progress-label").textContent = status === "queued" ? `Queued: ${total} cells…`
     : isTerminal(status) ? `Sweep ${status}` : `Computing: ${done} / ${total} cells (${pct}%)`;
 }

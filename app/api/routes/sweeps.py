@@ -3,6 +3,7 @@
 import asyncio
 import io
 import json
+import math
 
 from fastapi import APIRouter, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response, StreamingResponse
@@ -101,10 +102,12 @@ async def sweep_events(job_id: str, request: Request):
         last = None
         while True:
             job = store.job(job_id)
-            now = (job["status"], job["done"], job["total"])
+            eta = jobs.eta_s(job)
+            # An event when the state changes, and each second of the ETA's count-down (the
+            # number the gallery card shows at the same moment).
+            now = (job["status"], job["done"], job["total"], None if eta is None else math.ceil(eta))
             if now != last:
                 last = now
-                eta = jobs.eta_s(job)
                 yield f"data: {json.dumps({'status': now[0], 'done': now[1], 'total': now[2], 'eta_s': eta})}\n\n"
             if job["status"] in TERMINAL or await request.is_disconnected():
                 return

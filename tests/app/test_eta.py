@@ -1,0 +1,44 @@
+"""One ETA from a cost model (docs/service.md, ETA): before any task of its model has ended a
+sweep's ETA is its cells x their simulated time x the model's benchmark cost (app.costs) over
+the tasks that run at once; once tasks end, the measured rate replaces it; every reader (the
+gallery card, the sweep's JOB object) reads one estimate that counts down."""
+
+import pytest
+
+from app import costs
+from tests.app.conftest import make_client, wait_job
+
+pytestmark = pytest.mark.slow  # a worker's start-up and a few MuJoCo cells
+
+BUSY = {"model": "antagonistic", "duration": 100, "options": {"scheme": "euler", "h_max": 1e-6}}  # ~25 s
+
+
+def test_eta_from_the_prior_then_from_measured_rates_and_one_number_for_every_reader(tmp_path):
+    with make_client(tmp_path, workers=1) as c:
+        jobs = c.app.state.jobs
+        busy = c.post("/api/simulations", json=BUSY).json()
+        wait_job(c, busy["url"], until=("running",))
+        # The whole Fig. 5.9-like map of the locust joint, queued behind the busy run: the prior.
+        sweep = c.post("/api/sweeps", json={"preset": "fig5_5"}).json()
+        spec = jobs.spec(jobs.job(sweep["id"]))
+        want = spec.n_cells * spec.duration * costs.prior("locust_joint", 1) / 1
+        assert jobs._sweep_estimate(jobs.job(sweep["id"])) == pytest.approx(want)
+        first = c.get(sweep["url"]).json()["progress"]["eta_s"]
+        card = next(i for i in c.get("/api/gallery").json()["items"] if i["sweep_id"] == sweep["id"])
+        again = c.get(sweep["url"]).json()["progress"]["eta_s"]
+        assert 0 < again <= card["eta_s"] <= first <= want  # one estimate, counting down
+        c.delete(sweep["url"])
+        c.delete(busy["url"])
+
+        # A small map measures the model's rate; the next map's estimate starts from it.
+        small = c.post("/api/sweeps", json={"preset": "fig5_5", "count": 2}).json()
+        assert wait_job(c, small["url"])["progress"]["eta_s"] is None
+        rate = jobs._rate[("locust_joint", 1)]
+        assert rate > 0
+        busy = c.post("/api/simulations", json={**BUSY, "duration": 99}).json()
+        wait_job(c, busy["url"], until=("running",))
+        nxt = c.post("/api/sweeps", json={"preset": "fig5_5", "count": 3}).json()
+        spec = jobs.spec(jobs.job(nxt["id"]))
+        assert jobs._sweep_estimate(jobs.job(nxt["id"])) == pytest.approx(spec.n_cells * spec.duration * rate)
+        c.delete(nxt["url"])
+        c.delete(busy["url"])
