@@ -110,7 +110,7 @@ class JobManager:
         self.settings.limits.check_sweep(spec)
         request = spec.to_dict()
         return self._submit("sweep", request, spec.n_cells,
-                            lambda job: self._queue_cells(job["id"], spec, np.arange(spec.n_cells),
+                            lambda job: self._start_sweep(job["id"], spec, np.arange(spec.n_cells),
                                                           background=background))
 
     def find_sweep(self, spec: SweepSpec) -> dict | None:
@@ -257,6 +257,51 @@ class JobManager:
                                               for r in regions])
         return coarse_to_fine(spec.shape, first=first)
 
+    # --- the cell store: one computation per cell (docs/service.md, Cell store) ---
+
+    def cell_key(self, spec: SweepSpec, cell: int) -> str | None:
+        """The identity of a cell's run: its exact run (model, every parameter, stimulus,
+        duration, options: ``SweepSpec.cell_request``), what it measures (the metrics and their
+        options) and the code and library versions. None for a model whose runs do not measure
+        every metric at once (its cells are stored with their sweep only)."""
+        if not spec.model_spec.records_every_metric:
+            return None
+        prefix = json.dumps({"measured": sorted(spec.measured()), "metric_options": spec.metric_options,
+                             "code": identity(self.code_version)}, sort_keys=True)
+        text = prefix + json.dumps(spec.cell_request(int(cell)), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def _start_sweep(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
+        """Fill the sweep's cells that the cell store holds, queue the others (none: done)."""
+        todo = [int(c) for c in todo]
+        if spec.model_spec.records_every_metric and todo:
+            keys = {c: self.cell_key(spec, c) for c in todo}
+            found = self.store.cell_runs(list(keys.values()))
+            have = [c for c in todo if keys[c] in found]
+            if have:
+                names = extra_metrics(spec)
+                nan = float("nan")
+                got = [found[keys[c]] for c in have]
+                values = [nan if d[spec.metric][0] is None else d[spec.metric][0] for d in got]
+                flags = [d[spec.metric][1] for d in got]
+                extra = {k: [nan if d.get(k, [None])[0] is None else d[k][0] for d in got] for k in names}
+                self.store.add_cells(job_id, have, values, flags, extra)
+                todo = [c for c in todo if keys[c] not in found]
+        if todo:
+            self._queue_cells(job_id, spec, np.asarray(todo, dtype=int), background=background)
+        else:
+            self._finish_sweep(job_id)
+
+    def _store_cell_runs(self, task: Task, value: dict) -> None:
+        """Every metric of a finished task's cells into the cell store (a cancelled sweep's too)."""
+        if not value.get("metrics"):
+            return
+        spec = SweepSpec.from_dict(task.args[0])
+        metrics = value["metrics"]
+        rows = [(self.cell_key(spec, c), {m: (v[i], f[i]) for m, (v, f) in metrics.items()})
+                for i, c in enumerate(value["cells"])]
+        self.store.put_cell_runs([r for r in rows if r[0] is not None])
+
     def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
         self._specs[job_id] = spec
         rank = np.empty(spec.n_cells, dtype=int)
@@ -285,10 +330,7 @@ class JobManager:
                 spec = SweepSpec.from_dict(request)
                 have = {c for c, *_ in self.store.cells(job["id"])}
                 todo = np.array([c for c in range(spec.n_cells) if c not in have], dtype=int)
-                if len(todo):
-                    self._queue_cells(job["id"], spec, todo)
-                else:
-                    self._finish_sweep(job["id"])
+                self._start_sweep(job["id"], spec, todo)
 
     # --- callbacks from the executor's thread ---
 
@@ -332,9 +374,14 @@ class JobManager:
             else:
                 old = self._fn_s.get(task.fn)
                 self._fn_s[task.fn] = took if old is None else 0.7 * old + 0.3 * took
+        if ok and task.fn == "sweep_cells":
+            try:
+                self._store_cell_runs(task, value)
+            except Exception:  # the cell store saves work later; this sweep has its cells below
+                pass
         job = self.store.job(task.job_id)
         if job is None or job["status"] not in ACTIVE:
-            return  # cancelled or failed meanwhile: the late result is dropped
+            return  # cancelled or failed meanwhile: the late result is dropped (its cells are stored)
         if not ok:
             self._fail(task.job_id, str(value))
             return

@@ -32,6 +32,7 @@ CREATE TABLE IF NOT EXISTS tasks (
     seq INTEGER PRIMARY KEY AUTOINCREMENT, job_id TEXT NOT NULL, fn TEXT NOT NULL, cells TEXT,
     started REAL NOT NULL, finished REAL, ok INTEGER);
 CREATE INDEX IF NOT EXISTS tasks_job ON tasks (job_id);
+CREATE TABLE IF NOT EXISTS cell_runs (key TEXT PRIMARY KEY, data TEXT NOT NULL);
 """
 ACTIVE = ("queued", "running")
 TERMINAL = ("done", "failed", "cancelled")
@@ -131,6 +132,26 @@ class Store:
             rows = self._db.execute("SELECT cell, value, flag, extra FROM cells WHERE job_id = ? ORDER BY cell",
                                     (job_id,)).fetchall()
         return [(c, v, f, json.loads(e) if e else None) for c, v, f, e in rows]
+
+    # --- the cell store: every metric of one sweep cell's run, keyed by the run's identity ---
+
+    def put_cell_runs(self, rows: list[tuple[str, dict]]) -> None:
+        """(key, {metric: [value or None, flag]}) of finished cells, in one transaction."""
+        data = [(k, json.dumps({m: [_real(v), int(f)] for m, (v, f) in d.items()})) for k, d in rows]
+        with self._lock:
+            self._db.execute("BEGIN")
+            self._db.executemany("INSERT OR REPLACE INTO cell_runs VALUES (?, ?)", data)
+            self._db.execute("COMMIT")
+
+    def cell_runs(self, keys: list[str]) -> dict[str, dict]:
+        """The stored runs among ``keys``: key -> {metric: [value or None, flag]}."""
+        out = {}
+        with self._lock:
+            for i in range(0, len(keys), 500):
+                part = keys[i:i + 500]
+                q = f"SELECT key, data FROM cell_runs WHERE key IN ({','.join('?' * len(part))})"
+                out.update((k, json.loads(d)) for k, d in self._db.execute(q, part).fetchall())
+        return out
 
     # --- the task log: one row per task a worker started, in the order they started ---
 

@@ -42,10 +42,38 @@ def sweep_cells(spec: dict, cells: list[int], threads: int | None = None) -> dic
     if threads is None:
         threads = int(os.environ.get("NUMBA_NUM_THREADS", "1"))
     threads = threads if s.model_spec.batched else 1
+    if s.model_spec.records_every_metric:
+        return _every_metric(s, idx, threads)
     r = run_sweep(s, cells=idx, workers=threads)
     return {"cells": idx.tolist(), "values": r.values.ravel()[idx].tolist(),
             "flags": r.flags.ravel()[idx].tolist(),
             "extra": {k: v.ravel()[idx].tolist() for k, v in r.extra.items()}}
+
+
+def _every_metric(s, idx: np.ndarray, threads: int) -> dict:
+    """:func:`sweep_cells` of a model whose runs measure every metric at once, chunked as
+    ``run_sweep`` chunks them, with each metric's value and flag kept too (``metrics``: the
+    service's cell store serves them to the other maps over the same runs)."""
+    from sim.analysis.sweeps.runner import extra_metrics, run_chunk
+    model = s.model_spec
+    chunk = model.sweep_chunk if model.batched else max(1, min(model.sweep_chunk, -(-len(idx) // 16)))
+    names = extra_metrics(s)
+    out = {"cells": idx.tolist(), "values": [], "flags": [], "extra": {k: [] for k in names}, "metrics": {}}
+    for i in range(0, len(idx), chunk):
+        res = run_chunk(s.to_dict(), idx[i:i + chunk].tolist(), threads)
+        out["values"] += np.asarray(res.values[s.metric], dtype=float).tolist()
+        out["flags"] += np.asarray(res.flags[s.metric], dtype=np.int64).tolist()
+        for k in names:
+            out["extra"][k] += np.asarray(res.values[k] if k in res.values else res.extra[k], dtype=float).tolist()
+        for k in res.values:
+            v, f = out["metrics"].setdefault(k, ([], []))
+            v += np.asarray(res.values[k], dtype=float).tolist()
+            f += np.asarray(res.flags[k], dtype=np.int64).tolist()
+        for k in res.extra:
+            v, f = out["metrics"].setdefault(k, ([], []))
+            v += np.asarray(res.extra[k], dtype=float).tolist()
+            f += [0] * len(res.extra[k])
+    return out
 
 
 def fit(trace: dict, options: dict) -> dict:

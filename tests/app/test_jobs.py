@@ -70,6 +70,14 @@ def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path, model):
     want = run_sweep(spec, workers=1)
     assert np.array_equal(got, want.values, equal_nan=True)
     assert final["result"]["flags"] == want.flags.tolist()
+    # No cell computed twice: the tasks that finished (before and after the kill) hold each cell once.
+    from app.store import Store
+    store = Store(tmp_path)
+    try:
+        cells = [c for t in store.tasks(job["id"]) if t["ok"] for c in t["cells"]]
+    finally:
+        store.close()
+    assert sorted(cells) == list(range(spec.n_cells))
 
 
 def test_a_dying_worker_fails_its_job_and_the_server_goes_on(tmp_path):
