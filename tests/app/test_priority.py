@@ -11,8 +11,7 @@ from app.polling import wait_for
 from app.pool import BACKGROUND, INTERACTIVE, SWEEP, LocalPool, Task
 from tests.app.conftest import make_client, wait_job
 
-# Each test starts worker processes (imports and JIT caches: seconds on two cores).
-pytestmark = pytest.mark.slow
+# The tests that start worker processes (imports and JIT caches: seconds on two cores) are slow.
 
 
 def _run(duration: float) -> dict:
@@ -50,6 +49,7 @@ class Log:
         return [j for e, j in self.events if e == "start"]
 
 
+@pytest.mark.slow
 def test_queued_tasks_start_by_priority_then_in_submission_order():
     log = Log()
     pool = LocalPool(1, log.on_start, log.on_done)
@@ -68,6 +68,7 @@ def test_queued_tasks_start_by_priority_then_in_submission_order():
         pool.close()
 
 
+@pytest.mark.slow
 def test_long_sweep_tasks_leave_the_reserved_worker_to_interactive_work():
     log = Log()
     pool = LocalPool(2, log.on_start, log.on_done, reserve=1)
@@ -91,6 +92,7 @@ def test_long_sweep_tasks_leave_the_reserved_worker_to_interactive_work():
         pool.close()
 
 
+@pytest.mark.slow
 def test_a_run_submitted_after_a_multi_task_sweep_finishes_before_its_last_task_starts(tmp_path):
     with make_client(tmp_path, workers=2) as c:
         sweep = c.post("/api/sweeps", json={"spec": SWEEP_SPEC}).json()
@@ -109,6 +111,7 @@ def test_a_run_submitted_after_a_multi_task_sweep_finishes_before_its_last_task_
             t["started"] < run["created"] for t in sweep_tasks)
 
 
+@pytest.mark.slow
 def test_a_queued_job_reports_its_position_and_eta(tmp_path):
     with make_client(tmp_path, workers=1) as c:
         busy = c.post("/api/simulations", json=_run(100)).json()  # ~25 s: cancelled below
@@ -129,3 +132,32 @@ def test_a_queued_job_reports_its_position_and_eta(tmp_path):
         c.delete(sweep["url"])
         order = [t["job_id"] for t in c.app.state.jobs.store.tasks()]
         assert order[:3] == [busy["id"], a["id"], b["id"]]
+
+
+def test_dask_gets_the_same_priorities():
+    """Dask runs higher priorities first: interactive +1, sweep 0, background -1."""
+    from app.pool import DaskPool
+
+    class Client:
+        def __init__(self):
+            self.priorities = {}
+
+        def submit(self, fn, *args, pure, priority):
+            self.priorities[args[0]] = priority
+
+            class Future:
+                def add_done_callback(self, cb):
+                    pass
+            return Future()
+
+        def close(self):
+            pass
+
+    client = Client()
+    pool = DaskPool("tcp://unused", on_start=lambda t: None, on_done=lambda *a: None, client=client)
+    try:
+        for name, kw in (("run", {}), ("cells", {"priority": SWEEP}), ("bg", {"background": True})):
+            pool.submit(Task(job_id=name, fn="pack_json", args=(name,), timeout_s=60, **kw))
+    finally:
+        pool.close()
+    assert client.priorities == {"run": 1, "cells": 0, "bg": -1}
