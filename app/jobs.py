@@ -212,7 +212,7 @@ class JobManager:
             self._admit()
             job = self.store.new_job(kind, h, request, identity(self.code_version), total)
         queue(job)
-        return job, False
+        return self.store.job(job["id"]) or job, False  # a sweep the cell store filled is done already
 
     def _timeout(self) -> float:
         return self.settings.job_timeout_s
@@ -404,6 +404,8 @@ class JobManager:
             self.pool.cancel_job(job_id)
 
     def _finish_sweep(self, job_id: str) -> None:
+        self._eta_at.pop(job_id, None)
+        self._sweep_rate.pop(job_id, None)
         job = self.store.job(job_id)
         result = self.sweep_result(job)
         buf = io.BytesIO()

@@ -38,7 +38,8 @@ def test_eta_from_the_prior_then_from_measured_rates_and_one_number_for_every_re
         busy = c.post("/api/simulations", json={**BUSY, "duration": 99}).json()
         wait_job(c, busy["url"], until=("running",))
         nxt = c.post("/api/sweeps", json={"preset": "fig5_5", "count": 3}).json()
-        spec = jobs.spec(jobs.job(nxt["id"]))
-        assert jobs._sweep_estimate(jobs.job(nxt["id"])) == pytest.approx(spec.n_cells * spec.duration * rate)
+        job = jobs.job(nxt["id"])  # its four corners come from the cell store: five cells left
+        assert job["total"] - job["done"] == 5
+        assert jobs._sweep_estimate(job) == pytest.approx(5 * jobs.spec(job).duration * rate)
         c.delete(nxt["url"])
         c.delete(busy["url"])
