@@ -161,3 +161,17 @@ def test_dask_gets_the_same_priorities():
     finally:
         pool.close()
     assert client.priorities == {"run": 1, "cells": 0, "bg": -1}
+
+
+def test_a_long_beetle_task_steps_its_batch_on_the_reserved_workers_threads():
+    from types import SimpleNamespace
+
+    from app.jobs import JobManager
+    from app.settings import Settings
+    from sim.analysis import presets
+    me = SimpleNamespace(pool=SimpleNamespace(reserve=1), settings=Settings(workers=2, threads_per_worker=1))
+    assert JobManager._batch_threads(me, presets.get("fig7_6_cfe_rmse_deg")) == 2  # 1 long slot, 2 threads
+    assert JobManager._batch_threads(me, presets.get("fig5_9")) is None  # the locust joint is not batched
+    assert JobManager._batch_threads(me, presets.get("fig6_4B")) is None  # nor long
+    me.pool.reserve = 0
+    assert JobManager._batch_threads(me, presets.get("fig7_6_cfe_rmse_deg")) is None
