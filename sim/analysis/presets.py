@@ -14,13 +14,15 @@ from __future__ import annotations
 import dataclasses
 
 from sim import models
+from sim.bodies.fixed_body import PROFILE_READINGS
 from sim.analysis.sweeps import Axis, SweepSpec
+from sim.data.thesis import CHAPTER_6_REFERENCE, FIG6_6_ETA_A_EFF, TABLE_5_2_EXPERIMENTAL
 
 N = 64  # default cells per axis
 # Chapter 6 reference point. Chapter 6 describes gravity as a torque *restoring* the joint to
 # rest that makes passive flexion and extension identical (section 6.2.1), which holds only
 # when the gravity torque vanishes at theta_rest: theta_g = 90 deg (docs/model.md, gravity).
-REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0}
+REF = CHAPTER_6_REFERENCE.as_dict()
 SINE = {"kind": "sine", "f_hat": 1.0, "amplitude": 1.0}
 
 
@@ -72,11 +74,11 @@ def _build() -> dict[str, SweepSpec]:
     for g in (1.0, 100.0):
         p[f"fig6_6A_gamma{g:g}"] = _p2p(
             f"Fig. 6.6A: θ_p2p over μ_m × f̂, η_a^eff = 1000, γ = {g:g} (η_j = 1)",
-            {"eta_a_eff": 1000.0, "eta_j": 1.0, "gamma": g},
+            {"eta_a_eff": FIG6_6_ETA_A_EFF, "eta_j": 1.0, "gamma": g},
             (_log("mu_m", 1e-1, 1e1), _log("f_hat", 1e-1, 1e1)), 30.0)
         p[f"fig6_6B_gamma{g:g}"] = _p2p(
             f"Fig. 6.6B: θ_p2p over μ_m × η_j, η_a^eff = 1000, γ = {g:g} (f̂ = 1)",
-            {"eta_a_eff": 1000.0, "gamma": g},
+            {"eta_a_eff": FIG6_6_ETA_A_EFF, "gamma": g},
             (_log("mu_m", 1e-1, 1e1), _log("eta_j", 1e-2, 1e2)), 5.0)
     p.update(_chapter_5())
     p.update(_chapter_7())
@@ -99,7 +101,7 @@ def _chapter_7() -> dict[str, SweepSpec]:
             title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {driven} driven "
                   "by the optimised activation profiles at 1.2 Hz (4 s)",
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
-            fixed={"mode": "fixed", "drive": "profile", "limb": limb}, model="beetle",
+            fixed={"mode": "fixed", "drive": "profile", "limb": limb, **PROFILE_READINGS}, model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
     symbol = {m.name: m.symbol for m in models.get("beetle").metrics}
     for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
@@ -119,7 +121,7 @@ def _chapter_7() -> dict[str, SweepSpec]:
 
 #: The experimental single-spike peak of Table 5.2 [deg], the default target of the
 #: equal-peak contour of the chapter 5 maps.
-TARGET_PEAK_DEG = 121.62
+TARGET_PEAK_DEG = TABLE_5_2_EXPERIMENTAL["1"].theta_peak
 
 
 def _physics(title, fixed, axes, drive, adaptive=False) -> SweepSpec:

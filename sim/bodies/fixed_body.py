@@ -29,10 +29,12 @@ from sim.bodies import beetle_engine
 from sim.bodies.beetle_body import LEGS, PAIRS, BeetleParams
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.data import optimised_profile, profile_at
+from sim.data.thesis import FETI_P2P_CONTOUR_DEG
 from sim.params import ParameterError
 
-#: The fixed-body target trajectories (docs/model.md, "Fixed body").
-TARGETS = TripodGait(ramp_s=0.0, feti_swing_deg=17.0)
+#: The fixed-body target trajectories (docs/model.md, "Fixed body"); the FeTi flexes in swing by
+#: the thesis's FeTi excursion of 17 deg (sec. 7.2.2, from [108]).
+TARGETS = TripodGait(ramp_s=0.0, feti_swing_deg=FETI_P2P_CONTOUR_DEG)
 _PAIR_OF_LEG = np.array([int(leg[1]) - 1 for leg in LEGS])
 _PHASE_OF_LEG = np.array([TRIPOD_PHASE[leg] / (2 * math.pi) for leg in LEGS])
 
@@ -66,12 +68,17 @@ def profile_function(knots: np.ndarray, f_hz: float, joints=(1, 2)):
     return profile
 
 
+#: The readings (docs/model.md 7q) the stored profile was fitted under; the Fig. 7.3 presets
+#: that drive the limb with it run under them too (refit under others: sim.tools.fit_profile).
+PROFILE_READINGS = {"length_convention": "rest", "contact_exclusions": "all_pairs"}
+
+
 def tracking_rmse(knot_sets, gait: TripodGait, duration: float, settle: float, body: BeetleParams,
-                  nthread: int = 1) -> np.ndarray:
+                  nthread: int = 1, printed: bool = False) -> np.ndarray:
     """RMSE [deg] of all CFe and FeTi angles against the gait's targets after ``settle`` [s],
-    one per set of knots, all simulated in one batch."""
+    one per set of knots, all simulated in one batch (``printed``: the printed length reading)."""
     cells = [beetle_engine.Cell(body=body, gait=gait, controller=PDMuscleController(),
-                                profile=profile_function(k, gait.f_hz)) for k in knot_sets]
+                                profile=profile_function(k, gait.f_hz), printed=printed) for k in knot_sets]
     runs = beetle_engine.run(cells, duration, record_every=5, nthread=nthread)
     out = []
     for run in runs:
@@ -90,7 +97,7 @@ def optimise(gait: TripodGait = TARGETS, *, budget: int = 200, knots: int = 6,
     import nevergrad as ng
     if not (1 <= budget <= 100_000 and 2 <= knots <= 64 and 1 <= batch <= 256):
         raise ParameterError("budget", "budget must be in 1..100000, knots in 2..64 and batch in 1..256")
-    body = BeetleParams(fixed_body=True, lock_thc=True)
+    body = BeetleParams(fixed_body=True, lock_thc=True, contact_exclusions=PROFILE_READINGS["contact_exclusions"])
     duration = strides / gait.f_hz
     settle = 0.5 / gait.f_hz
     shape = (len(PAIRS), 2, 2, knots)

@@ -16,9 +16,10 @@ from typing import ClassVar
 import mujoco
 import numpy as np
 
+from sim.data import thesis
 from sim.joints.activation import ActivationParams
 from sim.joints.groups import MN_MM_IN_DYN_CM, physics_joint_groups
-from sim.joints.mtu import active_force_hat
+from sim.joints.mtu import LENGTH_CONVENTIONS, active_force_hat
 from sim.params import Validated, param
 from sim.joints.stimuli import Pulses, Spikes, Stimulus, activation_of
 from sim.bodies.replay import static_geometry
@@ -28,21 +29,21 @@ from sim.bodies.replay import static_geometry
 class LocustFeTi(Validated):
     """The neuromechanical locust FeTi joint (Tables 5.3 and 5.4, section 4.6.1)."""
 
-    eta_a: float = param(66.0, symbol="η_a^ext", unit="1", lo=0.0,
+    eta_a: float = param(thesis.TABLE_5_3.eta_a, symbol="η_a^ext", unit="1", lo=0.0,
                          doc="extensor active stiffness-to-damping ratio (Table 5.1/5.3)")
-    kappa_pass: float = param(0.001, symbol="κ_pass", unit="mN mm/rad", lo=0.0,
+    kappa_pass: float = param(thesis.TABLE_5_3.kappa_pass, symbol="κ_pass", unit="mN mm/rad", lo=0.0,
                               doc="passive joint stiffness (Table 5.3)")
-    beta_pass: float = param(0.29, symbol="β_pass", unit="mN mm s/rad", lo=0.0, lo_open=True,
+    beta_pass: float = param(thesis.TABLE_5_3.beta_pass, symbol="β_pass", unit="mN mm s/rad", lo=0.0, lo_open=True,
                              doc="passive joint damping (Table 5.3)")
-    tibia_length: float = param(2.28, symbol="l_tibia", unit="cm", lo=0.0, lo_open=True,
+    tibia_length: float = param(thesis.TIBIA_LENGTH_CM, symbol="l_tibia", unit="cm", lo=0.0, lo_open=True,
                                 doc="tibia length (sec. 4.6.1)")
-    tibia_mass: float = param(0.0149, symbol="m_tibia", unit="g", lo=0.0, lo_open=True,
+    tibia_mass: float = param(thesis.TIBIA_MASS_G, symbol="m_tibia", unit="g", lo=0.0, lo_open=True,
                               doc="tibia mass (sec. 4.6.1)")
-    L0: float = param(2.052, symbol="L_0^ext", unit="cm", lo=0.0, lo_open=True,
+    L0: float = param(thesis.EXTENSOR_L0_CM, symbol="L_0^ext", unit="cm", lo=0.0, lo_open=True,
                       doc="extensor resting length (sec. 4.6.1)")
-    beta_max: float = param(20.0, symbol="β_max^ext", unit="dyn s/cm", lo=0.0, lo_open=True,
+    beta_max: float = param(thesis.EXTENSOR_BETA_MAX, symbol="β_max^ext", unit="dyn s/cm", lo=0.0, lo_open=True,
                             doc="extensor maximal damping (sec. 4.6.1)")
-    tau: float = param(1.0, symbol="τ", unit="s", lo=0.0, lo_open=True, doc="characteristic time")
+    tau: float = param(thesis.TAU_S, symbol="τ", unit="s", lo=0.0, lo_open=True, doc="characteristic time")
     activation: ActivationParams = field(default_factory=lambda: ActivationParams.table_5_3(adaptive=True))
 
     @classmethod
@@ -118,7 +119,7 @@ class PhysicsJointOptions(Validated):
 
     timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,
                             doc="MuJoCo time step (sec. 4.6.1: 1 ms, semi-implicit Euler)")
-    gravity: float = param(981.0, symbol="g", unit="cm/s^2", lo=0.0, doc="gravity along -z")
+    gravity: float = param(thesis.G_CGS, symbol="g", unit="cm/s^2", lo=0.0, doc="gravity along -z")
     tibia_radius: float = param(0.05, symbol="r_tibia", unit="cm", lo=0.0, lo_open=True,
                                 doc="capsule radius of the tibia (geometry only; mass is fixed)")
     theta_rest_deg: float = param(90.0, symbol="θ_rest", unit="deg", lo=0.0, hi=180.0,
@@ -132,6 +133,10 @@ class PhysicsJointOptions(Validated):
     lmin_ratio: float = param(0.5, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
                               doc="shortest extensor length at full activation over L_0")
     mtu: bool = param(True, symbol="MTU", doc="drive the joint by the extensor MTU (false: passive joint only)")
+    length_convention: str = param("rest", symbol="L_m origin", choices=LENGTH_CONVENTIONS,
+                                   doc="rest: lengths measured from the rest length (docs/model.md 7a); printed: "
+                                       "L_ext = cos θ as sec. 4.6.1 prints it, the angle measured so that the "
+                                       "extensor extends")
 
 
 def build_spec(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> mujoco.MjSpec:
@@ -176,11 +181,18 @@ def to_mjcf(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointO
 
 
 def extensor_torque(p: LocustFeTi, theta: float, omega: float, a: float, lmin_ratio: float,
-                    theta_rest: float) -> float:
+                    theta_rest: float, printed: bool = False) -> float:
     """Physical extensor torque [dyn cm] at angle ``theta`` [rad], rate ``omega`` [rad/s] and
     activation ``a``: eq. 4.16 (T_in_hat = F_ext_hat r_ext_hat, F from eq. 4.13 with sigma)
-    converted by eq. 4.17 (times L_0^2 beta_max / tau)."""
+    converted by eq. 4.17 (times L_0^2 beta_max / tau).
+
+    ``printed``: sec. 4.6.1's L_ext = cos θ', r_ext = -sin θ' with θ' = π - θ, the angle measured
+    from the side that makes the extensor extend (docs/model.md 7a); in θ that is
+    L = -cos θ and a moment +sin θ. Otherwise the rest convention L = 1 + cos θ - cos θ_rest."""
     s = math.sin(theta)
+    if printed:
+        F = active_force_hat(a, p.eta_a, lmin_ratio, -math.cos(theta), s * omega * p.tau)
+        return F * s * p.torque_scale
     L = 1.0 + math.cos(theta) - math.cos(theta_rest)
     F = active_force_hat(a, p.eta_a, lmin_ratio, L, -s * omega * p.tau)
     return F * (-s) * p.torque_scale
@@ -234,6 +246,7 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
     stride = max(1, int(round(1.0 / (replay_fps * m.opt.timestep)))) if replay_fps else 0
     tibia = m.body("tibia").id
     lmin = o.lmin_ratio
+    printed = o.length_convention == "printed"
     beta0 = float(m.dof_damping[0])
     for i in range(n + 1):
         th, om = d.qpos[0] + rest, d.qvel[0]
@@ -248,7 +261,7 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
             # integrator treats implicitly; applied explicitly through the motor it would be
             # unstable at 1 ms (rate L_0^2 beta_max / J = 3300/s). The motor gets the rest.
             c = extensor_damping(p, th, a_ext[i])
-            tq = extensor_torque(p, th, om, a_ext[i], lmin, rest) + c * om
+            tq = extensor_torque(p, th, om, a_ext[i], lmin, rest, printed) + c * om
             m.dof_damping[0] = beta0 + c
             torque[i] = tq - c * om
         else:

@@ -35,6 +35,18 @@ class AxisFields(Validated):
 
 
 AXIS_FIELDS = infos(AxisFields)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ReplicateFields(Validated):
+    """How many replicates a sweep runs per cell (models with a ``replicate`` parameter)."""
+
+    replicates: int = param(1, symbol="n_rep", lo=1, hi=32,
+                            doc="runs per cell (replicate = 0 .. n-1); a cell's value is their median, its "
+                                "range the extra columns <metric>_min and <metric>_max")
+
+
+REPLICATE_FIELDS = infos(ReplicateFields)
 _ENGINE = infos(EngineOptions)
 _SCHEMAS: dict = {}
 
@@ -57,11 +69,25 @@ def _axis_schema(spec: models.ModelSpec):
                               Field(description="the parameter varied: one of the model's sweep_axes")), **fields)
 
 
+def bounded_list(item, max_length: int):
+    """A list type of at most ``max_length`` items whose length is checked before its items,
+    and whose items are refused at the first bad one (not with one error each)."""
+    from pydantic import BeforeValidator, Field
+    from pydantic_core import PydanticCustomError
+
+    def length_first(v):
+        if isinstance(v, (list, tuple)) and len(v) > max_length:
+            raise PydanticCustomError("too_long", "at most {max_length} items, not {actual_length}",
+                                      {"max_length": max_length, "actual_length": len(v)})
+        return v
+    return Annotated[list[item], Field(max_length=max_length, fail_fast=True), BeforeValidator(length_first)]
+
+
 def _metric_options_schema():
     from pydantic import ConfigDict, Field, create_model
     if "trace" not in _SCHEMAS:
         finite = Annotated[float, Field(allow_inf_nan=False)]
-        samples = Annotated[list[finite], Field(max_length=MAX_TRACE_SAMPLES)]
+        samples = bounded_list(finite, MAX_TRACE_SAMPLES)
         trace = create_model("Trace", __config__=ConfigDict(extra="forbid", strict=True),
                              __doc__="A reference trajectory: times (increasing) and angles [deg].",
                              t=(samples, ...), theta_deg=(samples, ...))
@@ -92,6 +118,7 @@ def spec_schema(name: str):
             scheme=(field_type(_ENGINE["scheme"]), _ENGINE["scheme"].default),
             h_max=(field_type(_ENGINE["h_max"]), _ENGINE["h_max"].default),
             metric_options=(_metric_options_schema(), Field(default_factory=dict)),
+            replicates=(field_type(REPLICATE_FIELDS["replicates"]), 1),
             title=(Annotated[str, Field(max_length=200)], ""),
             preset=(Annotated[str, Field(max_length=64, pattern=r"^[A-Za-z0-9_.]*$")],
                     Field("", description="the thesis map this spec draws (its overlay); empty for one's own")))

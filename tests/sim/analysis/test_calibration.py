@@ -20,6 +20,7 @@ def noisy_trace():
     return C.Trace(t=t, theta_deg=clean + rng.normal(0.0, 0.1, t.size))
 
 
+@pytest.mark.slow
 def test_fit_recovers_known_parameters(noisy_trace):
     """With the thesis's DE settings and a seed, the fit reaches the noise floor and recovers
     eta_p, gamma and J_hat. A pulse response identifies eta_a and mu_j only through the
@@ -34,6 +35,7 @@ def test_fit_recovers_known_parameters(noisy_trace):
     assert drive(p) == pytest.approx(drive(TRUTH), rel=0.02)
 
 
+@pytest.mark.slow
 def test_fit_is_reproducible_with_a_seed_and_ensemble_keeps_the_best(noisy_trace):
     """The same seed gives the same answer; an ensemble of two keeps the better member."""
     kw = dict(maxiter=15, polish=False)

@@ -32,8 +32,9 @@ def test_model_structure_and_total_mass():
     m = B.compile_model()
     assert m.nbody == 21 and m.nu == 18 and m.njnt == 19  # world + 20 bodies; free joint + 18 hinges
     assert m.body_mass.sum() == pytest.approx(0.0906, abs=1e-9)
-    assert B.compile_model(B.BeetleParams(S_mass=3.0)).body_mass.sum() == pytest.approx(
+    assert B.compile_model(B.BeetleParams(S_mass=3.0, mass_scaling="trunk")).body_mass.sum() == pytest.approx(
         0.0906 + 2 * (0.0238 + 0.0304), abs=1e-9)
+    assert B.compile_model(B.BeetleParams(S_mass=3.0)).body_mass.sum() == pytest.approx(3 * 0.0906, abs=1e-9)
     assert math.degrees(np.ptp(m.joint("R3_ThC").range)) == pytest.approx(160.0)
     assert math.degrees(np.ptp(m.joint("L1_ThC").range)) == pytest.approx(95.0)
     assert math.degrees(np.ptp(m.joint("L2_CFe").range)) == pytest.approx(90.0)
@@ -78,7 +79,7 @@ def test_the_flat_ground_gait_crosses_uneven_ground():
     15 x 15 boxes (0.01-0.35 cm) the beetle walks at least a body length in 10 s on at least 4
     of the terrain seeds 0-4, never lying on its side (tilt < 90 deg). Which seed falls short is
     chaotic (docs/model.md, the engine), so the bound is on the count."""
-    runs = beetle.run_cells([{"terrain": "uneven", "terrain_seed": k} for k in range(5)], 10.0, nthread=2)
+    runs = beetle.run_records([{"terrain": "uneven", "terrain_seed": k} for k in range(5)], 10.0, nthread=2)
     assert sum(r["forward_distance_cm"] > BODY_LENGTH_CM for r in runs) >= 4
     assert all(r["max_tilt_deg"] < 90.0 and r["warnings"] == 0 for r in runs)
 
@@ -153,6 +154,7 @@ def test_beetle_sweep_runs_cells_in_parallel():
     assert np.all(par.extra["warnings"] == 0)
 
 
+@pytest.mark.slow
 def test_fig_7_3_limb_regimes():
     """Fig. 7.3C: in the fixed-body limb driven by the optimised profiles, the FeTi excursion
     grows with the active ratio eta_a and shrinks with the passive ratio eta_j (regimes I-III)."""

@@ -1,18 +1,60 @@
 """The reproduction report and the benchmark run end to end on small grids."""
 
+import json
 import re
 
 import pytest
 
-from sim import flags as flag_codes
+from sim.analysis import report as analysis
 from sim.tools import bench, reproduce
 
 
+# The report takes about 45 s on two cores: every test that reads it is slow.
 @pytest.fixture(scope="module")
-def report():
-    return reproduce.report(small=True)
+def results():
+    return analysis.compute(small=True)
 
 
+@pytest.fixture(scope="module")
+def report(results):
+    return reproduce.render(results)
+
+
+def test_every_check_is_a_complete_row_with_a_named_verdict(results):
+    """The JSON holds every check with its claim, section, the thesis's words, both values, the
+    criterion and a verdict from the named set; whether the thesis is reproduced is the data's
+    business, not this test's (many rows honestly are not)."""
+    data = json.loads(json.dumps(reproduce.to_json(results)))
+    assert data["verdicts"] == list(analysis.VERDICTS) == ["reproduced", "partly reproduced", "not reproduced", "n/a"]
+    assert len(data["checks"]) == len(results.checks()) > 40
+    for c in data["checks"]:
+        for key in ("claim", "section", "quote", "thesis", "ours", "criterion", "verdict"):
+            assert isinstance(c[key], str) and c[key].strip(), (key, c)
+        assert c["verdict"] in data["verdicts"], c
+    judged = [c for c in data["checks"] if c["verdict"] != "n/a"]
+    assert len(judged) >= 20  # chapters 6 and 7 state a verdict on each claim they check
+
+
+def test_the_report_shows_each_checks_verdict(results, report):
+    """A check with a verdict column is the row of the Markdown that starts with its claim and
+    ends with its verdict."""
+    lines = report.splitlines()
+    for c in [*results.walking.checks, *results.fig7_6_grid.checks, *results.fig7_8.checks, *results.fig7_3.checks]:
+        assert f"| {c.claim} | " in report
+        assert any(l.startswith(f"| {c.claim} | ") and l.endswith(f" | {c.verdict} |") for l in lines), c.claim
+
+
+def test_reproduce_writes_the_report_and_its_json(results, report, tmp_path, monkeypatch):
+    """`python -m sim reproduce --json FILE` writes the Markdown and the checks from one run."""
+    from sim.tools import cli
+    monkeypatch.setattr(analysis, "compute", lambda small=False, fig7_6=None: results)
+    md, js = tmp_path / "r.md", tmp_path / "r.json"
+    assert cli.main(["reproduce", "--small", "--out", str(md), "--json", str(js)]) == 0
+    assert md.read_text() == report
+    assert json.loads(js.read_text())["checks"] == reproduce.to_json(results)["checks"]
+
+
+@pytest.mark.slow
 def test_report_has_every_section(report):
     """The report covers Table 5.2, Table 5.4, the adaptive gain and the section 6.2 boundaries."""
     for heading in ("Table 5.2", "Table 5.4", "Adaptive deactivation", "Regime boundaries"):
@@ -24,6 +66,7 @@ def test_report_has_every_section(report):
     assert "readings, not the model" in report and readings.count("| B: pulses of") == 5
 
 
+@pytest.mark.slow
 def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
     """Chapter 7: walking, Fig. 7.6 and Fig. 7.8's five statements, each with our verdict."""
     part = report.split("## Chapter 7")[1].split("\n## ")[0]
@@ -38,6 +81,7 @@ def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
     assert all(f"| {p} | " in fig7_3 for p in "ABCD") and "17° contour" in fig7_3
 
 
+@pytest.mark.slow
 def test_report_shows_each_models_lmin_scan_with_the_chosen_and_the_old_value(report):
     from sim.bodies import beetle_engine
     beetle_scan = report.split("### L_min/L_0 of the beetle")[1].split("\n#")[0]
@@ -63,8 +107,9 @@ def test_the_whole_fig_7_6_map_is_analysed_from_a_saved_sweep(tmp_path):
         dataclasses.replace(spec.axes[1], start=1.0, stop=10.0, count=2)))
     r = sweeps.run_sweep(spec)
     rows = "\n".join(chapter7.fig7_6_map_rows(r))
-    verdicts = [line for line in rows.splitlines() if line.endswith(" reproduced |")]
-    assert "3 × 2 cells" in rows and len(verdicts) == 5
+    checks = analysis.chapter7.fig7_6_map(r).checks
+    assert "3 × 2 cells" in rows and len(checks) == 5
+    assert all(c.verdict in analysis.VERDICTS and f"| {c.claim} | " in rows for c in checks)
     other = tmp_path / "other.json"
     sweeps.run_sweep(presets.get("fig6_4B").with_count(2)).save(other)
     p = subprocess.run([sys.executable, "-m", "sim", "reproduce", "--small", "--fig7-6", str(other),
@@ -72,6 +117,7 @@ def test_the_whole_fig_7_6_map_is_analysed_from_a_saved_sweep(tmp_path):
     assert p.returncode == 2 and "--fig7-6" in p.stderr
 
 
+@pytest.mark.slow
 def test_table_5_4_reproduced_from_table_5_3_in_mN_mm(report):
     """Read in mN mm, Table 5.3 gives Table 5.4's mu_j = 29 and gamma = 6 (one significant figure)."""
     row = next(l for l in report.splitlines() if l.startswith("| μ_j |"))
@@ -81,6 +127,7 @@ def test_table_5_4_reproduced_from_table_5_3_in_mN_mm(report):
     assert round(float(row.split("|")[3])) == 6
 
 
+@pytest.mark.slow
 def test_gaps_are_stated_not_hidden(report):
     """Where we do not match, the report says so."""
     assert report.count("**Gap.**") >= 2
@@ -106,6 +153,7 @@ def test_beetle_benchmark_reports_its_ratios_against_mujoco():
     assert n["run_overhead"] == pytest.approx(n["run_s"] / n["mujoco_s"])
 
 
+@pytest.mark.slow
 def test_reading_without_the_active_velocity_term_is_integrated_like_the_model():
     """Reading C of Table 5.2 integrates the single-MTU joint by scipy's Radau. Keeping the
     velocity term it gives the engine's peak; dropping it, the active element no longer damps
@@ -119,7 +167,8 @@ def test_reading_without_the_active_velocity_term_is_integrated_like_the_model()
     p, pulse = SingleMTUParams.table_5_1(), Pulses(width=0.003)
     tr = engine.simulate_batch("single_mtu", {**p.as_dict(), "theta0_deg": 90.0}, pulse, 1.0, dt_out=2e-4)
     model_peak = float(metrics.theta_peak(tr.t, tr.theta)[0])
-    kept, _ = reproduce.without_active_velocity_term(p, pulse, 90.0, duration=1.0, keep=True)
-    dropped, tau = reproduce.without_active_velocity_term(p, pulse, 90.0, duration=1.0)
+    from sim.analysis.report.chapter5 import without_active_velocity_term
+    kept, _ = without_active_velocity_term(p, pulse, 90.0, duration=1.0, keep=True)
+    dropped, tau = without_active_velocity_term(p, pulse, 90.0, duration=1.0)
     assert kept == pytest.approx(model_peak, abs=0.05)
     assert dropped > model_peak + 5.0 and math.isfinite(tau)

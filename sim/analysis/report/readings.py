@@ -1,0 +1,282 @@
+"""The MuJoCo models under their structural readings (docs/model.md 7q): the thesis's tuning
+procedure under each length reading, the rule that picks each default, and chapter 7's region
+of interest side by side under "rest", "printed" and the set "as printed". Every beetle number
+is a median and range over replicates (``replicate`` = 0-4).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.bodies import beetle, controller_tuning, locust
+from sim.bodies.locust import LocustFeTi, PhysicsJointOptions
+from sim.data import thesis
+
+REPLICATES = 5
+#: The beetle works (docs/model.md 7q): body within this tilt of level on at least WORKS_OF
+#: of REPLICATES replicates of the 1.2 Hz flat walk (10 s).
+MAX_TILT_DEG = 30.0
+WORKS_OF = 4
+#: The locust joint works: back within this of theta_rest, 4 s after its activation fell below
+#: DECAYED.
+REST_TOL_DEG = 1.0
+DECAYED = 0.01
+#: The readings in the order the rule takes them, each (parameter, printed choice, other).
+BEETLE_READINGS = (("length_convention", "printed", "rest"), ("S_m_unit", "mN_mm", "dyn_cm"),
+                   ("mass_scaling", "body_weight", "trunk"), ("stand_height_cm", 0.8, 0.42),
+                   ("contact_exclusions", "contralateral", "all_pairs"))
+AS_PRINTED = {k: printed for k, printed, _ in BEETLE_READINGS}
+#: Chapter 7's region of interest, the points of the issue's table: (f [Hz], S_mass).
+POINTS = ((1.2, 1.0), (0.8, 1.0), (2.0, 1.0), (0.8, 10.0), (2.0, 10.0))
+
+
+def _threads() -> int:
+    return os.cpu_count() or 1
+
+
+@dataclass(frozen=True)
+class Spread:
+    """A chaotic quantity over replicates: its median, range and the replicates' values."""
+
+    values: tuple[float, ...]
+
+    @property
+    def median(self) -> float:
+        v = np.asarray(self.values, dtype=float)
+        return float(np.nanmedian(v)) if np.isfinite(v).any() else float("nan")
+
+    @property
+    def lo(self) -> float:
+        return float(np.nanmin(self.values)) if np.isfinite(self.values).any() else float("nan")
+
+    @property
+    def hi(self) -> float:
+        return float(np.nanmax(self.values)) if np.isfinite(self.values).any() else float("nan")
+
+    def text(self, digits: int = 2) -> str:
+        return f"{self.median:.{digits}f} ({self.lo:.{digits}f}-{self.hi:.{digits}f})"
+
+
+def replicated(params: list[dict], duration: float = 10.0, n: int = REPLICATES) -> list[dict[str, Spread]]:
+    """Per parameter set, every metric as a :class:`Spread` over ``n`` replicates (one batch);
+    a set the model refuses (e.g. legs that cannot reach the ground) gives None."""
+    runnable, out = [], []
+    for p in params:
+        try:
+            from sim.bodies import beetle_body
+            beetle_body.compile_model(beetle.setup_flat(p).body)  # e.g. legs that cannot reach the ground
+            runnable.append(p)
+        except ValueError:
+            pass
+    cells = [{**p, "replicate": k} for p in runnable for k in range(n)]
+    records = beetle.run_records(cells, duration, nthread=_threads()) if cells else []
+    it = iter(range(len(runnable)))
+    for p in params:
+        if p not in runnable:
+            out.append(None)
+            continue
+        i = next(it)
+        recs = records[i * n:(i + 1) * n]
+        out.append({k: Spread(tuple(float(r[k]) for r in recs)) for k, v in recs[0].items()
+                    if isinstance(v, (int, float))})
+    return out
+
+
+def upright(s: dict[str, Spread] | None) -> tuple[bool, int]:
+    """(works, replicates upright) by the rule of docs/model.md 7q."""
+    if s is None:
+        return False, 0
+    k = sum(1 for v in s["max_tilt_deg"].values if v <= MAX_TILT_DEG)
+    return k >= WORKS_OF and s["max_tilt_deg"].median <= MAX_TILT_DEG, k
+
+
+# --- the locust joint ---
+
+@dataclass(frozen=True)
+class LocustReading:
+    """One length reading of the locust joint: Table 5.5's metrics per protocol, and whether the
+    joint returns to rest (final angle after its activation decayed)."""
+
+    convention: str
+    metrics: dict[str, dict[str, float]]
+    final_deg: dict[str, float]
+
+    @property
+    def works(self) -> bool:
+        return all(abs(v - 90.0) <= REST_TOL_DEG for v in self.final_deg.values())
+
+
+def locust_reading(convention: str) -> LocustReading:
+    from sim.bodies import locust_model
+    p = LocustFeTi.table_5_3()
+    o = PhysicsJointOptions(length_convention=convention)
+    metrics, final = {}, {}
+    for name in ("single_spike", "spikes_5_at_20hz"):
+        run = locust.simulate(p, locust.protocol(name), 2.0, o)
+        metrics[name] = locust_model.run_metrics(run, o)
+        long = locust.simulate(p, locust.protocol(name), 20.0, o)
+        decayed = np.flatnonzero(long.a >= DECAYED)
+        t_end = (long.t[decayed[-1]] if decayed.size else 0.0) + 4.0
+        final[name] = math.degrees(long.theta[min(len(long.t) - 1, int(round(t_end / o.timestep)))])
+    return LocustReading(convention, metrics, final)
+
+
+def locust_lmin_scan(convention: str, values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5)) -> list[tuple[float, dict]]:
+    """Table 5.5's peaks and relaxation times over L_min/L_0, from 0."""
+    from sim.bodies import locust_model
+    p = LocustFeTi.table_5_3()
+    out = []
+    for v in values:
+        o = PhysicsJointOptions(length_convention=convention, lmin_ratio=v)
+        out.append((v, {name: locust_model.run_metrics(locust.simulate(p, locust.protocol(name), 2.0, o), o)
+                        for name in ("single_spike", "spikes_5_at_20hz")}))
+    return out
+
+
+# --- the beetle ---
+
+def ramp_tuning(convention: str) -> tuple[tuple[float, float, float], dict]:
+    """The gains the Fig. 7.4 procedure gives under ``convention`` and the ramp responses with
+    them (per joint: overshoot %, settling s, settled error deg)."""
+    from sim.bodies.controllers import PDMuscleController, TUNED_KP
+    kp = TUNED_KP[convention]
+    c = PDMuscleController(kp_thc=kp[0], kp_cfe=kp[1], kp_feti=kp[2])
+    row = controller_tuning.ramp_responses([c], nthread=_threads(), lmin_ratio=beetle.beetle_engine.LMIN_RATIO,
+                                           printed=convention == "printed")[0]
+    return kp, row
+
+
+@dataclass(frozen=True)
+class RuleStep:
+    """One reading as the rule takes it: the printed choice's walk (and the other's), and the choice kept."""
+
+    param: str
+    printed: object
+    other: object
+    printed_walk: dict | None
+    other_walk: dict | None
+    chosen: object
+
+
+def beetle_rule(duration: float = 10.0) -> list[RuleStep]:
+    """docs/model.md 7q's rule, reading by reading in its order: each printed choice walks the
+    1.2 Hz flat gait (5 replicates) beside the other, with the choices kept so far."""
+    kept: dict = {}
+    steps = []
+    for name, printed, other in BEETLE_READINGS:
+        base = {"f_hz": 1.2, "terrain": "flat", **kept}
+        walk_p, walk_o = replicated([{**base, name: printed}, {**base, name: other}], duration)
+        chosen = printed if upright(walk_p)[0] else other
+        kept[name] = chosen
+        steps.append(RuleStep(name, printed, other, walk_p, walk_o, chosen))
+    return steps
+
+
+def region(readings: dict[str, dict], points=POINTS, duration: float = 10.0) -> dict[str, list]:
+    """The region-of-interest points (flat, 5 replicates) under each named set of readings."""
+    return {label: replicated([{**r, "f_hz": f, "S_mass": s, "terrain": "flat"} for f, s in points], duration)
+            for label, r in readings.items()}
+
+
+@dataclass(frozen=True)
+class Readings:
+    locust: tuple[LocustReading, ...]
+    locust_lmin: dict[str, list]
+    tuning: dict[str, tuple]
+    rule: tuple[RuleStep, ...]
+    region: dict[str, list]
+    points: tuple = POINTS
+    duration: float = 10.0
+
+
+def compute(small: bool = False) -> Readings:
+    """Everything above; ``small``: 4 s walks and only the 1.2 Hz point (the rule's walks are
+    10 s in the full report, which set the defaults)."""
+    convs = ("rest", "printed")
+    duration, points = (4.0, POINTS[:1]) if small else (10.0, POINTS)
+    sets = {"rest": {"length_convention": "rest"}, "printed": {"length_convention": "printed"}, "as printed": AS_PRINTED}
+    return Readings(locust=tuple(locust_reading(c) for c in convs),
+                    locust_lmin={c: locust_lmin_scan(c) for c in convs},
+                    tuning={c: ramp_tuning(c) for c in convs}, rule=tuple(beetle_rule(duration)),
+                    region=region(sets, points, duration), points=points, duration=duration)
+
+
+
+# --- the checks ---
+
+_QUOTE_7_4 = ("Note that the error consistently converges to zero once the commanded position is reached, which "
+              "indicates accurate and stable tracking.")
+_QUOTE_GAINS = ("The K_p and K_d gains were tuned to produce smooth responses approaching critically damped behaviour, "
+                "ensuring that the joints reached their targets without excessive overshoot or oscillation.")
+_QUOTE_TRACKING = ("Across low mass scales [...] the RMSE(ε) remains small for target frequencies between 0.5 and 2 Hz, "
+                   "consistent with the accurate tracking observed at f = 1.2 Hz in Fig. 7.5.")
+_QUOTE_5_5 = "Table 5.5: Comparison of simulated and experimental joint angle metrics"
+#: A settled ramp error within this share of the commanded step counts as converged (the 5 %
+#: settling band of control engineering; docs/model.md §10).
+CONVERGED_SHARE = 0.05
+MAX_OVERSHOOT_PCT = 5.0
+
+
+def _mostly(values, ok) -> bool:
+    """A verdict's criterion over replicates: the median and at least WORKS_OF of them satisfy it."""
+    v = [x for x in values if math.isfinite(x)]
+    return len(v) > 0 and ok(float(np.median(v))) and sum(1 for x in v if ok(x)) >= WORKS_OF
+
+
+def tuning_checks(r: Readings) -> list:
+    from sim.analysis.report.rows import Check, verdict
+    out = []
+    for conv, (kp, row) in r.tuning.items():
+        goals = controller_tuning.GOALS_DEG
+        converged = all(abs(row[j]["error_deg"]) <= CONVERGED_SHARE * abs(goals[j]) for j in row)
+        smooth = all(row[j]["overshoot_pct"] <= MAX_OVERSHOOT_PCT for j in row)
+        ours = ", ".join(f"{j} {row[j]['error_deg']:+.2f}° ({row[j]['overshoot_pct']:.1f} % overshoot)" for j in row)
+        out.append(Check(claim=f"Fig. 7.4 ramp errors converge, {conv} lengths (K_p = {'/'.join(f'{k:g}' for k in kp)})",
+                         section="sec. 7.2.3, Fig. 7.4", quote=_QUOTE_7_4, thesis="0 once reached", ours=ours,
+                         criterion=f"every joint's settled error within {CONVERGED_SHARE:.0%} of its step, "
+                                   f"overshoot ≤ {MAX_OVERSHOOT_PCT:g} %", verdict=verdict(converged and smooth)))
+    return out
+
+
+def locust_checks(r: Readings) -> list:
+    from sim.analysis.report.rows import Check, verdict
+    out = []
+    for lr in r.locust:
+        for name, tt in thesis.TABLE_5_5.items():
+            ours = lr.metrics[name]["theta_peak"]
+            out.append(Check(claim=f"Table 5.5 θ_peak, {name.replace('_', ' ')}, {lr.convention} lengths",
+                             section="sec. 5.3.3, Table 5.5", quote=_QUOTE_5_5, thesis=f"{tt.theta_peak:.2f}°",
+                             ours=f"{ours:.2f}°", criterion="within 5 % of the thesis's peak",
+                             verdict=verdict(abs(ours - tt.theta_peak) <= 0.05 * tt.theta_peak)))
+    return out
+
+
+def region_checks(r: Readings) -> list:
+    from sim.analysis.report.rows import Check, verdict
+    low, high = thesis.P2P_RATIO_BAND
+    eps = thesis.CFE_RMSE_CONTOUR_DEG
+    out = []
+    for label, pts in r.region.items():
+        s = pts[r.points.index((thesis.WALK_F_HZ, 1.0))]
+        if s is None:
+            continue
+        ok = (_mostly(s["cfe_rmse_deg"].values, lambda x: x < eps)
+              and _mostly(s["p2p_ratio"].values, lambda x: low <= x <= high)
+              and _mostly(s["max_tilt_deg"].values, lambda x: x <= MAX_TILT_DEG))
+        out.append(Check(claim=f"accurate CFe tracking at {thesis.WALK_F_HZ:g} Hz, readings: {label}",
+                         section="sec. 7.2.3, Fig. 7.5D", quote=_QUOTE_TRACKING,
+                         thesis=f"ε < {eps:g}°, P2P ≈ 1", ours=f"ε {s['cfe_rmse_deg'].text()}°, P2P "
+                         f"{s['p2p_ratio'].text()}, tilt {s['max_tilt_deg'].text(0)}° (median, range of "
+                         f"{REPLICATES})",
+                         criterion=f"median and ≥ {WORKS_OF} of {REPLICATES} replicates: ε < {eps:g}°, "
+                                   f"P2P in [{low:g}, {high:g}], tilt ≤ {MAX_TILT_DEG:g}°",
+                         verdict=verdict(ok)))
+    return out
+
+
+def checks(r: Readings) -> list:
+    return [*tuning_checks(r), *locust_checks(r), *region_checks(r)]
