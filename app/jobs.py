@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import heapq
 import importlib.metadata
 import io
 import json
@@ -20,7 +21,8 @@ import time
 
 import numpy as np
 
-from app.pool import DaskPool, LocalPool, Task
+from app import costs
+from app.pool import BACKGROUND, INTERACTIVE, SWEEP, DaskPool, LocalPool, Task
 from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
@@ -28,6 +30,7 @@ from sim import code_version
 from sim.flags import UNDEFINED
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
+from sim.analysis.sweeps.order import coarse_to_fine, region_mask
 from sim.analysis.sweeps.runner import extra_metrics, metric_unit
 
 
@@ -64,9 +67,15 @@ class JobManager:
         self._lock = threading.Lock()
         self._task_s = 1.0  # running mean of a task's wall time [s], for Retry-After
         self._cell_s: dict[str, float] = {}  # model -> running mean of a sweep cell's wall time [s]
+        self._run_rate: dict[str, float] = {}  # model -> a run's wall time per simulated time [s/unit]
+        self._fn_s: dict[str, float] = {}  # task function -> running mean of its wall time [s] (fits)
+        self._rate: dict[tuple[str, int], float] = {}  # (model, threads) -> sweep task wall time per cell-unit [s]
+        self._sweep_rate: dict[str, list[float]] = {}  # job -> [wall time of its tasks, their cell-units]
+        self._eta_at: dict[str, tuple[float, tuple]] = {}  # job -> (when it should end, the state it was made at)
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
-                                  threads_per_worker=settings.threads_per_worker)
+                                  threads_per_worker=settings.threads_per_worker,
+                                  reserve=settings.interactive_reserve)
         else:
             self.pool = DaskPool(settings.executor, self._on_start, self._on_done, client=dask_client)
         self._recover()
@@ -101,7 +110,7 @@ class JobManager:
         self.settings.limits.check_sweep(spec)
         request = spec.to_dict()
         return self._submit("sweep", request, spec.n_cells,
-                            lambda job: self._queue_cells(job["id"], spec, np.arange(spec.n_cells),
+                            lambda job: self._start_sweep(job["id"], spec, np.arange(spec.n_cells),
                                                           background=background))
 
     def find_sweep(self, spec: SweepSpec) -> dict | None:
@@ -109,22 +118,86 @@ class JobManager:
         return self._existing("sweep", self._hash("sweep", spec.to_dict()))
 
     def eta_s(self, job: dict) -> float | None:
-        """Seconds until a queued or running sweep is done: the cells left times the time per
-        cell measured on this sweep (its wall time so far over its finished cells), or before
-        its first cells the running mean of earlier tasks of its model, spread over the
-        workers. None when nothing has been measured yet or the job is not active."""
+        """Seconds until a queued or running sweep is done: one estimate (:meth:`_sweep_estimate`)
+        made when the sweep starts and again each time a task of it ends, counting down in
+        between, so that every reader (the gallery card, the map panel, its event stream) gets
+        the same number at the same moment. None when the job is not an active sweep or its
+        model has no cost yet."""
         if job["kind"] != "sweep" or job["status"] not in ACTIVE:
+            self._eta_at.pop(job["id"], None)
+            self._sweep_rate.pop(job["id"], None)
             return None
-        left = job["total"] - job["done"]
-        if job["done"] > 0 and job["started"]:
-            return left * (time.time() - job["started"]) / job["done"]
-        model = json.loads(job["request"]).get("model")
-        per_cell = self._cell_s.get(model)
-        if per_cell is None:
-            return None
+        state = (job["status"], job["done"])
+        at = self._eta_at.get(job["id"])
+        if at is None or at[1] != state:
+            est = self._sweep_estimate(job)
+            if est is None:
+                return None
+            at = self._eta_at[job["id"]] = (time.time() + est, state)
+        return max(0.0, at[0] - time.time())
+
+    def _sweep_threads(self, spec: SweepSpec) -> int:
+        t = self._batch_threads(spec)
+        return t if t is not None else self.settings.threads_per_worker
+
+    def _sweep_estimate(self, job: dict) -> float | None:
+        """The cost model: cells left x their simulated time x the wall time per cell-unit, over
+        the tasks that run at once. The rate is this sweep's own (its finished tasks' wall time
+        over their cell-units), else the model's from earlier sweeps here, else its prior from
+        the benchmark (app.costs)."""
         spec = self.spec(job)
-        tasks = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
-        return left * per_cell / max(1, min(self.settings.workers, tasks))
+        left = job["total"] - job["done"]
+        threads = self._sweep_threads(spec)
+        own = self._sweep_rate.get(job["id"])
+        rate = (own[0] / own[1] if own and own[1] > 0 else
+                self._rate.get((spec.model, threads)) or costs.prior(spec.model, threads))
+        if rate is None:
+            return None
+        if spec.model_spec.costly and isinstance(self.pool, LocalPool):
+            slots = self.settings.workers - self.pool.reserve
+        else:
+            slots = self.pool.snapshot()["workers"]
+        tasks_left = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
+        return left * float(spec.duration) * rate / max(1, min(slots, tasks_left))
+
+    def _task_cost(self, t: Task) -> float:
+        """Expected wall time of a task [s]: its model's measured time per cell or per simulated
+        second, else the running mean of any task."""
+        if t.fn == "sweep_cells":
+            per = self._cell_s.get(t.args[0].get("model"))
+            return per * len(t.args[1]) if per is not None else self._task_s
+        if t.fn == "simulation":
+            rate = self._run_rate.get(t.args[0].get("model"))
+            return rate * float(t.args[0].get("duration") or 0) if rate is not None else self._task_s
+        return self._fn_s.get(t.fn, self._task_s)
+
+    def queue_state(self, job: dict) -> tuple[int | None, float | None]:
+        """(position, eta_s) of an active job. ``position``: how many queued tasks start before
+        the job's first queued one (0: it is next), None once a task of it runs. ``eta_s`` of a
+        run or a fit: seconds until it is done, the pool's running and queued tasks ahead of it
+        laid on its workers with their expected times (:meth:`_task_cost`); of a sweep,
+        :meth:`eta_s`."""
+        if job["status"] not in ACTIVE:
+            return None, None
+        snap = self.pool.snapshot()
+        mine_running = [(t, ran) for t, ran in snap["running"] if t.job_id == job["id"]]
+        queued = snap["queued"]
+        position = None
+        if not mine_running:
+            position = next((k for k, t in enumerate(queued) if t.job_id == job["id"]), None)
+        if job["kind"] == "sweep":
+            return position, self.eta_s(job)
+        if mine_running:
+            t, ran = mine_running[0]
+            return None, max(0.0, self._task_cost(t) - ran)
+        if position is None:
+            return None, None
+        free = sorted(max(0.0, self._task_cost(t) - ran) for t, ran in snap["running"])
+        free += [0.0] * max(0, snap["workers"] - len(free))
+        heapq.heapify(free)
+        for t in queued[:position]:
+            heapq.heappush(free, heapq.heappop(free) + self._task_cost(t))
+        return position, free[0] + self._task_cost(queued[position])
 
     def submit_fit(self, trace: dict, options: dict) -> tuple[dict, bool]:
         request = {"trace": trace, "options": options}
@@ -139,25 +212,110 @@ class JobManager:
             self._admit()
             job = self.store.new_job(kind, h, request, identity(self.code_version), total)
         queue(job)
-        return job, False
+        return self.store.job(job["id"]) or job, False  # a sweep the cell store filled is done already
 
     def _timeout(self) -> float:
         return self.settings.job_timeout_s
 
+    # Priorities (app.pool; docs/service.md, Priorities): runs (map clicks among them) and fits
+    # are interactive and start ahead of any queued sweep task; sweeps' tasks come next, the
+    # start-up precompute's last. A costly model's sweep task is ``long``: while the local
+    # pool keeps ``IJL_INTERACTIVE_RESERVE`` workers for interactive work, long tasks hold the
+    # others only, and a batched model's batch is stepped on the threads of the kept workers.
+
     def _queue_simulation(self, job_id: str, request: dict) -> None:
-        self.pool.submit(Task(job_id=job_id, fn="simulation", args=(request,), timeout_s=self._timeout()))
+        self.pool.submit(Task(job_id=job_id, fn="simulation", args=(request,), timeout_s=self._timeout(),
+                              priority=INTERACTIVE))
 
     def _queue_fit(self, job_id: str, request: dict) -> None:
         self.pool.submit(Task(job_id=job_id, fn="fit", args=(request["trace"], request["options"]),
-                              timeout_s=self._timeout()))
+                              timeout_s=self._timeout(), priority=INTERACTIVE))
+
+    def _batch_threads(self, spec: SweepSpec) -> int | None:
+        """Threads a long task of a batched model steps its batch on: its worker's and a share
+        of the reserved workers' (which stay idle until interactive work comes); None: the worker's."""
+        reserve = getattr(self.pool, "reserve", 0)
+        if not (spec.model_spec.batched and spec.model_spec.costly and reserve):
+            return None
+        w = self.settings.workers
+        return self.settings.threads_per_worker * max(1, w // (w - reserve))
+
+    @staticmethod
+    def cell_order(spec: SweepSpec) -> np.ndarray:
+        """Every flat cell of ``spec`` in the order its tasks compute them: coarse to fine
+        (sim.analysis.sweeps.order: every 4th cell along each axis first), and within each
+        level the region of interest its preset's thesis figure names (Fig. 7.6's) first."""
+        first = None
+        if spec.preset:
+            from sim.analysis import thesis_claims
+            names = [a.name for a in spec.axes]
+            regions = [c for c in thesis_claims.claims_on(spec.preset, names, spec.metric)
+                       if isinstance(c, thesis_claims.Region)]
+            if regions:
+                values = spec.axis_values()
+                first = np.logical_or.reduce([region_mask([values[n] for n in names], [r.bounds.get(n) for n in names])
+                                              for r in regions])
+        return coarse_to_fine(spec.shape, first=first)
+
+    # --- the cell store: one computation per cell (docs/service.md, Cell store) ---
+
+    def cell_key(self, spec: SweepSpec, cell: int) -> str | None:
+        """The identity of a cell's run: its exact run (model, every parameter, stimulus,
+        duration, options: ``SweepSpec.cell_request``), what it measures (the metrics and their
+        options) and the code and library versions. None for a model whose runs do not measure
+        every metric at once (its cells are stored with their sweep only)."""
+        if not spec.model_spec.records_every_metric:
+            return None
+        prefix = json.dumps({"measured": sorted(spec.measured()), "metric_options": spec.metric_options,
+                             "code": identity(self.code_version)}, sort_keys=True)
+        text = prefix + json.dumps(spec.cell_request(int(cell)), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def _start_sweep(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
+        """Fill the sweep's cells that the cell store holds, queue the others (none: done)."""
+        todo = [int(c) for c in todo]
+        if spec.model_spec.records_every_metric and todo:
+            keys = {c: self.cell_key(spec, c) for c in todo}
+            found = self.store.cell_runs(list(keys.values()))
+            have = [c for c in todo if keys[c] in found]
+            if have:
+                names = extra_metrics(spec)
+                nan = float("nan")
+                got = [found[keys[c]] for c in have]
+                values = [nan if d[spec.metric][0] is None else d[spec.metric][0] for d in got]
+                flags = [d[spec.metric][1] for d in got]
+                extra = {k: [nan if d.get(k, [None])[0] is None else d[k][0] for d in got] for k in names}
+                self.store.add_cells(job_id, have, values, flags, extra)
+                todo = [c for c in todo if keys[c] not in found]
+        if todo:
+            self._queue_cells(job_id, spec, np.asarray(todo, dtype=int), background=background)
+        else:
+            self._finish_sweep(job_id)
+
+    def _store_cell_runs(self, task: Task, value: dict) -> None:
+        """Every metric of a finished task's cells into the cell store (a cancelled sweep's too)."""
+        if not value.get("metrics"):
+            return
+        spec = SweepSpec.from_dict(task.args[0])
+        metrics = value["metrics"]
+        rows = [(self.cell_key(spec, c), {m: (v[i], f[i]) for m, (v, f) in metrics.items()})
+                for i, c in enumerate(value["cells"])]
+        self.store.put_cell_runs([r for r in rows if r[0] is not None])
 
     def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
         self._specs[job_id] = spec
+        rank = np.empty(spec.n_cells, dtype=int)
+        rank[self.cell_order(spec)] = np.arange(spec.n_cells)
+        todo = np.asarray(todo, dtype=int)
+        todo = todo[np.argsort(rank[todo], kind="stable")]  # coarse to fine: the whole map early
         chunk = spec.model_spec.sweep_chunk
         d = spec.to_dict()
+        threads = self._batch_threads(spec)
+        extra = () if threads is None else (threads,)
         for i in range(0, len(todo), chunk):
-            self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist()),
-                                  timeout_s=self._timeout(), background=background))
+            self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist(), *extra),
+                                  timeout_s=self._timeout(), priority=BACKGROUND if background else SWEEP,
+                                  long=spec.model_spec.costly))
 
     def _recover(self) -> None:
         """Requeue what a previous server left queued or running: a sweep only its missing cells."""
@@ -172,14 +330,16 @@ class JobManager:
                 spec = SweepSpec.from_dict(request)
                 have = {c for c, *_ in self.store.cells(job["id"])}
                 todo = np.array([c for c in range(spec.n_cells) if c not in have], dtype=int)
-                if len(todo):
-                    self._queue_cells(job["id"], spec, todo)
-                else:
-                    self._finish_sweep(job["id"])
+                self._start_sweep(job["id"], spec, todo)
 
     # --- callbacks from the executor's thread ---
 
     def _on_start(self, task: Task) -> None:
+        try:
+            task.log_id = self.store.task_started(task.job_id, task.fn,
+                                                  task.args[1] if task.fn == "sweep_cells" else None, time.time())
+        except Exception:  # the log is for reading; a task runs without its row
+            task.log_id = None
         job = self.store.job(task.job_id)
         if job and job["status"] == "queued":
             self.store.update(task.job_id, status="running", started=job["started"] or time.time())
@@ -187,6 +347,11 @@ class JobManager:
             self._fail(task.job_id, "time limit exceeded")
 
     def _on_done(self, task: Task, ok: bool, value) -> None:
+        if task.log_id is not None:
+            try:
+                self.store.task_finished(task.log_id, time.time(), ok)
+            except Exception:
+                pass
         if ok and math.isfinite(task.deadline):
             took = max(0.0, time.time() - (task.deadline - task.timeout_s))
             self._task_s = 0.9 * self._task_s + 0.1 * took
@@ -194,9 +359,29 @@ class JobManager:
                 model, per_cell = task.args[0].get("model"), took / len(task.args[1])
                 old = self._cell_s.get(model)
                 self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
+                units = len(task.args[1]) * float(task.args[0].get("duration") or 0)
+                if units > 0:
+                    key = (model, task.args[2] if len(task.args) > 2 else self.settings.threads_per_worker)
+                    old = self._rate.get(key)
+                    self._rate[key] = took / units if old is None else 0.7 * old + 0.3 * took / units
+                    own = self._sweep_rate.setdefault(task.job_id, [0.0, 0.0])
+                    own[0] += took
+                    own[1] += units
+            elif task.fn == "simulation" and float(task.args[0].get("duration") or 0) > 0:
+                model, rate = task.args[0].get("model"), took / float(task.args[0]["duration"])
+                old = self._run_rate.get(model)
+                self._run_rate[model] = rate if old is None else 0.7 * old + 0.3 * rate
+            else:
+                old = self._fn_s.get(task.fn)
+                self._fn_s[task.fn] = took if old is None else 0.7 * old + 0.3 * took
+        if ok and task.fn == "sweep_cells":
+            try:
+                self._store_cell_runs(task, value)
+            except Exception:  # the cell store saves work later; this sweep has its cells below
+                pass
         job = self.store.job(task.job_id)
         if job is None or job["status"] not in ACTIVE:
-            return  # cancelled or failed meanwhile: the late result is dropped
+            return  # cancelled or failed meanwhile: the late result is dropped (its cells are stored)
         if not ok:
             self._fail(task.job_id, str(value))
             return
@@ -219,6 +404,8 @@ class JobManager:
             self.pool.cancel_job(job_id)
 
     def _finish_sweep(self, job_id: str) -> None:
+        self._eta_at.pop(job_id, None)
+        self._sweep_rate.pop(job_id, None)
         job = self.store.job(job_id)
         result = self.sweep_result(job)
         buf = io.BytesIO()

@@ -3,7 +3,7 @@
 from fastapi import APIRouter, Request
 
 from app.api.errors import BUSY, INVALID, NOT_FOUND
-from app.api.jobs_view import job_or_404, manager, submitted, uploaded_trace, view
+from app.api.jobs_view import job_or_404, live_view, manager, submitted, uploaded_trace, view
 from app.schemas import FitOut, FitRequest, JobOut
 from sim.analysis.calibration import FIT_PARAMS
 from sim.params import ParameterError
@@ -26,7 +26,7 @@ def create_fit(body: FitRequest, request: Request):
     trace = uploaded_trace(request, body.trace_id)
     options = {"seed": body.seed, "ensemble": body.ensemble, "maxiter": body.maxiter, "fixed": body.fixed}
     job, cached = manager(request).submit_fit(trace, options)
-    return submitted(job, cached)
+    return submitted(job, cached, request)
 
 
 def check_fixed(fixed: dict) -> None:
@@ -43,7 +43,7 @@ def check_fixed(fixed: dict) -> None:
 @router.get("/{job_id}", response_model=FitOut, responses=NOT_FOUND)
 def get_fit(job_id: str, request: Request):
     job = job_or_404(request, job_id, "fit")
-    return {**view(job), "result": manager(request).result(job) if job["status"] == "done" else None}
+    return {**live_view(request, job), "result": manager(request).result(job) if job["status"] == "done" else None}
 
 
 @router.delete("/{job_id}", response_model=JobOut, responses=NOT_FOUND)

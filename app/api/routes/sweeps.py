@@ -3,6 +3,7 @@
 import asyncio
 import io
 import json
+import math
 
 from fastapi import APIRouter, HTTPException, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response, StreamingResponse
@@ -10,7 +11,7 @@ from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND
-from app.api.jobs_view import Limit, job_or_404, manager, submitted, summary, uploaded_trace, view
+from app.api.jobs_view import Limit, job_or_404, live_view, manager, submitted, summary, uploaded_trace, view
 from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
 from sim.analysis import presets, readings
@@ -61,7 +62,7 @@ def _with_reading(spec: SweepSpec, name: str, choice) -> SweepSpec:
 
 
 def _view(request: Request, job: dict, cached: bool = False) -> dict:
-    return view(job, cached, eta_s=manager(request).eta_s(job))
+    return live_view(request, job, cached)
 
 
 @router.post("", status_code=202, response_model=JobOut,
@@ -70,7 +71,7 @@ def _view(request: Request, job: dict, cached: bool = False) -> dict:
 def create_sweep(body: SweepRequest, request: Request):
     jobs = manager(request)
     job, cached = jobs.submit_sweep(_spec(body, request))
-    return submitted(job, cached, jobs.eta_s(job))
+    return submitted(job, cached, request)
 
 
 @router.get("", response_model=JobList)
@@ -105,10 +106,12 @@ async def sweep_events(job_id: str, request: Request):
         last = None
         while True:
             job = store.job(job_id)
-            now = (job["status"], job["done"], job["total"])
+            eta = jobs.eta_s(job)
+            # An event when the state changes, and each second of the ETA's count-down (the
+            # number the gallery card shows at the same moment).
+            now = (job["status"], job["done"], job["total"], None if eta is None else math.ceil(eta))
             if now != last:
                 last = now
-                eta = jobs.eta_s(job)
                 yield f"data: {json.dumps({'status': now[0], 'done': now[1], 'total': now[2], 'eta_s': eta})}\n\n"
             if job["status"] in TERMINAL or await request.is_disconnected():
                 return
