@@ -31,7 +31,8 @@ def rule_section(r: rd.Readings) -> list[str]:
         L.append(_row([lr.convention, f"{lr.final_deg['single_spike']:.2f}°",
                        f"{lr.final_deg['spikes_5_at_20hz']:.2f}°", "yes" if lr.works else "no"]))
     L += ["", f"Beetle: the 1.2 Hz flat walk ({r.duration:g} s, replicates 0-{rd.REPLICATES - 1}, median (range)), each "
-              "reading's printed choice beside the other, with the choices kept before it:", "",
+              "reading's printed choice beside the other, with the choices kept before it and the later readings at the "
+              "choices the rule started from:", "",
           _row(["reading", "printed choice", "its walk", "other", "its walk", "kept"]), _row(["---"] * 6)]
     for st in r.rule:
         L.append(_row([st.param, st.printed, _walk(st.printed_walk), st.other, _walk(st.other_walk), st.chosen]))

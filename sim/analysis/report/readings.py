@@ -167,8 +167,9 @@ def beetle_rule(duration: float = 10.0) -> list[RuleStep]:
     1.2 Hz flat gait (5 replicates) beside the other, with the choices kept so far."""
     kept: dict = {}
     steps = []
+    before = {n: o for n, _, o in BEETLE_READINGS}  # the choices the rule started from (docs/model.md 7q)
     for name, printed, other in BEETLE_READINGS:
-        base = {"f_hz": 1.2, "terrain": "flat", **kept}
+        base = {"f_hz": 1.2, "terrain": "flat", **before, **kept}
         walk_p, walk_o = replicated([{**base, name: printed}, {**base, name: other}], duration)
         chosen = printed if upright(walk_p)[0] else other
         kept[name] = chosen
