@@ -98,9 +98,13 @@ def test_the_gains_follow_the_length_reading_unless_set():
 
 @pytest.mark.slow
 def test_the_printed_default_walks_a_tripod_upright():
-    """The default (printed lengths, its tuned gains) at 1.2 Hz: a tripod-like gait, the body
-    within 30 deg of level, the CFe tracking its target within 3 deg RMSE."""
-    r = beetle.run_flat({"f_hz": 1.2}, 6.0)
-    m = r.metrics
+    """The default (printed lengths, their tuned gains, contralateral exclusions) at 1.2 Hz: a
+    tripod-like gait, the body within 30 deg of level, the CFe amplitude near its target. With
+    every body pair excluded from contact the printed lengths also track within 3 deg RMSE;
+    with contralateral exclusions the ipsilateral legs touch and the error grows
+    (docs/model.md 7q)."""
+    walks = beetle.run_records([{"f_hz": 1.2}, {"f_hz": 1.2, "contact_exclusions": "all_pairs"}], 6.0, nthread=2)
+    m, alone = walks
     assert m["tripod_index"] > 0.9 and all(0.3 < d < 0.8 for d in m["duty_factor"].values())
-    assert m["max_tilt_deg"] < 30.0 and m["cfe_rmse_deg"] < 3.0 and m["forward_distance_cm"] > 0
+    assert m["max_tilt_deg"] < 30.0 and 0.9 <= m["p2p_ratio"] <= 1.1 and m["forward_distance_cm"] > 0
+    assert alone["cfe_rmse_deg"] < 3.0 < m["cfe_rmse_deg"]
