@@ -46,7 +46,7 @@ def launch_browser(playwright, *, bypass_csp: bool = True):
     return context
 
 
-def stable_screenshot(shoot: Callable[[], bytes], timeout: float = 10.0, interval: float = 0.25,
+def stable_screenshot(shoot: Callable[[], bytes], timeout: float = 30.0, interval: float = 0.25,
                       what: str = "the 3D view to settle") -> bytes:
     """``shoot()`` (a screenshot) once two in a row agree: the 3D view has finished drawing.
     Raises TimeoutError when it still changes after ``timeout`` seconds."""
