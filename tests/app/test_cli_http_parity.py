@@ -13,7 +13,7 @@ from tests.app.conftest import wait_job
 
 
 # Over about 3 s each on two cores (their default runs are long).
-SLOW_DEFAULTS = {"beetle", "single_mtu_dimensional", "antagonistic_dimensional"}
+SLOW_DEFAULTS = {"beetle", "single_mtu_dimensional", "antagonistic_dimensional", "single_mtu", "antagonistic"}
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_DEFAULTS else n

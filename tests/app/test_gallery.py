@@ -34,6 +34,7 @@ def test_every_preset_is_in_the_gallery_with_its_figure_and_not_ready(client):
     assert ref["status"] is None and ref["thumbnail"] is None and ref["costly"] is False
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_a_finished_preset_shows_ready_with_a_thumbnail_of_its_values(client):
     job = client.post("/api/sweeps", json={"preset": "fig6_4B"}).json()
     done = wait_job(client, job["url"])

@@ -115,6 +115,7 @@ def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path, model):
     assert sorted(cells) == list(range(spec.n_cells))
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_a_dying_worker_fails_its_job_and_the_server_goes_on(tmp_path):
     with make_client(tmp_path, workers=1) as c:
         wait_job(c, c.post("/api/simulations", json={**BEETLE, "duration": 0.05}).json()["url"])  # warm
@@ -131,6 +132,7 @@ def test_a_dying_worker_fails_its_job_and_the_server_goes_on(tmp_path):
         assert c.get("/api/health").status_code == 200
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_cancel_stops_the_work(tmp_path):
     with make_client(tmp_path, workers=1) as c:
         pool = c.app.state.jobs.pool
@@ -174,6 +176,7 @@ def test_full_queue_answers_429_with_retry_after(tmp_path, held_results):
         held_results.release()
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_api_stays_responsive_while_both_workers_are_busy(tmp_path, held_results):
     with make_client(tmp_path, workers=2) as c:
         # Two 60 s beetle runs: seconds of work for each worker. Their ends are held back

@@ -59,6 +59,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_a_task_starts_when_a_worker_takes_it_not_when_it_is_submitted():
     pool, log = _pool(1)
     try:

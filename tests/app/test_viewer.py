@@ -313,6 +313,7 @@ def test_viewer_page_renders_in_a_browser(viewer, beetle_replay):
             ctx.close()
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_the_app_starts_and_closes_its_viewer(tmp_path):
     from app.main import create_app
     from app.settings import Settings

@@ -75,6 +75,7 @@ def test_presets_and_sweep_to_file(tmp_path):
     assert json.loads(str(d["spec"]))["metric"] == "theta_p2p"
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_sweep_from_spec_file(tmp_path):
     """A user-defined one-axis spec in a JSON file runs."""
     spec = {"model": "antagonistic", "metric": "tau_relax", "fixed": {"gamma": 0.0, "theta0_deg": 140},

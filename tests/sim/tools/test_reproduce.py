@@ -20,6 +20,7 @@ def report(results):
     return reproduce.render(results)
 
 
+@pytest.mark.slow  # over 3 s on two cores (--durations)
 def test_every_check_is_a_complete_row_with_a_named_verdict(results):
     """The JSON holds every check with its claim, section, the thesis's words, both values, the
     criterion and a verdict from the named set; whether the thesis is reproduced is the data's
@@ -35,6 +36,7 @@ def test_every_check_is_a_complete_row_with_a_named_verdict(results):
     assert len(judged) >= 20  # chapters 6 and 7 state a verdict on each claim they check
 
 
+@pytest.mark.slow  # reads the report fixture (about a minute on two cores)
 def test_the_report_shows_each_checks_verdict(results, report):
     """A check with a verdict column is the row of the Markdown that starts with its claim and
     ends with its verdict."""
@@ -44,6 +46,7 @@ def test_the_report_shows_each_checks_verdict(results, report):
         assert any(l.startswith(f"| {c.claim} | ") and l.endswith(f" | {c.verdict} |") for l in lines), c.claim
 
 
+@pytest.mark.slow  # reads the report fixture (about a minute on two cores)
 def test_reproduce_writes_the_report_and_its_json(results, report, tmp_path, monkeypatch):
     """`python -m sim reproduce --json FILE` writes the Markdown and the checks from one run."""
     from sim.tools import cli
