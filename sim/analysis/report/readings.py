@@ -12,7 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.bodies import beetle, controller_tuning, locust
+from sim.analysis.report.rows import Check, verdict
+from sim.bodies import beetle, beetle_body, controller_tuning, locust, locust_model
+from sim.bodies.controllers import TUNED_KP, PDMuscleController
 from sim.bodies.locust import LocustFeTi, PhysicsJointOptions
 from sim.data import thesis
 
@@ -67,7 +69,6 @@ def replicated(params: list[dict], duration: float = 10.0, n: int = REPLICATES) 
     runnable, out = [], []
     for p in params:
         try:
-            from sim.bodies import beetle_body
             beetle_body.compile_model(beetle.setup_flat(p).body)  # e.g. legs that cannot reach the ground
             runnable.append(p)
         except ValueError:
@@ -111,7 +112,6 @@ class LocustReading:
 
 
 def locust_reading(convention: str) -> LocustReading:
-    from sim.bodies import locust_model
     p = LocustFeTi.table_5_3()
     o = PhysicsJointOptions(length_convention=convention)
     metrics, final = {}, {}
@@ -127,7 +127,6 @@ def locust_reading(convention: str) -> LocustReading:
 
 def locust_lmin_scan(convention: str, values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5)) -> list[tuple[float, dict]]:
     """Table 5.5's peaks and relaxation times over L_min/L_0, from 0."""
-    from sim.bodies import locust_model
     p = LocustFeTi.table_5_3()
     out = []
     for v in values:
@@ -142,7 +141,6 @@ def locust_lmin_scan(convention: str, values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5)) ->
 def ramp_tuning(convention: str) -> tuple[tuple[float, float, float], dict]:
     """The gains the Fig. 7.4 procedure gives under ``convention`` and the ramp responses with
     them (per joint: overshoot %, settling s, settled error deg)."""
-    from sim.bodies.controllers import PDMuscleController, TUNED_KP
     kp = TUNED_KP[convention]
     c = PDMuscleController(kp_thc=kp[0], kp_cfe=kp[1], kp_feti=kp[2])
     row = controller_tuning.ramp_responses([c], nthread=_threads(), lmin_ratio=beetle.beetle_engine.LMIN_RATIO,
@@ -229,7 +227,6 @@ def _mostly(values, ok) -> bool:
 
 
 def tuning_checks(r: Readings) -> list:
-    from sim.analysis.report.rows import Check, verdict
     out = []
     for conv, (kp, row) in r.tuning.items():
         goals = controller_tuning.GOALS_DEG
@@ -244,7 +241,6 @@ def tuning_checks(r: Readings) -> list:
 
 
 def locust_checks(r: Readings) -> list:
-    from sim.analysis.report.rows import Check, verdict
     out = []
     for lr in r.locust:
         for name, tt in thesis.TABLE_5_5.items():
@@ -257,7 +253,6 @@ def locust_checks(r: Readings) -> list:
 
 
 def region_checks(r: Readings) -> list:
-    from sim.analysis.report.rows import Check, verdict
     low, high = thesis.P2P_RATIO_BAND
     eps = thesis.CFE_RMSE_CONTOUR_DEG
     out = []
