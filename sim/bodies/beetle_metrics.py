@@ -79,8 +79,11 @@ METRICS = (
 
 
 def record(run, total_mass_g: float) -> dict:
-    """Everything a run reports: every metric by name, the body's total mass [g] and, per
-    leg, the duty factor and the phase relative to L1 [deg]."""
+    """Everything a run reports: every metric by name, the body's total mass [g], the thorax
+    path's straightness (net over travelled horizontal distance) and, per leg, the duty factor,
+    the phase relative to L1 [deg] and each joint's tracking RMSE [deg]."""
     return {"total_mass_g": total_mass_g, **{m.name: m.of_run(run) for m in METRICS},
+            "straightness": gait.straightness(run.t, run.path),
             "duty_factor": gait.duty_factors(run.t, run.stance),
-            "phase_deg": gait.leg_phases(run.t, run.stance, run.f_hz)}
+            "phase_deg": gait.leg_phases(run.t, run.stance, run.f_hz),
+            "joint_rmse_deg": gait.joint_rmse(run.t, run.q_deg, run.target_deg)}

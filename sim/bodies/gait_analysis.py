@@ -1,5 +1,5 @@
 """Gait analysis of a beetle run (Fig. 7.5C): stance bars, duty factors, leg phases, tripod
-coordination, stride length and heading drift.
+coordination, stride length, heading drift, per-joint tracking and the path's straightness.
 
 Stance is recorded per 10 ms interval from the tibias' contact force (sim.bodies.beetle_engine:
 any step above 1 % of the body weight). Contacts chatter at this stiffness, so the recorded
@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from sim.bodies.beetle_body import LEGS
+from sim.bodies.beetle_body import JOINTS, LEGS
 
 #: The tripods: legs in phase with L1 (expected phase 0 deg) and the others (180 deg).
 EXPECTED_PHASE_DEG = {"L1": 0.0, "R2": 0.0, "L3": 0.0, "R1": 180.0, "L2": 180.0, "R3": 180.0}
@@ -118,3 +118,24 @@ def duty_factors(t: np.ndarray, stance: np.ndarray) -> dict:
     """Per leg, the steady fraction of time in stance."""
     st = stance[steady_state(t)].astype(float)
     return {leg: float(st[:, i].mean()) for i, leg in enumerate(LEGS)}
+
+
+def joint_rmse(t: np.ndarray, q_deg: np.ndarray, target_deg: np.ndarray) -> dict:
+    """Per leg, the steady tracking RMSE [deg] of its joints (ThC, CFe, FeTi), as in Fig. 7.5D."""
+    steady = steady_state(t)
+    err = q_deg[steady] - target_deg[steady]
+    rmse = np.sqrt(np.mean(err ** 2, axis=0)) if steady.any() else np.full(q_deg.shape[1:], np.nan)
+    return {leg: dict(zip(JOINTS, map(float, rmse[i]))) for i, leg in enumerate(LEGS)}
+
+
+def straightness(t: np.ndarray, path: np.ndarray, window_s: float = 0.1) -> float:
+    """The thorax's net horizontal displacement over the horizontal length of its path, both
+    over the whole run, the path sampled every ``window_s`` [s] (as the mean speed is, so the
+    leg-contact vibration does not count as path): 1 a straight path, near 0 an erratic or
+    circling one; NaN if the body did not move."""
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    if not dt > 0:
+        return float("nan")
+    seg = path[::max(1, int(round(window_s / dt))), :2]
+    length = float(np.sum(np.linalg.norm(np.diff(seg, axis=0), axis=1)))
+    return float(np.linalg.norm(path[-1, :2] - path[0, :2]) / length) if length > 0 else float("nan")

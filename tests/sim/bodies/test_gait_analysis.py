@@ -80,3 +80,21 @@ def test_cli_contract_of_a_beetle_run():
     assert set(m["duty_factor"]) == set(m["phase_deg"]) == set(LEGS) and abs(m["phase_deg"]["L1"]) < 1e-9
     assert set(out["stance"]) == set(LEGS)
     assert set(beetle.parameter_infos()) <= set(out["params"]) and out["params"]["lmin_ratio"] == beetle_engine.LMIN_RATIO
+
+
+def test_straightness_is_one_on_a_straight_path_and_near_zero_on_a_circle():
+    t = np.linspace(0.0, 4.0, 401)
+    line = np.c_[2.0 * t, 0.5 * t, 0.3 + 0.01 * np.sin(80 * t)]  # a little bounce in z does not count
+    assert gait.straightness(t, line) == pytest.approx(1.0, abs=1e-9)
+    circle = np.c_[np.cos(2 * np.pi * t / 4.0), np.sin(2 * np.pi * t / 4.0), 0.3 + 0 * t]
+    assert gait.straightness(t, circle) < 1e-6
+    assert np.isnan(gait.straightness(t, np.zeros((len(t), 3))))
+
+
+def test_joint_rmse_is_each_joints_steady_offset():
+    t = np.linspace(0.0, 4.0, 401)
+    target = np.zeros((len(t), 6, 3))
+    q = target + np.array([1.0, 2.0, 3.0])  # ThC off by 1 deg, CFe 2, FeTi 3 on every leg
+    q[t < 2.0] += 50.0  # the first 2 s are not the steady state
+    out = gait.joint_rmse(t, q, target)
+    assert out["R3"] == pytest.approx({"ThC": 1.0, "CFe": 2.0, "FeTi": 3.0})
