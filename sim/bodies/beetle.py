@@ -138,7 +138,8 @@ def cell_of(values: dict) -> Cell:
         profile = sine_profile(f.gait.f_hz, joints=joints)
     elif f.setup.drive == "profile":
         from sim.bodies.fixed_body import profile_function, stored_profile
-        profile = profile_function(stored_profile().knots, f.gait.f_hz, joints=joints)
+        # the profile fitted under this cell's length reading (sim.data.PROFILE_FILES)
+        profile = profile_function(stored_profile(f.setup.length_convention).knots, f.gait.f_hz, joints=joints)
     else:
         profile = None
     return Cell(body=f.body, gait=f.gait, controller=f.controller, terrain=f.terrain, eta_a=f.setup.eta_a,

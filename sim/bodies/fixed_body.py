@@ -68,9 +68,10 @@ def profile_function(knots: np.ndarray, f_hz: float, joints=(1, 2)):
     return profile
 
 
-#: The readings (docs/model.md 7q) the stored profile was fitted under; the Fig. 7.3 presets
-#: that drive the limb with it run under them too (refit under others: sim.tools.fit_profile).
-PROFILE_READINGS = {"length_convention": "rest", "contact_exclusions": "all_pairs"}
+#: The readings (docs/model.md 7q) each stored profile was fitted under, by length reading; the
+#: Fig. 7.3 maps that drive the limb with one run under them too (refit: sim.tools.fit_profile).
+PROFILE_READINGS = {"rest": {"length_convention": "rest", "contact_exclusions": "all_pairs"},
+                    "printed": {"length_convention": "printed", "contact_exclusions": "contralateral"}}
 
 
 def tracking_rmse(knot_sets, gait: TripodGait, duration: float, settle: float, body: BeetleParams,
@@ -90,14 +91,17 @@ def tracking_rmse(knot_sets, gait: TripodGait, duration: float, settle: float, b
 
 def optimise(gait: TripodGait = TARGETS, *, budget: int = 200, knots: int = 6,
              strides: float = 2.0, seed: int = 0, initial: float = 0.05, batch: int = 1,
-             nthread: int = 1) -> FixedBodyFit:
+             nthread: int = 1, lengths: str = "rest") -> FixedBodyFit:
     """Fit the activation knots with nevergrad's OnePlusOne (``budget`` simulations of
     ``strides`` strides each, the first half stride discarded), from all knots at
-    ``initial``, ``batch`` candidates per round on ``nthread`` threads."""
+    ``initial``, ``batch`` candidates per round on ``nthread`` threads, under the readings
+    :data:`PROFILE_READINGS` holds for the length reading ``lengths``."""
     import nevergrad as ng
     if not (1 <= budget <= 100_000 and 2 <= knots <= 64 and 1 <= batch <= 256):
         raise ParameterError("budget", "budget must be in 1..100000, knots in 2..64 and batch in 1..256")
-    body = BeetleParams(fixed_body=True, lock_thc=True, contact_exclusions=PROFILE_READINGS["contact_exclusions"])
+    readings = PROFILE_READINGS[lengths]
+    printed = readings["length_convention"] == "printed"
+    body = BeetleParams(fixed_body=True, lock_thc=True, contact_exclusions=readings["contact_exclusions"])
     duration = strides / gait.f_hz
     settle = 0.5 / gait.f_hz
     shape = (len(PAIRS), 2, 2, knots)
@@ -106,16 +110,17 @@ def optimise(gait: TripodGait = TARGETS, *, budget: int = 200, knots: int = 6,
     param.random_state = np.random.RandomState(seed)
     opt = ng.optimizers.OnePlusOne(parametrization=param, budget=budget, num_workers=batch)
     history: list[float] = []
-    first = float(tracking_rmse([x0], gait, duration, settle, body)[0])
+    first = float(tracking_rmse([x0], gait, duration, settle, body, printed=printed)[0])
     while len(history) < budget:
         cands = [opt.ask() for _ in range(min(batch, budget - len(history)))]
-        losses = tracking_rmse([c.value for c in cands], gait, duration, settle, body, nthread)
+        losses = tracking_rmse([c.value for c in cands], gait, duration, settle, body, nthread, printed)
         for c, loss in zip(cands, losses):
             opt.tell(c, float(loss))
         history.extend(float(x) for x in losses)
     best = opt.provide_recommendation().value
     return FixedBodyFit(knots=best, initial_rmse_deg=first,
-                        best_rmse_deg=float(tracking_rmse([best], gait, duration, settle, body)[0]),
+                        best_rmse_deg=float(tracking_rmse([best], gait, duration, settle, body,
+                                                          printed=printed)[0]),
                         history=history)
 
 
@@ -132,9 +137,10 @@ class StoredProfile:
     best_rmse_deg: float
 
 
-def stored_profile() -> StoredProfile:
-    """The fitted profile shipped with the package (:mod:`sim.data`; not re-fitted at run time)."""
-    d = optimised_profile()
+def stored_profile(lengths: str = "rest") -> StoredProfile:
+    """The profile fitted under the length reading ``lengths`` and shipped with the package
+    (:mod:`sim.data`; not re-fitted at run time)."""
+    d = optimised_profile(lengths)
     return StoredProfile(knots=np.asarray(d["knots"], dtype=float), f_hz=float(d["f_hz"]),
                          settings=d["settings"], initial_rmse_deg=float(d["initial_rmse_deg"]),
                          best_rmse_deg=float(d["best_rmse_deg"]))

@@ -7,7 +7,8 @@ equation it comes from (every model default and report value that is the thesis'
 fitted by ``python -m sim.tools.fit_profile`` (:mod:`sim.bodies.fixed_body`): knots
 (3 pairs [front, middle, hind], 2 joints [CFe, FeTi], 2 muscles [flexor, extensor], knots),
 one period of a stride, the stride frequency it was fitted at, the fit's settings and its
-tracking error. They drive the Fig. 7.3 B-D maps.
+tracking error. They drive the Fig. 7.3 B-D maps. ``optimised_profile_printed.json``: the
+same fit under the printed length reading (docs/model.md 7q), which drives those maps there.
 """
 
 from __future__ import annotations
@@ -19,15 +20,18 @@ from pathlib import Path
 import numpy as np
 
 OPTIMISED_PROFILE = Path(__file__).with_name("optimised_profile.json")
+#: The stored profile per length reading of the beetle (``length_convention``).
+PROFILE_FILES = {"rest": OPTIMISED_PROFILE, "printed": Path(__file__).with_name("optimised_profile_printed.json")}
 #: The first two axes of the profile's knots.
 PROFILE_PAIRS = ("front", "middle", "hind")
 PROFILE_JOINTS = ("cfe", "feti")
 
 
-@lru_cache(maxsize=1)
-def optimised_profile() -> dict:
-    """The stored profile as a dict (``knots`` a nested list, see the module docstring)."""
-    return json.loads(OPTIMISED_PROFILE.read_text())
+@lru_cache(maxsize=2)
+def optimised_profile(lengths: str = "rest") -> dict:
+    """The profile stored for the length reading ``lengths`` as a dict (``knots`` a nested list,
+    see the module docstring)."""
+    return json.loads(PROFILE_FILES[lengths].read_text())
 
 
 def profile_at(values: np.ndarray, phase) -> np.ndarray:

@@ -29,7 +29,7 @@ from typing import ClassVar, Union
 import numpy as np
 
 from sim.contract import StimulusKind
-from sim.data import PROFILE_JOINTS, PROFILE_PAIRS, optimised_profile, profile_at
+from sim.data import PROFILE_FILES, PROFILE_JOINTS, PROFILE_PAIRS, optimised_profile, profile_at
 from sim.data.thesis import PULSE_WIDTH_S
 from sim.joints.activation import ActivationParams, activation_trace, spike_train
 from sim.params import ParameterError, Validated, param
@@ -134,11 +134,13 @@ class BeetleProfile(Validated):
     joint: str = param("feti", symbol="joint", choices=PROFILE_JOINTS, doc="the joint whose profile drives")
     amplitude: float = param(1.0, symbol="A", unit="1", lo=0.0, doc="scale of the stored activations")
     phase: float = param(0.0, symbol="φ", unit="stride", doc="start within the stride")
+    lengths: str = param("rest", symbol="fitted under", choices=tuple(PROFILE_FILES),
+                         doc="the beetle's length reading the profile was fitted under (docs/model.md 7q)")
 
     def sampled(self, duration: float) -> Sampled:
         """The profile over ``duration`` time units, sampled 16 times per knot interval so that
         every knot is a sample and the linear interpolation between knots is exact."""
-        knots = np.asarray(optimised_profile()["knots"], dtype=float)
+        knots = np.asarray(optimised_profile(self.lengths)["knots"], dtype=float)
         k = knots[PROFILE_PAIRS.index(self.pair), PROFILE_JOINTS.index(self.joint)]  # (flexor, extensor) x knots
         n = k.shape[-1]
         dt = 1.0 / (self.f_hat * n * 16)

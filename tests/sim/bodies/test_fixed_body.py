@@ -37,16 +37,20 @@ def test_batched_optimiser_lowers_the_tracking_error():
     assert np.all((fit.knots >= 0) & (fit.knots <= 1))
 
 
-def test_the_stored_profile_tracks_as_well_as_its_file_says():
-    """The shipped profile is what the optimiser found: re-simulated, it gives the tracking
-    error recorded with it, far below the initial guess's."""
-    s = fixed_body.stored_profile()
+@pytest.mark.parametrize("lengths", ["rest", "printed"])
+def test_the_stored_profile_tracks_as_well_as_its_file_says(lengths):
+    """Each shipped profile is what the optimiser found under its readings: re-simulated, it
+    gives the tracking error recorded with it, far below the initial guess's."""
+    s = fixed_body.stored_profile(lengths)
+    readings = fixed_body.PROFILE_READINGS[lengths]
+    assert s.settings.get("readings", fixed_body.PROFILE_READINGS["rest"]) == readings
     gait = fixed_body.TARGETS
     assert s.settings["targets"] == gait.as_dict()
     assert s.f_hz == gait.f_hz and s.knots.shape == (3, 2, 2, s.settings["knots"])
     rmse = fixed_body.tracking_rmse([s.knots], gait, s.settings["strides"] / gait.f_hz, 0.5 / gait.f_hz,
                                     BeetleParams(fixed_body=True, lock_thc=True,
-                                                 contact_exclusions=fixed_body.PROFILE_READINGS["contact_exclusions"]))[0]
+                                                 contact_exclusions=readings["contact_exclusions"]),
+                                    printed=readings["length_convention"] == "printed")[0]
     assert rmse == pytest.approx(s.best_rmse_deg, rel=1e-3)
     assert rmse < 0.5 * s.initial_rmse_deg
 
