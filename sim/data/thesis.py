@@ -185,3 +185,18 @@ FIG7_6_BLUE_CROSS = {"f_hz": 1.0, "S_mass": 1.0}
 SPEED_LINEAR_F_HZ = (0.1, 4.0)
 #: Sec. 7.2.3: d_fwd turns negative near 4-5 Hz [Hz] (Fig. 7.6D).
 BACKWARD_F_HZ = (4.0, 5.0)
+#: Sec. 7.2.3: at low mass scales and high frequencies "the RMSE(ε) reaches values between
+#: 15° − 20°" [deg] (Fig. 7.6A).
+LAG_RMSE_DEG = (15.0, 20.0)
+#: Sec. 7.2.3: "P2P/P2P_target drops near zero at high values of S_mass (10–20) and high
+#: frequencies (f = 5 − 10 Hz)" (Fig. 7.6B): (S_mass range, f range [Hz]).
+P2P_ZERO_S_MASS, P2P_ZERO_F_HZ = (10.0, 20.0), (5.0, 10.0)
+#: Sec. 7.2.3: "As S_mass increased beyond ~ 5, added load suppresses forward progression".
+SUPPRESS_S_MASS = 5.0
+#: Sec. 7.2.3: the speed "reaches its highest values at f ≈ 8–10 Hz" [Hz] (Fig. 7.6C).
+FASTEST_F_HZ = (8.0, 10.0)
+#: Sec. 7.2.3: "At frequencies above 3 Hz, the error increases" [Hz] (Fig. 7.6A).
+ERROR_RISES_F_HZ = 3.0
+#: Fig. 7.6E-F: the paths shown, at S_mass = 1 over f [Hz], and at f = 1 Hz over S_mass.
+FIG7_6E_F_HZ = (1.0, 4.0, 6.0, 8.0)
+FIG7_6F_S_MASS = (1.0, 5.0, 10.0, 20.0)

@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 
 from sim.analysis.report import chapter7 as ch7
+from sim.analysis.report import fig7_3, fig7_6_map
+from sim.analysis.report.fig7_8 import undefined_tripod
 from sim.data import thesis
 from sim.tools.report_format import _row
 
@@ -17,73 +19,109 @@ def _check_rows(checks, header: list[str], cells) -> list[str]:
     return [_row(header), _row(["---"] * len(header))] + [_row(cells(c)) for c in checks]
 
 
-def walking_section(w: ch7.Walking, g: ch7.Fig76Grid, small: bool) -> list[str]:
+def _checks_table(checks) -> list[str]:
+    return _check_rows(checks, ["claim (section)", "thesis", "ours: median (range) over replicates", "criterion",
+                                "verdict"], lambda c: [c.claim, c.thesis, c.ours, c.criterion, c.verdict])
+
+
+def walking_section(ws, gs, fast: ch7.FastTracking, small: bool) -> list[str]:
+    g = gs[0]
+    n = len(ws[0].walk)
     L = ["## Chapter 7: the walking dung beetle", "",
          f"Runs of {g.duration:g} s with the documented gait and controller (docs/model.md §10); metrics after "
-         "the first 2 s. Walks are chaotic in the numerical sense (docs/model.md, the engine), so a "
-         "single run is one sample of a spread" + ("." if small else "; Fig. 7.8 below averages two terrain seeds."),
-         ""]
-    L += _check_rows((*w.checks, *g.checks), ["claim (section)", "thesis", "ours", "verdict"],
-                     lambda c: [c.claim, c.thesis, c.ours, c.verdict])
+         "the first 2 s. A walk is chaotic, so every number here is the median and range over replicates: "
+         f"{n} seeded perturbations of the initial posture (N(0, 10⁻⁶ rad), `replicate` = 0-{n - 1}) on flat "
+         f"ground, {len(ws[0].rough)} terrain seeds on uneven ground, and a verdict holds only if the median and "
+         "four fifths of the replicates satisfy its criterion. Each claim is run under both length readings "
+         "(docs/model.md 7q: `rest` and `printed`, the default), the other readings at their defaults.", ""]
+    L += _checks_table([c for w, gg in zip(ws, gs) for c in (*w.checks, *gg.checks)])
     L += ["", f"Fig. 7.6 grid here: f = {', '.join(f'{f:g}' for f in g.fs)} Hz × S_mass = "
-          f"{', '.join(f'{s:g}' for s in g.ss)}, {g.duration:g} s per cell (the full map is the preset "
-          "`fig7_6_*`). The P2P bound fails everywhere at the default gains: docs/model.md §10, "
-          "the tuning study, explains why a PD controller on this model cannot meet both bounds "
-          "with an upright body.", ""]
+          f"{', '.join(f'{s:g}' for s in g.ss)}, with Fig. 7.6E's paths (S_mass = 1, f = "
+          f"{', '.join(f'{c[0]:g}' for c in g.cells if c[1] == 1.0 and c[0] not in g.fs)} Hz beside the grid's) and "
+          "F's (f = 1 Hz, S_mass up to 20); the whole map is the preset `fig7_6_*`, analysed below from saved "
+          "maps.", ""]
+    L += fast_tracking_section(fast)
     return L
 
 
-def fig7_6_map_section(m: ch7.Fig76Map) -> list[str]:
+def fast_tracking_section(x: ch7.FastTracking) -> list[str]:
+    L = ["### What limits fast tracking: the CFe with the body held", "",
+         "The thesis explains the error above 3 Hz by the system being \"unable to generate the rapid torque "
+         "changes required\" (sec. 7.2.3). With the body held (no load, no balance), only the chain target → PD → "
+         f"activation filter (τ_f = {x.tau_filter * 1e3:g} ms; \"the changes in the activation profiles are filtered\", "
+         "sec. 7.2.3, no time constant given) → MTU (eq. 4.18) → joint is left. Switching the filter off tells "
+         "whether it is what limits the torque's rate of change.", "",
+         _row(["f [Hz]", "ε_CFe [deg], filter on", "ε_CFe [deg], filter off", "P2P ratio, filter on",
+               "P2P ratio, filter off"]), _row(["---"] * 5)]
+    tau = x.tau_filter
+    for f in x.fs:
+        on, off = x.walks[(f, tau)], x.walks[(f, 0.0)]
+        L.append(_row([f"{f:g}", on["cfe_rmse_deg"].text(2), off["cfe_rmse_deg"].text(2), on["p2p_ratio"].text(2),
+                       off["p2p_ratio"].text(2)]))
+    L += [""] + _checks_table(x.checks) + [""]
+    return L
+
+
+def fig7_6_map_section(m: fig7_6_map.Fig76Map) -> list[str]:
     f, sm = m.f, m.sm
-    L = [f"### Fig. 7.6 on the whole map ({len(f)} × {len(sm)} cells, f = {f[0]:g}-{f[-1]:g} Hz log, "
-         f"S_mass = {sm[0]:g}-{sm[-1]:g}, 10 s each, flat ground)", ""]
-    L += _check_rows(m.checks, ["statement (sec. 7.2.3)", "thesis", "ours on the whole map", "verdict"],
-                     lambda c: [c.claim, c.thesis, c.ours, c.verdict])
+    L = [f"### Fig. 7.6 on the whole map, {m.lengths} lengths ({len(f)} × {len(sm)} cells, f = {f[0]:g}-{f[-1]:g} "
+         f"Hz log, S_mass = {sm[0]:g}-{sm[-1]:g}, 10 s each, flat ground, one walk per cell)", ""]
+    L += _check_rows(m.checks, ["statement (sec. 7.2.3)", "thesis", "ours on the whole map", "criterion", "verdict"],
+                     lambda c: [c.claim, c.thesis, c.ours, c.criterion, c.verdict])
     L += ["", f"On this map {m.overturned} cells turn the body over (tilt > 90°), at f = "
-          + (", ".join(f"{x:.2g}" for x in m.overturned_f) or "none")
-          + " Hz; verdicts: more than half of the region's cells for the region's claims (partly: some), R² > 0.8 for "
-            "linearity, 80 % of the frequencies for the mass effect, half of the band's cells for "
-            "backward walking.", ""]
+          + (", ".join(f"{x:.2g}" for x in m.overturned_f) or "none") + " Hz.", ""]
     return L
 
 
 def fig7_6_map_rows(r) -> list[str]:
     """Where Fig. 7.6's contours fall on a whole (f, S_mass) map: ``r`` is the sweep result of
     a ``fig7_6_*`` preset (its metric and the other three as extras)."""
-    return fig7_6_map_section(ch7.fig7_6_map(r))
+    return fig7_6_map_section(fig7_6_map.fig7_6_map(r))
 
 
-def fig7_8_section(x: ch7.Fig78) -> list[str]:
-    seeds = x.seeds
-    L = [f"### Fig. 7.8: uneven ground, each scale at 0.2×, 1×, 5× (terrain seed{'s' if len(seeds) > 1 else ''} "
-         f"{', '.join(map(str, seeds))}{', mean' if len(seeds) > 1 else ''})", "",
-         _row(["condition", "d_fwd [cm]", "heading drift [deg]", "tripod index", "largest tilt [deg]"]),
-         _row(["---"] * 5)]
-    for c, r in x.mean.items():
-        L.append(_row([f"{c[0]} × {c[1]:g}", f"{r['forward_distance_cm']:.2f}", f"{r['heading_drift_deg']:+.1f}",
-                       f"{r['tripod_index']:.2f}", f"{r['max_tilt_deg']:.0f}"]))
-    L += [""] + _check_rows(x.checks, ["thesis (sec. 7.2.3)", "criterion", "verdict"],
-                            lambda c: [c.claim, c.criterion, c.verdict])
-    L += ["", "A verdict is ours, by the stated criterion; the thesis states these outcomes in words, "
-          "from single runs. Each condition's gait diagram and body path (top and side views) are one click "
-          "away in the dashboard: the three cells of a `fig7_8_*` map, clicked, overlay their paths as the "
-          "thesis's Fig. 7.8 does.", ""]
+def fig7_8_section(xs) -> list[str]:
+    x0 = xs[0]
+    L = [f"### Fig. 7.8: uneven ground, each scale at 0.2×, 1×, 5× (terrain seeds "
+         f"{x0.seeds[0]}-{x0.seeds[-1]}, median (range))", "",
+         _row(["lengths", "condition", "d_fwd [cm]", "heading drift [deg]", "lateral drift [cm]", "tripod index",
+               "largest tilt [deg]"]), _row(["---"] * 7)]
+    for x in xs:
+        for (name, scale), w in x.walks.items():
+            why = undefined_tripod(w)
+            L.append(_row([x.lengths, f"{name} × {scale:g}", w["forward_distance_cm"].text(2),
+                           w["heading_drift_deg"].text(1), w["lateral_drift_cm"].text(2),
+                           w["tripod_index"].text(2) + (f" (undefined: {why})" if why else ""),
+                           w["max_tilt_deg"].text(0)]))
+    L += [""] + _checks_table([c for x in xs for c in x.checks])
+    L += ["", "A criterion separates a condition from its baseline (the 1× walk on the same seeds): \"beyond the "
+          "baseline\" means the condition's median lies outside the baseline's range and four fifths of its "
+          "replicates past the baseline's median. A tripod index is undefined where a leg never steps (down or "
+          "up throughout the steady walk): its stance signal has no component at the stride frequency to take a "
+          "phase of. The thesis states these outcomes in words, from single runs; the dashboard's `fig7_8_*` maps "
+          "draw each condition's paths and gait diagrams.", ""]
     return L
 
 
-def _panel_row(p: str, q: ch7.Fig73Panel) -> str:
+def _panel_row(p: str, q: fig7_3.Fig73Panel) -> str:
     default, sh = thesis.FIG7_3_DEFAULTS[p], q.shape
     leaves = f"; it leaves the map (η_j > {q.eta_j_max:g}) from η_a = {sh['leaves']:.3g}" \
         if math.isfinite(sh["leaves"]) else ""
     return _row([p, f"{q.low:.1f}-{q.high:.1f}", f"{q.at_default:.1f}° at η_a = {default[0]:g}, η_j = {default[1]:g}",
-                 f"{sh['low']:+.2f} / {sh['high']:+.2f} ({ch7.tilt(sh['low'])}, then {ch7.tilt(sh['high'])}){leaves}",
+                 f"{sh['low']:+.2f} / {sh['high']:+.2f} ({fig7_3.tilt(sh['low'])}, then {fig7_3.tilt(sh['high'])}){leaves}",
                  "on the map" if q.contour_17 else "not reached"])
 
 
-def fig7_3_section(x: ch7.Fig73) -> list[str]:
+def fig7_3_section(xs) -> list[str]:
+    L = []
+    for x in xs:
+        L += _fig7_3_one(x)
+    return L
+
+
+def _fig7_3_one(x: fig7_3.Fig73) -> list[str]:
     prof, (n_nd, n_limb) = x.profile, x.cells
     contour = f"{thesis.FETI_P2P_CONTOUR_DEG:g}°"
-    L = ["### Fig. 7.3: regimes of FeTi motion under the optimised profiles", "",
+    L = [f"### Fig. 7.3: regimes of FeTi motion under the optimised profiles ({x.lengths} lengths)", "",
          f"The profiles: the fixed-body optimiser (nevergrad {prof.settings['optimiser'].split()[1]} OnePlusOne, "
          f"{prof.settings['budget']} simulations, {prof.settings['knots']} knots per muscle and stride) tracks "
          f"the fixed-body targets (the walking gait's CFe, the FeTi flexing 17° in swing; docs/model.md) with "
@@ -104,24 +142,26 @@ def fig7_3_section(x: ch7.Fig73) -> list[str]:
 
 
 def beetle_lmin_section(s: ch7.BeetleLminScan) -> list[str]:
-    seeds, body = s.seeds, thesis.BODY_LENGTH_CM
+    body = thesis.BODY_LENGTH_CM
+    n = len(s.rough[0])
     L = ["### L_min/L_0 of the beetle: a one-parameter scan against the 1.2 Hz walk", "",
-         f"Flat ground at 1.2 Hz and uneven seeds {', '.join(map(str, seeds))} with the same gait and "
-         f"controller, {s.duration:g} s each. The thesis: accurate CFe tracking at 1.2 Hz (ε < 3°, P2P ratio ≈ 1, "
-         "Fig. 7.5D); ours to keep: the body within 20° of level, the tripod.", "",
+         f"Flat ground at 1.2 Hz ({len(s.flat[0])} replicates) and uneven ground ({n} terrain seeds) with the same "
+         f"gait and controller, {s.duration:g} s each, default readings; median (range). The thesis: accurate CFe "
+         "tracking at 1.2 Hz (ε < 3°, P2P ratio ≈ 1, Fig. 7.5D); ours to keep: the body within 20° of level, "
+         "the tripod.", "",
          _row(["L_min/L_0", "ε_CFe [deg]", "P2P ratio", "largest tilt [deg]", "tripod index", "d_fwd [cm]",
-               f"uneven: seeds over a body length (of {len(seeds)})"]), _row(["---"] * 7)]
-    for v, r, ds in zip(s.values, s.flat, s.rough_d):
-        tag = " (chosen)" if v == s.default else " (before)" if v == 0.5 else ""
-        L.append(_row([f"{v:g}{tag}", f"{r['cfe_rmse_deg']:.2f}", f"{r['p2p_ratio']:.2f}", f"{r['max_tilt_deg']:.0f}",
-                       f"{r['tripod_index']:.2f}", f"{r['forward_distance_cm']:.1f}",
-                       f"{sum(d > body for d in ds)} ({', '.join(f'{d:.1f}' for d in ds)})"]))
+               f"uneven: d_fwd [cm], seeds over a body length (of {n})"]), _row(["---"] * 7)]
+    for v, w, r in zip(s.values, s.flat, s.rough):
+        tag = " (default)" if v == s.default else ""
+        d = r["forward_distance_cm"]
+        L.append(_row([f"{v:g}{tag}", w["cfe_rmse_deg"].text(2), w["p2p_ratio"].text(2), w["max_tilt_deg"].text(0),
+                       w["tripod_index"].text(2), w["forward_distance_cm"].text(1),
+                       f"{d.text(1)}; {d.count(lambda x: x > body)}"]))
     pick = s.pick
-    L += ["", f"The rule (the smallest L_min/L_0 whose 1.2 Hz walk keeps the body within 20° of level: a "
-              "shorter L_min lets a muscle pull further, so ε and the P2P shortfall fall with it, and the tilt "
-              f"grows) picks {pick if pick is not None else 'none'} on this scan; the beetle's default is "
-              f"{s.default:g}, chosen by the same rule on an ensemble (docs/model.md). No value "
-              "brings the P2P ratio to 0.9: the P controller's settled error remains (docs/model.md §10).", ""]
+    L += ["", f"The rule that chose L_min/L_0 = {s.default:g} under the rest lengths (docs/model.md 7b: the "
+              "smallest value whose 1.2 Hz walk keeps the body within 20° of level) picks "
+              f"{pick if pick is not None else 'none'} on this scan at the default readings. The default was not "
+              "changed with the readings: it is reported here, not re-chosen.", ""]
     return L
 
 
@@ -129,11 +169,15 @@ def chapter_7_section(r) -> list[str]:
     """Chapter 7 of a :class:`sim.analysis.report.Results`: walking at 1.2 Hz, one gait on both
     grounds, Fig. 7.6 on a coarse (f, S_mass) grid and, if one was given, on a whole saved map;
     Fig. 7.8's nine conditions on uneven ground; Fig. 7.3 A-D; the beetle's L_min/L_0 scan."""
-    L = walking_section(r.walking, r.fig7_6_grid, r.small)
+    L = walking_section(r.walking, r.fig7_6_grid, r.fast_tracking, r.small)
     if r.fig7_6_map is not None:
         L += fig7_6_map_section(r.fig7_6_map)
         for title, m in r.fig7_6_more:
             L += [f"Beside it, the saved map \"{title}\":", ""] + fig7_6_map_section(m)
+        L += ["Each saved map holds one walk per cell (a map of five replicates would be 2000 walks); its verdicts "
+              "pool the cells of the region a statement names, which stand in for replicates there. The maps are "
+              "analysed from the saved files in docs/data (regenerated by `python -m sim sweep fig7_6_cfe_rmse_deg`, "
+              "with `--set length_convention=rest` for the second).", ""]
     else:
         L += ["The whole Fig. 7.6 map (400 cells, about 8 minutes on 2 cores) is analysed by "
               "`python -m sim reproduce --fig7-6 MAP.json`, MAP.json a saved result of "

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -126,6 +127,8 @@ def cmd_presets(a) -> int:
 
 
 def cmd_reproduce(a) -> int:
+    if a.cache:
+        os.environ["IJL_REPORT_CACHE"] = str(Path(a.cache).resolve())
     from sim.tools import reproduce
     maps = []
     for path in a.fig7_6 or ():
@@ -209,6 +212,8 @@ def main(argv=None) -> int:
                    help="saved results of fig7_6_* sweeps to analyse whole (the first: the default readings; "
                         "the others, e.g. under another length reading, beside it)")
     r.add_argument("--json", metavar="FILE", help="also write every check (claim, thesis, ours, verdict) as JSON")
+    r.add_argument("--cache", metavar="DIR", help="keep the walks here and reuse them while the simulation code is "
+                                                  "unchanged (IJL_REPORT_CACHE)")
     a = ap.parse_args(argv)
     try:
         return {"presets": cmd_presets, "simulate": cmd_simulate, "sweep": cmd_sweep,

@@ -2,9 +2,9 @@
 
 ``python -m sim reproduce`` writes docs/reproduction.md (and, with ``--json FILE``, every check
 as data). The experiments, criteria and verdicts are :mod:`sim.analysis.report`'s; this module
-only writes them out: the prose around each table, and the tables. Nothing here is tuned to
-the thesis's numbers: parameters are the thesis's tables, and the choices the thesis leaves
-open are the documented defaults of docs/model.md.
+only writes them out: the prose around each table, and the tables. Parameters are the
+thesis's tables; the choices the thesis leaves open are the documented defaults of
+docs/model.md, and the header says what each was chosen against.
 """
 
 from __future__ import annotations
@@ -39,10 +39,13 @@ def _header(small: bool) -> list[str]:
             f"{', small grids' if small else ''}; {versions()}). Thesis values are quoted from the text; "
             "ours are computed with the thesis's parameters and the documented defaults of docs/model.md "
             "(L_min/L_0 = 0.5 for the joints, gravity −γ sin θ as printed). What was chosen, and against "
-            "what: the beetle's L_min/L_0 = 0.3 and K_p,CFe against the thesis's walking bounds and an "
-            "upright body (docs/model.md 7b, §10); the gains under each length reading by Fig. 7.4's ramp "
-            "procedure, and each structural reading's default by the rule of docs/model.md 7q (written "
-            "before the comparison below). No parameter was fitted to a figure.", ""]
+            "what: the beetle's L_min/L_0 = 0.3 by the smallest value whose 1.2 Hz walk stays within 20° of "
+            "level under the rest lengths (docs/model.md 7b; the thesis's walking bounds are reported, not "
+            "used); the gains under each length reading by Fig. 7.4's ramp procedure, responses approaching "
+            "critically damped (§10); the fixed-body profiles by the thesis's optimiser procedure, once per "
+            "length reading (7r); each structural reading's default by the rule of docs/model.md 7q (written "
+            "before the comparison below). No parameter was fitted to a figure; every chapter 7 number is a "
+            "median and range over replicates.", ""]
 
 
 def table_5_2_section(t: analysis.chapter5.Table52) -> list[str]:
@@ -188,10 +191,12 @@ def table_5_5_section(checks) -> list[str]:
                 c.detail("sensitivity: L_min/L_0 = 0.1")]) for c in checks]
     five = thesis.TABLE_5_5["spikes_5_at_20hz"].theta_peak
     L += ["", "**Gap.** With L_min/L_0 = 0.5 a fully active extensor cannot pull the tibia past 120° "
-          f"(docs/model.md, L_min/L_0), so both peaks fall short; the thesis's {five:g}° after five "
-          "spikes needs L_min/L_0 ≤ 0.09. The sensitivity column (not a fit, one round value) shows "
-          "that a shorter L_min brings the single-spike relaxation time and peak velocity to the "
-          "thesis's and the measured values; we keep the documented default and report both.", ""]
+          f"(docs/model.md, L_min/L_0), so both peaks fall short; the run of Table 5.5 over L_min/L_0 from 0 "
+          f"(section \"The MuJoCo models under their structural readings\") comes closest to the thesis's {five:g}° "
+          "after five spikes at L_min/L_0 = 0, the strongest muscle the equations allow. The sensitivity column "
+          "(not a fit, one round value) shows that a shorter L_min brings the single-spike relaxation time and "
+          "peak velocity to the thesis's and the measured values; we keep the documented default and report both.",
+          ""]
     return L
 
 

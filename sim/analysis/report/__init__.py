@@ -9,10 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.analysis.report import chapter5, chapter6, chapter7, readings
+from sim.analysis.report import chapter5, chapter6, chapter7, fig7_3, fig7_6_map, fig7_8, readings
 from sim.analysis.report.rows import VERDICTS, Check
 
-__all__ = ["Check", "VERDICTS", "Results", "compute", "chapter5", "chapter6", "chapter7"]
+__all__ = ["Check", "VERDICTS", "Results", "compute", "chapter5", "chapter6", "chapter7", "fig7_3", "fig7_6_map",
+           "fig7_8", "readings"]
 
 
 def cells_per_axis(small: bool) -> int:
@@ -37,21 +38,25 @@ class Results:
     locust_lmin: chapter5.LminScan
     transitions: tuple[Check, ...]
     gain_after_5: float
-    walking: chapter7.Walking
-    fig7_6_grid: chapter7.Fig76Grid
-    fig7_6_map: chapter7.Fig76Map | None
+    walking: tuple[chapter7.Walking, ...]  # per length reading, as every chapter 7 tuple here
+    fig7_6_grid: tuple[chapter7.Fig76Grid, ...]
+    fig7_6_map: fig7_6_map.Fig76Map | None
     fig7_6_more: tuple  # (title, Fig76Map) of further saved maps, e.g. under another reading
-    fig7_8: chapter7.Fig78
-    fig7_3: chapter7.Fig73
+    fig7_8: tuple[fig7_8.Fig78, ...]
+    fast_tracking: chapter7.FastTracking
+    fig7_3: tuple[fig7_3.Fig73, ...]
     beetle_lmin: chapter7.BeetleLminScan
     readings: readings.Readings
 
     def checks(self) -> list[Check]:
         """Every check, in the report's order."""
         return [*self.table_5_2.checks, *self.table_5_4, *self.adaptive_gain, *self.boundaries.checks,
-                *self.table_5_5, *self.transitions, *self.walking.checks, *self.fig7_6_grid.checks,
-                *(self.fig7_6_map.checks if self.fig7_6_map is not None else ()), *self.fig7_8.checks,
-                *self.fig7_3.checks, *readings.checks(self.readings)]
+                *self.table_5_5, *self.transitions, *(c for w in self.walking for c in w.checks),
+                *(c for g in self.fig7_6_grid for c in g.checks),
+                *(self.fig7_6_map.checks if self.fig7_6_map is not None else ()),
+                *(c for _, m in self.fig7_6_more for c in m.checks), *(c for x in self.fig7_8 for c in x.checks),
+                *self.fast_tracking.checks, *(c for x in self.fig7_3 for c in x.checks),
+                *readings.checks(self.readings)]
 
 
 def compute(small: bool = False, fig7_6=None) -> Results:
@@ -66,7 +71,8 @@ def compute(small: bool = False, fig7_6=None) -> Results:
         locust_lmin=chapter5.lmin_scan(), transitions=chapter5.stiffness_transitions(n),
         gain_after_5=chapter5.gain_after(5), walking=chapter7.walking(small),
         fig7_6_grid=chapter7.fig7_6_grid(small),
-        fig7_6_map=chapter7.fig7_6_map(maps[0]) if maps else None,
-        fig7_6_more=tuple((m.spec.title, chapter7.fig7_6_map(m)) for m in maps[1:]),
-        fig7_8=chapter7.fig7_8(small), fig7_3=chapter7.fig7_3(small), beetle_lmin=chapter7.beetle_lmin_scan(small),
+        fig7_6_map=fig7_6_map.fig7_6_map(maps[0]) if maps else None,
+        fig7_6_more=tuple((m.spec.title, fig7_6_map.fig7_6_map(m)) for m in maps[1:]),
+        fig7_8=fig7_8.fig7_8(small, chapter7.LENGTHS), fast_tracking=chapter7.fast_tracking(small),
+        fig7_3=fig7_3.fig7_3(small, chapter7.LENGTHS), beetle_lmin=chapter7.beetle_lmin_scan(small),
         readings=readings.compute(small))

@@ -12,17 +12,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim.analysis.report.replicates import REPLICATES, Walks, replicated, works_of
 from sim.analysis.report.rows import Check, verdict
-from sim.bodies import beetle, beetle_body, controller_tuning, locust, locust_model
+from sim.bodies import beetle, controller_tuning, locust, locust_model
 from sim.bodies.controllers import TUNED_KP, PDMuscleController
 from sim.bodies.locust import LocustFeTi, PhysicsJointOptions
 from sim.data import thesis
 
-REPLICATES = 5
 #: The beetle works (docs/model.md 7q): body within this tilt of level on at least WORKS_OF
 #: of REPLICATES replicates of the 1.2 Hz flat walk (10 s).
 MAX_TILT_DEG = 30.0
-WORKS_OF = 4
+WORKS_OF = works_of(REPLICATES)
 #: The locust joint works: back within this of theta_rest, 4 s after its activation fell below
 #: DECAYED.
 REST_TOL_DEG = 1.0
@@ -40,59 +40,12 @@ def _threads() -> int:
     return os.cpu_count() or 1
 
 
-@dataclass(frozen=True)
-class Spread:
-    """A chaotic quantity over replicates: its median, range and the replicates' values."""
-
-    values: tuple[float, ...]
-
-    @property
-    def median(self) -> float:
-        v = np.asarray(self.values, dtype=float)
-        return float(np.nanmedian(v)) if np.isfinite(v).any() else float("nan")
-
-    @property
-    def lo(self) -> float:
-        return float(np.nanmin(self.values)) if np.isfinite(self.values).any() else float("nan")
-
-    @property
-    def hi(self) -> float:
-        return float(np.nanmax(self.values)) if np.isfinite(self.values).any() else float("nan")
-
-    def text(self, digits: int = 2) -> str:
-        return f"{self.median:.{digits}f} ({self.lo:.{digits}f}-{self.hi:.{digits}f})"
-
-
-def replicated(params: list[dict], duration: float = 10.0, n: int = REPLICATES) -> list[dict[str, Spread]]:
-    """Per parameter set, every metric as a :class:`Spread` over ``n`` replicates (one batch);
-    a set the model refuses (e.g. legs that cannot reach the ground) gives None."""
-    runnable, out = [], []
-    for p in params:
-        try:
-            beetle_body.compile_model(beetle.setup_flat(p).body)  # e.g. legs that cannot reach the ground
-            runnable.append(p)
-        except ValueError:
-            pass
-    cells = [{**p, "replicate": k} for p in runnable for k in range(n)]
-    records = beetle.run_records(cells, duration, nthread=_threads()) if cells else []
-    it = iter(range(len(runnable)))
-    for p in params:
-        if p not in runnable:
-            out.append(None)
-            continue
-        i = next(it)
-        recs = records[i * n:(i + 1) * n]
-        out.append({k: Spread(tuple(float(r[k]) for r in recs)) for k, v in recs[0].items()
-                    if isinstance(v, (int, float))})
-    return out
-
-
-def upright(s: dict[str, Spread] | None) -> tuple[bool, int]:
+def upright(s: Walks | None) -> tuple[bool, int]:
     """(works, replicates upright) by the rule of docs/model.md 7q."""
     if s is None:
         return False, 0
-    k = sum(1 for v in s["max_tilt_deg"].values if v <= MAX_TILT_DEG)
-    return k >= WORKS_OF and s["max_tilt_deg"].median <= MAX_TILT_DEG, k
+    ok = lambda v: v <= MAX_TILT_DEG  # noqa: E731
+    return s["max_tilt_deg"].holds(ok), s["max_tilt_deg"].count(ok)
 
 
 # --- the locust joint ---
@@ -211,19 +164,11 @@ _QUOTE_7_4 = ("Note that the error consistently converges to zero once the comma
               "indicates accurate and stable tracking.")
 _QUOTE_GAINS = ("The K_p and K_d gains were tuned to produce smooth responses approaching critically damped behaviour, "
                 "ensuring that the joints reached their targets without excessive overshoot or oscillation.")
-_QUOTE_TRACKING = ("Across low mass scales [...] the RMSE(ε) remains small for target frequencies between 0.5 and 2 Hz, "
-                   "consistent with the accurate tracking observed at f = 1.2 Hz in Fig. 7.5.")
 _QUOTE_5_5 = "Table 5.5: Comparison of simulated and experimental joint angle metrics"
 #: A settled ramp error within this share of the commanded step counts as converged (the 5 %
 #: settling band of control engineering; docs/model.md §10).
 CONVERGED_SHARE = 0.05
 MAX_OVERSHOOT_PCT = 5.0
-
-
-def _mostly(values, ok) -> bool:
-    """A verdict's criterion over replicates: the median and at least WORKS_OF of them satisfy it."""
-    v = [x for x in values if math.isfinite(x)]
-    return len(v) > 0 and ok(float(np.median(v))) and sum(1 for x in v if ok(x)) >= WORKS_OF
 
 
 def tuning_checks(r: Readings) -> list:
@@ -252,27 +197,5 @@ def locust_checks(r: Readings) -> list:
     return out
 
 
-def region_checks(r: Readings) -> list:
-    low, high = thesis.P2P_RATIO_BAND
-    eps = thesis.CFE_RMSE_CONTOUR_DEG
-    out = []
-    for label, pts in r.region.items():
-        s = pts[r.points.index((thesis.WALK_F_HZ, 1.0))]
-        if s is None:
-            continue
-        ok = (_mostly(s["cfe_rmse_deg"].values, lambda x: x < eps)
-              and _mostly(s["p2p_ratio"].values, lambda x: low <= x <= high)
-              and _mostly(s["max_tilt_deg"].values, lambda x: x <= MAX_TILT_DEG))
-        out.append(Check(claim=f"accurate CFe tracking at {thesis.WALK_F_HZ:g} Hz, readings: {label}",
-                         section="sec. 7.2.3, Fig. 7.5D", quote=_QUOTE_TRACKING,
-                         thesis=f"ε < {eps:g}°, P2P ≈ 1", ours=f"ε {s['cfe_rmse_deg'].text()}°, P2P "
-                         f"{s['p2p_ratio'].text()}, tilt {s['max_tilt_deg'].text(0)}° (median, range of "
-                         f"{REPLICATES})",
-                         criterion=f"median and ≥ {WORKS_OF} of {REPLICATES} replicates: ε < {eps:g}°, "
-                                   f"P2P in [{low:g}, {high:g}], tilt ≤ {MAX_TILT_DEG:g}°",
-                         verdict=verdict(ok)))
-    return out
-
-
 def checks(r: Readings) -> list:
-    return [*tuning_checks(r), *locust_checks(r), *region_checks(r)]
+    return [*tuning_checks(r), *locust_checks(r)]

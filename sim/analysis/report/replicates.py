@@ -5,13 +5,22 @@ replicates satisfy its criterion.
 A replicate on flat ground is a seeded perturbation of the initial joint angles
 (``replicate``, N(0, 1e-6 rad)); on uneven ground it is the terrain (``terrain_seed``), as the
 thesis's terrain is one random draw of block heights (sec. 7.2.3).
+
+With ``IJL_REPORT_CACHE`` set to a folder (``python -m sim reproduce --cache DIR``), each batch
+of walks is kept there under a key of its cells, its duration, the simulation code (every
+source and data file of ``sim`` but the report's own) and the numerical libraries' versions,
+so a second report after a change to its prose or criteria walks nothing again.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 import os
 from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
 
 import numpy as np
 
@@ -99,7 +108,8 @@ def replicated(params: list[dict], duration: float = 10.0, n: int = REPLICATES) 
         except ValueError:
             pass
     cells = [c for p in runnable for c in replicate_cells(p, n)]
-    records = beetle.run_records(cells, duration, nthread=os.cpu_count() or 1) if cells else []
+    records = _cached(cells, duration, lambda: beetle.run_records(cells, duration, nthread=os.cpu_count() or 1)
+                      if cells else [])
     out, i = [], 0
     for p in params:
         if p not in runnable:
@@ -108,3 +118,36 @@ def replicated(params: list[dict], duration: float = 10.0, n: int = REPLICATES) 
         out.append(Walks(tuple(records[i * n:(i + 1) * n])))
         i += 1
     return out
+
+
+@cache
+def simulation_digest() -> str:
+    """What a walk's numbers depend on: every file of ``sim`` outside the report and the
+    tools, and the numerical libraries' versions."""
+    import importlib.metadata
+    root = Path(__file__).resolve().parents[2]
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*")):
+        rel = f.relative_to(root).as_posix()
+        if f.is_file() and f.suffix in (".py", ".json", ".xml") and not rel.startswith(("analysis/report/", "tools/")):
+            h.update(rel.encode() + b"\0" + f.read_bytes())
+    for lib in ("mujoco", "numba", "numpy"):
+        h.update(f"{lib}={importlib.metadata.version(lib)}".encode())
+    return h.hexdigest()
+
+
+def _cached(cells: list[dict], duration: float, compute) -> list[dict]:
+    folder = os.environ.get("IJL_REPORT_CACHE")
+    if not folder or not cells:
+        return compute()
+    key = hashlib.sha256(json.dumps({"cells": cells, "duration": duration, "code": simulation_digest()},
+                                    sort_keys=True).encode()).hexdigest()
+    path = Path(folder) / f"walks-{key[:32]}.json"
+    if path.exists():
+        return json.loads(path.read_text())
+    records = compute()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(records))
+    tmp.replace(path)
+    return records

@@ -71,24 +71,30 @@ def test_report_has_every_section(report):
 
 @pytest.mark.slow
 def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
-    """Chapter 7: walking, Fig. 7.6 and Fig. 7.8's five statements, each with our verdict."""
+    """Chapter 7: walking, Fig. 7.6, Fig. 7.8 and Fig. 7.3, each claim with its criterion and
+    verdict under both length readings, every number a median and range over replicates."""
     part = report.split("## Chapter 7")[1].split("\n## ")[0]
-    for claim in ("1.2 Hz", "without retuning", "tripod", "linear in f", "falls with S_mass", "4-5 Hz",
-                  "region of interest", "η_j 5×", "η_j 0.2×", "η_a 0.2×", "η_a 5×", "α has the mildest",
-                  "A: the I → II boundary", "B: the boundary is diagonal", "C: more diagonal", "B-D: the default point",
-                  "D: the structure"):
-        row = next(line for line in part.splitlines() if claim in line)
-        assert row.rstrip(" |").endswith(("reproduced", "n/a")), row
-    assert part.count("| eta_j_scale × ") == part.count("| eta_a × ") == part.count("| alpha × ") == 3
-    fig7_3 = part.split("### Fig. 7.3")[1].split("\n### ")[0]
-    assert all(f"| {p} | " in fig7_3 for p in "ABCD") and "17° contour" in fig7_3
+    for lengths in ("rest", "printed"):
+        for claim in ("1.2 Hz", "without retuning", "tripod gait", "tilts slightly to the right", "at the FeTi",
+                      "collapses onto the ground", "linear in f", "falls with S_mass", "4-5 Hz", "region of interest",
+                      "(1 Hz, 1) walks straight", "η_j 5×", "η_j 0.2×", "η_a 0.2×", "η_a 5×", "α has the mildest",
+                      "α 5× drifts sideways", "tripod-like coordination", "B: the boundary is diagonal",
+                      "C: more diagonal", "B-D: the default point", "D: the structure"):
+            row = next(line for line in part.splitlines() if claim in line and f"[{lengths} lengths]" in line)
+            assert row.rstrip(" |").endswith(("reproduced", "n/a")), row
+        assert part.count(f"| {lengths} | eta_j_scale × ") == part.count(f"| {lengths} | alpha × ") == 3
+        fig7_3 = part.split(f"### Fig. 7.3: regimes of FeTi motion under the optimised profiles ({lengths} lengths)")[1]
+        fig7_3 = fig7_3.split("\n### ")[0]
+        assert all(f"| {p} | " in fig7_3 for p in "ABCD") and "17° contour" in fig7_3
+    assert "A: the I → II boundary" in part and "with the body held" in part
+    assert " to " in next(line for line in part.splitlines() if "tripod gait (Fig. 7.5C)" in line)  # a range
 
 
 @pytest.mark.slow
-def test_report_shows_each_models_lmin_scan_with_the_chosen_and_the_old_value(report):
+def test_report_shows_each_models_lmin_scan_with_its_default(report):
     from sim.bodies import beetle_engine
     beetle_scan = report.split("### L_min/L_0 of the beetle")[1].split("\n#")[0]
-    assert f"| {beetle_engine.LMIN_RATIO:g} (chosen) |" in beetle_scan and "| 0.5 (before) |" in beetle_scan
+    assert f"| {beetle_engine.LMIN_RATIO:g} (default) |" in beetle_scan and "replicates" in beetle_scan
     assert "### L_min/L_0 of the antagonistic joint" in report and "### L_min/L_0 of the locust joint" in report
     readings = report.split("### Table 5.2, diagnostic readings")[1].split("\n#")[0]
     assert "| C: active element without its velocity term" in readings
@@ -110,8 +116,8 @@ def test_the_whole_fig_7_6_map_is_analysed_from_a_saved_sweep(tmp_path):
         dataclasses.replace(spec.axes[1], start=1.0, stop=10.0, count=2)))
     r = sweeps.run_sweep(spec)
     rows = "\n".join(chapter7.fig7_6_map_rows(r))
-    checks = analysis.chapter7.fig7_6_map(r).checks
-    assert "3 × 2 cells" in rows and len(checks) == 5
+    checks = analysis.fig7_6_map.fig7_6_map(r).checks
+    assert "3 × 2 cells" in rows and len(checks) == 10
     assert all(c.verdict in analysis.VERDICTS and f"| {c.claim} | " in rows for c in checks)
     other = tmp_path / "other.json"
     sweeps.run_sweep(presets.get("fig6_4B").with_count(2)).save(other)
