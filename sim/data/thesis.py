@@ -77,6 +77,9 @@ class ThetaTau:
 #: Table 5.2, the simulated rows: eta_p -> protocol ("1": one 3 ms pulse, "5@20": five at 20 Hz).
 TABLE_5_2 = {3.0: {"1": ThetaTau(121.81, 0.2064), "5@20": ThetaTau(143.59, 0.2274)},
              0.05: {"1": ThetaTau(125.63, 0.4898), "5@20": ThetaTau(154.93, 0.3614)}}
+#: Sec. 5.2.3 (Fig. 5.1C): under five spikes at 20 Hz the tibia "maintained that position for
+#: approximately 250 ms" [s] (Ache and Matheson's measurement).
+PLATEAU_20HZ_S = 0.25
 #: Table 5.2 (and 5.5), the experimental row (Ache and Matheson's traces).
 TABLE_5_2_EXPERIMENTAL = {"1": ThetaTau(121.62, 0.1841), "5@20": ThetaTau(155.66, 0.3825)}
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.analysis.report import chapter5, chapter6, chapter7, readings
+from sim.analysis.report import chapter5, chapter6, chapter7, claims56, readings
 from sim.analysis.report.rows import VERDICTS, Check
 
 __all__ = ["Check", "VERDICTS", "Results", "compute", "chapter5", "chapter6", "chapter7"]
@@ -36,6 +36,7 @@ class Results:
     table_5_5: tuple[Check, ...]
     locust_lmin: chapter5.LminScan
     transitions: tuple[Check, ...]
+    claims56: claims56.Claims56
     gain_after_5: float
     walking: chapter7.Walking
     fig7_6_grid: chapter7.Fig76Grid
@@ -49,7 +50,8 @@ class Results:
     def checks(self) -> list[Check]:
         """Every check, in the report's order."""
         return [*self.table_5_2.checks, *self.table_5_4, *self.adaptive_gain, *self.boundaries.checks,
-                *self.table_5_5, *self.transitions, *self.walking.checks, *self.fig7_6_grid.checks,
+                *self.table_5_5, *self.transitions, *self.claims56.checks, *self.walking.checks,
+                *self.fig7_6_grid.checks,
                 *(self.fig7_6_map.checks if self.fig7_6_map is not None else ()), *self.fig7_8.checks,
                 *self.fig7_3.checks, *readings.checks(self.readings)]
 
@@ -64,6 +66,7 @@ def compute(small: bool = False, fig7_6=None) -> Results:
         table_5_4=chapter5.table_5_4(), adaptive_gain=chapter5.adaptive_gain(), boundaries=chapter6.boundaries(n),
         antagonistic_lmin=chapter6.antagonistic_lmin_scan(small), table_5_5=chapter5.table_5_5(),
         locust_lmin=chapter5.lmin_scan(), transitions=chapter5.stiffness_transitions(n),
+        claims56=claims56.compute(small, n),
         gain_after_5=chapter5.gain_after(5), walking=chapter7.walking(small),
         fig7_6_grid=chapter7.fig7_6_grid(small),
         fig7_6_map=chapter7.fig7_6_map(maps[0]) if maps else None,
