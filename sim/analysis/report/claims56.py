@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.analysis import presets, regimes, sweeps
+from sim.analysis.report.chapter5 import SENSITIVITY_LMIN
 from sim.analysis.report.rows import Check, share, verdict, verdict_of_parts
 from sim.data import thesis
 from sim.flags import OK
@@ -154,7 +155,6 @@ def plateau_20hz() -> tuple[Check, ...]:
     L_min/L_0 = 0.1 as details."""
     target = thesis.PLATEAU_20HZ_S
     p, narrow = plateau_run(), plateau_run(band=PLATEAU_BAND / 2)
-    from sim.analysis.report.chapter5 import SENSITIVITY_LMIN
     alt = plateau_run(SENSITIVITY_LMIN)
     d = p.duration
     close = abs(d - target) <= PLATEAU_TOLERANCE * target
@@ -403,26 +403,31 @@ def symmetry_outperforms() -> tuple[Check, ...]:
     """Sec. 6.3, per gamma of Fig. 6.6 (1, and 100 of its dashed lines): at each f_hat, does
     mu_m = 1 give the largest theta_p2p?"""
     out = []
+    asym = _values(v for v in OUTPERFORM_MU_M if not math.isclose(v, 1.0))
     for g in ("1", "100"):
         r = p2p_by_asymmetry(g)
         mu, fh = r.axes["mu_m"], r.axes["f_hat"]
         margins = [symmetric_margin(mu, r.values[:, k], r.flags[:, k]) for k in range(fh.size)]
-        defined = [(f, d) for f, d in zip(fh, margins) if math.isfinite(d)]
-        held = [f for f, d in defined if d > OUTPERFORM_MARGIN_DEG]
-        undefined = [f for f, d in zip(fh, margins) if not math.isfinite(d)]
+        defined = [f for f, d in zip(fh, margins) if math.isfinite(d)]
+        held = [f for f, d in zip(fh, margins) if math.isfinite(d) and d > OUTPERFORM_MARGIN_DEG]
+        flagged = [f for f, d in zip(fh, margins) if not math.isfinite(d)]
+        ours = f"at f̂ = {_values(held) or 'none'} of {_values(defined)}"
+        if flagged:
+            ours += f" (f̂ = {_values(flagged)}: symmetric cell flagged)"
         out.append(Check(
-            claim=f"symmetric (μ_m = 1) outperforms asymmetric at every f̂ (θ_p2p, η_a^eff = 1000, η_j = 1, γ = {g})",
-            section=_SEC_63, quote=_QUOTE_OUTPERFORM, thesis="μ_m = 1 largest θ_p2p at every f̂",
-            ours=f"at f̂ = {', '.join(f'{f:.3g}' for f in held) or 'none'} of "
-                 f"{', '.join(f'{f:.3g}' for f, _ in defined)}"
-                 + (f" (f̂ = {', '.join(f'{f:.3g}' for f in undefined)}: symmetric cell flagged)" if undefined else ""),
-            criterion=f"at each f̂, θ_p2p(μ_m = 1) exceeds every unflagged asymmetric μ_m's "
-                      f"({', '.join(f'{v:.3g}' for v in OUTPERFORM_MU_M if not math.isclose(v, 1.0))}) by more than "
+            claim=f"symmetric (μ_m = 1) outperforms asymmetric at every f̂ (θ_p2p, η_a^eff = "
+                  f"{thesis.FIG6_6_ETA_A_EFF:g}, η_j = {r.spec.fixed['eta_j']:g}, γ = {g})",
+            section=_SEC_63, quote=_QUOTE_OUTPERFORM, thesis="μ_m = 1 largest θ_p2p at every f̂", ours=ours,
+            criterion=f"at each f̂, θ_p2p(μ_m = 1) exceeds every unflagged asymmetric μ_m's ({asym}) by more than "
                       f"{OUTPERFORM_MARGIN_DEG:g}°; all f̂: reproduced, some: partly, none: not",
-            verdict=verdict_of_parts([f in held for f, _ in defined]) if defined else "n/a",
+            verdict=verdict_of_parts([f in held for f in defined]) if defined else "n/a",
             details=(("margin per f̂ [deg]", ", ".join(f"{f:.3g}: {d:+.2f}" if math.isfinite(d) else f"{f:.3g}: —"
                                                       for f, d in zip(fh, margins))),)))
     return tuple(out)
+
+
+def _values(xs) -> str:
+    return ", ".join(f"{x:.3g}" for x in xs)
 
 
 # ---------- all of them ----------
