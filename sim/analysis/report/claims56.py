@@ -30,7 +30,7 @@ from sim.analysis import presets, regimes, sweeps
 from sim.analysis.report.chapter5 import SENSITIVITY_LMIN
 from sim.analysis.report.rows import Check, share, verdict, verdict_of_parts
 from sim.data import thesis
-from sim.flags import OK
+from sim.flags import FLAGS, OK
 from sim.joints import measures
 
 # ---------- the thesis's words, each quoted once ----------
@@ -85,6 +85,7 @@ OUTPERFORM_MARGIN_DEG = 0.05
 OUTPERFORM_MU_M = tuple(float(v) for v in np.logspace(-1.0, 1.0, 7))
 OUTPERFORM_F_HAT = tuple(float(v) for v in np.logspace(-1.0, 1.0, 5))
 
+_FLAG = {f.code: f for f in FLAGS}
 _SEC_523 = "sec. 5.2.3 (Fig. 5.1C)"
 _SEC_533 = "sec. 5.3.3 (Fig. 5.9B)"
 _SEC_621 = "sec. 6.2.1 (Figs. 6.2-6.3)"
@@ -410,10 +411,12 @@ def symmetry_outperforms() -> tuple[Check, ...]:
         margins = [symmetric_margin(mu, r.values[:, k], r.flags[:, k]) for k in range(fh.size)]
         defined = [f for f, d in zip(fh, margins) if math.isfinite(d)]
         held = [f for f, d in zip(fh, margins) if math.isfinite(d) and d > OUTPERFORM_MARGIN_DEG]
-        flagged = [f for f, d in zip(fh, margins) if not math.isfinite(d)]
+        sym = int(np.nonzero(np.isclose(mu, 1.0))[0][0])
+        flagged = [(f, _FLAG[int(r.flags[sym, k])].name) for k, (f, d) in enumerate(zip(fh, margins))
+                   if not math.isfinite(d)]
         ours = f"at f̂ = {_values(held) or 'none'} of {_values(defined)}"
         if flagged:
-            ours += f" (f̂ = {_values(flagged)}: symmetric cell flagged)"
+            ours += " (" + "; ".join(f"f̂ = {f:.3g}: symmetric cell {name}" for f, name in flagged) + ")"
         out.append(Check(
             claim=f"symmetric (μ_m = 1) outperforms asymmetric at every f̂ (θ_p2p, η_a^eff = "
                   f"{thesis.FIG6_6_ETA_A_EFF:g}, η_j = {r.spec.fixed['eta_j']:g}, γ = {g})",
