@@ -5,6 +5,7 @@ the verdicts say."""
 from __future__ import annotations
 
 from sim.analysis.report import claims56 as c56
+from sim.bodies.locust import PhysicsJointOptions
 from sim.data import thesis
 from sim.tools.report_format import _row
 
@@ -12,9 +13,10 @@ from sim.tools.report_format import _row
 def claims56_section(r: c56.Claims56) -> list[str]:
     """Markdown lines of the section."""
     L = ["## Further claims of chapters 5 and 6", "",
-         "Each criterion was written before its number was computed; the readings it needs (the plateau band, "
-         "\"slightly\", the level of \"comparable excursions\", the tie margin) are docs/model.md 7r. The locust "
-         "rows run the Table 5.3 MuJoCo joint (adaptive activation, L_min/L_0 = 0.5); the chapter 6 rows run the "
+         "The readings each criterion needs (the plateau band, \"slightly\", the level of \"comparable "
+         "excursions\", the tie margin) are docs/model.md 7r, written before this run; it says where a first "
+         "coarse run came before a value was fixed. The locust rows run the Table 5.3 MuJoCo joint (adaptive "
+         f"activation, L_min/L_0 = {PhysicsJointOptions().lmin_ratio:g}); the chapter 6 rows run the "
          f"presets at the chapter 6 reference point, maps on {r.m}² cells, η_a scans on {r.n} cells.", "",
          _row(["claim", "section", "thesis", "ours", "criterion", "verdict"]), _row(["---"] * 6)]
     for c in r.checks:

@@ -12,9 +12,9 @@ does not cover"):
 5. sec. 6.3: "symmetric configurations consistently outperform asymmetric ones, independent of
    activation frequency" (:func:`symmetry_outperforms`).
 
-Each criterion is stated in its row and was fixed before its number was computed; the readings
-it needs (a plateau band, "slightly", a level of "comparable excursions", a tie margin) are
-docs/model.md 7r. Parameters are the thesis's (Tables 5.3, the chapter 6 reference point and
+Each criterion is stated in its row; the readings it needs (a plateau band, "slightly", a level
+of "comparable excursions", a tie margin) are docs/model.md 7r, which says where a first coarse
+run was seen before a value was fixed. Parameters are the thesis's (Tables 5.3, the chapter 6 reference point and
 presets); nothing is tuned. Times of the MuJoCo joint are in s, of the antagonistic joint in tau.
 """
 
@@ -171,7 +171,7 @@ def plateau_20hz() -> tuple[Check, ...]:
         criterion=f"time θ stays ≥ θ_peak − {PLATEAU_BAND:g} (θ_peak − θ_0): reproduced within "
                   f"±{PLATEAU_TOLERANCE:.0%} of {ms(target)}, partly within a factor 2, else not",
         verdict=v,
-        details=(("band 5 % of the excursion", ms(narrow.duration)),
+        details=((f"band {PLATEAU_BAND / 2:.0%} of the excursion", ms(narrow.duration)),
                  ("after the last spike", f"{ms(p.end - p.last_spike)} (last spike at {ms(p.last_spike)})"),
                  (f"L_min/L_0 = {SENSITIVITY_LMIN:g}", f"{ms(alt.duration)}, peak {alt.peak:.1f}°"))),)
 
