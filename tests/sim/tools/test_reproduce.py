@@ -60,7 +60,8 @@ def test_reproduce_writes_the_report_and_its_json(results, report, tmp_path, mon
 @pytest.mark.slow
 def test_report_has_every_section(report):
     """The report covers Table 5.2, Table 5.4, the adaptive gain and the section 6.2 boundaries."""
-    for heading in ("Table 5.2", "Table 5.4", "Adaptive deactivation", "Regime boundaries"):
+    for heading in ("Table 5.2", "Table 5.4", "Adaptive deactivation", "Regime boundaries",
+                    "Further claims of chapters 5 and 6"):
         assert heading in report
     table_5_2 = report.split("## Table 5.2")[1].split("\n## ")[0]
     assert table_5_2.count("| 3 |") == 4 and table_5_2.count("| 0.05 |") == 4

@@ -89,7 +89,7 @@ def test_passive_symmetry_is_the_gravity_reading_not_the_measurement():
 
 
 def test_relaxation_map_rows():
-    assert_rows(c56.relaxation_maps(3), 7)
+    assert_rows(c56.relaxation_maps(2), 7)
 
 
 # ---------- 4. Fig. 6.5 ----------
