@@ -195,11 +195,12 @@ def phase_times(kappa_pass: float, beta_pass: float) -> dict:
 
 def fig5_9_crosses() -> tuple[Check, ...]:
     """Fig. 5.9B: the green cross's extension and flexion against the red's."""
-    g, r = (phase_times(*thesis.FIG5_9_CROSSES[c]) for c in ("green", "red"))
+    (kg, bg), (kr, br) = thesis.FIG5_9_CROSSES["green"], thesis.FIG5_9_CROSSES["red"]
+    g, r = phase_times(kg, bg), phase_times(kr, br)
     parts = {k: SLIGHTLY <= g[k] / r[k] < 1.0 for k in ("extension", "flexion")}
     return (Check(
-        claim="green cross (κ_pass = 2, β_pass = 0.1) against red (0.001, 0.29): extension and flexion times, "
-              "single spike, activation model",
+        claim=f"green cross (κ_pass = {kg:g}, β_pass = {bg:g}) against red ({kr:g}, {br:g}): extension and flexion "
+              "times, single spike, activation model",
         section=_SEC_533, quote=_QUOTE_CROSSES, thesis="green slightly faster in both phases",
         ours=f"time to peak {g['extension'] * 1e3:.1f} / {r['extension'] * 1e3:.1f} ms (ratio "
              f"{g['extension'] / r['extension']:.3f}); τ_relax {g['flexion']:.4f} / {r['flexion']:.4f} s "
@@ -242,8 +243,9 @@ def relaxation_maps(m: int) -> tuple[Check, ...]:
     and flexion from 140 deg against extension from 40 deg per gamma, with the printed gravity
     (theta_g = 0) as a detail."""
     maps = {(f, g): relaxation_map(f, g, m).values for f in ("6_2", "6_3") for g in _GAMMAS}
+    start = {f: presets.get(f"fig{f}_gamma1").fixed["theta0_deg"] for f in ("6_2", "6_3")}
     out = []
-    for f, direction in (("6_2", "flexion from 140°"), ("6_3", "extension from 40°")):
+    for f, direction in (("6_2", f"flexion from {start['6_2']:g}°"), ("6_3", f"extension from {start['6_3']:g}°")):
         for lo, hi in zip(_GAMMAS, _GAMMAS[1:]):
             hits, cells = faster(maps[f, lo], maps[f, hi])
             out.append(Check(
@@ -257,7 +259,8 @@ def relaxation_maps(m: int) -> tuple[Check, ...]:
         p_hits, p_cells = agreeing(relaxation_map("6_2", g, m, 0.0).values, relaxation_map("6_3", g, m, 0.0).values)
         v = verdict(True) if cells and hits == cells else ("partly reproduced" if hits else verdict(False))
         out.append(Check(
-            claim=f"passive flexion from 140° and extension from 40° relax alike (γ = {g}, {m}² cells)",
+            claim=f"passive flexion from {start['6_2']:g}° and extension from {start['6_3']:g}° relax alike "
+                  f"(γ = {g}, {m}² cells)",
             section=_SEC_621, quote=_QUOTE_SYMMETRIC, thesis="directionally symmetric: the maps agree",
             ours=f"within {SYMMETRY_RTOL:.0%} in {hits} of {cells} cells",
             criterion=f"τ_relax(extension) / τ_relax(flexion) within 1 ± {SYMMETRY_RTOL:g} in every cell (both "
