@@ -44,12 +44,21 @@ class QueueFull(Exception):
 
 #: The libraries whose version can change a number: a job's identity includes their versions.
 NUMERICAL_LIBRARIES = ("mujoco", "numba", "numpy")
+#: Those of the optional backend "warp" (the extra gpu), in the identity where installed.
+OPTIONAL_NUMERICAL_LIBRARIES = ("mujoco-warp", "warp-lang")
 
 
 @functools.cache
 def library_versions() -> dict[str, str]:
-    """Installed versions of :data:`NUMERICAL_LIBRARIES`, from their package metadata."""
-    return {name: importlib.metadata.version(name) for name in NUMERICAL_LIBRARIES}
+    """Installed versions of :data:`NUMERICAL_LIBRARIES` (and of the optional ones that are
+    installed), from their package metadata."""
+    out = {name: importlib.metadata.version(name) for name in NUMERICAL_LIBRARIES}
+    for name in OPTIONAL_NUMERICAL_LIBRARIES:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            pass
+    return out
 
 
 def identity(code: str) -> str:
@@ -104,9 +113,18 @@ class JobManager:
         request = json.loads(req.key())
         return self._submit("simulation", request, 1, lambda job: self._queue_simulation(job["id"], request))
 
+    def with_backend(self, spec: SweepSpec) -> SweepSpec:
+        """``spec`` with its engine named: a model with a backend option and a spec that names
+        none runs on the service's default (``Settings.sweep_backend``), and its key says so."""
+        if spec.backend is None and "backend" in spec.model_spec.option_infos:
+            import dataclasses
+            return dataclasses.replace(spec, backend=self.settings.sweep_backend)
+        return spec
+
     def submit_sweep(self, spec: SweepSpec, *, background: bool = False) -> tuple[dict, bool]:
         """(job, answered from an earlier job). A ``background`` sweep's tasks wait behind every
         other task (app.pool.Task.background)."""
+        spec = self.with_backend(spec)
         self.settings.limits.check_sweep(spec)
         request = spec.to_dict()
         return self._submit("sweep", request, spec.n_cells,
@@ -115,7 +133,7 @@ class JobManager:
 
     def find_sweep(self, spec: SweepSpec) -> dict | None:
         """The finished, else the queued or running, job of exactly ``spec``; None when there is none."""
-        return self._existing("sweep", self._hash("sweep", spec.to_dict()))
+        return self._existing("sweep", self._hash("sweep", self.with_backend(spec).to_dict()))
 
     def eta_s(self, job: dict) -> float | None:
         """Seconds until a queued or running sweep is done: one estimate (:meth:`_sweep_estimate`)

@@ -197,6 +197,14 @@ class FlagOut(BaseModel):
     description: str
 
 
+class BackendsOut(BaseModel):
+    """The engines of models with a ``backend`` option (the beetle: sim.bodies.backends)."""
+
+    choices: list[str] = Field(description="every backend a request may name")
+    available: list[str] = Field(description="those this installation runs (warp needs the extra gpu)")
+    sweep_default: str = Field(description="the backend of sweeps that name none (settings: sweep_backend)")
+
+
 class ModelsOut(BaseModel):
     models: list[ModelOut]
     flags: list[FlagOut] = Field(description="what a cell's or run's flag code means (sim.flags)")
@@ -204,6 +212,7 @@ class ModelsOut(BaseModel):
     stimuli: list[StimulusOut]
     protocols: list[str]
     readings: list[ReadingOut] = Field(description="where the thesis can be read two ways (sim.analysis.readings)")
+    backends: BackendsOut
 
 
 class ClaimOut(BaseModel):

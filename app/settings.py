@@ -26,6 +26,9 @@ class Settings(BaseSettings):
                                                           "(at most all but one)")
     threads_per_worker: int = Field(1, ge=1, le=256, description="threads of each worker: numba's, and those "
                                                                  "a batch of beetles is stepped on")
+    sweep_backend: str = Field("cpu", description="engine of the beetle's sweeps that name none (the thesis maps "
+                                                  "included): 'cpu' (C MuJoCo) or 'warp' (MuJoCo Warp, the extra "
+                                                  "gpu; float32)")
     max_queue: int = Field(64, ge=1, description="queued + running jobs before new ones get 429")
     job_timeout_s: float = Field(900.0, gt=0, description="wall-clock limit of one job")
     max_cells: int = Field(65536, ge=1, description="cells in one sweep")
@@ -49,6 +52,19 @@ class Settings(BaseSettings):
         from sim.requests import Limits
         return Limits(max_duration=self.max_duration, max_duration_costly_s=self.max_duration_mujoco_s,
                       max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s)
+
+    @field_validator("sweep_backend")
+    @classmethod
+    def _sweep_backend(cls, v: str) -> str:
+        from sim.bodies.backends import BACKENDS, check
+        from sim.params import ParameterError
+        if v not in BACKENDS:
+            raise ValueError(f"must be one of {', '.join(BACKENDS)}")
+        try:
+            check(v)
+        except ParameterError as e:
+            raise ValueError(e.reason) from None
+        return v
 
     @field_validator("executor")
     @classmethod

@@ -40,7 +40,8 @@ class RunResult:
     targets [deg] (``joint_deg``, ``target_deg``: (T, 18), joints named ``joint_names``),
     activations (T, 18, 2), per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
     ``metrics``. ``flag`` is one of :data:`sim.flags.FLAG_NAMES`; MuJoCo runs count
-    MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`)."""
+    MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`); a beetle names the
+    ``backend`` that stepped it (:mod:`sim.bodies.backends`)."""
 
     model: str
     time_unit: str
@@ -62,6 +63,7 @@ class RunResult:
     stance: dict[str, np.ndarray] = field(default_factory=dict)
     path: np.ndarray | None = None
     metrics: dict = field(default_factory=dict)
+    backend: str | None = None  # the engine that stepped a beetle (sim.bodies.backends)
 
     @property
     def flag_name(self) -> str:
@@ -85,6 +87,8 @@ class RunResult:
                 res.update({"torque": self.torque, "torque_unit": self.torque_unit})
         if self.mujoco_warnings is not None:
             res["mujoco_warnings"] = self.mujoco_warnings
+        if self.backend is not None:
+            res["backend"] = self.backend
         return jsonable(res)
 
     def to_csv(self) -> str:

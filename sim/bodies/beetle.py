@@ -16,7 +16,7 @@ from sim.bodies.beetle_body import JOINTS, LEGS, BeetleParams
 from sim.bodies.beetle_engine import BeetleRun, Cell
 from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.terrain import TERRAINS, UnevenBoxes
-from sim.bodies.replay import ReplayOptions
+from sim.bodies.backends import BeetleOptions, engine
 from sim.contract import CellBatch, ModelSpec, StimulusKind, measured_runs
 from sim.joints.groups import MN_MM_IN_DYN_CM
 from sim.joints.mtu import LENGTH_CONVENTIONS
@@ -149,24 +149,25 @@ def cell_of(values: dict) -> Cell:
 
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,
              on_frame: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
-             stop: Callable[[], bool] | None = None) -> BeetleRun:
-    """A beetle run from flat names; ``on_frame`` and ``stop`` as in :func:`sim.bodies.beetle_engine.run`."""
-    return beetle_engine.run([cell_of(values)], duration, replay_fps=replay_fps, on_frame=on_frame, stop=stop)[0]
+             stop: Callable[[], bool] | None = None, backend: str = "cpu") -> BeetleRun:
+    """A beetle run from flat names on ``backend`` (sim.bodies.backends); ``on_frame`` and
+    ``stop`` as in :func:`sim.bodies.beetle_engine.run`."""
+    return engine(backend)([cell_of(values)], duration, replay_fps=replay_fps, on_frame=on_frame, stop=stop)[0]
 
 
 def _simulate_cells(batch: CellBatch) -> list[BeetleRun]:
-    """Every cell of a sweep task in one batch on the task's threads."""
-    return beetle_engine.run([cell_of(batch.cell(i)) for i in range(batch.n)], batch.duration,
-                             nthread=batch.nthread)
+    """Every cell of a sweep task in one batch, on the task's threads or on MuJoCo Warp's device."""
+    return engine(batch.options.backend)([cell_of(batch.cell(i)) for i in range(batch.n)], batch.duration,
+                                         nthread=batch.nthread)
 
 
-def _run(params: dict, stimulus, duration: float, options: ReplayOptions) -> RunResult:
-    run = run_flat(params, duration, replay_fps=options.replay_fps)
+def _run(params: dict, stimulus, duration: float, options: BeetleOptions) -> RunResult:
+    run = run_flat(params, duration, replay_fps=options.replay_fps, backend=options.backend)
     flag = flags.OK if np.all(np.isfinite(run.path)) else flags.NONFINITE
     n = len(run.t)
     used = {**{k: i.default for k, i in parameter_infos().items()}, **params}
     return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=used,
-                     mujoco_warnings=run.warnings, replay=run.replay,
+                     mujoco_warnings=run.warnings, replay=run.replay, backend=options.backend,
                      joint_names=[f"{leg}_{j}" for leg in LEGS for j in JOINTS],
                      joint_deg=run.q_deg.reshape(n, -1), target_deg=run.target_deg.reshape(n, -1),
                      activation=run.activation.reshape(n, -1, 2),
@@ -189,7 +190,7 @@ def _axis(name, start, stop, count, scale):
 SPEC = ModelSpec(
     name="beetle", description="MuJoCo dung beetle, 6 legs x 3 joints, antagonistic MTUs under PD control, tripod "
                                "gait (sec. 4.7, 7)",
-    kind="mujoco", time_unit="s", params=parameter_infos(), options=ReplayOptions, run=_run, build=setup_flat,
+    kind="mujoco", time_unit="s", params=parameter_infos(), options=BeetleOptions, run=_run, build=setup_flat,
     stimulus_kinds={"none": StimulusKind.of(NoStimulus)}, default_stimulus={"kind": "none"}, default_duration=10.0,
     has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH,
     run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS), batched=True, costly=True,
@@ -197,8 +198,9 @@ SPEC = ModelSpec(
                    "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})
 
 
-def run_records(cells: list[dict], duration: float, *, nthread: int = 1) -> list[dict]:
+def run_records(cells: list[dict], duration: float, *, nthread: int = 1, backend: str = "cpu") -> list[dict]:
     """Everything each run reports (:func:`sim.bodies.beetle_metrics.record`) and its MuJoCo
-    warning count, one dict per flat parameter set, all in one batch on ``nthread`` threads."""
-    runs = beetle_engine.run([cell_of(v) for v in cells], duration, nthread=nthread)
+    warning count, one dict per flat parameter set, all in one batch on ``nthread`` threads
+    (or on MuJoCo Warp's device, ``backend="warp"``)."""
+    runs = engine(backend)([cell_of(v) for v in cells], duration, nthread=nthread)
     return [{**r.metrics, "warnings": float(r.warnings)} for r in runs]

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from sim import models
 from sim.analysis import presets, sweeps
+from sim.bodies.backends import BACKENDS
 from sim.bodies.locust import PROTOCOLS
 from sim.data.thesis import PULSE_WIDTH_S
 from sim.joints.stimuli import STIMULI
@@ -84,6 +85,8 @@ def cmd_sweep(a) -> int:
         spec = sweeps.SweepSpec.from_dict(json.loads(path.read_text()))
     if a.count:
         spec = spec.with_count(a.count)
+    if a.backend:
+        spec = dataclasses.replace(spec, backend=a.backend)
     if a.trace:
         from sim.analysis.calibration import load_trace_csv
         tr = load_trace_csv(Path(a.trace).read_bytes())
@@ -193,6 +196,8 @@ def main(argv=None) -> int:
     w.add_argument("--count", type=int, help="cells per axis (overrides the preset)")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
     w.add_argument("--trace", metavar="CSV", help="map the RMSE (eq. 5.1) against this trace (time s, angle deg)")
+    w.add_argument("--backend", choices=BACKENDS, help="the beetle's engine: cpu (C MuJoCo, the default) or warp "
+                                                      "(MuJoCo Warp, the extra gpu; float32)")
     f = sub.add_parser("fit", help="fit the single-MTU groups to a trace (differential evolution, sec. 5.3.1)")
     f.add_argument("trace", metavar="CSV", help="time [s], angle [deg]")
     f.add_argument("--width", type=float, default=PULSE_WIDTH_S, help="square pulse length [s] (3 ms)")

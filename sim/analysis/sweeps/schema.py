@@ -104,6 +104,10 @@ def spec_schema(name: str):
         kinds = [stimulus_schema(spec, k) for k in spec.sweep_stimuli]
         stim = kinds[0] if len(kinds) == 1 else Annotated[Union[tuple(kinds)], Field(discriminator="kind")]
         unit = spec.time_unit_symbol
+        backend = spec.option_infos.get("backend")
+        engines = {} if backend is None else {
+            "backend": (Optional[field_type(backend)], Field(None, description=f"{backend.doc}; unset: the "
+                                                                              "service's default for sweeps"))}
         _SCHEMAS[name] = create_model(
             f"{_camel(name)}Sweep", __config__=ConfigDict(extra="forbid", strict=True),
             __doc__=f"A sweep of {spec.description}.",
@@ -118,7 +122,7 @@ def spec_schema(name: str):
             scheme=(field_type(_ENGINE["scheme"]), _ENGINE["scheme"].default),
             h_max=(field_type(_ENGINE["h_max"]), _ENGINE["h_max"].default),
             metric_options=(_metric_options_schema(), Field(default_factory=dict)),
-            replicates=(field_type(REPLICATE_FIELDS["replicates"]), 1),
+            replicates=(field_type(REPLICATE_FIELDS["replicates"]), 1), **engines,
             title=(Annotated[str, Field(max_length=200)], ""),
             preset=(Annotated[str, Field(max_length=64, pattern=r"^[A-Za-z0-9_.]*$")],
                     Field("", description="the thesis map this spec draws (its overlay); empty for one's own")))

@@ -50,7 +50,8 @@ class SweepSpec:
     ``duration`` in the model's time unit (unset: its default); ``metric_options`` are
     :class:`~sim.contract.MetricOptions` plus, for ``rmse``, a ``trace``
     {t, theta_deg}. ``dt_out``, ``scheme`` and ``h_max`` integrate the cells of models whose
-    options have them (the engine's)."""
+    options have them (the engine's); ``backend`` is the engine of models whose options have one
+    (the beetle's: sim.bodies.backends); unset, its default (the service sets its own)."""
 
     model: str
     axes: tuple[Axis, ...]
@@ -63,6 +64,7 @@ class SweepSpec:
     h_max: float | None = None
     metric_options: dict = field(default_factory=dict)
     replicates: int = 1
+    backend: str | None = None  # models with a backend option: the engine (unset: its default)
     title: str = ""
     preset: str = ""  # the thesis map this sweep draws (sim.analysis.presets), kept when resized or re-read
 
@@ -80,6 +82,12 @@ class SweepSpec:
             raise ParameterError("duration", "must be a positive finite number")
         if not 1 <= len(self.axes) <= 2:
             raise ParameterError("axes", "need one or two axes")
+        backend = spec.option_infos.get("backend")
+        if backend is None and self.backend is not None:
+            raise ParameterError("backend", f"{self.model} has no backend option (one engine)")
+        if backend is not None and self.backend is not None:
+            with under("backend", whole=True):
+                spec.options(backend=self.backend)  # its choices, and whether this installation runs it
         schema.check(self.to_dict())
         if self.replicates > 1 and "replicate" not in spec.params:
             raise ParameterError("replicates", f"{self.model} has no replicate parameter: its runs are deterministic")
@@ -194,6 +202,8 @@ class SweepSpec:
     def run_options(self) -> dict:
         """The sweep's integration settings that the model's run options declare."""
         given = {"dt_out": self.dt_out, "scheme": self.scheme, "h_max": self.h_max}
+        if self.backend is not None:
+            given["backend"] = self.backend
         return {k: v for k, v in given.items() if k in self.model_spec.option_infos}
 
     def measured(self) -> tuple[str, ...]:
@@ -236,6 +246,8 @@ class SweepSpec:
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)
         d["axes"] = [dataclasses.asdict(a) for a in self.axes]
+        if d["backend"] is None:  # a model with one engine: its specs (and their keys) carry none
+            del d["backend"]
         return d
 
     @classmethod
