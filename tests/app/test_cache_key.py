@@ -18,9 +18,20 @@ def use_versions(monkeypatch, versions: dict) -> None:
     monkeypatch.setattr(app.jobs, "library_versions", lambda: dict(versions))
 
 
+def _installed(name: str) -> bool:
+    try:
+        importlib.metadata.version(name)
+    except importlib.metadata.PackageNotFoundError:
+        return False
+    return True
+
+
 def test_the_versions_are_the_installed_ones():
+    """The backend warp's libraries join the identity where they are installed (the extra gpu)."""
     assert app.jobs.NUMERICAL_LIBRARIES == LIBRARIES
-    assert app.jobs.library_versions() == {name: importlib.metadata.version(name) for name in LIBRARIES}
+    assert app.jobs.OPTIONAL_NUMERICAL_LIBRARIES == ("mujoco-warp", "warp-lang")
+    names = [*LIBRARIES, *(n for n in app.jobs.OPTIONAL_NUMERICAL_LIBRARIES if _installed(n))]
+    assert app.jobs.library_versions() == {name: importlib.metadata.version(name) for name in names}
 
 
 @pytest.mark.parametrize("changed", LIBRARIES)
