@@ -48,7 +48,7 @@ JOINT_LIMIT_ROWS = 2
 
 def _warp():
     import warp as wp
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # not a line per kernel module loaded
     import mujoco_warp as mjw
     from sim.bodies import beetle_warp_control
     return wp, mjw, beetle_warp_control
