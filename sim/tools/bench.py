@@ -241,6 +241,39 @@ def beetle_rows(full_map: bool = False) -> str:
     return "\n".join(rows)
 
 
+def warp_numbers(cells: int | None = None, duration: float | None = None, device: str | None = None) -> dict:
+    """The beetle engine on MuJoCo Warp against the CPU engine, in one run, on the cells of the
+    Fig. 7.6 map (all 400, or ``cells`` of them evenly spread; each for the map's 10 s or
+    ``duration``): Warp's time with every cell a world of one batch (after a warm-up that
+    compiles its kernels, timed apart), its world-steps per second, and the CPU engine's time
+    for the same cells in the sweep's batches on every core."""
+    from sim import models
+    from sim.bodies import beetle, beetle_engine, beetle_warp
+    spec = presets.get("fig7_6_mean_speed_cm_s")
+    duration = float(duration or spec.duration)
+    n = spec.n_cells if cells is None else int(cells)
+    sample = np.linspace(0, spec.n_cells - 1, n).round().astype(int)
+    todo = [beetle.cell_of(v) for v in spec.cell_values(sample)]
+    dev = beetle_warp.device_name(device)
+    t0 = time.perf_counter()
+    beetle_warp.run(todo[:1], 0.002, device=dev)  # compiles (or loads) the kernels of this model
+    compile_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    runs = beetle_warp.run(todo, duration, device=dev)
+    warp_s = time.perf_counter() - t0
+    steps = int(round(duration / float(todo[0].body.timestep)))
+    cores = os.cpu_count() or 1
+    batch = models.get("beetle").sweep_chunk
+    t0 = time.perf_counter()
+    for i in range(0, n, batch):
+        beetle_engine.run(todo[i:i + batch], duration, nthread=cores)
+    cpu_s = time.perf_counter() - t0
+    return {"backend": "warp", "device": dev, "cells": n, "whole_map": n == spec.n_cells, "duration_s": duration,
+            "compile_s": compile_s, "warp_s": warp_s, "world_steps_per_s": n * steps / warp_s,
+            "warp_warnings": int(sum(r.warnings for r in runs)), "cpu_s": cpu_s, "cpu_threads": cores,
+            "cpu_batch": batch, "speedup_over_cpu": cpu_s / warp_s, "machine": _machine()}
+
+
 KEPT = "\n## The beetle"  # from here on the file is written by hand (runs of other tools, notes)
 
 
@@ -265,7 +298,16 @@ def main(argv=None) -> int:
     ap.add_argument("--beetle", action="store_true", help="also time the beetle engine (minutes)")
     ap.add_argument("--full", action="store_true", help="with --beetle: also the whole Fig. 7.6 map")
     ap.add_argument("--json", action="store_true", help="with --beetle: print its numbers as one JSON object only")
+    ap.add_argument("--backend", choices=("cpu", "warp"), default="cpu",
+                    help="with --beetle: warp times MuJoCo Warp against the CPU engine on the Fig. 7.6 map's cells")
+    ap.add_argument("--cells", type=int, help="with --backend warp: this many of the map's cells (default all 400)")
+    ap.add_argument("--duration", type=float, help="with --backend warp: seconds per cell (default the map's 10)")
+    ap.add_argument("--device", help="with --backend warp: the Warp device (default: a GPU if there is one)")
     a = ap.parse_args(argv)
+    if a.beetle and a.backend == "warp":
+        import json
+        print(json.dumps(warp_numbers(a.cells, a.duration, a.device), indent=None if a.json else 1))
+        return 0
     if a.json:
         import json
         print(json.dumps(beetle_numbers(a.full)))

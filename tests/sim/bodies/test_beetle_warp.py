@@ -100,3 +100,16 @@ def test_a_sweep_runs_on_warp_through_the_same_contract():
     assert on_warp.spec.backend == "warp" and on_warp.values.shape == on_cpu.values.shape == (2, 1)
     np.testing.assert_allclose(on_warp.values, on_cpu.values, rtol=1e-2, atol=1e-2)
     assert np.all(on_warp.extra["warnings"] == 0)
+
+
+def test_the_warp_benchmark_prints_the_maps_time_world_steps_and_the_cpu_time(capsys):
+    import json
+
+    from sim.tools import bench
+    assert bench.main(["--beetle", "--backend", "warp", "--json", "--cells", "2", "--duration", "0.02",
+                       "--device", "cpu"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["backend"] == "warp" and out["device"] == "cpu" and out["cells"] == 2 and not out["whole_map"]
+    assert out["warp_s"] > 0 and out["cpu_s"] > 0 and out["warp_warnings"] == 0
+    assert out["world_steps_per_s"] == pytest.approx(2 * 20 / out["warp_s"])
+    assert out["speedup_over_cpu"] == pytest.approx(out["cpu_s"] / out["warp_s"])
