@@ -4,7 +4,7 @@
 import { api, isTerminal } from "./api.js";
 import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
-import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted } from "./registry.js";
+import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted, paramInfo as declared } from "./registry.js";
 import { $, PLOT_CONFIG } from "./util.js";
 import { catalog, view, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
 
@@ -52,6 +52,7 @@ export function drawMap() {
   const metric = metricInfo(catalog, spec.model, spec.metric);
   setMarkup($("map-title"), mapTitle(spec));
   $("map-flags").textContent = flagSummary(result, finished, catalog.flag_codes);
+  $("map-backend").textContent = backendText(spec);
   $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {
     const a = $(`map-download-${fmt}`);
@@ -59,6 +60,14 @@ export function drawMap() {
     a.setAttribute("download", `sweep-${view.sweep.id}.${fmt}`);
     a.hidden = !finished;
   }
+}
+
+/** Which engine computed the map, for models whose runs name one (the spec's backend, with
+ * the option's own description from GET /api/models); "" for the others. */
+function backendText(spec) {
+  if (!spec.backend) return "";
+  const option = declared(catalog, spec.model, "backend");
+  return `Computed on the ${spec.backend} backend${option ? ` (${option.description})` : ""}.`;
 }
 
 /** "Fig. 6.4B: caption — θ<sub>p2p</sub> [deg] over η<sub>a</sub> × η<sub>j</sub>" (HTML): the

@@ -173,6 +173,7 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
     assert {"<b>I</b>", "<b>II</b>", "<b>III</b>"} <= set(fig["annotations"])
     assert result["unit"] in fig["colorbar"]
     assert all(part in fig["hover"] for part in ("%{x", "%{y", "%{z", result["unit"]))
+    assert tab.page.inner_text("#map-backend") == ""  # a model with one engine names none
     assert tab.errors == []
 
 
@@ -624,6 +625,8 @@ def test_the_thesis_layer_on_a_fig7_6_map(tab, live_server):
     for text in (*main, *axes_titles):
         assert not any(name in text for name in ("mean_speed_cm_s", "f_hz", "S_mass")), text
     assert "cm/s" in main[0] and "Hz" in axes_titles[0]
+    # The engine that computed it (the service's default backend for sweeps), named under the map.
+    assert tab.page.inner_text("#map-backend").startswith("Computed on the cpu backend (")
     assert tab.errors == []
 
 
