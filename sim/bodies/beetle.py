@@ -1,6 +1,8 @@
 """Whole-body beetle runs (level 4) from flat parameters: body + terrain + MTU actuation +
 controller, run by the batched engine (:mod:`sim.bodies.beetle_engine`), whose module
-docstring says what each step does. One run is a batch of one.
+docstring says what each step does, or by the same engine on MuJoCo Warp
+(:mod:`sim.bodies.beetle_warp`), as the run option ``backend`` says (:mod:`sim.bodies.backends`).
+One run is a batch of one.
 """
 
 from __future__ import annotations
