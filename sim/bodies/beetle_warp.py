@@ -256,7 +256,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop
                 i += 1
                 if i % stride == 0:
                     frame(i)
-        elif wp.get_device().is_cuda and steps == record_every:
+        elif wp.get_device().is_cuda and steps == record_every and i > 0:  # the first segment loads the kernels
             if graph is None:
                 with wp.ScopedCapture() as capture:
                     for _ in range(steps):
