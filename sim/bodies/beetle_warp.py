@@ -148,6 +148,17 @@ def _put(wp, mjw, models, fields, qpos0: np.ndarray):
     njmax = 6 * nconmax + JOINT_LIMIT_ROWS * m.njnt
     wd = mjw.put_data(m, mujoco.MjData(m), nworld=N, nconmax=nconmax, njmax=njmax)
     wd.qpos.assign(qpos0.astype(np.float32))
+    # MuJoCo Warp poses the static geoms (the ground, the boxes of uneven terrain) once, from the
+    # data it was given, and never again: each world gets its own cell's, from C MuJoCo.
+    xpos, xquat = np.zeros((N, m.ngeom, 3)), np.zeros((N, m.ngeom, 4))
+    for b, mm in enumerate(models):
+        dd = mujoco.MjData(mm)
+        mujoco.mj_kinematics(mm, dd)
+        xpos[b] = dd.geom_xpos
+        for g in range(mm.ngeom):
+            mujoco.mju_mat2Quat(xquat[b, g], dd.geom_xmat[g])
+    wd.geom_xpos.assign(xpos.astype(np.float32))
+    wd.geom_xquat.assign(xquat.astype(np.float32))
     mjw.forward(wm, wd)
     return wm, wd
 

@@ -32,6 +32,7 @@ from sim.bodies import beetle_engine, beetle_warp
 from sim.bodies.beetle_body import JOINTS, BeetleParams
 from sim.bodies.beetle_engine import Cell
 from sim.bodies.controller_tuning import GOALS_DEG, R3, Ramp
+from sim.bodies.terrain import UnevenBoxes
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]  # the first Warp step compiles its kernels
 
@@ -80,15 +81,19 @@ def test_fig7_4_ramps_agree_with_the_cpu_engine_within_float32():
 
 
 def test_a_batch_of_different_cells_equals_its_single_runs():
-    cells = [Cell(), Cell(body=BeetleParams(S_mass=3.0)), Cell(eta_a=50.0, body=BeetleParams(passive_scale=2.0))]
-    batch = warp(cells, 0.2)
-    singles = [warp([c], 0.2)[0] for c in cells]
+    """Bodies, muscles and terrains that differ: uneven ground's boxes are static geoms, which
+    MuJoCo Warp poses once per world (each world must get its own cell's boxes)."""
+    cells = [Cell(), Cell(body=BeetleParams(S_mass=3.0)), Cell(eta_a=50.0, body=BeetleParams(passive_scale=2.0)),
+             Cell(terrain=UnevenBoxes(seed=0)), Cell(terrain=UnevenBoxes(seed=1))]
+    batch = warp(cells, 0.15)
+    singles = [warp([c], 0.15)[0] for c in cells]
     for r, s in zip(batch, singles):
         q, path = _max_dev(r, s)
         assert q < SMOOTH_DEG and path < EARLY_CM, (q, path)
     # and the cells differ from each other (their per-world model fields reach each world)
     assert _max_dev(batch[0], batch[1])[1] > 100 * EARLY_CM
     assert batch[1].metrics["total_mass_g"] > batch[0].metrics["total_mass_g"]
+    assert _max_dev(batch[3], batch[4])[0] > 100 * SMOOTH_DEG  # the two seeds' boxes differ
 
 
 def test_a_sweep_runs_on_warp_through_the_same_contract():
