@@ -28,6 +28,7 @@ from app.settings import Settings
 from app.store import ACTIVE, Store
 from sim import code_version
 from sim.flags import UNDEFINED
+from sim.params import ParameterError
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
 from sim.analysis.sweeps.order import coarse_to_fine, region_mask
@@ -345,7 +346,12 @@ class JobManager:
             elif job["kind"] == "fit":
                 self._queue_fit(job["id"], request)
             else:
-                spec = SweepSpec.from_dict(request)
+                try:
+                    spec = SweepSpec.from_dict(request)
+                except ParameterError as e:  # e.g. a warp sweep left by a server that had MuJoCo Warp
+                    self.store.update(job["id"], status="failed", error=f"{e.field}: {e.reason}",
+                                      finished=time.time())
+                    continue
                 have = {c for c, *_ in self.store.cells(job["id"])}
                 todo = np.array([c for c in range(spec.n_cells) if c not in have], dtype=int)
                 self._start_sweep(job["id"], spec, todo)

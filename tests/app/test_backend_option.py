@@ -129,3 +129,20 @@ def test_the_cli_simulates_on_the_backend_it_names(capsys):
     assert cli.main(["simulate", "beetle", "--set", "backend=cpu", "--duration", "0.02"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["backend"] == "cpu" and out["request"]["options"] == {"backend": "cpu"}
+
+
+def test_a_stored_warp_sweep_fails_at_restart_where_warp_is_gone(tmp_path, no_warp):
+    """A sweep left queued by a server that had MuJoCo Warp, restarted without it: that job
+    fails naming the field, and the server starts."""
+    from app.jobs import JobManager
+    from app.store import Store
+    store = Store(tmp_path)
+    request = {**presets.get(BEETLE_MAP).with_count(2).to_dict(), "backend": "warp"}
+    job = store.new_job("sweep", "h" * 64, request, "test", 4)
+    store.close()
+    jobs = JobManager(Settings(data_dir=tmp_path, viewer=False, workers=1))
+    try:
+        got = jobs.store.job(job["id"])
+        assert got["status"] == "failed" and got["error"].startswith("backend: MuJoCo Warp is not installed")
+    finally:
+        jobs.close()
