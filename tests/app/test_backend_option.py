@@ -81,6 +81,7 @@ def test_the_sweep_backend_reaches_each_cell_run_and_the_cache_keys(client):
         RunRequest.parse({"model": "beetle", "options": {"backend": "warp"}}).key()
 
 
+@pytest.mark.slow  # a job manager's worker pool starts (about 5 s)
 def test_the_service_default_backend_for_sweeps_is_a_checked_setting(tmp_path, monkeypatch):
     from app.jobs import JobManager
     assert Settings(sweep_backend="cpu").sweep_backend == "cpu"
@@ -109,6 +110,7 @@ def test_api_models_names_the_backends(client):
     assert option["default"] == "cpu" and option["choices"] == ["cpu", "warp"]
 
 
+@pytest.mark.slow  # a worker starts and runs the beetle (about 5 s)
 def test_a_beetle_result_names_its_backend(client):
     from tests.app.conftest import wait_job
     r = client.post("/api/simulations", json={"model": "beetle", "duration": 0.02})
@@ -131,6 +133,7 @@ def test_the_cli_simulates_on_the_backend_it_names(capsys):
     assert out["backend"] == "cpu" and out["request"]["options"] == {"backend": "cpu"}
 
 
+@pytest.mark.slow  # a job manager's worker pool starts (about 5 s)
 def test_a_stored_warp_sweep_fails_at_restart_where_warp_is_gone(tmp_path, no_warp):
     """A sweep left queued by a server that had MuJoCo Warp, restarted without it: that job
     fails naming the field, and the server starts."""
