@@ -118,3 +118,20 @@ def test_the_warp_benchmark_prints_the_maps_time_world_steps_and_the_cpu_time(ca
     assert out["warp_s"] > 0 and out["cpu_s"] > 0 and out["warp_warnings"] == 0
     assert out["world_steps_per_s"] == pytest.approx(2 * 20 / out["warp_s"])
     assert out["speedup_over_cpu"] == pytest.approx(out["cpu_s"] / out["warp_s"])
+
+
+def test_a_run_on_warp_through_the_request_names_its_backend_and_records_its_replay():
+    import sim
+    on_cpu = sim.run("beetle", duration=0.05, replay_fps=100.0)
+    on_warp = sim.run("beetle", duration=0.05, replay_fps=100.0, backend="warp")
+    assert (on_cpu.backend, on_warp.backend) == ("cpu", "warp")
+    assert on_warp.to_json()["backend"] == "warp"
+    a, b = on_cpu.replay, on_warp.replay
+    assert b is not None and b["pos"].shape == a["pos"].shape and len(b["t"]) == 6
+    np.testing.assert_allclose(b["t"], a["t"], atol=1e-6)
+    # 50 ms: before the walk parts them. Frame 0 is left out: the CPU engine's first frame holds
+    # every body at the origin (its pose stage is not computed before the first step); Warp's
+    # holds the start pose, the thorax at its start height.
+    assert np.abs(b["pos"][1:] - a["pos"][1:]).max() < EARLY_CM
+    assert b["pos"][0, 0, 2] == pytest.approx(b["pos"][1, 0, 2], abs=0.01) and b["pos"][0, 0, 2] > 0.4
+    np.testing.assert_allclose(on_warp.joint_deg, on_cpu.joint_deg, atol=SMOOTH_DEG)
