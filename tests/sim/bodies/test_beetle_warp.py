@@ -130,8 +130,8 @@ def test_a_run_on_warp_through_the_request_names_its_backend_and_records_its_rep
     assert b is not None and b["pos"].shape == a["pos"].shape and len(b["t"]) == 6
     np.testing.assert_allclose(b["t"], a["t"], atol=1e-6)
     # 50 ms: before the walk parts them. Frame 0 is left out: the CPU engine's first frame holds
-    # every body at the origin (its pose stage is not computed before the first step); Warp's
-    # holds the start pose, the thorax at its start height.
+    # every body at the origin (seen here, cause not looked into: that engine is not this
+    # test's); Warp's holds the start pose, the thorax at its start height.
     assert np.abs(b["pos"][1:] - a["pos"][1:]).max() < EARLY_CM
     assert b["pos"][0, 0, 2] == pytest.approx(b["pos"][1, 0, 2], abs=0.01) and b["pos"][0, 0, 2] > 0.4
     np.testing.assert_allclose(on_warp.joint_deg, on_cpu.joint_deg, atol=SMOOTH_DEG)
