@@ -8,7 +8,8 @@ map clicks and the service use either engine unchanged. How:
 * cells are grouped as the CPU engine groups them (models of equal sizes and time step), and
   further by every model field MuJoCo Warp cannot give per world; each group is one Warp
   model whose fields that differ between its cells (masses and inertias, damping, stiffness,
-  armature, terrain boxes, ...) are per-world arrays (Warp's batched model fields);
+  armature, terrain boxes, ...) are per-world arrays (Warp's batched model fields), and each
+  world's static geom poses are its own cell's (MuJoCo Warp poses static geoms only once);
 * per step one kernel (:mod:`sim.bodies.beetle_warp_control`) over (worlds x 18) writes
   ``ctrl`` and the per-world joint damping and marks stance from the touch sensors, then
   ``mujoco_warp.step``; on a CUDA device the steps between two records run as one captured
@@ -20,6 +21,8 @@ Differences, each stated in docs/model.md: the physics is float32 (MuJoCo Warp) 
 not bit-deterministic; ``warnings`` counts record intervals in which a world overflowed its
 contact or constraint buffers or its state was not finite (C MuJoCo counts its own warnings);
 ``mujoco_s`` is the wall time of the whole stepping loop (kernel launches are asynchronous).
+Tested on Warp's CPU device only (tests/sim/bodies/test_beetle_warp.py): the CUDA-graph path
+has not yet run on a GPU.
 """
 
 from __future__ import annotations
