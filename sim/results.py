@@ -35,10 +35,12 @@ class RunResult:
     """One run of one model.
 
     Times ``t`` in the model's ``time_unit`` (tau or s). A joint gives ``theta`` [rad],
-    ``omega`` [rad per time unit], the activations ``a_fl``, ``a_ext`` [1] and its net
-    ``torque`` (``torque_unit``). The beetle gives per sample its 18 joint angles and
+    ``omega`` [rad per time unit], the activations ``a_fl``, ``a_ext`` [1], its net
+    ``torque`` (``torque_unit``) and, where eqs. 4.19-4.21 made the activation, the
+    deactivation rate ``g_a`` [1]. The beetle gives per sample its 18 joint angles and
     targets [deg] (``joint_deg``, ``target_deg``: (T, 18), joints named ``joint_names``),
-    activations (T, 18, 2), per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
+    activations (T, 18, 2) (flexor side, extensor side), each joint's MTU-pair torque
+    ``joint_torque`` (T, 18) [``torque_unit``], per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
     ``metrics``. ``flag`` is one of :data:`sim.flags.FLAG_NAMES`; MuJoCo runs count
     MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`)."""
 
@@ -53,12 +55,14 @@ class RunResult:
     a_ext: np.ndarray | None = None
     torque: np.ndarray | None = None
     torque_unit: str = ""
+    g_a: np.ndarray | None = None
     mujoco_warnings: int | None = None
     replay: dict | None = None
     joint_names: list[str] | None = None
     joint_deg: np.ndarray | None = None
     target_deg: np.ndarray | None = None
     activation: np.ndarray | None = None
+    joint_torque: np.ndarray | None = None
     stance: dict[str, np.ndarray] = field(default_factory=dict)
     path: np.ndarray | None = None
     metrics: dict = field(default_factory=dict)
@@ -79,10 +83,14 @@ class RunResult:
             res.update({"t_joint": self.t, "joint_names": self.joint_names, "joint_deg": self.joint_deg,
                         "target_deg": self.target_deg, "activation": self.activation, "stance": self.stance,
                         "path": self.path, "metrics": self.metrics})
+            if self.joint_torque is not None:
+                res.update({"joint_torque": self.joint_torque, "torque_unit": self.torque_unit})
         else:
             res.update({"theta_deg": self.theta_deg, "omega": self.omega, "a_fl": self.a_fl, "a_ext": self.a_ext})
             if self.torque is not None:
                 res.update({"torque": self.torque, "torque_unit": self.torque_unit})
+            if self.g_a is not None:
+                res["g_a"] = self.g_a
         if self.mujoco_warnings is not None:
             res["mujoco_warnings"] = self.mujoco_warnings
         return jsonable(res)

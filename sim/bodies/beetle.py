@@ -170,6 +170,7 @@ def _run(params: dict, stimulus, duration: float, options: ReplayOptions) -> Run
                      joint_names=[f"{leg}_{j}" for leg in LEGS for j in JOINTS],
                      joint_deg=run.q_deg.reshape(n, -1), target_deg=run.target_deg.reshape(n, -1),
                      activation=run.activation.reshape(n, -1, 2),
+                     joint_torque=run.mtu_torque.reshape(n, -1), torque_unit="dyn cm",
                      stance={leg: run.stance[:, i] for i, leg in enumerate(LEGS)}, path=run.path,
                      metrics=run.metrics)
 

@@ -82,7 +82,8 @@ class Cell:
 @dataclass
 class BeetleRun:
     """A run: times [s]; joint angles and targets [deg] (T, 6, 3); activations (T, 6, 3, 2)
-    (flexor-side, extensor-side); stance (T, 6) booleans; thorax and abdomen centre paths [cm];
+    (flexor-side, extensor-side); each joint's MTU-pair torque (eq. 4.18) [dyn cm] (T, 6, 3),
+    positive in the joint's positive direction; stance (T, 6) booleans; thorax and abdomen centre paths [cm];
     the body's z and x axes in the world (T, 3); the gait's stride frequency [Hz] (None without
     a gait); metrics (:func:`sim.bodies.beetle_metrics.record`); MuJoCo warnings; optional
     replay; seconds spent inside MuJoCo's step (shared by the cells of a batch)."""
@@ -91,6 +92,7 @@ class BeetleRun:
     q_deg: np.ndarray
     target_deg: np.ndarray
     activation: np.ndarray
+    mtu_torque: np.ndarray
     stance: np.ndarray
     path: np.ndarray
     abdomen_path: np.ndarray
@@ -112,8 +114,10 @@ def _shaped(phase, k):
 
 @njit(cache=True)
 def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, kp, kd, a0, w, eta, lmin, S,
-             printed, beta0, act, target, ctrl, damping):
+             printed, beta0, act, target, ctrl, damping, mtu):
     """One step of every cell: targets, activations, MTU torques and damping (see the module).
+    ``mtu`` (N, 18) receives each MTU pair's torque of eq. 4.18 at the step's state [dyn cm]
+    (S_m (T_hat(omega = 0) - c omega)); it is only read for the record, never fed back.
     ``gait`` (N, 8): f, ThC amplitude, CFe lift, CFe press [deg], FeTi [deg], sharpness, ramp,
     FeTi swing flexion [deg]; ``S`` (N, 18) the torque scale S_m [dyn cm]; ``printed`` per
     cell, the length reading (1: printed, 0: rest);
@@ -176,6 +180,7 @@ def _control(time_, h, qpos, qvel, qadr, vadr, aids, gait, phases, mode, prof, k
             # q_next = q + h qdot_next) it adds h k to the implicitly integrated damping.
             damping[b, vadr[j]] = beta0[b, j] + S[b, j] * (c + h * max(kq, 0.0))
             ctrl[b, aids[j]] = t0 * S[b, j]
+            mtu[b, j] = S[b, j] * (t0 - c * qd)
 
 
 def _signature(m: mujoco.MjModel) -> tuple:
@@ -274,9 +279,17 @@ def _prescribed(cells, mode: np.ndarray, n: int, h: float) -> np.ndarray:
     return prof
 
 
+def stance_of_frames(frame_t: np.ndarray, t: np.ndarray, stance: np.ndarray) -> dict:
+    """A replay's stance marks: per frame, each leg's (debounced) stance at the record at or
+    before the frame's time [s] (``stance`` (T, 6) at times ``t``), and the body whose foot
+    shows it (the tibia), so that viewers can mark the feet on the ground."""
+    k = np.clip(np.searchsorted(t, np.asarray(frame_t, dtype=float) + 1e-4, side="right") - 1, 0, len(t) - 1)
+    return {"stance": np.asarray(stance, dtype=bool)[k], "stance_body": np.array([f"{leg}_tibia" for leg in LEGS])}
+
+
 class _Recorder:
     """What a batch records every ``record_every`` steps: time, joint angles and targets [deg],
-    activations, stance (any step of the interval above the threshold), the thorax's and
+    activations, the MTU pairs' torques [dyn cm], stance (any step of the interval above the threshold), the thorax's and
     abdomen's centres [cm] and the thorax's z and x axes in the world."""
 
     def __init__(self, N: int, n: int, record_every: int):
@@ -285,16 +298,18 @@ class _Recorder:
         self.t = np.zeros(nrec)
         self.q, self.tg = np.zeros((N, nrec, N_J)), np.zeros((N, nrec, N_J))
         self.a = np.zeros((N, nrec, N_J, 2))
+        self.tq = np.zeros((N, nrec, N_J))
         self.stance = np.zeros((N, nrec, len(LEGS)), dtype=bool)
         self.path, self.apath = np.zeros((N, nrec, 3)), np.zeros((N, nrec, 3))
         self.up, self.heading = np.zeros((N, nrec, 3)), np.zeros((N, nrec, 3))
         self.touching = np.zeros((N, len(LEGS)), dtype=bool)
 
-    def record(self, t, q_deg, target_deg, act, xipos, xmat, thorax: int, abdomen: int) -> None:
+    def record(self, t, q_deg, target_deg, act, mtu, xipos, xmat, thorax: int, abdomen: int) -> None:
         k = self.k
         self.t[k] = t
         self.q[:, k], self.tg[:, k] = q_deg, target_deg
         self.a[:, k] = act.transpose(0, 2, 1)
+        self.tq[:, k] = mtu
         self.stance[:, k] = self.touching
         self.touching[:] = False
         self.path[:, k], self.apath[:, k] = xipos[:, thorax], xipos[:, abdomen]
@@ -309,11 +324,15 @@ class _Recorder:
         for b, c in enumerate(cells):
             f_hz = c.gait.f_hz if isinstance(c.gait, TripodGait) else None
             stance = debounce(self.stance[b], record_every * h, debounce_window(f_hz))
+            replay = None
+            if stride and b == 0:
+                replay = body_replay(m, frames)
+                replay.update(stance_of_frames(replay["t"], self.t, stance))
             run = BeetleRun(
                 t=self.t.copy(), q_deg=self.q[b].reshape(nrec, 6, 3), target_deg=self.tg[b].reshape(nrec, 6, 3),
-                activation=self.a[b].reshape(nrec, 6, 3, 2), stance=stance, path=self.path[b],
-                abdomen_path=self.apath[b], up=self.up[b], heading=self.heading[b], f_hz=f_hz, metrics={},
-                warnings=int(warnings[b]), replay=body_replay(m, frames) if (stride and b == 0) else None,
+                activation=self.a[b].reshape(nrec, 6, 3, 2), mtu_torque=self.tq[b].reshape(nrec, 6, 3),
+                stance=stance, path=self.path[b], abdomen_path=self.apath[b], up=self.up[b],
+                heading=self.heading[b], f_hz=f_hz, metrics={}, warnings=int(warnings[b]), replay=replay,
                 mujoco_s=mujoco_s)
             run.metrics.update(beetle_metrics.record(run, total_mass(c.body)))
             out.append(run)
@@ -343,6 +362,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
     act = np.zeros((N, 2, N_J))
     target = np.zeros((N, N_J))
+    mtu = np.zeros((N, N_J))
     rec = _Recorder(N, n, record_every)
     frames = []
     stride = max(1, int(round(1.0 / (replay_fps * h)))) if replay_fps else 0
@@ -351,10 +371,10 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     for i in range(n + 1):
         _control(time_, h, qpos, qvel, qadr, vadr, aids, c["gait"], _PHASES, c["mode"], prof[i if len(prof) > 1 else 0],
                  c["kp"], c["kd"], c["a0"], c["w"], c["eta"], c["lmin"], c["S"], c["printed"], beta0, act, target,
-                 ctrl, damping)
+                 ctrl, damping, mtu)
         rec.touching |= touch[:, touch_ids] > threshold  # stance: any step of the record interval
         if i % record_every == 0:
-            rec.record(time_[0], np.degrees(qpos[:, qadr]), np.degrees(target), act, xipos, xmat, thorax, abdomen)
+            rec.record(time_[0], np.degrees(qpos[:, qadr]), np.degrees(target), act, mtu, xipos, xmat, thorax, abdomen)
             if stop is not None and stop():
                 raise RunCancelled()
         if stride and i % stride == 0:

@@ -21,7 +21,7 @@ from sim.joints.activation import ActivationParams
 from sim.joints.groups import MN_MM_IN_DYN_CM, physics_joint_groups
 from sim.joints.mtu import LENGTH_CONVENTIONS, active_force_hat
 from sim.params import Validated, param
-from sim.joints.stimuli import Pulses, Spikes, Stimulus, activation_of
+from sim.joints.stimuli import Pulses, Spikes, Stimulus, activation_of, deactivation_rate_of
 from sim.bodies.replay import static_geometry
 
 
@@ -209,7 +209,8 @@ def extensor_damping(p: LocustFeTi, theta: float, a: float) -> float:
 class PhysicsRun:
     """A run of the physics joint: ``t`` [s], ``theta`` [rad], ``omega`` [rad/s], activation
     ``a`` [1], extensor torque [dyn cm] (eq. 4.17, viscous part included), ``warnings`` (MuJoCo warning counters) and an optional
-    replay."""
+    replay; ``g_a`` [1], the deactivation rate of eq. 4.21 behind ``a`` (None when the
+    stimulus prescribes the activation, e.g. square pulses)."""
 
     t: np.ndarray
     theta: np.ndarray
@@ -218,6 +219,7 @@ class PhysicsRun:
     torque: np.ndarray
     warnings: int
     replay: dict | None = None
+    g_a: np.ndarray | None = None
 
 
 def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, duration: float = 1.0,
@@ -277,7 +279,8 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
         rep = {**static_geometry(m), "fps": np.float32(replay_fps), "t": f[:, 0],
                "body": np.array(["tibia"]), "pos": f[:, 1:4][:, None, :], "quat": f[:, 4:8][:, None, :],
                "theta_deg": np.degrees(f[:, 8])}
-    return PhysicsRun(t=t, theta=theta, omega=omega, a=a_ext, torque=torque, warnings=warnings, replay=rep)
+    g_a = deactivation_rate_of(stimulus, t, duration) if o.mtu else None
+    return PhysicsRun(t=t, theta=theta, omega=omega, a=a_ext, torque=torque, warnings=warnings, replay=rep, g_a=g_a)
 
 
 # --- flat parameter names (CLI, sweeps, HTTP) ---

@@ -81,18 +81,21 @@ class Sine(Validated):
 
 @dataclass(frozen=True, kw_only=True)
 class Sampled:
-    """An activation signal given by samples: times ``t`` and activations per muscle."""
+    """An activation signal given by samples: times ``t`` and activations per muscle; ``g_a``
+    [1], when the activation came from eqs. 4.19-4.21, the deactivation rate at each sample
+    (read for output only)."""
 
     kind: ClassVar[str] = "sampled"
     t: np.ndarray
     a_ext: np.ndarray
     a_fl: np.ndarray | None = None
+    g_a: np.ndarray | None = None
 
     def __post_init__(self):
         t = np.asarray(self.t, dtype=float)
         if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0) or not np.all(np.isfinite(t)):
             raise ParameterError("t", "must be at least two finite, strictly increasing times")
-        for name in ("a_ext", "a_fl"):
+        for name in ("a_ext", "a_fl", "g_a"):
             a = getattr(self, name)
             if a is None:
                 continue
@@ -117,7 +120,7 @@ class Spikes(Validated):
         """The activation this spike train produces, sampled over ``duration`` model time units."""
         spikes = spike_train(int(self.count), self.rate, self.onset)
         tr = activation_trace(spikes, duration * self.tau, self.activation)
-        return Sampled(t=tr.t / self.tau, a_ext=tr.A)
+        return Sampled(t=tr.t / self.tau, a_ext=tr.A, g_a=tr.g_a)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -235,6 +238,17 @@ def activation_of(stim: Stimulus, t: np.ndarray, duration: float | None = None) 
         a_fl = zero if stim.a_fl is None else np.interp(t, stim.t, stim.a_fl, left=0.0, right=0.0)
         return a_fl, a_ext
     raise TypeError(f"not a stimulus: {stim!r}")
+
+
+def deactivation_rate_of(stim: Stimulus, t: np.ndarray, duration: float | None = None) -> np.ndarray | None:
+    """The deactivation rate g_a [1] (eq. 4.21) behind the activation of ``stim`` at times ``t``,
+    or None when the stimulus prescribes its activation directly (no eqs. 4.19-4.21)."""
+    t = np.asarray(t, dtype=float)
+    if isinstance(stim, Spikes):
+        stim = stim.sampled(duration if duration is not None else float(t[-1]))
+    if not isinstance(stim, Sampled) or stim.g_a is None:
+        return None
+    return np.interp(t, stim.t, stim.g_a)
 
 
 def kinds() -> dict:
