@@ -357,6 +357,9 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     prof = _prescribed(cells, c["mode"], n, h)
     qpos, qvel, ctrl, time_ = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl"), batch.bind("time")
     touch, xipos, xmat = batch.bind("sensordata"), batch.bind("xipos"), batch.bind("xmat")
+    # Bound before the first forward like the others: bound later, the first read gave zeros
+    # (every body at the origin in a replay's first frame).
+    xpos, xquat = batch.bind("xpos"), batch.bind("xquat")
     touch_ids = np.array([m.sensor(f"{leg}_touch").adr[0] for leg in LEGS])
     threshold = np.array([STANCE_FRACTION * total_mass(cell.body) * G_CGS for cell in cells])[:, None]
     thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
@@ -379,8 +382,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
                 raise RunCancelled()
         if stride and i % stride == 0:
             batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS.value)  # poses of the current qpos
-            pos, quat = batch.bind("xpos"), batch.bind("xquat")
-            frames.append((float(time_[0]), pos[0, 1:].copy(), quat[0, 1:].copy()))
+            frames.append((float(time_[0]), xpos[0, 1:].copy(), xquat[0, 1:].copy()))
             if on_frame is not None:
                 on_frame(*frames[-1])
         if i == n:

@@ -88,3 +88,19 @@ def test_the_locust_joint_reports_g_a_where_eqs_4_19_to_4_21_make_the_activation
     assert spikes.g_a.min() >= act.g_a_off - 1e-12
     pulses = locust.simulate(joint, locust.protocol("single_spike", "pulse"), 0.1, opts)
     assert pulses.g_a is None  # square pulses prescribe A_m: no activation dynamics
+
+
+def test_a_replays_first_frame_poses_the_beetle_where_it_stands():
+    """Frame 0 is the initial pose (the thorax at its standing height), not every body at the
+    origin; it matches the kinematics of the model's initial qpos."""
+    import mujoco
+    from sim.bodies.beetle_body import compile_model
+
+    run = run_flat({"f_hz": 1.2}, 0.1, replay_fps=30)
+    rep = run.replay
+    m = compile_model(cell_of({"f_hz": 1.2}).body, None)
+    d = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, d)
+    np.testing.assert_allclose(rep["pos"][0], d.xpos[1:], atol=1e-6)
+    np.testing.assert_allclose(rep["quat"][0], d.xquat[1:], atol=1e-6)
+    assert rep["pos"][0][0][2] > 0.2  # the thorax stands above the ground [cm]
