@@ -155,6 +155,8 @@ class ModelOut(BaseModel):
     name: str
     description: str
     kind: Literal["nondimensional", "dimensional", "mujoco"]
+    replicate_param: str | None = Field(None, description="the parameter that numbers a chaotic run's replicates "
+                                                         "(null: the model's runs are deterministic)")
     time_unit: str
     time_unit_symbol: str = Field(description="the time unit as written (τ for tau)")
     has_replay: bool

@@ -7,6 +7,13 @@ updates per second, each update one ``server.atomic()`` block followed by ``serv
 a time slider and a speed slider; its callbacks run on viser's thread pool, so all playback
 state sits behind one lock.
 
+The camera frames the bodies at the first frame (app.viewer_scene.frame_camera: the beetle
+fills about a third of the view's height); with ``follow`` on (the default) each pose update
+moves every client's camera by the root body's horizontal displacement, so a walk stays
+framed while a person's own orbit and zoom are kept. ``loop`` plays a replay again from the
+start when it ends. Feet in stance (replays that mark stance, sim.bodies.beetle_engine) show a
+green ball at the tibia's tip, so the tripod is visible.
+
 Live runs simulate in a spawned process (app.viewer_live) and stream their frames through a
 multiprocessing queue; a reader thread appends them to the shown track, which the playback
 thread plays in real time as far as frames have arrived.
@@ -24,12 +31,15 @@ from collections.abc import Mapping
 import numpy as np
 
 from app.viewer_live import MAX_LIVE_S, check_live_request, live_worker
-from app.viewer_scene import ROOT, build_scene, camera_pose, check_replay, pose_at, standalone_html
+from app.viewer_scene import (ROOT, body_node, body_points, build_scene, check_replay, frame_camera, pose_at,
+                               projected_height, stance_feet, standalone_html)
 
 __all__ = ["Viewer", "LiveBusy", "standalone_html", "MAX_LIVE_S", "SPEED_RANGE"]
 
 SPEED_RANGE = (0.01, 100.0)  # playback speed, times real time
 LIVE_FPS = 30.0  # frames per second of simulated time sent by a live run
+STANCE_COLOUR = (30, 160, 70)  # the ball on a foot in stance
+STANCE_BALL = 2.2  # its radius over the tibia capsule's
 
 
 class _Track:
@@ -133,6 +143,15 @@ class Viewer:
         self._frame = 0
         self._playing = False
         self._speed = 1.0
+        self._follow = True
+        self._loop = False
+        self._title: str | None = None
+        self._replay: Mapping | None = None  # the geometry of the shown replay (framing)
+        self._follow_ref: np.ndarray | None = None  # root body position the cameras last followed
+        self._framed: set[int] = set()  # clients whose camera this viewer has framed
+        self._stance: np.ndarray | None = None  # (frames, legs) stance marks of the shown replay
+        self._markers: list = []  # one ball per leg, child of its tibia frame
+        self._shown_stance: np.ndarray | None = None
         self._live: _LiveRun | None = None
         # One start or stop of a live run at a time (concurrent requests: the second waits for
         # the first to finish starting, then finds it running). Never taken under self._lock.
@@ -166,19 +185,69 @@ class Viewer:
         with self._lock:
             return dict(self._handles)
 
-    def show_replay(self, replay: Mapping, name: str, *, play: bool = False) -> dict:
-        """Show ``replay`` (see app.viewer_scene) under ``name``, paused at t = 0 unless ``play``;
-        ends a live run. Raises ValueError for a malformed replay."""
+    @property
+    def stance_markers(self) -> list:
+        """The stance ball of each leg of the shown replay (empty when it marks no stance), in
+        the replay's ``stance_body`` order."""
+        with self._lock:
+            return list(self._markers)
+
+    def show_replay(self, replay: Mapping, name: str, *, play: bool = False, title: str | None = None) -> dict:
+        """Show ``replay`` (see app.viewer_scene) under ``name`` (the panel shows ``title``, else
+        ``name``), paused at t = 0 unless ``play``; ends a live run. Raises ValueError for a
+        malformed replay."""
         check_replay(replay)
         with self._live_gate:
             self._stop_live()
         with self._lock:
             self._load(replay, name)
+            self._title = title
             self._error = None
             self._playing = bool(play)
             self._sync_gui()
         self._wake.set()
         return self.state()
+
+    def set_follow(self, on: bool) -> dict:
+        """Follow the walking body with every client's camera (on), or leave the cameras be."""
+        with self._lock:
+            self._follow = bool(on)
+            if self._follow and self._track is not None:
+                self._follow_ref = np.array(self._track.pose(self._t)[1][0], dtype=float)
+            self._sync_gui()
+        return self.state()
+
+    def set_loop(self, on: bool) -> dict:
+        """Play the replay again from the start when it ends (on), or stop at its end."""
+        with self._lock:
+            self._loop = bool(on)
+            self._sync_gui()
+        return self.state()
+
+    def frame(self) -> dict:
+        """Point every client's camera at the bodies as they stand now, framing them."""
+        with self._lock:
+            self._frame_clients(list(self._server.get_clients().values()), initial=True)
+        return self.state()
+
+    def framing(self) -> list[dict]:
+        """Per connected client whose camera has reported: its view's height [px], vertical
+        field of view [rad] and the fraction of that height the moving bodies span now."""
+        with self._lock:
+            if self._track is None or self._replay is None:
+                return []
+            _, pos, quat = self._track.pose(self._t)
+            points = body_points(self._replay, pos, quat)
+            out = []
+            for cid, client in sorted(self._server.get_clients().items()):
+                cam = client.camera
+                try:
+                    position, wxyz, fov, height = cam.position, cam.wxyz, cam.fov, cam.image_height
+                except AssertionError:  # the client has not reported its camera yet
+                    continue
+                out.append({"client": int(cid), "image_height": int(height), "fov": float(fov),
+                            "height_fraction": projected_height(points, position, wxyz, fov)})
+            return out
 
     def play(self) -> dict:
         with self._lock:
@@ -219,12 +288,16 @@ class Viewer:
         return self.state()
 
     def state(self) -> dict:
-        """{"loaded", "t" [s], "duration" [s], "playing", "speed", "frame", "n_frames", "live", "error"}."""
+        """{"loaded", "title", "status", "t" [s], "duration" [s], "playing", "speed", "frame",
+        "n_frames", "live", "follow", "loop", "error"}; ``status`` is one of "empty", "live",
+        "playing", "paused" and "ended" (stopped at the end)."""
         with self._lock:
-            return {"loaded": self._name, "t": float(self._t), "duration": float(self._duration),
+            return {"loaded": self._name, "title": self._title or self._name, "status": self._status(),
+                    "t": float(self._t), "duration": float(self._duration),
                     "playing": self._playing, "speed": self._speed, "frame": int(self._frame),
                     "n_frames": int(self._track.n) if self._track is not None else 0,
-                    "live": self._live_running(), "error": self._error}
+                    "live": self._live_running(), "follow": self._follow, "loop": self._loop,
+                    "error": self._error}
 
     def perf(self) -> dict:
         """Pose updates sent so far and their mean cost [ms] (Python side, atomic block + flush)."""
@@ -233,7 +306,8 @@ class Viewer:
             return {"pose_updates": n, "ms_per_update": 1e3 * self._pose_seconds / n if n else float("nan"),
                     "live_frames": self._live.frames if self._live is not None else 0}
 
-    def stream_live(self, params: Mapping, duration: float, *, name: str = "live", replace: bool = True) -> dict:
+    def stream_live(self, params: Mapping, duration: float, *, name: str = "live", replace: bool = True,
+                    title: str | None = None) -> dict:
         """Simulate a beetle run (flat parameters of sim.bodies.beetle.run_flat) for ``duration`` [s]
         (at most MAX_LIVE_S) in a spawned process and play it as it arrives. One live run at a
         time: a running one is stopped first when ``replace``, else LiveBusy is raised. Raises
@@ -247,7 +321,7 @@ class Viewer:
             if running is not None and not replace:
                 raise LiveBusy(max(1, math.ceil(running.remaining_s())))
             self._stop_live()
-            self._start_live(params, duration, name)
+            self._start_live(params, duration, name, title)
         return self.state()
 
     def stop_live(self) -> dict:
@@ -260,7 +334,7 @@ class Viewer:
             self._sync_gui()
         return self.state()
 
-    def _start_live(self, params: Mapping, duration: float, name: str) -> None:
+    def _start_live(self, params: Mapping, duration: float, name: str, title: str | None = None) -> None:
         ctx = mp.get_context("spawn")
         q = ctx.Queue()
         proc = ctx.Process(target=live_worker, args=(dict(params), float(duration), LIVE_FPS, q),
@@ -272,7 +346,8 @@ class Viewer:
                 self._root.remove()
                 self._root = None
             self._track, self._handles, self._handle_list = None, {}, []
-            self._name, self._error = name, None
+            self._replay, self._stance, self._markers = None, None, []
+            self._name, self._title, self._error = name, title, None
             self._t, self._frame, self._duration = 0.0, 0, float(duration)
             self._playing = True
             self._sync_gui()
@@ -299,25 +374,90 @@ class Viewer:
     def _live_running(self) -> bool:
         return self._live is not None and not self._live.stop.is_set()
 
-    def _load(self, replay: Mapping, name: str) -> None:
+    def _status(self) -> str:
+        if self._track is None and not self._live_running():
+            return "empty"
+        if self._live_running():
+            return "live"
+        if self._playing:
+            return "playing"
+        return "ended" if self._t >= self._duration - 1e-9 else "paused"
+
+    def _load(self, replay: Mapping, name: str, *, live: bool = False) -> None:
         if self._root is not None:
             self._root.remove()
         self._root = self._server.scene.add_frame(ROOT, show_axes=False)
         self._handles = build_scene(self._server.scene, replay, ROOT)
         self._handle_list = [self._handles[str(b)] for b in replay["body"]]
         self._track = _Track(replay)
+        self._replay = replay
         self._name = name
         self._t = 0.0
         self._frame = 0
         self._shown_t = None
         self._duration = self._track.end
-        position, look_at = camera_pose(replay)
-        self._server.initial_camera.position = tuple(position)
-        self._server.initial_camera.look_at = tuple(look_at)
-        for client in self._server.get_clients().values():
-            client.camera.position = tuple(position)
-            client.camera.look_at = tuple(look_at)
+        self._markers, self._stance, self._shown_stance = [], None, None
+        if not live and np.shape(replay.get("stance", ())) == (self._track.n, len(stance_feet(replay))):
+            self._stance = np.asarray(replay["stance"], dtype=bool)
+            for body, foot, radius in stance_feet(replay):
+                self._markers.append(self._server.scene.add_icosphere(
+                    f"{body_node(body)}/stance", radius=STANCE_BALL * radius, color=STANCE_COLOUR,
+                    position=foot, visible=False, cast_shadow=False))
+        self._framed.clear()
+        self._frame_clients(list(self._server.get_clients().values()), initial=True)
         self._apply_pose()
+
+    def _frame_clients(self, clients, *, initial: bool = False) -> None:
+        """Point the cameras of ``clients`` (and, ``initial``, a new client's) at the bodies at
+        the current time; clients that have not reported a camera yet are framed later."""
+        if self._track is None or self._replay is None:
+            return
+        _, pos, quat = self._track.pose(self._t)
+        position, look_at = frame_camera(body_points(self._replay, pos, quat))
+        if initial:
+            self._server.initial_camera.position = tuple(position)
+            self._server.initial_camera.look_at = tuple(look_at)
+        for client in clients:
+            try:
+                client.camera.position = tuple(position)
+                client.camera.look_at = tuple(look_at)
+            except AssertionError:  # no camera reported yet
+                continue
+            self._framed.add(client.client_id)
+        self._follow_ref = np.array(pos[0], dtype=float)
+
+    def _frame_new_clients(self) -> None:
+        clients = [c for cid, c in self._server.get_clients().items() if cid not in self._framed]
+        if clients:
+            self._frame_clients(clients)
+
+    def _follow_cameras(self, root: np.ndarray) -> None:
+        """Move every framed client's camera (and its look-at point) by the root body's
+        horizontal displacement since the last update."""
+        if self._follow_ref is None:
+            self._follow_ref = np.array(root, dtype=float)
+            return
+        delta = np.array(root, dtype=float) - self._follow_ref
+        delta[2] = 0.0  # horizontal only: the camera does not bob with each step
+        if not np.any(np.abs(delta) > 1e-6):
+            return
+        self._follow_ref = self._follow_ref + delta
+        for cid, client in self._server.get_clients().items():
+            if cid not in self._framed:
+                continue
+            try:
+                client.camera.position = client.camera.position + delta
+            except AssertionError:
+                continue
+
+    def _mark_stance(self, frame: int) -> None:
+        if self._stance is None or not self._markers:
+            return
+        now = self._stance[min(frame, len(self._stance) - 1)]
+        for leg, marker in enumerate(self._markers):
+            if self._shown_stance is None or now[leg] != self._shown_stance[leg]:
+                marker.visible = bool(now[leg])
+        self._shown_stance = now.copy()
 
     def _apply_pose(self) -> None:
         """Send the poses at self._t (skipped when they were already sent)."""
@@ -329,6 +469,9 @@ class Viewer:
             for j, handle in enumerate(self._handle_list):
                 handle.position = pos[j]
                 handle.wxyz = quat[j]
+            self._mark_stance(self._frame)
+        if self._follow and len(pos):
+            self._follow_cameras(pos[0])
         self._server.flush()
         self._shown_t = self._t
         self._pose_updates += 1
@@ -342,6 +485,7 @@ class Viewer:
         while not self._stop.is_set():
             with self._lock:
                 active = self._playing and self._track is not None
+                self._frame_new_clients()
             if not active:
                 self._wake.wait(0.2)
                 self._wake.clear()
@@ -353,7 +497,10 @@ class Viewer:
                     t = self._t + (now - last) * self._speed
                     live = self._live_running()
                     if not live and t >= self._duration:
-                        t, self._playing = self._duration, False
+                        if self._loop and self._duration > 0:
+                            t = t % self._duration  # again from the start
+                        else:
+                            t, self._playing = self._duration, False
                     self._t = min(t, self._track.end)  # live: no further than the frames that arrived
                     self._apply_pose()
                     ticks += 1
@@ -384,7 +531,7 @@ class Viewer:
                 with self._lock:
                     if live is not self._live:
                         break
-                    self._load(msg[1], name)
+                    self._load(msg[1], name, live=True)
                     self._duration = live.duration
                     self._playing = True
                     self._sync_gui()
@@ -432,6 +579,9 @@ class Viewer:
         self._g_play = gui.add_button("Play", icon=self._viser.Icon.PLAYER_PLAY)
         self._g_time = gui.add_slider("Time [s]", min=0.0, max=1.0, step=0.001, initial_value=0.0)
         self._g_speed = gui.add_slider("Speed [x]", min=0.05, max=4.0, step=0.05, initial_value=1.0)
+        self._g_follow = gui.add_checkbox("Follow the beetle", initial_value=True)
+        self._g_loop = gui.add_checkbox("Loop", initial_value=False)
+        self._g_frame = gui.add_button("Frame the beetle", icon=self._viser.Icon.FOCUS_CENTERED)
         self._gui_label = None
 
         # Assignments from Python also fire these callbacks (with no client): only a person's
@@ -451,6 +601,21 @@ class Viewer:
             if event.client is not None:
                 self.set_speed(min(max(float(self._g_speed.value), SPEED_RANGE[0]), SPEED_RANGE[1]))
 
+        @self._g_follow.on_update
+        def _(event) -> None:
+            if event.client is not None:
+                self.set_follow(self._g_follow.value)
+
+        @self._g_loop.on_update
+        def _(event) -> None:
+            if event.client is not None:
+                self.set_loop(self._g_loop.value)
+
+        @self._g_frame.on_click
+        def _(event) -> None:
+            if event.client is not None:
+                self.frame()
+
     def _sync_gui(self) -> None:
         label = "Pause" if self._playing else "Play"
         if label != self._gui_label:
@@ -463,8 +628,14 @@ class Viewer:
             self._g_time.max = top
         self._g_time.value = min(self._t, top)
         self._g_speed.value = min(max(self._speed, 0.05), 4.0)
-        live = " (live)" if self._live_running() else ""
-        status = f"**{self._name}**{live}" if self._name else "No replay loaded."
+        if self._g_follow.value != self._follow:
+            self._g_follow.value = self._follow
+        if self._g_loop.value != self._loop:
+            self._g_loop.value = self._loop
+        word = {"live": "streaming live", "playing": "playing", "paused": f"paused at {self._t:.2f} s",
+                "ended": "ended"}.get(self._status(), "")
+        title = self._title or self._name
+        status = f"**{title}**\n\n{word.capitalize()}." if title else "No replay loaded."
         if self._error:
             status += f"\n\nError: {self._error}"
         if self._g_status.content != status:

@@ -44,6 +44,11 @@ def _node(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9_-]", "_", str(name)) or "_"
 
 
+def body_node(body: str, root: str = ROOT) -> str:
+    """The scene node of a moving body's frame under ``root``."""
+    return f"{root}/{_node(body)}"
+
+
 def _rgb(rgba) -> tuple[tuple[int, int, int], float | None]:
     """viser colour and opacity of a MuJoCo rgba (0..1); fully transparent geoms stay faintly
     visible rather than vanish."""
@@ -98,13 +103,13 @@ def build_scene(scene, replay: Mapping, root: str = ROOT) -> dict:
     names = [str(b) for b in replay["body_names"]]
     moving = [str(b) for b in replay["body"]]
     pos0, quat0 = np.asarray(replay["pos"][0], dtype=float), np.asarray(replay["quat"][0], dtype=float)
-    handles = {b: scene.add_frame(f"{root}/{_node(b)}", show_axes=False, position=pos0[j], wxyz=quat0[j])
+    handles = {b: scene.add_frame(body_node(b, root), show_axes=False, position=pos0[j], wxyz=quat0[j])
                for j, b in enumerate(moving)}
     scene.add_frame(f"{root}/static", show_axes=False)
     _, size = scene_extent(replay)
     for i, typ in enumerate(str(x) for x in replay["geom_type"]):
         body = names[int(replay["geom_body"][i])]
-        parent = f"{root}/{_node(body)}" if body in handles else f"{root}/static"
+        parent = body_node(body, root) if body in handles else f"{root}/static"
         name = f"{parent}/g{i}_{typ}"
         s = [float(x) for x in replay["geom_size"][i]]
         pose = {"position": np.asarray(replay["geom_pos"][i], dtype=float),
@@ -133,6 +138,85 @@ def build_scene(scene, replay: Mapping, root: str = ROOT) -> dict:
                            plane_opacity=0.0, **pose)
         # other geom types (mesh, hfield) are not in our models' replays
     return handles
+
+
+def _axes(q: np.ndarray) -> np.ndarray:
+    """The rotation matrix of the unit quaternion ``q`` (wxyz): columns are the local axes."""
+    return np.stack([_rotate(q, e) for e in np.eye(3)], axis=1)
+
+
+def body_points(replay: Mapping, pos: np.ndarray, quat: np.ndarray) -> np.ndarray:
+    """World points [cm] that bound the moving bodies' geoms at the poses ``pos`` (nb, 3),
+    ``quat`` (nb, 4): each geom's centre moved along its local axes by its reach (a capsule's
+    half length plus radius along z, its radius across; a box's half extents; an ellipsoid's
+    radii). Static geoms (the ground, terrain blocks) are left out."""
+    moving = {str(b): j for j, b in enumerate(replay["body"])}
+    names = [str(b) for b in replay["body_names"]]
+    out = []
+    for i, typ in enumerate(str(x) for x in replay["geom_type"]):
+        j = moving.get(names[int(replay["geom_body"][i])])
+        if j is None or typ == "plane":
+            continue
+        s = np.asarray(replay["geom_size"][i], dtype=float)
+        reach = {"capsule": (s[0], s[0], s[0] + s[1]), "cylinder": (s[0], s[0], s[1]),
+                 "sphere": (s[0], s[0], s[0])}.get(typ, tuple(s))
+        q_body = np.asarray(quat[j], dtype=float)
+        centre = np.asarray(pos[j], dtype=float) + _rotate(q_body, np.asarray(replay["geom_pos"][i], dtype=float))
+        axes = _axes(q_body) @ _axes(np.asarray(replay["geom_quat"][i], dtype=float))
+        for k in range(3):
+            out += [centre + reach[k] * axes[:, k], centre - reach[k] * axes[:, k]]
+    return np.array(out) if out else np.zeros((1, 3))
+
+
+#: Where the framing camera looks from: behind-left of the walking direction (+x) and above.
+VIEW_DIRECTION = np.array([0.55, -1.0, 0.6]) / np.linalg.norm([0.55, -1.0, 0.6])
+#: Distance of the framing camera over the bodies' largest extent: with viser's vertical field
+#: of view (75 deg) the beetle then fills about a third of the view's height (tests check at
+#: least a sixth at t = 0 and, following, at the end of a walk).
+FRAME_DISTANCE = 1.3
+
+
+def frame_camera(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A camera position and look-at point [cm] that frame ``points`` (:func:`body_points`)."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre, size = (lo + hi) / 2, max(float(np.max(hi - lo)), 0.1)
+    return centre + FRAME_DISTANCE * size * VIEW_DIRECTION, centre
+
+
+def projected_height(points: np.ndarray, position, wxyz, fov: float) -> float:
+    """The fraction of a camera's view height that ``points`` span: a pinhole camera at
+    ``position`` [cm] with orientation ``wxyz`` (viser's convention: P_world = R p_camera + t,
+    +z forward, +y down) and vertical field of view ``fov`` [rad]. 0 when a point is behind
+    the camera."""
+    R = _axes(np.asarray(wxyz, dtype=float))
+    cam = (np.asarray(points, dtype=float) - np.asarray(position, dtype=float)) @ R
+    if np.any(cam[:, 2] <= 0):
+        return 0.0
+    y = cam[:, 1] / cam[:, 2]
+    return float((y.max() - y.min()) / (2.0 * np.tan(fov / 2.0)))
+
+
+def stance_feet(replay: Mapping) -> list[tuple[str, np.ndarray, float]]:
+    """Per leg of ``replay["stance_body"]`` (when the replay marks stance): the body, the foot's
+    position in that body's frame [cm] (the end of its capsule farthest from the body's origin,
+    where the joint is) and the capsule's radius [cm]."""
+    if "stance_body" not in replay or "stance" not in replay:
+        return []
+    names = [str(b) for b in replay["body_names"]]
+    out = []
+    for body in (str(b) for b in replay["stance_body"]):
+        foot, radius = None, 0.0
+        for i, typ in enumerate(str(x) for x in replay["geom_type"]):
+            if typ != "capsule" or names[int(replay["geom_body"][i])] != body:
+                continue
+            s = replay["geom_size"][i]
+            c = np.asarray(replay["geom_pos"][i], dtype=float)
+            half = _rotate(np.asarray(replay["geom_quat"][i], dtype=float), np.array([0.0, 0.0, float(s[1])]))
+            foot = max((c + half, c - half), key=lambda p: float(np.linalg.norm(p)))
+            radius = float(s[0])
+        if foot is not None:
+            out.append((body, foot, radius))
+    return out
 
 
 def camera_pose(replay: Mapping) -> tuple[np.ndarray, np.ndarray]:

@@ -31,6 +31,10 @@ def time_unit_symbol(unit: str) -> str:
     """How a time unit is written: the characteristic time ``tau`` is τ, others as they are."""
     return TIME_UNIT_SYMBOLS.get(unit, unit)
 
+#: The parameter by which a model numbers the replicates of a chaotic run (replicate 0 is the
+#: unperturbed run); sweeps with ``replicates`` set it (sim.analysis.sweeps.spec).
+REPLICATE_PARAM = "replicate"
+
 
 @dataclass(frozen=True, kw_only=True)
 class MetricOptions(Validated):
@@ -296,9 +300,16 @@ class ModelSpec:
         """The sweep stimulus kinds under which ``metric`` has a meaning."""
         return [k for k in self.sweep_stimuli if metric.accepts(self.stimulus_infos(k))]
 
+    @property
+    def replicate_param(self) -> str | None:
+        """The parameter that numbers a chaotic run's replicates (:data:`REPLICATE_PARAM`),
+        when the model has one; None for deterministic models."""
+        return REPLICATE_PARAM if REPLICATE_PARAM in self.params else None
+
     def public(self) -> dict:
         """JSON-ready description (``GET /api/models``)."""
         return {"name": self.name, "description": self.description, "kind": self.kind,
+                "replicate_param": self.replicate_param,
                 "time_unit": self.time_unit, "time_unit_symbol": self.time_unit_symbol,
                 "has_replay": self.has_replay, "default_duration": self.default_duration,
                 "sweepable": self.sweepable, "sweep_chunk": self.sweep_chunk, "batched": self.batched,

@@ -37,7 +37,7 @@ class RunResult:
     Times ``t`` in the model's ``time_unit`` (tau or s). A joint gives ``theta`` [rad],
     ``omega`` [rad per time unit], the activations ``a_fl``, ``a_ext`` [1], its net
     ``torque`` (``torque_unit``) and, where eqs. 4.19-4.21 made the activation, the
-    deactivation rate ``g_a`` [1]. The beetle gives per sample its 18 joint angles and
+    deactivation rate g_a of eq. 4.21 (``deactivation_rate``, [1]). The beetle gives per sample its 18 joint angles and
     targets [deg] (``joint_deg``, ``target_deg``: (T, 18), joints named ``joint_names``),
     activations (T, 18, 2) (flexor side, extensor side), each joint's MTU-pair torque
     ``joint_torque`` (T, 18) [``torque_unit``], per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
@@ -55,7 +55,7 @@ class RunResult:
     a_ext: np.ndarray | None = None
     torque: np.ndarray | None = None
     torque_unit: str = ""
-    g_a: np.ndarray | None = None
+    deactivation_rate: np.ndarray | None = None
     mujoco_warnings: int | None = None
     replay: dict | None = None
     joint_names: list[str] | None = None
@@ -89,8 +89,8 @@ class RunResult:
             res.update({"theta_deg": self.theta_deg, "omega": self.omega, "a_fl": self.a_fl, "a_ext": self.a_ext})
             if self.torque is not None:
                 res.update({"torque": self.torque, "torque_unit": self.torque_unit})
-            if self.g_a is not None:
-                res["g_a"] = self.g_a
+            if self.deactivation_rate is not None:
+                res["deactivation_rate"] = self.deactivation_rate
         if self.mujoco_warnings is not None:
             res["mujoco_warnings"] = self.mujoco_warnings
         return jsonable(res)

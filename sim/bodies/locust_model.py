@@ -75,7 +75,7 @@ def _run(params: dict, stimulus, duration: float, options: ReplayOptions) -> Run
             **joint.activation.as_dict(), **opts.as_dict()}
     return RunResult(model="locust_joint", time_unit="s", t=run.t, flag=flag, params=used, theta=run.theta,
                      omega=run.omega, a_fl=np.zeros_like(run.a), a_ext=run.a, torque=run.torque,
-                     torque_unit="dyn cm", g_a=run.g_a, mujoco_warnings=run.warnings, replay=run.replay)
+                     torque_unit="dyn cm", deactivation_rate=run.g_a, mujoco_warnings=run.warnings, replay=run.replay)
 
 
 def _axis(name, start, stop, count):

@@ -64,7 +64,7 @@ function showInViewer(request, job, done) {
   viewer.useCell(request);
   if (done.result && done.result.has_replay) {
     viewer.refreshRuns();
-    viewer.replay(job.id, { play: true });
+    viewer.replay(job.id, { play: true, reveal: true });
   }
 }
 

@@ -5,6 +5,7 @@
 
 import { thesisTraces, regimeAnnotations } from "./thesis_layer.js";
 import { subscripted, unitSuffix } from "./registry.js";
+import { spreadOf, spreadText } from "./spread.js";
 
 export { subscripted };
 
@@ -138,7 +139,9 @@ function baseLayout(ax, spec) {
 function surfaceTrace(result, ax, z, m) {
   const [a, b] = ax;
   const flagsT = transpose(result.flags || [], a.values.length, b.values.length);
-  const text = flagsT.map((row) => row.map((c) => (c !== null && c !== m.codes.ok ? `<br>flag: ${m.flagText(c)}` : "")));
+  const spread = m.o.spread ? null : spreadOf(result); // the median's range over replicates
+  const text = flagsT.map((row, j) => row.map((c, i) => spreadText(spread, i, j) +
+    (c !== null && c !== m.codes.ok ? `<br>flag: ${m.flagText(c)}` : "")));
   const unit = result.unit && result.unit !== "1" ? " " + result.unit : "";
   return {
     type: m.o.finished ? "contour" : "heatmap",
@@ -220,10 +223,11 @@ function twoAxisMap(result, ax, m, fig) {
 /** Traces and shapes of a map over one axis (a line). */
 function oneAxisMap(result, ax, m, fig) {
   const [a] = ax;
+  const spread = m.o.spread ? null : spreadOf(result);
   fig.data.push({
     type: "scatter", mode: "lines+markers", name: "map", x: a.values, y: result.values,
-    line: { color: "#1f4e9c" }, marker: { size: 6 },
-    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.metricName} = %{y:.3g}<extra></extra>`,
+    line: { color: "#1f4e9c" }, marker: { size: 6 }, text: a.values.map((_, i) => spreadText(spread, i)),
+    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.metricName} = %{y:.3g}%{text}<extra></extra>`,
   });
   fig.layout.yaxis = { title: { text: m.metricTitle }, exponentformat: "power" };
   if (m.flagged.length) {
@@ -299,7 +303,8 @@ function finishLayout(fig, ax, o) {
  *                          flagCodes: GET /api/models "flag_codes",
  *                          thesis: GET /api/sweeps/ID/thesis | null, showThesis,
  *                          levels: [number], clicked: [{index, color, label}],
- *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth}
+ *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth,
+ *                          spread: the values are the replicates' range (spread.js)}
  */
 export function mapFigure(result, o) {
   const ax = axesOf(result);

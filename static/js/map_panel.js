@@ -7,6 +7,7 @@ import { etaText } from "./gallery.js";
 import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted } from "./registry.js";
 import { $, PLOT_CONFIG } from "./util.js";
 import { catalog, view, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
+import { spreadOf, spreadResult } from "./spread.js";
 
 let clickHandler = () => {};
 
@@ -17,14 +18,18 @@ export function onMapClick(fn) {
 
 function mapOptions(result, div) {
   const spec = result.spec;
+  const spread = showsSpread(result);
   return {
+    spread,
     finished: view.sweep.status === "done",
     label: (name) => labelOf(spec.model, name, spec),
-    metricLabel: metricLabel(spec.model, spec.metric),
+    metricLabel: spread ? `range of ${metricLabel(spec.model, spec.metric)} over replicates`
+      : metricLabel(spec.model, spec.metric),
     isoLabel: (name) => metricLabel(spec.model, name),
     flagCodes: catalog.flag_codes,
-    thesis: view.thesis,
-    showThesis: view.showThesis,
+    // The thesis's layer and our labels read the metric itself, not its spread.
+    thesis: spread ? null : view.thesis,
+    showThesis: view.showThesis && !spread,
     levels: view.levels,
     clicked: view.clicked,
     joint: view.joint,
@@ -33,13 +38,24 @@ function mapOptions(result, div) {
   };
 }
 
+/** Whether the map shows its replicates' spread (max − min) instead of their median. */
+function showsSpread(result) {
+  return !!view.spread && !!spreadOf(result);
+}
+
 /** Draw (or redraw) the map of the sweep shown, with its overlays. */
 export function drawMap() {
   const result = view.sweep && view.sweep.result;
   const div = $("map");
   if (!result) return;
   const spec = result.spec;
-  const fig = mapFigure(result, mapOptions(result, div));
+  $("spread-row").hidden = !spreadOf(result);
+  const toggle = $("spread-toggle");
+  if (!toggle.dataset.bound) {
+    toggle.dataset.bound = "1";
+    toggle.addEventListener("change", () => { view.spread = toggle.checked; drawMap(); });
+  }
+  const fig = mapFigure(showsSpread(result) ? spreadResult(result) : result, mapOptions(result, div));
   fig.layout.clickanywhere = true;
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
   if (window.__firstMapMs === undefined) window.__firstMapMs = performance.now();

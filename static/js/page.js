@@ -20,6 +20,7 @@ export const view = {
   range: null, // map zoom [x0, x1, y0, y1]
   thesis: null, // GET /api/sweeps/ID/thesis of the map shown
   showThesis: true, // the thesis's layer is drawn
+  spread: false, // a map with replicates shows their range (max − min), not their median
   ownSweep: null, // id of the sweep this page started (not joined): cancelled when another starts
 };
 

@@ -1,14 +1,18 @@
 // The 3D section: the viser viewer in an iframe, the runs that have a replay, playback
-// controls (POST /api/viewer/control), and for a beetle run a gait diagram and joint angles
-// that follow the replay time and seek it when clicked.
+// controls (POST /api/viewer/control: play, seek, speed, follow, loop, frame), and for a
+// beetle run a gait diagram, joint angles and its muscle signals (signals.js; the locust
+// joint's too) that follow the replay time and seek it when clicked.
 
-import { api, ApiError } from "./api.js";
+import { api, ApiError, waitForJob } from "./api.js";
 import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel } from "./registry.js";
+import { hasSignals, isBodyRun, jointLabel, signalsFigure } from "./signals.js";
 
 const LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"];
 const JOINTS = ["ThC", "CFe", "FeTi"];
 const LEG_COLOURS = { L1: "#1f77b4", L2: "#2ca02c", L3: "#9467bd", R1: "#d62728", R2: "#ff7f0e", R3: "#8c564b" };
 const POLL_MS = 100; // ~10 state reads per second while a replay is loaded
+const N_REPLICATES = 4; // replicates 1..4 overlaid beside the run (replicate 0)
+const PANELS = ["gait", "joints", "signals"]; // the plots that follow the replay time
 const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 
 const $ = (id) => document.getElementById(id);
@@ -109,6 +113,8 @@ export class ViewerPanel {
     this.dragging = false;
     this.lastSeekSent = 0;
     this.joint = "CFe";
+    this.signalJoint = "L1_CFe"; // the beetle joint whose muscle signals are drawn
+    this.replicates = new Map(); // simulation id -> [result] of its replicates 1..N_REPLICATES
     this.plottedT = null;
     this.details = new Map(); // simulation id -> {model, params, has_replay, result}
     this.liveModel = null; // GET /api/viewer: the model a live run simulates, and its form's parameters
@@ -129,6 +135,14 @@ export class ViewerPanel {
       this.control(playing ? "pause" : "play");
     });
     $("play-speed").addEventListener("change", (ev) => this.control("speed", Number(ev.target.value)));
+    $("play-follow").addEventListener("change", (ev) => this.control("follow", undefined, ev.target.checked));
+    $("play-loop").addEventListener("change", (ev) => this.control("loop", undefined, ev.target.checked));
+    $("play-frame").addEventListener("click", () => this.control("frame"));
+    $("signals-joint").addEventListener("change", (ev) => {
+      this.signalJoint = ev.target.value;
+      this.drawSignals();
+    });
+    $("signals-replicates").addEventListener("click", () => this.overlayReplicates());
     const slider = $("play-time");
     slider.addEventListener("pointerdown", () => { this.dragging = true; });
     slider.addEventListener("pointerup", () => { this.dragging = false; });
@@ -174,8 +188,8 @@ export class ViewerPanel {
   noteRun(job) {
     if (!job || job.status !== "done" || !job.result) return;
     const req = job.request || {};
-    this.details.set(job.id, { model: req.model, params: req.params, has_replay: !!job.result.has_replay,
-                               result: job.result.has_replay ? job.result : null });
+    this.details.set(job.id, { model: req.model, params: req.params, request: req,
+                               has_replay: !!job.result.has_replay, result: job.result.has_replay ? job.result : null });
   }
 
   async refreshRuns() {
@@ -267,14 +281,15 @@ export class ViewerPanel {
     }
   }
 
-  /** Load run `id`'s replay into the viewer; with `play`, start playing it at once. */
-  async replay(id, { play = false } = {}) {
+  /** Load run `id`'s replay into the viewer; with `play`, start playing it at once; with
+   * `reveal`, scroll the 3D view and its panels into the window (after a map click). */
+  async replay(id, { play = false, reveal = false } = {}) {
     this.error(null);
     await this.select(id);
     try {
       this.applyState(await api("/api/viewer/replay", { method: "POST", body: { simulation_id: id } }));
-      $("viewer-status").textContent = `Replay of ${id.slice(0, 8)} ${play ? "playing" : "loaded"}.`;
       if (play) await this.control("play");
+      if (reveal) $("viewer-frame").closest("section").scrollIntoView({ behavior: "smooth", block: "start" });
     } catch (err) {
       this.error(err);
     }
@@ -347,7 +362,6 @@ export class ViewerPanel {
       const body = { params: this.liveParams(), duration: 10, replace: true };
       const state = await api("/api/viewer/live", { method: "POST", body });
       this.applyState(state);
-      $("viewer-status").textContent = "Live run streaming.";
     } catch (err) {
       this.error(err);
     } finally {
@@ -355,8 +369,10 @@ export class ViewerPanel {
     }
   }
 
-  async control(action, value) {
-    const body = value === undefined ? { action } : { action, value };
+  async control(action, value, on) {
+    const body = { action };
+    if (value !== undefined) body.value = value;
+    if (on !== undefined) body.on = on;
     try {
       this.applyState(await api("/api/viewer/control", { method: "POST", body }));
     } catch (err) {
@@ -372,7 +388,10 @@ export class ViewerPanel {
     if (!state) return;
     this.state = state;
     const loaded = state.loaded !== null && state.loaded !== undefined;
-    for (const id of ["play-toggle", "play-speed", "play-time"]) $(id).disabled = !loaded || state.live;
+    for (const id of ["play-toggle", "play-speed", "play-time", "play-loop"]) $(id).disabled = !loaded || state.live;
+    for (const id of ["play-follow", "play-frame"]) $(id).disabled = !loaded;
+    $("play-follow").checked = !!state.follow;
+    $("play-loop").checked = !!state.loop;
     $("play-toggle").textContent = state.playing ? "Pause" : "Play";
     $("play-toggle").setAttribute("aria-pressed", state.playing ? "true" : "false");
     const slider = $("play-time");
@@ -385,8 +404,8 @@ export class ViewerPanel {
       const sel = $("play-speed");
       if ([...sel.options].some((o) => Number(o.value) === state.speed)) sel.value = String(state.speed);
     }
-    if (state.error) $("viewer-status").textContent = `Live run failed: ${state.error}`;
-    else if (this.wasLive && !state.live) $("viewer-status").textContent = "Live run finished: its recording plays like a replay.";
+    $("viewer-status").textContent = statusText(state);
+    $("viewer-status").dataset.status = state.status || "";
     this.wasLive = !!state.live;
     this.moveCursors(state.t);
     if (loaded || state.live) this.startPolling();
@@ -417,13 +436,13 @@ export class ViewerPanel {
   }
 
   moveCursors(t) {
-    if (!Number.isFinite(t) || t === this.plottedT || $("body-panels").hidden) return;
+    if (!Number.isFinite(t) || t === this.plottedT || ($("body-panels").hidden && $("signals-panel").hidden)) return;
     // Only for the run that is playing: the cursor of another run's panels means nothing.
     if (!this.state || this.state.loaded !== this.selected) return;
     this.plottedT = t;
-    for (const id of ["gait", "joints"]) {
+    for (const id of PANELS) {
       const gd = $(id);
-      if (gd.data) Plotly.relayout(gd, { shapes: [cursorShape(t)] });
+      if (gd.data && !gd.closest("[hidden]")) Plotly.relayout(gd, { shapes: [cursorShape(t)] });
     }
   }
 
@@ -431,13 +450,14 @@ export class ViewerPanel {
   async seekFromClick(id, ev) {
     // clickanywhere gives the x under the pointer; a bar's own x is its width.
     let t = ev.xvals && Number.isFinite(ev.xvals[0]) ? ev.xvals[0] : null;
-    if (t === null && id === "joints" && ev.points && ev.points.length) t = ev.points[0].x;
+    if (t === null && id !== "gait" && ev.points && ev.points.length) t = ev.points[0].x;
     if (!Number.isFinite(t) || !this.selected) return;
     if (!this.state || this.state.loaded !== this.selected) await this.replay(this.selected);
     await this.seek(Math.max(0, t));
   }
 
   drawBodyPanels() {
+    this.drawSignals();
     const r = this.selectedResult;
     const panels = $("body-panels");
     if (!r || !r.stance) {
@@ -451,11 +471,88 @@ export class ViewerPanel {
     Plotly.react($("gait"), gait.data, gait.layout, PLOT_CONFIG);
     Plotly.react($("joints"), joints.data, joints.layout, PLOT_CONFIG);
     this.plottedT = t0;
-    for (const id of ["gait", "joints"]) {
+    this.bindSeek(["gait", "joints"]);
+  }
+
+  bindSeek(ids) {
+    for (const id of ids) {
       const gd = $(id);
       if (gd.dataset.bound) continue;
       gd.dataset.bound = "1";
       gd.on("plotly_click", (ev) => this.seekFromClick(id, ev));
     }
   }
+
+  /** The muscle signals of the selected run (a beetle joint by name, or the locust joint). */
+  drawSignals() {
+    const r = this.selectedResult;
+    const panel = $("signals-panel");
+    if (!hasSignals(r)) {
+      panel.hidden = true;
+      return;
+    }
+    panel.hidden = false;
+    const body = isBodyRun(r);
+    const sel = $("signals-joint");
+    $("signals-joint-label").hidden = sel.hidden = !body;
+    if (body) {
+      const names = r.joint_names;
+      if (sel.options.length !== names.length || [...sel.options].some((o, k) => o.value !== names[k])) {
+        sel.replaceChildren(...names.map((n) => new Option(jointLabel(n), n)));
+      }
+      if (!names.includes(this.signalJoint)) this.signalJoint = names[0];
+      sel.value = this.signalJoint;
+    }
+    const known = this.details.get(this.selected) || {};
+    const model = modelInfo(this.catalog, known.model);
+    $("signals-replicates").hidden = !(body && model && model.replicate_param);
+    const t0 = this.state && this.state.loaded === this.selected ? this.state.t || 0 : 0;
+    const fig = signalsFigure(r, { joint: this.signalJoint, t0, replicates: this.replicates.get(this.selected) || [] });
+    Plotly.react($("signals"), fig.data, fig.layout, PLOT_CONFIG);
+    this.plottedT = t0;
+    this.bindSeek(["signals"]);
+  }
+
+  /** Run the selected beetle run's replicates 1..N (the same request, only its replicate
+   * parameter changed; no replay) and overlay them on its signals. */
+  async overlayReplicates() {
+    const id = this.selected;
+    const known = this.details.get(id) || {};
+    const model = modelInfo(this.catalog, known.model);
+    if (!known.request || !model || !model.replicate_param) return;
+    const button = $("signals-replicates");
+    button.disabled = true;
+    $("signals-status").textContent = `Running ${N_REPLICATES} replicates…`;
+    try {
+      const results = [];
+      for (let k = 1; k <= N_REPLICATES; k++) {
+        const { options, ...rest } = known.request;
+        const request = { ...rest, params: { ...(known.request.params || {}), [model.replicate_param]: k } };
+        const job = await api("/api/simulations", { method: "POST", body: request });
+        const done = job.status === "done" && job.result ? job : await waitForJob(`/api/simulations/${job.id}`);
+        if (done.status !== "done") throw new ApiError(0, [{ field: "", reason: done.error || `replicate ${k} ${done.status}` }]);
+        results.push(done.result);
+        $("signals-status").textContent = `Replicates: ${k} of ${N_REPLICATES} done.`;
+      }
+      this.replicates.set(id, results);
+      $("signals-status").textContent = `${N_REPLICATES} replicates overlaid (grey): the same run with its initial ` +
+        "joint angles perturbed by 1e-6 rad.";
+      if (this.selected === id) this.drawSignals();
+    } catch (err) {
+      this.error(err);
+      $("signals-status").textContent = "";
+    } finally {
+      button.disabled = false;
+    }
+  }
+}
+
+/** What the viewer is doing, in words: the run by its parameters and whether it plays. */
+export function statusText(state) {
+  if (!state || state.status === "empty") return "No replay loaded.";
+  const what = state.title || "Replay";
+  if (state.error) return `${what}: live run failed: ${state.error}`;
+  const words = { live: "streaming live", playing: "playing", ended: "ended",
+                  paused: `paused at ${Number(state.t || 0).toFixed(2)} s` };
+  return `${what}: ${words[state.status] || state.status}.`;
 }

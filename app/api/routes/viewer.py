@@ -4,6 +4,7 @@ and a downloadable offline replay. The viewer is ``app.state.viewer`` (None when
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from typing import Annotated, Literal
@@ -15,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from app.api.errors import BUSY, MessageOut, ValidationErrorOut
 from app.viewer import SPEED_RANGE, LiveBusy
 from app.viewer_live import LIVE_FORM, LIVE_MODEL, MAX_LIVE_S, check_live_request
+from app.viewer_title import run_title
 from sim.params import ParameterError
 
 router = APIRouter(prefix="/viewer", tags=["viewer"])
@@ -28,6 +30,9 @@ SimulationId = Annotated[str, Field(min_length=1, max_length=200, description="i
 
 class ViewerState(BaseModel):
     loaded: str | None = Field(description="simulation id (or 'live') shown, null when none")
+    title: str | None = Field(None, description="the shown run by its model and parameters (the panel's title)")
+    status: Literal["empty", "live", "playing", "paused", "ended"] = Field(
+        description="nothing shown, a live run streaming, playing, paused, or stopped at the end")
     t: float = Field(description="playback time [s] from the first frame")
     duration: float = Field(description="length of the shown replay [s] (live: of the requested run)")
     playing: bool
@@ -35,6 +40,8 @@ class ViewerState(BaseModel):
     frame: int = Field(description="index of the frame at or before t")
     n_frames: int = Field(description="frames loaded (live: arrived so far)")
     live: bool = Field(description="a live run is still simulating")
+    follow: bool = Field(description="the cameras follow the walking body")
+    loop: bool = Field(description="the replay plays again from the start when it ends")
     error: str | None = Field(None, description="why the last live run failed, if it did")
 
 
@@ -45,6 +52,18 @@ class ViewerInfo(BaseModel):
     live_form: list[str] = Field(list(LIVE_FORM), description="the parameters a live run's form offers")
 
 
+class ClientFraming(BaseModel):
+    client: int = Field(description="viser's id of the connected client")
+    image_height: int = Field(description="height of the client's view [px]")
+    fov: float = Field(description="the client's vertical field of view [rad]")
+    height_fraction: float = Field(description="fraction of the view's height the moving bodies span now")
+
+
+class ViewerFraming(BaseModel):
+    t: float = Field(description="playback time [s] of the poses measured")
+    clients: list[ClientFraming]
+
+
 class ReplayRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
     simulation_id: SimulationId
@@ -52,9 +71,10 @@ class ReplayRequest(BaseModel):
 
 class ControlRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    action: Literal["play", "pause", "seek", "speed"]
+    action: Literal["play", "pause", "seek", "speed", "follow", "loop", "frame"]
     value: Number | None = Field(None, description="seek: time [s] (clamped to [0, duration]); "
                                                   "speed: times real time")
+    on: bool | None = Field(None, description="follow, loop: on or off")
 
 
 class LiveRequest(BaseModel):
@@ -104,13 +124,34 @@ def viewer_state(request: Request) -> ViewerState:
     return ViewerState(**_viewer(request).state())
 
 
+@router.get("/framing", response_model=ViewerFraming, responses=DISABLED,
+            summary="How large the moving bodies appear in each connected client's view")
+def viewer_framing(request: Request) -> ViewerFraming:
+    """From each client's camera as it last reported it (position, orientation, field of view)
+    and the bodies' geoms at the current playback time."""
+    viewer = _viewer(request)
+    t = viewer.state()["t"]
+    return ViewerFraming(t=t, clients=[ClientFraming(**c) for c in viewer.framing()])
+
+
+def _title(request: Request, simulation_id: str) -> str | None:
+    """The panel's title of a simulation: its model and the parameters it was asked with."""
+    read = getattr(getattr(request.app.state, "jobs", None), "job", None)
+    job = read(simulation_id) if read is not None else None
+    if not job:
+        return None
+    req = json.loads(job["request"]) if isinstance(job["request"], str) else job["request"]
+    return run_title(req.get("model", ""), req.get("params"))
+
+
 @router.post("/replay", response_model=ViewerState, responses={**NOT_FOUND, **INVALID, **DISABLED},
              summary="Show a simulation's replay (paused at t = 0)")
 def show_replay(body: ReplayRequest, request: Request) -> ViewerState:
     viewer = _viewer(request)
     replay = _replay(request, body.simulation_id)
     try:
-        return ViewerState(**viewer.show_replay(replay, body.simulation_id))
+        return ViewerState(**viewer.show_replay(replay, body.simulation_id,
+                                                title=_title(request, body.simulation_id)))
     except ValueError as exc:
         raise _invalid("simulation_id", f"replay cannot be shown: {exc}") from None
 
@@ -125,6 +166,8 @@ def control(body: ControlRequest, request: Request) -> ViewerState:
             raise _invalid("value", "must be a finite number")
         if body.action == "speed" and not SPEED_RANGE[0] <= body.value <= SPEED_RANGE[1]:
             raise _invalid("value", f"speed must be in [{SPEED_RANGE[0]:g}, {SPEED_RANGE[1]:g}]")
+    if body.action in ("follow", "loop") and body.on is None:
+        raise _invalid("on", f"{body.action} needs on: true or false")
     viewer = _viewer(request)
     if body.action == "play":
         return ViewerState(**viewer.play())
@@ -132,6 +175,12 @@ def control(body: ControlRequest, request: Request) -> ViewerState:
         return ViewerState(**viewer.pause())
     if body.action == "seek":
         return ViewerState(**viewer.seek(body.value))
+    if body.action == "follow":
+        return ViewerState(**viewer.set_follow(body.on))
+    if body.action == "loop":
+        return ViewerState(**viewer.set_loop(body.on))
+    if body.action == "frame":
+        return ViewerState(**viewer.frame())
     try:
         return ViewerState(**viewer.set_speed(body.value))
     except ValueError as exc:
@@ -157,7 +206,8 @@ def live(body: LiveRequest, request: Request) -> ViewerState:
     if admit is not None:
         admit()  # app.jobs.QueueFull: the same 429 (and Retry-After) as a job's
     try:
-        return ViewerState(**viewer.stream_live(body.params, body.duration, replace=body.replace))
+        title = run_title(LIVE_MODEL, body.params, what="Live run")
+        return ViewerState(**viewer.stream_live(body.params, body.duration, replace=body.replace, title=title))
     except LiveBusy as exc:
         raise HTTPException(429, detail=f"a live run is running (at most {limit} at once); stop it "
                                         "with DELETE /api/viewer/live, or send replace: true",

@@ -81,7 +81,7 @@ class SweepSpec:
         if not 1 <= len(self.axes) <= 2:
             raise ParameterError("axes", "need one or two axes")
         schema.check(self.to_dict())
-        if self.replicates > 1 and "replicate" not in spec.params:
+        if self.replicates > 1 and spec.replicate_param is None:
             raise ParameterError("replicates", f"{self.model} has no replicate parameter: its runs are deterministic")
         if "replicate" in {a.name for a in self.axes} or (self.replicates > 1 and "replicate" in self.fixed):
             raise ParameterError("replicates", "replicates set the replicate parameter; do not also fix or sweep it")
