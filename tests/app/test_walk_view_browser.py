@@ -114,6 +114,7 @@ def signal_traces(page) -> list[dict]:
 
 
 def click_signals(page, fx: float):
+    page.locator("#signals").scroll_into_view_if_needed()
     box = page.locator("#signals .nsewdrag").first.bounding_box()
     page.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
 
@@ -191,7 +192,7 @@ def test_a_map_with_replicates_hovers_median_and_range_and_maps_the_spread(tab, 
     tab.open(live_server, spec_hash(spec))
     tab.wait_map_done()
     with live_server.api() as c:
-        result = c.get(f"/api/sweeps/{tab.state()['sweepId']}/result", params={"format": "json"}).json()
+        result = c.get(f"/api/sweeps/{tab.state()['sweepId']}/result", params={"format": "json"}).json()["result"]
     lo, hi = result["extra"]["forward_distance_cm_min"], result["extra"]["forward_distance_cm_max"]
     assert lo[1][0] < hi[1][0]  # the two replicates walked different distances
     assert page.is_visible("#spread-row")
