@@ -655,6 +655,11 @@ def test_a_beetle_map_click_plays_its_replay_at_once(tab, live_server):
              until=lambda v: v["loaded"] == sim and v["t"] > 0.3)
     assert tab.state()["run"] == sim
     tab.page.locator("#gait .nsewdrag").first.wait_for()
+    # The click brought the 3D view (below the map) into the window, its panels starting on screen.
+    tab.page.wait_for_function("(() => { const f = document.getElementById('viewer-frame').getBoundingClientRect(); "
+                               "const g = document.getElementById('gait').getBoundingClientRect(); "
+                               "return f.top >= 0 && f.bottom <= window.innerHeight + 1 && "
+                               "g.top < window.innerHeight; })()", timeout=10_000)
     # The live form takes the clicked cell's parameters.
     with live_server.api() as c:
         params = c.get(f"/api/simulations/{sim}").json()["request"]["params"]
