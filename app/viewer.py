@@ -8,9 +8,10 @@ a time slider and a speed slider; its callbacks run on viser's thread pool, so a
 state sits behind one lock.
 
 The camera frames the bodies at the first frame (app.viewer_scene.frame_camera: the beetle
-fills about a third of the view's height); with ``follow`` on (the default) each pose update
-moves every client's camera by the root body's horizontal displacement, so a walk stays
-framed while a person's own orbit and zoom are kept. ``loop`` plays a replay again from the
+fills about a third of the view's height); with ``follow`` on (the default for each replay)
+each pose update sets every client's camera at its offset from the root body's horizontal
+position, so a walk stays framed (absolute poses: a camera report that arrives late cannot
+lose a step); turning follow on takes each person's current view as its offset. ``loop`` plays a replay again from the
 start when it ends. Feet in stance (replays that mark stance, sim.bodies.beetle_engine) show a
 green ball at the tibia's tip, so the tripod is visible.
 
@@ -147,8 +148,12 @@ class Viewer:
         self._loop = False
         self._title: str | None = None
         self._replay: Mapping | None = None  # the geometry of the shown replay (framing)
-        self._follow_ref: np.ndarray | None = None  # root body position the cameras last followed
-        self._framed: set[int] = set()  # clients whose camera this viewer has framed
+        # Following: each framed client's camera position and look-at point as offsets [cm]
+        # from the anchor (the root body's x, y at the height it was framed at). Set as absolute
+        # poses each update, so that a camera report arriving late cannot lose a step.
+        self._offsets: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._anchor_z = 0.0
+        self._anchored: np.ndarray | None = None  # the anchor the cameras were last set to
         self._stance: np.ndarray | None = None  # (frames, legs) stance marks of the shown replay
         self._markers: list = []  # one ball per leg, child of its tibia frame
         self._shown_stance: np.ndarray | None = None
@@ -200,6 +205,7 @@ class Viewer:
         with self._live_gate:
             self._stop_live()
         with self._lock:
+            self._follow = True  # each replay starts followed (the toggle turns it off)
             self._load(replay, name)
             self._title = title
             self._error = None
@@ -211,9 +217,9 @@ class Viewer:
     def set_follow(self, on: bool) -> dict:
         """Follow the walking body with every client's camera (on), or leave the cameras be."""
         with self._lock:
-            self._follow = bool(on)
-            if self._follow and self._track is not None:
-                self._follow_ref = np.array(self._track.pose(self._t)[1][0], dtype=float)
+            was, self._follow = self._follow, bool(on)
+            if self._follow and not was and self._track is not None:
+                self._capture_offsets()  # follow from the view each person has now
             self._sync_gui()
         return self.state()
 
@@ -348,6 +354,7 @@ class Viewer:
             self._track, self._handles, self._handle_list = None, {}, []
             self._replay, self._stance, self._markers = None, None, []
             self._name, self._title, self._error = name, title, None
+            self._follow = True
             self._t, self._frame, self._duration = 0.0, 0, float(duration)
             self._playing = True
             self._sync_gui()
@@ -403,9 +410,12 @@ class Viewer:
                 self._markers.append(self._server.scene.add_icosphere(
                     f"{body_node(body)}/stance", radius=STANCE_BALL * radius, color=STANCE_COLOUR,
                     position=foot, visible=False, cast_shadow=False))
-        self._framed.clear()
+        self._offsets.clear()
         self._frame_clients(list(self._server.get_clients().values()), initial=True)
         self._apply_pose()
+
+    def _anchor(self, root) -> np.ndarray:
+        return np.array([root[0], root[1], self._anchor_z], dtype=float)
 
     def _frame_clients(self, clients, *, initial: bool = False) -> None:
         """Point the cameras of ``clients`` (and, ``initial``, a new client's) at the bodies at
@@ -417,36 +427,49 @@ class Viewer:
         if initial:
             self._server.initial_camera.position = tuple(position)
             self._server.initial_camera.look_at = tuple(look_at)
+        self._anchor_z = float(pos[0][2])
+        anchor = self._anchor(pos[0])
         for client in clients:
             try:
                 client.camera.position = tuple(position)
                 client.camera.look_at = tuple(look_at)
             except AssertionError:  # no camera reported yet
                 continue
-            self._framed.add(client.client_id)
-        self._follow_ref = np.array(pos[0], dtype=float)
+            self._offsets[client.client_id] = (position - anchor, look_at - anchor)
+        self._anchored = anchor
+
+    def _capture_offsets(self) -> None:
+        """Each client's camera as it is now, as offsets from the current anchor."""
+        anchor = self._anchor(self._track.pose(self._t)[1][0])
+        for cid, client in self._server.get_clients().items():
+            try:
+                self._offsets[cid] = (np.asarray(client.camera.position) - anchor,
+                                      np.asarray(client.camera.look_at) - anchor)
+            except AssertionError:
+                continue
+        self._anchored = anchor
 
     def _frame_new_clients(self) -> None:
-        clients = [c for cid, c in self._server.get_clients().items() if cid not in self._framed]
+        clients = [c for cid, c in self._server.get_clients().items() if cid not in self._offsets]
         if clients:
             self._frame_clients(clients)
 
     def _follow_cameras(self, root: np.ndarray) -> None:
-        """Move every framed client's camera (and its look-at point) by the root body's
-        horizontal displacement since the last update."""
-        if self._follow_ref is None:
-            self._follow_ref = np.array(root, dtype=float)
+        """Keep every framed client's camera at its offsets from the root body's horizontal
+        position (the camera does not bob with each step)."""
+        anchor = self._anchor(root)
+        if self._anchored is not None and not np.any(np.abs(anchor - self._anchored) > 1e-6):
             return
-        delta = np.array(root, dtype=float) - self._follow_ref
-        delta[2] = 0.0  # horizontal only: the camera does not bob with each step
-        if not np.any(np.abs(delta) > 1e-6):
-            return
-        self._follow_ref = self._follow_ref + delta
-        for cid, client in self._server.get_clients().items():
-            if cid not in self._framed:
+        self._anchored = anchor
+        clients = self._server.get_clients()
+        for cid, (p_off, l_off) in list(self._offsets.items()):
+            client = clients.get(cid)
+            if client is None:
+                self._offsets.pop(cid, None)
                 continue
             try:
-                client.camera.position = client.camera.position + delta
+                client.camera.position = tuple(anchor + p_off)
+                client.camera.look_at = tuple(anchor + l_off)
             except AssertionError:
                 continue
 
