@@ -27,7 +27,7 @@ from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
 from sim import code_version
-from sim.flags import UNDEFINED
+from sim.flags import LOST, UNDEFINED
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
 from sim.analysis.sweeps.order import coarse_to_fine, region_mask
@@ -72,6 +72,7 @@ class JobManager:
         self._rate: dict[tuple[str, int], float] = {}  # (model, threads) -> sweep task wall time per cell-unit [s]
         self._sweep_rate: dict[str, list[float]] = {}  # job -> [wall time of its tasks, their cell-units]
         self._eta_at: dict[str, tuple[float, tuple]] = {}  # job -> (when it should end, the state it was made at)
+        self._lost: dict[str, str] = {}  # sweep job -> why some of its cells were lost (their worker died twice)
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
                                   threads_per_worker=settings.threads_per_worker,
@@ -272,8 +273,9 @@ class JobManager:
         return hashlib.sha256(text.encode()).hexdigest()
 
     def _start_sweep(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
-        """Fill the sweep's cells that the cell store holds, queue the others (none: done)."""
-        todo = [int(c) for c in todo]
+        """Fill the sweep's cells that an earlier failed or cancelled job of the same request
+        finished, and those the cell store holds; queue the others (none: done)."""
+        todo = self._reuse_cells(job_id, spec, [int(c) for c in todo])
         if spec.model_spec.records_every_metric and todo:
             keys = {c: self.cell_key(spec, c) for c in todo}
             found = self.store.cell_runs(list(keys.values()))
@@ -291,6 +293,23 @@ class JobManager:
             self._queue_cells(job_id, spec, np.asarray(todo, dtype=int), background=background)
         else:
             self._finish_sweep(job_id)
+
+    def _reuse_cells(self, job_id: str, spec: SweepSpec, todo: list[int]) -> list[int]:
+        """Copy into the job the cells of ``todo`` that the newest failed or cancelled job of the
+        same request (the same hash: the same spec, code and library versions) finished, but
+        not its lost ones; returns the cells still to compute."""
+        job = self.store.job(job_id)
+        prev = self.store.find("sweep", job["hash"], ("failed", "cancelled")) if job and todo else None
+        if prev is None or prev["id"] == job_id:
+            return todo
+        want = set(todo)
+        rows = [r for r in self.store.cells(prev["id"]) if r[0] in want and r[2] != LOST]
+        if rows:
+            names = extra_metrics(spec)
+            self.store.add_cells(job_id, [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows],
+                                 {k: [(r[3] or {}).get(k) for r in rows] for k in names})
+        have = {r[0] for r in rows}
+        return [c for c in todo if c not in have]
 
     def _store_cell_runs(self, task: Task, value: dict) -> None:
         """Every metric of a finished task's cells into the cell store (a cancelled sweep's too)."""
@@ -382,6 +401,15 @@ class JobManager:
         job = self.store.job(task.job_id)
         if job is None or job["status"] not in ACTIVE:
             return  # cancelled or failed meanwhile: the late result is dropped (its cells are stored)
+        if not ok and task.died:  # its worker process died (not a cancel, not a time limit)
+            if task.attempt < 2:  # once more, on a new worker (the pool replaced the dead one)
+                self.pool.submit(task.retry())
+                return
+            if task.fn == "sweep_cells":  # only this task's cells fail; the sweep goes on
+                self._lose_cells(job, task, str(value))
+                return
+            self._fail(task.job_id, f"{value}, twice (the task was retried once on a new worker)")
+            return
         if not ok:
             self._fail(task.job_id, str(value))
             return
@@ -399,14 +427,36 @@ class JobManager:
         except Exception as e:  # a result that cannot be stored fails its job, not the server
             self._fail(task.job_id, f"storing the result failed: {type(e).__name__}: {e}")
 
+    def _lose_cells(self, job: dict, task: Task, reason: str) -> None:
+        """Record a sweep task's cells as LOST (NaN, flag ``lost``) after its worker died twice."""
+        cells = task.args[1]
+        nan = [float("nan")] * len(cells)
+        self._lost[job["id"]] = reason
+        try:
+            names = extra_metrics(self.spec(job))
+            n = self.store.add_cells(job["id"], cells, nan, [LOST] * len(cells), {k: nan for k in names})
+            if n >= job["total"]:
+                self._finish_sweep(job["id"])
+        except Exception as e:
+            self._fail(job["id"], f"storing the lost cells failed: {type(e).__name__}: {e}")
+
     def _fail(self, job_id: str, reason: str) -> None:
         if self.store.update(job_id, status="failed", error=reason, finished=time.time()):
             self.pool.cancel_job(job_id)
 
     def _finish_sweep(self, job_id: str) -> None:
+        """Every cell has an outcome: the job is done, or failed when some cells were lost
+        (their worker died twice); its grid is kept either way, and the same request posted
+        again reuses its finished cells (:meth:`_reuse_cells`)."""
         self._eta_at.pop(job_id, None)
         self._sweep_rate.pop(job_id, None)
         job = self.store.job(job_id)
+        lost = self.store.count_cells(job_id, LOST)
+        if lost:
+            why = self._lost.pop(job_id, "worker process died")
+            self._fail(job_id, f"{lost} of {job['total']} cells lost: the worker process computing them died twice "
+                               f"({why}); POST the same sweep again to compute them (its other cells are reused)")
+            return
         result = self.sweep_result(job)
         buf = io.BytesIO()
         result.save(buf)

@@ -49,11 +49,18 @@ class Task:
     priority: int | None = None
     long: bool = False
     log_id: int | None = None  # the job manager's record of this task (app.store tasks)
+    attempt: int = 1  # 2: a retry after its first worker died (app.jobs, docs/service.md)
+    died: bool = False  # set by the pool when the task failed because its worker process died
 
     def __post_init__(self):
         if self.priority is None:
             self.priority = BACKGROUND if self.background else SWEEP if self.fn == "sweep_cells" else INTERACTIVE
         self.background = self.priority <= BACKGROUND
+
+    def retry(self) -> "Task":
+        """The same work as a new task (a new id, not started yet), attempt one more."""
+        return Task(job_id=self.job_id, fn=self.fn, args=self.args, timeout_s=self.timeout_s,
+                    priority=self.priority, long=self.long, attempt=self.attempt + 1)
 
 
 def _worker_main(conn, threads: int) -> None:
@@ -133,8 +140,11 @@ class LocalPool:
     # --- the API the job manager uses ---
 
     def submit(self, task: Task) -> None:
-        with self._lock:  # behind every task of its priority or higher, before the lower ones
-            k = next((i for i, t in enumerate(self._queue) if t.priority < task.priority), len(self._queue))
+        with self._lock:  # behind every task of its priority or higher, before the lower ones;
+            # a retry ahead of its priority's queued tasks (it was running already)
+            k = next((i for i, t in enumerate(self._queue)
+                      if t.priority < task.priority or (task.attempt > 1 and t.priority == task.priority)),
+                     len(self._queue))
             self._queue.insert(k, task)
         self._wake()
 
@@ -245,6 +255,7 @@ class LocalPool:
                 if w.proc.sentinel in ready or not w.proc.is_alive():
                     w.proc.join(timeout=1)
                     task = w.task
+                    task.died = not isinstance(task.meta, str)  # not killed by us (cancel, time limit)
                     reason = (task.meta if isinstance(task.meta, str) else
                               f"worker process died (exit code {w.proc.exitcode})")
                     finished.append((task, False, reason))

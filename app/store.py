@@ -175,6 +175,12 @@ class Store:
             self._db.execute("COMMIT")
         return n
 
+    def count_cells(self, job_id: str, flag: int) -> int:
+        """How many of the job's finished cells have ``flag``."""
+        with self._lock:
+            return self._db.execute("SELECT COUNT(*) FROM cells WHERE job_id = ? AND flag = ?",
+                                    (job_id, int(flag))).fetchone()[0]
+
     def cells(self, job_id: str) -> list[tuple]:
         """(cell, value or None, flag, extra dict or None) of every finished cell."""
         with self._lock:

@@ -26,7 +26,7 @@ class Flag:
         return {"code": self.code, "name": self.name, "description": self.description}
 
 
-OK, NONFINITE, UNBOUNDED, UNDEFINED, NOT_PERIODIC, OVERFLOW = 0, 1, 2, 3, 4, 5
+OK, NONFINITE, UNBOUNDED, UNDEFINED, NOT_PERIODIC, OVERFLOW, LOST = 0, 1, 2, 3, 4, 5, 6
 FLAGS = (
     Flag(OK, "ok", "computed"),
     Flag(NONFINITE, "nonfinite", "the integration produced NaN or infinity (numerically unstable)"),
@@ -35,6 +35,8 @@ FLAGS = (
     Flag(NOT_PERIODIC, "not_periodic", "the last two cycles differ; the response has not settled"),
     Flag(OVERFLOW, "overflow", "a parameter or stimulus value overflowed the engine (its step, torque or "
                                "activation is not a finite number); nothing was integrated"),
+    Flag(LOST, "lost", "not computed: the process computing it died, twice; computing the map again "
+                       "computes it (and reuses the other cells)"),
 )
 #: code -> "name: description" (the result JSON's ``flag_names``).
 FLAG_NAMES = {f.code: f.label for f in FLAGS}

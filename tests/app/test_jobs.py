@@ -1,4 +1,5 @@
-"""Jobs under faults: a server killed mid-sweep resumes it, a dying worker fails only its job,
+"""Jobs under faults: a server killed mid-sweep resumes it, a run whose worker dies twice fails
+only its job (tests/app/test_dead_worker.py: sweeps),
 cancel and time limits stop the work, a full queue pushes back."""
 
 import os
@@ -116,17 +117,21 @@ def test_sigkill_mid_sweep_resumes_to_the_uninterrupted_result(tmp_path, model):
 
 
 @pytest.mark.slow  # over 3 s on two cores (--durations)
-def test_a_dying_worker_fails_its_job_and_the_server_goes_on(tmp_path):
+def test_a_run_whose_worker_dies_is_retried_once_then_fails_and_the_server_goes_on(tmp_path):
     with make_client(tmp_path, workers=1) as c:
+        store = c.app.state.jobs.store
         wait_job(c, c.post("/api/simulations", json={**BEETLE, "duration": 0.05}).json()["url"])  # warm
         # 60 s of beetle: seconds of work, so that it is still computing when its worker is
         # killed a poll after it started (10 s, under a second here, left that to chance).
         job = c.post("/api/simulations", json={**BEETLE, "duration": 60}).json()
-        wait_job(c, job["url"], until=("running",))
-        for pid in c.app.state.jobs.pool.worker_pids():
+        for attempt in (1, 2):  # the run, then its retry on the new worker: each killed as it runs
+            wait_for(lambda: store.tasks(job["id"]), 120, 0.01, f"attempt {attempt} to start",
+                     until=lambda log: len(log) == attempt and log[-1]["finished"] is None)
+            (pid,) = c.app.state.jobs.pool.worker_pids()
             os.kill(pid, signal.SIGKILL)
         body = wait_job(c, job["url"])
-        assert body["status"] == "failed" and "worker process died" in body["error"]
+        assert body["status"] == "failed" and "worker process died" in body["error"] and "twice" in body["error"]
+        assert [t["ok"] for t in store.tasks(job["id"])] == [0, 0]
         after = wait_job(c, c.post("/api/simulations", json={"model": "single_mtu", "duration": 1}).json()["url"])
         assert after["status"] == "done"
         assert c.get("/api/health").status_code == 200
