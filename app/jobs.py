@@ -18,6 +18,7 @@ import json
 import math
 import threading
 import time
+from collections import deque
 
 import numpy as np
 
@@ -58,6 +59,10 @@ def identity(code: str) -> str:
     return " ".join([code, *(f"{name}={v}" for name, v in sorted(library_versions().items()))])
 
 
+#: How many of the last finished tasks the queue's measured drain (Retry-After) averages over.
+DRAIN_WINDOW = 32
+
+
 class JobManager:
     def __init__(self, settings: Settings, *, dask_client=None):
         self.settings = settings
@@ -65,7 +70,10 @@ class JobManager:
         self.code_version = code_version()
         self._specs: dict[str, SweepSpec] = {}
         self._lock = threading.Lock()
-        self._task_s = 1.0  # running mean of a task's wall time [s], for Retry-After
+        self._task_s = 1.0  # running mean of a task's wall time [s]: the cost of a task nothing else prices
+        self._drain: deque[float] = deque(maxlen=DRAIN_WINDOW)  # busy seconds per finished task (Retry-After)
+        self._last_finish = -math.inf  # when the last task ended [s since the epoch]
+        self._drain_lock = threading.Lock()  # not _lock: _admit reads the drain while _submit holds that
         self._cell_s: dict[str, float] = {}  # model -> running mean of a sweep cell's wall time [s]
         self._run_rate: dict[str, float] = {}  # model -> a run's wall time per simulated time [s/unit]
         self._fn_s: dict[str, float] = {}  # task function -> running mean of its wall time [s] (fits)
@@ -96,9 +104,24 @@ class JobManager:
 
     def _admit(self) -> None:
         if self.store.count_active() >= self.settings.max_queue:
-            # Seconds until the queue has drained: queued tasks x their recent mean duration.
-            wait = self.pool.pending() * self._task_s / max(1, self.settings.workers)
-            raise QueueFull(retry_after=max(1, math.ceil(wait)))
+            raise QueueFull(retry_after=max(1, math.ceil(self.drain_s())))
+
+    def drain_s(self) -> float:
+        """Seconds until the tasks the pool holds (queued and running) have drained, at the
+        measured drain: the mean time between task ends while the pool was busy (each end's
+        interval counts from the previous end, or from the task's start if it started later)
+        over the last :data:`DRAIN_WINDOW` ends, times the tasks held. So it counts what the
+        workers really achieve together (a long task held off the reserved worker, dispatch,
+        start-up), not a task's duration over the number of workers. Before any task has
+        ended: the held tasks' expected costs (:meth:`_task_cost`) over the workers."""
+        with self._drain_lock:
+            drain = list(self._drain)
+        if drain:
+            return self.pool.pending() * (sum(drain) / len(drain))
+        snap = self.pool.snapshot()
+        held = [max(0.0, self._task_cost(t) - ran) for t, ran in snap["running"]]
+        held += [self._task_cost(t) for t in snap["queued"]]
+        return sum(held) / max(1, snap["workers"])
 
     def submit_simulation(self, req: RunRequest) -> tuple[dict, bool]:
         """(job, answered from an earlier job)."""
@@ -163,13 +186,17 @@ class JobManager:
 
     def _task_cost(self, t: Task) -> float:
         """Expected wall time of a task [s]: its model's measured time per cell or per simulated
-        second, else the running mean of any task."""
-        if t.fn == "sweep_cells":
-            per = self._cell_s.get(t.args[0].get("model"))
-            return per * len(t.args[1]) if per is not None else self._task_s
-        if t.fn == "simulation":
-            rate = self._run_rate.get(t.args[0].get("model"))
-            return rate * float(t.args[0].get("duration") or 0) if rate is not None else self._task_s
+        second, else its model's prior cost (app.costs), else the running mean of any task."""
+        if t.fn in ("sweep_cells", "simulation"):
+            model, duration = t.args[0].get("model"), float(t.args[0].get("duration") or 0)
+            cells = len(t.args[1]) if t.fn == "sweep_cells" else 1
+            if t.fn == "sweep_cells" and (per := self._cell_s.get(model)) is not None:
+                return per * cells
+            if t.fn == "simulation" and (rate := self._run_rate.get(model)) is not None:
+                return rate * duration
+            threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
+            prior = costs.prior(model, threads) if model else None
+            return prior * cells * duration if prior is not None else self._task_s
         return self._fn_s.get(t.fn, self._task_s)
 
     def queue_state(self, job: dict) -> tuple[int | None, float | None]:
@@ -354,9 +381,10 @@ class JobManager:
     # --- callbacks from the executor's thread ---
 
     def _on_start(self, task: Task) -> None:
+        task.started = time.time()
         try:
             task.log_id = self.store.task_started(task.job_id, task.fn,
-                                                  task.args[1] if task.fn == "sweep_cells" else None, time.time())
+                                                  task.args[1] if task.fn == "sweep_cells" else None, task.started)
         except Exception:  # the log is for reading; a task runs without its row
             task.log_id = None
         job = self.store.job(task.job_id)
@@ -366,11 +394,16 @@ class JobManager:
             self._fail(task.job_id, "time limit exceeded")
 
     def _on_done(self, task: Task, ok: bool, value) -> None:
+        now = time.time()
         if task.log_id is not None:
             try:
-                self.store.task_finished(task.log_id, time.time(), ok)
+                self.store.task_finished(task.log_id, now, ok)
             except Exception:
                 pass
+        if task.started is not None:  # the drain: busy time since the previous end (Retry-After)
+            with self._drain_lock:
+                self._drain.append(max(0.0, now - max(self._last_finish, task.started)))
+                self._last_finish = max(self._last_finish, now)
         if ok and math.isfinite(task.deadline):
             took = max(0.0, time.time() - (task.deadline - task.timeout_s))
             self._task_s = 0.9 * self._task_s + 0.1 * took

@@ -51,6 +51,7 @@ class Task:
     log_id: int | None = None  # the job manager's record of this task (app.store tasks)
     attempt: int = 1  # 2: a retry after its first worker died (app.jobs, docs/service.md)
     died: bool = False  # set by the pool when the task failed because its worker process died
+    started: float | None = None  # when a worker took it [s since the epoch], as the job manager logged it
 
     def __post_init__(self):
         if self.priority is None:
