@@ -30,13 +30,21 @@ def _log(name, start, stop, n=N):
     return Axis(name=name, start=start, stop=stop, count=n, scale="log")
 
 
+def _fixed(values: dict, axes) -> dict:
+    """The fixed parameters of a map: ``values`` less its axes (the chapter 6 reference holds
+    J_hat and mu_m, which some maps sweep; a sweep refuses a fixed value for an axis)."""
+    names = {a.name for a in axes}
+    return {k: v for k, v in values.items() if k not in names}
+
+
 def _passive(fig: str, gamma: float, theta0: float, n: int = 48) -> SweepSpec:
     direction = "flexion from 140°" if theta0 > 90 else "extension from 40°"
+    axes = (_log("eta_j", 1e-2, 1e2, n), _log("J_hat", 1e-2, 1e2, n))
     return SweepSpec(
         title=f"Fig. {fig}: τ_relax over η_j × Ĵ, γ = {gamma:g}, passive {direction}",
         model="antagonistic", metric="tau_relax",
-        fixed={**REF, "gamma": gamma, "theta0_deg": theta0},
-        axes=(_log("eta_j", 1e-2, 1e2, n), _log("J_hat", 1e-2, 1e2, n)),
+        fixed=_fixed({**REF, "gamma": gamma, "theta0_deg": theta0}, axes),
+        axes=axes,
         stimulus={"kind": "none"}, duration=100.0, dt_out=5e-3, h_max=5e-3,
         metric_options={"reference": "equilibrium", "start": "initial", "mode": "first"})
 
@@ -49,7 +57,7 @@ def _p2p(title, fixed, axes, duration, stimulus=None) -> SweepSpec:
     # fastest drive on an f_hat axis.
     f_max = max([a.stop for a in axes if a.name == "f_hat"] + [SINE["f_hat"]])
     dt = min(1e-2, 1.0 / (20.0 * f_max))
-    return SweepSpec(title=title, model="antagonistic", metric="theta_p2p", fixed={**REF, **fixed},
+    return SweepSpec(title=title, model="antagonistic", metric="theta_p2p", fixed=_fixed({**REF, **fixed}, axes),
                      axes=axes, stimulus=stimulus if stimulus and "kind" in stimulus else {**SINE, **(stimulus or {})},
                      duration=duration,
                      dt_out=dt, h_max=dt, metric_options={"cycles": 2})

@@ -1,6 +1,6 @@
 """The smaller faults of issue 20, each over HTTP (TestClient): a trace quota (settings
 ``max_traces``) and DELETE /api/traces/{id}; a custom rmse spec with a ``trace_id``; strict
-numbers in /api/scale and a fit's ``fixed``."""
+numbers in /api/scale and a fit's ``fixed``; a sweep's ``fixed`` value for one of its axes refused by name."""
 
 from __future__ import annotations
 
@@ -80,3 +80,21 @@ def test_a_bad_cell_index_is_located_in_the_path(client):
     assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["path", "index"]
     assert client.get(f"/api/sweeps/{sweep['id']}/cells/-1").json()["detail"][0]["loc"] == ["path", "index"]
     assert client.get(f"/api/sweeps/{sweep['id']}/cells/1").status_code == 200
+
+
+@pytest.mark.parametrize("preset, name", [("fig6_2_gamma1", "J_hat"), ("fig6_6A_gamma1", "mu_m")])
+def test_a_fixed_value_for_an_axis_is_refused_by_name(client, preset, name):
+    from sim.analysis import presets
+    spec = presets.get(preset).with_count(2).to_dict()
+    assert name not in spec["fixed"], "no preset fixes one of its axes"
+    spec["fixed"][name] = 0.1
+    r = client.post("/api/sweeps", json={"spec": spec})
+    assert r.status_code == 422, r.text
+    (err,) = r.json()["detail"]
+    assert err["loc"] == ["body", "spec", "fixed", name] and "axis" in err["msg"]
+
+
+def test_no_preset_fixes_one_of_its_axes(client):
+    for p in client.get("/api/presets").json()["presets"]:
+        axes = {a["name"] for a in p["spec"]["axes"]}
+        assert not axes & set(p["spec"]["fixed"]), p["name"]

@@ -37,7 +37,8 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
             d["metric"] = "rmse"
             d["metric_options"] = {**d.get("metric_options", {}), "trace": uploaded_trace(request, body.trace_id)}
         try:
-            spec = SweepSpec.from_dict(d)
+            with under("spec"):  # located in the body, as pydantic locates the spec's own fields
+                spec = SweepSpec.from_dict(d)
         except TypeError as e:  # a spec field of the wrong type or missing
             raise ParameterError("spec", str(e)) from None
     if body.reading is not None:

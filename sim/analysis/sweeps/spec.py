@@ -88,6 +88,10 @@ class SweepSpec:
         names = [a.name for a in self.axes]
         if len(set(names)) != len(names):
             raise ParameterError("axes", "axis names must differ")
+        for name in names:  # the cells take the axis's values: a fixed value would be silently ignored
+            if name in self.fixed:
+                raise ParameterError(f"fixed.{name}", f"{name} is an axis of this sweep (its cells take the axis's "
+                                                      "values); do not also fix it")
         kind = self.stimulus.get("kind", "none")
         stim_infos = spec.stimulus_infos(kind)
         if kind not in spec.sweep_stimuli:
