@@ -228,6 +228,14 @@ class JobManager:
         return position, free[0] + self._task_cost(queued[position])
 
     def submit_fit(self, trace: dict, options: dict) -> tuple[dict, bool]:
+        """(job, answered from an earlier job); a fit larger than the limits' ``max_fit_steps``
+        is refused (ParameterError naming ``maxiter``)."""
+        from sim.analysis.calibration import FIT_PARAMS, FIT_POPSIZE, fit_steps, trace_steps
+        free = max(1, len([n for n in FIT_PARAMS if n not in options.get("fixed", {})]))
+        ensemble, maxiter = options.get("ensemble", 1), options.get("maxiter", 1000)
+        self.settings.limits.check_fit(fit_steps(trace["t"], free=free, ensemble=ensemble, maxiter=maxiter),
+                                       f"{ensemble} members x a population of {FIT_POPSIZE * free} x "
+                                       f"{maxiter + 1} generations x {trace_steps(trace['t'])} steps of the trace")
         request = {"trace": trace, "options": options}
         return self._submit("fit", request, 1, lambda job: self._queue_fit(job["id"], request))
 

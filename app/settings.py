@@ -32,6 +32,9 @@ class Settings(BaseSettings):
     max_duration: float = Field(100.0, gt=0, description="longest simulated time of one run [model time unit]")
     max_duration_mujoco_s: float = Field(60.0, gt=0, description="longest run of a costly model (the MuJoCo locust joint and beetle) [s]")
     max_mujoco_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one sweep of a costly model [s]")
+    max_fit_steps: float = Field(1e9, gt=0, description="model steps of one fit: members x population x "
+                                                        "generations x the trace's steps (about 3e-7 s each "
+                                                        "on the 2-core development machine)")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
     live_runs: int = Field(1, ge=0, le=1, description="live viewer runs at once (the one viewer shows one; "
                                                        "0: live runs off); another start is refused with 429")
@@ -48,7 +51,8 @@ class Settings(BaseSettings):
         """The one :class:`sim.requests.Limits` every door applies (runs, sweeps, live runs)."""
         from sim.requests import Limits
         return Limits(max_duration=self.max_duration, max_duration_costly_s=self.max_duration_mujoco_s,
-                      max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s)
+                      max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s,
+                      max_fit_steps=self.max_fit_steps)
 
     @field_validator("executor")
     @classmethod

@@ -86,6 +86,7 @@ class Limits:
     max_samples_per_cell: int = 50_000  # output samples of one sweep cell (a task holds its cells' samples)
     max_cells: int = 2 ** 31  # cells in one sweep
     max_costly_sweep_s: float = math.inf  # cells x duration of one sweep of a costly model [s]
+    max_fit_steps: float = math.inf  # model steps of one fit (sim.analysis.calibration.fit_steps)
 
     def duration_limit(self, spec: ModelSpec) -> float:
         return self.max_duration_costly_s if spec.costly else self.max_duration
@@ -100,6 +101,12 @@ class Limits:
             raise ParameterError(too_coarse, f"the output interval {dt_out:g} must not exceed the duration")
         if duration / dt_out > limit:
             raise ParameterError(field, f"more than {limit} output samples")
+
+    def check_fit(self, steps: float, detail: str, field: str = "maxiter") -> None:
+        """A fit of ``steps`` model steps (``detail`` says how they multiply)."""
+        if steps > self.max_fit_steps:
+            raise ParameterError(field, f"{detail} = {steps:.3g} model steps; at most {self.max_fit_steps:.3g} "
+                                        "in one fit: fewer iterations or ensemble members, or a shorter trace")
 
     def check_sweep(self, sweep) -> None:
         """A sweep (:class:`sim.analysis.sweeps.SweepSpec`): its size, each cell's duration and,

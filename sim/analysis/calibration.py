@@ -87,8 +87,30 @@ def load_trace_csv(text: str | bytes) -> Trace:
     return Trace(t=arr[:, 0], theta_deg=arr[:, 1])
 
 
+#: The integration step of a fit's runs [model time unit] (:func:`simulate_at`), and the
+#: population per free parameter of its differential evolution (:func:`fit_single_mtu`).
+FIT_H_MAX = 1e-4
+FIT_POPSIZE = 15
+
+
+def fit_steps(trace_t, *, free: int, ensemble: int, maxiter: int, popsize: int = FIT_POPSIZE,
+              tau: float = 1.0) -> float:
+    """The most model steps a fit may take, what bounds its time: ensemble members x the
+    population (``popsize`` x ``free`` fitted parameters) x its generations (``maxiter`` + 1,
+    the initial one included) x the steps of :data:`FIT_H_MAX` its trace spans (``trace_t``
+    [s] over ``tau``). Differential evolution may stop earlier (its ``tol``); the final polish
+    adds a few hundred runs, not counted."""
+    return float(max(1, ensemble)) * popsize * max(1, free) * (maxiter + 1) * trace_steps(trace_t, tau)
+
+
+def trace_steps(trace_t, tau: float = 1.0) -> int:
+    """Steps of :data:`FIT_H_MAX` that a fit's run over the trace takes (``trace_t`` [s])."""
+    duration = float(np.asarray(trace_t, dtype=float)[-1]) / tau
+    return math.ceil(max(duration, 0.0) / FIT_H_MAX) + 1
+
+
 def simulate_at(trace_t: np.ndarray, params: dict, stimulus: Stimulus, *, tau: float = 1.0,
-                scheme: str = "imex", h_max: float = 1e-4) -> np.ndarray:
+                scheme: str = "imex", h_max: float = FIT_H_MAX) -> np.ndarray:
     """Single-MTU angles [deg] at the trace's times [s] for every cell of ``params``."""
     duration = float(trace_t[-1]) / tau
     dt_out = min(1e-3, duration / 10)
@@ -112,7 +134,7 @@ class FitResult:
 
 
 def fit_single_mtu(trace: Trace, stimulus: Stimulus = Pulses(width=0.003), *, fixed: dict | None = None,
-                   bounds: dict | None = None, seed: int = 0, ensemble: int = 1, popsize: int = 15,
+                   bounds: dict | None = None, seed: int = 0, ensemble: int = 1, popsize: int = FIT_POPSIZE,
                    maxiter: int = 1000, tol: float = 0.01, polish: bool = True) -> FitResult:
     """Fit the single-MTU groups to ``trace`` by differential evolution (module docstring).
 

@@ -1,6 +1,8 @@
 """Fits are jobs like sweeps: ``fixed`` values are checked by the declarations of the fitted
-model's run parameters (a 422 naming ``fixed.NAME`` before anything is queued) and
-DELETE /api/fits/{id} cancels a fit, stopping its worker, so other work goes on."""
+model's run parameters (a 422 naming ``fixed.NAME`` before anything is queued), a fit's size
+(members x population x generations x the trace's steps) is bounded by the limits
+(settings ``max_fit_steps``), and DELETE /api/fits/{id} cancels a fit, stopping its worker, so
+other work goes on."""
 
 from __future__ import annotations
 
@@ -45,9 +47,35 @@ def test_valid_fixed_values_are_accepted(client, trace_id):
     client.delete(f"/api/fits/{r.json()['id']}")
 
 
+def test_a_fit_larger_than_the_limit_is_refused_naming_maxiter(client, trace_id):
+    from sim.analysis.calibration import FIT_PARAMS, FIT_POPSIZE, trace_steps
+    limit = client.app.state.jobs.settings.limits.max_fit_steps
+    steps = trace_steps([0.002 * 1999])  # the trace's last time [s]
+    population = FIT_POPSIZE * len(FIT_PARAMS)
+    most = int(limit // (population * steps)) - 1  # the most iterations within the limit
+    assert 1 <= most < 1000
+    fits = lambda: len(client.app.state.jobs.store.jobs("fit"))  # noqa: E731
+    before = fits()
+    for body in ({"ensemble": 10, "maxiter": 1000}, {"maxiter": most + 1}):  # the issue's fit; one generation too many
+        r = client.post("/api/fits", json={"trace_id": trace_id, **body})
+        assert r.status_code == 422, r.text
+        (err,) = r.json()["detail"]
+        assert err["loc"] == ["body", "maxiter"], err
+        assert f"a population of {population}" in err["msg"] and f"{steps} steps of the trace" in err["msg"]
+    assert fits() == before, "nothing was queued"
+    ok = client.post("/api/fits", json={"trace_id": trace_id, "maxiter": most})
+    assert ok.status_code == 202, ok.text
+    client.delete(f"/api/fits/{ok.json()['id']}")
+    # Fixing a parameter makes the population smaller: the same iterations fit again.
+    fixed = client.post("/api/fits", json={"trace_id": trace_id, "maxiter": most + 1, "fixed": {"gamma": 0.5}})
+    assert fixed.status_code == 202, fixed.text
+    client.delete(f"/api/fits/{fixed.json()['id']}")
+
+
 @pytest.mark.slow
 def test_delete_cancels_a_running_fit_and_frees_its_worker(client, trace_id):
-    r = client.post("/api/fits", json={"trace_id": trace_id, "ensemble": 10, "maxiter": 1000, "seed": 7})
+    # The default fit's size limit allows 300 generations of this 4 s trace: minutes of work.
+    r = client.post("/api/fits", json={"trace_id": trace_id, "maxiter": 300, "seed": 7})
     assert r.status_code == 202, r.text
     url = f"/api/fits/{r.json()['id']}"
     wait_job(client, url, until=("running",))
