@@ -17,12 +17,19 @@ by ``--count``), ``--runs`` new antagonistic runs and ``--clicks`` clicks on Fig
 cell's run, as the dashboard POSTs it), one after another as a person would; prints p50 and p99
 from POST to done, the time from the map's POST to its first whole-map coarse picture (every
 4th cell along each axis computed), and cancels the map at the end (unless ``--wait-map``).
+With ``--wait-map`` it lets the map finish and also prints the whole map's time, the ETA's
+error at 25, 50 and 75 % of its cells (the map's ``progress.eta_s``, read each second, against
+the time the map really took from then), and then draws ``--second`` (Fig. 7.6B) over the same
+runs: its time from POST to done and how many cells it computed (from the server's task log,
+when the server was started here). ``--json PATH`` writes every measurement and the ETA's
+samples there.
 """
 
 from __future__ import annotations
 
 import argparse
 import asyncio
+import json
 import math
 import os
 import platform
@@ -203,7 +210,56 @@ def report(stats: dict[str, Stats], wall_s: float, clients: int) -> str:
 
 
 BEETLE_MAP = "fig7_6_cfe_rmse_deg"
+SECOND_MAP = "fig7_6_p2p_ratio"  # Fig. 7.6B: the same 400 walks read another way
 CLICK_MAP = {"preset": "fig6_4B"}
+ETA_AT = (0.25, 0.5, 0.75)
+
+
+def load_average() -> float | None:
+    """This machine's 1-minute load average (what else runs on its cores)."""
+    try:
+        return float(Path("/proc/loadavg").read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+async def _watch_eta(c: httpx.AsyncClient, url: str, t0: float, samples: list, period_s: float = 1.0) -> None:
+    """Until the job ends: (seconds since ``t0``, cells done, its eta_s, the load average) each period."""
+    while True:
+        body = (await c.get(url)).json()
+        samples.append((time.perf_counter() - t0, body["progress"]["done"], body["progress"]["eta_s"], load_average()))
+        if body["status"] in ("done", "failed", "cancelled"):
+            return
+        await asyncio.sleep(period_s)
+
+
+def eta_errors(samples: list, total: int, end_s: float, at=ETA_AT) -> dict:
+    """At the first sample with ``fraction`` of the cells done: the ETA then, the time the map
+    really took from then (``end_s`` - that sample's time) and the ETA's error (ETA - real) [s],
+    also relative to the real time left."""
+    out = {}
+    for f in at:
+        hit = next(((t, d, eta) for t, d, eta, _ in samples if d >= f * total and eta is not None), None)
+        if hit is None:
+            continue
+        t, d, eta = hit
+        real = end_s - t
+        out[f"{round(100 * f)}%"] = {"at_s": t, "done": d, "eta_s": eta, "real_s": real, "error_s": eta - real,
+                                     "error_rel": (eta - real) / real if real > 0 else None}
+    return out
+
+
+def cells_computed(data_dir: Path | None, job_id: str) -> int | None:
+    """Cells the server's workers computed for a job (its task log), None without the data directory."""
+    if data_dir is None:
+        return None
+    import sqlite3
+    db = sqlite3.connect(f"file:{data_dir / 'lab.sqlite3'}?mode=ro", uri=True)
+    try:
+        rows = db.execute("SELECT cells FROM tasks WHERE job_id = ? AND ok = 1", (job_id,)).fetchall()
+    finally:
+        db.close()
+    return sum(len(json.loads(r[0] or "[]")) for r in rows)
 
 
 async def _done(c: httpx.AsyncClient, url: str, timeout_s: float = 600) -> dict:
@@ -233,10 +289,11 @@ def coarse_cells_needed(spec_dict: dict) -> int:
 
 
 async def beetle_map_scenario(base: str, runs: int, clicks: int, preset: str = BEETLE_MAP, count: int | None = None,
-                              wait_map: bool = False, seed: int = 0) -> dict:
+                              wait_map: bool = False, seed: int = 0, second: str = SECOND_MAP,
+                              data_dir: Path | None = None) -> dict:
     """Interactive work during a beetle map (see the module's doc); returns the measurements."""
     rng = random.Random(seed)
-    out: dict = {"preset": preset, "count": count}
+    out: dict = {"preset": preset, "count": count, "load_start": load_average()}
     async with httpx.AsyncClient(base_url=base, timeout=60) as c:
         clicked = (await c.post("/api/sweeps", json=CLICK_MAP)).json()
         clicked = await _done(c, clicked["url"])  # the map clicked on, computed before the beetle map starts
@@ -246,6 +303,8 @@ async def beetle_map_scenario(base: str, runs: int, clicks: int, preset: str = B
         beetle = (await c.post("/api/sweeps", json=body)).json()
         if "url" not in beetle:
             raise RuntimeError(f"the map was refused: {beetle}")
+        samples: list = []
+        watch = asyncio.create_task(_watch_eta(c, beetle["url"], t_map, samples))
         spec = (await c.get(beetle["url"])).json()["result"]["spec"]
         need = coarse_cells_needed(spec)
         out.update(map_cells=beetle["progress"]["total"], coarse_cells_needed=need)
@@ -277,9 +336,23 @@ async def beetle_map_scenario(base: str, runs: int, clicks: int, preset: str = B
         if wait_map:
             m = await _done(c, beetle["url"], timeout_s=3600)
             out["map_s"] = time.perf_counter() - t_map
+            await watch
+            out["eta_samples"] = samples
+            out["eta_first_s"] = next((eta for _, _, eta, _ in samples if eta is not None), None)
+            out["eta_errors"] = eta_errors(samples, m["progress"]["total"], out["map_s"])
+            loads = [x for *_, x in samples if x is not None]
+            out["load_mean"] = sum(loads) / len(loads) if loads else None
+            if m["status"] == "done" and second:
+                t0 = time.perf_counter()
+                b = (await c.post("/api/sweeps", json={"preset": second, **({"count": count} if count else {})})).json()
+                b = await _done(c, b["url"])
+                out["second"] = {"preset": second, "status": b["status"], "s": time.perf_counter() - t0,
+                                 "cells_computed": cells_computed(data_dir, b["id"])}
         else:
             await c.delete(beetle["url"])
+            watch.cancel()
         out["map_status"] = m["status"]
+        out["load_end"] = load_average()
     return out
 
 
@@ -297,7 +370,20 @@ def beetle_report(r: dict) -> str:
     lines.append(f"first whole-map coarse picture ({r['coarse_cells_needed']} cells): "
                  + (f"{cp:.1f} s after the map's POST" if cp is not None else "not reached"))
     if "map_s" in r:
-        lines.append(f"whole map: {r['map_s']:.1f} s ({r['map_status']})")
+        lines.append(f"whole map: {r['map_s']:.1f} s ({r['map_status']}); its first ETA "
+                     + (f"{r['eta_first_s']:.0f} s" if r.get("eta_first_s") is not None else "none"))
+        for k, e in r.get("eta_errors", {}).items():
+            rel = f" ({100 * e['error_rel']:+.0f} %)" if e["error_rel"] is not None else ""
+            lines.append(f"ETA at {k} ({e['done']} cells, {e['at_s']:.0f} s): {e['eta_s']:.0f} s, really "
+                         f"{e['real_s']:.0f} s: error {e['error_s']:+.0f} s{rel}")
+    if "second" in r:
+        b = r["second"]
+        n = "not counted" if b["cells_computed"] is None else f"{b['cells_computed']} cells computed"
+        lines.append(f"{b['preset']} after the map: {b['s']:.2f} s from POST to {b['status']}, {n}")
+    loads = [r.get(k) for k in ("load_start", "load_mean", "load_end")]
+    if any(x is not None for x in loads):
+        lines.append("load average (1 min): " + ", ".join(f"{k} {x:.1f}" for k, x in zip(("start", "mean", "end"), loads)
+                                                          if x is not None))
     return "\n".join(lines)
 
 
@@ -314,12 +400,13 @@ def machine() -> str:
 
 
 @contextmanager
-def own_server(workers: int | None):
-    """A server of this checkout on a free loopback port, with a temporary data directory."""
+def own_server(workers: int | None, with_data_dir: bool = False):
+    """A server of this checkout on a free loopback port, with a temporary data directory
+    (yields its URL, or (URL, data directory) ``with_data_dir``)."""
     env = {"IJL_VIEWER": "false", **({"IJL_WORKERS": str(workers)} if workers else {})}
     with tempfile.TemporaryDirectory(prefix="ijl-load-") as data:
         with running_server(Path(data), env=env, start_timeout_s=60.0) as server:
-            yield server.url.rstrip("/")
+            yield (server.url.rstrip("/"), Path(data)) if with_data_dir else server.url.rstrip("/")
 
 
 def _mix(text: str) -> dict[str, float]:
@@ -347,18 +434,26 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--clicks", type=int, default=10, help="interactive-beetle-map: clicks on Fig. 6.4B cells")
     ap.add_argument("--map", default=BEETLE_MAP, help="interactive-beetle-map: the preset computing meanwhile")
     ap.add_argument("--count", type=int, help="interactive-beetle-map: resize the map to COUNT per axis")
-    ap.add_argument("--wait-map", action="store_true", help="interactive-beetle-map: time the whole map too")
+    ap.add_argument("--wait-map", action="store_true", help="interactive-beetle-map: time the whole map, its ETA "
+                                                                "and --second after it")
+    ap.add_argument("--second", default=SECOND_MAP, help="interactive-beetle-map --wait-map: the map drawn after it "
+                                                         "over the same runs ('' for none)")
+    ap.add_argument("--json", type=Path, help="interactive-beetle-map: write the measurements there")
     a = ap.parse_args(argv)
-    print(f"machine: {machine()}")
+    print(f"machine: {machine()}; load average {load_average()}")
     cpu0 = time.process_time()
     if a.scenario == "interactive-beetle-map":
-        go = lambda base: beetle_map_scenario(base, a.runs, a.clicks, a.map, a.count, a.wait_map)  # noqa: E731
+        go = lambda base, data=None: beetle_map_scenario(base, a.runs, a.clicks, a.map, a.count, a.wait_map,  # noqa: E731
+                                                         second=a.second, data_dir=data)
         if a.url:
             r = asyncio.run(go(a.url.rstrip("/")))
         else:
-            with own_server(a.workers) as base:
-                print(f"server: {base} (started here, temporary data directory)")
-                r = asyncio.run(go(base))
+            with own_server(a.workers, with_data_dir=True) as (base, data):
+                print(f"server: {base} (started here, temporary data directory)", flush=True)
+                r = asyncio.run(go(base, data))
+        r["machine"] = machine()
+        if a.json:
+            a.json.write_text(json.dumps(r, indent=1))
         print(beetle_report(r))
         print(f"load generator CPU: {time.process_time() - cpu0:.1f} s")
         return 0 if r["failed"] == 0 else 1
