@@ -28,7 +28,9 @@ from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
 from sim import code_version
-from sim.flags import LOST, UNDEFINED
+from sim.flags import BY_NAME, LOST, UNDEFINED
+
+FLAG_NAME = {f.code: name for name, f in BY_NAME.items()}
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
 from sim.analysis.sweeps.order import coarse_to_fine, region_mask
@@ -543,6 +545,26 @@ class JobManager:
                            axes=spec.axis_values(), unit=metric_unit(spec),
                            code_version=job["code_version"], elapsed_s=job["elapsed_s"] or 0.0,
                            extra={k: v.reshape(spec.shape) for k, v in extra.items()})
+
+    def cell_metrics(self, job: dict, cell: int) -> dict:
+        """What the store holds of one cell of a sweep, read without running anything:
+        ``computed`` (False while it is not finished, or when it was lost) and ``metrics``
+        {name: {value, flag}}: every metric its run measured, each with its own flag, from the
+        cell store where the model records every metric, else the sweep's own cell (its mapped
+        metric with its flag, the other recorded values without one)."""
+        spec = self.spec(job)
+        row = self.store.cell(job["id"], cell)
+        if row is None or row[1] == LOST:
+            return {"computed": False, "metrics": {}}
+        value, flag, extra = row
+        key = self.cell_key(spec, cell)
+        stored = self.store.cell_runs([key]).get(key) if key else None
+        if stored:
+            metrics = {m: {"value": v, "flag": FLAG_NAME[f]} for m, (v, f) in stored.items()}
+        else:
+            metrics = {spec.metric: {"value": value, "flag": FLAG_NAME[flag]},
+                       **{k: {"value": v, "flag": None} for k, v in (extra or {}).items()}}
+        return {"computed": True, "metrics": metrics}
 
     def result(self, job: dict) -> dict | None:
         data = self.store.read("results", job["id"], "json.gz")

@@ -123,6 +123,20 @@ class CellRequest(BaseModel):
     options: dict[str, Any]
 
 
+class CellMetric(BaseModel):
+    value: float | None = Field(description="null where undefined")
+    flag: str | None = Field(description="the metric's own flag name (sim.flags); null where the store keeps none")
+
+
+class CellMetrics(BaseModel):
+    """What the store holds of one sweep cell, read without running anything."""
+
+    index: int
+    computed: bool = Field(description="false while the cell is not finished (or was lost): POST its run instead")
+    metric: str = Field(description="the metric the map shows")
+    metrics: dict[str, CellMetric] = Field(description="every metric its run measured, by name")
+
+
 class ParamOut(BaseModel):
     """One declared parameter (sim.params.ParamInfo)."""
 

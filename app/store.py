@@ -175,6 +175,13 @@ class Store:
             self._db.execute("COMMIT")
         return n
 
+    def cell(self, job_id: str, cell: int) -> tuple | None:
+        """(value or None, flag, extra dict or None) of one finished cell; None if not finished."""
+        with self._lock:
+            row = self._db.execute("SELECT value, flag, extra FROM cells WHERE job_id = ? AND cell = ?",
+                                   (job_id, int(cell))).fetchone()
+        return None if row is None else (row[0], row[1], json.loads(row[2]) if row[2] else None)
+
     def count_cells(self, job_id: str, flag: int) -> int:
         """How many of the job's finished cells have ``flag``."""
         with self._lock:

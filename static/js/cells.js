@@ -1,11 +1,14 @@
-// Clicked cells of the map: each is simulated as a single run and drawn in the trajectory
-// panel (and the body path panel, and the 3D view where its model records replays).
+// Clicked cells of the map: a computed cell's stored metrics show at once (GET
+// .../cells/{index}/metrics: nothing runs); each is simulated as a single run and drawn in the
+// trajectory panel (and the body path panel, and the 3D view where its model records replays),
+// a costly model's computed cell only when asked (its Simulate button).
 
 import { cellIndexAt, cellAt } from "./map.js";
 import { trajectoryFigure, PALETTE } from "./trajectories.js";
 import { pathFigures, hasPath } from "./body_path.js";
-import { modelInfo, metricInfo, replayOption } from "./registry.js";
-import { $, PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
+import { modelInfo, metricInfo, replayOption, setMarkup, htmlLabel, unitSuffix, escapeHtml } from "./registry.js";
+import { $, el, PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
+import { api } from "./api.js";
 import { catalog, view, panels, currentSpec, shortLabel, saveUrl } from "./page.js";
 import { drawMap } from "./map_panel.js";
 import { etaText } from "./gallery.js";
@@ -74,11 +77,34 @@ async function addClicked(index) {
   const cell = cellAt(result, index);
   const model = result.spec.model;
   const entry = { index, color: nextColour(), params: cell.params, label: shortLabel(model, cell.params, result.spec),
-                  status: "pending", result: null };
+                  status: "pending", result: null, stored: null, sweepId, model };
   view.clicked.push(entry);
   drawMap();
   saveUrl();
   setTrajStatus();
+  try {
+    const stored = await api(`/api/sweeps/${sweepId}/cells/${index}/metrics`);
+    if (stored.computed) entry.stored = stored;
+  } catch (err) {
+    showProblems("traj-errors", err);
+  }
+  drawCellMetrics();
+  const m = modelInfo(catalog, model);
+  if (entry.stored && m && m.costly) { // its metrics are there; its run (trajectory, replay) when asked
+    entry.status = "stored";
+    setTrajStatus();
+    drawCellMetrics();
+    return;
+  }
+  await simulateClicked(entry);
+}
+
+/** Run a clicked cell (its trajectory, and its replay where its model records one). */
+async function simulateClicked(entry) {
+  const { sweepId, index, model } = entry;
+  entry.status = "pending";
+  setTrajStatus();
+  drawCellMetrics();
   try {
     const { request, job, done } = await simulateCell(sweepId, index, {
       options: runOptions(model),
@@ -94,14 +120,50 @@ async function addClicked(index) {
     showProblems("traj-errors", err);
   }
   setTrajStatus();
+  drawCellMetrics();
 }
 
 function setTrajStatus() {
   const pending = view.clicked.filter((c) => c.status === "pending").length;
-  const n = view.clicked.length;
-  $("traj-status").textContent = !n ? "Click a point on the map."
+  const stored = view.clicked.filter((c) => c.status === "stored").length;
+  const n = view.clicked.length - stored;
+  $("traj-status").textContent = !view.clicked.length ? "Click a point on the map."
     : pending ? `Simulating ${pending} of ${n} clicked cell${n > 1 ? "s" : ""}…${queueText()}`
+    : !n ? `${stored} clicked cell${stored > 1 ? "s" : ""}: stored metrics below (Simulate runs one).`
     : `${n} trajectory${n > 1 ? "ies" : ""}.`.replace("trajectoryies", "trajectories");
+}
+
+/** The clicked cells' stored metrics, one line each, under the trajectory status: "1: f=1.2,
+ * S=3.0 · CFe RMSE = 12.3 deg · …", with a Simulate button on a cell not yet run. Built
+ * after #traj-status on first use (its own list, so the page's layout stays as it is). */
+function drawCellMetrics() {
+  let list = $("cell-metrics");
+  if (!list) {
+    list = el("ul", { id: "cell-metrics", class: "hint", "aria-live": "polite" });
+    $("traj-status").after(list);
+  }
+  const rows = view.clicked.filter((c) => c.stored);
+  list.hidden = !rows.length;
+  list.replaceChildren(...rows.map((c) => {
+    const li = el("li", { "data-index": String(c.index) });
+    const parts = [`${view.clicked.indexOf(c) + 1}: ${c.label}`];
+    for (const [name, mv] of Object.entries(c.stored.metrics)) {
+      const info = metricInfo(catalog, c.model, name);
+      if (!info) continue; // counts such as MuJoCo's warnings: not a metric of the model
+      const value = mv.value === null ? "undefined" : Number(mv.value).toPrecision(3);
+      parts.push(`${htmlLabel(info, name, { unit: false })} = ${value}`
+        + escapeHtml((mv.value === null ? "" : unitSuffix(info.unit)) + (mv.flag && mv.flag !== "ok" ? ` (${mv.flag})` : "")));
+    }
+    const text = el("span");
+    setMarkup(text, parts.join(" · "));
+    li.append(text);
+    if (c.status === "stored") {
+      const button = el("button", { type: "button", class: "cell-simulate" }, "Simulate");
+      button.addEventListener("click", () => simulateClicked(c));
+      li.append(" ", button);
+    }
+    return li;
+  }));
 }
 
 /** Where the pending clicked cells' runs stand (the API's `progress.position` and `eta_s`):
@@ -173,6 +235,7 @@ function jointOfMetric(metric, runs) {
 export function clearTrajectories() {
   view.clicked = [];
   showProblems("traj-errors", null);
+  drawCellMetrics();
   drawTrajectories();
   drawMap();
   setTrajStatus();

@@ -12,7 +12,7 @@ from starlette.concurrency import run_in_threadpool
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import Limit, job_or_404, live_view, manager, submitted, summary, uploaded_trace, view
-from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
+from app.schemas import CellMetrics, CellRequest, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
 from sim.analysis import presets, readings
 from sim.analysis.overlay import thesis_overlay
@@ -141,6 +141,19 @@ def sweep_cell(request: Request, job_id: str, index: int = Path(ge=0)):
     req = spec.cell_request(index)
     req["options"] = {k: v for k, v in req["options"].items() if v is not None}
     return req
+
+
+@router.get("/{job_id}/cells/{index}/metrics", response_model=CellMetrics, responses={**NOT_FOUND, **INVALID})
+def sweep_cell_metrics(request: Request, job_id: str, index: int = Path(ge=0)):
+    """A computed cell's metrics, as stored: what a click on the map shows at once. Nothing
+    runs; a trajectory or a replay of the cell is its run (GET .../cells/{index}, POST it)."""
+    job = job_or_404(request, job_id, "sweep")
+    jobs = manager(request)
+    spec = jobs.spec(job)
+    if index >= spec.n_cells:
+        raise HTTPException(422, detail=[{"loc": ["path", "index"], "msg": f"must be in 0..{spec.n_cells - 1}",
+                                          "type": "value_error", "input": index}])
+    return {"index": index, "metric": spec.metric, **jobs.cell_metrics(job, index)}
 
 
 @router.get("/{job_id}/result", responses={**NOT_FOUND, 200: {
