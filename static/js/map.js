@@ -155,6 +155,61 @@ function surfaceTrace(result, ax, z, m) {
   };
 }
 
+/** `z` (rows of cells) where `known`, elsewhere the value of a nearest known cell (in grid
+ * steps, breadth first over the 8 neighbours): the shading of a map that is still filling. */
+export function nearestFilled(z, known) {
+  const out = z.map((row) => row.slice());
+  const seen = known.map((row) => row.slice());
+  let frontier = [];
+  known.forEach((row, j) => row.forEach((k, i) => { if (k) frontier.push([j, i]); }));
+  while (frontier.length) {
+    const next = [];
+    for (const [j, i] of frontier) {
+      for (let dj = -1; dj <= 1; dj++) {
+        for (let di = -1; di <= 1; di++) {
+          const y = j + dj;
+          const x = i + di;
+          if (y < 0 || y >= out.length || x < 0 || x >= out[y].length || seen[y][x]) continue;
+          seen[y][x] = true;
+          out[y][x] = out[j][i];
+          next.push([y, x]);
+        }
+      }
+    }
+    frontier = next;
+  }
+  return out;
+}
+
+/** A map still filling (or one that stopped short): the computed cells' count, a faded
+ * nearest-computed-cell shading under them (same colours: `surface` gets its range) and a
+ * visible "partial: n of N cells" mark. A cell is computed when it has a value or a flag
+ * other than `codes.undefined` (GET /api/sweeps/ID leaves the others null and undefined). */
+function partialLayer(result, ax, z, m, surface, fig) {
+  const [a, b] = ax;
+  const flagsT = transpose(result.flags || [], a.values.length, b.values.length);
+  const known = z.map((row, j) => row.map((v, i) => v !== null || (flagsT[j][i] ?? m.codes.undefined) !== m.codes.undefined));
+  const n = known.reduce((s, row) => s + row.filter(Boolean).length, 0);
+  const total = a.values.length * b.values.length;
+  if (n >= total) return;
+  const values = z.flat().filter((v) => v !== null && Number.isFinite(v));
+  if (values.length) {
+    const zmin = Math.min(...values);
+    const zmax = Math.max(...values);
+    Object.assign(surface, { zmin, zmax, zauto: false });
+    fig.data.unshift({
+      type: "heatmap", name: "partial shading", x: a.values, y: b.values, z: nearestFilled(z, known),
+      colorscale: surface.colorscale, zmin, zmax, zauto: false, opacity: 0.35, showscale: false, hoverinfo: "skip",
+    });
+  }
+  fig.annotations.push({
+    name: "partial", xref: "paper", yref: "paper", x: 0.01, y: 0.99, xanchor: "left", yanchor: "top",
+    text: `partial: ${n} of ${total} cells${n ? " (faded: the nearest computed cell's value)" : ""}`,
+    showarrow: false, bgcolor: "rgba(255,255,255,0.85)", bordercolor: "#888", borderwidth: 1,
+    font: { size: 12, color: "#222" },
+  });
+}
+
 /** The user's contour levels and the server's iso line over two axes. */
 function levelTraces(result, ax, z, o) {
   const [a, b] = ax;
@@ -195,7 +250,9 @@ function twoAxisMap(result, ax, m, fig) {
   const nx = a.values.length;
   const ny = b.values.length;
   const z = transpose(result.values, nx, ny);
-  fig.data.push(surfaceTrace(result, ax, z, m));
+  const surface = surfaceTrace(result, ax, z, m);
+  fig.data.push(surface);
+  if (!m.o.finished) partialLayer(result, ax, z, m, surface, fig);
   fig.layout.yaxis = { type: b.scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
                        zeroline: false };
   if (m.flagged.length) {
