@@ -202,7 +202,11 @@ class ModelSpec:
     * ``costly``: each simulated second costs real time (the bodies): the service bounds its
       duration and sweep size by their own limits (:class:`sim.requests.Limits`);
     * ``scale_inputs``: the physical inputs that ``sim.joints.groups`` converts to this
-      model's groups ("place my joint"), by name.
+      model's groups ("place my joint"), by name;
+    * ``cell_cost_s``: what one sweep cell costs per unit of its simulated time [s per model
+      time unit], measured by the benchmark (docs/benchmarks.md) on one worker task of the
+      2-vCPU development machine, by the threads the task steps on ({threads: seconds};
+      empty: not measured). The service's ETA starts from it before it has timed a task.
 
     ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields)."""
 
@@ -227,6 +231,7 @@ class ModelSpec:
     stimulus_axes: bool = False
     scale_inputs: dict[str, ParamInfo] = field(default_factory=dict)
     sweep_example: dict = field(default_factory=dict)
+    cell_cost_s: dict[int, float] = field(default_factory=dict)
 
     def __post_init__(self):
         names = [m.name for m in self.metrics]

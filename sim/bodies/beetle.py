@@ -193,6 +193,9 @@ SPEC = ModelSpec(
     stimulus_kinds={"none": StimulusKind.of(NoStimulus)}, default_stimulus={"kind": "none"}, default_duration=10.0,
     has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH,
     run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS), batched=True, costly=True,
+    # docs/benchmarks.md (`--beetle --json`): 64 walks of 10 s in batches of 32, 76.83 s on one
+    # thread, 48.26 s on two [s per simulated s of one beetle]
+    cell_cost_s={1: 76.83 / 640, 2: 48.26 / 640},
     sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4, "log"), _axis("S_mass", 1.0, 20.0, 4, "linear")],
                    "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})
 

@@ -88,6 +88,9 @@ SPEC = ModelSpec(
     build=locust.from_flat, stimulus_kinds={"protocol": StimulusKind.of(locust.Protocol), **stimuli.kinds()},
     default_stimulus={"kind": "protocol"}, default_duration=1.0, has_replay=True, metrics=METRICS,
     sweep_chunk=16, run_cells=measured_runs(_simulate_cells, METRICS), costly=True, sweep_stimuli=("protocol",),
+    # docs/benchmarks.md (`--physics`): the Fig. 5.9 map, 1600 cells of 1 s, 10.66 s on 2 worker
+    # processes [s per simulated s of one cell, on one]
+    cell_cost_s={1: 2 * 10.66 / 1600},
     sweep_example={"axes": [_axis("kappa_pass", 1e-4, 100.0, 8), _axis("beta_pass", 1e-3, 10.0, 8)],
                    "metric": "theta_peak", "stimulus": {"kind": "protocol"}, "duration": 1.0})
 

@@ -145,13 +145,20 @@ def _axis(name, start, stop, count=16, scale="log"):
     return {"name": name, "start": start, "stop": stop, "count": count, "scale": scale}
 
 
+#: The JIT engine's cost of a sweep cell [s per tau], one thread: docs/benchmarks.md, the Fig.
+#: 6.4B map (4096 antagonistic cells of 5 tau) in 0.448 s on 2 numba threads. The single-MTU
+#: engine was not timed apart; its cells are taken to cost the same.
+ENGINE_CELL_COST_S = {1: 2 * 0.448 / (4096 * 5)}
+
+
 def _engine_spec(name: str, description: str, params: type, example: dict) -> ModelSpec:
     return ModelSpec(name=name, description=description, kind="nondimensional", time_unit="tau",
                      params=infos(params), options=EngineOptions, run=_run_nondim(name),
                      build=lambda p: engine.pack_params(name, p, 1), stimulus_kinds=stimuli.kinds(),
                      default_stimulus={"kind": "none"}, default_duration=5.0, metrics=ENGINE, sweep_chunk=256,
                      run_cells=_engine_cells(name), batched=True, stimulus_axes=True,
-                     scale_inputs=groups.scale_inputs(name), sweep_example=example)
+                     scale_inputs=groups.scale_inputs(name), sweep_example=example,
+                     cell_cost_s=ENGINE_CELL_COST_S)
 
 
 SPECS = (

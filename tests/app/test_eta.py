@@ -1,5 +1,5 @@
 """One ETA from a cost model (docs/service.md, ETA): before any task of its model has ended a
-sweep's ETA is its cells x their simulated time x the model's benchmark cost (app.costs) over
+sweep's ETA is its cells x their simulated time x the model's benchmark cost (its ModelSpec.cell_cost_s, read by app.costs) over
 the tasks that run at once; once tasks end, the measured rate replaces it; every reader (the
 gallery card, the sweep's JOB object) reads one estimate that counts down."""
 
@@ -8,11 +8,11 @@ import pytest
 from app import costs
 from tests.app.conftest import make_client, wait_job
 
-pytestmark = pytest.mark.slow  # a worker's start-up and a few MuJoCo cells
 
 BUSY = {"model": "antagonistic", "duration": 100, "options": {"scheme": "euler", "h_max": 1e-6}}  # ~25 s
 
 
+@pytest.mark.slow  # a worker's start-up and a few MuJoCo cells
 def test_eta_from_the_prior_then_from_measured_rates_and_one_number_for_every_reader(tmp_path):
     with make_client(tmp_path, workers=1) as c:
         jobs = c.app.state.jobs
@@ -43,3 +43,15 @@ def test_eta_from_the_prior_then_from_measured_rates_and_one_number_for_every_re
         assert jobs._sweep_estimate(job) == pytest.approx(5 * jobs.spec(job).duration * rate)
         c.delete(nxt["url"])
         c.delete(busy["url"])
+
+
+def test_the_prior_is_the_cost_each_model_declares():
+    from sim import models
+    for spec in models.MODELS.values():
+        if spec.sweepable:  # every sweepable model of the registry carries its benchmark's cost
+            assert spec.cell_cost_s and all(v > 0 for v in spec.cell_cost_s.values()), spec.name
+            assert costs.prior(spec.name, 1) == spec.cell_cost_s[min(spec.cell_cost_s)]
+    beetle = models.get("beetle").cell_cost_s
+    assert costs.prior("beetle", 2) == beetle[2] < beetle[1] == costs.prior("beetle", 1)
+    assert costs.prior("beetle", 8) == beetle[2]  # the most threads measured up to 8
+    assert costs.prior("antagonistic_dimensional") is None and costs.prior("no such model") is None
