@@ -68,6 +68,13 @@ class Tab:
             f"(() => {{ const c = window.dashboardState().clicked; "
             f"return c.length === {n} && c.every(x => x.status === 'done'); }})()")
 
+    def simulate_stored(self, n: int):
+        """Press Simulate on the ``n``-th clicked cell (from 1) once its stored metrics show: a
+        costly model's computed cell runs only when asked (docs/service.md)."""
+        self.page.wait_for_function(f"window.dashboardState().clicked.length >= {n}")
+        index = self.page.evaluate(f"window.dashboardState().clicked[{n - 1}].index")
+        self.page.locator(f"#cell-metrics li[data-index='{index}'] button").click()
+
     def click_map(self, fx: float, fy: float):
         """Click the map's plot area at fractions (fx from the left, fy from the top)."""
         box = self.page.locator("#map .nsewdrag").first.bounding_box()
@@ -645,10 +652,11 @@ def test_a_mujoco_map_shows_an_eta_and_a_new_map_cancels_it(tab, live_server):
     assert tab.errors == []
 
 
-def test_a_beetle_map_click_plays_its_replay_at_once(tab, live_server):
+def test_a_beetle_map_click_plays_its_replay_once_simulated(tab, live_server):
     tab.open(live_server, BEETLE_MAP)
     tab.wait_map_done()
-    tab.click_map(0.25, 0.25)
+    tab.click_map(0.25, 0.25)  # a computed cell: its stored metrics; Simulate runs and plays it
+    tab.simulate_stored(1)
     tab.wait_clicked_done(1)
     sim = tab.state()["clicked"][0]["simId"]
     wait_for(lambda: viewer_state(live_server), 60, 0.1, "the replay to play",
@@ -689,6 +697,7 @@ def test_a_beetle_run_shows_its_body_path_from_above_and_from_the_side(tab, live
                            "(document.getElementById('map').data || []).length > 0")
     assert page.is_hidden("#path-panel")
     tab.click_map(0.02, 0.5)  # the compliant joints (0.2x)
+    tab.simulate_stored(1)
     tab.wait_clicked_done(1)
     page.wait_for_function("(document.getElementById('path-xy').data || []).length === 1")
     assert page.is_visible("#path-xy") and page.is_visible("#path-xz")
@@ -712,6 +721,7 @@ def test_a_beetle_run_shows_its_body_path_from_above_and_from_the_side(tab, live
 
     # A second clicked run (5x) adds its path in its own colour.
     tab.click_map(0.98, 0.5)
+    tab.simulate_stored(2)
     tab.wait_clicked_done(2)
     page.wait_for_function("(document.getElementById('path-xz').data || []).length === 2")
     second = tab.state()["clicked"][1]["simId"]
