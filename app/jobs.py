@@ -18,6 +18,7 @@ import json
 import math
 import threading
 import time
+from collections import deque
 
 import numpy as np
 
@@ -27,8 +28,10 @@ from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
 from sim import code_version
-from sim.flags import UNDEFINED
+from sim.flags import BY_NAME, LOST, UNDEFINED
 from sim.params import ParameterError
+
+FLAG_NAME = {f.code: name for name, f in BY_NAME.items()}
 from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
 from sim.analysis.sweeps.order import coarse_to_fine, region_mask
@@ -68,6 +71,10 @@ def identity(code: str) -> str:
     return " ".join([code, *(f"{name}={v}" for name, v in sorted(library_versions().items()))])
 
 
+#: How many of the last finished tasks the queue's measured drain (Retry-After) averages over.
+DRAIN_WINDOW = 32
+
+
 class JobManager:
     def __init__(self, settings: Settings, *, dask_client=None):
         self.settings = settings
@@ -75,13 +82,17 @@ class JobManager:
         self.code_version = code_version()
         self._specs: dict[str, SweepSpec] = {}
         self._lock = threading.Lock()
-        self._task_s = 1.0  # running mean of a task's wall time [s], for Retry-After
+        self._task_s = 1.0  # running mean of a task's wall time [s]: the cost of a task nothing else prices
+        self._drain: deque[float] = deque(maxlen=DRAIN_WINDOW)  # busy seconds per finished task (Retry-After)
+        self._last_finish = -math.inf  # when the last task ended [s since the epoch]
+        self._drain_lock = threading.Lock()  # not _lock: _admit reads the drain while _submit holds that
         self._cell_s: dict[str, float] = {}  # model -> running mean of a sweep cell's wall time [s]
         self._run_rate: dict[str, float] = {}  # model -> a run's wall time per simulated time [s/unit]
         self._fn_s: dict[str, float] = {}  # task function -> running mean of its wall time [s] (fits)
         self._rate: dict[tuple[str, int], float] = {}  # (model, threads) -> sweep task wall time per cell-unit [s]
         self._sweep_rate: dict[str, list[float]] = {}  # job -> [wall time of its tasks, their cell-units]
         self._eta_at: dict[str, tuple[float, tuple]] = {}  # job -> (when it should end, the state it was made at)
+        self._lost: dict[str, str] = {}  # sweep job -> why some of its cells were lost (their worker died twice)
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
                                   threads_per_worker=settings.threads_per_worker,
@@ -105,9 +116,24 @@ class JobManager:
 
     def _admit(self) -> None:
         if self.store.count_active() >= self.settings.max_queue:
-            # Seconds until the queue has drained: queued tasks x their recent mean duration.
-            wait = self.pool.pending() * self._task_s / max(1, self.settings.workers)
-            raise QueueFull(retry_after=max(1, math.ceil(wait)))
+            raise QueueFull(retry_after=max(1, math.ceil(self.drain_s())))
+
+    def drain_s(self) -> float:
+        """Seconds until the tasks the pool holds (queued and running) have drained, at the
+        measured drain: the mean time between task ends while the pool was busy (each end's
+        interval counts from the previous end, or from the task's start if it started later)
+        over the last :data:`DRAIN_WINDOW` ends, times the tasks held. So it counts what the
+        workers really achieve together (a long task held off the reserved worker, dispatch,
+        start-up), not a task's duration over the number of workers. Before any task has
+        ended: the held tasks' expected costs (:meth:`_task_cost`) over the workers."""
+        with self._drain_lock:
+            drain = list(self._drain)
+        if drain:
+            return self.pool.pending() * (sum(drain) / len(drain))
+        snap = self.pool.snapshot()
+        held = [max(0.0, self._task_cost(t) - ran) for t, ran in snap["running"]]
+        held += [self._task_cost(t) for t in snap["queued"]]
+        return sum(held) / max(1, snap["workers"])
 
     def submit_simulation(self, req: RunRequest) -> tuple[dict, bool]:
         """(job, answered from an earlier job)."""
@@ -181,13 +207,17 @@ class JobManager:
 
     def _task_cost(self, t: Task) -> float:
         """Expected wall time of a task [s]: its model's measured time per cell or per simulated
-        second, else the running mean of any task."""
-        if t.fn == "sweep_cells":
-            per = self._cell_s.get(t.args[0].get("model"))
-            return per * len(t.args[1]) if per is not None else self._task_s
-        if t.fn == "simulation":
-            rate = self._run_rate.get(t.args[0].get("model"))
-            return rate * float(t.args[0].get("duration") or 0) if rate is not None else self._task_s
+        second, else its model's prior cost (app.costs), else the running mean of any task."""
+        if t.fn in ("sweep_cells", "simulation"):
+            model, duration = t.args[0].get("model"), float(t.args[0].get("duration") or 0)
+            cells = len(t.args[1]) if t.fn == "sweep_cells" else 1
+            if t.fn == "sweep_cells" and (per := self._cell_s.get(model)) is not None:
+                return per * cells
+            if t.fn == "simulation" and (rate := self._run_rate.get(model)) is not None:
+                return rate * duration
+            threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
+            prior = costs.prior(model, threads) if model else None
+            return prior * cells * duration if prior is not None else self._task_s
         return self._fn_s.get(t.fn, self._task_s)
 
     def queue_state(self, job: dict) -> tuple[int | None, float | None]:
@@ -219,6 +249,14 @@ class JobManager:
         return position, free[0] + self._task_cost(queued[position])
 
     def submit_fit(self, trace: dict, options: dict) -> tuple[dict, bool]:
+        """(job, answered from an earlier job); a fit larger than the limits' ``max_fit_steps``
+        is refused (ParameterError naming ``maxiter``)."""
+        from sim.analysis.calibration import FIT_PARAMS, FIT_POPSIZE, fit_steps, trace_steps
+        free = max(1, len([n for n in FIT_PARAMS if n not in options.get("fixed", {})]))
+        ensemble, maxiter = options.get("ensemble", 1), options.get("maxiter", 1000)
+        self.settings.limits.check_fit(fit_steps(trace["t"], free=free, ensemble=ensemble, maxiter=maxiter),
+                                       f"{ensemble} members x a population of {FIT_POPSIZE * free} x "
+                                       f"{maxiter + 1} generations x {trace_steps(trace['t'])} steps of the trace")
         request = {"trace": trace, "options": options}
         return self._submit("fit", request, 1, lambda job: self._queue_fit(job["id"], request))
 
@@ -291,8 +329,9 @@ class JobManager:
         return hashlib.sha256(text.encode()).hexdigest()
 
     def _start_sweep(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
-        """Fill the sweep's cells that the cell store holds, queue the others (none: done)."""
-        todo = [int(c) for c in todo]
+        """Fill the sweep's cells that an earlier failed or cancelled job of the same request
+        finished, and those the cell store holds; queue the others (none: done)."""
+        todo = self._reuse_cells(job_id, spec, [int(c) for c in todo])
         if spec.model_spec.records_every_metric and todo:
             keys = {c: self.cell_key(spec, c) for c in todo}
             found = self.store.cell_runs(list(keys.values()))
@@ -310,6 +349,23 @@ class JobManager:
             self._queue_cells(job_id, spec, np.asarray(todo, dtype=int), background=background)
         else:
             self._finish_sweep(job_id)
+
+    def _reuse_cells(self, job_id: str, spec: SweepSpec, todo: list[int]) -> list[int]:
+        """Copy into the job the cells of ``todo`` that the newest failed or cancelled job of the
+        same request (the same hash: the same spec, code and library versions) finished, but
+        not its lost ones; returns the cells still to compute."""
+        job = self.store.job(job_id)
+        prev = self.store.find("sweep", job["hash"], ("failed", "cancelled")) if job and todo else None
+        if prev is None or prev["id"] == job_id:
+            return todo
+        want = set(todo)
+        rows = [r for r in self.store.cells(prev["id"]) if r[0] in want and r[2] != LOST]
+        if rows:
+            names = extra_metrics(spec)
+            self.store.add_cells(job_id, [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows],
+                                 {k: [(r[3] or {}).get(k) for r in rows] for k in names})
+        have = {r[0] for r in rows}
+        return [c for c in todo if c not in have]
 
     def _store_cell_runs(self, task: Task, value: dict) -> None:
         """Every metric of a finished task's cells into the cell store (a cancelled sweep's too)."""
@@ -359,9 +415,10 @@ class JobManager:
     # --- callbacks from the executor's thread ---
 
     def _on_start(self, task: Task) -> None:
+        task.started = time.time()
         try:
             task.log_id = self.store.task_started(task.job_id, task.fn,
-                                                  task.args[1] if task.fn == "sweep_cells" else None, time.time())
+                                                  task.args[1] if task.fn == "sweep_cells" else None, task.started)
         except Exception:  # the log is for reading; a task runs without its row
             task.log_id = None
         job = self.store.job(task.job_id)
@@ -371,11 +428,16 @@ class JobManager:
             self._fail(task.job_id, "time limit exceeded")
 
     def _on_done(self, task: Task, ok: bool, value) -> None:
+        now = time.time()
         if task.log_id is not None:
             try:
-                self.store.task_finished(task.log_id, time.time(), ok)
+                self.store.task_finished(task.log_id, now, ok)
             except Exception:
                 pass
+        if task.started is not None:  # the drain: busy time since the previous end (Retry-After)
+            with self._drain_lock:
+                self._drain.append(max(0.0, now - max(self._last_finish, task.started)))
+                self._last_finish = max(self._last_finish, now)
         if ok and math.isfinite(task.deadline):
             took = max(0.0, time.time() - (task.deadline - task.timeout_s))
             self._task_s = 0.9 * self._task_s + 0.1 * took
@@ -406,6 +468,15 @@ class JobManager:
         job = self.store.job(task.job_id)
         if job is None or job["status"] not in ACTIVE:
             return  # cancelled or failed meanwhile: the late result is dropped (its cells are stored)
+        if not ok and task.died:  # its worker process died (not a cancel, not a time limit)
+            if task.attempt < 2:  # once more, on a new worker (the pool replaced the dead one)
+                self.pool.submit(task.retry())
+                return
+            if task.fn == "sweep_cells":  # only this task's cells fail; the sweep goes on
+                self._lose_cells(job, task, str(value))
+                return
+            self._fail(task.job_id, f"{value}, twice (the task was retried once on a new worker)")
+            return
         if not ok:
             self._fail(task.job_id, str(value))
             return
@@ -423,14 +494,36 @@ class JobManager:
         except Exception as e:  # a result that cannot be stored fails its job, not the server
             self._fail(task.job_id, f"storing the result failed: {type(e).__name__}: {e}")
 
+    def _lose_cells(self, job: dict, task: Task, reason: str) -> None:
+        """Record a sweep task's cells as LOST (NaN, flag ``lost``) after its worker died twice."""
+        cells = task.args[1]
+        nan = [float("nan")] * len(cells)
+        self._lost[job["id"]] = reason
+        try:
+            names = extra_metrics(self.spec(job))
+            n = self.store.add_cells(job["id"], cells, nan, [LOST] * len(cells), {k: nan for k in names})
+            if n >= job["total"]:
+                self._finish_sweep(job["id"])
+        except Exception as e:
+            self._fail(job["id"], f"storing the lost cells failed: {type(e).__name__}: {e}")
+
     def _fail(self, job_id: str, reason: str) -> None:
         if self.store.update(job_id, status="failed", error=reason, finished=time.time()):
             self.pool.cancel_job(job_id)
 
     def _finish_sweep(self, job_id: str) -> None:
+        """Every cell has an outcome: the job is done, or failed when some cells were lost
+        (their worker died twice); its grid is kept either way, and the same request posted
+        again reuses its finished cells (:meth:`_reuse_cells`)."""
         self._eta_at.pop(job_id, None)
         self._sweep_rate.pop(job_id, None)
         job = self.store.job(job_id)
+        lost = self.store.count_cells(job_id, LOST)
+        if lost:
+            why = self._lost.pop(job_id, "worker process died")
+            self._fail(job_id, f"{lost} of {job['total']} cells lost: the worker process computing them died twice "
+                               f"({why}); POST the same sweep again to compute them (its other cells are reused)")
+            return
         result = self.sweep_result(job)
         buf = io.BytesIO()
         result.save(buf)
@@ -476,6 +569,26 @@ class JobManager:
                            axes=spec.axis_values(), unit=metric_unit(spec),
                            code_version=job["code_version"], elapsed_s=job["elapsed_s"] or 0.0,
                            extra={k: v.reshape(spec.shape) for k, v in extra.items()})
+
+    def cell_metrics(self, job: dict, cell: int) -> dict:
+        """What the store holds of one cell of a sweep, read without running anything:
+        ``computed`` (False while it is not finished, or when it was lost) and ``metrics``
+        {name: {value, flag}}: every metric its run measured, each with its own flag, from the
+        cell store where the model records every metric, else the sweep's own cell (its mapped
+        metric with its flag, the other recorded values without one)."""
+        spec = self.spec(job)
+        row = self.store.cell(job["id"], cell)
+        if row is None or row[1] == LOST:
+            return {"computed": False, "metrics": {}}
+        value, flag, extra = row
+        key = self.cell_key(spec, cell)
+        stored = self.store.cell_runs([key]).get(key) if key else None
+        if stored:
+            metrics = {m: {"value": v, "flag": FLAG_NAME[f]} for m, (v, f) in stored.items()}
+        else:
+            metrics = {spec.metric: {"value": value, "flag": FLAG_NAME[flag]},
+                       **{k: {"value": v, "flag": None} for k, v in (extra or {}).items()}}
+        return {"computed": True, "metrics": metrics}
 
     def result(self, job: dict) -> dict | None:
         data = self.store.read("results", job["id"], "json.gz")
