@@ -121,8 +121,9 @@ class _Worker:
 
 class LocalPool:
     """``workers`` processes; queued tasks start by priority, then in submission order. While
-    ``reserve`` workers (at most all but one) are kept for interactive tasks, ``long`` tasks
-    hold at most the other workers: an interactive task then finds a free worker at once."""
+    ``reserve`` workers (at most all but one) are kept for interactive tasks, ``long`` and
+    background tasks hold at most the other workers: an interactive task then finds a free
+    worker at once."""
 
     def __init__(self, workers: int, on_start: Callable, on_done: Callable, threads_per_worker: int = 1,
                  reserve: int = 0):
@@ -206,11 +207,15 @@ class LocalPool:
             self._enforce_deadlines()
 
     def _next(self) -> Task | None:
-        """Take the first queued task that may start now: an interactive one always; a long one
-        only while fewer than ``workers - reserve`` long tasks run (called with the lock held)."""
-        long_running = sum(w.task is not None and w.task.long for w in self._workers)
+        """Take the first queued task that may start now: an interactive one always; a long or a
+        background one only while fewer than ``workers - reserve`` long or background tasks run
+        (a running task is not pre-empted, so a background map's tasks on the reserved worker
+        would make a click wait for them); short sweep tasks on any free worker (called with the
+        lock held)."""
+        holding = sum(w.task is not None and (w.task.long or w.task.background) for w in self._workers)
         for i, t in enumerate(self._queue):
-            if t.priority >= INTERACTIVE or not t.long or long_running < len(self._workers) - self.reserve:
+            if (t.priority >= INTERACTIVE or not (t.long or t.background)
+                    or holding < len(self._workers) - self.reserve):
                 del self._queue[i]
                 return t
         return None

@@ -93,6 +93,31 @@ def test_long_sweep_tasks_leave_the_reserved_worker_to_interactive_work():
 
 
 @pytest.mark.slow
+def test_background_tasks_leave_the_reserved_worker_to_interactive_work():
+    """The start-up precompute (background) is held to the unreserved workers like a long
+    sweep, so a run arriving while it computes starts at once, not after a background task."""
+    log = Log()
+    pool = LocalPool(2, log.on_start, log.on_done, reserve=1)
+    try:
+        bgs = [Task(job_id=f"bg{i}", fn="simulation", args=(SHORT,), timeout_s=120, background=True)
+               for i in range(3)]
+        for t in bgs:
+            pool.submit(t)
+        wait_for(lambda: log.starts(), 120, what="the first background task to start")
+        pool.submit(Task(job_id="run", fn="pack_json", args=({},), timeout_s=60, priority=INTERACTIVE))
+        log.wait_done(4)
+        running, most = set(), 0
+        for e, j in log.events:
+            if j.startswith("bg"):
+                running = running | {j} if e == "start" else running - {j}
+                most = max(most, len(running))
+        assert most == 1, log.events
+        assert log.starts().index("run") == 1, log.events
+    finally:
+        pool.close()
+
+
+@pytest.mark.slow
 def test_a_run_submitted_after_a_multi_task_sweep_finishes_before_its_last_task_starts(tmp_path):
     with make_client(tmp_path, workers=2) as c:
         sweep = c.post("/api/sweeps", json={"spec": SWEEP_SPEC}).json()
