@@ -301,6 +301,16 @@ class JobManager:
         rows = [(self.cell_key(spec, c), {m: (v[i], f[i]) for m, (v, f) in metrics.items()})
                 for i, c in enumerate(value["cells"])]
         self.store.put_cell_runs([r for r in rows if r[0] is not None])
+        sketches = [(self.cell_key(spec, c), d) for c, d in zip(value["cells"], value.get("sketches") or [])]
+        self.store.put_cell_sketches([(k, d) for k, d in sketches if k is not None and d is not None])
+
+    def cell_sketches(self, job: dict, cells: list[int]) -> dict[int, dict]:
+        """The stored sketches of ``cells`` of a sweep (cell -> sketch): the cell store's, so a
+        map whose cells another map computed has them too; none for a model without sketches."""
+        spec = self.spec(job)
+        keys = {c: self.cell_key(spec, c) for c in cells}
+        found = self.store.cell_sketches([k for k in keys.values() if k is not None])
+        return {c: found[k] for c, k in keys.items() if k in found}
 
     def _queue_cells(self, job_id: str, spec: SweepSpec, todo: np.ndarray, *, background: bool = False) -> None:
         self._specs[job_id] = spec

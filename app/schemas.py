@@ -123,6 +123,21 @@ class CellRequest(BaseModel):
     options: dict[str, Any]
 
 
+class CellSketch(BaseModel):
+    """A cell's run drawn small (sim.bodies.beetle_sketch): the thorax path [cm] and the legs'
+    stance bars [s]."""
+
+    cell: int = Field(description="flat index, last axis fastest")
+    params: dict[str, Any] = Field(description="the cell's axis values")
+    t_end: float = Field(description="the run's last sample [s]")
+    path: list[list[float | None]] = Field(description="thorax [x, y, z] rows [cm], x forward, y left, z up")
+    stance: dict[str, list[list[float]]] = Field(description="per leg, [start, end] of each stance [s]")
+
+
+class CellSketches(BaseModel):
+    cells: list[CellSketch] = Field(description="the asked cells that have a stored sketch, by cell")
+
+
 class ParamOut(BaseModel):
     """One declared parameter (sim.params.ParamInfo)."""
 

@@ -33,6 +33,7 @@ CREATE TABLE IF NOT EXISTS tasks (
     started REAL NOT NULL, finished REAL, ok INTEGER);
 CREATE INDEX IF NOT EXISTS tasks_job ON tasks (job_id);
 CREATE TABLE IF NOT EXISTS cell_runs (key TEXT PRIMARY KEY, data TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS cell_sketches (key TEXT PRIMARY KEY, data TEXT NOT NULL);
 """
 ACTIVE = ("queued", "running")
 TERMINAL = ("done", "failed", "cancelled")
@@ -199,6 +200,24 @@ class Store:
             for i in range(0, len(keys), 500):
                 part = keys[i:i + 500]
                 q = f"SELECT key, data FROM cell_runs WHERE key IN ({','.join('?' * len(part))})"
+                out.update((k, json.loads(d)) for k, d in self._db.execute(q, part).fetchall())
+        return out
+
+    def put_cell_sketches(self, rows: list[tuple[str, dict]]) -> None:
+        """(key, sketch) of finished cells whose model draws its runs small, in one transaction."""
+        data = [(k, json.dumps(d, allow_nan=False)) for k, d in rows]
+        with self._lock:
+            self._db.execute("BEGIN")
+            self._db.executemany("INSERT OR REPLACE INTO cell_sketches VALUES (?, ?)", data)
+            self._db.execute("COMMIT")
+
+    def cell_sketches(self, keys: list[str]) -> dict[str, dict]:
+        """The stored sketches among ``keys``: key -> sketch."""
+        out = {}
+        with self._lock:
+            for i in range(0, len(keys), 500):
+                part = keys[i:i + 500]
+                q = f"SELECT key, data FROM cell_sketches WHERE key IN ({','.join('?' * len(part))})"
                 out.update((k, json.loads(d)) for k, d in self._db.execute(q, part).fetchall())
         return out
 

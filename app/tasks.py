@@ -53,18 +53,21 @@ def sweep_cells(spec: dict, cells: list[int], threads: int | None = None) -> dic
 def _every_metric(s, idx: np.ndarray, threads: int) -> dict:
     """:func:`sweep_cells` of a model whose runs measure every metric at once, chunked as
     ``run_sweep`` chunks them, with each metric's value and flag kept too (``metrics``: the
-    service's cell store serves them to the other maps over the same runs)."""
+    service's cell store serves them to the other maps over the same runs) and, where the model
+    draws its runs small, each cell's sketch (``sketches``, None for a model without)."""
     from sim.analysis.sweeps.runner import extra_metrics, run_chunk
     model = s.model_spec
     chunk = model.sweep_chunk if model.batched else max(1, min(model.sweep_chunk, -(-len(idx) // 16)))
     names = extra_metrics(s)
-    out = {"cells": idx.tolist(), "values": [], "flags": [], "extra": {k: [] for k in names}, "metrics": {}}
+    out = {"cells": idx.tolist(), "values": [], "flags": [], "extra": {k: [] for k in names}, "metrics": {},
+           "sketches": []}
     for i in range(0, len(idx), chunk):
         res = run_chunk(s.to_dict(), idx[i:i + chunk].tolist(), threads)
         out["values"] += np.asarray(res.values[s.metric], dtype=float).tolist()
         out["flags"] += np.asarray(res.flags[s.metric], dtype=np.int64).tolist()
         for k in names:
             out["extra"][k] += np.asarray(res.values[k] if k in res.values else res.extra[k], dtype=float).tolist()
+        out["sketches"] += res.sketches if res.sketches is not None else [None] * len(res.values[s.metric])
         for k in res.values:
             v, f = out["metrics"].setdefault(k, ([], []))
             v += np.asarray(res.values[k], dtype=float).tolist()

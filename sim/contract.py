@@ -120,12 +120,14 @@ class CellBatch:
 @dataclass(frozen=True)
 class CellResults:
     """What ``run_cells`` returns: per measured metric, ``n`` values and ``n`` flags
-    (:mod:`sim.flags`; a value is NaN unless its flag is ok or not_periodic), and per-cell
-    extras (e.g. MuJoCo's warning count)."""
+    (:mod:`sim.flags`; a value is NaN unless its flag is ok or not_periodic), per-cell
+    extras (e.g. MuJoCo's warning count) and, for a model that draws its runs small, one
+    sketch per cell (plain JSON data, e.g. a beetle's downsampled path and stance bars) or None."""
 
     values: dict[str, np.ndarray]
     flags: dict[str, np.ndarray]
     extra: dict[str, np.ndarray] = field(default_factory=dict)
+    sketches: list | None = None
 
 
 def settled(values, flags, run_flags=None) -> tuple[np.ndarray, np.ndarray]:
@@ -153,9 +155,11 @@ class CellRunner:
         return self.run(batch)
 
 
-def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, ...]) -> CellRunner:
+def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, ...],
+                  sketch: Callable[[Any], dict] | None = None) -> CellRunner:
     """``run_cells`` of a body that records whole runs: ``simulate(batch)`` gives one run per
-    cell (with its ``warnings`` count), then every asked metric's ``of_run`` measures it."""
+    cell (with its ``warnings`` count), then every asked metric's ``of_run`` measures it, and
+    ``sketch`` (when given) keeps a small drawing of each run with the cell."""
     missing = [m.name for m in metrics if m.of_run is None]
     if missing:
         raise ValueError(f"metrics {missing} have no of_run: a recorded run cannot measure them")
@@ -167,7 +171,8 @@ def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, 
                     for m in metrics if m.name in batch.metrics}
         return CellResults(values={k: v for k, (v, _) in measured.items()},
                            flags={k: f for k, (_, f) in measured.items()},
-                           extra={"warnings": np.array([float(r.warnings) for r in runs])})
+                           extra={"warnings": np.array([float(r.warnings) for r in runs])},
+                           sketches=[sketch(r) for r in runs] if sketch else None)
     return CellRunner(tuple(metrics), run_cells)
 
 

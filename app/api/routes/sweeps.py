@@ -5,6 +5,8 @@ import io
 import json
 import math
 
+import numpy as np
+
 from fastapi import APIRouter, HTTPException, Path, Query, Request
 from fastapi.responses import JSONResponse, PlainTextResponse, Response, StreamingResponse
 from starlette.concurrency import run_in_threadpool
@@ -12,7 +14,7 @@ from starlette.concurrency import run_in_threadpool
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import Limit, job_or_404, live_view, manager, submitted, summary, uploaded_trace, view
-from app.schemas import CellRequest, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
+from app.schemas import CellRequest, CellSketches, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
 from sim.analysis import presets, readings
 from sim.analysis.overlay import thesis_overlay
@@ -140,6 +142,51 @@ def sweep_cell(request: Request, job_id: str, index: int = Path(ge=0)):
     req = spec.cell_request(index)
     req["options"] = {k: v for k, v in req["options"].items() if v is not None}
     return req
+
+
+#: Cells a sketches request may name (a Fig. 7.8 map has 3; about 10 kB each).
+MAX_SKETCH_CELLS = 64
+
+
+@router.get("/{job_id}/sketches", response_model=CellSketches, responses={**NOT_FOUND, **INVALID})
+def sweep_sketches(request: Request, job_id: str,
+                   cells: str | None = Query(None, description="flat cell indices, comma-separated; "
+                                                               f"default every cell of a map of at most {MAX_SKETCH_CELLS}")):
+    """The finished cells' runs drawn small (body path and stance bars, for a model that keeps
+    them: the beetle), so a map of a few conditions draws them without running a cell again."""
+    job = job_or_404(request, job_id, "sweep")
+    jobs = manager(request)
+    spec = jobs.spec(job)
+    wanted = _cells_query(cells, spec.n_cells)
+    found = jobs.cell_sketches(job, wanted)
+    axes = spec.axis_values()
+    names = [a.name for a in spec.axes]
+    out = []
+    for c in wanted:
+        if c not in found:
+            continue
+        at = np.unravel_index(c, spec.shape)
+        out.append({"cell": c, "params": {n: float(axes[n][i]) for n, i in zip(names, at)}, **found[c]})
+    return {"cells": out}
+
+
+def _cells_query(text: str | None, n_cells: int) -> list[int]:
+    def refuse(msg):
+        raise HTTPException(422, detail=[{"loc": ["query", "cells"], "msg": msg, "type": "value_error",
+                                          "input": text}])
+    if text is None:
+        if n_cells > MAX_SKETCH_CELLS:
+            refuse(f"this map has {n_cells} cells: name at most {MAX_SKETCH_CELLS} of them")
+        return list(range(n_cells))
+    try:
+        wanted = sorted({int(part) for part in text.split(",")})
+    except ValueError:
+        refuse("must be flat cell indices separated by commas, e.g. 0,1,2")
+    if len(wanted) > MAX_SKETCH_CELLS:
+        refuse(f"at most {MAX_SKETCH_CELLS} cells at once")
+    if wanted and (wanted[0] < 0 or wanted[-1] >= n_cells):
+        refuse(f"each must be in 0..{n_cells - 1}")
+    return wanted
 
 
 @router.get("/{job_id}/result", responses={**NOT_FOUND, 200: {

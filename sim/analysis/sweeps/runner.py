@@ -26,7 +26,8 @@ def extra_metrics(spec: SweepSpec) -> tuple[str, ...]:
 
 
 def _replicated(spec: SweepSpec, res: CellResults, n: int) -> CellResults:
-    """Per cell, the median over its replicates (flag ok if finite) and the mapped metric's range."""
+    """Per cell, the median over its replicates (flag ok if finite) and the mapped metric's range;
+    the sketch of its first replicate (a drawing of one run, not of a median)."""
     r = spec.replicates
     if r == 1:
         return res
@@ -38,7 +39,8 @@ def _replicated(spec: SweepSpec, res: CellResults, n: int) -> CellResults:
         own = res.values[spec.metric].reshape(n, r)
         extra[f"{spec.metric}_min"], extra[f"{spec.metric}_max"] = np.nanmin(own, axis=1), np.nanmax(own, axis=1)
     flags = {k: np.where(np.isfinite(v), OK, UNDEFINED) for k, v in values.items()}
-    return CellResults(values=values, flags=flags, extra=extra)
+    sketches = res.sketches[::r] if res.sketches is not None else None
+    return CellResults(values=values, flags=flags, extra=extra, sketches=sketches)
 
 
 def run_chunk(spec_dict: dict, cells: list[int], nthread: int = 1) -> CellResults:
