@@ -7,6 +7,7 @@ import { CustomSweepForm, fillPresets } from "./js/sweep_form.js";
 import { ViewerPanel } from "./js/viewer.js";
 import { Gallery } from "./js/gallery.js";
 import { ComparePanel } from "./js/compare.js";
+import { ConditionsPanel } from "./js/conditions.js";
 import { $, showProblems } from "./js/util.js";
 import { catalog, view, panels, drawn, loadCatalog, currentSpec, labelOf, metricLabel, saveUrl,
          setStatus } from "./js/page.js";
@@ -19,6 +20,7 @@ import { initPlaceJoint } from "./js/place_joint.js";
 /** The viewer, the gallery and the comparison panel. */
 function makePanels() {
   panels.viewer = new ViewerPanel({ onSelect: () => saveUrl(), catalog });
+  panels.conditions = new ConditionsPanel(catalog);
   panels.gallery = new Gallery($("gallery-list"), {
     onPick: (name) => {
       $("preset-count").value = "";

@@ -96,7 +96,7 @@ async function addClicked(index) {
   setTrajStatus();
 }
 
-function setTrajStatus() {
+export function setTrajStatus() {
   const pending = view.clicked.filter((c) => c.status === "pending").length;
   const n = view.clicked.length;
   $("traj-status").textContent = !n ? "Click a point on the map."

@@ -6,7 +6,8 @@ import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
 import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted } from "./registry.js";
 import { $, PLOT_CONFIG } from "./util.js";
-import { catalog, view, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
+import { catalog, view, panels, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
+import { asConditions, clickValue, conditionsOf, isConditions } from "./conditions.js";
 
 let clickHandler = () => {};
 
@@ -39,13 +40,20 @@ export function drawMap() {
   const div = $("map");
   if (!result) return;
   const spec = result.spec;
-  const fig = mapFigure(result, mapOptions(result, div));
+  // A map of a few conditions (Fig. 7.8) on a categorical axis; clicks read back its values.
+  const conds = isConditions(result) ? conditionsOf(result, catalog) : null;
+  const fig = conds ? asConditions(mapFigure(result, mapOptions(result, div)), result, conds)
+    : mapFigure(result, mapOptions(result, div));
+  div.dataset.conditions = conds ? "1" : "";
   fig.layout.clickanywhere = true;
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
   if (window.__firstMapMs === undefined) window.__firstMapMs = performance.now();
   if (!div.dataset.bound) {
     div.dataset.bound = "1";
-    div.on("plotly_click", (ev) => clickHandler(ev));
+    div.on("plotly_click", (ev) => {
+      const shown = view.sweep && view.sweep.result;
+      clickHandler(shown && isConditions(shown) ? clickValue(ev, conditionsOf(shown, catalog)) : ev);
+    });
     div.on("plotly_relayout", onMapRelayout);
   }
   const finished = view.sweep.status === "done";
@@ -59,6 +67,7 @@ export function drawMap() {
     a.setAttribute("download", `sweep-${view.sweep.id}.${fmt}`);
     a.hidden = !finished;
   }
+  if (panels.conditions) panels.conditions.show(view.sweep);
 }
 
 /** "Fig. 6.4B: caption — θ<sub>p2p</sub> [deg] over η<sub>a</sub> × η<sub>j</sub>" (HTML): the

@@ -23,8 +23,8 @@ export const view = {
   ownSweep: null, // id of the sweep this page started (not joined): cancelled when another starts
 };
 
-// The panels with a life of their own, set up by main: {viewer, gallery, compare}.
-export const panels = { viewer: null, gallery: null, compare: null };
+// The panels with a life of their own, set up by main: {viewer, gallery, compare, conditions}.
+export const panels = { viewer: null, gallery: null, compare: null, conditions: null };
 
 // The maps drawn on this page this visit, oldest first: [{source, spec}] (spec: the server's,
 // with its defaults filled in), offered for a comparison over the same grid.

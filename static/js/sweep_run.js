@@ -6,7 +6,7 @@ import { modelInfo, metricInfo, textLabel } from "./registry.js";
 import { $, showProblems, sweepBody } from "./util.js";
 import { catalog, view, panels, rememberDrawn, saveUrl } from "./page.js";
 import { drawMap, progress, loadThesis, renderClaims } from "./map_panel.js";
-import { drawTrajectories, restorePendingPoints } from "./cells.js";
+import { drawTrajectories, restorePendingPoints, setTrajStatus } from "./cells.js";
 import { followMapModel } from "./place_joint.js";
 
 const RESULT_REFRESH_MS = 700; // how often a running sweep's partial grid is re-read
@@ -60,7 +60,9 @@ function showJob(source, job, keepOverlays) {
     view.range = null;
     view.joint = null;
     drawTrajectories();
+    setTrajStatus(); // the panel belongs to its map: no count of another map's runs
   }
+  if (panels.conditions) panels.conditions.hide();
   view.source = source;
   view.sweep = { id: job.id, status: job.status, result: null };
   view.thesis = null;
