@@ -94,14 +94,25 @@ class RunResult:
 CSV_COLUMNS = ("t", "theta_deg", "omega", "a_fl", "a_ext", "torque")
 
 
+def csv_header(res: dict) -> dict[str, str]:
+    """Each CSV column of a JSON result by its quantity and unit, ``"t [s]"``, ``"theta [deg]"``:
+    the time in the result's ``time_unit``, omega in rad per that unit, the torque in its
+    ``torque_unit``."""
+    tu = res.get("time_unit", "")
+    return {"t": f"t [{tu}]", "theta_deg": "theta [deg]", "omega": f"omega [rad/{tu}]", "a_fl": "a_fl [1]",
+            "a_ext": "a_ext [1]", "torque": f"torque [{res.get('torque_unit') or '1'}]"}
+
+
 def csv_of(res: dict) -> str:
-    """One row per sample of a JSON result (:meth:`RunResult.to_json`); the beetle's joint
-    angles as one column per joint."""
+    """One row per sample of a JSON result (:meth:`RunResult.to_json`), a header naming each
+    column with its unit; the beetle's joint angles as one column per joint [deg]."""
+    head = csv_header(res)
     if "joint_deg" in res:
-        cols = ["t"] + res["joint_names"]
+        cols = [head["t"]] + [f"{n} [deg]" for n in res["joint_names"]]
         rows = ([t, *q] for t, q in zip(res["t"], res["joint_deg"]))
     else:
-        cols = [c for c in CSV_COLUMNS if c in res]
-        rows = zip(*(res[c] for c in cols))
+        names = [c for c in CSV_COLUMNS if c in res]
+        cols = [head[c] for c in names]
+        rows = zip(*(res[c] for c in names))
     fmt = lambda v: "" if v is None else f"{v:.9g}"  # noqa: E731
     return "\n".join([",".join(cols)] + [",".join(fmt(v) for v in r) for r in rows]) + "\n"

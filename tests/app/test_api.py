@@ -141,7 +141,7 @@ def test_sweep_exports(client):
     body = wait_job(client, r.json()["url"])
     url = r.json()["url"] + "/result"
     csv = client.get(url + "?format=csv").text.strip().splitlines()
-    assert csv[0].startswith("cell,eta_a,eta_j,theta_p2p,flag") and len(csv) == 17
+    assert csv[0].startswith("cell,eta_a [1],eta_j [1],theta_p2p [deg],flag") and len(csv) == 17
     from sim.analysis.sweeps import SweepResult
     npz = SweepResult.load(io.BytesIO(client.get(url + "?format=npz").content))
     assert npz.values.shape == (4, 4)

@@ -7,6 +7,7 @@ from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
+from app.downloads import attachment, run_bundle, run_stem
 from app.api.errors import BUSY, INVALID, NOT_FOUND, MessageOut
 from app.api.jobs_view import Limit, job_or_404, live_view, manager, request_of, submitted, summary, view
 from app.schemas import SIMULATION_EXAMPLES, JobList, JobOut, SimulationOut, SimulationRequest
@@ -56,7 +57,8 @@ def _get_simulation(job_id: str, request: Request, format: str):
     if format == "csv":
         if result is None:
             return JSONResponse({"detail": f"simulation {job_id} is {job['status']}; no CSV yet"}, status_code=409)
-        return PlainTextResponse(csv_of(result), media_type="text/csv")
+        return PlainTextResponse(csv_of(result), media_type="text/csv",
+                                 headers=attachment(f"{run_stem(request_of(job))}.csv"))
     return {**live_view(request, job), "request": request_of(job), "result": result}
 
 
@@ -69,7 +71,28 @@ def get_replay(job_id: str, request: Request):
         return JSONResponse({"detail": "this run has no replay (runs of models with replays, with "
                                        "options.replay_fps record one)"}, status_code=404)
     return Response(data, media_type="application/octet-stream",
-                    headers={"Content-Disposition": f'attachment; filename="replay-{job_id}.npz"'})
+                    headers=attachment(f"{run_stem(request_of(job_or_404(request, job_id, 'simulation')))}-replay.npz"))
+
+
+@router.get("/{job_id}/bundle", responses={**NOT_FOUND, 200: {"content": {"application/zip": {}},
+                                                              "description": "the run's JSON, CSV and standalone replay"},
+                                           409: {"model": MessageOut, "description": "a run that has no result (yet)"}})
+def get_bundle(job_id: str, request: Request):
+    """One zip of a finished run: its result as JSON, as CSV and, when it has a replay, the
+    standalone HTML replay (plays offline), each named by the run's model and parameters."""
+    job = job_or_404(request, job_id, "simulation")
+    if job["status"] != "done":
+        return JSONResponse({"detail": f"simulation {job_id} is {job['status']}; no result to bundle yet"},
+                            status_code=409)
+    jobs = manager(request)
+    result = jobs.result(job)
+    stem = run_stem(request_of(job))
+    html = None
+    if jobs.has_replay(job_id):
+        from app.viewer_scene import standalone_html
+        html = standalone_html(jobs.replay(job_id), stem)
+    return Response(run_bundle(stem, {**view(job), "request": request_of(job), "result": result}, csv_of(result), html),
+                    media_type="application/zip", headers=attachment(f"{stem}.zip"))
 
 
 @router.delete("/{job_id}", response_model=JobOut, responses=NOT_FOUND)

@@ -49,11 +49,13 @@ class SweepResult:
 
     def to_csv(self) -> str:
         """One row per cell: its flat index, axis values, the metric, its flag and the other
-        recorded metrics (empty where undefined)."""
+        recorded metrics (empty where undefined); the header gives each quantity's unit,
+        ``eta_a [1]``, ``theta_p2p [deg]`` (the flag is a code of :data:`sim.flags.FLAG_NAMES`)."""
         names = list(self.axes)
         grid = self.spec.grid()
         extra = sorted(self.extra)
-        lines = [",".join(["cell", *names, self.spec.metric, "flag", *extra])]
+        lines = [",".join(["cell", *(self._column(n) for n in names), f"{self.spec.metric} [{self.unit or '1'}]",
+                           "flag", *(self._column(k) for k in extra)])]
         vals, flags = self.values.ravel(), self.flags.ravel()
         ex = {k: self.extra[k].ravel() for k in extra}
         f = lambda v: "" if not np.isfinite(v) else f"{v:.9g}"  # noqa: E731
@@ -61,6 +63,20 @@ class SweepResult:
             lines.append(",".join([str(c), *(f(grid[n][c]) for n in names), f(vals[c]), str(int(flags[c])),
                                    *(f(ex[k][c]) for k in extra)]))
         return "\n".join(lines) + "\n"
+
+    def _column(self, name: str) -> str:
+        """An axis or a recorded metric as a CSV column, ``"name [unit]"``: its declared unit, a
+        metric's in the model's time unit; the warning count and a metric's range as counted or
+        as the metric."""
+        model = self.spec.model_spec
+        known = {**model.params, **model.stimulus_infos(self.spec.stimulus.get("kind", "none"))}
+        if name in known:
+            return f"{name} [{known[name].unit or '1'}]"
+        base = name.removesuffix("_min").removesuffix("_max")
+        metrics = {m.name: m for m in model.metrics}
+        if name in metrics or base in metrics:
+            return f"{name} [{metrics[name if name in metrics else base].unit_in(model.time_unit) or '1'}]"
+        return f"{name} [count]" if name == "warnings" else name
 
     @classmethod
     def load(cls, path) -> "SweepResult":

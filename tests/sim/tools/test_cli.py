@@ -32,7 +32,7 @@ def test_simulate_csv_dimensional_model():
     p = sim("simulate", "single_mtu_dimensional", "--stimulus", "pulse", "--set", "kappa_p=20",
             "--set", "beta_p=5", "--duration", "0.05", "--format", "csv")
     lines = [l for l in p.stdout.splitlines() if not l.startswith("#")]
-    assert lines[0] == "t,theta_deg,omega,a_fl,a_ext"
+    assert lines[0] == "t [s],theta [deg],omega [rad/s],a_fl [1],a_ext [1]"
     rows = np.array([[float(x) for x in l.split(",")] for l in lines[1:]])
     assert rows.shape == (51, 5) and np.all(np.isfinite(rows))
     assert rows[:, 4].max() == 1.0  # the 3 ms pulse is on the extensor
