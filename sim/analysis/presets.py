@@ -82,6 +82,10 @@ def _build() -> dict[str, SweepSpec]:
             (_log("mu_m", 1e-1, 1e1), _log("eta_j", 1e-2, 1e2)), 5.0)
     p.update(_chapter_5())
     p.update(_chapter_7())
+    # Fig. 7.3A is Fig. 6.4B adopted (its caption: "adopted from Fig. 6.4"): the same map under
+    # its own figure and caption (sim.analysis.thesis_claims).
+    p["fig7_3A"] = dataclasses.replace(p["fig6_4B"], title="Fig. 7.3A: θ_p2p over η_a × η_j, sinusoidal activation "
+                                                            "(Fig. 6.4B adopted, f̂ = 1)")
     return p
 
 

@@ -237,6 +237,10 @@ def _build() -> dict[str, Figure]:
     for C_a in ("175", "210", "250"):
         f[f"fig5_8_Ca{C_a}"] = Figure(figure="Fig. 5.8", caption=f"Activation parameters: peak angle over τ_s × g_u "
                                                                  f"(C_a = {C_a})")
+    f["fig7_3A"] = Figure(figure="Fig. 7.3A", caption="Nondimensional antagonistic joint under sinusoidal "
+                                                       "activation: amplitude over η_a × η_j, Regimes I-III "
+                                                       "(adopted from Fig. 6.4)",
+                          claims=(I_II_BOUNDARY, CONTOUR_17_NONDIM, STAR), regimes=REGIMES_I_III)
     f["fig7_3B"] = Figure(figure="Fig. 7.3B", caption="Antagonistic joint driven by the beetle's optimised "
                                                        "activation profiles: amplitude over η_a × η_j",
                           claims=(CONTOUR_17_NONDIM, DEFAULT_7_3B), regimes=REGIMES_I_III)

@@ -7,7 +7,7 @@ import { pathFigures, hasPath } from "./body_path.js";
 import { modelInfo, metricInfo, replayOption } from "./registry.js";
 import { $, PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
 import { catalog, view, panels, currentSpec, shortLabel, saveUrl } from "./page.js";
-import { drawMap } from "./map_panel.js";
+import { drawMap, mapFileName } from "./map_panel.js";
 import { etaText } from "./gallery.js";
 
 const REPLAY_FPS = 30; // frame rate of the replays recorded for clicked cells of models with replays
@@ -140,6 +140,8 @@ export function drawTrajectories() {
   const spec = currentSpec();
   const metric = spec && metricInfo(catalog, spec.model, spec.metric);
   const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs), timeSymbol: timeSymbolOf(runs) });
+  div.dataset.exportTitle = `Trajectories: ${runs.map((r) => r.label).join("; ")}`;
+  div.dataset.exportName = spec ? `${mapFileName(spec)}_trajectories` : "trajectories";
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
 }
 
@@ -155,6 +157,11 @@ function drawPaths(runs) {
   }
   panel.hidden = false; // shown first: plotly sizes a plot by its visible container
   const figs = pathFigures(withPath);
+  const spec = currentSpec();
+  for (const [id, view] of [["path-xy", "top view"], ["path-xz", "side view"]]) {
+    $(id).dataset.exportTitle = `Body path, ${view}: ${withPath.map((r) => r.label).join("; ")}`;
+    $(id).dataset.exportName = `${spec ? mapFileName(spec) : "runs"}_path_${view.replace(" ", "_")}`;
+  }
   Plotly.react($("path-xy"), figs.xy.data, figs.xy.layout, PLOT_CONFIG);
   Plotly.react($("path-xz"), figs.xz.data, figs.xz.layout, PLOT_CONFIG);
 }

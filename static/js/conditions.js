@@ -7,7 +7,7 @@
 
 import { api } from "./api.js";
 import { htmlLabel, metricInfo, paramInfo, setMarkup, unitSuffix } from "./registry.js";
-import { $, PLOT_CONFIG } from "./util.js";
+import { $, PLOT_CONFIG, fileName } from "./util.js";
 
 const MAX_CONDITIONS = 5; // a one-axis map of at most this many cells is drawn as conditions
 const BASELINE = "#1f77b4";
@@ -178,10 +178,11 @@ export class ConditionsPanel {
   }
 
   /** Draw `sweep` ({id, status, result}) when it is a finished conditions map. */
-  async show(sweep) {
+  async show(sweep, figure = null) {
     const result = sweep && sweep.result;
     if (!result || sweep.status !== "done" || !isConditions(result)) { this.hide(); return; }
-    if (this.shown === sweep.id) return;
+    if (this.shown === sweep.id && this.figure === figure) return;
+    this.figure = figure; // the thesis's figure ("Fig. 7.8"), for titles and file names
     this.shown = sweep.id;
     let sketches = this.cache.get(sweep.id);
     if (!sketches) {
@@ -213,6 +214,13 @@ export class ConditionsPanel {
     plots.hidden = !indexed.length;
     $("conditions-none").hidden = indexed.length > 0;
     if (!indexed.length) return;
+    const what = `${conds.map((c) => c.label).join(", ")} ${axisLabel}`;
+    const stem = fileName(this.figure || spec.model, "conditions", name);
+    for (const [id, title, tail] of [["cond-gait", "Gait diagrams", "gait"], ["cond-xy", "Body paths, top view", "path_top"],
+                                     ["cond-xz", "Body paths, side view", "path_side"]]) {
+      $(id).dataset.exportTitle = `${this.figure ? `${this.figure}: ` : ""}${title} at ${what}`;
+      $(id).dataset.exportName = `${stem}_${tail}`;
+    }
     const paths = pathFigures(indexed, conds);
     const gait = gaitFigure(indexed, conds, axisLabel);
     Plotly.react($("cond-gait"), gait.data, gait.layout, PLOT_CONFIG);

@@ -1,6 +1,7 @@
-// The gallery of the thesis's figures (GET /api/gallery): one card per preset with its figure,
-// a one-line caption, whether our map is ready (or computing, with its ETA) and a thumbnail of
-// our map once computed. A click on a card draws that map.
+// The gallery of the thesis's figures (GET /api/gallery, in the thesis's order): one card per
+// preset with its figure, a one-line caption, whether our map is ready (or computing, with its
+// ETA) and a thumbnail of our map once computed, in a wrapped grid per chapter. A click on a
+// card draws that map.
 
 import { api } from "./api.js";
 import { setMarkup, subscripted } from "./registry.js";
@@ -96,11 +97,29 @@ export class Gallery {
 
   mark(name) {
     this.current = name;
-    for (const li of this.el.children) li.classList.toggle("selected", li.dataset.name === name);
+    for (const li of this.el.querySelectorAll("li[data-name]")) li.classList.toggle("selected", li.dataset.name === name);
+  }
+
+  /** The list of chapter `n`'s cards (made, in order, the first time). */
+  chapterList(n) {
+    let group = this.el.querySelector(`li.chapter[data-chapter="${n}"]`);
+    if (!group) {
+      group = document.createElement("li");
+      group.className = "chapter";
+      group.dataset.chapter = n;
+      const h = document.createElement("h3");
+      h.textContent = n ? `Chapter ${n}` : "Other maps";
+      const ul = document.createElement("ul");
+      ul.className = "gallery-grid";
+      ul.setAttribute("aria-label", h.textContent);
+      group.append(h, ul);
+      this.el.append(group);
+    }
+    return group.querySelector("ul");
   }
 
   render() {
-    const byName = new Map([...this.el.children].map((li) => [li.dataset.name, li]));
+    const byName = new Map([...this.el.querySelectorAll("li[data-name]")].map((li) => [li.dataset.name, li]));
     for (const it of this.items) {
       let li = byName.get(it.name);
       if (!li) {
@@ -121,7 +140,9 @@ export class Gallery {
         b.append(canvas, fig, cap, st);
         b.addEventListener("click", () => this.onPick(it.name));
         li.append(b);
-        this.el.append(li);
+        // The chapter is the figure's first number ("Fig. 7.3A": 7); the API lists them in order.
+        const chapter = /^Fig\.\s*(\d+)\./.exec(it.figure);
+        this.chapterList(chapter ? Number(chapter[1]) : 0).append(li);
       }
       const [canvas, fig, cap, st] = li.querySelector("button").children;
       fig.textContent = it.figure;

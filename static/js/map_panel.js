@@ -5,7 +5,7 @@ import { api, isTerminal } from "./api.js";
 import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
 import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted } from "./registry.js";
-import { $, PLOT_CONFIG } from "./util.js";
+import { $, PLOT_CONFIG, fileName } from "./util.js";
 import { catalog, view, panels, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
 import { asConditions, clickValue, conditionsOf, isConditions } from "./conditions.js";
 
@@ -59,15 +59,17 @@ export function drawMap() {
   const finished = view.sweep.status === "done";
   const metric = metricInfo(catalog, spec.model, spec.metric);
   setMarkup($("map-title"), mapTitle(spec));
+  div.dataset.exportTitle = mapTitle(spec);
+  div.dataset.exportName = mapFileName(spec);
   $("map-flags").textContent = flagSummary(result, finished, catalog.flag_codes);
   $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {
     const a = $(`map-download-${fmt}`);
     a.href = `/api/sweeps/${view.sweep.id}/result?format=${fmt}`;
-    a.setAttribute("download", `sweep-${view.sweep.id}.${fmt}`);
+    a.setAttribute("download", `${mapFileName(spec)}.${fmt}`);
     a.hidden = !finished;
   }
-  if (panels.conditions) panels.conditions.show(view.sweep);
+  if (panels.conditions) panels.conditions.show(view.sweep, view.thesis && view.thesis.figure);
 }
 
 /** "Fig. 6.4B: caption — θ<sub>p2p</sub> [deg] over η<sub>a</sub> × η<sub>j</sub>" (HTML): the
@@ -80,6 +82,14 @@ function mapTitle(spec) {
   if (t && t.figure) return `${subscripted(t.figure)}: ${subscripted(t.caption)} — ${what}`;
   const m = modelInfo(catalog, spec.model);
   return `${what} (${subscripted(m ? m.description : spec.model)})`;
+}
+
+/** The map's files: "Fig7.6A_cfe_rmse_deg_over_f_hz_S_mass" (its figure, else its model, then
+ * the metric over the axes). */
+export function mapFileName(spec) {
+  const t = view.thesis;
+  const what = t && t.figure ? t.figure.replace(/\.\s*/, "") : spec.model;
+  return fileName(what, spec.metric, "over", ...spec.axes.map((a) => a.name));
 }
 
 function onMapRelayout(ev) {

@@ -6,7 +6,57 @@ import { api, ApiError, waitForJob, isTerminal } from "./api.js";
 
 export const $ = (id) => document.getElementById(id);
 
-export const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
+/** A file name from words: letters, digits, ".", "_", "-" (the rest "_"), at most 100 characters. */
+export function fileName(...parts) {
+  const text = parts.filter((p) => p !== null && p !== undefined && p !== "").join("_");
+  return text.normalize("NFKD").replace(/<[^>]*>/g, "").replace(/[^A-Za-z0-9_.-]+/g, "_")
+    .replace(/_+/g, "_").replace(/^[_.]+|[_.]+$/g, "").slice(0, 100) || "figure";
+}
+
+/** The title a figure exports with: its `data-export-title` (plotly markup), else its label. */
+const exportTitle = (gd) => gd.dataset.exportTitle || gd.getAttribute("aria-label") || "";
+
+/** `text` broken into lines of about `width` characters at spaces (plotly titles do not wrap). */
+function wrapped(text, width = 90) {
+  const lines = [];
+  let line = "";
+  for (const word of String(text).split(" ")) {
+    const visible = (line + " " + word).replace(/<[^>]*>/g, "");
+    if (line && visible.length > width) { lines.push(line); line = word; } else { line = line ? `${line} ${word}` : word; }
+  }
+  if (line) lines.push(line);
+  return lines;
+}
+
+/** Save plot `gd` as `format` ("png", "svg") with its title above it, on white, named by its
+ * `data-export-name` (plotly's downloadImage on a copy of the figure: the page is unchanged). */
+export function downloadFigure(gd, format) {
+  const lines = wrapped(exportTitle(gd));
+  const top = 24 + 18 * lines.length;
+  const margin = { ...((gd.layout && gd.layout.margin) || {}) };
+  margin.t = (margin.t ?? 20) + top;
+  const layout = {
+    ...gd.layout, margin, paper_bgcolor: "white",
+    title: { text: lines.join("<br>"), x: 0.01, xanchor: "left", y: 1 - 8 / (gd.clientHeight + top), yanchor: "top",
+             font: { size: 14 } },
+  };
+  return Plotly.downloadImage({ data: gd.data, layout }, {
+    format, filename: gd.dataset.exportName || fileName(gd.id), width: gd.clientWidth, height: gd.clientHeight + top,
+  });
+}
+
+const exportButton = (format, icon) => ({
+  name: `download-${format}`, title: `Download as ${format.toUpperCase()} (with its title)`, icon,
+  click: (gd) => downloadFigure(gd, format),
+});
+
+// Every plot: no lasso, no plotly logo; its own PNG and SVG buttons (with the figure's title)
+// replace plotly's camera button, which saves the plot alone.
+export const PLOT_CONFIG = {
+  displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d", "toImage"],
+  modeBarButtonsToAdd: typeof Plotly === "undefined" ? []
+    : [exportButton("png", Plotly.Icons.camera), exportButton("svg", Plotly.Icons.disk)],
+};
 
 /** A new element with attributes and, if given, text. */
 export function el(tag, attrs = {}, text) {

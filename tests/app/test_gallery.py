@@ -23,7 +23,16 @@ def items(client):
 def test_every_preset_is_in_the_gallery_with_its_figure_and_not_ready(client):
     body = client.get("/api/gallery").json()
     got = {i["name"]: i for i in body["items"]}
-    assert list(got) == list(presets.PRESETS)
+    assert sorted(got) == sorted(presets.PRESETS)
+    # The thesis's order: chapters 5, 6, 7, figures by number, panels by letter (Fig. 7.3A,
+    # the Fig. 6.4B map under its own caption, before 7.3B).
+    figures = [it["figure"] for it in body["items"]]
+    key = [tuple(int(n) for n in f.split()[1].rstrip("ABCD").split(".")) + (f[-1] if f[-1].isalpha() else "",)
+           for f in figures]
+    assert key == sorted(key) and [k[0] for k in key][0] == 5 and key[-1][0] == 7
+    assert figures.index("Fig. 7.3A") + 1 == figures.index("Fig. 7.3B")
+    assert got["fig7_3A"]["caption"].endswith("(adopted from Fig. 6.4)")
+    assert presets.PRESETS["fig7_3A"].axes == presets.PRESETS["fig6_4B"].axes
     assert body["reference"] in got
     assert client.get("/api/presets").json()["reference"] == body["reference"]
     for name, it in got.items():
@@ -40,7 +49,7 @@ def test_a_finished_preset_shows_ready_with_a_thumbnail_of_its_values(client):
     done = wait_job(client, job["url"])
     it = items(client)["fig6_4B"]
     assert (it["status"], it["sweep_id"]) == ("done", job["id"])
-    th = client.get("/api/gallery", params={"size": SMALL}).json()["items"][list(presets.PRESETS).index("fig6_4B")]
+    th = next(i for i in client.get("/api/gallery", params={"size": SMALL}).json()["items"] if i["name"] == "fig6_4B")
     th = th["thumbnail"]
     res = done["result"]
     names = [a["name"] for a in res["spec"]["axes"]]

@@ -3,6 +3,9 @@ our map of it is ready (or computing, with its progress and ETA) and, once it is
 
 from __future__ import annotations
 
+import math
+import re
+
 import numpy as np
 from fastapi import APIRouter, Query, Request
 from pydantic import BaseModel, Field
@@ -38,7 +41,7 @@ class GalleryItem(BaseModel):
 
 class GalleryOut(BaseModel):
     reference: str = Field(description="the preset a first visit shows (the reference map of chapter 6)")
-    items: list[GalleryItem]
+    items: list[GalleryItem] = Field(description="every preset, in the thesis's order of figures (chapters 5, 6, 7)")
 
 
 def _thumbnail(job_id: str, load, size: int) -> dict:
@@ -60,6 +63,13 @@ def _thumbnail(job_id: str, load, size: int) -> dict:
     return _THUMBS[key]
 
 
+def thesis_order(figure: str) -> tuple:
+    """Sort key of a figure as the thesis orders them: "Fig. 5.9" before "Fig. 6.2" before
+    "Fig. 6.10", panels in letter order ("Fig. 7.3A" before "Fig. 7.3B"); others last."""
+    m = re.match(r"Fig\.\s*(\d+)\.(\d+)([A-Z]?)", figure)
+    return (int(m[1]), int(m[2]), m[3]) if m else (math.inf, math.inf, figure)
+
+
 @router.get("/gallery", response_model=GalleryOut)
 def gallery(request: Request, size: int = Query(24, ge=2, le=64, description="thumbnail cells per axis")) -> dict:
     jobs = manager(request)
@@ -74,4 +84,6 @@ def gallery(request: Request, size: int = Query(24, ge=2, le=64, description="th
         if job and job["status"] == "done":
             item["thumbnail"] = _thumbnail(job["id"], lambda: jobs.sweep_result(job), size)
         items.append(item)
+    # The thesis's order (chapters 5, 6, 7); presets of one figure in their declared order.
+    items.sort(key=lambda it: thesis_order(it["figure"]))
     return {"reference": thesis_claims.REFERENCE, "items": items}
