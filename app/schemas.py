@@ -188,6 +188,8 @@ class ModelOut(BaseModel):
     options: list[ParamOut]
     metrics: list[MetricOut] = Field(description="what a sweep of this model can map (empty: not sweepable)")
     sweep_example: dict[str, Any] = Field(description="a small map to start a custom sweep from")
+    part_names: dict[str, str] = Field(default_factory=dict,
+                                       description="the parts a result names by code (joint 'L1_CFe') in words")
 
 
 class StimulusOut(BaseModel):
@@ -226,6 +228,7 @@ class ClaimOut(BaseModel):
     label: str
     quote: str = Field(description="the thesis's sentence")
     section: str
+    note: str = Field("", description="what a reader needs beside the quote (e.g. the thesis's symbol for our axis)")
     param: str | None = None
     value: float | None = None
     bounds: dict[str, tuple[float, float]] | None = None
@@ -257,6 +260,7 @@ class RegimeLabelOut(BaseModel):
     at: dict[str, float] = Field(description="axis name -> value of the labelled cell")
     cells: int
     fraction: float
+    rule: str = Field(description="the class's rule on r = value / map maximum, e.g. 'r ≥ 0.9'")
 
 
 class RegimesOut(BaseModel):

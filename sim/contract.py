@@ -209,7 +209,9 @@ class ModelSpec:
     * ``scale_inputs``: the physical inputs that ``sim.joints.groups`` converts to this
       model's groups ("place my joint"), by name.
 
-    ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields)."""
+    ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields);
+    ``part_names`` names the parts its results list by code (a joint "L1_CFe") in words ("L1
+    coxa-femur"), for what a reader sees."""
 
     name: str
     description: str
@@ -232,6 +234,7 @@ class ModelSpec:
     stimulus_axes: bool = False
     scale_inputs: dict[str, ParamInfo] = field(default_factory=dict)
     sweep_example: dict = field(default_factory=dict)
+    part_names: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self):
         names = [m.name for m in self.metrics]
@@ -315,4 +318,4 @@ class ModelSpec:
                 "metrics": [m.public(self.time_unit, self.metric_stimuli(m)) for m in self.metrics],
                 "scalable": bool(self.scale_inputs),
                 "physical_inputs": [i.public() for i in self.scale_inputs.values()],
-                "sweep_example": self.sweep_example}
+                "sweep_example": self.sweep_example, "part_names": self.part_names}

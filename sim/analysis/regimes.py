@@ -25,10 +25,11 @@ import numpy as np
 
 UPPER = 0.9
 LOWER = 0.1
-CRITERION = (f"r = value / map maximum: I where r ≥ {UPPER:g}, II where {LOWER:g} ≤ r < {UPPER:g}, "
-             f"III where r < {LOWER:g} (unflagged cells only); each label at the cell of its class nearest "
-             "the class's centroid")
 NAMES = ("I", "II", "III")
+#: Each class's rule on r = value / map maximum.
+RULES = dict(zip(NAMES, (f"r ≥ {UPPER:g}", f"{LOWER:g} ≤ r < {UPPER:g}", f"r < {LOWER:g}")))
+CRITERION = (f"r = value / map maximum: I where {RULES['I']}, II where {RULES['II']}, III where {RULES['III']} "
+             "(unflagged cells only); each label at the cell of its class nearest the class's centroid")
 
 
 @dataclass(frozen=True)
@@ -39,7 +40,8 @@ class Label:
     fraction: float  # of the classified cells
 
     def public(self) -> dict:
-        return {"name": self.name, "at": self.at, "cells": self.cells, "fraction": self.fraction}
+        return {"name": self.name, "at": self.at, "cells": self.cells, "fraction": self.fraction,
+                "rule": RULES.get(self.name, "")}
 
 
 def classify(values: np.ndarray, ok: np.ndarray | None = None) -> np.ndarray:

@@ -27,11 +27,13 @@ from sim.data import thesis
 @dataclass(frozen=True, kw_only=True)
 class Claim:
     """A statement of the thesis: ``label`` (short, for a legend), ``quote`` (the sentence it
-    comes from, verbatim but for LaTeX markup) and ``section``."""
+    comes from, verbatim but for LaTeX markup) and ``section``; ``note``: what a reader of our
+    map needs beside the quote (e.g. the thesis's symbol for one of our axes), or ""."""
 
     label: str
     quote: str
     section: str
+    note: str = ""
 
     kind = "claim"
 
@@ -128,8 +130,12 @@ I_II_BOUNDARY = Line(
           "constant passive stiffness-to-damping ratio (η_j ≈ 10), resulting in an almost horizontal transition "
           "boundary (see dark blue dotted line in Fig. 7.3A).")
 
+#: Sec. 6.2.2 writes eta_p for the passive stiffness-to-damping ratio that Fig. 6.4's axis (and
+#: ours) calls eta_j (sim.data.thesis.FIG6_4_STAR reads the star's eta_p = 1 as eta_j = 1).
+ETA_P_IS_ETA_J = "The thesis writes η_p here for the passive ratio that the axis (ours and Fig. 6.4's) calls η_j."
+
 STAR = Point(
-    label="Fig. 6.4 star", at=dict(thesis.FIG6_4_STAR), section=_SEC_622,
+    label="Fig. 6.4 star", at=dict(thesis.FIG6_4_STAR), section=_SEC_622, note=ETA_P_IS_ETA_J,
     quote="The point η_a = 1000, η_p = 1, and f̂ = 1 is represented with a yellow star.")
 
 _CIRCLES_QUOTE = ("A strongly active-driven response characteristic of regime I is illustrated for η_a = 100 and "
@@ -144,11 +150,11 @@ def _circle(regime: str) -> dict[str, float]:
 
 
 CIRCLES = (
-    Point(label="regime I circle", at=_circle("I"), section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime I circle", note=ETA_P_IS_ETA_J, at=_circle("I"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
-    Point(label="regime II circle", at=_circle("II"), section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime II circle", note=ETA_P_IS_ETA_J, at=_circle("II"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
-    Point(label="regime III circle", at=_circle("III"), section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime III circle", note=ETA_P_IS_ETA_J, at=_circle("III"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
 )
 

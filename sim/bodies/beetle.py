@@ -12,7 +12,7 @@ import numpy as np
 
 from sim import flags
 from sim.bodies import beetle_engine, beetle_metrics, beetle_sketch
-from sim.bodies.beetle_body import JOINTS, LEGS, BeetleParams
+from sim.bodies.beetle_body import JOINT_WORDS, JOINTS, LEGS, BeetleParams
 from sim.bodies.beetle_engine import BeetleRun, Cell
 from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.terrain import TERRAINS, UnevenBoxes
@@ -193,6 +193,7 @@ SPEC = ModelSpec(
     stimulus_kinds={"none": StimulusKind.of(NoStimulus)}, default_stimulus={"kind": "none"}, default_duration=10.0,
     has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH,
     run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS, beetle_sketch.sketch), batched=True, costly=True,
+    part_names={f"{leg}_{j}": f"{leg} {JOINT_WORDS[j]}" for leg in LEGS for j in JOINTS},
     sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4, "log"), _axis("S_mass", 1.0, 20.0, 4, "linear")],
                    "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})
 

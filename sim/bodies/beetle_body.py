@@ -29,6 +29,8 @@ from sim.params import ParameterError, Validated, param
 
 LEGS = ("L1", "L2", "L3", "R1", "R2", "R3")  # left/right, front to hind
 JOINTS = ("ThC", "CFe", "FeTi")
+#: Each joint in words, as a reader names it (the thesis's abbreviations spelt out).
+JOINT_WORDS = {"ThC": "thorax-coxa", "CFe": "coxa-femur", "FeTi": "femur-tibia"}
 PAIRS = ("front", "middle", "hind")
 
 

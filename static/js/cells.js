@@ -139,7 +139,10 @@ export function drawTrajectories() {
   // Fig. 7.3), named in the metric's symbol or description; otherwise the figure's default.
   const spec = currentSpec();
   const metric = spec && metricInfo(catalog, spec.model, spec.metric);
-  const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs), timeSymbol: timeSymbolOf(runs) });
+  const model = modelInfo(catalog, runs[0].result.model);
+  const names = (model && model.part_names) || {};
+  const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs), timeSymbol: timeSymbolOf(runs),
+                                       partName: (n) => names[n] || n.replace(/_/g, " ") });
   div.dataset.exportTitle = `Trajectories: ${runs.map((r) => r.label).join("; ")}`;
   div.dataset.exportName = spec ? `${mapFileName(spec)}_trajectories` : "trajectories";
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);

@@ -3,7 +3,7 @@
 // layer (its claims, legend entries "Thesis: ...") and overlays the user adds (contour levels,
 // clicked cells, "my joint").
 
-import { thesisTraces, regimeAnnotations } from "./thesis_layer.js";
+import { thesisTraces, regimeTraces } from "./thesis_layer.js";
 import { subscripted, unitSuffix } from "./registry.js";
 
 export { subscripted };
@@ -116,6 +116,10 @@ function extent(axis) {
 
 const within = (values, v) => values.length && Math.min(...values) <= v && v <= Math.max(...values);
 
+/** Whether axis `name` is a pure number (unit "1"), where the thesis's dashed line at 1 means
+ * something (a ratio equal to one); `o.unit(name)`: its declared unit. */
+const nondimensional = (o, name) => !o.unit || o.unit(name) === "1";
+
 
 /** The layout every map starts from (axes added by the two- or one-axis traces). */
 function baseLayout(ax, spec) {
@@ -159,17 +163,17 @@ function surfaceTrace(result, ax, z, m) {
 function levelTraces(result, ax, z, o) {
   const [a, b] = ax;
   const out = (o.levels || []).map((level) => ({
-    type: "contour", name: `level ${level}`, x: a.values, y: b.values, z,
+    type: "contour", name: `Contour at ${fmt(level)}`, showlegend: true, x: a.values, y: b.values, z,
     autocontour: false, contours: { start: level, end: level, size: 1, coloring: "lines", showlabels: true,
                                     labelfont: { color: "white", size: 11 } },
-    colorscale: [[0, "white"], [1, "white"]], showscale: false,
-    line: { width: 2, dash: "dot" }, hoverinfo: "skip",
+    colorscale: [[0, "#333"], [1, "#333"]], showscale: false,
+    line: { width: 2, dash: "dot", color: "#333" }, hoverinfo: "skip",
   }));
   const iso = result.iso_line;
   if (iso && iso.points && iso.points.length) {
     const isoName = o.isoLabel ? o.isoLabel(iso.metric) : iso.metric;
     out.push({
-      type: "scatter", mode: "markers", name: `${iso.metric} = ${iso.level}`,
+      type: "scatter", mode: "markers", name: `Equal peak: ${isoName} = ${fmt(iso.level)}`, showlegend: true,
       x: iso.points.map((p) => p[0]), y: iso.points.map((p) => p[1]),
       marker: { size: 3, color: "black" },
       hovertemplate: `${isoName} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
@@ -201,7 +205,7 @@ function twoAxisMap(result, ax, m, fig) {
   if (m.flagged.length) {
     const cellPx = Math.max(4, Math.min(16, (m.o.plotWidth || 480) / Math.max(nx, ny)));
     fig.data.push({
-      type: "scatter", mode: "markers", name: "flagged",
+      type: "scatter", mode: "markers", name: "Flagged cells (hatched)", showlegend: true,
       x: m.flagged.map((c) => c.params[0]), y: m.flagged.map((c) => c.params[1]),
       text: m.flagged.map((c) => m.flagText(c.code)),
       marker: { symbol: "line-ne", size: cellPx, line: { width: 1, color: "rgba(40,40,40,0.55)" } },
@@ -209,9 +213,9 @@ function twoAxisMap(result, ax, m, fig) {
     });
   }
   fig.data.push(...levelTraces(result, ax, z, m.o));
-  fig.annotations.push(...regimeAnnotations(m.o.thesis && m.o.thesis.regimes, ax));
+  fig.data.push(...regimeTraces(m.o.thesis && m.o.thesis.regimes, ax));
   fig.data.push(...thesisLayer(result, ax, m.o));
-  if (within(b.values, 1)) {
+  if (within(b.values, 1) && nondimensional(m.o, b.name)) {
     fig.shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: "y", y0: 1, y1: 1,
                       line: { dash: "dash", width: 1.2, color: "black" } });
   }
@@ -229,7 +233,7 @@ function oneAxisMap(result, ax, m, fig) {
   if (m.flagged.length) {
     const ys = m.flagged.map((c) => result.values[a.values.indexOf(c.params[0])]);
     fig.data.push({
-      type: "scatter", mode: "markers", name: "flagged", x: m.flagged.map((c) => c.params[0]),
+      type: "scatter", mode: "markers", name: "Flagged cells", showlegend: true, x: m.flagged.map((c) => c.params[0]),
       y: ys.map((v) => v ?? 0), text: m.flagged.map((c) => m.flagText(c.code)),
       marker: { symbol: "x", size: 10, color: "rgba(60,60,60,0.8)" },
       hovertemplate: "%{text}<extra>flagged</extra>",
@@ -250,7 +254,7 @@ function userOverlays(result, ax, o) {
     const xs = cells.map((c) => c.params[ax[0].name]);
     const ys = ax.length === 2 ? cells.map((c) => c.params[ax[1].name]) : cells.map((c) => c.value ?? 0);
     out.push({
-      type: "scatter", mode: "markers+text", name: "clicked", x: xs, y: ys,
+      type: "scatter", mode: "markers+text", name: "Clicked cells (numbered)", showlegend: true, x: xs, y: ys,
       text: clicked.map((c, k) => String(k + 1)), textposition: "top right",
       textfont: { color: "black", size: 12 },
       marker: { symbol: "circle-open", size: 13, color: clicked.map((c) => c.color), line: { width: 3 } },
@@ -259,7 +263,7 @@ function userOverlays(result, ax, o) {
   }
   if (o.joint) {
     out.push({
-      type: "scatter", mode: "markers", name: "my joint", x: [o.joint.x],
+      type: "scatter", mode: "markers", name: "My joint", showlegend: true, x: [o.joint.x],
       y: [ax.length === 2 ? o.joint.y : 0],
       marker: { symbol: "diamond", size: 14, color: "#e0218a", line: { width: 1.5, color: "white" } },
       hovertemplate: `${o.joint.text}<extra>my joint</extra>`,
@@ -280,12 +284,13 @@ function finishLayout(fig, ax, o) {
     layout.xaxis.range = o.view.slice(0, 2);
     if (o.view.length === 4) layout.yaxis.range = o.view.slice(2, 4);
   }
-  if (within(ax[0].values, 1)) {
+  if (within(ax[0].values, 1) && nondimensional(o, ax[0].name)) {
     fig.shapes.push({ type: "line", yref: "paper", y0: 0, y1: 1, xref: "x", x0: 1, x1: 1,
                       line: { dash: "dash", width: 1.2, color: "black" } });
   }
-  // Only the thesis's entries go into the legend: our own traces are named on hover.
-  for (const t of data) if (t.legendgroup !== "thesis") t.showlegend = false;
+  // The legend: the thesis's entries, our regime labels and every overlay that names itself
+  // (showlegend: true); the map itself is named by its colour bar.
+  for (const t of data) if (t.legendgroup !== "thesis" && t.showlegend !== true) t.showlegend = false;
   layout.showlegend = data.some((t) => t.showlegend);
   if (layout.showlegend) layout.margin.b = 110;
   layout.shapes = fig.shapes;

@@ -21,6 +21,7 @@ function mapOptions(result, div) {
   return {
     finished: view.sweep.status === "done",
     label: (name) => labelOf(spec.model, name, spec),
+    unit: (name) => (paramInfo(spec.model, name, spec) || {}).unit,
     metricLabel: metricLabel(spec.model, spec.metric),
     isoLabel: (name) => metricLabel(spec.model, name),
     flagCodes: catalog.flag_codes,
@@ -143,6 +144,12 @@ function claimItem(c) {
   sec.className = "hint";
   sec.textContent = ` (${c.section})`;
   li.append(b, " ", q, sec);
+  if (c.note) {
+    const note = document.createElement("em");
+    note.className = "claim-note";
+    note.textContent = ` ${c.note}`;
+    li.append(note);
+  }
   return li;
 }
 

@@ -84,9 +84,24 @@ export function htmlLabel(info, name, { unit = true } = {}) {
   return unit && info ? sym + escapeHtml(unitSuffix(info.unit)) : sym;
 }
 
-/** Plain-text label (for <option> and textContent): "κ_pass [mN mm/rad]". */
+// Unicode's subscript and superscript letters and digits, for symbols in plain text (menus,
+// form labels) where no <sub> can go.
+const SUB = Object.fromEntries([..."0123456789aehijklmnoprstuvx+-=()"].map((c, i) => [c, [..."₀₁₂₃₄₅₆₇₈₉ₐₑₕᵢⱼₖₗₘₙₒₚᵣₛₜᵤᵥₓ₊₋₌₍₎"][i]]));
+const SUP = Object.fromEntries([..."0123456789abcdefghijklmnoprstuvwxyz+-"].map((c, i) => [c, [..."⁰¹²³⁴⁵⁶⁷⁸⁹ᵃᵇᶜᵈᵉᶠᵍʰⁱʲᵏˡᵐⁿᵒᵖʳˢᵗᵘᵛʷˣʸᶻ⁺⁻"][i]]));
+
+/** A symbol as plain text: "θ_p2p" -> "θₚ₂ₚ", "η_a^eff" -> "ηₐᵉᶠᶠ"; a part Unicode cannot
+ * write (capitals: "ε_CFe") in parentheses, "ε(CFe)"; never an underscore or a caret. */
+export function plainSymbol(symbol) {
+  return String(symbol || "").replace(/([_^])([^_^/\s|]+)/g, (_, op, text) => {
+    const table = op === "_" ? SUB : SUP;
+    const chars = [...text];
+    return chars.every((c) => table[c]) ? chars.map((c) => table[c]).join("") : op === "_" ? `(${text})` : `^(${text})`;
+  });
+}
+
+/** Plain-text label (for <option> and textContent): "κₚₐₛₛ [mN mm/rad]". */
 export function textLabel(info, name, { unit = true } = {}) {
-  const sym = (info && info.symbol) || name;
+  const sym = plainSymbol((info && info.symbol) || name);
   return unit && info ? sym + unitSuffix(info.unit) : sym;
 }
 

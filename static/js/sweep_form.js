@@ -1,7 +1,7 @@
 // The two ways to ask for a map: a thesis preset (grouped by chapter) or a custom sweep
 // spec built from GET /api/models.
 
-import { modelInfo, paramInfo, textLabel, sweepStimulusKinds, sweepAxisNames, metricUsable,
+import { modelInfo, paramInfo, plainSymbol, textLabel, sweepStimulusKinds, sweepAxisNames, metricUsable,
          metricNeeds } from "./registry.js";
 import { $, el } from "./util.js";
 
@@ -67,7 +67,7 @@ export function formatAssignments(obj) {
 }
 
 /** A preset as the page names it: its figure and caption (GET /api/presets). */
-const presetText = (p) => (p.figure && p.caption ? `${p.figure}: ${p.caption}` : p.title || p.name);
+const presetText = (p) => plainSymbol(p.figure && p.caption ? `${p.figure}: ${p.caption}` : p.title || p.name);
 
 /** Fill the preset <select> with one <optgroup> per chapter. */
 export function fillPresets(select, presets) {

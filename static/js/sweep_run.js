@@ -2,7 +2,7 @@
 // follow it, redrawing the map as its cells arrive.
 
 import { api, watchSweep, isTerminal } from "./api.js";
-import { modelInfo, metricInfo, textLabel } from "./registry.js";
+import { modelInfo, metricInfo, plainSymbol, textLabel } from "./registry.js";
 import { $, showProblems, sweepBody } from "./util.js";
 import { catalog, view, panels, rememberDrawn, saveUrl } from "./page.js";
 import { drawMap, progress, loadThesis, renderClaims } from "./map_panel.js";
@@ -19,7 +19,7 @@ export function presetInfo() {
   const metric = p && metricInfo(catalog, p.model, p.metric);
   const m = p && modelInfo(catalog, p.model);
   $("preset-info").textContent = p
-    ? `${p.caption} · ${p.n_cells} cells · ${textLabel(metric, p.metric)} · ${m ? m.description : ""}` : "";
+    ? plainSymbol(`${p.caption} · ${p.n_cells} cells · ${textLabel(metric, p.metric)} · ${m ? m.description : ""}`) : "";
 }
 
 /** Cancel the sweep this page started last, if it still runs (the workers are not left busy). */

@@ -24,7 +24,8 @@ export function wrap(text, width = 70) {
 }
 
 function hoverOf(c) {
-  return `<b>Thesis, ${esc(c.section)}</b><br>${wrap(`“${c.quote}”`)}<extra></extra>`;
+  const note = c.note ? `<br><i>${wrap(c.note)}</i>` : "";
+  return `<b>Thesis, ${esc(c.section)}</b><br>${wrap(`“${c.quote}”`)}${note}<extra></extra>`;
 }
 
 /**
@@ -55,11 +56,16 @@ export function thesisTraces(claims, ax, { grid, label, metricLabel }) {
     } else if (c.kind === "contour") {
       const z = grid(c.metric);
       if (!z) continue;
-      data.push({ ...common, type: "contour", x: a.values, y: b.values, z, autocontour: false,
-                  name: `Thesis: ${metricLabel(c.metric)} = ${c.level}`,
-                  contours: { start: c.level, end: c.level, size: 1, coloring: "lines" },
-                  colorscale: [[0, "#ffffff"], [1, "#ffffff"]], showscale: false,
-                  line: { width: 2.5, dash: "dash", color: "#ffffff" }, hoverinfo: "skip" });
+      // White dashes (as the thesis draws them) over a dark casing: the casing is the legend's
+      // swatch, visible on the white page where a white one would not be.
+      const contour = { ...common, type: "contour", x: a.values, y: b.values, z, autocontour: false,
+                        name: `Thesis: ${metricLabel(c.metric)} = ${c.level}`,
+                        contours: { start: c.level, end: c.level, size: 1, coloring: "lines" }, showscale: false,
+                        hoverinfo: "skip" };
+      data.push({ ...contour, colorscale: [[0, "#222222"], [1, "#222222"]],
+                  line: { width: 4.5, dash: "dash", color: "#222222" } });
+      data.push({ ...contour, showlegend: false, colorscale: [[0, "#ffffff"], [1, "#ffffff"]],
+                  line: { width: 2.5, dash: "dash", color: "#ffffff" } });
     } else if (c.kind === "point") {
       const x = c.at[a.name];
       const y = c.at[b.name];
@@ -73,19 +79,19 @@ export function thesisTraces(claims, ax, { grid, label, metricLabel }) {
   return data;
 }
 
-// Annotations on log axes take log10 coordinates in plotly.js.
-const annCoord = (v, scale) => (scale === "log" ? Math.log10(v) : v);
-
-/** Our regime labels (server: sim.analysis.regimes) as annotations, marked as ours. */
-export function regimeAnnotations(regimes, ax) {
+/** Our regime labels (server: sim.analysis.regimes) as one trace each, marked as ours: the
+ * label on a dark square at its cell, in the legend with its rule ("Ours: I, r ≥ 0.9"), its
+ * hover saying what the regime means (the thesis's words) and how we class a cell. */
+export function regimeTraces(regimes, ax) {
   if (!regimes || ax.length !== 2) return [];
   const meaning = Object.fromEntries((regimes.names || []).map((r) => [r.name, r.meaning]));
   return (regimes.labels || []).map((r) => ({
-    x: annCoord(r.at[ax[0].name], ax[0].scale), y: annCoord(r.at[ax[1].name], ax[1].scale), xref: "x", yref: "y",
-    text: `<b>${esc(r.name)}</b>`, showarrow: false, font: { size: 20, color: "white" },
-    bgcolor: "rgba(0,0,0,0.45)", bordercolor: "white", borderwidth: 1, borderpad: 3,
-    hovertext: `Our regime ${esc(r.name)} (${esc(meaning[r.name] || "")}): ${(100 * r.fraction).toFixed(0)} % of the ` +
-      `cells<br>${wrap(regimes.criterion)}`,
-    captureevents: false, name: `ours: regime ${r.name}`,
+    type: "scatter", mode: "markers+text", x: [r.at[ax[0].name]], y: [r.at[ax[1].name]],
+    text: [`<b>${esc(r.name)}</b>`], textposition: "middle center", textfont: { size: 17, color: "white" },
+    marker: { symbol: "square", size: 30, color: "rgba(0,0,0,0.5)", line: { width: 1, color: "white" } },
+    name: `Ours: regime ${esc(r.name)}, ${esc(r.rule || "")}`, showlegend: true, legendgroup: "regimes",
+    hoverlabel: { align: "left" },
+    hovertemplate: `<b>Our regime ${esc(r.name)}</b>: ${wrap(meaning[r.name] || "")}<br>` +
+      `${(100 * r.fraction).toFixed(0)} % of the classed cells; read off our map:<br>${wrap(regimes.criterion)}<extra></extra>`,
   }));
 }

@@ -22,7 +22,7 @@ function thin(arr, s) {
  * whole-body beetle run has 18 joints: the L1 joint of type `joint` ("ThC", "CFe", "FeTi")
  * stands for it, with that joint's flexor/extensor-side activations.
  */
-export function seriesOf(result, joint = "CFe") {
+export function seriesOf(result, joint = "CFe", partName = (n) => n) {
   if (Array.isArray(result.theta_deg) && !Array.isArray(result.theta_deg[0])) {
     return { t: result.t, angle: result.theta_deg, angleName: "θ", a_fl: result.a_fl, a_ext: result.a_ext,
              torque: result.torque, torqueUnit: result.torque_unit };
@@ -37,7 +37,7 @@ export function seriesOf(result, joint = "CFe") {
   // The run's stance metrics: the duty factor of each leg.
   const duty = result.metrics && result.metrics.duty_factor;
   return { t: result.t_joint || result.t, angle: rows.map((row) => row.flat()[col]),
-           angleName: names[col] || `joint ${col}`, a_fl: side(0), a_ext: side(1), target, duty };
+           angleName: names[col] ? partName(names[col]) : `joint ${col}`, a_fl: side(0), a_ext: side(1), target, duty };
 }
 
 const ACT_LABEL = { a_ext: "A<sup>ext</sup>", a_fl: "A<sup>fl</sup>" };
@@ -109,15 +109,16 @@ function annotationsOf(series, domains, hasAct) {
   const duty = series.find((sr) => sr.duty);
   if (duty) {
     const text = Object.entries(duty.duty).map(([leg, d]) => `${leg} ${Number(d).toFixed(2)}`).join("  ");
-    out.push(note(0, 1, "left", `duty factor: ${text}`, "#333"));
+    out.push({ ...note(0, 1, "left", `duty factor: ${text}`, "#333"), yshift: 15 });
   }
   return out;
 }
 
 /** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw;
- * `timeSymbol`: the runs' time unit as written (GET /api/models `time_unit_symbol`). */
-export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) {
-  const series = runs.map((r) => seriesOf(r.result, joint));
+ * `timeSymbol`: the runs' time unit as written (GET /api/models `time_unit_symbol`);
+ * `partName(code)`: a joint's name in words (GET /api/models `part_names`). */
+export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "", partName = (n) => n } = {}) {
+  const series = runs.map((r) => seriesOf(r.result, joint, partName));
   const hasTorque = series.some((s) => Array.isArray(s.torque) && s.torque.length);
   const hasAct = series.some((s) => Array.isArray(s.a_fl) || Array.isArray(s.a_ext));
   const panels = ["theta", ...(hasAct ? ["act"] : []), ...(hasTorque ? ["torque"] : [])];
@@ -144,6 +145,6 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "" } = {}) 
   }
   const annotations = annotationsOf(series, domains, hasAct);
   if (annotations.length) layout.annotations = annotations;
-  if (series.some((sr) => Array.isArray(sr.target))) layout.margin.t = 30;
+  if (series.some((sr) => Array.isArray(sr.target))) layout.margin.t = series.some((sr) => sr.duty) ? 46 : 30;
   return { data, layout };
 }

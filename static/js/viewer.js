@@ -202,7 +202,7 @@ export class ViewerPanel {
     if (!runs.length) {
       const li = document.createElement("li");
       li.className = "hint";
-      const names = replayableModels(this.catalog).map((m) => m.name);
+      const names = replayableModels(this.catalog).map((m) => m.description.split(/[,(]/)[0].trim()); // by name, not code
       li.textContent = names.length ? `No replays yet: click a map of ${names.join(" or ")}, or start a live run.`
         : "No replays yet: start a live run.";
       ul.append(li);
