@@ -81,7 +81,7 @@ class BeetleParams(Validated):
     """Whole-body model options (CGS)."""
 
     S_mass: float = param(1.0, symbol="S_mass", unit="1", lo=0.0, lo_open=True, hi=100.0,
-                          doc="load scale (sec. 7.2.3): see mass_scaling")
+                          doc="load scale (sec. 7.2.3); what it scales: \"S_mass of\"")
     mass_scaling: str = param("body_weight", symbol="S_mass of", choices=("trunk", "body_weight"),
                               doc="trunk: S_mass multiplies the thorax and abdomen masses; body_weight: the "
                                   "trunk carries (S_mass - 1) whole-body weights more (Fig. 7.6: 'multiples of "
