@@ -23,13 +23,13 @@ function thinned(path) {
 }
 
 function axisTitle(name) {
-  return { text: `${name} [${LENGTH_UNIT}]` };
+  return { text: `${name} [${LENGTH_UNIT}]`, standoff: 6 };
 }
 
 function baseLayout(title) {
   return {
     title: { text: title, font: { size: 12 }, x: 0.02 },
-    margin: { l: 52, r: 10, t: 28, b: 42 },
+    margin: { l: 62, r: 10, t: 30, b: 46 },
     showlegend: false,
     hovermode: "closest",
     font: { family: "system-ui, sans-serif", size: 11 },
@@ -59,10 +59,12 @@ export function pathFigures(runs) {
     });
   }
   const top = baseLayout("Top view");
-  top.xaxis = { title: axisTitle("x"), zeroline: false, constrain: "domain" };
-  top.yaxis = { title: axisTitle("y"), zeroline: false, scaleanchor: "x", scaleratio: 1, constrain: "domain" };
+  top.xaxis = { title: axisTitle("x"), zeroline: false, constrain: "domain", nticks: 4, tickangle: 0,
+                ticklabelstandoff: 4 };
+  top.yaxis = { title: axisTitle("y"), zeroline: false, scaleanchor: "x", scaleratio: 1, constrain: "domain",
+                ticklabelstandoff: 4 };
   const side = baseLayout("Side view");
-  side.xaxis = { title: axisTitle("x"), zeroline: false };
-  side.yaxis = { title: axisTitle("z"), zeroline: false };
+  side.xaxis = { title: axisTitle("x"), zeroline: false, ticklabelstandoff: 4 };
+  side.yaxis = { title: axisTitle("z"), zeroline: false, ticklabelstandoff: 4 };
   return { xy: { data: xy, layout: top }, xz: { data: xz, layout: side } };
 }

@@ -5,7 +5,7 @@ import { cellIndexAt, cellAt } from "./map.js";
 import { trajectoryFigure, PALETTE } from "./trajectories.js";
 import { pathFigures, hasPath } from "./body_path.js";
 import { modelInfo, metricInfo, replayOption } from "./registry.js";
-import { $, PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
+import { $, PLOT_CONFIG, SMALL_PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
 import { catalog, view, panels, currentSpec, shortLabel, saveUrl } from "./page.js";
 import { drawMap, mapFileName } from "./map_panel.js";
 import { etaText } from "./gallery.js";
@@ -165,8 +165,8 @@ function drawPaths(runs) {
     $(id).dataset.exportTitle = `Body path, ${view}: ${withPath.map((r) => r.label).join("; ")}`;
     $(id).dataset.exportName = `${spec ? mapFileName(spec) : "runs"}_path_${view.replace(" ", "_")}`;
   }
-  Plotly.react($("path-xy"), figs.xy.data, figs.xy.layout, PLOT_CONFIG);
-  Plotly.react($("path-xz"), figs.xz.data, figs.xz.layout, PLOT_CONFIG);
+  Plotly.react($("path-xy"), figs.xy.data, figs.xy.layout, SMALL_PLOT_CONFIG);
+  Plotly.react($("path-xz"), figs.xz.data, figs.xz.layout, SMALL_PLOT_CONFIG);
 }
 
 /** The joint type ("ThC", "CFe", "FeTi", ... from the results' joint names "L1_FeTi") that

@@ -7,7 +7,7 @@
 
 import { api } from "./api.js";
 import { htmlLabel, metricInfo, paramInfo, setMarkup, unitSuffix } from "./registry.js";
-import { $, PLOT_CONFIG, fileName } from "./util.js";
+import { $, SMALL_PLOT_CONFIG, fileName } from "./util.js";
 
 const MAX_CONDITIONS = 5; // a one-axis map of at most this many cells is drawn as conditions
 const BASELINE = "#1f77b4";
@@ -72,7 +72,12 @@ export function asConditions(fig, result, conds) {
     ticktext: conds.map((c) => c.label), exponentformat: undefined, fixedrange: true,
   };
   fig.layout.shapes = (fig.layout.shapes || []).filter((s) => s.xref !== "x");
-  fig.layout.yaxis = { ...(fig.layout.yaxis || {}), rangemode: "tozero" };
+  // Room above the highest marker (and its clicked number) and for the toolbar over the plot.
+  const ys = (result.values || []).filter((v) => Number.isFinite(v));
+  const lo = Math.min(0, ...ys);
+  const hi = Math.max(0, ...ys);
+  fig.layout.yaxis = { ...(fig.layout.yaxis || {}), range: [lo - 0.08 * (hi - lo || 1), hi + 0.2 * (hi - lo || 1)] };
+  fig.layout.margin = { ...fig.layout.margin, t: 34 };
   return fig;
 }
 
@@ -88,11 +93,12 @@ export function clickValue(ev, conds) {
 function pathLayout(title, yName) {
   return {
     title: { text: title, font: { size: 12 }, x: 0.02, y: 0.97 },
-    margin: { l: 55, r: 10, t: 26, b: 40 }, showlegend: false, hovermode: "closest",
+    margin: { l: 62, r: 10, t: 30, b: 46 }, showlegend: false, hovermode: "closest",
     font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)",
-    xaxis: { title: { text: `x [${LENGTH_UNIT}]` }, zeroline: false, constrain: "domain" },
-    yaxis: { title: { text: `${yName} [${LENGTH_UNIT}]` }, zeroline: false, scaleanchor: "x", scaleratio: 1,
-             constrain: "domain" },
+    xaxis: { title: { text: `x [${LENGTH_UNIT}]`, standoff: 6 }, zeroline: false, constrain: "domain", nticks: 4,
+             tickangle: 0, ticklabelstandoff: 4 },
+    yaxis: { title: { text: `${yName} [${LENGTH_UNIT}]`, standoff: 6 }, zeroline: false, scaleanchor: "x", scaleratio: 1,
+             constrain: "domain", ticklabelstandoff: 4 },
   };
 }
 
@@ -123,7 +129,7 @@ export function gaitFigure(sketches, conds, axisLabel) {
   const h = (1 - gap * (n - 1)) / Math.max(1, n);
   const data = [];
   const layout = {
-    margin: { l: 36, r: 10, t: 22, b: 40 }, showlegend: false, hovermode: "closest", bargap: 0.25,
+    margin: { l: 36, r: 10, t: 30, b: 40 }, showlegend: false, hovermode: "closest", bargap: 0.25,
     font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)", annotations: [],
   };
   const tEnd = Math.max(...sketches.map((s) => s.t_end), 0);
@@ -223,9 +229,9 @@ export class ConditionsPanel {
     }
     const paths = pathFigures(indexed, conds);
     const gait = gaitFigure(indexed, conds, axisLabel);
-    Plotly.react($("cond-gait"), gait.data, gait.layout, PLOT_CONFIG);
-    Plotly.react($("cond-xy"), paths.xy.data, paths.xy.layout, PLOT_CONFIG);
-    Plotly.react($("cond-xz"), paths.xz.data, paths.xz.layout, PLOT_CONFIG);
+    Plotly.react($("cond-gait"), gait.data, gait.layout, SMALL_PLOT_CONFIG);
+    Plotly.react($("cond-xy"), paths.xy.data, paths.xy.layout, SMALL_PLOT_CONFIG);
+    Plotly.react($("cond-xz"), paths.xz.data, paths.xz.layout, SMALL_PLOT_CONFIG);
   }
 
   fillTable({ head, rows }) {

@@ -131,7 +131,7 @@ function baseLayout(ax, spec) {
     // Keep zoom while a running sweep refills the map; a new sweep resets it.
     uirevision: JSON.stringify(spec),
     xaxis: { type: ax[0].scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
-             zeroline: false },
+             zeroline: false, ticklabelstandoff: 4 },
     font: { family: "system-ui, sans-serif", size: 12 },
     paper_bgcolor: "rgba(0,0,0,0)",
     plot_bgcolor: "#f2f2f2",
@@ -200,8 +200,9 @@ function twoAxisMap(result, ax, m, fig) {
   const ny = b.values.length;
   const z = transpose(result.values, nx, ny);
   fig.data.push(surfaceTrace(result, ax, z, m));
+  // Labels set off the axes so the corner's first x and y ticks (10⁻¹, 10⁻²) do not touch.
   fig.layout.yaxis = { type: b.scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
-                       zeroline: false };
+                       zeroline: false, ticklabelstandoff: 6 };
   if (m.flagged.length) {
     const cellPx = Math.max(4, Math.min(16, (m.o.plotWidth || 480) / Math.max(nx, ny)));
     fig.data.push({

@@ -132,19 +132,23 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "", partNam
     hovermode: "x unified",
     font: { family: "system-ui, sans-serif", size: 12 },
     paper_bgcolor: "rgba(0,0,0,0)",
+    // Tick labels set off their axes: the corner's first t and the lowest panel's first value
+    // would otherwise touch.
     xaxis: { title: { text: timeSymbol ? `t [${timeSymbol}]` : "t" }, anchor: AXIS_OF[panels[panels.length - 1]],
-             zeroline: false },
-    yaxis: { title: { text: "θ [deg]" }, domain: domains.theta, zeroline: false },
+             zeroline: false, ticklabelstandoff: 4 },
+    yaxis: { title: { text: "θ [deg]" }, domain: domains.theta, zeroline: false, ticklabelstandoff: 4 },
   };
   if (hasAct) {
     layout.yaxis2 = { title: { text: "A [1]" }, domain: domains.act, anchor: "x", zeroline: false,
-                      rangemode: "tozero" };
+                      rangemode: "tozero", ticklabelstandoff: 4 };
   }
   if (hasTorque) {
-    layout.yaxis3 = { title: { text: torqueUnit ? `T [${torqueUnit}]` : "T" }, domain: domains.torque, anchor: "x", zeroline: false };
+    layout.yaxis3 = { title: { text: torqueUnit ? `T [${torqueUnit}]` : "T" }, domain: domains.torque, anchor: "x", zeroline: false,
+                      ticklabelstandoff: 4 };
   }
   const annotations = annotationsOf(series, domains, hasAct);
   if (annotations.length) layout.annotations = annotations;
-  if (series.some((sr) => Array.isArray(sr.target))) layout.margin.t = series.some((sr) => sr.duty) ? 46 : 30;
+  // The notes above the plot sit below the toolbar's row (28 px at the top).
+  if (series.some((sr) => Array.isArray(sr.target))) layout.margin.t = series.some((sr) => sr.duty) ? 62 : 46;
   return { data, layout };
 }

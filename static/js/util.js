@@ -58,6 +58,14 @@ export const PLOT_CONFIG = {
     : [exportButton("png", Plotly.Icons.camera), exportButton("svg", Plotly.Icons.disk)],
 };
 
+// A small plot (a path view, a gait diagram): its toolbar only resets the view and exports, so
+// it fits beside the plot's title instead of over it.
+export const SMALL_PLOT_CONFIG = {
+  ...PLOT_CONFIG,
+  modeBarButtonsToRemove: [...PLOT_CONFIG.modeBarButtonsToRemove, "zoom2d", "pan2d", "zoomIn2d", "zoomOut2d",
+                           "autoScale2d", "toggleSpikelines", "hoverClosestCartesian", "hoverCompareCartesian"],
+};
+
 /** A new element with attributes and, if given, text. */
 export function el(tag, attrs = {}, text) {
   const e = document.createElement(tag);

@@ -58,17 +58,39 @@ def settle(tab):
 
 
 # Every visible text's boxes (HTML text nodes by line, SVG <text> whole) and every plot's
-# toolbar, each with the element it belongs to; pairs from different elements that overlap
-# by more than 1.5 px both ways, within the window.
+# toolbar, each with the element it belongs to, cut to what its scrolling or clipping
+# ancestors show; pairs from different elements that overlap by more than 1.5 px both ways,
+# within the window.
 OVERLAPS_JS = r"""() => {
   const vw = innerWidth, vh = innerHeight;
   const boxes = [];
+  const clipOf = (el) => {
+    let c = { left: 0, top: 0, right: vw, bottom: vh };
+    for (let e = el; e && e !== document.body; e = e.parentElement) {
+      const s = getComputedStyle(e);
+      if (s.overflowX === 'visible' && s.overflowY === 'visible') continue;
+      const r = e.getBoundingClientRect();
+      c = { left: Math.max(c.left, r.left), top: Math.max(c.top, r.top), right: Math.min(c.right, r.right),
+            bottom: Math.min(c.bottom, r.bottom) };
+    }
+    return c;
+  };
   const visible = (el) => { const s = getComputedStyle(el);
     return s.visibility !== 'hidden' && s.display !== 'none' && Number(s.opacity) > 0; };
-  const shown = (el) => { for (let e = el; e && e.nodeType === 1; e = e.parentElement) if (!visible(e)) return false; return true; };
+  // Shown: no ancestor hidden, and not inside a closed <details> but for its summary.
+  const shown = (el) => {
+    for (let e = el, child = null; e && e.nodeType === 1; child = e, e = e.parentElement) {
+      if (!visible(e)) return false;
+      if (e.tagName === 'DETAILS' && !e.open && child && child.tagName !== 'SUMMARY') return false;
+    }
+    return true;
+  };
   const push = (r, owner, what) => {
-    if (r.width < 1 || r.height < 1 || r.bottom <= 0 || r.top >= vh || r.right <= 0 || r.left >= vw) return;
-    boxes.push({ r: { l: r.left, t: r.top, rr: r.right, b: r.bottom }, owner, what });
+    const c = clipOf(owner);
+    const box = { l: Math.max(r.left, c.left), t: Math.max(r.top, c.top), rr: Math.min(r.right, c.right),
+                  b: Math.min(r.bottom, c.bottom) };
+    if (box.rr - box.l < 1 || box.b - box.t < 1) return;
+    boxes.push({ r: box, owner, what });
   };
   const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
@@ -101,8 +123,9 @@ def overlaps(tab) -> list[str]:
 def visible_text(tab) -> str:
     """What the page shows as text: HTML text nodes and the plots' SVG text, not hidden ones."""
     return tab.page.evaluate(r"""() => {
-      const shown = (el) => { for (let e = el; e && e.nodeType === 1; e = e.parentElement) {
-        const s = getComputedStyle(e); if (s.display === 'none' || s.visibility === 'hidden') return false; } return true; };
+      const shown = (el) => { for (let e = el, child = null; e && e.nodeType === 1; child = e, e = e.parentElement) {
+        const s = getComputedStyle(e); if (s.display === 'none' || s.visibility === 'hidden') return false;
+        if (e.tagName === 'DETAILS' && !e.open && child && child.tagName !== 'SUMMARY') return false; } return true; };
       const parts = [];
       const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
       for (let n = walker.nextNode(); n; n = walker.nextNode()) {
@@ -223,7 +246,7 @@ def test_no_text_overlaps_another_on_the_first_screen_fig7_8_and_a_beetle_run(ta
         assert overlaps(tab) == [], f"Fig. 7.8, {where}"
 
     # A beetle run: the 1x cell clicked, its joint, duty factors and body path drawn.
-    page.locator("#map").scroll_into_view_if_needed()
+    page.evaluate("document.getElementById('map').scrollIntoView({block: 'center'})")
     box = page.locator("#map .nsewdrag").first.bounding_box()
     page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
     tab.wait_clicked_done(1)
