@@ -275,6 +275,8 @@ class ThesisOverlay(BaseModel):
     caption: str | None
     claims: list[ClaimOut]
     regimes: RegimesOut
+    summary: list[str] = Field(default_factory=list,
+                               description="the metrics the figure's text reads each cell by (a table beside the map)")
 
 
 class PresetsOut(BaseModel):

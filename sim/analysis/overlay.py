@@ -10,8 +10,9 @@ from sim.flags import OK
 
 
 def thesis_overlay(result: SweepResult, finished: bool) -> dict:
-    """``{"preset", "figure", "caption", "claims", "regimes"}`` of a (partial) map; regime labels
-    only on a finished two-axis map."""
+    """``{"preset", "figure", "caption", "claims", "regimes", "summary"}`` of a (partial) map;
+    regime labels only on a finished two-axis map; ``summary``: the metrics the figure's text
+    reads each cell by, among those the map's cells record."""
     spec = result.spec
     name = spec.preset or None
     fig = thesis_claims.figure_of(name, spec.title) if name else None
@@ -24,5 +25,6 @@ def thesis_overlay(result: SweepResult, finished: bool) -> dict:
                                                             tuple(r.name for r in fig.regimes))]
     return {"preset": name, "figure": fig.figure if fig else None, "caption": fig.caption if fig else None,
             "claims": [c.public() for c in claims],
+            "summary": [m for m in (fig.summary if fig else ()) if m == spec.metric or m in result.extra],
             "regimes": {"criterion": regimes.CRITERION, "names": [r.__dict__ for r in fig.regimes] if fig else [],
                         "labels": labels}}

@@ -99,16 +99,18 @@ class Regime:
 @dataclass(frozen=True, kw_only=True)
 class Figure:
     """A preset's thesis figure: ``figure`` ("Fig. 6.4B"), ``caption`` (one line), the
-    ``claims`` drawn over it and the ``regimes`` it names (in order of falling amplitude)."""
+    ``claims`` drawn over it, the ``regimes`` it names (in order of falling amplitude) and the
+    ``summary``: the metrics (by name) its text reads each cell by, for a table beside it."""
 
     figure: str
     caption: str
     claims: tuple[Claim, ...] = ()
     regimes: tuple[Regime, ...] = ()
+    summary: tuple[str, ...] = ()
 
     def public(self) -> dict:
         return {"figure": self.figure, "caption": self.caption, "claims": [c.public() for c in self.claims],
-                "regimes": [dataclasses.asdict(r) for r in self.regimes]}
+                "regimes": [dataclasses.asdict(r) for r in self.regimes], "summary": list(self.summary)}
 
 
 # ---------- the statements, each quoted once ----------
@@ -210,6 +212,12 @@ FIG59_CROSSES = (
 )
 
 
+#: Sec. 7.2.3 reads each Fig. 7.8 condition by whether it traverses (forward distance), how
+#: far it turns ("progressively tilt away from the forward direction", "lateral drift"), whether
+#: the tripod is "somewhat preserved" and how it tilts.
+FIG7_8_SUMMARY = ("forward_distance_cm", "heading_drift_deg", "tripod_index", "max_tilt_deg")
+
+
 def _build() -> dict[str, Figure]:
     f: dict[str, Figure] = {}
     for g in ("0.1", "1", "100"):
@@ -266,7 +274,7 @@ def _build() -> dict[str, Figure]:
                                              claims=(*walking, BLUE_CROSS))
     for name, what in (("eta_j_scale", "joint stiffness"), ("eta_a", "muscle stiffness"), ("alpha", "controller gain")):
         f[f"fig7_8_{name}"] = Figure(figure="Fig. 7.8", caption=f"Uneven ground: forward distance at 0.2×, 1×, 5× "
-                                                                f"{what}")
+                                                                f"{what}", summary=FIG7_8_SUMMARY)
     return f
 
 

@@ -15,10 +15,6 @@ const BELOW = ["#ff7f0e", "#e377c2"];
 const ABOVE = ["#2ca02c", "#9467bd"];
 const LENGTH_UNIT = "cm"; // the sketches' path unit (GET /api/sweeps/ID/sketches)
 const TIME_UNIT = "s";
-// The walk's summary numbers of Fig. 7.8 (sec. 7.2.3): forward distance, heading drift, tripod
-// coordination, tilt. Names of the beetle's metrics as GET /api/models lists them; a map of a
-// model without them shows the metrics it has.
-const SUMMARY = ["forward_distance_cm", "heading_drift_deg", "tripod_index", "max_tilt_deg"];
 
 /** 3 significant digits, no trailing zeros ("0.2", "1", "5", "12.3"). */
 export const sig = (v, n = 3) => (Number.isFinite(v) ? String(Number(Number(v).toPrecision(n))) : "–");
@@ -157,10 +153,12 @@ export function gaitFigure(sketches, conds, axisLabel) {
   return { data, layout };
 }
 
-/** The summary rows: per condition, each summary metric's value (the cells' records). */
-export function summaryRows(result, conds, catalog) {
+/** The summary rows: per condition, each of `summary`'s metrics (GET /api/sweeps/ID/thesis
+ * `summary`: what the figure's text reads each cell by; else the map's own metric), as the
+ * cells recorded them. */
+export function summaryRows(result, conds, catalog, summary) {
   const spec = result.spec;
-  const names = SUMMARY.filter((m) => metricInfo(catalog, spec.model, m));
+  const names = (summary && summary.length ? summary : [spec.metric]).filter((m) => metricInfo(catalog, spec.model, m));
   const column = (m) => (m === spec.metric ? result.values : (result.extra || {})[m]);
   const cols = names.filter((m) => Array.isArray(column(m)));
   return {
@@ -184,11 +182,13 @@ export class ConditionsPanel {
   }
 
   /** Draw `sweep` ({id, status, result}) when it is a finished conditions map. */
-  async show(sweep, figure = null) {
+  async show(sweep, thesis = null) {
     const result = sweep && sweep.result;
     if (!result || sweep.status !== "done" || !isConditions(result)) { this.hide(); return; }
+    const figure = (thesis && thesis.figure) || null;
     if (this.shown === sweep.id && this.figure === figure) return;
     this.figure = figure; // the thesis's figure ("Fig. 7.8"), for titles and file names
+    this.summary = (thesis && thesis.summary) || [];
     this.shown = sweep.id;
     let sketches = this.cache.get(sweep.id);
     if (!sketches) {
@@ -214,7 +214,7 @@ export class ConditionsPanel {
     panel.hidden = false;
     setMarkup($("conditions-title"), `Each condition of ${axisLabel} (${conds.map((c) => `${c.label} = ${sig(c.value)}`).join(", ")}): `
       + "its body path and gait, from the map's own runs");
-    const table = summaryRows(result, conds, this.catalog);
+    const table = summaryRows(result, conds, this.catalog, this.summary);
     this.fillTable(table);
     const plots = $("conditions-plots");
     plots.hidden = !indexed.length;

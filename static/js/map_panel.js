@@ -70,7 +70,7 @@ export function drawMap() {
     a.setAttribute("download", `${mapFileName(spec)}.${fmt}`);
     a.hidden = !finished;
   }
-  if (panels.conditions) panels.conditions.show(view.sweep, view.thesis && view.thesis.figure);
+  if (panels.conditions) panels.conditions.show(view.sweep, view.thesis);
 }
 
 /** "Fig. 6.4B: caption — θ<sub>p2p</sub> [deg] over η<sub>a</sub> × η<sub>j</sub>" (HTML): the

@@ -4,8 +4,10 @@ Starts a real server on free ports with a temporary data directory (the cheap ma
 at start-up, as a first visit finds them) and drives Debian's Chromium (the browser tests'
 tooling). Writes ``dashboard.png`` (the first screen: the gallery and Fig. 6.4B with the
 thesis's layer and one clicked cell at each of our regime labels), ``compare.png`` (Fig. 6.4B
-under L_min/L_0 = 0.5 and 0.25 with their difference) and ``beetle.png`` (a beetle replay
-halfway, with its gait diagram and joint angles).
+under L_min/L_0 = 0.5 and 0.25 with their difference), ``fig7_8.png`` (Fig. 7.8C: the three
+conditions of the feedback gain, each one's gait diagram and body path, and their numbers)
+and ``beetle.png`` (a beetle replay halfway, with its gait diagram and joint angles). Each
+PNG is reduced to a 256-colour palette (Pillow) to keep the repository small.
 """
 
 from __future__ import annotations
@@ -34,6 +36,14 @@ def _wait_job(client, url: str, timeout: float = 300.0) -> dict:
 
 
 NO_HOVER_LABEL = "!document.querySelector('.hoverlayer .hovertext')"  # plotly's, once the mouse left
+FIG7_8 = "fig7_8_alpha"  # Fig. 7.8C: three 10 s walks on uneven ground (about a minute on two cores)
+
+
+def small_png(path: Path) -> None:
+    """``path`` rewritten with a 256-colour palette: a third of the size, the same picture to the eye."""
+    from PIL import Image
+    with Image.open(path) as im:
+        im.convert("RGB").quantize(256, method=Image.Quantize.MEDIANCUT).save(path, optimize=True)
 
 
 def take(out: Path) -> list[Path]:
@@ -54,6 +64,7 @@ def take(out: Path) -> list[Path]:
                                                      "stimulus": {"kind": "none"}, "duration": 4.0,
                                                      "options": {"replay_fps": 30}}).json()
         beetle = _wait_job(api, beetle["url"])
+        _wait_job(api, api.post("/api/sweeps", json={"preset": FIG7_8}).json()["url"], timeout=900.0)
 
         context = launch_browser(p)
         try:
@@ -81,6 +92,21 @@ def take(out: Path) -> list[Path]:
             shots.append(out / "compare.png")
             page.locator("#compare-panel").screenshot(path=shots[-1])
 
+            page.click("#compare-close")
+            page.set_viewport_size({"width": 1440, "height": 1500})  # the map and its conditions in one window
+            page.click(f"#gallery-list li[data-name='{FIG7_8}'] button")
+            page.wait_for_function("(document.getElementById('cond-gait').data || []).length === 3")
+            page.evaluate("document.getElementById('map').scrollIntoView({block: 'start'})")
+            page.mouse.move(0, 0)
+            page.wait_for_function(NO_HOVER_LABEL)
+            page.wait_for_timeout(500)
+            shots.append(out / "fig7_8.png")
+            top = page.locator(".map-card").bounding_box()
+            bottom = page.locator("#conditions-panel").bounding_box()
+            page.screenshot(path=shots[-1], clip={"x": top["x"], "y": top["y"], "width": bottom["x"] + bottom["width"] - top["x"],
+                                                  "height": bottom["y"] + bottom["height"] - top["y"]})
+
+            page.set_viewport_size({"width": 1440, "height": 1000})
             frame = page.frame_locator("#viewer-frame")
             frame.locator("canvas").first.wait_for()
             close = frame.locator(".mantine-Notification-closeButton")
@@ -95,6 +121,8 @@ def take(out: Path) -> list[Path]:
             stable_screenshot(lambda: frame_box.screenshot(), timeout=12.0)
             shots.append(out / "beetle.png")
             card.screenshot(path=shots[-1])
+            for shot in shots:
+                small_png(shot)
             return shots
         finally:
             context.close()

@@ -155,7 +155,7 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
         const main = gd.data[0];
         return {z: main.z, x: main.x, y: main.y, types: [gd._fullLayout.xaxis.type, gd._fullLayout.yaxis.type],
                 shapes: gd.layout.shapes.map(s => ({x0: s.x0, y0: s.y0, xref: s.xref, yref: s.yref, dash: s.line.dash})),
-                annotations: gd.layout.annotations.map(a => a.text),
+                regimes: gd.data.filter(t => t.legendgroup === 'regimes').map(t => t.text[0]),
                 colorbar: main.colorbar.title.text, hover: main.hovertemplate};
     })()""")
     nx, ny = (a["count"] for a in spec["axes"])
@@ -170,7 +170,7 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
     dashed = {(s["xref"], s["x0"]) if s["xref"] == "x" else (s["yref"], s["y0"])
               for s in fig["shapes"] if s["dash"] == "dash"}
     assert dashed == {("x", 1), ("y", 1)}  # 1 lies inside both axes
-    assert {"<b>I</b>", "<b>II</b>", "<b>III</b>"} <= set(fig["annotations"])
+    assert {"<b>I</b>", "<b>II</b>", "<b>III</b>"} <= set(fig["regimes"])
     assert result["unit"] in fig["colorbar"]
     assert all(part in fig["hover"] for part in ("%{x", "%{y", "%{z", result["unit"]))
     assert tab.errors == []
@@ -184,7 +184,7 @@ def test_flagged_cells_are_hatched(tab, live_server):
     ax = [result["axes"][a["name"]] for a in result["spec"]["axes"]]
     expected = {(ax[0][i], ax[1][j]) for i, row in enumerate(result["flags"]) for j, f in enumerate(row) if f != 0}
     assert expected, "the preset should have flagged cells at this size"
-    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'flagged')")
+    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'Flagged cells (hatched)')")
     assert set(zip(marks["x"], marks["y"])) == expected
     assert marks["marker"]["symbol"] == "line-ne"
     assert str(len(expected)) in tab.page.inner_text("#map-flags")
@@ -215,11 +215,11 @@ def test_clicking_the_map_simulates_the_cell_and_draws_its_trajectory(tab, live_
     traces = tab.page.evaluate(
         "document.getElementById('traj').data.filter(t => t.showlegend !== false).map(t => [t.name, t.line.color])")
     assert len(traces) == 2 and traces[0][1] != traces[1][1]
-    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'clicked')")
+    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'Clicked cells (numbered)')")
     assert len(marks["x"]) == 2
     tab.page.click("#traj-clear")
     assert tab.state()["clicked"] == []
-    assert tab.page.evaluate("document.getElementById('map').data.every(t => t.name !== 'clicked')")
+    assert tab.page.evaluate("document.getElementById('map').data.every(t => t.name !== 'Clicked cells (numbered)')")
     assert tab.page.evaluate("!(document.getElementById('traj').data || []).length")
     assert tab.errors == []
 
@@ -335,19 +335,19 @@ def test_contour_level_and_my_joint_overlay_the_map(tab, live_server):
     page = tab.page
     page.fill("#level-input", "30")
     page.click("#level-form button")
-    level = page.evaluate("document.getElementById('map').data.find(t => t.name === 'level 30')")
+    level = page.evaluate("document.getElementById('map').data.find(t => t.name === 'Contour at 30')")
     assert level["type"] == "contour" and level["contours"]["start"] == level["contours"]["end"] == 30
     assert "levels=30" in tab.state()["url"]
 
     page.click("#scale-card summary")
     page.fill("#scale-kappa_j", "840")
     page.click("#scale-form button")
-    page.wait_for_function("document.getElementById('map').data.some(t => t.name === 'my joint')")
+    page.wait_for_function("document.getElementById('map').data.some(t => t.name === 'My joint')")
     physical = {name: float(page.input_value(f"#scale-{name}"))
                 for name in ("kappa_j", "beta_j", "m", "l", "L0", "beta_max", "tau")}
     with live_server.api() as c:
         groups = c.post("/api/scale", json={"model": "antagonistic", "physical": physical}).json()["groups"]
-    mark = page.evaluate("document.getElementById('map').data.find(t => t.name === 'my joint')")
+    mark = page.evaluate("document.getElementById('map').data.find(t => t.name === 'My joint')")
     assert mark["x"][0] == pytest.approx(groups["eta_a"]) and mark["y"][0] == pytest.approx(groups["eta_j"])
     assert math.isfinite(groups["eta_j"])
     assert page.locator("#scale-groups tbody tr").count() == len(groups)
@@ -355,7 +355,8 @@ def test_contour_level_and_my_joint_overlay_the_map(tab, live_server):
 
 
 def thesis_legend(tab) -> list[str]:
-    return tab.page.evaluate("document.getElementById('map').data.filter(t => t.showlegend).map(t => t.name)")
+    return tab.page.evaluate("document.getElementById('map').data"
+                             ".filter(t => t.showlegend && t.legendgroup === 'thesis').map(t => t.name)")
 
 
 def test_a_first_visit_draws_the_reference_map_without_a_click(tab, live_server):
@@ -375,9 +376,9 @@ def test_a_first_visit_draws_the_reference_map_without_a_click(tab, live_server)
         presets = c.get("/api/presets").json()["presets"]
     tab.page.wait_for_function(f"document.querySelector('#gallery-list li[data-name=\"{reference}\"]')"
                                ".dataset.status === 'done'")
-    cards = tab.page.evaluate("[...document.querySelectorAll('#gallery-list li')].map(l => [l.dataset.name, "
+    cards = tab.page.evaluate("[...document.querySelectorAll('#gallery-list li[data-name]')].map(l => [l.dataset.name, "
                               "l.querySelector('strong').textContent])")
-    assert [n for n, _ in cards] == [p["name"] for p in presets]
+    assert sorted(n for n, _ in cards) == sorted(p["name"] for p in presets)  # in the thesis's order
     assert dict(cards)[reference] == preset(live_server, reference)["figure"]
     painted = tab.page.evaluate(f"""(() => {{
         const c = document.querySelector('#gallery-list li[data-name="{reference}"] canvas');
@@ -409,13 +410,14 @@ def test_the_thesis_layer_on_fig6_4B_is_toggleable_and_apart_from_our_labels(tab
     assert len(legend) == len(claims) and all(n.startswith("Thesis: ") for n in legend)
     over = tab.state()["thesis"]
     # Our regime labels sit where the server's criterion put them, on our map, not at the
-    # thesis's points.
-    annotations = tab.page.evaluate("document.getElementById('map').layout.annotations"
-                                    ".filter(a => (a.hovertext || '').startsWith('Our regime'))")
-    assert [a["text"] for a in annotations] == [f"<b>{lab['name']}</b>" for lab in over["regimes"]["labels"]]
-    for a, lab in zip(annotations, over["regimes"]["labels"]):
-        assert a["x"] == pytest.approx(math.log10(lab["at"]["eta_a"]))
-        assert a["y"] == pytest.approx(math.log10(lab["at"]["eta_j"]))
+    # thesis's points; their hover says what the regime means.
+    ours = tab.page.evaluate("document.getElementById('map').data.filter(t => t.legendgroup === 'regimes')")
+    assert [t["text"][0] for t in ours] == [f"<b>{lab['name']}</b>" for lab in over["regimes"]["labels"]]
+    meaning = {r["name"]: r["meaning"] for r in over["regimes"]["names"]}
+    for t, lab in zip(ours, over["regimes"]["labels"]):
+        assert t["x"] == [pytest.approx(lab["at"]["eta_a"])] and t["y"] == [pytest.approx(lab["at"]["eta_j"])]
+        assert t["hovertemplate"].startswith(f"<b>Our regime {lab['name']}</b>")
+        assert meaning[lab["name"]].split()[0] in t["hovertemplate"]
     tab.page.click("#thesis-details summary")
     assert tab.page.locator("#thesis-claims li").count() == len(claims)
     assert claims[0]["quote"] in tab.page.inner_text("#thesis-claims")

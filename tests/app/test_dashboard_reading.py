@@ -41,8 +41,9 @@ def tab(browser):
 
 def fig7_8_hash(server, duration: float = 1.0) -> str:
     """Fig. 7.8C's map (the beetle on uneven ground at 0.2x, 1x, 5x feedback gain) as a custom
-    sweep of `duration` seconds per cell: three short runs, computed once per module."""
-    spec = {k: v for k, v in preset(server, "fig7_8_alpha")["spec"].items() if k not in ("title", "preset")}
+    sweep of `duration` seconds per cell (still naming its preset, so the thesis's figure and
+    its summary metrics apply): three short runs, computed once per module."""
+    spec = {k: v for k, v in preset(server, "fig7_8_alpha")["spec"].items() if k != "title"}
     return spec_hash({**spec, "duration": duration})
 
 
@@ -217,6 +218,7 @@ def test_fig7_8_draws_each_conditions_path_and_gait_with_no_click(tab, live_serv
     assert tab.state()["clicked"][0]["index"] == 0
     # Another map hides the panel; the trajectories panel forgets the count of this one's runs.
     page.click("#gallery-list li[data-name='fig6_4B'] button")
+    page.wait_for_function("window.dashboardState().source.preset === 'fig6_4B'")
     tab.wait_map_done()
     assert page.is_hidden("#conditions-panel")
     assert page.inner_text("#traj-status") == "Click a point on the map."
@@ -279,8 +281,8 @@ def test_the_gallery_is_a_wrapped_grid_by_chapter_in_the_thesis_order(tab, live_
         return {wide: g.scrollWidth - g.clientWidth, rows: new Set(tops).size, cards: tops.length}; })()""")
     assert grid["wide"] <= 1 and 1 < grid["rows"] < grid["cards"]
     page.click("#gallery-list li[data-name='fig7_3A'] button")
-    tab.wait_map_done()
-    assert page.inner_text("#map-title").startswith("Fig. 7.3A:")
+    page.wait_for_function("document.getElementById('map-title').textContent.startsWith('Fig. 7.3A:')")
+    assert tab.state()["source"] == {"preset": "fig7_3A"}
     assert tab.errors == []
 
 
