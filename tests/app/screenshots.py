@@ -52,7 +52,7 @@ def take(out: Path) -> list[Path]:
             running_server(Path(data), env={"IJL_PRECOMPUTE": "true"}) as server, \
             server.api() as api, sync_playwright() as p:
         cheap = lambda: [i for i in api.get("/api/gallery").json()["items"]  # noqa: E731
-                         if i["model_kind"] == "nondimensional"]
+                         if not i["costly"]]
         wait_for(cheap, 600, 1.0, "the cheap maps", until=lambda items: all(i["status"] == "done" for i in items))
         sweep = _wait_job(api, api.post("/api/sweeps", json={"preset": PRESET}).json()["url"])
         result = sweep["result"]
@@ -96,7 +96,7 @@ def take(out: Path) -> list[Path]:
             page.set_viewport_size({"width": 1440, "height": 1500})  # the map and its conditions in one window
             page.click(f"#gallery-list li[data-name='{FIG7_8}'] button")
             page.wait_for_function("(document.getElementById('cond-gait').data || []).length === 3")
-            page.evaluate("document.getElementById('map').scrollIntoView({block: 'start'})")
+            page.evaluate("document.querySelector('.map-card').scrollIntoView({block: 'start'})")
             page.mouse.move(0, 0)
             page.wait_for_function(NO_HOVER_LABEL)
             page.wait_for_timeout(500)
