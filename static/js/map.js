@@ -9,6 +9,8 @@ import { subscripted, unitSuffix } from "./registry.js";
 export { subscripted };
 
 const fmt = (v) => (v === null || v === undefined || !Number.isFinite(v) ? "–" : Number(v).toPrecision(3));
+// A level as the user typed or the server set it, to 4 significant digits without padding ("30", "121.6").
+const levelText = (v) => String(Number(Number(v).toPrecision(4)));
 
 /** Per-axis values, names and scales of a result. */
 export function axesOf(result) {
@@ -163,7 +165,7 @@ function surfaceTrace(result, ax, z, m) {
 function levelTraces(result, ax, z, o) {
   const [a, b] = ax;
   const out = (o.levels || []).map((level) => ({
-    type: "contour", name: `Contour at ${fmt(level)}`, showlegend: true, x: a.values, y: b.values, z,
+    type: "contour", name: `Contour at ${levelText(level)}`, showlegend: true, x: a.values, y: b.values, z,
     autocontour: false, contours: { start: level, end: level, size: 1, coloring: "lines", showlabels: true,
                                     labelfont: { color: "white", size: 11 } },
     colorscale: [[0, "#333"], [1, "#333"]], showscale: false,
@@ -173,7 +175,7 @@ function levelTraces(result, ax, z, o) {
   if (iso && iso.points && iso.points.length) {
     const isoName = o.isoLabel ? o.isoLabel(iso.metric) : iso.metric;
     out.push({
-      type: "scatter", mode: "markers", name: `Equal peak: ${isoName} = ${fmt(iso.level)}`, showlegend: true,
+      type: "scatter", mode: "markers", name: `Equal peak: ${isoName} = ${levelText(iso.level)}`, showlegend: true,
       x: iso.points.map((p) => p[0]), y: iso.points.map((p) => p[1]),
       marker: { size: 3, color: "black" },
       hovertemplate: `${isoName} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
