@@ -137,6 +137,21 @@ class CellMetrics(BaseModel):
     metrics: dict[str, CellMetric] = Field(description="every metric its run measured, by name")
 
 
+class CellSketch(BaseModel):
+    """A cell's run drawn small (sim.bodies.beetle_sketch): the thorax path [cm] and the legs'
+    stance bars [s]."""
+
+    cell: int = Field(description="flat index, last axis fastest")
+    params: dict[str, Any] = Field(description="the cell's axis values")
+    t_end: float = Field(description="the run's last sample [s]")
+    path: list[list[float | None]] = Field(description="thorax [x, y, z] rows [cm], x forward, y left, z up")
+    stance: dict[str, list[list[float]]] = Field(description="per leg, [start, end] of each stance [s]")
+
+
+class CellSketches(BaseModel):
+    cells: list[CellSketch] = Field(description="the asked cells that have a stored sketch, by cell")
+
+
 class ParamOut(BaseModel):
     """One declared parameter (sim.params.ParamInfo)."""
 
@@ -189,6 +204,8 @@ class ModelOut(BaseModel):
     options: list[ParamOut]
     metrics: list[MetricOut] = Field(description="what a sweep of this model can map (empty: not sweepable)")
     sweep_example: dict[str, Any] = Field(description="a small map to start a custom sweep from")
+    part_names: dict[str, str] = Field(default_factory=dict,
+                                       description="the parts a result names by code (joint 'L1_CFe') in words")
 
 
 class StimulusOut(BaseModel):
@@ -236,6 +253,7 @@ class ClaimOut(BaseModel):
     label: str
     quote: str = Field(description="the thesis's sentence")
     section: str
+    note: str = Field("", description="what a reader needs beside the quote (e.g. the thesis's symbol for our axis)")
     param: str | None = None
     value: float | None = None
     bounds: dict[str, tuple[float, float]] | None = None
@@ -267,6 +285,7 @@ class RegimeLabelOut(BaseModel):
     at: dict[str, float] = Field(description="axis name -> value of the labelled cell")
     cells: int
     fraction: float
+    rule: str = Field(description="the class's rule on r = value / map maximum, e.g. 'r ≥ 0.9'")
 
 
 class RegimesOut(BaseModel):
@@ -281,6 +300,8 @@ class ThesisOverlay(BaseModel):
     caption: str | None
     claims: list[ClaimOut]
     regimes: RegimesOut
+    summary: list[str] = Field(default_factory=list,
+                               description="the metrics the figure's text reads each cell by (a table beside the map)")
 
 
 class PresetsOut(BaseModel):

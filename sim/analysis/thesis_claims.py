@@ -27,11 +27,13 @@ from sim.data import thesis
 @dataclass(frozen=True, kw_only=True)
 class Claim:
     """A statement of the thesis: ``label`` (short, for a legend), ``quote`` (the sentence it
-    comes from, verbatim but for LaTeX markup) and ``section``."""
+    comes from, verbatim but for LaTeX markup) and ``section``; ``note``: what a reader of our
+    map needs beside the quote (e.g. the thesis's symbol for one of our axes), or ""."""
 
     label: str
     quote: str
     section: str
+    note: str = ""
 
     kind = "claim"
 
@@ -97,16 +99,18 @@ class Regime:
 @dataclass(frozen=True, kw_only=True)
 class Figure:
     """A preset's thesis figure: ``figure`` ("Fig. 6.4B"), ``caption`` (one line), the
-    ``claims`` drawn over it and the ``regimes`` it names (in order of falling amplitude)."""
+    ``claims`` drawn over it, the ``regimes`` it names (in order of falling amplitude) and the
+    ``summary``: the metrics (by name) its text reads each cell by, for a table beside it."""
 
     figure: str
     caption: str
     claims: tuple[Claim, ...] = ()
     regimes: tuple[Regime, ...] = ()
+    summary: tuple[str, ...] = ()
 
     def public(self) -> dict:
         return {"figure": self.figure, "caption": self.caption, "claims": [c.public() for c in self.claims],
-                "regimes": [dataclasses.asdict(r) for r in self.regimes]}
+                "regimes": [dataclasses.asdict(r) for r in self.regimes], "summary": list(self.summary)}
 
 
 # ---------- the statements, each quoted once ----------
@@ -128,8 +132,12 @@ I_II_BOUNDARY = Line(
           "constant passive stiffness-to-damping ratio (η_j ≈ 10), resulting in an almost horizontal transition "
           "boundary (see dark blue dotted line in Fig. 7.3A).")
 
+#: Sec. 6.2.2 writes eta_p for the passive stiffness-to-damping ratio that Fig. 6.4's axis (and
+#: ours) calls eta_j (sim.data.thesis.FIG6_4_STAR reads the star's eta_p = 1 as eta_j = 1).
+ETA_P_IS_ETA_J = "The thesis writes η_p here for the passive ratio that the axis (ours and Fig. 6.4's) calls η_j."
+
 STAR = Point(
-    label="Fig. 6.4 star", at=dict(thesis.FIG6_4_STAR), section=_SEC_622,
+    label="Fig. 6.4 star", at=dict(thesis.FIG6_4_STAR), section=_SEC_622, note=ETA_P_IS_ETA_J,
     quote="The point η_a = 1000, η_p = 1, and f̂ = 1 is represented with a yellow star.")
 
 _CIRCLES_QUOTE = ("A strongly active-driven response characteristic of regime I is illustrated for η_a = 100 and "
@@ -144,11 +152,11 @@ def _circle(regime: str) -> dict[str, float]:
 
 
 CIRCLES = (
-    Point(label="regime I circle", at=_circle("I"), section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime I circle", note=ETA_P_IS_ETA_J, at=_circle("I"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
-    Point(label="regime II circle", at=_circle("II"), section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime II circle", note=ETA_P_IS_ETA_J, at=_circle("II"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
-    Point(label="regime III circle", at=_circle("III"), section="sec. 6.2.2 (Fig. 6.5A)",
+    Point(label="regime III circle", note=ETA_P_IS_ETA_J, at=_circle("III"), section="sec. 6.2.2 (Fig. 6.5A)",
           quote=_CIRCLES_QUOTE),
 )
 
@@ -204,6 +212,12 @@ FIG59_CROSSES = (
 )
 
 
+#: Sec. 7.2.3 reads each Fig. 7.8 condition by whether it traverses (forward distance), how
+#: far it turns ("progressively tilt away from the forward direction", "lateral drift"), whether
+#: the tripod is "somewhat preserved" and how it tilts.
+FIG7_8_SUMMARY = ("forward_distance_cm", "heading_drift_deg", "tripod_index", "max_tilt_deg")
+
+
 def _build() -> dict[str, Figure]:
     f: dict[str, Figure] = {}
     for g in ("0.1", "1", "100"):
@@ -237,6 +251,10 @@ def _build() -> dict[str, Figure]:
     for C_a in ("175", "210", "250"):
         f[f"fig5_8_Ca{C_a}"] = Figure(figure="Fig. 5.8", caption=f"Activation parameters: peak angle over τ_s × g_u "
                                                                  f"(C_a = {C_a})")
+    f["fig7_3A"] = Figure(figure="Fig. 7.3A", caption="Nondimensional antagonistic joint under sinusoidal "
+                                                       "activation: amplitude over η_a × η_j, Regimes I-III "
+                                                       "(adopted from Fig. 6.4)",
+                          claims=(I_II_BOUNDARY, CONTOUR_17_NONDIM, STAR), regimes=REGIMES_I_III)
     f["fig7_3B"] = Figure(figure="Fig. 7.3B", caption="Antagonistic joint driven by the beetle's optimised "
                                                        "activation profiles: amplitude over η_a × η_j",
                           claims=(CONTOUR_17_NONDIM, DEFAULT_7_3B), regimes=REGIMES_I_III)
@@ -256,7 +274,7 @@ def _build() -> dict[str, Figure]:
                                              claims=(*walking, BLUE_CROSS))
     for name, what in (("eta_j_scale", "joint stiffness"), ("eta_a", "muscle stiffness"), ("alpha", "controller gain")):
         f[f"fig7_8_{name}"] = Figure(figure="Fig. 7.8", caption=f"Uneven ground: forward distance at 0.2×, 1×, 5× "
-                                                                f"{what}")
+                                                                f"{what}", summary=FIG7_8_SUMMARY)
     return f
 
 

@@ -29,6 +29,8 @@ from sim.params import ParameterError, Validated, param
 
 LEGS = ("L1", "L2", "L3", "R1", "R2", "R3")  # left/right, front to hind
 JOINTS = ("ThC", "CFe", "FeTi")
+#: Each joint in words, as a reader names it (the thesis's abbreviations spelt out).
+JOINT_WORDS = {"ThC": "thorax-coxa", "CFe": "coxa-femur", "FeTi": "femur-tibia"}
 PAIRS = ("front", "middle", "hind")
 
 
@@ -79,7 +81,7 @@ class BeetleParams(Validated):
     """Whole-body model options (CGS)."""
 
     S_mass: float = param(1.0, symbol="S_mass", unit="1", lo=0.0, lo_open=True, hi=100.0,
-                          doc="load scale (sec. 7.2.3): see mass_scaling")
+                          doc="load scale (sec. 7.2.3); what it scales: \"S_mass of\"")
     mass_scaling: str = param("body_weight", symbol="S_mass of", choices=("trunk", "body_weight"),
                               doc="trunk: S_mass multiplies the thorax and abdomen masses; body_weight: the "
                                   "trunk carries (S_mass - 1) whole-body weights more (Fig. 7.6: 'multiples of "

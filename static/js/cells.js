@@ -7,10 +7,10 @@ import { cellIndexAt, cellAt } from "./map.js";
 import { trajectoryFigure, PALETTE } from "./trajectories.js";
 import { pathFigures, hasPath } from "./body_path.js";
 import { modelInfo, metricInfo, replayOption, setMarkup, htmlLabel, unitSuffix, escapeHtml } from "./registry.js";
-import { $, el, PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
+import { $, el, PLOT_CONFIG, SMALL_PLOT_CONFIG, showProblems, simulateCell } from "./util.js";
 import { api } from "./api.js";
 import { catalog, view, panels, currentSpec, shortLabel, saveUrl } from "./page.js";
-import { drawMap } from "./map_panel.js";
+import { drawMap, mapFileName } from "./map_panel.js";
 import { etaText } from "./gallery.js";
 
 const REPLAY_FPS = 30; // frame rate of the replays recorded for clicked cells of models with replays
@@ -123,7 +123,7 @@ async function simulateClicked(entry) {
   drawCellMetrics();
 }
 
-function setTrajStatus() {
+export function setTrajStatus() {
   const pending = view.clicked.filter((c) => c.status === "pending").length;
   const stored = view.clicked.filter((c) => c.status === "stored").length;
   const n = view.clicked.length - stored;
@@ -201,7 +201,12 @@ export function drawTrajectories() {
   // Fig. 7.3), named in the metric's symbol or description; otherwise the figure's default.
   const spec = currentSpec();
   const metric = spec && metricInfo(catalog, spec.model, spec.metric);
-  const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs), timeSymbol: timeSymbolOf(runs) });
+  const model = modelInfo(catalog, runs[0].result.model);
+  const names = (model && model.part_names) || {};
+  const fig = trajectoryFigure(runs, { joint: jointOfMetric(metric, runs), timeSymbol: timeSymbolOf(runs),
+                                       partName: (n) => names[n] || n.replace(/_/g, " ") });
+  div.dataset.exportTitle = `Trajectories: ${runs.map((r) => r.label).join("; ")}`;
+  div.dataset.exportName = spec ? `${mapFileName(spec)}_trajectories` : "trajectories";
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
 }
 
@@ -217,8 +222,13 @@ function drawPaths(runs) {
   }
   panel.hidden = false; // shown first: plotly sizes a plot by its visible container
   const figs = pathFigures(withPath);
-  Plotly.react($("path-xy"), figs.xy.data, figs.xy.layout, PLOT_CONFIG);
-  Plotly.react($("path-xz"), figs.xz.data, figs.xz.layout, PLOT_CONFIG);
+  const spec = currentSpec();
+  for (const [id, view] of [["path-xy", "top view"], ["path-xz", "side view"]]) {
+    $(id).dataset.exportTitle = `Body path, ${view}: ${withPath.map((r) => r.label).join("; ")}`;
+    $(id).dataset.exportName = `${spec ? mapFileName(spec) : "runs"}_path_${view.replace(" ", "_")}`;
+  }
+  Plotly.react($("path-xy"), figs.xy.data, figs.xy.layout, SMALL_PLOT_CONFIG);
+  Plotly.react($("path-xz"), figs.xz.data, figs.xz.layout, SMALL_PLOT_CONFIG);
 }
 
 /** The joint type ("ThC", "CFe", "FeTi", ... from the results' joint names "L1_FeTi") that

@@ -5,9 +5,10 @@ import { api, isTerminal } from "./api.js";
 import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
 import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted, paramInfo as declared } from "./registry.js";
-import { $, PLOT_CONFIG } from "./util.js";
-import { catalog, view, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
+import { $, PLOT_CONFIG, fileName } from "./util.js";
+import { catalog, view, panels, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
 import { spreadOf, spreadResult } from "./spread.js";
+import { asConditions, clickValue, conditionsOf, isConditions } from "./conditions.js";
 
 let clickHandler = () => {};
 
@@ -23,6 +24,7 @@ function mapOptions(result, div) {
     spread,
     finished: view.sweep.status === "done",
     label: (name) => labelOf(spec.model, name, spec),
+    unit: (name) => (paramInfo(spec.model, name, spec) || {}).unit,
     metricLabel: spread ? `range of ${metricLabel(spec.model, spec.metric)} over replicates`
       : metricLabel(spec.model, spec.metric),
     isoLabel: (name) => metricLabel(spec.model, name),
@@ -55,27 +57,38 @@ export function drawMap() {
     toggle.dataset.bound = "1";
     toggle.addEventListener("change", () => { view.spread = toggle.checked; drawMap(); });
   }
-  const fig = mapFigure(showsSpread(result) ? spreadResult(result) : result, mapOptions(result, div));
+  const shown = showsSpread(result) ? spreadResult(result) : result;
+  // A map of a few conditions (Fig. 7.8) on a categorical axis; clicks read back its values.
+  const conds = isConditions(result) ? conditionsOf(result, catalog) : null;
+  const fig = conds ? asConditions(mapFigure(shown, mapOptions(result, div)), result, conds)
+    : mapFigure(shown, mapOptions(result, div));
+  div.dataset.conditions = conds ? "1" : "";
   fig.layout.clickanywhere = true;
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
   if (window.__firstMapMs === undefined) window.__firstMapMs = performance.now();
   if (!div.dataset.bound) {
     div.dataset.bound = "1";
-    div.on("plotly_click", (ev) => clickHandler(ev));
+    div.on("plotly_click", (ev) => {
+      const shown = view.sweep && view.sweep.result;
+      clickHandler(shown && isConditions(shown) ? clickValue(ev, conditionsOf(shown, catalog)) : ev);
+    });
     div.on("plotly_relayout", onMapRelayout);
   }
   const finished = view.sweep.status === "done";
   const metric = metricInfo(catalog, spec.model, spec.metric);
   setMarkup($("map-title"), mapTitle(spec));
+  div.dataset.exportTitle = mapTitle(spec);
+  div.dataset.exportName = mapFileName(spec);
   $("map-flags").textContent = flagSummary(result, finished, catalog.flag_codes);
   $("map-backend").textContent = backendText(spec);
   $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {
     const a = $(`map-download-${fmt}`);
     a.href = `/api/sweeps/${view.sweep.id}/result?format=${fmt}`;
-    a.setAttribute("download", `sweep-${view.sweep.id}.${fmt}`);
+    a.setAttribute("download", `${mapFileName(spec)}.${fmt}`);
     a.hidden = !finished;
   }
+  if (panels.conditions) panels.conditions.show(view.sweep, view.thesis);
 }
 
 /** Which engine computed the map, for models whose runs name one (the spec's backend, with
@@ -96,6 +109,14 @@ function mapTitle(spec) {
   if (t && t.figure) return `${subscripted(t.figure)}: ${subscripted(t.caption)} — ${what}`;
   const m = modelInfo(catalog, spec.model);
   return `${what} (${subscripted(m ? m.description : spec.model)})`;
+}
+
+/** The map's files: "Fig7.6A_cfe_rmse_deg_over_f_hz_S_mass" (its figure, else its model, then
+ * the metric over the axes). */
+export function mapFileName(spec) {
+  const t = view.thesis;
+  const what = t && t.figure ? t.figure.replace(/\.\s*/, "") : spec.model;
+  return fileName(what, spec.metric, "over", ...spec.axes.map((a) => a.name));
 }
 
 function onMapRelayout(ev) {
@@ -149,6 +170,12 @@ function claimItem(c) {
   sec.className = "hint";
   sec.textContent = ` (${c.section})`;
   li.append(b, " ", q, sec);
+  if (c.note) {
+    const note = document.createElement("em");
+    note.className = "claim-note";
+    note.textContent = ` ${c.note}`;
+    li.append(note);
+  }
   return li;
 }
 
