@@ -49,11 +49,19 @@ class Task:
     priority: int | None = None
     long: bool = False
     log_id: int | None = None  # the job manager's record of this task (app.store tasks)
+    attempt: int = 1  # 2: a retry after its first worker died (app.jobs, docs/service.md)
+    died: bool = False  # set by the pool when the task failed because its worker process died
+    started: float | None = None  # when a worker took it [s since the epoch], as the job manager logged it
 
     def __post_init__(self):
         if self.priority is None:
             self.priority = BACKGROUND if self.background else SWEEP if self.fn == "sweep_cells" else INTERACTIVE
         self.background = self.priority <= BACKGROUND
+
+    def retry(self) -> "Task":
+        """The same work as a new task (a new id, not started yet), attempt one more."""
+        return Task(job_id=self.job_id, fn=self.fn, args=self.args, timeout_s=self.timeout_s,
+                    priority=self.priority, long=self.long, attempt=self.attempt + 1)
 
 
 def _worker_main(conn, threads: int) -> None:
@@ -113,8 +121,9 @@ class _Worker:
 
 class LocalPool:
     """``workers`` processes; queued tasks start by priority, then in submission order. While
-    ``reserve`` workers (at most all but one) are kept for interactive tasks, ``long`` tasks
-    hold at most the other workers: an interactive task then finds a free worker at once."""
+    ``reserve`` workers (at most all but one) are kept for interactive tasks, ``long`` and
+    background tasks hold at most the other workers: an interactive task then finds a free
+    worker at once."""
 
     def __init__(self, workers: int, on_start: Callable, on_done: Callable, threads_per_worker: int = 1,
                  reserve: int = 0):
@@ -133,8 +142,11 @@ class LocalPool:
     # --- the API the job manager uses ---
 
     def submit(self, task: Task) -> None:
-        with self._lock:  # behind every task of its priority or higher, before the lower ones
-            k = next((i for i, t in enumerate(self._queue) if t.priority < task.priority), len(self._queue))
+        with self._lock:  # behind every task of its priority or higher, before the lower ones;
+            # a retry ahead of its priority's queued tasks (it was running already)
+            k = next((i for i, t in enumerate(self._queue)
+                      if t.priority < task.priority or (task.attempt > 1 and t.priority == task.priority)),
+                     len(self._queue))
             self._queue.insert(k, task)
         self._wake()
 
@@ -195,11 +207,15 @@ class LocalPool:
             self._enforce_deadlines()
 
     def _next(self) -> Task | None:
-        """Take the first queued task that may start now: an interactive one always; a long one
-        only while fewer than ``workers - reserve`` long tasks run (called with the lock held)."""
-        long_running = sum(w.task is not None and w.task.long for w in self._workers)
+        """Take the first queued task that may start now: an interactive one always; a long or a
+        background one only while fewer than ``workers - reserve`` long or background tasks run
+        (a running task is not pre-empted, so a background map's tasks on the reserved worker
+        would make a click wait for them); short sweep tasks on any free worker (called with the
+        lock held)."""
+        holding = sum(w.task is not None and (w.task.long or w.task.background) for w in self._workers)
         for i, t in enumerate(self._queue):
-            if t.priority >= INTERACTIVE or not t.long or long_running < len(self._workers) - self.reserve:
+            if (t.priority >= INTERACTIVE or not (t.long or t.background)
+                    or holding < len(self._workers) - self.reserve):
                 del self._queue[i]
                 return t
         return None
@@ -245,6 +261,7 @@ class LocalPool:
                 if w.proc.sentinel in ready or not w.proc.is_alive():
                     w.proc.join(timeout=1)
                     task = w.task
+                    task.died = not isinstance(task.meta, str)  # not killed by us (cancel, time limit)
                     reason = (task.meta if isinstance(task.meta, str) else
                               f"worker process died (exit code {w.proc.exitcode})")
                     finished.append((task, False, reason))

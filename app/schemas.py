@@ -123,6 +123,35 @@ class CellRequest(BaseModel):
     options: dict[str, Any]
 
 
+class CellMetric(BaseModel):
+    value: float | None = Field(description="null where undefined")
+    flag: str | None = Field(description="the metric's own flag name (sim.flags); null where the store keeps none")
+
+
+class CellMetrics(BaseModel):
+    """What the store holds of one sweep cell, read without running anything."""
+
+    index: int
+    computed: bool = Field(description="false while the cell is not finished (or was lost): POST its run instead")
+    metric: str = Field(description="the metric the map shows")
+    metrics: dict[str, CellMetric] = Field(description="every metric its run measured, by name")
+
+
+class CellSketch(BaseModel):
+    """A cell's run drawn small (sim.bodies.beetle_sketch): the thorax path [cm] and the legs'
+    stance bars [s]."""
+
+    cell: int = Field(description="flat index, last axis fastest")
+    params: dict[str, Any] = Field(description="the cell's axis values")
+    t_end: float = Field(description="the run's last sample [s]")
+    path: list[list[float | None]] = Field(description="thorax [x, y, z] rows [cm], x forward, y left, z up")
+    stance: dict[str, list[list[float]]] = Field(description="per leg, [start, end] of each stance [s]")
+
+
+class CellSketches(BaseModel):
+    cells: list[CellSketch] = Field(description="the asked cells that have a stored sketch, by cell")
+
+
 class ParamOut(BaseModel):
     """One declared parameter (sim.params.ParamInfo)."""
 
@@ -155,6 +184,8 @@ class ModelOut(BaseModel):
     name: str
     description: str
     kind: Literal["nondimensional", "dimensional", "mujoco"]
+    replicate_param: str | None = Field(None, description="the parameter that numbers a chaotic run's replicates "
+                                                         "(null: the model's runs are deterministic)")
     time_unit: str
     time_unit_symbol: str = Field(description="the time unit as written (τ for tau)")
     has_replay: bool
@@ -173,6 +204,8 @@ class ModelOut(BaseModel):
     options: list[ParamOut]
     metrics: list[MetricOut] = Field(description="what a sweep of this model can map (empty: not sweepable)")
     sweep_example: dict[str, Any] = Field(description="a small map to start a custom sweep from")
+    part_names: dict[str, str] = Field(default_factory=dict,
+                                       description="the parts a result names by code (joint 'L1_CFe') in words")
 
 
 class StimulusOut(BaseModel):
@@ -197,6 +230,14 @@ class FlagOut(BaseModel):
     description: str
 
 
+class BackendsOut(BaseModel):
+    """The engines of models with a ``backend`` option (the beetle: sim.bodies.backends)."""
+
+    choices: list[str] = Field(description="every backend a request may name")
+    available: list[str] = Field(description="those this installation runs (warp needs the extra gpu)")
+    sweep_default: str = Field(description="the backend of sweeps that name none (settings: sweep_backend)")
+
+
 class ModelsOut(BaseModel):
     models: list[ModelOut]
     flags: list[FlagOut] = Field(description="what a cell's or run's flag code means (sim.flags)")
@@ -204,6 +245,7 @@ class ModelsOut(BaseModel):
     stimuli: list[StimulusOut]
     protocols: list[str]
     readings: list[ReadingOut] = Field(description="where the thesis can be read two ways (sim.analysis.readings)")
+    backends: BackendsOut
 
 
 class ClaimOut(BaseModel):
@@ -211,6 +253,7 @@ class ClaimOut(BaseModel):
     label: str
     quote: str = Field(description="the thesis's sentence")
     section: str
+    note: str = Field("", description="what a reader needs beside the quote (e.g. the thesis's symbol for our axis)")
     param: str | None = None
     value: float | None = None
     bounds: dict[str, tuple[float, float]] | None = None
@@ -242,6 +285,7 @@ class RegimeLabelOut(BaseModel):
     at: dict[str, float] = Field(description="axis name -> value of the labelled cell")
     cells: int
     fraction: float
+    rule: str = Field(description="the class's rule on r = value / map maximum, e.g. 'r ≥ 0.9'")
 
 
 class RegimesOut(BaseModel):
@@ -256,6 +300,8 @@ class ThesisOverlay(BaseModel):
     caption: str | None
     claims: list[ClaimOut]
     regimes: RegimesOut
+    summary: list[str] = Field(default_factory=list,
+                               description="the metrics the figure's text reads each cell by (a table beside the map)")
 
 
 class PresetsOut(BaseModel):

@@ -26,12 +26,18 @@ class Settings(BaseSettings):
                                                           "(at most all but one)")
     threads_per_worker: int = Field(1, ge=1, le=256, description="threads of each worker: numba's, and those "
                                                                  "a batch of beetles is stepped on")
+    sweep_backend: str = Field("cpu", description="engine of the beetle's sweeps that name none (the thesis maps "
+                                                  "included): 'cpu' (C MuJoCo) or 'warp' (MuJoCo Warp, the extra "
+                                                  "gpu; float32)")
     max_queue: int = Field(64, ge=1, description="queued + running jobs before new ones get 429")
     job_timeout_s: float = Field(900.0, gt=0, description="wall-clock limit of one job")
     max_cells: int = Field(65536, ge=1, description="cells in one sweep")
     max_duration: float = Field(100.0, gt=0, description="longest simulated time of one run [model time unit]")
     max_duration_mujoco_s: float = Field(60.0, gt=0, description="longest run of a costly model (the MuJoCo locust joint and beetle) [s]")
     max_mujoco_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one sweep of a costly model [s]")
+    max_fit_steps: float = Field(1e9, gt=0, description="model steps of one fit: members x population x "
+                                                        "generations x the trace's steps (about 3e-7 s each "
+                                                        "on the 2-core development machine)")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
     live_runs: int = Field(1, ge=0, le=1, description="live viewer runs at once (the one viewer shows one; "
                                                        "0: live runs off); another start is refused with 429")
@@ -48,7 +54,21 @@ class Settings(BaseSettings):
         """The one :class:`sim.requests.Limits` every door applies (runs, sweeps, live runs)."""
         from sim.requests import Limits
         return Limits(max_duration=self.max_duration, max_duration_costly_s=self.max_duration_mujoco_s,
-                      max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s)
+                      max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s,
+                      max_fit_steps=self.max_fit_steps)
+
+    @field_validator("sweep_backend")
+    @classmethod
+    def _sweep_backend(cls, v: str) -> str:
+        from sim.bodies.backends import BACKENDS, check
+        from sim.params import ParameterError
+        if v not in BACKENDS:
+            raise ValueError(f"must be one of {', '.join(BACKENDS)}")
+        try:
+            check(v)
+        except ParameterError as e:
+            raise ValueError(e.reason) from None
+        return v
 
     @field_validator("executor")
     @classmethod

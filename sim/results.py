@@ -35,12 +35,15 @@ class RunResult:
     """One run of one model.
 
     Times ``t`` in the model's ``time_unit`` (tau or s). A joint gives ``theta`` [rad],
-    ``omega`` [rad per time unit], the activations ``a_fl``, ``a_ext`` [1] and its net
-    ``torque`` (``torque_unit``). The beetle gives per sample its 18 joint angles and
+    ``omega`` [rad per time unit], the activations ``a_fl``, ``a_ext`` [1], its net
+    ``torque`` (``torque_unit``) and, where eqs. 4.19-4.21 made the activation, the
+    deactivation rate g_a of eq. 4.21 (``deactivation_rate``, [1]). The beetle gives per sample its 18 joint angles and
     targets [deg] (``joint_deg``, ``target_deg``: (T, 18), joints named ``joint_names``),
-    activations (T, 18, 2), per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
+    activations (T, 18, 2) (flexor side, extensor side), each joint's MTU-pair torque
+    ``joint_torque`` (T, 18) [``torque_unit``], per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
     ``metrics``. ``flag`` is one of :data:`sim.flags.FLAG_NAMES`; MuJoCo runs count
-    MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`)."""
+    MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`); a beetle names the
+    ``backend`` that stepped it (:mod:`sim.bodies.backends`)."""
 
     model: str
     time_unit: str
@@ -53,15 +56,18 @@ class RunResult:
     a_ext: np.ndarray | None = None
     torque: np.ndarray | None = None
     torque_unit: str = ""
+    deactivation_rate: np.ndarray | None = None
     mujoco_warnings: int | None = None
     replay: dict | None = None
     joint_names: list[str] | None = None
     joint_deg: np.ndarray | None = None
     target_deg: np.ndarray | None = None
     activation: np.ndarray | None = None
+    joint_torque: np.ndarray | None = None
     stance: dict[str, np.ndarray] = field(default_factory=dict)
     path: np.ndarray | None = None
     metrics: dict = field(default_factory=dict)
+    backend: str | None = None  # the engine that stepped a beetle (sim.bodies.backends)
 
     @property
     def flag_name(self) -> str:
@@ -79,12 +85,18 @@ class RunResult:
             res.update({"t_joint": self.t, "joint_names": self.joint_names, "joint_deg": self.joint_deg,
                         "target_deg": self.target_deg, "activation": self.activation, "stance": self.stance,
                         "path": self.path, "metrics": self.metrics})
+            if self.joint_torque is not None:
+                res.update({"joint_torque": self.joint_torque, "torque_unit": self.torque_unit})
         else:
             res.update({"theta_deg": self.theta_deg, "omega": self.omega, "a_fl": self.a_fl, "a_ext": self.a_ext})
             if self.torque is not None:
                 res.update({"torque": self.torque, "torque_unit": self.torque_unit})
+            if self.deactivation_rate is not None:
+                res["deactivation_rate"] = self.deactivation_rate
         if self.mujoco_warnings is not None:
             res["mujoco_warnings"] = self.mujoco_warnings
+        if self.backend is not None:
+            res["backend"] = self.backend
         return jsonable(res)
 
     def to_csv(self) -> str:
@@ -94,14 +106,25 @@ class RunResult:
 CSV_COLUMNS = ("t", "theta_deg", "omega", "a_fl", "a_ext", "torque")
 
 
+def csv_header(res: dict) -> dict[str, str]:
+    """Each CSV column of a JSON result by its quantity and unit, ``"t [s]"``, ``"theta [deg]"``:
+    the time in the result's ``time_unit``, omega in rad per that unit, the torque in its
+    ``torque_unit``."""
+    tu = res.get("time_unit", "")
+    return {"t": f"t [{tu}]", "theta_deg": "theta [deg]", "omega": f"omega [rad/{tu}]", "a_fl": "a_fl [1]",
+            "a_ext": "a_ext [1]", "torque": f"torque [{res.get('torque_unit') or '1'}]"}
+
+
 def csv_of(res: dict) -> str:
-    """One row per sample of a JSON result (:meth:`RunResult.to_json`); the beetle's joint
-    angles as one column per joint."""
+    """One row per sample of a JSON result (:meth:`RunResult.to_json`), a header naming each
+    column with its unit; the beetle's joint angles as one column per joint [deg]."""
+    head = csv_header(res)
     if "joint_deg" in res:
-        cols = ["t"] + res["joint_names"]
+        cols = [head["t"]] + [f"{n} [deg]" for n in res["joint_names"]]
         rows = ([t, *q] for t, q in zip(res["t"], res["joint_deg"]))
     else:
-        cols = [c for c in CSV_COLUMNS if c in res]
-        rows = zip(*(res[c] for c in cols))
+        names = [c for c in CSV_COLUMNS if c in res]
+        cols = [head[c] for c in names]
+        rows = zip(*(res[c] for c in names))
     fmt = lambda v: "" if v is None else f"{v:.9g}"  # noqa: E731
     return "\n".join([",".join(cols)] + [",".join(fmt(v) for v in r) for r in rows]) + "\n"

@@ -3,12 +3,15 @@
 // layer (its claims, legend entries "Thesis: ...") and overlays the user adds (contour levels,
 // clicked cells, "my joint").
 
-import { thesisTraces, regimeAnnotations } from "./thesis_layer.js";
+import { thesisTraces, regimeTraces } from "./thesis_layer.js";
 import { subscripted, unitSuffix } from "./registry.js";
+import { spreadOf, spreadText } from "./spread.js";
 
 export { subscripted };
 
 const fmt = (v) => (v === null || v === undefined || !Number.isFinite(v) ? "–" : Number(v).toPrecision(3));
+// A level as the user typed or the server set it, to 4 significant digits without padding ("30", "121.6").
+const levelText = (v) => String(Number(Number(v).toPrecision(4)));
 
 /** Per-axis values, names and scales of a result. */
 export function axesOf(result) {
@@ -116,6 +119,10 @@ function extent(axis) {
 
 const within = (values, v) => values.length && Math.min(...values) <= v && v <= Math.max(...values);
 
+/** Whether axis `name` is a pure number (unit "1"), where the thesis's dashed line at 1 means
+ * something (a ratio equal to one); `o.unit(name)`: its declared unit. */
+const nondimensional = (o, name) => !o.unit || o.unit(name) === "1";
+
 
 /** The layout every map starts from (axes added by the two- or one-axis traces). */
 function baseLayout(ax, spec) {
@@ -127,7 +134,7 @@ function baseLayout(ax, spec) {
     // Keep zoom while a running sweep refills the map; a new sweep resets it.
     uirevision: JSON.stringify(spec),
     xaxis: { type: ax[0].scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
-             zeroline: false },
+             zeroline: false, ticklabelstandoff: 4 },
     font: { family: "system-ui, sans-serif", size: 12 },
     paper_bgcolor: "rgba(0,0,0,0)",
     plot_bgcolor: "#f2f2f2",
@@ -138,7 +145,9 @@ function baseLayout(ax, spec) {
 function surfaceTrace(result, ax, z, m) {
   const [a, b] = ax;
   const flagsT = transpose(result.flags || [], a.values.length, b.values.length);
-  const text = flagsT.map((row) => row.map((c) => (c !== null && c !== m.codes.ok ? `<br>flag: ${m.flagText(c)}` : "")));
+  const spread = m.o.spread ? null : spreadOf(result); // the median's range over replicates
+  const text = flagsT.map((row, j) => row.map((c, i) => spreadText(spread, i, j) +
+    (c !== null && c !== m.codes.ok ? `<br>flag: ${m.flagText(c)}` : "")));
   const unit = result.unit && result.unit !== "1" ? " " + result.unit : "";
   return {
     type: m.o.finished ? "contour" : "heatmap",
@@ -155,21 +164,76 @@ function surfaceTrace(result, ax, z, m) {
   };
 }
 
+/** `z` (rows of cells) where `known`, elsewhere the value of a nearest known cell (in grid
+ * steps, breadth first over the 8 neighbours): the shading of a map that is still filling. */
+export function nearestFilled(z, known) {
+  const out = z.map((row) => row.slice());
+  const seen = known.map((row) => row.slice());
+  let frontier = [];
+  known.forEach((row, j) => row.forEach((k, i) => { if (k) frontier.push([j, i]); }));
+  while (frontier.length) {
+    const next = [];
+    for (const [j, i] of frontier) {
+      for (let dj = -1; dj <= 1; dj++) {
+        for (let di = -1; di <= 1; di++) {
+          const y = j + dj;
+          const x = i + di;
+          if (y < 0 || y >= out.length || x < 0 || x >= out[y].length || seen[y][x]) continue;
+          seen[y][x] = true;
+          out[y][x] = out[j][i];
+          next.push([y, x]);
+        }
+      }
+    }
+    frontier = next;
+  }
+  return out;
+}
+
+/** A map still filling (or one that stopped short): the computed cells' count, a faded
+ * nearest-computed-cell shading under them (same colours: `surface` gets its range) and a
+ * visible "partial: n of N cells" mark. A cell is computed when it has a value or a flag
+ * other than `codes.undefined` (GET /api/sweeps/ID leaves the others null and undefined). */
+function partialLayer(result, ax, z, m, surface, fig) {
+  const [a, b] = ax;
+  const flagsT = transpose(result.flags || [], a.values.length, b.values.length);
+  const known = z.map((row, j) => row.map((v, i) => v !== null || (flagsT[j][i] ?? m.codes.undefined) !== m.codes.undefined));
+  const n = known.reduce((s, row) => s + row.filter(Boolean).length, 0);
+  const total = a.values.length * b.values.length;
+  if (n >= total) return;
+  const values = z.flat().filter((v) => v !== null && Number.isFinite(v));
+  if (values.length) {
+    const zmin = Math.min(...values);
+    const zmax = Math.max(...values);
+    Object.assign(surface, { zmin, zmax, zauto: false });
+    fig.data.unshift({
+      type: "heatmap", name: "partial shading", x: a.values, y: b.values, z: nearestFilled(z, known),
+      colorscale: surface.colorscale, zmin, zmax, zauto: false, opacity: 0.35, showscale: false, hoverinfo: "skip",
+    });
+  }
+  fig.annotations.push({
+    name: "partial", xref: "paper", yref: "paper", x: 0.01, y: 0.99, xanchor: "left", yanchor: "top",
+    text: `partial: ${n} of ${total} cells${n ? " (faded: the nearest computed cell's value)" : ""}`,
+    showarrow: false, bgcolor: "rgba(255,255,255,0.85)", bordercolor: "#888", borderwidth: 1,
+    font: { size: 12, color: "#222" },
+  });
+}
+
 /** The user's contour levels and the server's iso line over two axes. */
 function levelTraces(result, ax, z, o) {
   const [a, b] = ax;
   const out = (o.levels || []).map((level) => ({
-    type: "contour", name: `level ${level}`, x: a.values, y: b.values, z,
+    type: "contour", name: `Contour at ${levelText(level)}`, showlegend: true, x: a.values, y: b.values, z,
     autocontour: false, contours: { start: level, end: level, size: 1, coloring: "lines", showlabels: true,
                                     labelfont: { color: "white", size: 11 } },
-    colorscale: [[0, "white"], [1, "white"]], showscale: false,
-    line: { width: 2, dash: "dot" }, hoverinfo: "skip",
+    colorscale: [[0, "#333"], [1, "#333"]], showscale: false,
+    line: { width: 2, dash: "dot", color: "#333" }, hoverinfo: "skip",
   }));
   const iso = result.iso_line;
   if (iso && iso.points && iso.points.length) {
     const isoName = o.isoLabel ? o.isoLabel(iso.metric) : iso.metric;
     out.push({
-      type: "scatter", mode: "markers", name: `${iso.metric} = ${iso.level}`,
+      type: "scatter", mode: "markers", name: `Equal peak: ${isoName} = ${levelText(iso.level)}`, showlegend: true,
       x: iso.points.map((p) => p[0]), y: iso.points.map((p) => p[1]),
       marker: { size: 3, color: "black" },
       hovertemplate: `${isoName} = ${fmt(iso.level)} (server iso line)<extra></extra>`,
@@ -195,13 +259,16 @@ function twoAxisMap(result, ax, m, fig) {
   const nx = a.values.length;
   const ny = b.values.length;
   const z = transpose(result.values, nx, ny);
-  fig.data.push(surfaceTrace(result, ax, z, m));
+  const surface = surfaceTrace(result, ax, z, m);
+  fig.data.push(surface);
+  if (!m.o.finished) partialLayer(result, ax, z, m, surface, fig);
+  // Labels set off the axes so the corner's first x and y ticks (10⁻¹, 10⁻²) do not touch.
   fig.layout.yaxis = { type: b.scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
-                       zeroline: false };
+                       zeroline: false, ticklabelstandoff: 6 };
   if (m.flagged.length) {
     const cellPx = Math.max(4, Math.min(16, (m.o.plotWidth || 480) / Math.max(nx, ny)));
     fig.data.push({
-      type: "scatter", mode: "markers", name: "flagged",
+      type: "scatter", mode: "markers", name: "Flagged cells (hatched)", showlegend: true,
       x: m.flagged.map((c) => c.params[0]), y: m.flagged.map((c) => c.params[1]),
       text: m.flagged.map((c) => m.flagText(c.code)),
       marker: { symbol: "line-ne", size: cellPx, line: { width: 1, color: "rgba(40,40,40,0.55)" } },
@@ -209,9 +276,9 @@ function twoAxisMap(result, ax, m, fig) {
     });
   }
   fig.data.push(...levelTraces(result, ax, z, m.o));
-  fig.annotations.push(...regimeAnnotations(m.o.thesis && m.o.thesis.regimes, ax));
+  fig.data.push(...regimeTraces(m.o.thesis && m.o.thesis.regimes, ax));
   fig.data.push(...thesisLayer(result, ax, m.o));
-  if (within(b.values, 1)) {
+  if (within(b.values, 1) && nondimensional(m.o, b.name)) {
     fig.shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: "y", y0: 1, y1: 1,
                       line: { dash: "dash", width: 1.2, color: "black" } });
   }
@@ -220,16 +287,17 @@ function twoAxisMap(result, ax, m, fig) {
 /** Traces and shapes of a map over one axis (a line). */
 function oneAxisMap(result, ax, m, fig) {
   const [a] = ax;
+  const spread = m.o.spread ? null : spreadOf(result);
   fig.data.push({
     type: "scatter", mode: "lines+markers", name: "map", x: a.values, y: result.values,
-    line: { color: "#1f4e9c" }, marker: { size: 6 },
-    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.metricName} = %{y:.3g}<extra></extra>`,
+    line: { color: "#1f4e9c" }, marker: { size: 6 }, text: a.values.map((_, i) => spreadText(spread, i)),
+    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.metricName} = %{y:.3g}%{text}<extra></extra>`,
   });
   fig.layout.yaxis = { title: { text: m.metricTitle }, exponentformat: "power" };
   if (m.flagged.length) {
     const ys = m.flagged.map((c) => result.values[a.values.indexOf(c.params[0])]);
     fig.data.push({
-      type: "scatter", mode: "markers", name: "flagged", x: m.flagged.map((c) => c.params[0]),
+      type: "scatter", mode: "markers", name: "Flagged cells", showlegend: true, x: m.flagged.map((c) => c.params[0]),
       y: ys.map((v) => v ?? 0), text: m.flagged.map((c) => m.flagText(c.code)),
       marker: { symbol: "x", size: 10, color: "rgba(60,60,60,0.8)" },
       hovertemplate: "%{text}<extra>flagged</extra>",
@@ -250,7 +318,7 @@ function userOverlays(result, ax, o) {
     const xs = cells.map((c) => c.params[ax[0].name]);
     const ys = ax.length === 2 ? cells.map((c) => c.params[ax[1].name]) : cells.map((c) => c.value ?? 0);
     out.push({
-      type: "scatter", mode: "markers+text", name: "clicked", x: xs, y: ys,
+      type: "scatter", mode: "markers+text", name: "Clicked cells (numbered)", showlegend: true, x: xs, y: ys,
       text: clicked.map((c, k) => String(k + 1)), textposition: "top right",
       textfont: { color: "black", size: 12 },
       marker: { symbol: "circle-open", size: 13, color: clicked.map((c) => c.color), line: { width: 3 } },
@@ -259,7 +327,7 @@ function userOverlays(result, ax, o) {
   }
   if (o.joint) {
     out.push({
-      type: "scatter", mode: "markers", name: "my joint", x: [o.joint.x],
+      type: "scatter", mode: "markers", name: "My joint", showlegend: true, x: [o.joint.x],
       y: [ax.length === 2 ? o.joint.y : 0],
       marker: { symbol: "diamond", size: 14, color: "#e0218a", line: { width: 1.5, color: "white" } },
       hovertemplate: `${o.joint.text}<extra>my joint</extra>`,
@@ -280,12 +348,13 @@ function finishLayout(fig, ax, o) {
     layout.xaxis.range = o.view.slice(0, 2);
     if (o.view.length === 4) layout.yaxis.range = o.view.slice(2, 4);
   }
-  if (within(ax[0].values, 1)) {
+  if (within(ax[0].values, 1) && nondimensional(o, ax[0].name)) {
     fig.shapes.push({ type: "line", yref: "paper", y0: 0, y1: 1, xref: "x", x0: 1, x1: 1,
                       line: { dash: "dash", width: 1.2, color: "black" } });
   }
-  // Only the thesis's entries go into the legend: our own traces are named on hover.
-  for (const t of data) if (t.legendgroup !== "thesis") t.showlegend = false;
+  // The legend: the thesis's entries, our regime labels and every overlay that names itself
+  // (showlegend: true); the map itself is named by its colour bar.
+  for (const t of data) if (t.legendgroup !== "thesis" && t.showlegend !== true) t.showlegend = false;
   layout.showlegend = data.some((t) => t.showlegend);
   if (layout.showlegend) layout.margin.b = 110;
   layout.shapes = fig.shapes;
@@ -299,7 +368,8 @@ function finishLayout(fig, ax, o) {
  *                          flagCodes: GET /api/models "flag_codes",
  *                          thesis: GET /api/sweeps/ID/thesis | null, showThesis,
  *                          levels: [number], clicked: [{index, color, label}],
- *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth}
+ *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth,
+ *                          spread: the values are the replicates' range (spread.js)}
  */
 export function mapFigure(result, o) {
   const ax = axesOf(result);

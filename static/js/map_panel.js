@@ -4,9 +4,11 @@
 import { api, isTerminal } from "./api.js";
 import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
-import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted } from "./registry.js";
-import { $, PLOT_CONFIG } from "./util.js";
-import { catalog, view, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
+import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted, paramInfo as declared } from "./registry.js";
+import { $, PLOT_CONFIG, fileName } from "./util.js";
+import { catalog, view, panels, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
+import { spreadOf, spreadResult } from "./spread.js";
+import { asConditions, clickValue, conditionsOf, isConditions } from "./conditions.js";
 
 let clickHandler = () => {};
 
@@ -17,14 +19,19 @@ export function onMapClick(fn) {
 
 function mapOptions(result, div) {
   const spec = result.spec;
+  const spread = showsSpread(result);
   return {
+    spread,
     finished: view.sweep.status === "done",
     label: (name) => labelOf(spec.model, name, spec),
-    metricLabel: metricLabel(spec.model, spec.metric),
+    unit: (name) => (paramInfo(spec.model, name, spec) || {}).unit,
+    metricLabel: spread ? `range of ${metricLabel(spec.model, spec.metric)} over replicates`
+      : metricLabel(spec.model, spec.metric),
     isoLabel: (name) => metricLabel(spec.model, name),
     flagCodes: catalog.flag_codes,
-    thesis: view.thesis,
-    showThesis: view.showThesis,
+    // The thesis's layer and our labels read the metric itself, not its spread.
+    thesis: spread ? null : view.thesis,
+    showThesis: view.showThesis && !spread,
     levels: view.levels,
     clicked: view.clicked,
     joint: view.joint,
@@ -33,32 +40,63 @@ function mapOptions(result, div) {
   };
 }
 
+/** Whether the map shows its replicates' spread (max − min) instead of their median. */
+function showsSpread(result) {
+  return !!view.spread && !!spreadOf(result);
+}
+
 /** Draw (or redraw) the map of the sweep shown, with its overlays. */
 export function drawMap() {
   const result = view.sweep && view.sweep.result;
   const div = $("map");
   if (!result) return;
   const spec = result.spec;
-  const fig = mapFigure(result, mapOptions(result, div));
+  $("spread-row").hidden = !spreadOf(result);
+  const toggle = $("spread-toggle");
+  if (!toggle.dataset.bound) {
+    toggle.dataset.bound = "1";
+    toggle.addEventListener("change", () => { view.spread = toggle.checked; drawMap(); });
+  }
+  const shown = showsSpread(result) ? spreadResult(result) : result;
+  // A map of a few conditions (Fig. 7.8) on a categorical axis; clicks read back its values.
+  const conds = isConditions(result) ? conditionsOf(result, catalog) : null;
+  const fig = conds ? asConditions(mapFigure(shown, mapOptions(result, div)), result, conds)
+    : mapFigure(shown, mapOptions(result, div));
+  div.dataset.conditions = conds ? "1" : "";
   fig.layout.clickanywhere = true;
   Plotly.react(div, fig.data, fig.layout, PLOT_CONFIG);
   if (window.__firstMapMs === undefined) window.__firstMapMs = performance.now();
   if (!div.dataset.bound) {
     div.dataset.bound = "1";
-    div.on("plotly_click", (ev) => clickHandler(ev));
+    div.on("plotly_click", (ev) => {
+      const shown = view.sweep && view.sweep.result;
+      clickHandler(shown && isConditions(shown) ? clickValue(ev, conditionsOf(shown, catalog)) : ev);
+    });
     div.on("plotly_relayout", onMapRelayout);
   }
   const finished = view.sweep.status === "done";
   const metric = metricInfo(catalog, spec.model, spec.metric);
   setMarkup($("map-title"), mapTitle(spec));
+  div.dataset.exportTitle = mapTitle(spec);
+  div.dataset.exportName = mapFileName(spec);
   $("map-flags").textContent = flagSummary(result, finished, catalog.flag_codes);
+  $("map-backend").textContent = backendText(spec);
   $("level-unit").textContent = unitSuffix(result.unit || (metric && metric.unit)).trim();
   for (const fmt of ["csv", "json"]) {
     const a = $(`map-download-${fmt}`);
     a.href = `/api/sweeps/${view.sweep.id}/result?format=${fmt}`;
-    a.setAttribute("download", `sweep-${view.sweep.id}.${fmt}`);
+    a.setAttribute("download", `${mapFileName(spec)}.${fmt}`);
     a.hidden = !finished;
   }
+  if (panels.conditions) panels.conditions.show(view.sweep, view.thesis);
+}
+
+/** Which engine computed the map, for models whose runs name one (the spec's backend, with
+ * the option's own description from GET /api/models); "" for the others. */
+function backendText(spec) {
+  if (!spec.backend) return "";
+  const option = declared(catalog, spec.model, "backend");
+  return `Computed on the ${spec.backend} backend${option ? ` (${option.description})` : ""}.`;
 }
 
 /** "Fig. 6.4B: caption — θ<sub>p2p</sub> [deg] over η<sub>a</sub> × η<sub>j</sub>" (HTML): the
@@ -71,6 +109,14 @@ function mapTitle(spec) {
   if (t && t.figure) return `${subscripted(t.figure)}: ${subscripted(t.caption)} — ${what}`;
   const m = modelInfo(catalog, spec.model);
   return `${what} (${subscripted(m ? m.description : spec.model)})`;
+}
+
+/** The map's files: "Fig7.6A_cfe_rmse_deg_over_f_hz_S_mass" (its figure, else its model, then
+ * the metric over the axes). */
+export function mapFileName(spec) {
+  const t = view.thesis;
+  const what = t && t.figure ? t.figure.replace(/\.\s*/, "") : spec.model;
+  return fileName(what, spec.metric, "over", ...spec.axes.map((a) => a.name));
 }
 
 function onMapRelayout(ev) {
@@ -124,6 +170,12 @@ function claimItem(c) {
   sec.className = "hint";
   sec.textContent = ` (${c.section})`;
   li.append(b, " ", q, sec);
+  if (c.note) {
+    const note = document.createElement("em");
+    note.className = "claim-note";
+    note.textContent = ` ${c.note}`;
+    li.append(note);
+  }
   return li;
 }
 

@@ -20,11 +20,12 @@ export const view = {
   range: null, // map zoom [x0, x1, y0, y1]
   thesis: null, // GET /api/sweeps/ID/thesis of the map shown
   showThesis: true, // the thesis's layer is drawn
+  spread: false, // a map with replicates shows their range (max − min), not their median
   ownSweep: null, // id of the sweep this page started (not joined): cancelled when another starts
 };
 
-// The panels with a life of their own, set up by main: {viewer, gallery, compare}.
-export const panels = { viewer: null, gallery: null, compare: null };
+// The panels with a life of their own, set up by main: {viewer, gallery, compare, conditions}.
+export const panels = { viewer: null, gallery: null, compare: null, conditions: null };
 
 // The maps drawn on this page this visit, oldest first: [{source, spec}] (spec: the server's,
 // with its defaults filled in), offered for a comparison over the same grid.

@@ -68,6 +68,13 @@ class Tab:
             f"(() => {{ const c = window.dashboardState().clicked; "
             f"return c.length === {n} && c.every(x => x.status === 'done'); }})()")
 
+    def simulate_stored(self, n: int):
+        """Press Simulate on the ``n``-th clicked cell (from 1) once its stored metrics show: a
+        costly model's computed cell runs only when asked (docs/service.md)."""
+        self.page.wait_for_function(f"window.dashboardState().clicked.length >= {n}")
+        index = self.page.evaluate(f"window.dashboardState().clicked[{n - 1}].index")
+        self.page.locator(f"#cell-metrics li[data-index='{index}'] button").click()
+
     def click_map(self, fx: float, fy: float):
         """Click the map's plot area at fractions (fx from the left, fy from the top)."""
         box = self.page.locator("#map .nsewdrag").first.bounding_box()
@@ -137,6 +144,9 @@ def test_dashboard_loads_without_console_errors(tab, live_server):
     # play button comes from the server over the websocket, after the page's scripts ran.
     viewer = tab.page.frame_locator("#viewer-frame")
     viewer.locator("canvas").first.wait_for()
+    # Chromium does not animate a frame below the fold, and viser's panel mounts its controls
+    # through animation frames: the panel shows once the view is on screen, as for a person.
+    tab.page.locator("#viewer-frame").scroll_into_view_if_needed()
     viewer.get_by_role("button", name=re.compile(r"^(Play|Pause)$")).wait_for()
     assert tab.errors == []
     assert tab.dialogs == []
@@ -155,7 +165,7 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
         const main = gd.data[0];
         return {z: main.z, x: main.x, y: main.y, types: [gd._fullLayout.xaxis.type, gd._fullLayout.yaxis.type],
                 shapes: gd.layout.shapes.map(s => ({x0: s.x0, y0: s.y0, xref: s.xref, yref: s.yref, dash: s.line.dash})),
-                annotations: gd.layout.annotations.map(a => a.text),
+                regimes: gd.data.filter(t => t.legendgroup === 'regimes').map(t => t.text[0]),
                 colorbar: main.colorbar.title.text, hover: main.hovertemplate};
     })()""")
     nx, ny = (a["count"] for a in spec["axes"])
@@ -170,9 +180,10 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
     dashed = {(s["xref"], s["x0"]) if s["xref"] == "x" else (s["yref"], s["y0"])
               for s in fig["shapes"] if s["dash"] == "dash"}
     assert dashed == {("x", 1), ("y", 1)}  # 1 lies inside both axes
-    assert {"<b>I</b>", "<b>II</b>", "<b>III</b>"} <= set(fig["annotations"])
+    assert {"<b>I</b>", "<b>II</b>", "<b>III</b>"} <= set(fig["regimes"])
     assert result["unit"] in fig["colorbar"]
     assert all(part in fig["hover"] for part in ("%{x", "%{y", "%{z", result["unit"]))
+    assert tab.page.inner_text("#map-backend") == ""  # a model with one engine names none
     assert tab.errors == []
 
 
@@ -184,7 +195,7 @@ def test_flagged_cells_are_hatched(tab, live_server):
     ax = [result["axes"][a["name"]] for a in result["spec"]["axes"]]
     expected = {(ax[0][i], ax[1][j]) for i, row in enumerate(result["flags"]) for j, f in enumerate(row) if f != 0}
     assert expected, "the preset should have flagged cells at this size"
-    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'flagged')")
+    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'Flagged cells (hatched)')")
     assert set(zip(marks["x"], marks["y"])) == expected
     assert marks["marker"]["symbol"] == "line-ne"
     assert str(len(expected)) in tab.page.inner_text("#map-flags")
@@ -215,11 +226,11 @@ def test_clicking_the_map_simulates_the_cell_and_draws_its_trajectory(tab, live_
     traces = tab.page.evaluate(
         "document.getElementById('traj').data.filter(t => t.showlegend !== false).map(t => [t.name, t.line.color])")
     assert len(traces) == 2 and traces[0][1] != traces[1][1]
-    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'clicked')")
+    marks = tab.page.evaluate("document.getElementById('map').data.find(t => t.name === 'Clicked cells (numbered)')")
     assert len(marks["x"]) == 2
     tab.page.click("#traj-clear")
     assert tab.state()["clicked"] == []
-    assert tab.page.evaluate("document.getElementById('map').data.every(t => t.name !== 'clicked')")
+    assert tab.page.evaluate("document.getElementById('map').data.every(t => t.name !== 'Clicked cells (numbered)')")
     assert tab.page.evaluate("!(document.getElementById('traj').data || []).length")
     assert tab.errors == []
 
@@ -335,19 +346,19 @@ def test_contour_level_and_my_joint_overlay_the_map(tab, live_server):
     page = tab.page
     page.fill("#level-input", "30")
     page.click("#level-form button")
-    level = page.evaluate("document.getElementById('map').data.find(t => t.name === 'level 30')")
+    level = page.evaluate("document.getElementById('map').data.find(t => t.name === 'Contour at 30')")
     assert level["type"] == "contour" and level["contours"]["start"] == level["contours"]["end"] == 30
     assert "levels=30" in tab.state()["url"]
 
     page.click("#scale-card summary")
     page.fill("#scale-kappa_j", "840")
     page.click("#scale-form button")
-    page.wait_for_function("document.getElementById('map').data.some(t => t.name === 'my joint')")
+    page.wait_for_function("document.getElementById('map').data.some(t => t.name === 'My joint')")
     physical = {name: float(page.input_value(f"#scale-{name}"))
                 for name in ("kappa_j", "beta_j", "m", "l", "L0", "beta_max", "tau")}
     with live_server.api() as c:
         groups = c.post("/api/scale", json={"model": "antagonistic", "physical": physical}).json()["groups"]
-    mark = page.evaluate("document.getElementById('map').data.find(t => t.name === 'my joint')")
+    mark = page.evaluate("document.getElementById('map').data.find(t => t.name === 'My joint')")
     assert mark["x"][0] == pytest.approx(groups["eta_a"]) and mark["y"][0] == pytest.approx(groups["eta_j"])
     assert math.isfinite(groups["eta_j"])
     assert page.locator("#scale-groups tbody tr").count() == len(groups)
@@ -355,7 +366,8 @@ def test_contour_level_and_my_joint_overlay_the_map(tab, live_server):
 
 
 def thesis_legend(tab) -> list[str]:
-    return tab.page.evaluate("document.getElementById('map').data.filter(t => t.showlegend).map(t => t.name)")
+    return tab.page.evaluate("document.getElementById('map').data"
+                             ".filter(t => t.showlegend && t.legendgroup === 'thesis').map(t => t.name)")
 
 
 def test_a_first_visit_draws_the_reference_map_without_a_click(tab, live_server):
@@ -375,9 +387,9 @@ def test_a_first_visit_draws_the_reference_map_without_a_click(tab, live_server)
         presets = c.get("/api/presets").json()["presets"]
     tab.page.wait_for_function(f"document.querySelector('#gallery-list li[data-name=\"{reference}\"]')"
                                ".dataset.status === 'done'")
-    cards = tab.page.evaluate("[...document.querySelectorAll('#gallery-list li')].map(l => [l.dataset.name, "
+    cards = tab.page.evaluate("[...document.querySelectorAll('#gallery-list li[data-name]')].map(l => [l.dataset.name, "
                               "l.querySelector('strong').textContent])")
-    assert [n for n, _ in cards] == [p["name"] for p in presets]
+    assert sorted(n for n, _ in cards) == sorted(p["name"] for p in presets)  # in the thesis's order
     assert dict(cards)[reference] == preset(live_server, reference)["figure"]
     painted = tab.page.evaluate(f"""(() => {{
         const c = document.querySelector('#gallery-list li[data-name="{reference}"] canvas');
@@ -409,13 +421,14 @@ def test_the_thesis_layer_on_fig6_4B_is_toggleable_and_apart_from_our_labels(tab
     assert len(legend) == len(claims) and all(n.startswith("Thesis: ") for n in legend)
     over = tab.state()["thesis"]
     # Our regime labels sit where the server's criterion put them, on our map, not at the
-    # thesis's points.
-    annotations = tab.page.evaluate("document.getElementById('map').layout.annotations"
-                                    ".filter(a => (a.hovertext || '').startsWith('Our regime'))")
-    assert [a["text"] for a in annotations] == [f"<b>{lab['name']}</b>" for lab in over["regimes"]["labels"]]
-    for a, lab in zip(annotations, over["regimes"]["labels"]):
-        assert a["x"] == pytest.approx(math.log10(lab["at"]["eta_a"]))
-        assert a["y"] == pytest.approx(math.log10(lab["at"]["eta_j"]))
+    # thesis's points; their hover says what the regime means.
+    ours = tab.page.evaluate("document.getElementById('map').data.filter(t => t.legendgroup === 'regimes')")
+    assert [t["text"][0] for t in ours] == [f"<b>{lab['name']}</b>" for lab in over["regimes"]["labels"]]
+    meaning = {r["name"]: r["meaning"] for r in over["regimes"]["names"]}
+    for t, lab in zip(ours, over["regimes"]["labels"]):
+        assert t["x"] == [pytest.approx(lab["at"]["eta_a"])] and t["y"] == [pytest.approx(lab["at"]["eta_j"])]
+        assert t["hovertemplate"].startswith(f"<b>Our regime {lab['name']}</b>")
+        assert meaning[lab["name"]].split()[0] in t["hovertemplate"]
     tab.page.click("#thesis-details summary")
     assert tab.page.locator("#thesis-claims li").count() == len(claims)
     assert claims[0]["quote"] in tab.page.inner_text("#thesis-claims")
@@ -624,6 +637,8 @@ def test_the_thesis_layer_on_a_fig7_6_map(tab, live_server):
     for text in (*main, *axes_titles):
         assert not any(name in text for name in ("mean_speed_cm_s", "f_hz", "S_mass")), text
     assert "cm/s" in main[0] and "Hz" in axes_titles[0]
+    # The engine that computed it (the service's default backend for sweeps), named under the map.
+    assert tab.page.inner_text("#map-backend").startswith("Computed on the cpu backend (")
     assert tab.errors == []
 
 
@@ -645,16 +660,22 @@ def test_a_mujoco_map_shows_an_eta_and_a_new_map_cancels_it(tab, live_server):
     assert tab.errors == []
 
 
-def test_a_beetle_map_click_plays_its_replay_at_once(tab, live_server):
+def test_a_beetle_map_click_plays_its_replay_once_simulated(tab, live_server):
     tab.open(live_server, BEETLE_MAP)
     tab.wait_map_done()
-    tab.click_map(0.25, 0.25)
+    tab.click_map(0.25, 0.25)  # a computed cell: its stored metrics; Simulate runs and plays it
+    tab.simulate_stored(1)
     tab.wait_clicked_done(1)
     sim = tab.state()["clicked"][0]["simId"]
     wait_for(lambda: viewer_state(live_server), 60, 0.1, "the replay to play",
              until=lambda v: v["loaded"] == sim and v["t"] > 0.3)
     assert tab.state()["run"] == sim
     tab.page.locator("#gait .nsewdrag").first.wait_for()
+    # The click brought the 3D view (below the map) into the window, its panels starting on screen.
+    tab.page.wait_for_function("(() => { const f = document.getElementById('viewer-frame').getBoundingClientRect(); "
+                               "const g = document.getElementById('gait').getBoundingClientRect(); "
+                               "return f.top >= 0 && f.bottom <= window.innerHeight + 1 && "
+                               "g.top < window.innerHeight; })()", timeout=10_000)
     # The live form takes the clicked cell's parameters.
     with live_server.api() as c:
         params = c.get(f"/api/simulations/{sim}").json()["request"]["params"]
@@ -689,6 +710,7 @@ def test_a_beetle_run_shows_its_body_path_from_above_and_from_the_side(tab, live
                            "(document.getElementById('map').data || []).length > 0")
     assert page.is_hidden("#path-panel")
     tab.click_map(0.02, 0.5)  # the compliant joints (0.2x)
+    tab.simulate_stored(1)
     tab.wait_clicked_done(1)
     page.wait_for_function("(document.getElementById('path-xy').data || []).length === 1")
     assert page.is_visible("#path-xy") and page.is_visible("#path-xz")
@@ -712,6 +734,7 @@ def test_a_beetle_run_shows_its_body_path_from_above_and_from_the_side(tab, live
 
     # A second clicked run (5x) adds its path in its own colour.
     tab.click_map(0.98, 0.5)
+    tab.simulate_stored(2)
     tab.wait_clicked_done(2)
     page.wait_for_function("(document.getElementById('path-xz').data || []).length === 2")
     second = tab.state()["clicked"][1]["simId"]
