@@ -48,6 +48,15 @@ class Log:
     def starts(self) -> list[str]:
         return [j for e, j in self.events if e == "start"]
 
+    def most_at_once(self, prefix: str) -> int:
+        """The most tasks whose job id starts with ``prefix`` that ran at the same time."""
+        running, most = set(), 0
+        for e, j in self.events:
+            if j.startswith(prefix):
+                running = running | {j} if e == "start" else running - {j}
+                most = max(most, len(running))
+        return most
+
 
 @pytest.mark.slow
 def test_queued_tasks_start_by_priority_then_in_submission_order():
@@ -81,12 +90,7 @@ def test_long_sweep_tasks_leave_the_reserved_worker_to_interactive_work():
         pool.submit(Task(job_id="run", fn="pack_json", args=({},), timeout_s=60, priority=INTERACTIVE))
         log.wait_done(4)
         # Never two long tasks at once; the run took the reserved worker as soon as it came.
-        running, most = set(), 0
-        for e, j in log.events:
-            if j.startswith("long"):
-                running = running | {j} if e == "start" else running - {j}
-                most = max(most, len(running))
-        assert most == 1, log.events
+        assert log.most_at_once("long") == 1, log.events
         assert log.starts().index("run") == 1, log.events
     finally:
         pool.close()
@@ -106,12 +110,7 @@ def test_background_tasks_leave_the_reserved_worker_to_interactive_work():
         wait_for(lambda: log.starts(), 120, what="the first background task to start")
         pool.submit(Task(job_id="run", fn="pack_json", args=({},), timeout_s=60, priority=INTERACTIVE))
         log.wait_done(4)
-        running, most = set(), 0
-        for e, j in log.events:
-            if j.startswith("bg"):
-                running = running | {j} if e == "start" else running - {j}
-                most = max(most, len(running))
-        assert most == 1, log.events
+        assert log.most_at_once("bg") == 1, log.events
         assert log.starts().index("run") == 1, log.events
     finally:
         pool.close()
