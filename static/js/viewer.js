@@ -233,7 +233,7 @@ export class ViewerPanel {
     pick.className = "link run-pick";
     const label = (k) => textLabel(paramInfo(this.catalog, run.model, k), k, { unit: false });
     const params = run.params ? Object.entries(run.params).slice(0, 3)
-      .map(([k, v]) => `${label(k)}=${typeof v === "number" ? Number(v).toPrecision(3) : v}`).join(", ") : "";
+      .map(([k, v]) => `${label(k)} = ${typeof v === "number" ? Number(Number(v).toPrecision(3)) : v}`).join(", ") : "";
     const m = modelInfo(this.catalog, run.model);
     const what = m ? m.description.split(/[,(]/)[0].trim() : "run";
     pick.textContent = `${what}: ${params || run.id.slice(0, 8)}`;
@@ -250,7 +250,11 @@ export class ViewerPanel {
     dl.textContent = "Download standalone replay";
     dl.className = "run-download";
     dl.setAttribute("download", `replay-${run.id}.html`);
-    li.append(pick, replay, dl);
+    const bundle = document.createElement("a");  // the run's JSON, CSV and replay in one zip
+    bundle.href = `/api/simulations/${encodeURIComponent(run.id)}/bundle`;
+    bundle.textContent = "Download all (JSON, CSV, replay)";
+    bundle.className = "run-bundle";
+    li.append(pick, replay, dl, bundle);
     return li;
   }
 

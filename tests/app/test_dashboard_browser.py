@@ -778,6 +778,7 @@ def test_beetle_replay_loads_plays_and_seeks_in_the_3d_view(tab, live_server):
     page.wait_for_function("!document.getElementById('play-toggle').disabled")
     assert page.get_attribute(f"#runs-list li[data-id='{sim}'] .run-download", "href") == \
         f"/api/viewer/standalone/{sim}"
+    assert page.get_attribute(f"#runs-list li[data-id='{sim}'] .run-bundle", "href") == f"/api/simulations/{sim}/bundle"
     page.locator("#gait .nsewdrag").first.wait_for()
 
     # Scrub to the start with the timeline slider.
