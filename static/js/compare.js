@@ -222,7 +222,7 @@ export class ComparePanel {
       if (kept && [...sel.options].some((o) => o.value === kept[k])) sel.value = kept[k];
     }
     const drawn = name.startsWith(DRAWN) ? this.drawn()[Number(name.slice(DRAWN.length))] : null;
-    $("compare-why").textContent = r ? `${r.why} (${r.doc})`
+    $("compare-why").textContent = r ? `${r.why} (thesis: ${r.equation})`
       : drawn ? "A is the map shown, B the map drawn before: the same grid, so B − A is taken cell by cell." : "";
   }
 
