@@ -262,8 +262,9 @@ class Viewer:
                     self._t = 0.0  # play at the end starts again
                 self._playing = True
                 self._sync_gui()
+        state = self.state()  # where playing starts from, before the play loop is woken
         self._wake.set()
-        return self.state()
+        return state
 
     def pause(self) -> dict:
         with self._lock:

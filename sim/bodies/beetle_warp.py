@@ -201,10 +201,11 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop
     prof = wp.zeros((chunk, N, N_J, 2), dtype=f64)
     act, target = wp.zeros((N, 2, N_J), dtype=f64), wp.zeros((N, N_J), dtype=f64)
     touching = wp.zeros((N, len(LEGS)), dtype=i32)
+    mtu = wp.zeros((N, N_J), dtype=f64)
     inputs = [step, prof_base, h, wd.qpos, wd.qvel, wd.sensordata, wp.array(qadr, dtype=i32),
               wp.array(vadr, dtype=i32), wp.array(aids, dtype=i32), wp.array(touch_adr, dtype=i32), a["gait"],
               a["phases"], a["mode"], prof, a["kp"], a["kd"], a["a0"], a["w"], a["eta"], a["lmin"], a["S"],
-              a["printed"], a["beta0"], a["threshold"], act, target, wd.ctrl, wm.dof_damping, touching]
+              a["printed"], a["beta0"], a["threshold"], act, target, wd.ctrl, wm.dof_damping, touching, mtu]
 
     def load_prof(first: int) -> None:
         """The prescribed values of steps ``first`` .. ``first + chunk - 1`` onto the device."""
@@ -240,7 +241,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop
         qpos = wd.qpos.numpy().astype(np.float64)
         rec.touching[:] = touching.numpy() != 0
         touching.zero_()
-        rec.record(i * h, np.degrees(qpos[:, qadr]), np.degrees(target.numpy()), act.numpy(),
+        rec.record(i * h, np.degrees(qpos[:, qadr]), np.degrees(target.numpy()), act.numpy(), mtu.numpy(),
                    wd.xipos.numpy().astype(np.float64), xmat, thorax, abdomen)
         warnings[:] += (wd.overflow.numpy() != 0) | ~np.all(np.isfinite(qpos), axis=1)
         wd.overflow.zero_()

@@ -70,9 +70,11 @@ def control(step: wp.array(dtype=wp.int32), prof_base: wp.array(dtype=wp.int32),
             S: wp.array2d(dtype=f64), printed: wp.array(dtype=wp.int32), beta0: wp.array2d(dtype=f64),
             threshold: wp.array(dtype=f64),
             act: wp.array3d(dtype=f64), target: wp.array2d(dtype=f64), ctrl: wp.array2d(dtype=wp.float32),
-            damping: wp.array2d(dtype=wp.float32), touching: wp.array2d(dtype=wp.int32)):
+            damping: wp.array2d(dtype=wp.float32), touching: wp.array2d(dtype=wp.int32),
+            mtu: wp.array2d(dtype=f64)):
     """One step of world ``b``, joint ``j`` (the arrays as beetle_engine._control takes them;
-    ``prof`` holds the prescribed values of steps prof_base[0] .. on)."""
+    ``prof`` holds the prescribed values of steps prof_base[0] .. on; ``mtu`` receives the MTU
+    pair's torque of eq. 4.18 at the step's state [dyn cm], as the CPU engine records it)."""
     b, j = wp.tid()
     deg = f64(3.141592653589793) / f64(180.0)
     two_pi = f64(6.283185307179586)
@@ -133,5 +135,6 @@ def control(step: wp.array(dtype=wp.int32), prof_base: wp.array(dtype=wp.int32),
     # Backward Euler of the muscles' stiffness: h k joins the implicitly integrated damping.
     damping[b, vadr[j]] = wp.float32(beta0[b, j] + S[b, j] * (c + h * wp.max(kq, f64(0.0))))
     ctrl[b, aids[j]] = wp.float32(t0 * S[b, j])
+    mtu[b, j] = S[b, j] * (t0 - c * qd)
     if kind == 2 and f64(sensordata[b, touch_adr[leg]]) > threshold[b]:
         touching[b, leg] = 1  # stance: any step of the record interval

@@ -548,7 +548,9 @@ def test_compare_a_custom_sweep_with_another_drawn_before_over_the_same_grid(tab
     with live_server.api() as c:
         model = next(m for m in c.get("/api/models").json()["models"] if m["name"] == spec["model"])
         symbol = next(p["symbol"] for p in model["params"] if p["name"] == "mu_c")
-    assert len(options) == 1 and f"{symbol} = 1 (here 2)" in options[0]["text"]
+    # an <option> holds plain text: the symbol as the page writes it there (μ_c as "μ(c)")
+    plain = page.evaluate("s => import('/static/js/registry.js').then((m) => m.plainSymbol(s))", symbol)
+    assert len(options) == 1 and f"{plain} = 1 (here 2)" in options[0]["text"]
     assert "mu_c" not in options[0]["text"]  # symbols, not internal names
     page.select_option("#compare-reading", options[0]["value"])
     page.click("#compare-run")

@@ -105,7 +105,7 @@ def test_playback_moves_time_forward_and_pause_holds_it(viewer, beetle_replay):
     viewer.show_replay(beetle_replay, "b")
     viewer.set_speed(0.5)
     before = viewer.perf()["pose_updates"]
-    assert viewer.play()["t"] == 0.0
+    assert viewer.play()["t"] == pytest.approx(0.0, abs=0.05)  # from the start (a play-loop tick may pass)
     seen = []
 
     def replay_time() -> float:

@@ -126,6 +126,12 @@ def _cells(mask) -> str:
     return f"{int(mask.sum())} cells"
 
 
+def _span(x, mask, digits: int = 2) -> str:
+    """"lo-hi" of ``x`` over the cells of ``mask`` ("none" where the map has no such cell)."""
+    v = x[mask]
+    return f"{np.nanmin(v):.{digits}f}-{np.nanmax(v):.{digits}f}" if np.isfinite(v).any() else "none"
+
+
 def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
     """The thesis's statements on where and how the walk degrades (sec. 7.2.3), each over the
     map's cells of the region it names."""
@@ -145,20 +151,19 @@ def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
     return (
         Check(claim="ε converges to zero at the lowest frequency", section=W.SEC, quote=W.QUOTE_ZERO,
               thesis=f"ε → 0 at f = {f.min():g} Hz",
-              ours=f"ε {np.nanmin(eps[low_f]):.2f}-{np.nanmax(eps[low_f]):.2f}° along f = {f.min():.2g} Hz "
+              ours=f"ε {_span(eps, low_f)}° along f = {f.min():.2g} Hz "
                    f"({int((eps[low_f] < 1.0).sum())} of {int(low_f.sum())} cells under 1°)",
               criterion="ε under 1° in more than half of the lowest frequency's cells (partly: some)",
               verdict=share(int((eps[low_f] < 1.0).sum()), int(low_f.sum()))),
         Check(claim="at low S_mass and high f: ε of 15-20° with the amplitude kept (phase lag)", section=W.SEC,
               quote=W.QUOTE_LAG, thesis=f"ε {lo:g}-{hi:g}°, P2P ≈ 1 at f ≥ 5 Hz, S_mass ≤ 3",
-              ours=f"ε {np.nanmin(eps[lag]):.2f}-{np.nanmax(eps[lag]):.2f}°, P2P {np.nanmin(p2p[lag]):.2f}-"
-                   f"{np.nanmax(p2p[lag]):.2f} over the {_cells(lag)} at f ≥ 5 Hz, S_mass ≤ 3; "
+              ours=f"ε {_span(eps, lag)}°, P2P {_span(p2p, lag)} over the {_cells(lag)} at f ≥ 5 Hz, S_mass ≤ 3; "
                    f"{int((in_lag & near1 & lag).sum())} with both",
               criterion=f"ε within {lo:g}-{hi:g}° and P2P within {W.P2P_LOW:g}-{W.P2P_HIGH:g} in more than half of "
                         "those cells (partly: some)", verdict=share(int((in_lag & near1 & lag).sum()), int(lag.sum()))),
         Check(claim="P2P ratio near zero at high S_mass and high f", section=W.SEC, quote=W.QUOTE_P2P_ZERO,
               thesis="P2P/P2P_target → 0 at S_mass 10-20, f 5-10 Hz",
-              ours=f"P2P {np.nanmin(p2p[zero]):.2f}-{np.nanmax(p2p[zero]):.2f} over the {_cells(zero)} there; "
+              ours=f"P2P {_span(p2p, zero)} over the {_cells(zero)} there; "
                    f"{int((p2p[zero] < 0.2).sum())} under 0.2",
               criterion="P2P ratio under 0.2 in more than half of those cells (partly: some)",
               verdict=share(int((p2p[zero] < 0.2).sum()), int(zero.sum()))),

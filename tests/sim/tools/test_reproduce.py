@@ -41,7 +41,8 @@ def test_the_report_shows_each_checks_verdict(results, report):
     """A check with a verdict column is the row of the Markdown that starts with its claim and
     ends with its verdict."""
     lines = report.splitlines()
-    for c in [*results.walking.checks, *results.fig7_6_grid.checks, *results.fig7_8.checks, *results.fig7_3.checks]:
+    parts = (*results.walking, *results.fig7_6_grid, *results.fig7_8, results.fast_tracking, *results.fig7_3)
+    for c in [c for part in parts for c in part.checks]:
         assert f"| {c.claim} | " in report
         assert any(l.startswith(f"| {c.claim} | ") and l.endswith(f" | {c.verdict} |") for l in lines), c.claim
 
