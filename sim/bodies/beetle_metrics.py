@@ -32,14 +32,10 @@ def p2p_ratio(run, ctx=None) -> float:
 
 
 def mean_speed(run, ctx=None) -> float:
-    """Speed of the abdomen's centre in the horizontal plane over 0.1 s windows: at the 10 ms
-    record interval the leg-contact vibration of the body would dominate the mean."""
-    t = run.t
-    dt = np.median(np.diff(t)) if len(t) > 1 else 0.0
-    w = max(1, int(round(0.1 / dt))) if len(t) > 1 else 1
-    seg = run.abdomen_path[::w, :2]
-    v = np.linalg.norm(np.diff(seg, axis=0), axis=1) / (w * dt) if len(seg) > 1 else np.zeros(0)
-    return float(np.nanmean(v)) if v.size else 0.0
+    """Speed of the abdomen's centre in the horizontal plane over 0.1 s windows
+    (:func:`sim.bodies.gait_analysis.horizontal_steps`)."""
+    steps, interval = gait.horizontal_steps(run.t, run.abdomen_path)
+    return float(np.nanmean(steps / interval)) if steps.size else 0.0
 
 
 def feti_p2p(run, ctx=None) -> float:

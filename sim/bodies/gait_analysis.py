@@ -128,14 +128,21 @@ def joint_rmse(t: np.ndarray, q_deg: np.ndarray, target_deg: np.ndarray) -> dict
     return {leg: dict(zip(JOINTS, map(float, rmse[i]))) for i, leg in enumerate(LEGS)}
 
 
+def horizontal_steps(t: np.ndarray, path: np.ndarray, window_s: float = 0.1) -> tuple[np.ndarray, float]:
+    """The horizontal lengths [cm] of a path's steps between samples ``window_s`` [s] apart, and
+    that interval [s] (none with fewer than two samples): at the 10 ms record interval the
+    leg-contact vibration of the body would dominate a path's length and speed."""
+    if len(t) < 2:
+        return np.zeros(0), 0.0
+    dt = float(np.median(np.diff(t)))
+    w = max(1, int(round(window_s / dt)))
+    return np.linalg.norm(np.diff(path[::w, :2], axis=0), axis=1), w * dt
+
+
 def straightness(t: np.ndarray, path: np.ndarray, window_s: float = 0.1) -> float:
     """The thorax's net horizontal displacement over the horizontal length of its path, both
-    over the whole run, the path sampled every ``window_s`` [s] (as the mean speed is, so the
-    leg-contact vibration does not count as path): 1 a straight path, near 0 an erratic or
-    circling one; NaN if the body did not move."""
-    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
-    if not dt > 0:
-        return float("nan")
-    seg = path[::max(1, int(round(window_s / dt))), :2]
-    length = float(np.sum(np.linalg.norm(np.diff(seg, axis=0), axis=1)))
+    over the whole run, the path sampled every ``window_s`` [s] (:func:`horizontal_steps`, as
+    the mean speed is): 1 a straight path, near 0 an erratic or circling one; NaN if the body
+    did not move."""
+    length = float(np.sum(horizontal_steps(t, path, window_s)[0]))
     return float(np.linalg.norm(path[-1, :2] - path[0, :2]) / length) if length > 0 else float("nan")

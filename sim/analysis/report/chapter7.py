@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.analysis.report import ch7_words as W
+from sim.analysis.report.readings import MAX_TILT_DEG
 from sim.analysis.report.replicates import REPLICATES, Spread, Walks, replicated, works_of
 from sim.analysis.report.rows import Check, share, verdict, verdict_of_parts
 from sim.data import thesis
@@ -62,7 +63,7 @@ def _walking_checks(lengths: str, w: Walks, rough: Walks, free: Walks) -> tuple[
     tag = f" [{lengths} lengths]"
     n = len(w)
     eps, p2p, tilt = w["cfe_rmse_deg"], w["p2p_ratio"], w["max_tilt_deg"]
-    upright = tilt.holds(lambda x: x <= 30.0)
+    upright = tilt.holds(lambda x: x <= MAX_TILT_DEG)
     rh = Spread(tuple(r["joint_rmse_deg"]["R3"]["FeTi"] - max(r["joint_rmse_deg"]["R3"]["ThC"],
                                                                r["joint_rmse_deg"]["R3"]["CFe"]) for r in w.records))
     per_joint = {j: Spread(tuple(r["joint_rmse_deg"]["R3"][j] for r in w.records)) for j in ("ThC", "CFe", "FeTi")}
@@ -73,8 +74,8 @@ def _walking_checks(lengths: str, w: Walks, rough: Walks, free: Walks) -> tuple[
         Check(claim=f"accurate CFe tracking at {thesis.WALK_F_HZ:g} Hz (Fig. 7.5D){tag}", section=W.SEC,
               quote=W.QUOTE_TRACKING, thesis=f"ε < {W.EPS:g}°, P2P/P2P_target ≈ 1",
               ours=f"ε {eps.text()}°, P2P ratio {p2p.text()}, largest tilt {tilt.text(0)}°",
-              criterion=f"{crit}: ε < {W.EPS:g}° and P2P ratio within {W.P2P_LOW:g}-{W.P2P_HIGH:g}, body within 30° "
-                        "of level (partly: some of the three)",
+              criterion=f"{crit}: ε < {W.EPS:g}° and P2P ratio within {W.P2P_LOW:g}-{W.P2P_HIGH:g}, body within "
+                        f"{MAX_TILT_DEG:g}° of level (partly: some of the three)",
               verdict=verdict_of_parts([eps.holds(lambda x: x < W.EPS), p2p.holds(_in_band), upright])),
         Check(claim=f"the uneven terrain walked without retuning the controller{tag}", section=W.SEC,
               quote=W.QUOTE_UNEVEN, thesis="the flat ground's gait and controller cross it",
