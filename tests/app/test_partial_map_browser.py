@@ -46,7 +46,7 @@ def test_a_filling_map_is_drawn_with_nearest_cell_shading_and_a_partial_mark(liv
             assert 32 <= n < total, "stopped while the map fills"
             mark = f"partial: {n} of {total} cells"
             tab.page.wait_for_function(
-                f"(document.getElementById('map').layout.annotations || []).some(a => a.text.startsWith({mark!r}))")
+                f"((document.getElementById('map').layout || {{}}).annotations || []).some(a => a.text.startsWith({mark!r}))")
             fig = tab.page.evaluate("""(() => {
                 const gd = document.getElementById('map');
                 return {names: gd.data.map(t => t.name), types: gd.data.map(t => t.type),
