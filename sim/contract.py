@@ -19,7 +19,7 @@ from typing import Any, Callable, Literal
 
 import numpy as np
 
-from sim.flags import NOT_PERIODIC, OK, UNDEFINED
+from sim.flags import NOT_PERIODIC, OK, UNDEFINED, of_physics
 from sim.params import ParameterError, ParamInfo, Validated, check_flat, infos, param
 
 Kind = Literal["nondimensional", "dimensional", "mujoco"]
@@ -162,7 +162,8 @@ class CellRunner:
 def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, ...],
                   sketch: Callable[[Any], dict] | None = None) -> CellRunner:
     """``run_cells`` of a body that records whole runs: ``simulate(batch)`` gives one run per
-    cell (with its ``warnings`` count), then every asked metric's ``of_run`` measures it, and
+    cell (with its ``warnings`` count: a cell whose MuJoCo warned is flagged, its metrics NaN,
+    :func:`sim.flags.of_physics`), then every asked metric's ``of_run`` measures it, and
     ``sketch`` (when given) keeps a small drawing of each run with the cell."""
     missing = [m.name for m in metrics if m.of_run is None]
     if missing:
@@ -170,8 +171,9 @@ def measured_runs(simulate: Callable[[CellBatch], list], metrics: tuple[Metric, 
 
     def run_cells(batch: CellBatch) -> CellResults:
         runs = simulate(batch)
+        run_flags = np.array([of_physics(True, int(r.warnings)) for r in runs], dtype=np.int64)
         ok = np.full(len(runs), OK, dtype=np.int64)
-        measured = {m.name: settled([m.of_run(r, batch.context) for r in runs], ok)
+        measured = {m.name: settled([m.of_run(r, batch.context) for r in runs], ok, run_flags)
                     for m in metrics if m.name in batch.metrics}
         return CellResults(values={k: v for k, (v, _) in measured.items()},
                            flags={k: f for k, (_, f) in measured.items()},

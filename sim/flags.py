@@ -29,7 +29,8 @@ class Flag:
 OK, NONFINITE, UNBOUNDED, UNDEFINED, NOT_PERIODIC, OVERFLOW, LOST = 0, 1, 2, 3, 4, 5, 6
 FLAGS = (
     Flag(OK, "ok", "computed"),
-    Flag(NONFINITE, "nonfinite", "the integration produced NaN or infinity (numerically unstable)"),
+    Flag(NONFINITE, "nonfinite", "the integration produced NaN or infinity, or MuJoCo reported the "
+                                 "simulation unstable and reset it (numerically unstable)"),
     Flag(UNBOUNDED, "unbounded", "the angle left the valid range [valid_min_deg, valid_max_deg]"),
     Flag(UNDEFINED, "undefined", "the metric's event never happened within the duration"),
     Flag(NOT_PERIODIC, "not_periodic", "the last two cycles differ; the response has not settled"),
@@ -41,6 +42,13 @@ FLAGS = (
 #: code -> "name: description" (the result JSON's ``flag_names``).
 FLAG_NAMES = {f.code: f.label for f in FLAGS}
 BY_NAME = {f.name: f for f in FLAGS}
+
+
+def of_physics(finite: bool, mujoco_warnings: int) -> int:
+    """A MuJoCo run's flag: not ok when its state is not finite or when MuJoCo warned (a NaN,
+    infinity or huge acceleration, after which MuJoCo resets the state and goes on, or a full
+    contact buffer): the numbers after a warning are not the model's."""
+    return OK if finite and mujoco_warnings == 0 else NONFINITE
 
 
 def public() -> list[dict]:

@@ -27,6 +27,21 @@ import numpy as np
 
 Kind = Literal["float", "int", "bool", "choice"]
 
+#: The engine bounds: what a number may be where its physics declares no bound of its own (a
+#: side of :func:`param`'s range left open). A magnitude above ``MAGNITUDE_MAX`` (in the
+#: parameter's own unit) is refused, and so is a strictly positive quantity (``lo=0``,
+#: ``lo_open``: it divides, or sets a time scale) below ``POSITIVE_MIN``. The thesis's values
+#: lie within 1e-5 to 1e4 in these units (J_hat 1e-4, eta_a 66 to 1e3, kappa_max 1320 dyn/cm),
+#: so every map it draws is inside by six decades or more; and a product of up to 25 values
+#: each within [1e-12, 1e12] stays inside float64 (|x| < 1.8e308), so no parameter alone, at
+#: its bound with the others at their defaults, overflows the engine's arithmetic (its step
+#: size, step count or torque: tests/sim/test_param_bounds.py). A combination of several
+#: values at their bounds still can (eta_a = 1e12 with J_hat = 1e-12 asks for more steps than
+#: a 64-bit count holds): such a run is flagged ``overflow`` (:mod:`sim.flags`), never "ok".
+#: docs/model.md ("Engine bounds") lists each parameter's range.
+MAGNITUDE_MAX = 1e12
+POSITIVE_MIN = 1e-12
+
 
 @dataclass(frozen=True, kw_only=True)
 class ParamInfo:
@@ -51,6 +66,13 @@ class ParamInfo:
     @property
     def numeric(self) -> bool:
         return self.kind in ("float", "int")
+
+    @property
+    def range_text(self) -> str:
+        """The allowed range in words ("[1e-12, 1e+12]", "(0, 1]"), "" for a non-number."""
+        if not self.numeric:
+            return ""
+        return f"{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}]"
 
     def public(self) -> dict:
         """JSON-ready description (``/api/models``): no infinities, which JSON cannot hold."""
@@ -78,7 +100,13 @@ def param(default, *, symbol: str, doc: str, unit: str = "1", lo: float = -math.
           kind: Kind | None = None, optional: bool = False):
     """A dataclass field with its type, physical documentation and allowed range. The type
     follows the default (``True`` a switch, ``3`` an integer, ``3.0`` a number, a word with
-    ``choices``) unless ``kind`` says otherwise."""
+    ``choices``) unless ``kind`` says otherwise. A side of the range left open takes the
+    engine bound (:data:`MAGNITUDE_MAX`, :data:`POSITIVE_MIN`) unless ``allow_inf``."""
+    if not allow_inf:
+        hi = min(hi, MAGNITUDE_MAX)
+        lo = max(lo, -MAGNITUDE_MAX)
+        if lo_open and lo == 0:
+            lo, lo_open = POSITIVE_MIN, False
     meta = {"symbol": symbol, "unit": unit, "doc": doc, "lo": lo, "hi": hi, "lo_open": lo_open,
             "allow_inf": allow_inf, "choices": tuple(choices), "optional": optional,
             "kind": kind or _kind_of(default, choices)}

@@ -166,7 +166,7 @@ def _simulate_cells(batch: CellBatch) -> list[BeetleRun]:
 
 def _run(params: dict, stimulus, duration: float, options: BeetleOptions) -> RunResult:
     run = run_flat(params, duration, replay_fps=options.replay_fps, backend=options.backend)
-    flag = flags.OK if np.all(np.isfinite(run.path)) else flags.NONFINITE
+    flag = flags.of_physics(bool(np.all(np.isfinite(run.path))), run.warnings)
     n = len(run.t)
     used = {**{k: i.default for k, i in parameter_infos().items()}, **params}
     return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=used,

@@ -26,6 +26,7 @@ import numpy as np
 from sim.data.thesis import G_CGS, RANGE_DEG, TABLE_4_2_BODY, TABLE_4_2_LEGS, TABLE_4_3, TABLE_7_1
 from sim.joints.groups import MN_MM_IN_DYN_CM
 from sim.params import ParameterError, Validated, param
+from sim.bodies.timestep import compiled, timestep_param
 
 LEGS = ("L1", "L2", "L3", "R1", "R2", "R3")  # left/right, front to hind
 JOINTS = ("ThC", "CFe", "FeTi")
@@ -92,8 +93,7 @@ class BeetleParams(Validated):
     contact_exclusions: str = param("contralateral", symbol="no contact", choices=("all_pairs", "contralateral"),
                                     doc="all_pairs: body and leg segments touch only the ground; contralateral: "
                                         "only contralateral leg-segment pairs never collide (sec. 4.7)")
-    timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,
-                            doc="MuJoCo time step (1 ms, semi-implicit Euler)")
+    timestep: float = timestep_param("MuJoCo time step (1 ms, semi-implicit Euler)")
     friction: float = param(0.5, symbol="μ_s", unit="1", lo=0.0, doc="sliding friction (sec. 4.7)")
     contact_timeconst: float = param(0.004, symbol="solref_0", unit="s", lo=0.0, lo_open=True,
                                      doc="contact time constant: stiff, near-rigid contacts")
@@ -112,6 +112,13 @@ class BeetleParams(Validated):
     fixed_body: bool = False
     lock_thc: bool = False
     lock_cfe: bool = False
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.S_mass < 1 and trunk_scale(self) <= 0:  # body_weight: (S_mass - 1) body weights off a trunk lighter than that
+            least = 1.0 - (THORAX[3] + ABDOMEN[3]) / (THORAX[3] + ABDOMEN[3] + _legs_mass())
+            raise ParameterError("S_mass", f"must be > {least:.3g} when S_mass scales the body weight: "
+                                           "below that the trunk's mass would not be positive")
 
 
 def _unit(v):
@@ -295,7 +302,7 @@ def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
 
 
 def compile_model(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjModel:
-    return build_spec(p, terrain).compile()
+    return compiled(build_spec(p, terrain))
 
 
 def to_mjcf(p: BeetleParams = BeetleParams(), terrain=None) -> str:

@@ -135,6 +135,8 @@ def horizontal_steps(t: np.ndarray, path: np.ndarray, window_s: float = 0.1) -> 
     if len(t) < 2:
         return np.zeros(0), 0.0
     dt = float(np.median(np.diff(t)))
+    if not dt > 0:  # MuJoCo reset an unstable run's clock to 0 (the run is flagged): no steps
+        return np.zeros(0), 0.0
     w = max(1, int(round(window_s / dt)))
     return np.linalg.norm(np.diff(path[::w, :2], axis=0), axis=1), w * dt
 

@@ -21,6 +21,7 @@ from sim.joints.activation import ActivationParams
 from sim.joints.groups import MN_MM_IN_DYN_CM, physics_joint_groups
 from sim.joints.mtu import LENGTH_CONVENTIONS, active_force_hat
 from sim.params import Validated, param
+from sim.bodies.timestep import compiled, timestep_param
 from sim.joints.stimuli import Pulses, Spikes, Stimulus, activation_of, deactivation_rate_of
 from sim.bodies.replay import static_geometry
 
@@ -117,8 +118,7 @@ def protocol(name: str, drive: str = "activation", activation: ActivationParams 
 class PhysicsJointOptions(Validated):
     """How the MuJoCo joint is built and stepped (CGS)."""
 
-    timestep: float = param(1e-3, symbol="Δt", unit="s", lo=0.0, lo_open=True,
-                            doc="MuJoCo time step (sec. 4.6.1: 1 ms, semi-implicit Euler)")
+    timestep: float = timestep_param("MuJoCo time step (sec. 4.6.1: 1 ms, semi-implicit Euler)")
     gravity: float = param(thesis.G_CGS, symbol="g", unit="cm/s^2", lo=0.0, doc="gravity along -z")
     tibia_radius: float = param(0.05, symbol="r_tibia", unit="cm", lo=0.0, lo_open=True,
                                 doc="capsule radius of the tibia (geometry only; mass is fixed)")
@@ -172,7 +172,7 @@ def build_spec(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJoi
 
 
 def compile_model(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> mujoco.MjModel:
-    return build_spec(p, o).compile()
+    return compiled(build_spec(p, o))
 
 
 def to_mjcf(p: LocustFeTi = LocustFeTi(), o: PhysicsJointOptions = PhysicsJointOptions()) -> str:

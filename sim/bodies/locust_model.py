@@ -70,7 +70,7 @@ def _simulate_cells(batch: CellBatch) -> list[CellRun]:
 def _run(params: dict, stimulus, duration: float, options: ReplayOptions) -> RunResult:
     joint, opts = locust.from_flat(params)
     run = locust.simulate(joint, stimulus, duration, opts, replay_fps=options.replay_fps)
-    flag = flags.OK if np.all(np.isfinite(run.theta)) else flags.NONFINITE
+    flag = flags.of_physics(bool(np.all(np.isfinite(run.theta))), run.warnings)
     used = {**{k: v for k, v in joint.as_dict().items() if k != "activation"},
             **joint.activation.as_dict(), **opts.as_dict()}
     return RunResult(model="locust_joint", time_unit="s", t=run.t, flag=flag, params=used, theta=run.theta,

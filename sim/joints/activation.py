@@ -27,7 +27,11 @@ import numpy as np
 from numba import njit
 
 from sim.data.thesis import TABLE_5_3
-from sim.params import Validated, param
+from sim.params import ParameterError, Validated, param
+
+#: Most integration steps of one activation trace (its step is tau_s / 50, at most 0.1 ms):
+#: 10 million steps keep a trace's four arrays within a few hundred MB.
+MAX_STEPS = 1e7
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -129,7 +133,11 @@ def activation_trace(spike_times_s, duration_s: float, p: ActivationParams = Act
     unit = p.time_unit_s
     if dt_s is None:
         dt_s = min(p.tau_s * unit / 50.0, 1e-4)
-    n = max(2, int(math.ceil(duration_s / dt_s)) + 1)
+    steps = duration_s / dt_s
+    if steps > MAX_STEPS:
+        raise ParameterError("tau_s", f"τ_s = {p.tau_s:g} x {unit:g} s asks for steps of {dt_s:.3g} s: "
+                                      f"{steps:.3g} steps over {duration_s:g} s, at most {MAX_STEPS:.0e}")
+    n = max(2, int(math.ceil(steps)) + 1)
     t = np.linspace(0.0, duration_s, n)
     spikes = np.asarray(spike_times_s, dtype=float) / unit
     A, G, U = _integrate(t / unit, spikes, p.C_a, p.g_a, p.g_u, p.tau_s, p.A_max, p.adaptive,

@@ -313,7 +313,8 @@ def step_sizes(model: str, full: dict, S: np.ndarray, kind: int, samp_t: np.ndar
         h = np.minimum(h, S[:, S_WIDTH] / 10.0)
     elif kind == KIND_SAMPLED:
         h = np.minimum(h, float(np.min(np.diff(samp_t))))
-    n_sub = np.maximum(1, np.ceil(dt_out / h - 1e-9)).astype(np.int64)
+    with np.errstate(invalid="ignore"):  # a count past int64 wraps; the cell is flagged overflow
+        n_sub = np.maximum(1, np.ceil(dt_out / h - 1e-9)).astype(np.int64)
     return n_sub, dt_out / n_sub
 
 

@@ -150,7 +150,10 @@ def _muscle(values: dict, base: MTUParams, suffix: str = "") -> MTUParams:
     names = [f.name for f in dataclasses.fields(MTUParams)]
     kw = {n: float(values[n]) for n in names if n in values}
     kw.update({n: float(values[n + suffix]) for n in names if suffix and n + suffix in values})
-    return dataclasses.replace(base, **kw)
+    try:
+        return dataclasses.replace(base, **kw)
+    except ParameterError as e:  # named as it was given: L0_fl, not L0
+        raise ParameterError(e.field + suffix if e.field + suffix in values else e.field, e.reason) from None
 
 
 def _finite(fn):

@@ -61,9 +61,8 @@ class DistalLink(Validated):
     g: float = param(G_CGS, symbol="g", unit="cm/s^2", lo=0.0, doc="gravitational acceleration")
 
     def __post_init__(self):
+        super().__post_init__()  # m, l within their declared ranges: m l^2 / 3 is finite
         if self.J is None:
-            J = self.m * self.l * self.l / 3.0  # inf, not an OverflowError, for a huge l
-            if not math.isfinite(J):
-                raise ParameterError("l", "too large: the inertia m l^2 / 3 is not a finite number")
-            object.__setattr__(self, "J", J)
-        super().__post_init__()
+            if self.m == 0:
+                raise ParameterError("m", "must be > 0 g unless J is given: the inertia m l^2 / 3 would be 0")
+            object.__setattr__(self, "J", self.m * self.l * self.l / 3.0)

@@ -160,7 +160,8 @@ def _describe(p) -> str:
     default = "null" if public["default"] is None and p.optional else public["default"]
     if isinstance(default, float):
         default = f"{default:g}"
-    return f"{p.name:20s} {p.symbol:10s} [{p.unit}] {kind}, default {default}  {p.doc}"
+    within = f" in {p.range_text}" if p.numeric else ""
+    return f"{p.name:20s} {p.symbol:10s} [{p.unit}] {kind}{within}, default {default}  {p.doc}"
 
 
 def _param_help() -> str:

@@ -171,17 +171,20 @@ def test_group_converters_reject_impossible_joints():
     assert e.value.field == "convention"
 
 
-@pytest.mark.parametrize("model, name, field", [("single_mtu", "L0", "physical"), ("single_mtu", "l", "l"),
-                                                ("antagonistic", "L0_fl", "physical"), ("antagonistic", "l", "l")])
-def test_an_overflowing_physical_joint_is_refused_by_name(model, name, field):
-    """A length so large that L0^2 or m l^2 overflows is bad input, named, not a crash."""
-    with pytest.raises(ParameterError, match=f"^{field}: "):
+@pytest.mark.parametrize("model, name", [("single_mtu", "L0"), ("single_mtu", "l"),
+                                         ("antagonistic", "L0_fl"), ("antagonistic", "l")])
+def test_an_overflowing_physical_joint_is_refused_by_name(model, name):
+    """A length so large that L0^2 or m l^2 overflows is bad input, named by its declared
+    bound (sim.params.MAGNITUDE_MAX), not a crash."""
+    with pytest.raises(ParameterError, match=f"^{name}: must be <= 1e\\+12 cm"):
         groups.groups_from_flat(model, {name: 1e200})
-    with pytest.raises(ParameterError, match="physical"):
+    with pytest.raises(ParameterError, match="^(L0: must be <= 1e\\+12 cm|physical: )"):
         groups.physical_from_groups(model, {}, {"L0": 1e200})
+
+
 
 
 def test_a_distal_link_whose_inertia_overflows_names_its_length():
     from sim.joints.joint import DistalLink
-    with pytest.raises(ParameterError, match="^l: "):
+    with pytest.raises(ParameterError, match="^l: must be <= 1e\\+12 cm"):
         DistalLink(l=1e200)

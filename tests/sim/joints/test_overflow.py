@@ -1,6 +1,8 @@
-"""Non-finite is never ok: a nondimensional run or sweep cell whose parameter or stimulus value
-overflows the engine (its step size, state, torque or activation not a finite number) is
-flagged ``overflow`` and its metrics are NaN; a finite run's numbers do not change."""
+"""Non-finite is never ok: a nondimensional run or sweep cell whose parameter values, each
+within its declared range, together overflow the engine (its step size, state, torque or
+activation not a finite number) is flagged ``overflow`` and its metrics are NaN; a finite
+run's numbers do not change. (A value alone past its range is refused before anything runs:
+tests/sim/test_param_bounds.py.)"""
 
 from __future__ import annotations
 
@@ -18,11 +20,13 @@ def run(params, stimulus=SINE, model="antagonistic"):
     return RunRequest.parse({"model": model, "params": params, "stimulus": stimulus, "duration": 5}, Limits()).run()
 
 
+# Each value within its range (|x| <= 1e12, positive ones >= 1e-12); together they ask for
+# a damping rate mu_c (1 + mu_m) / J_hat or mu_j / J_hat past 1e21, more steps per sample
+# than a 64-bit count holds.
 @pytest.mark.parametrize("model, params, stimulus", [
-    ("antagonistic", {"eta_a": 1e308, "eta_j": 1}, SINE),
-    ("antagonistic", {"eta_a": 1, "eta_j": 1}, {"kind": "sine", "f_hat": 1e308}),
-    ("antagonistic", {"eta_a": 1e150, "eta_j": 1}, SINE),
-    ("single_mtu", {"eta_a": 1e308}, SINE),
+    ("antagonistic", {"mu_c": 1e12, "mu_m": 1e12, "J_hat": 1e-12}, SINE),
+    ("antagonistic", {"mu_c": 1e12, "mu_m": 1e12, "eta_a": 1e12}, SINE),
+    ("single_mtu", {"mu_j": 1e12, "eta_a": 1e12, "J_hat": 1e-12}, SINE),
 ])
 def test_an_overflowing_run_is_flagged(model, params, stimulus):
     r = run(params, stimulus, model)
@@ -38,9 +42,10 @@ def test_a_finite_run_is_ok_and_unchanged():
 
 def test_an_overflowing_sweep_cell_is_flagged_and_its_metric_nan():
     spec = SweepSpec.from_dict({"model": "antagonistic", "metric": "theta_p2p", "stimulus": SINE, "duration": 2,
-                                "axes": [{"name": "eta_a", "start": 1, "stop": 1e308, "count": 3, "scale": "log"}]})
+                                "fixed": {"mu_m": 1e12},
+                                "axes": [{"name": "mu_c", "start": 1e-12, "stop": 1e12, "count": 2, "scale": "log"}]})
     res = run_sweep(spec)
     values, cell_flags = np.asarray(res.values, dtype=float), np.asarray(res.flags)
     assert cell_flags.tolist()[0] in (flags.OK, flags.NOT_PERIODIC) and np.isfinite(values[0])
-    assert cell_flags.tolist()[1:] == [flags.OVERFLOW, flags.OVERFLOW]
+    assert cell_flags.tolist()[1:] == [flags.OVERFLOW]
     assert np.all(np.isnan(values[1:]))
