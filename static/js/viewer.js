@@ -100,6 +100,19 @@ function jointFigure(result, joint, t0) {
   };
 }
 
+/** Show `value` in a live form's `input`: a float to at most 4 significant digits (a clicked
+ * cell's f can be 1.1288378916846888), its exact value kept in `data-exact` and sent unless
+ * the field is edited (then the typed value). */
+function setLiveValue(input, value) {
+  if (input.dataset.type === "float" && Number.isFinite(Number(value))) {
+    input.dataset.exact = String(value);
+    input.value = String(Number(Number(value).toPrecision(4)));
+  } else {
+    delete input.dataset.exact;
+    input.value = String(value);
+  }
+}
+
 export class ViewerPanel {
   /** `onSelect(id | null)` tells the page which run is selected (for the URL); `catalog`:
    * the models of GET /api/models (labels, and which maps give replays). */
@@ -327,7 +340,9 @@ export class ViewerPanel {
       input.id = id;
       input.name = name;
       input.dataset.type = info.type;
-      if (info.default !== null && info.default !== undefined) input.value = String(info.default);
+      // Typing a value drops the exact one a clicked cell set (the typed value is sent).
+      input.addEventListener("input", () => { delete input.dataset.exact; });
+      if (info.default !== null && info.default !== undefined) setLiveValue(input, info.default);
       box.append(label, input);
     }
     $("live-hint").textContent = m ? `Streams a ${m.description} run into the viewer as it simulates; ` +
@@ -340,7 +355,7 @@ export class ViewerPanel {
     const params = { ...(request.params || {}) };
     for (const name of this.liveForm) {
       const input = $(`live-${name}`);
-      if (input && name in params) input.value = String(params[name]);
+      if (input && name in params) setLiveValue(input, params[name]);
       delete params[name];
     }
     this.liveExtra = params;
@@ -352,7 +367,8 @@ export class ViewerPanel {
     for (const name of this.liveForm) {
       const input = $(`live-${name}`);
       if (!input || input.value === "") continue;
-      out[name] = input.dataset.type === "choice" ? input.value : Number(input.value);
+      out[name] = input.dataset.type === "choice" ? input.value
+        : Number(input.dataset.exact !== undefined ? input.dataset.exact : input.value);
     }
     return out;
   }

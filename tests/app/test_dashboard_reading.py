@@ -122,7 +122,8 @@ def overlaps(tab) -> list[str]:
 
 
 def visible_text(tab) -> str:
-    """What the page shows as text: HTML text nodes and the plots' SVG text, not hidden ones."""
+    """What the page shows as text: HTML text nodes, the plots' SVG text and the values in the
+    form fields, not hidden ones."""
     return tab.page.evaluate(r"""() => {
       const shown = (el) => { for (let e = el, child = null; e && e.nodeType === 1; child = e, e = e.parentElement) {
         const s = getComputedStyle(e); if (s.display === 'none' || s.visibility === 'hidden') return false;
@@ -134,6 +135,11 @@ def visible_text(tab) -> str:
         if (!el || el.closest('script, style, iframe') || !shown(el)) continue;
         if (el.closest('select') && !(el.closest('option') && el.closest('option').selected)) continue;
         parts.push(n.textContent);
+      }
+      // What the form fields show (a live form filled from a clicked cell), not a slider's position.
+      for (const i of document.querySelectorAll('input, textarea')) {
+        if (['hidden', 'checkbox', 'radio', 'range', 'submit', 'button', 'reset'].includes(i.type)) continue;
+        if (i.value && shown(i)) parts.push(i.value);
       }
       return parts.join(' \n ');
     }""")
