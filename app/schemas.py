@@ -222,6 +222,8 @@ class ReadingOut(BaseModel):
     why: str
     doc: str
     switchable: bool
+    models: list[str] = Field(description="the models it concerns: those that declare its parameter, or, "
+                                          "with none, those whose equations it names (GET /api/models names)")
 
 
 class FlagOut(BaseModel):

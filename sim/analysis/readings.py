@@ -5,7 +5,10 @@ docs/model.md (section 7) records each ambiguity and the reading we chose. Here 
 stimulus parameter, ``where="stimulus"``), the choices worth comparing (first the one the
 chapter 6 presets use; a model may default otherwise, e.g. the beetle's L_min/L_0), the
 equation or section it concerns and why it is ambiguous. A reading with no parameter
-(``param=None``) is listed so that a reader knows it exists, but no map can switch it.
+(``param=None``) is listed so that a reader knows it exists, but no map can switch it; it
+names the models whose equations it concerns (``models``). A reading with a parameter
+concerns the models that declare that parameter (:meth:`Reading.concerns`), so that fact is
+not written twice.
 
 :func:`applies` tells whether a sweep can take a reading; :func:`apply` gives the sweep's spec
 (as a dict, the ``spec`` of GET /api/presets) under one choice.
@@ -13,8 +16,12 @@ equation or section it concerns and why it is ambiguous. A reading with no param
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
+
+if TYPE_CHECKING:
+    from sim.contract import ModelSpec
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -26,9 +33,29 @@ class Reading:
     equation: str
     why: str
     doc: str  # the section of docs/model.md
+    models: tuple[str, ...] = ()  # a reading with no parameter: the models whose equations it concerns
 
-    def public(self) -> dict:
-        return {**asdict(self), "choices": list(self.choices), "switchable": self.param is not None}
+    def __post_init__(self):
+        if (self.param is None) == (not self.models):
+            raise ValueError(f"reading {self.name!r}: name its models exactly when no parameter switches it "
+                             "(a parameter's reading concerns the models that declare it)")
+
+    def concerns(self, spec: "ModelSpec") -> bool:
+        """Whether the model of ``spec`` has this ambiguity: it is named, or it declares the
+        reading's parameter (a model parameter, or one of a stimulus kind it takes)."""
+        if self.param is None:
+            return spec.name in self.models
+        if self.where == "params":
+            return self.param in spec.params
+        return any(self.param in spec.stimulus_infos(k) for k in spec.stimuli)
+
+    def public(self, registry: Mapping[str, "ModelSpec"] | None = None) -> dict:
+        """JSON-ready, with ``models``: the names of the models of ``registry`` (default: every
+        model, :data:`sim.models.MODELS`) that it concerns."""
+        if registry is None:
+            from sim.models import MODELS as registry
+        return {**asdict(self), "choices": list(self.choices), "switchable": self.param is not None,
+                "models": [name for name, spec in registry.items() if self.concerns(spec)]}
 
 
 READINGS: tuple[Reading, ...] = (
@@ -36,7 +63,11 @@ READINGS: tuple[Reading, ...] = (
             equation="eq. 4.6 / A.11 (sec. 4.2)", doc="docs/model.md 7b",
             why="L_min, 'the minimum spring length during full activation', is never given a value; it "
                 "bounds the extension an activation can hold."),
+    # Eq. 4.13 is the antagonistic joint's MTU force; the locust joint's torque (eq. 4.16) and
+    # the beetle's (eq. 4.18) take their forces from it. The single-MTU joint's force is eq.
+    # 4.8 and the dimensional joints' sec. 4.2's κ_max σ(A_m), β_max σ(A_m): printed with the factor.
     Reading(name="σ in eq. 4.13", param=None, choices=("with σ", "without σ"),
+            models=("antagonistic", "locust_joint", "beetle"),
             equation="eq. 4.13 (sec. 4.4) against A.11 and 4.8", doc="docs/model.md 7c",
             why="Eq. 4.13 prints F̂_i = η_a(L̂_t − L̂_m) − L̂_m without σ(A_m), A.11 and 4.8 carry it; without "
                 "it the muscles would be permanently active. No parameter switches it."),

@@ -196,9 +196,11 @@ export class ComparePanel {
       apart.append(ul);
     }
     apart.hidden = !misaligned.length;
-    const none = (this.catalog.readings || []).filter((r) => !r.switchable);
+    // The readings no map can switch, of this map's model only (GET /api/models `models`).
+    const none = (this.catalog.readings || []).filter((r) => !r.switchable && (r.models || []).includes(spec.model));
     $("compare-unswitchable").textContent = none.length
       ? `Not switchable: ${none.map((r) => `${r.name} (${r.why})`).join(" ")}` : "";
+    $("compare-unswitchable").hidden = !none.length;
     if ([...sel.options].some((o) => o.value === keep)) sel.value = keep;
     this.fillChoices();
   }

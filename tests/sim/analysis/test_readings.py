@@ -31,6 +31,30 @@ def test_a_switch_names_a_declared_parameter_and_its_choices_are_valid(reading):
     assert len(set(reading.choices)) >= 2 and reading.why and reading.doc.startswith("docs/model.md")
 
 
+@pytest.mark.parametrize("reading", readings.READINGS, ids=lambda r: r.name)
+def test_a_reading_names_the_existing_models_it_concerns(reading):
+    named = reading.public()["models"]
+    assert named and set(named) <= set(models.MODELS)
+    assert set(reading.models) <= set(models.MODELS)  # a name that is no model is a typo
+    if reading.param is not None:  # a parameter's reading: the models that declare it, no list of its own
+        assert reading.models == () and named == [m.name for m, _ in declared(reading)]
+    else:
+        assert named == [n for n in models.MODELS if n in reading.models]
+
+
+def test_sigma_in_eq_4_13_concerns_the_models_built_on_that_force():
+    r = readings.BY_NAME["σ in eq. 4.13"]
+    assert [n for n, spec in models.MODELS.items() if r.concerns(spec)] == ["antagonistic", "locust_joint", "beetle"]
+
+
+def test_a_reading_names_its_models_exactly_when_no_parameter_switches_it():
+    with pytest.raises(ValueError, match="models"):
+        readings.Reading(name="x", param=None, equation="eq. 1", why="w", doc="docs/model.md 7c")
+    with pytest.raises(ValueError, match="models"):
+        readings.Reading(name="x", param="lmin_ratio", models=("beetle",), equation="eq. 1", why="w",
+                         doc="docs/model.md 7b")
+
+
 def test_a_reading_without_a_parameter_is_listed_but_not_switchable():
     r = next(r for r in readings.READINGS if r.param is None)
     assert r.public()["switchable"] is False
