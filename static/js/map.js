@@ -3,7 +3,8 @@
 // layer (its claims, legend entries "Thesis: ...") and overlays the user adds (contour levels,
 // clicked cells, "my joint").
 
-import { thesisTraces, regimeTraces } from "./thesis_layer.js";
+import { thesisTraces, regimeTraces, REGIME_SQUARE_PX } from "./thesis_layer.js";
+import { placeNumbers, toPixel } from "./pinned_numbers.js";
 import { subscripted, unitSuffix } from "./registry.js";
 import { spreadOf, spreadText } from "./spread.js";
 
@@ -116,6 +117,9 @@ function extent(axis) {
   const hi = Math.max(...axis.values);
   return axis.scale === "log" ? [Math.log10(lo), Math.log10(hi)] : [lo, hi];
 }
+
+const CLICKED = "Clicked cells (numbered)";
+const FRAME_PX = REGIME_SQUARE_PX + 8; // a clicked cell at one of our regime labels: a frame round the label
 
 const within = (values, v) => values.length && Math.min(...values) <= v && v <= Math.max(...values);
 
@@ -317,8 +321,9 @@ function userOverlays(result, ax, o) {
     const cells = clicked.map((c) => cellAt(result, c.index));
     const xs = cells.map((c) => c.params[ax[0].name]);
     const ys = ax.length === 2 ? cells.map((c) => c.params[ax[1].name]) : cells.map((c) => c.value ?? 0);
+    // Over two axes the numbers are annotations placed clear of our regime labels (pinClickedNumbers).
     out.push({
-      type: "scatter", mode: "markers+text", name: "Clicked cells (numbered)", showlegend: true, x: xs, y: ys,
+      type: "scatter", mode: ax.length === 2 ? "markers" : "markers+text", name: CLICKED, showlegend: true, x: xs, y: ys,
       text: clicked.map((c, k) => String(k + 1)), textposition: "top right",
       textfont: { color: "black", size: 12 },
       marker: { symbol: "circle-open", size: 13, color: clicked.map((c) => c.color), line: { width: 3 } },
@@ -334,6 +339,38 @@ function userOverlays(result, ax, o) {
     });
   }
   return out;
+}
+
+/** The clicked cells' numbers over two axes as annotations that keep off our regime labels'
+ * squares (pinned_numbers.js), in the plot's pixels from the axis ranges and the plot area's
+ * size (`o.plotWidth`: the map's width less its margins and colour bar; `o.plotHeight`: its height); a cell
+ * clicked at a label is framed round the label instead of ringed over its letter. */
+function pinClickedNumbers(fig, ax, o) {
+  const trace = fig.data.find((t) => t.name === CLICKED);
+  if (!trace) return;
+  const { layout } = fig;
+  const plot = { w: Math.max(100, o.plotWidth || 480),
+                 h: Math.max(100, (o.plotHeight || 520) - layout.margin.t - layout.margin.b) };
+  const px = (x, y) => ({ x: toPixel(x, ax[0].scale, layout.xaxis.range, plot.w),
+                          y: toPixel(y, ax[1].scale, layout.yaxis.range, plot.h, true) });
+  const labels = (o.thesis && o.thesis.regimes && o.thesis.regimes.labels) || [];
+  const squares = labels.map((r) => ({ ...px(r.at[ax[0].name], r.at[ax[1].name]), half: REGIME_SQUARE_PX / 2 }));
+  const points = trace.x.map((x, k) => ({ ...px(x, trace.y[k]), text: trace.text[k] }));
+  const onLabel = points.map((p) => squares.some((s) => Math.abs(p.x - s.x) < s.half && Math.abs(p.y - s.y) < s.half));
+  trace.marker.symbol = onLabel.map((on) => (on ? "square-open" : "circle-open"));
+  trace.marker.size = onLabel.map((on) => (on ? FRAME_PX : 13));
+  const frames = points.filter((_, k) => onLabel[k]).map((p) => ({ x: p.x, y: p.y, half: FRAME_PX / 2 + 1.5 }));
+  placeNumbers(points, [...squares, ...frames], plot).forEach(({ dx, dy, moved }, k) => {
+    const color = Array.isArray(trace.marker.color) ? trace.marker.color[k] : trace.marker.color;
+    layout.annotations.push({
+      name: `clicked ${trace.text[k]}`, text: trace.text[k], xref: "x", yref: "y",
+      x: annCoord(trace.x[k], ax[0].scale), y: annCoord(trace.y[k], ax[1].scale),
+      font: { color: "black", size: 12 }, bgcolor: "rgba(255,255,255,0.75)", borderpad: 1,
+      ...(moved ? { showarrow: true, ax: dx, ay: dy, arrowhead: 0, arrowwidth: 1.5, arrowcolor: color,
+                    standoff: onLabel[k] ? FRAME_PX * Math.SQRT1_2 : 7 } // from the frame's corner
+        : { showarrow: false, xshift: dx, yshift: -dy }),
+    });
+  });
 }
 
 /** Axis titles and ranges (the grid's extent, or the user's zoom) and the legend. */
@@ -368,7 +405,7 @@ function finishLayout(fig, ax, o) {
  *                          flagCodes: GET /api/models "flag_codes",
  *                          thesis: GET /api/sweeps/ID/thesis | null, showThesis,
  *                          levels: [number], clicked: [{index, color, label}],
- *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth,
+ *                          joint: {x, y, text} | null, view: [x0, x1, y0, y1] | null, plotWidth, plotHeight,
  *                          spread: the values are the replicates' range (spread.js)}
  */
 export function mapFigure(result, o) {
@@ -384,5 +421,6 @@ export function mapFigure(result, o) {
   else oneAxisMap(result, ax, m, fig);
   fig.data.push(...userOverlays(result, ax, o));
   finishLayout(fig, ax, o);
+  if (ax.length === 2) pinClickedNumbers(fig, ax, o);
   return { data: fig.data, layout: fig.layout };
 }

@@ -37,6 +37,7 @@ function mapOptions(result, div) {
     joint: view.joint,
     view: view.range,
     plotWidth: div.clientWidth - 130,
+    plotHeight: div.clientHeight,
   };
 }
 

@@ -79,6 +79,9 @@ export function thesisTraces(claims, ax, { grid, label, metricLabel }) {
   return data;
 }
 
+/** The side [px] of our regime labels' squares (pinned_numbers.js keeps clicked numbers off them). */
+export const REGIME_SQUARE_PX = 30;
+
 /** Our regime labels (server: sim.analysis.regimes) as one trace each, marked as ours: the
  * label on a dark square at its cell, in the legend with its rule ("Ours: I, r ≥ 0.9"), its
  * hover saying what the regime means (the thesis's words) and how we class a cell. */
@@ -88,7 +91,7 @@ export function regimeTraces(regimes, ax) {
   return (regimes.labels || []).map((r) => ({
     type: "scatter", mode: "markers+text", x: [r.at[ax[0].name]], y: [r.at[ax[1].name]],
     text: [`<b>${esc(r.name)}</b>`], textposition: "middle center", textfont: { size: 17, color: "white" },
-    marker: { symbol: "square", size: 30, color: "rgba(0,0,0,0.5)", line: { width: 1, color: "white" } },
+    marker: { symbol: "square", size: REGIME_SQUARE_PX, color: "rgba(0,0,0,0.5)", line: { width: 1, color: "white" } },
     name: `Ours: regime ${esc(r.name)}, ${esc(r.rule || "")}`, showlegend: true, legendgroup: "regimes",
     hoverlabel: { align: "left" },
     hovertemplate: `<b>Our regime ${esc(r.name)}</b>: ${wrap(meaning[r.name] || "")}<br>` +

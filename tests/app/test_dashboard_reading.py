@@ -13,6 +13,7 @@ import re
 import pytest
 from playwright.sync_api import sync_playwright
 
+from app.polling import wait_for
 from tests.app.browser import launch_browser
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 from tests.app.test_dashboard_browser import Tab, preset, spec_hash
@@ -119,6 +120,44 @@ OVERLAPS_JS = r"""() => {
 
 def overlaps(tab) -> list[str]:
     return tab.page.evaluate(OVERLAPS_JS)
+
+
+# The boxes of the clicked cells' numbers (the map's annotations named "clicked N", or the text
+# of the clicked cells' trace) and of our regime labels' squares (the markers of the traces in
+# the legend group "regimes"), and the pairs that overlap by more than half a pixel both ways.
+PINNED_JS = r"""() => {
+  const div = document.getElementById('map');
+  const anns = div.layout.annotations || [];
+  const box = (r) => ({ l: r.left, t: r.top, r: r.right, b: r.bottom });
+  const traces = (test) => [...div.querySelectorAll('.scatterlayer g.trace')]
+    .filter((g) => g.__data__ && g.__data__[0] && test(g.__data__[0].trace));
+  const pins = [...div.querySelectorAll('g.annotation')]
+    .filter((g) => ((anns[Number(g.dataset.index)] || {}).name || '').startsWith('clicked '))
+    .map((g) => ({ name: anns[Number(g.dataset.index)].name, box: box(g.querySelector('.annotation-text-g').getBoundingClientRect()) }))
+    .concat(traces((t) => t.name === 'Clicked cells (numbered)').flatMap((g) => [...g.querySelectorAll('.textpoint text')]
+      .filter((t) => t.textContent.trim()).map((t) => ({ name: `clicked ${t.textContent}`, box: box(t.getBoundingClientRect()) }))));
+  const squares = traces((t) => t.legendgroup === 'regimes')
+    .flatMap((g) => [...g.querySelectorAll('path.point')].map((p) => ({ name: g.__data__[0].trace.name, box: box(p.getBoundingClientRect()) })));
+  const over = [];
+  for (const p of pins) for (const q of squares) {
+    const w = Math.min(p.box.r, q.box.r) - Math.max(p.box.l, q.box.l);
+    const h = Math.min(p.box.b, q.box.b) - Math.max(p.box.t, q.box.t);
+    if (w > 0.5 && h > 0.5) over.push(`${p.name} | ${q.name}`);
+  }
+  return { pins: pins.map((p) => p.name), squares: squares.length, over };
+}"""
+
+
+def regime_label_cells(server, preset_name: str, count: int) -> list[int]:
+    """The flat indices of the cells our regime labels sit at on ``preset_name``'s map of
+    ``count`` cells per axis (computed here, or found in the server's store)."""
+    with server.api() as c:
+        url = c.post("/api/sweeps", json={"preset": preset_name, "count": count}).json()["url"]
+        sweep = wait_for(lambda: c.get(url).json(), 120, 0.2, "the map", until=lambda b: b["status"] == "done")
+        labels = c.get(f"/api/sweeps/{sweep['id']}/thesis").json()["regimes"]["labels"]
+    names = [a["name"] for a in sweep["result"]["spec"]["axes"]]
+    ax = [sweep["result"]["axes"][n] for n in names]
+    return [ax[0].index(lab["at"][names[0]]) * len(ax[1]) + ax[1].index(lab["at"][names[1]]) for lab in labels]
 
 
 def visible_text(tab) -> str:
@@ -237,12 +276,18 @@ def test_fig7_8_draws_each_conditions_path_and_gait_with_no_click(tab, live_serv
 def test_no_text_overlaps_another_on_the_first_screen_fig7_8_and_a_beetle_run(tab, live_server, size):
     page = tab.page
     page.set_viewport_size({"width": size[0], "height": size[1]})
-    tab.open(live_server, FIRST)
+    # The first screen with a cell clicked at each of our regime labels (I, II, III) besides two others.
+    at_labels = regime_label_cells(live_server, "fig6_4B", 24)
+    assert len(at_labels) == 3
+    tab.open(live_server, f"{FIRST},{','.join(map(str, at_labels))}")
     tab.wait_map_done()
-    tab.wait_clicked_done(2)
+    tab.wait_clicked_done(2 + len(at_labels))
     page.wait_for_function("window.dashboardState().thesis && window.dashboardState().thesis.regimes")
     settle(tab)
     assert overlaps(tab) == [], "first screen"
+    pinned = page.evaluate(PINNED_JS)
+    assert len(pinned["pins"]) == 2 + len(at_labels) and pinned["squares"] == len(at_labels)
+    assert pinned["over"] == [], "a clicked cell's number on a regime label"
 
     tab.open(live_server, fig7_8_hash(live_server))
     page.reload()
