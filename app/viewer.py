@@ -32,8 +32,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from app.viewer_live import MAX_LIVE_S, check_live_request, live_worker
-from app.viewer_scene import (ROOT, body_node, body_points, build_scene, check_replay, frame_camera, pose_at,
-                               projected_height, stance_feet, standalone_html)
+from app.viewer_scene import (ROOT, body_node, body_points, build_scene, check_replay, follow_anchor, frame_camera,
+                               pose_at, projected_height, stance_feet, standalone_html)
 
 __all__ = ["Viewer", "LiveBusy", "standalone_html", "MAX_LIVE_S", "SPEED_RANGE"]
 
@@ -416,7 +416,7 @@ class Viewer:
         self._apply_pose()
 
     def _anchor(self, root) -> np.ndarray:
-        return np.array([root[0], root[1], self._anchor_z], dtype=float)
+        return follow_anchor(root, self._anchor_z)
 
     def _frame_clients(self, clients, *, initial: bool = False) -> None:
         """Point the cameras of ``clients`` (and, ``initial``, a new client's) at the bodies at

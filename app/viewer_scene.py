@@ -219,20 +219,11 @@ def stance_feet(replay: Mapping) -> list[tuple[str, np.ndarray, float]]:
     return out
 
 
-def camera_pose(replay: Mapping) -> tuple[np.ndarray, np.ndarray]:
-    """A camera position and look-at point [cm] that show the scene from the side and above
-    (the beetle walks along +x): the bodies at the first frame and every place the moving
-    bodies reach over the replay, so that a walk stays in view as it plays."""
-    centre, size = scene_extent(replay)
-    pos = np.asarray(replay["pos"], dtype=float).reshape(-1, 3)
-    if pos.size:
-        lo = np.minimum(centre - size / 2, pos.min(axis=0))
-        hi = np.maximum(centre + size / 2, pos.max(axis=0))
-        # 0.6 of the walk's extent keeps its ends within about 20 deg of the view's axis, with the
-        # beetle as large as that allows (the whole extent would halve it on the screen).
-        centre, size = (lo + hi) / 2, max(0.6 * float(np.max(hi - lo)), size)
-    direction = np.array([0.55, -1.0, 0.6])
-    return centre + 2.2 * size * direction / np.linalg.norm(direction), centre
+def follow_anchor(root_pos, z: float) -> np.ndarray:
+    """The point [cm] a following camera keeps its offset from: the root body's (the first
+    moving body's, the thorax's) x and y at the height ``z`` [cm] it was framed at, so that
+    the camera does not bob with each step. The live viewer and the offline replay follow by it."""
+    return np.array([float(root_pos[0]), float(root_pos[1]), float(z)])
 
 
 def pose_at(t: np.ndarray, pos: np.ndarray, quat: np.ndarray, time: float) -> tuple[int, np.ndarray, np.ndarray]:
@@ -255,25 +246,37 @@ def pose_at(t: np.ndarray, pos: np.ndarray, quat: np.ndarray, time: float) -> tu
     return i, (1 - a) * pos[i] + a * pos[i + 1], q
 
 
-def standalone_html(replay: Mapping, title: str) -> bytes:
+def standalone_html(replay: Mapping, title: str, *, follow: bool = True) -> bytes:
     """A single self-contained HTML file that plays ``replay`` offline: viser's own web client
     (inlined in one file) with the scene recording embedded, which brings play/pause, a time
     scrubber and a speed menu. Built on a short-lived loopback viser server: the recording
-    serialises what a server broadcasts."""
+    serialises what a server broadcasts.
+
+    Its initial camera frames the bodies at the first frame as the live viewer's does
+    (:func:`frame_camera`). ``follow`` (the live viewer's default) keeps them framed as they
+    walk: a recording cannot move the camera of whoever plays it, so the scene's root frame
+    moves back by the root body's travel (:func:`follow_anchor`) and the camera, wherever its
+    viewer turns it, keeps its offset from the walking body. Without ``follow`` the scene
+    stands still and the bodies walk out of the initial view."""
     import viser
     check_replay(replay)
     server = viser.ViserServer(host="127.0.0.1", port=0, label=title, verbose=False)
     try:
         server.scene.set_up_direction("+z")
-        pos_cam, look = camera_pose(replay)
-        server.initial_camera.position = tuple(pos_cam)
-        server.initial_camera.look_at = tuple(look)
-        handles = list(build_scene(server.scene, replay).values())
         t = np.asarray(replay["t"], dtype=float)
         pos, quat = np.asarray(replay["pos"], dtype=float), np.asarray(replay["quat"], dtype=float)
+        position, look_at = frame_camera(body_points(replay, pos[0], quat[0]))
+        server.initial_camera.position = tuple(position)
+        server.initial_camera.look_at = tuple(look_at)
+        root = server.scene.add_frame(ROOT, show_axes=False)
+        handles = list(build_scene(server.scene, replay).values())
+        z0 = float(pos[0, 0, 2])
+        start = follow_anchor(pos[0, 0], z0)
         ser = server.get_scene_serializer()
         for k in range(len(t)):
             with server.atomic():
+                if follow:
+                    root.position = tuple(start - follow_anchor(pos[k, 0], z0))
                 for j, h in enumerate(handles):
                     h.position = pos[k, j]
                     h.wxyz = quat[k, j]

@@ -1,14 +1,18 @@
 """Downloads carry units and names that say what they are: a run's CSV header gives each
 column's unit, its file is named by the model and parameters, and one zip bundles a run's
-JSON, CSV and (with a replay) the standalone HTML replay; a map's CSV header has units too."""
+JSON, CSV and (with a replay) the standalone HTML replay, framed on the beetle and following
+it; a map's CSV header has units too."""
 
 import io
 import json
 import zipfile
 
+import numpy as np
 import pytest
 
+from app.viewer_scene import ROOT, body_node
 from tests.app.conftest import make_client, wait_job
+from tests.app.viser_recording import recorded_messages, scene_at
 
 pytestmark = pytest.mark.slow  # a worker's start-up and a short beetle run
 
@@ -39,7 +43,15 @@ def test_a_runs_csv_has_units_and_its_bundle_holds_json_csv_and_the_replay(tmp_p
         with zipfile.ZipFile(io.BytesIO(z.content)) as f:
             assert sorted(f.namelist()) == [f"{stem}-replay.html", f"{stem}.csv", f"{stem}.json"]
             assert f.read(f"{stem}.csv").decode().splitlines()[0].startswith("t [s],L1_ThC [deg],")
-            assert f.read(f"{stem}-replay.html").lstrip().lower().startswith(b"<!doctype html")
+            replay_html = f.read(f"{stem}-replay.html")
+            assert replay_html.lstrip().lower().startswith(b"<!doctype html")
+        # The bundle's replay is framed on the beetle and follows it, as the live viewer does.
+        messages = recorded_messages(replay_html)
+        end = scene_at(messages, float("inf"))
+        start = scene_at(messages, 0.0)
+        thorax = start.pose(body_node("thorax"))[0]
+        assert np.linalg.norm(start.camera_look_at - thorax) < 1.0  # cm: looking at the beetle
+        assert end.moves.get(ROOT, 0) > 0
 
 
 def test_a_bundle_of_an_unknown_run_is_404(tmp_path):

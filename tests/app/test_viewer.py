@@ -264,11 +264,19 @@ def test_route_live_starts_a_run(viewer_client, viewer):
     assert viewer.state()["n_frames"] > 25 and viewer.state()["error"] is None
 
 
-def test_route_standalone_download(viewer_client):
+def test_route_standalone_download(viewer_client, beetle_replay):
+    from app.viewer_scene import ROOT
+    from tests.app.viser_recording import recorded_messages, scene_at
     r = viewer_client.get("/api/viewer/standalone/loc")
     assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
     assert "attachment" in r.headers["content-disposition"] and "loc" in r.headers["content-disposition"]
     assert "__VISER_EMBED_DATA__" in r.text and _external_refs(r.text) == []
+    # The beetle's follows it by default; follow=false keeps the scene still; a bad flag is a 422.
+    end = float(beetle_replay["t"][-1] - beetle_replay["t"][0])
+    moves = lambda url: scene_at(recorded_messages(viewer_client.get(url).text), end).moves.get(ROOT, 0)  # noqa: E731
+    assert moves("/api/viewer/standalone/bee") > 0 and moves("/api/viewer/standalone/bee?follow=false") == 0
+    bad = viewer_client.get("/api/viewer/standalone/bee?follow=sideways")
+    assert bad.status_code == 422 and bad.json()["detail"][0]["loc"] == ["query", "follow"]
 
 
 def test_routes_answer_503_when_the_viewer_is_disabled(locust_replay):
@@ -351,16 +359,49 @@ def test_uneven_ground_shows_every_terrain_box_and_the_grid(viewer):
     assert set(handles) == {str(b) for b in replay["body"]}
 
 
-def test_the_camera_keeps_a_whole_walk_in_view(beetle_replay):
-    """The initial camera looks at the walk, not only at its first frame: the run's bodies,
-    moved 10 cm along x over the replay, stay within 30 degrees of the camera's axis."""
-    from app.viewer_scene import camera_pose
-    walk = dict(beetle_replay)
-    ramp = np.linspace(0.0, 10.0, len(walk["t"]))[:, None, None] * np.array([1.0, 0.0, 0.0])
-    walk["pos"] = np.asarray(beetle_replay["pos"]) + ramp
-    cam, look = camera_pose(walk)
-    axis = (look - cam) / np.linalg.norm(look - cam)
-    rays = walk["pos"].reshape(-1, 3) - cam
-    angles = np.degrees(np.arccos(np.clip(rays @ axis / np.linalg.norm(rays, axis=1), -1, 1)))
-    assert angles.max() < 30.0
-    assert walk["pos"][0, :, 0].min() < look[0] < walk["pos"][-1, :, 0].max()
+def long_walk(replay: dict, dx_cm: float = 10.0, dy_cm: float = 3.0) -> dict:
+    """``replay`` with every body carried ``dx_cm``, ``dy_cm`` over its frames: a short run
+    that walks as far as a long one (10 cm is about the beetle's 10 s walk)."""
+    walk = dict(replay)
+    ramp = np.linspace(0.0, 1.0, len(walk["t"]))[:, None, None] * np.array([dx_cm, dy_cm, 0.0])
+    walk["pos"] = np.asarray(replay["pos"]) + ramp
+    return walk
+
+
+def recorded_framing(page: bytes, replay: dict, time: float) -> float:
+    """The fraction of the view's height the bodies span at ``time`` [s] in an offline replay,
+    from what the file records: its initial camera, the scene root's and each body's pose."""
+    from app.viewer_scene import ROOT, body_node, body_points, projected_height
+    from tests.app.viser_recording import VISER_FOV, look_at_wxyz, recorded_messages, scene_at
+    scene = scene_at(recorded_messages(page), time)
+    root, root_q = scene.pose(ROOT)
+    assert np.allclose(root_q, [1, 0, 0, 0])  # the root only ever moves
+    poses = [scene.pose(body_node(str(b))) for b in replay["body"]]
+    points = body_points(replay, np.array([p for p, _ in poses]), np.array([q for _, q in poses])) + root
+    return projected_height(points, scene.camera_position, look_at_wxyz(scene.camera_position, scene.camera_look_at),
+                            VISER_FOV)
+
+
+def test_the_offline_replay_frames_the_beetle_at_the_start_and_follows_it(beetle_replay):
+    """Its initial camera is the live viewer's framing of the first frame (one function,
+    frame_camera), and with follow (the default) a walk of 10 cm stays as large in the view
+    at its end as at its start: at least a sixth of the view's height, read from the file."""
+    from app.viewer_scene import ROOT, body_points, frame_camera
+    from tests.app.viser_recording import recorded_messages, scene_at
+    walk = long_walk(beetle_replay)
+    end = float(walk["t"][-1] - walk["t"][0])
+    page = standalone_html(walk, "Beetle walk")
+    start = scene_at(recorded_messages(page), 0.0)
+    want = frame_camera(body_points(walk, walk["pos"][0], walk["quat"][0]))
+    assert start.camera_position == pytest.approx(want[0]) and start.camera_look_at == pytest.approx(want[1])
+    first, last = recorded_framing(page, walk, 0.0), recorded_framing(page, walk, end)
+    assert first >= 1 / 6 and last >= 1 / 6, (first, last)
+    assert last == pytest.approx(first, rel=0.25)
+    moved = scene_at(recorded_messages(page), end).position[ROOT]
+    assert moved[:2] == pytest.approx(-(walk["pos"][-1, 0, :2] - walk["pos"][0, 0, :2]), abs=1e-4)
+
+    # Without follow the scene stands still and the walk leaves the initial view's middle.
+    still = standalone_html(walk, "Beetle walk", follow=False)
+    assert scene_at(recorded_messages(still), end).moves.get(ROOT, 0) == 0
+    assert recorded_framing(still, walk, 0.0) == pytest.approx(first, rel=1e-6)
+    assert recorded_framing(still, walk, end) < 1 / 6

@@ -9,7 +9,7 @@ import math
 import re
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, HTTPException, Path, Request
+from fastapi import APIRouter, HTTPException, Path, Query, Request
 from fastapi.responses import Response
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -226,11 +226,14 @@ def stop_live(request: Request) -> ViewerState:
 @router.get("/standalone/{simulation_id}", response_class=Response, responses={
     200: {"content": {"text/html": {}}, "description": "a single HTML file that plays the replay offline"},
     **NOT_FOUND, **INVALID}, summary="Download a self-contained offline HTML replay")
-def standalone(request: Request, simulation_id: Annotated[str, Path(min_length=1, max_length=200)]) -> Response:
+def standalone(request: Request, simulation_id: Annotated[str, Path(min_length=1, max_length=200)],
+               follow: Annotated[bool, Query(description="the scene follows the walking body, framed as "
+                                                         "the live viewer frames it (off: it stands still)")] = True,
+               ) -> Response:
     from app.viewer_scene import standalone_html
     replay = _replay(request, simulation_id)
     try:
-        page = standalone_html(replay, f"Replay {simulation_id}")
+        page = standalone_html(replay, f"Replay {simulation_id}", follow=follow)
     except ValueError as exc:
         raise HTTPException(422, detail=[{"loc": ["path", "simulation_id"], "msg": f"replay cannot be shown: {exc}",
                                           "type": "value_error"}]) from None
