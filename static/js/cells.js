@@ -136,7 +136,7 @@ export function setTrajStatus() {
 /** The clicked cells' stored metrics, one line each, under the trajectory status: "1: f=1.2,
  * S=3.0 · CFe RMSE = 12.3 deg · …", with a Simulate button on a cell not yet run. Built
  * after #traj-status on first use (its own list, so the page's layout stays as it is). */
-function drawCellMetrics() {
+export function drawCellMetrics() {
   let list = $("cell-metrics");
   if (!list) {
     list = el("ul", { id: "cell-metrics", class: "hint", "aria-live": "polite" });

@@ -6,7 +6,7 @@ import { modelInfo, metricInfo, plainSymbol, textLabel } from "./registry.js";
 import { $, showProblems, sweepBody } from "./util.js";
 import { catalog, view, panels, rememberDrawn, saveUrl } from "./page.js";
 import { drawMap, progress, loadThesis, renderClaims } from "./map_panel.js";
-import { drawTrajectories, restorePendingPoints, setTrajStatus } from "./cells.js";
+import { drawCellMetrics, drawTrajectories, restorePendingPoints, setTrajStatus } from "./cells.js";
 import { followMapModel } from "./place_joint.js";
 
 const RESULT_REFRESH_MS = 700; // how often a running sweep's partial grid is re-read
@@ -60,6 +60,7 @@ function showJob(source, job, keepOverlays) {
     view.range = null;
     view.joint = null;
     drawTrajectories();
+    drawCellMetrics(); // nor another map's stored metrics
     setTrajStatus(); // the panel belongs to its map: no count of another map's runs
   }
   if (panels.conditions) panels.conditions.hide();

@@ -267,6 +267,7 @@ def test_fig7_8_draws_each_conditions_path_and_gait_with_no_click(tab, live_serv
     tab.wait_map_done()
     assert page.is_hidden("#conditions-panel")
     assert page.inner_text("#traj-status") == "Click a point on the map."
+    assert page.is_hidden("#cell-metrics")  # nor the stored metrics of that map's clicked cell
     assert tab.errors == []
 
 
