@@ -343,8 +343,8 @@ function userOverlays(result, ax, o) {
 
 /** The clicked cells' numbers over two axes as annotations that keep off our regime labels'
  * squares (pinned_numbers.js), in the plot's pixels from the axis ranges and the plot area's
- * size (`o.plotWidth`: the map's width less its margins and colour bar; `o.plotHeight`: its height); a cell
- * clicked at a label is framed round the label instead of ringed over its letter. */
+ * size (`o.plotWidth`: the map's width less its margins and colour bar; `o.plotHeight`: its
+ * height); a cell clicked at a label is framed round the label instead of ringed over its letter. */
 function pinClickedNumbers(fig, ax, o) {
   const trace = fig.data.find((t) => t.name === CLICKED);
   if (!trace) return;

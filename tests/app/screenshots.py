@@ -22,6 +22,7 @@ from playwright.sync_api import sync_playwright
 from app.polling import wait_for
 from tests.app.browser import launch_browser, stable_screenshot
 from tests.app.live_server import REPO_ROOT, running_server
+from tests.app.test_viewer import non_blank
 
 PRESET = "fig6_4B"
 TIMEOUT_MS = 120_000
@@ -106,7 +107,11 @@ def take(out: Path) -> list[Path]:
             page.screenshot(path=shots[-1], clip={"x": top["x"], "y": top["y"], "width": bottom["x"] + bottom["width"] - top["x"],
                                                   "height": bottom["y"] + bottom["height"] - top["y"]})
 
+            # The 3D view afresh: after the tall window of Fig. 7.8 its canvas can stay blank.
             page.set_viewport_size({"width": 1440, "height": 1000})
+            page.goto(f"{server.url}#preset={PRESET}&run={beetle['id']}")
+            page.reload()
+            page.wait_for_function("window.__dashboardReady === true")
             frame = page.frame_locator("#viewer-frame")
             frame.locator("canvas").first.wait_for()
             close = frame.locator(".mantine-Notification-closeButton")
@@ -118,6 +123,7 @@ def take(out: Path) -> list[Path]:
             card.scroll_into_view_if_needed()
             page.mouse.move(0, 0)
             frame_box = page.locator("#viewer-frame")
+            wait_for(lambda: non_blank(frame_box.screenshot()), 60.0, 0.5, "the 3D scene to be drawn")
             stable_screenshot(lambda: frame_box.screenshot(), timeout=12.0)
             shots.append(out / "beetle.png")
             card.screenshot(path=shots[-1])
