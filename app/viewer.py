@@ -13,11 +13,15 @@ each pose update sets every client's camera at its offset from the root body's h
 position, so a walk stays framed (absolute poses: a camera report that arrives late cannot
 lose a step); turning follow on takes each person's current view as its offset. ``loop`` plays a replay again from the
 start when it ends. Feet in stance (replays that mark stance, sim.bodies.beetle_engine) show a
-green ball at the tibia's tip, so the tripod is visible.
+green ball at the tibia's tip, so the tripod is visible; a live run's balls are set by the same
+code from each streamed frame's stance.
 
 Live runs simulate in a spawned process (app.viewer_live) and stream their frames through a
 multiprocessing queue; a reader thread appends them to the shown track, which the playback
-thread plays in real time as far as frames have arrived.
+thread plays in real time as far as frames have arrived. While streaming, a frame's stance is
+the raw stance of the latest record (debouncing needs the records after it); when the run ends
+its frames take the finished replay's debounced stance, and its result (the same JSON as a
+simulation job's) is kept for the dashboard's panels (:meth:`Viewer.live_run`).
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from app.viewer_live import MAX_LIVE_S, check_live_request, live_worker
+from app.viewer_live import LIVE_MODEL, MAX_LIVE_S, check_live_request, live_worker
 from app.viewer_scene import (ROOT, body_node, body_points, build_scene, check_replay, frame_camera, pose_at,
                                projected_height, stance_feet, standalone_html)
 
@@ -44,7 +48,8 @@ STANCE_BALL = 2.2  # its radius over the tibia capsule's
 
 
 class _Track:
-    """Frame times [s] from 0, body positions [cm] and wxyz quaternions; grows while live."""
+    """Frame times [s] from 0, body positions [cm] and wxyz quaternions, and where the replay
+    marks stance (app.viewer_scene.stance_feet), each leg's stance per frame; grows while live."""
 
     def __init__(self, replay: Mapping):
         t = np.asarray(replay["t"], dtype=float)
@@ -53,8 +58,11 @@ class _Track:
         self.pos = np.asarray(replay["pos"], dtype=float)
         self.quat = np.asarray(replay["quat"], dtype=float)
         self.n = len(self.t)
+        legs = len(stance_feet(replay))
+        marked = legs and np.shape(replay.get("stance", ())) == (self.n, legs)
+        self.stance = np.asarray(replay["stance"], dtype=bool) if marked else None
 
-    def append(self, t: float, pos: np.ndarray, quat: np.ndarray) -> None:
+    def append(self, t: float, pos: np.ndarray, quat: np.ndarray, stance: np.ndarray | None = None) -> None:
         t -= self.t0
         k = self.n if t > self.t[self.n - 1] else self.n - 1  # same time: the newer pose wins
         if k >= len(self.t):
@@ -62,8 +70,21 @@ class _Track:
             self.t = np.concatenate([self.t, np.zeros(grow)])
             self.pos = np.concatenate([self.pos, np.zeros((grow, *self.pos.shape[1:]))])
             self.quat = np.concatenate([self.quat, np.zeros((grow, *self.quat.shape[1:]))])
+            if self.stance is not None:
+                self.stance = np.concatenate([self.stance, np.zeros((grow, self.stance.shape[1]), dtype=bool)])
         self.t[k], self.pos[k], self.quat[k] = t, pos, quat
+        if self.stance is not None and stance is not None:
+            self.stance[k] = stance
         self.n = k + 1
+
+    def restance(self, t: np.ndarray, stance: np.ndarray) -> None:
+        """Each frame's stance from ``stance`` (frames, legs) at times ``t`` [s] (the run's own
+        clock): the frame at or before each of this track's frames."""
+        if self.stance is None or np.shape(stance)[1:] != self.stance.shape[1:] or not len(t):
+            return
+        t = np.asarray(t, dtype=float) - self.t0
+        k = np.clip(np.searchsorted(t, self.t[: self.n] + 1e-9, side="right") - 1, 0, len(t) - 1)
+        self.stance[: self.n] = np.asarray(stance, dtype=bool)[k]
 
     @property
     def end(self) -> float:
@@ -78,6 +99,8 @@ class _LiveRun:
         self.process, self.queue, self.duration = process, queue, duration
         self.stop = threading.Event()
         self.reader: threading.Thread | None = None
+        self.request: dict = {}  # the run's model, parameters and duration [s]
+        self.result: dict | None = None  # its JSON result once it has ended (as a simulation job's)
         self.frames = 0
         self.sim_t = 0.0  # simulated time [s] of the last frame that arrived
         self.started = time.monotonic()
@@ -154,7 +177,6 @@ class Viewer:
         self._offsets: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._anchor_z = 0.0
         self._anchored: np.ndarray | None = None  # the anchor the cameras were last set to
-        self._stance: np.ndarray | None = None  # (frames, legs) stance marks of the shown replay
         self._markers: list = []  # one ball per leg, child of its tibia frame
         self._shown_stance: np.ndarray | None = None
         self._live: _LiveRun | None = None
@@ -197,6 +219,24 @@ class Viewer:
         with self._lock:
             return list(self._markers)
 
+    def shown_stance(self) -> dict:
+        """{"t": the time [s] of the poses last sent (None: none), "stance": per leg in
+        ``stance_body`` order whether its ball is shown with them, "live": whether a live run
+        still streams}, read together under the playback lock."""
+        with self._lock:
+            return {"t": self._shown_t, "stance": [bool(m.visible) for m in self._markers],
+                    "live": self._live_running()}
+
+    def live_run(self) -> dict | None:
+        """The live run shown, once it has ended: {"request": its model, parameters and
+        duration [s], "result": its JSON result, as a simulation job's}; None while it still
+        streams, when it failed, or when the viewer shows something else."""
+        with self._lock:
+            live = self._live
+            if live is None or live.result is None or self._track is None:
+                return None
+            return {"request": dict(live.request), "result": live.result}
+
     def show_replay(self, replay: Mapping, name: str, *, play: bool = False, title: str | None = None) -> dict:
         """Show ``replay`` (see app.viewer_scene) under ``name`` (the panel shows ``title``, else
         ``name``), paused at t = 0 unless ``play``; ends a live run. Raises ValueError for a
@@ -205,6 +245,7 @@ class Viewer:
         with self._live_gate:
             self._stop_live()
         with self._lock:
+            self._live = None  # the stopped live run is no longer what is shown
             self._follow = True  # each replay starts followed (the toggle turns it off)
             self._load(replay, name)
             self._title = title
@@ -347,13 +388,14 @@ class Viewer:
         proc = ctx.Process(target=live_worker, args=(dict(params), float(duration), LIVE_FPS, q),
                            name="viewer-live", daemon=True)
         live = _LiveRun(proc, q, float(duration))
+        live.request = {"model": LIVE_MODEL, "params": dict(params), "duration": float(duration)}
         with self._lock:
             self._live = live
             if self._root is not None:
                 self._root.remove()
                 self._root = None
             self._track, self._handles, self._handle_list = None, {}, []
-            self._replay, self._stance, self._markers = None, None, []
+            self._replay, self._markers = None, []
             self._name, self._title, self._error = name, title, None
             self._follow = True
             self._t, self._frame, self._duration = 0.0, 0, float(duration)
@@ -391,7 +433,7 @@ class Viewer:
             return "playing"
         return "ended" if self._t >= self._duration - 1e-9 else "paused"
 
-    def _load(self, replay: Mapping, name: str, *, live: bool = False) -> None:
+    def _load(self, replay: Mapping, name: str) -> None:
         if self._root is not None:
             self._root.remove()
         self._root = self._server.scene.add_frame(ROOT, show_axes=False)
@@ -404,9 +446,8 @@ class Viewer:
         self._frame = 0
         self._shown_t = None
         self._duration = self._track.end
-        self._markers, self._stance, self._shown_stance = [], None, None
-        if not live and np.shape(replay.get("stance", ())) == (self._track.n, len(stance_feet(replay))):
-            self._stance = np.asarray(replay["stance"], dtype=bool)
+        self._markers, self._shown_stance = [], None
+        if self._track.stance is not None:  # replays and live runs alike
             for body, foot, radius in stance_feet(replay):
                 self._markers.append(self._server.scene.add_icosphere(
                     f"{body_node(body)}/stance", radius=STANCE_BALL * radius, color=STANCE_COLOUR,
@@ -475,9 +516,10 @@ class Viewer:
                 continue
 
     def _mark_stance(self, frame: int) -> None:
-        if self._stance is None or not self._markers:
+        stance = self._track.stance
+        if stance is None or not self._markers:
             return
-        now = self._stance[min(frame, len(self._stance) - 1)]
+        now = stance[min(frame, self._track.n - 1)]
         for leg, marker in enumerate(self._markers):
             if self._shown_stance is None or now[leg] != self._shown_stance[leg]:
                 marker.visible = bool(now[leg])
@@ -555,7 +597,7 @@ class Viewer:
                 with self._lock:
                     if live is not self._live:
                         break
-                    self._load(msg[1], name, live=True)
+                    self._load(msg[1], name)
                     self._duration = live.duration
                     self._playing = True
                     self._sync_gui()
@@ -564,10 +606,19 @@ class Viewer:
                 with self._lock:
                     if live is not self._live or self._track is None:
                         break
-                    self._track.append(msg[1], msg[2], msg[3])
+                    self._track.append(msg[1], msg[2], msg[3], msg[4])
                     live.frames += 1
                     live.sim_t = float(msg[1])
             elif kind == "done":
+                with self._lock:
+                    if live is self._live and self._track is not None:
+                        live.result = msg[1]
+                        # From now on the marks are the finished run's (debounced) stance, as
+                        # a replay of it shows them.
+                        self._track.restance(msg[2], msg[3])
+                        self._shown_t = None
+                        self._apply_pose()
+                        live.stop.set()  # ended, in the same step as its marks changed
                 break
             elif kind == "error":
                 error = str(msg[1])

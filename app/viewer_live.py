@@ -4,8 +4,12 @@ A MuJoCo Python loop holds the GIL for its whole run; in the server process it w
 the API and the viewer. This module imports neither viser nor FastAPI so that the spawned
 child starts quickly. Messages on the queue, in order:
 ``("geometry", replay)`` (a one-step replay: the static geometry and body names), then
-``("frame", t [s], pos (nb, 3) [cm], quat (nb, 4) wxyz)`` per replay frame, then ``("done",)``
-or ``("error", text)``.
+``("frame", t [s], pos (nb, 3) [cm], quat (nb, 4) wxyz, stance (6,) bool)`` per replay frame
+(stance: each leg's raw stance at the latest record, sim.bodies.beetle_engine.live_stance),
+then ``("done", result, replay_t, replay_stance)`` or ``("error", text)``. ``result`` is the
+run's JSON result as a simulation job's (sim.bodies.beetle.run_result); ``replay_t`` [s] and
+``replay_stance`` (frames, 6) are the finished replay's frame times and stance per frame: the
+debounced stance a replay of the run shows.
 """
 
 from __future__ import annotations
@@ -30,11 +34,11 @@ def check_live_request(params: Mapping, duration: float) -> None:
 def live_worker(params: dict, duration: float, fps: float, queue) -> None:
     """Process target: run the beetle and put its frames on ``queue`` as it simulates."""
     try:
-        from sim.bodies.beetle import run_flat
+        from sim.bodies.beetle import run_flat, run_result
         # One step gives the geometry the viewer must build before the first pose arrives.
         queue.put(("geometry", run_flat(params, 1e-3, replay_fps=fps).replay))
-        run_flat(params, duration, replay_fps=fps,
-                 on_frame=lambda t, pos, quat: queue.put(("frame", t, pos, quat)))
-        queue.put(("done",))
+        run = run_flat(params, duration, replay_fps=fps,
+                       on_frame=lambda t, pos, quat, stance: queue.put(("frame", t, pos, quat, stance)))
+        queue.put(("done", run_result(run, params).to_json(), run.replay["t"], run.replay["stance"]))
     except Exception as exc:  # reported to the viewer's state, the process ends either way
         queue.put(("error", f"{type(exc).__name__}: {exc}"))

@@ -15,7 +15,7 @@ import numpy as np
 from sim import flags
 from sim.bodies import beetle_engine, beetle_metrics, beetle_sketch
 from sim.bodies.beetle_body import JOINT_WORDS, JOINTS, LEGS, BeetleParams
-from sim.bodies.beetle_engine import BeetleRun, Cell
+from sim.bodies.beetle_engine import BeetleRun, Cell, OnFrame
 from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.terrain import TERRAINS, UnevenBoxes
 from sim.bodies.backends import BeetleOptions, engine
@@ -31,7 +31,7 @@ def simulate(p: BeetleParams = BeetleParams(), gait=TripodGait(),
              controller: PDMuscleController = PDMuscleController(), duration: float = 10.0, *,
              terrain=None, eta_a: float = 100.0, record_every: int = 10, replay_fps: float | None = None,
              activation_profile=None, feti_eta_a: float | None = None,
-             on_frame: Callable[[float, np.ndarray, np.ndarray], None] | None = None) -> BeetleRun:
+             on_frame: OnFrame | None = None) -> BeetleRun:
     """One beetle for ``duration`` [s]: a batch of one of :func:`sim.bodies.beetle_engine.run`
     (see :class:`~sim.bodies.beetle_engine.Cell` for ``gait`` and ``activation_profile``)."""
     cell = Cell(body=p, gait=gait, controller=controller, terrain=terrain, eta_a=eta_a, feti_eta_a=feti_eta_a,
@@ -151,7 +151,7 @@ def cell_of(values: dict) -> Cell:
 
 
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,
-             on_frame: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
+             on_frame: OnFrame | None = None,
              stop: Callable[[], bool] | None = None, backend: str = "cpu") -> BeetleRun:
     """A beetle run from flat names on ``backend`` (sim.bodies.backends); ``on_frame`` and
     ``stop`` as in :func:`sim.bodies.beetle_engine.run`."""
@@ -166,11 +166,17 @@ def _simulate_cells(batch: CellBatch) -> list[BeetleRun]:
 
 def _run(params: dict, stimulus, duration: float, options: BeetleOptions) -> RunResult:
     run = run_flat(params, duration, replay_fps=options.replay_fps, backend=options.backend)
+    return run_result(run, params, options.backend)
+
+
+def run_result(run: BeetleRun, params: dict, backend: str = "cpu") -> RunResult:
+    """The service's result of a finished run made from the flat ``params`` on ``backend``
+    (a simulation job's, and a live viewer run's once it ends)."""
     flag = flags.OK if np.all(np.isfinite(run.path)) else flags.NONFINITE
     n = len(run.t)
     used = {**{k: i.default for k, i in parameter_infos().items()}, **params}
     return RunResult(model="beetle", time_unit="s", t=run.t, flag=flag, params=used,
-                     mujoco_warnings=run.warnings, replay=run.replay, backend=options.backend,
+                     mujoco_warnings=run.warnings, replay=run.replay, backend=backend,
                      joint_names=[f"{leg}_{j}" for leg in LEGS for j in JOINTS],
                      joint_deg=run.q_deg.reshape(n, -1), target_deg=run.target_deg.reshape(n, -1),
                      activation=run.activation.reshape(n, -1, 2),

@@ -205,11 +205,12 @@ def _per_simulation(batch: Batch, models: list[mujoco.MjModel]) -> None:
 
 
 def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, replay_fps: float | None = None,
-        on_frame: Callable[[float, np.ndarray, np.ndarray], None] | None = None, nthread: int = 1,
+        on_frame: OnFrame | None = None, nthread: int = 1,
         stop: Callable[[], bool] | None = None) -> list[BeetleRun]:
     """Run every cell for ``duration`` [s]; one :class:`BeetleRun` per cell, in order.
-    ``on_frame(t [s], pos (nb, 3) [cm], quat (nb, 4) wxyz)`` is called at each replay frame of
-    the first cell (needs ``replay_fps``), for viewers that stream a run while it simulates;
+    ``on_frame(t [s], pos (nb, 3) [cm], quat (nb, 4) wxyz, stance (6,) bool)`` is called at each
+    replay frame of the first cell (needs ``replay_fps``), for viewers that stream a run while it
+    simulates; ``stance`` is :func:`live_stance` of the records so far;
     ``stop()`` is asked every record interval and ends the batch with :class:`RunCancelled`."""
     if not (math.isfinite(duration) and duration > 0):
         raise ParameterError("duration", "must be a positive finite number [s]")
@@ -285,6 +286,19 @@ def stance_of_frames(frame_t: np.ndarray, t: np.ndarray, stance: np.ndarray) -> 
     shows it (the tibia), so that viewers can mark the feet on the ground."""
     k = np.clip(np.searchsorted(t, np.asarray(frame_t, dtype=float) + 1e-4, side="right") - 1, 0, len(t) - 1)
     return {"stance": np.asarray(stance, dtype=bool)[k], "stance_body": np.array([f"{leg}_tibia" for leg in LEGS])}
+
+
+#: ``on_frame(t [s], pos (nb, 3) [cm], quat (nb, 4) wxyz, stance (6,) bool)``: a replay frame
+#: of a run that is still simulating (see :func:`run`).
+OnFrame = Callable[[float, np.ndarray, np.ndarray, np.ndarray], None]
+
+
+def live_stance(rec: "_Recorder") -> np.ndarray:
+    """Each leg's stance (6,) at the latest record of the first cell: its foot pressed above
+    the threshold during that record interval. This is the raw stance the finished run's
+    ``stance`` debounces (:func:`sim.bodies.gait_analysis.debounce` needs the samples after a
+    record too, so a run still simulating can only show the raw one)."""
+    return rec.stance[0, max(rec.k - 1, 0)].copy()
 
 
 class _Recorder:
@@ -384,7 +398,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
             batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS.value)  # poses of the current qpos
             frames.append((float(time_[0]), xpos[0, 1:].copy(), xquat[0, 1:].copy()))
             if on_frame is not None:
-                on_frame(*frames[-1])
+                on_frame(*frames[-1], live_stance(rec))
         if i == n:
             break
         t0 = time.perf_counter()

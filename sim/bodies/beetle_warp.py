@@ -37,8 +37,9 @@ import mujoco
 import numpy as np
 
 from sim.bodies.beetle_body import LEGS, compile_model, total_mass
-from sim.bodies.beetle_engine import (_PHASES, N_J, REPLICATE_SIGMA_RAD, STANCE_FRACTION, BeetleRun, Cell,
-                                      RunCancelled, _per_cell_controls, _prescribed, _Recorder, _signature)
+from sim.bodies.beetle_engine import (_PHASES, N_J, REPLICATE_SIGMA_RAD, STANCE_FRACTION, BeetleRun, Cell, OnFrame,
+                                      RunCancelled, _per_cell_controls, _prescribed, _Recorder, _signature,
+                                      live_stance)
 from sim.data.thesis import G_CGS
 from sim.params import ParameterError
 
@@ -106,7 +107,7 @@ def _per_world(wp, holder, name: str, values: list[np.ndarray], n: int) -> None:
 
 
 def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, replay_fps: float | None = None,
-        on_frame: Callable[[float, np.ndarray, np.ndarray], None] | None = None, nthread: int = 1,
+        on_frame: OnFrame | None = None, nthread: int = 1,
         stop: Callable[[], bool] | None = None, device: str | None = None) -> list[BeetleRun]:
     """:func:`sim.bodies.beetle_engine.run` on MuJoCo Warp; ``nthread`` is unused (a device
     runs every world at once); ``device`` a Warp device ("cpu", "cuda:0"; default Warp's
@@ -251,7 +252,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop
         mujoco.mj_kinematics(m, d0)
         frames.append((i * h, d0.xpos[1:].copy(), d0.xquat[1:].copy()))
         if on_frame is not None:
-            on_frame(*frames[-1])
+            on_frame(*frames[-1], live_stance(rec))
 
     t_start = time.perf_counter()
     load_prof(0)

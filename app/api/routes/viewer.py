@@ -87,6 +87,11 @@ class LiveRequest(BaseModel):
                                              "without it a start while one runs is refused with 429")
 
 
+class LiveRunOut(BaseModel):
+    request: dict = Field(description="the live run's model, parameters and duration [s]")
+    result: dict = Field(description="its result, as GET /api/simulations/ID gives a finished run's")
+
+
 DISABLED = {503: {"model": MessageOut, "description": "the 3D viewer is disabled"}}
 INVALID = {422: {"model": ValidationErrorOut, "description": "a field and the reason it is refused"}}
 NOT_FOUND = {404: {"model": MessageOut, "description": "no such simulation or it has no replay"}}
@@ -214,6 +219,20 @@ def live(body: LiveRequest, request: Request) -> ViewerState:
                             headers={"Retry-After": str(exc.retry_after)}) from None
     except ParameterError as exc:
         raise _invalid(exc.field, exc.reason) from None
+
+
+@router.get("/live", response_model=LiveRunOut, responses={
+    **DISABLED, 404: {"model": MessageOut, "description": "no finished live run is shown"}},
+    summary="The records of the live run shown, once it has ended")
+def live_records(request: Request) -> LiveRunOut:
+    """The live run the viewer shows, once it has ended: its request and its result (angles,
+    targets, activations, MTU torques, stance, path, metrics), so that the dashboard draws its
+    gait, joint and muscle panels as for a replay. 404 while it streams, after it failed, or
+    once the viewer shows another run."""
+    run = _viewer(request).live_run()
+    if run is None:
+        raise HTTPException(404, detail="no finished live run is shown")
+    return LiveRunOut(**run)
 
 
 @router.delete("/live", response_model=ViewerState, responses=DISABLED, summary="Stop the live run")
