@@ -1,14 +1,16 @@
 // The muscle signals of the selected run, on one time axis with the replay's cursor: for a
 // beetle joint (chosen by leg and joint name) its target and angle, flexor and extensor
 // activation and the MTU pair's torque; for the locust joint its angle, activation A_m with
-// the deactivation rate g_a, and the extensor's torque. Replicates of a beetle run overlay as
-// thin grey lines.
+// the deactivation rate g_a, and the extensor's torque. Replicates of a beetle run overlay in
+// the colour of each signal, thin, each in its own dash pattern (replicates.js).
+
+import { replicateLegend, replicateName, replicateTrace } from "./replicates.js";
 
 const SIDES = { L: "left", R: "right" };
 const PAIRS = { 1: "front", 2: "middle", 3: "hind" };
 const JOINT_WORDS = { ThC: "thorax-coxa", CFe: "coxa-femur", FeTi: "femur-tibia" };
 const COLOURS = { angle: "#222", target: "#222", flexor: "#1f77b4", extensor: "#d62728", torque: "#2ca02c",
-                  gain: "#9467bd", copies: "rgba(120,120,120,0.55)" };
+                  gain: "#9467bd" };
 
 /** "R3_CFe" -> "right hind coxa-femur" (the name unchanged when it is not a leg's joint). */
 export function jointLabel(name) {
@@ -78,13 +80,18 @@ export function signalsFigure(result, { joint = "L1_CFe", t0 = 0, replicates = [
     const col = Math.max(0, result.joint_names.indexOf(joint));
     const s = bodySeries(result, col);
     const data = [];
-    replicates.forEach((rep, k) => {
+    replicates.forEach((rep, i) => {
+      const k = i + 1; // replicate 0 is the run itself
       const r = bodySeries(rep, col);
-      const grey = { line: { width: 1 }, trace: { legendgroup: "replicates", showlegend: k === 0 } };
-      data.push(line(r.t, r.angle, "replicates", COLOURS.copies, "y", { ...grey, unit: "°" }));
-      data.push(line(r.t, r.flexor, "replicates", COLOURS.copies, "y2", { ...grey, trace: { ...grey.trace, showlegend: false } }));
-      data.push(line(r.t, r.extensor, "replicates", COLOURS.copies, "y2", { ...grey, trace: { ...grey.trace, showlegend: false } }));
-      if (r.torque) data.push(line(r.t, r.torque, "replicates", COLOURS.copies, "y3", { ...grey, trace: { ...grey.trace, showlegend: false } }));
+      const copy = (x, y, what, color, axis, unit = "") => {
+        const { line: style, ...trace } = replicateTrace(k, color);
+        data.push(line(x, y, `${what}, ${replicateName(k)}`, color, axis, { line: style, trace, unit }));
+      };
+      data.push(replicateLegend(k));
+      copy(r.t, r.angle, "angle", COLOURS.angle, "y", "°");
+      copy(r.t, r.flexor, "flexor A<sub>fl</sub>", COLOURS.flexor, "y2");
+      copy(r.t, r.extensor, "extensor A<sub>ext</sub>", COLOURS.extensor, "y2");
+      if (r.torque) copy(r.t, r.torque, "MTU torque", COLOURS.torque, "y3", ` ${rep.torque_unit || ""}`);
     });
     data.push(line(s.t, s.target, "target", COLOURS.target, "y", { line: { dash: "dash", width: 1.2 }, unit: "°" }));
     data.push(line(s.t, s.angle, "angle", COLOURS.angle, "y", { unit: "°" }));

@@ -1,18 +1,23 @@
 // The 3D section: the viser viewer in an iframe, the runs that have a replay, playback
 // controls (POST /api/viewer/control: play, seek, speed, follow, loop, frame), and for a
 // beetle run a gait diagram, joint angles and its muscle signals (signals.js; the locust
-// joint's too) that follow the replay time and seek it when clicked.
+// joint's too) that follow the replay time and seek it when clicked, and its body path from
+// above. "Overlay replicates" runs the selected beetle run's replicates once and overlays them
+// in the joint angles, the body path and the muscle signals (replicates.js).
 
 import { api, ApiError, waitForJob } from "./api.js";
 import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel } from "./registry.js";
 import { hasSignals, isBodyRun, jointLabel, signalsFigure } from "./signals.js";
+import { hasPath, pathFigures } from "./body_path.js";
+import { DEFAULT_REPLICATES, MAX_REPLICATES, replicateLegend, replicateName, replicateTrace } from "./replicates.js";
 
 const LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"];
 const JOINTS = ["ThC", "CFe", "FeTi"];
 const LEG_COLOURS = { L1: "#1f77b4", L2: "#2ca02c", L3: "#9467bd", R1: "#d62728", R2: "#ff7f0e", R3: "#8c564b" };
 const POLL_MS = 100; // ~10 state reads per second while a replay is loaded
-const N_REPLICATES = 4; // replicates 1..4 overlaid beside the run (replicate 0)
+const RUN_PATH_COLOUR = "#222"; // the selected run's body path (its replicates: the same, dashed)
 const PANELS = ["gait", "joints", "signals"]; // the plots that follow the replay time
+const LIVE_ID = "live"; // the viewer's name of a live run (GET /api/viewer/state `loaded`)
 const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 
 const $ = (id) => document.getElementById(id);
@@ -72,20 +77,38 @@ function gaitFigure(result, t0) {
   };
 }
 
-function jointFigure(result, joint, t0) {
-  const t = result.t_joint || result.t;
+/** The joint angles of type `joint` ("CFe") of each leg, with `replicates` ([result]) of the
+ * same run overlaid (replicate k in each leg's colour, in its own dash pattern). */
+function jointFigure(result, joint, t0, replicates = []) {
   const names = jointNames(result);
-  const rows = (result.joint_deg || []).map((row) => row.flat());
-  const data = [];
+  const legs = [];
   names.forEach((name, col) => {
     const m = /^(L\d|R\d)_(.+)$/.exec(name);
-    if (!m || m[2] !== joint) return;
-    data.push({
-      type: "scatter", mode: "lines", x: t, y: rows.map((r) => r[col]), name: m[1],
-      line: { color: LEG_COLOURS[m[1]] || "#333", width: 1.4 },
-      hovertemplate: `${name} = %{y:.1f}°<extra></extra>`,
-    });
+    if (m && m[2] === joint) legs.push({ leg: m[1], col });
   });
+  const angles = (res) => {
+    const rows = (res.joint_deg || []).map((row) => row.flat());
+    return (col) => rows.map((r) => r[col]);
+  };
+  const data = [];
+  replicates.forEach((rep, i) => {
+    const k = i + 1;
+    const of = angles(rep);
+    data.push(replicateLegend(k));
+    for (const { leg, col } of legs) {
+      data.push({ type: "scatter", mode: "lines", x: rep.t_joint || rep.t, y: of(col), name: `${leg}, ${replicateName(k)}`,
+                  ...replicateTrace(k, LEG_COLOURS[leg] || "#333"),
+                  hovertemplate: `${jointLabel(names[col])}, ${replicateName(k)} = %{y:.1f}°<extra></extra>` });
+    }
+  });
+  const of = angles(result);
+  for (const { leg, col } of legs) {
+    data.push({
+      type: "scatter", mode: "lines", x: result.t_joint || result.t, y: of(col), name: leg,
+      line: { color: LEG_COLOURS[leg] || "#333", width: 1.4 },
+      hovertemplate: `${jointLabel(names[col])} = %{y:.1f}°<extra></extra>`,
+    });
+  }
   return {
     data,
     layout: {
@@ -98,6 +121,26 @@ function jointFigure(result, joint, t0) {
       shapes: [cursorShape(t0)], dragmode: false,
     },
   };
+}
+
+/** The selected run's body path from above (x, y, equal aspect), with `replicates` overlaid
+ * (body_path.js's top view; replicate k dashed in its own pattern). */
+function runPathFigure(result, replicates = []) {
+  const runs = [{ label: "this run", color: RUN_PATH_COLOUR, result }];
+  replicates.forEach((rep, i) => {
+    runs.push({ label: replicateName(i + 1), color: RUN_PATH_COLOUR, result: rep });
+  });
+  const { xy } = pathFigures(runs);
+  xy.data.forEach((trace, i) => {
+    if (i > 0) Object.assign(trace, { line: replicateTrace(i, RUN_PATH_COLOUR).line, opacity: 0.85 });
+  });
+  xy.layout.title.text = "Body path from above";
+  if (replicates.length) {
+    xy.layout.showlegend = true;
+    xy.layout.legend = { orientation: "h", x: 0, y: -0.25, yanchor: "top", font: { size: 10 } };
+    xy.layout.margin.b = 70;
+  }
+  return xy;
 }
 
 export class ViewerPanel {
@@ -114,7 +157,8 @@ export class ViewerPanel {
     this.lastSeekSent = 0;
     this.joint = "CFe";
     this.signalJoint = "L1_CFe"; // the beetle joint whose muscle signals are drawn
-    this.replicates = new Map(); // simulation id -> [result] of its replicates 1..N_REPLICATES
+    this.replicates = new Map(); // simulation id -> [result] of its replicates 1..n (run once, shared by the panels)
+    this.shownReplicates = new Map(); // simulation id -> how many of them its panels overlay
     this.plottedT = null;
     this.details = new Map(); // simulation id -> {model, params, has_replay, result}
     this.liveModel = null; // GET /api/viewer: the model a live run simulates, and its form's parameters
@@ -142,7 +186,9 @@ export class ViewerPanel {
       this.signalJoint = ev.target.value;
       this.drawSignals();
     });
-    $("signals-replicates").addEventListener("click", () => this.overlayReplicates());
+    $("replicates-run").addEventListener("click", () => this.overlayReplicates());
+    const count = $("replicates-count");
+    Object.assign(count, { min: "1", max: String(MAX_REPLICATES), value: String(DEFAULT_REPLICATES) });
     const slider = $("play-time");
     slider.addEventListener("pointerdown", () => { this.dragging = true; });
     slider.addEventListener("pointerup", () => { this.dragging = false; });
@@ -164,6 +210,8 @@ export class ViewerPanel {
       this.liveForm = info.live_form || [];
       this.buildLiveForm();
       this.applyState(info.state);
+      // A live run that ended before this page opened: its panels too.
+      if (info.state && info.state.loaded === LIVE_ID && !info.state.live) this.showLiveRecords();
     } catch (err) {
       this.error(err);
       $("viewer-status").textContent = "3D viewer unavailable.";
@@ -269,6 +317,7 @@ export class ViewerPanel {
   /** Select run `id`: highlight it and draw its gait and joint panels (beetle runs). */
   async select(id, { notify = true } = {}) {
     this.selected = id;
+    $("replicates-status").textContent = this.shownReplicates.get(id) ? replicatesNote(this.shownReplicates.get(id)) : "";
     this.markSelected();
     if (notify) this.onSelect(id);
     try {
@@ -410,7 +459,10 @@ export class ViewerPanel {
     }
     $("viewer-status").textContent = statusText(state);
     $("viewer-status").dataset.status = state.status || "";
+    if (state.live && this.selected === LIVE_ID) this.forgetLive(); // a new live run: the last one's panels go
+    const liveEnded = this.wasLive && !state.live && state.loaded === LIVE_ID && !state.error;
     this.wasLive = !!state.live;
+    if (liveEnded) this.showLiveRecords();
     this.moveCursors(state.t);
     if (loaded || state.live) this.startPolling();
     else this.stopPolling();
@@ -450,6 +502,34 @@ export class ViewerPanel {
     }
   }
 
+  /** Draw the panels of the live run the viewer shows, once it has ended (GET /api/viewer/live:
+   * its request and its result, the same as a simulation job's); they follow its time as a
+   * replay's do. */
+  async showLiveRecords() {
+    let run;
+    try {
+      run = await api("/api/viewer/live");
+    } catch {
+      return; // another run was shown meanwhile, or the live run failed
+    }
+    if (!this.state || this.state.loaded !== LIVE_ID || this.state.live) return;
+    const req = run.request || {};
+    this.details.set(LIVE_ID, { model: req.model, params: req.params, request: req, has_replay: false,
+                                result: run.result });
+    this.replicates.delete(LIVE_ID);
+    this.shownReplicates.delete(LIVE_ID);
+    await this.select(LIVE_ID, { notify: false }); // not a stored run: the URL keeps its own
+  }
+
+  forgetLive() {
+    this.details.delete(LIVE_ID);
+    this.replicates.delete(LIVE_ID);
+    this.shownReplicates.delete(LIVE_ID);
+    this.selected = null;
+    this.selectedResult = null;
+    this.drawBodyPanels();
+  }
+
   /** A click in the gait or joint panel seeks the replay there (loading it first). */
   async seekFromClick(id, ev) {
     // clickanywhere gives the x under the pointer; a bar's own x is its width.
@@ -471,9 +551,18 @@ export class ViewerPanel {
     panels.hidden = false;
     const t0 = this.state && this.state.loaded === this.selected ? this.state.t || 0 : 0;
     const gait = gaitFigure(r, t0);
-    const joints = jointFigure(r, this.joint, t0);
+    const reps = this.overlaid(this.selected);
+    const joints = jointFigure(r, this.joint, t0, reps);
     Plotly.react($("gait"), gait.data, gait.layout, PLOT_CONFIG);
     Plotly.react($("joints"), joints.data, joints.layout, PLOT_CONFIG);
+    const pathPlot = $("run-path");
+    pathPlot.hidden = !hasPath(r);
+    if (hasPath(r)) {
+      const path = runPathFigure(r, reps.filter(hasPath));
+      Plotly.react(pathPlot, path.data, path.layout, PLOT_CONFIG);
+    } else {
+      Plotly.purge(pathPlot);
+    }
     this.plottedT = t0;
     this.bindSeek(["gait", "joints"]);
   }
@@ -509,46 +598,72 @@ export class ViewerPanel {
     }
     const known = this.details.get(this.selected) || {};
     const model = modelInfo(this.catalog, known.model);
-    $("signals-replicates").hidden = !(body && model && model.replicate_param);
+    const replicable = !!(body && model && model.replicate_param);
+    $("replicates-tools").hidden = !replicable;
     const t0 = this.state && this.state.loaded === this.selected ? this.state.t || 0 : 0;
-    const fig = signalsFigure(r, { joint: this.signalJoint, t0, replicates: this.replicates.get(this.selected) || [] });
+    const fig = signalsFigure(r, { joint: this.signalJoint, t0, replicates: this.overlaid(this.selected) });
     Plotly.react($("signals"), fig.data, fig.layout, PLOT_CONFIG);
     this.plottedT = t0;
     this.bindSeek(["signals"]);
   }
 
-  /** Run the selected beetle run's replicates 1..N (the same request, only its replicate
-   * parameter changed; no replay) and overlay them on its signals. */
+  /** How many replicates to overlay (the count field, within 1..MAX_REPLICATES). */
+  replicateCount() {
+    const n = Math.round(Number($("replicates-count").value));
+    return Number.isFinite(n) ? Math.min(Math.max(n, 1), MAX_REPLICATES) : DEFAULT_REPLICATES;
+  }
+
+  /** Run the selected beetle run's replicates 1..n (the same request, only its replicate
+   * parameter changed; no replay) once, and overlay them in every panel of the run: the joint
+   * angles, the body path and the muscle signals share these results (a replicate already run
+   * is not asked for again). */
   async overlayReplicates() {
     const id = this.selected;
     const known = this.details.get(id) || {};
     const model = modelInfo(this.catalog, known.model);
     if (!known.request || !model || !model.replicate_param) return;
-    const button = $("signals-replicates");
+    const n = this.replicateCount();
+    const status = $("replicates-status");
+    const button = $("replicates-run");
+    const have = (this.replicates.get(id) || []).slice(0, n);
     button.disabled = true;
-    $("signals-status").textContent = `Running ${N_REPLICATES} replicates…`;
     try {
-      const results = [];
-      for (let k = 1; k <= N_REPLICATES; k++) {
+      const results = [...have];
+      if (results.length < n) status.textContent = `Running ${n - results.length} replicates…`;
+      for (let k = results.length + 1; k <= n; k++) {
         const { options, ...rest } = known.request;
         const request = { ...rest, params: { ...(known.request.params || {}), [model.replicate_param]: k } };
         const job = await api("/api/simulations", { method: "POST", body: request });
         const done = job.status === "done" && job.result ? job : await waitForJob(`/api/simulations/${job.id}`);
         if (done.status !== "done") throw new ApiError(0, [{ field: "", reason: done.error || `replicate ${k} ${done.status}` }]);
         results.push(done.result);
-        $("signals-status").textContent = `Replicates: ${k} of ${N_REPLICATES} done.`;
+        status.textContent = `Replicates: ${k} of ${n} done.`;
       }
-      this.replicates.set(id, results);
-      $("signals-status").textContent = `${N_REPLICATES} replicates overlaid (grey): the same run with its initial ` +
-        "joint angles perturbed by 1e-6 rad.";
-      if (this.selected === id) this.drawSignals();
+      // Kept beyond n: a larger count later runs only the ones still missing.
+      const kept = this.replicates.get(id) || [];
+      this.replicates.set(id, results.length >= kept.length ? results : [...results, ...kept.slice(results.length)]);
+      this.shownReplicates.set(id, n);
+      status.textContent = replicatesNote(n);
+      if (this.selected === id) this.drawBodyPanels();
     } catch (err) {
       this.error(err);
-      $("signals-status").textContent = "";
+      status.textContent = "";
     } finally {
       button.disabled = false;
     }
   }
+
+  /** The replicates overlaid on run `id`'s panels (as many as were last asked for). */
+  overlaid(id) {
+    return (this.replicates.get(id) || []).slice(0, this.shownReplicates.get(id) || 0);
+  }
+}
+
+/** What an overlay of `n` replicates shows, and what it leaves out. */
+function replicatesNote(n) {
+  return `${n} replicates overlaid (dashed, one pattern each) in the joint angles, the body path and the ` +
+    "muscle signals: the same run with its initial joint angles perturbed by 1e-6 rad. The gait diagram keeps " +
+    "the run's own stance (several runs' bars in one leg's row would cover one another).";
 }
 
 /** What the viewer is doing, in words: the run by its parameters and whether it plays. */

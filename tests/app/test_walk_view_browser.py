@@ -2,8 +2,8 @@
 the beetle framed at t = 0 and, followed, at the end of a 10 s replay (its projected height
 from the client's own camera, GET /api/viewer/framing); the status says "ended"; the panel is
 titled by the run's parameters; the muscle signals of a beetle joint (by name) and of the
-locust joint, and a click on them seeks the replay; replicates overlay a run's signals; a map
-with replicates hovers its median and range and maps its spread."""
+locust joint, and a click on them seeks the replay; a map with replicates hovers its median and
+range and maps its spread."""
 
 from __future__ import annotations
 
@@ -150,16 +150,7 @@ def test_the_muscle_signals_of_a_beetle_joint_by_name_seek_the_replay(tab, live_
                     until=lambda v: v["t"] > 0.6 * v["duration"])
     page.wait_for_function(
         f"Math.abs(document.getElementById('signals').layout.shapes[0].x0 - {late['t']}) < 1e-6")
-
-    # Its replicates overlay in grey, one legend entry for all of them.
-    page.click("#signals-replicates")
-    page.wait_for_function("(document.getElementById('signals').data || []).filter(t => t.name === 'replicates')"
-                           ".length >= 4 * 3", timeout=240_000)
-    reps = [t for t in signal_traces(page) if t["name"] == "replicates"]
-    assert sum(1 for t in reps if t["legend"]) == 1
-    angles = [t["y"] for t in reps if t["axis"] == "y"]
-    assert len(angles) == 4 and all(a != traces["angle"]["y"] for a in angles)  # chaos: they differ
-    assert tab.errors == []
+    assert tab.errors == []  # replicates overlaid: tests/app/test_run_panels_browser.py
 
 
 def test_the_locust_joints_signals_show_activation_g_a_and_torque(tab, live_server):
