@@ -4,7 +4,9 @@
 
 export const DEFAULT_REPLICATES = 4; // replicates 1..4 overlaid beside the run (replicate 0)
 export const MAX_REPLICATES = 8;
-const DASHES = ["dot", "dash", "longdash", "dashdot", "5px,2px,1px,2px", "1px,3px", "8px,3px", "3px,1px"];
+// Patterns unlike the plain "dash" that marks a target.
+const DASHES = ["dot", "dashdot", "longdashdot", "1px,4px", "8px,2px,2px,2px,2px,2px", "12px,3px,1px,3px",
+                "2px,2px", "3px,6px"];
 const SWATCH = "#444"; // dark on the white page: the legend's swatch shows the dash pattern
 
 /** The name of replicate `k` (1, 2, ...) in legends and hovers. */

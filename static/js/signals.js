@@ -100,6 +100,10 @@ export function signalsFigure(result, { joint = "L1_CFe", t0 = 0, replicates = [
     if (s.torque) data.push(line(s.t, s.torque, "MTU torque", COLOURS.torque, "y3", { unit: ` ${result.torque_unit || ""}` }));
     const layout = layoutOf(`${jointLabel(result.joint_names[col])}: target and angle, activations, MTU torque`,
                             ["angle [deg]", "activation [1]", "torque"], t0, result.torque_unit);
+    if (replicates.length) { // a longer legend: below the time axis's title, not over it
+      layout.legend.y = -0.17;
+      layout.margin.b = 66;
+    }
     return { data, layout };
   }
   const t = result.t;

@@ -22,6 +22,13 @@ const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemo
 
 const $ = (id) => document.getElementById(id);
 
+// The run's small plots sit three abreast: each title sits just above its plot, below the row
+// the plot's toolbar takes at the top (TOOLBAR_ROW px), so the two never meet.
+const TOOLBAR_ROW = 28;
+const smallTitle = (text) => ({ text, font: { size: 13 }, x: 0.02, xref: "paper", y: 1, yref: "paper",
+                                yanchor: "bottom", pad: { b: 6 } });
+const SMALL_TOP = TOOLBAR_ROW + 24;
+
 /** [[start, end], ...] of the true runs of `flags` sampled at `t`. */
 export function stanceIntervals(t, flags) {
   const out = [];
@@ -63,9 +70,8 @@ function gaitFigure(result, t0) {
       hovertemplate: "%{y} stance %{base:.2f}–%{x:.2f} s<extra></extra>",
     }],
     layout: {
-      title: { text: duty ? "Gait: stance per leg (duty factor beside each leg)" : "Gait: stance per leg",
-               font: { size: 13 }, x: 0.02 },
-      margin: { l: 62, r: 10, t: 30, b: 40 }, showlegend: false, clickanywhere: true,
+      title: smallTitle(duty ? "Gait: stance per leg (duty factor beside each leg)" : "Gait: stance per leg"),
+      margin: { l: 62, r: 10, t: SMALL_TOP, b: 40 }, showlegend: false, clickanywhere: true,
       xaxis: { title: { text: "t [s]" }, range: [t[0] ?? 0, t[t.length - 1] ?? 1], zeroline: false },
       yaxis: { categoryorder: "array", categoryarray: [...LEGS].reverse(), fixedrange: true,
                // The run's stance metrics: each leg's duty factor beside its name.
@@ -112,9 +118,10 @@ function jointFigure(result, joint, t0, replicates = []) {
   return {
     data,
     layout: {
-      title: { text: `${joint} joint angles`, font: { size: 13 }, x: 0.02 },
-      margin: { l: 50, r: 10, t: 30, b: 40 }, clickanywhere: true, hovermode: "x",
-      legend: { orientation: "h", y: 1.12, x: 1, xanchor: "right", font: { size: 10 } },
+      title: smallTitle(`${joint} joint angles`),
+      // The legend below the plot, where it covers no line (with replicates it takes two rows).
+      margin: { l: 50, r: 10, t: SMALL_TOP, b: replicates.length ? 112 : 92 }, clickanywhere: true, hovermode: "x",
+      legend: { orientation: "h", x: 0, y: -0.36, yanchor: "top", font: { size: 10 } },
       xaxis: { title: { text: "t [s]" }, zeroline: false },
       yaxis: { title: { text: "angle [deg]" }, zeroline: false },
       font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)",
@@ -134,11 +141,12 @@ function runPathFigure(result, replicates = []) {
   xy.data.forEach((trace, i) => {
     if (i > 0) Object.assign(trace, { line: replicateTrace(i, RUN_PATH_COLOUR).line, opacity: 0.85 });
   });
-  xy.layout.title.text = "Body path from above";
+  xy.layout.title = smallTitle("Body path from above");
+  xy.layout.margin.t = SMALL_TOP;
   if (replicates.length) {
     xy.layout.showlegend = true;
     xy.layout.legend = { orientation: "h", x: 0, y: -0.25, yanchor: "top", font: { size: 10 } };
-    xy.layout.margin.b = 70;
+    xy.layout.margin.b = 80;
   }
   return xy;
 }

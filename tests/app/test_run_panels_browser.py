@@ -12,6 +12,7 @@ import pytest
 from app.polling import wait_for
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 from tests.app.test_dashboard_browser import browser, tab, viewer_state  # noqa: F401  (fixtures)
+from tests.app.test_dashboard_reading import SIZES, overlaps, settle
 from tests.app.test_walk_view_browser import click_signals, load_in_viewer, run, signal_traces
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
@@ -161,4 +162,12 @@ def test_replicates_overlay_in_the_joint_angles_the_body_path_and_the_signals(ta
     page.click("#replicates-run")  # again, the same count: drawn from the replicates it has
     page.wait_for_function("!document.getElementById('replicates-run').disabled")
     assert len(posts) == 2
+
+    # The longer legends cover no other text (labels, titles, toolbars) at either window size.
+    for width, height in SIZES:
+        page.set_viewport_size({"width": width, "height": height})
+        for where in ("#body-panels", "#signals-panel"):
+            page.locator(where).scroll_into_view_if_needed()
+            settle(tab)
+            assert overlaps(tab) == [], (where, width, overlaps(tab))
     assert tab.errors == []
