@@ -30,8 +30,11 @@ def same_run():
     return np.array([f[0] for f in frames]), np.array([f[1] for f in frames]), run
 
 
-def at_or_before(times: np.ndarray, t: float) -> int:
-    return int(np.clip(np.searchsorted(times, t + 1e-9, side="right") - 1, 0, len(times) - 1))
+def at_or_before(times: np.ndarray, t: float, slack: float = 0.0) -> int:
+    """The index of the last of ``times`` at or before ``t`` [s] (+ ``slack``): the frame the
+    viewer poses at ``t`` (app.viewer_scene.pose_at), or with the replay's 1e-4 s slack the
+    record a frame's stance is read from (sim.bodies.beetle_engine.stance_of_frames)."""
+    return int(np.clip(np.searchsorted(times, t + slack, side="right") - 1, 0, len(times) - 1))
 
 
 def test_a_live_runs_stance_balls_follow_its_stance_while_streaming_and_after(same_run):
@@ -39,6 +42,10 @@ def test_a_live_runs_stance_balls_follow_its_stance_while_streaming_and_after(sa
     assert raw.any() and not raw.all()  # some legs stand, some swing
     viewer = Viewer(port=0)
     try:
+        # The first scene this process builds imports trimesh and makes the meshes (about 2 s
+        # here): the live run's frames would all queue up meanwhile. Built once, the next takes
+        # about 0.05 s, so the live run's frames are shown while it streams.
+        viewer.show_replay(run.replay, "warm-up")
         viewer.stream_live(PARAMS, DURATION)
         streaming = []  # (shown time [s], balls shown) while the run still simulates
 
@@ -69,7 +76,7 @@ def test_a_live_runs_stance_balls_follow_its_stance_while_streaming_and_after(sa
             viewer.seek(float(frame_t[k]))
             s = viewer.shown_stance()
             assert s["t"] == pytest.approx(frame_t[k]) and not s["live"]
-            assert s["stance"] == [bool(x) for x in records[at_or_before(t_rec, frame_t[k])]]
+            assert s["stance"] == [bool(x) for x in records[at_or_before(t_rec, frame_t[k], 1e-4)]]
             assert s["stance"] == [bool(x) for x in run.replay["stance"][k]]  # as its replay shows them
     finally:
         viewer.close()
