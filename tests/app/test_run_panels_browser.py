@@ -12,7 +12,7 @@ import pytest
 from app.polling import wait_for
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 from tests.app.test_dashboard_browser import browser, tab, viewer_state  # noqa: F401  (fixtures)
-from tests.app.test_dashboard_reading import SIZES, overlaps, settle
+from tests.app.test_dashboard_reading import SIZES, check_words, internal_names, overlaps, settle
 from tests.app.test_walk_view_browser import click_signals, load_in_viewer, run, signal_traces
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
@@ -92,6 +92,7 @@ def test_a_live_runs_muscle_panel_draws_its_records_and_follows_its_time(tab, li
         f"Math.abs(document.getElementById('signals').layout.shapes[0].x0 - {seeked['t']}) < 1e-6")
     page.wait_for_function(
         f"Math.abs(document.getElementById('joints').layout.shapes[0].x0 - {seeked['t']}) < 1e-6")
+    check_words(tab, internal_names(live_server), "a live run's panels")
     assert tab.errors == []
 
 
@@ -163,6 +164,8 @@ def test_replicates_overlay_in_the_joint_angles_the_body_path_and_the_signals(ta
     page.wait_for_function("!document.getElementById('replicates-run').disabled")
     assert len(posts) == 2
 
+    # No internal name ("L1_CFe", "f_hz") and no long float on screen with the replicates drawn.
+    check_words(tab, internal_names(live_server), "a run with its replicates")
     # The longer legends cover no other text (labels, titles, toolbars) at either window size.
     for width, height in SIZES:
         page.set_viewport_size({"width": width, "height": height})
