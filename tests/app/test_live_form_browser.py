@@ -5,29 +5,12 @@ digits), sends their exact values, and sends what the user typed once a field is
 from __future__ import annotations
 
 import pytest
-from playwright.sync_api import sync_playwright
 
-from tests.app.browser import launch_browser
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
-from tests.app.test_dashboard_browser import Tab, preset, spec_hash
+from tests.app.test_dashboard_browser import browser, preset, spec_hash, tab  # noqa: F401  (fixtures)
 from tests.app.test_dashboard_reading import long_floats, visible_text
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with sync_playwright() as p:
-        context = launch_browser(p)
-        yield context
-        context.close()
-
-
-@pytest.fixture
-def tab(browser):
-    t = Tab(browser)
-    yield t
-    t.close()
 
 
 def messy_beetle_spec(server) -> dict:
