@@ -337,15 +337,18 @@ class Viewer:
 
     def state(self) -> dict:
         """{"loaded", "title", "status", "t" [s], "duration" [s], "playing", "speed", "frame",
-        "n_frames", "live", "follow", "loop", "error"}; ``status`` is one of "empty", "live",
-        "playing", "paused" and "ended" (stopped at the end)."""
+        "n_frames", "live", "live_records", "follow", "loop", "error"}; ``status`` is one of
+        "empty", "live", "playing", "paused" and "ended" (stopped at the end); ``live_records``
+        whether the live run shown has finished and GET /api/viewer/live has its records (not
+        for a run stopped early or failed)."""
         with self._lock:
             return {"loaded": self._name, "title": self._title or self._name, "status": self._status(),
                     "t": float(self._t), "duration": float(self._duration),
                     "playing": self._playing, "speed": self._speed, "frame": int(self._frame),
                     "n_frames": int(self._track.n) if self._track is not None else 0,
-                    "live": self._live_running(), "follow": self._follow, "loop": self._loop,
-                    "error": self._error}
+                    "live": self._live_running(),
+                    "live_records": self._live is not None and self._live.result is not None,
+                    "follow": self._follow, "loop": self._loop, "error": self._error}
 
     def perf(self) -> dict:
         """Pose updates sent so far and their mean cost [ms] (Python side, atomic block + flush)."""

@@ -59,15 +59,17 @@ function runOptions(model) {
   return replay ? { [replay.name]: REPLAY_FPS } : null;
 }
 
-/** A finished run in the 3D view: a run with a replay plays at once (its panels follow it). */
-function showInViewer(request, job, done) {
+/** A finished run in the 3D view: a run with a replay plays at once (its panels follow it),
+ * and the page scrolls to it unless its cell was cleared meanwhile (another map shown: the
+ * reader has moved on, and the scroll would pull the new map away under the pointer). */
+function showInViewer(request, job, done, entry) {
   const viewer = panels.viewer;
   if (!viewer) return;
   viewer.noteRun(done);
   viewer.useCell(request);
   if (done.result && done.result.has_replay) {
     viewer.refreshRuns();
-    viewer.replay(job.id, { play: true, reveal: true });
+    viewer.replay(job.id, { play: true, reveal: () => view.clicked.includes(entry) });
   }
 }
 
@@ -114,7 +116,7 @@ async function simulateClicked(entry) {
     entry.result = done.result;
     entry.status = "done";
     drawTrajectories();
-    showInViewer(request, job, done);
+    showInViewer(request, job, done, entry);
   } catch (err) {
     entry.status = "failed";
     showProblems("traj-errors", err);

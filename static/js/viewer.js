@@ -232,7 +232,7 @@ export class ViewerPanel {
       this.buildLiveForm();
       this.applyState(info.state);
       // A live run that ended before this page opened: its panels too.
-      if (info.state && info.state.loaded === LIVE_ID && !info.state.live) this.showLiveRecords();
+      if (info.state && info.state.loaded === LIVE_ID && info.state.live_records) this.showLiveRecords();
     } catch (err) {
       this.error(err);
       $("viewer-status").textContent = "3D viewer unavailable.";
@@ -356,14 +356,15 @@ export class ViewerPanel {
   }
 
   /** Load run `id`'s replay into the viewer; with `play`, start playing it at once; with
-   * `reveal`, scroll the 3D view and its panels into the window (after a map click). */
+   * `reveal` (true, or a function asked once the replay is loaded), scroll the 3D view and its
+   * panels into the window (after a map click). */
   async replay(id, { play = false, reveal = false } = {}) {
     this.error(null);
     await this.select(id);
     try {
       this.applyState(await api("/api/viewer/replay", { method: "POST", body: { simulation_id: id } }));
       if (play) await this.control("play");
-      if (reveal) $("viewer-frame").closest("section").scrollIntoView({ behavior: "smooth", block: "start" });
+      if (typeof reveal === "function" ? reveal() : reveal) $("viewer-frame").closest("section").scrollIntoView({ behavior: "smooth", block: "start" });
     } catch (err) {
       this.error(err);
     }
@@ -484,7 +485,8 @@ export class ViewerPanel {
     $("viewer-status").textContent = statusText(state);
     $("viewer-status").dataset.status = state.status || "";
     if (state.live && this.selected === LIVE_ID) this.forgetLive(); // a new live run: the last one's panels go
-    const liveEnded = this.wasLive && !state.live && state.loaded === LIVE_ID && !state.error;
+    // Its records once it has finished (not for a run stopped early: it has none to draw).
+    const liveEnded = this.wasLive && !state.live && state.loaded === LIVE_ID && state.live_records;
     this.wasLive = !!state.live;
     if (liveEnded) this.showLiveRecords();
     this.moveCursors(state.t);

@@ -76,7 +76,9 @@ class Tab:
         self.page.locator(f"#cell-metrics li[data-index='{index}'] button").click()
 
     def click_map(self, fx: float, fy: float):
-        """Click the map's plot area at fractions (fx from the left, fy from the top)."""
+        """Click the map's plot area at fractions (fx from the left, fy from the top), scrolled
+        into the window first, as a reader would (a click on a beetle cell scrolls to the 3D view)."""
+        self.page.locator("#map").scroll_into_view_if_needed()
         box = self.page.locator("#map .nsewdrag").first.bounding_box()
         self.page.mouse.click(box["x"] + fx * box["width"], box["y"] + fy * box["height"])
 

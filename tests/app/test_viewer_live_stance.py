@@ -91,9 +91,11 @@ def test_the_live_runs_records_are_served_once_it_has_ended(same_run):
         app.state.viewer = viewer
         c = TestClient(app)
         assert c.get("/api/viewer/live").status_code == 404  # nothing shown
-        assert c.post("/api/viewer/live", json={"params": PARAMS, "duration": DURATION}).status_code == 200
+        started = c.post("/api/viewer/live", json={"params": PARAMS, "duration": DURATION})
+        assert started.status_code == 200 and started.json()["live_records"] is False
         body = wait_for(lambda: c.get("/api/viewer/live"), 120, 0.05, "the live run's records",
                         until=lambda r: r.status_code == 200).json()
+        assert c.get("/api/viewer").json()["state"]["live_records"] is True  # the page asks only then
         res = body["result"]
         assert body["request"]["duration"] == DURATION and res["model"] == "beetle"
         # The same records as the run itself: angles, targets, activations, MTU torques.
@@ -107,5 +109,13 @@ def test_the_live_runs_records_are_served_once_it_has_ended(same_run):
         viewer.show_replay(run.replay, "other")
         missing = c.get("/api/viewer/live")
         assert missing.status_code == 404 and "no finished live run" in missing.json()["detail"]
+        assert c.get("/api/viewer").json()["state"]["live_records"] is False
+
+        # A live run stopped before it ends has no records, and its state says so: the page
+        # does not ask for them (a 404 would be a console error).
+        assert c.post("/api/viewer/live", json={"params": PARAMS, "duration": 10.0}).status_code == 200
+        stopped = c.delete("/api/viewer/live").json()
+        assert stopped["loaded"] == "live" and not stopped["live"] and stopped["live_records"] is False
+        assert c.get("/api/viewer/live").status_code == 404
     finally:
         viewer.close()

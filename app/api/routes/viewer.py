@@ -40,6 +40,8 @@ class ViewerState(BaseModel):
     frame: int = Field(description="index of the frame at or before t")
     n_frames: int = Field(description="frames loaded (live: arrived so far)")
     live: bool = Field(description="a live run is still simulating")
+    live_records: bool = Field(False, description="the live run shown has finished: GET /api/viewer/live has its "
+                                                  "records (false for one stopped early or failed)")
     follow: bool = Field(description="the cameras follow the walking body")
     loop: bool = Field(description="the replay plays again from the start when it ends")
     error: str | None = Field(None, description="why the last live run failed, if it did")
