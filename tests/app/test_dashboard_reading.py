@@ -11,33 +11,16 @@ import html
 import re
 
 import pytest
-from playwright.sync_api import sync_playwright
 
 from app.polling import wait_for
-from tests.app.browser import launch_browser
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
-from tests.app.test_dashboard_browser import Tab, preset, spec_hash
+from tests.app.test_dashboard_browser import browser, preset, spec_hash, tab  # noqa: F401  (fixtures)
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 SIZES = [(1280, 800), (1920, 1080)]
 FIRST = "#preset=fig6_4B&count=24&pts=100,300"  # the reference map, two clicked cells
 NO_HOVER = "!document.querySelector('.hoverlayer .hovertext')"
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with sync_playwright() as p:
-        context = launch_browser(p)
-        yield context
-        context.close()
-
-
-@pytest.fixture
-def tab(browser):
-    t = Tab(browser)
-    yield t
-    t.close()
 
 
 def fig7_8_hash(server, duration: float = 1.0) -> str:

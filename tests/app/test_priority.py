@@ -77,40 +77,22 @@ def test_queued_tasks_start_by_priority_then_in_submission_order():
         pool.close()
 
 
+# A long sweep task, and the start-up precompute (background), are held to the unreserved
+# workers, so a run arriving while they compute starts at once, not after one of them.
 @pytest.mark.slow
-def test_long_sweep_tasks_leave_the_reserved_worker_to_interactive_work():
+@pytest.mark.parametrize("prefix, kind", [("long", {"priority": SWEEP, "long": True}),
+                                          ("bg", {"background": True})])
+def test_long_and_background_tasks_leave_the_reserved_worker_to_interactive_work(prefix, kind):
     log = Log()
     pool = LocalPool(2, log.on_start, log.on_done, reserve=1)
     try:
-        longs = [Task(job_id=f"long{i}", fn="simulation", args=(SHORT,), timeout_s=120, priority=SWEEP, long=True)
-                 for i in range(3)]
-        for t in longs:
-            pool.submit(t)
-        wait_for(lambda: log.starts(), 120, what="the first long task to start")
+        for i in range(3):
+            pool.submit(Task(job_id=f"{prefix}{i}", fn="simulation", args=(SHORT,), timeout_s=120, **kind))
+        wait_for(lambda: log.starts(), 120, what=f"the first {prefix} task to start")
         pool.submit(Task(job_id="run", fn="pack_json", args=({},), timeout_s=60, priority=INTERACTIVE))
         log.wait_done(4)
-        # Never two long tasks at once; the run took the reserved worker as soon as it came.
-        assert log.most_at_once("long") == 1, log.events
-        assert log.starts().index("run") == 1, log.events
-    finally:
-        pool.close()
-
-
-@pytest.mark.slow
-def test_background_tasks_leave_the_reserved_worker_to_interactive_work():
-    """The start-up precompute (background) is held to the unreserved workers like a long
-    sweep, so a run arriving while it computes starts at once, not after a background task."""
-    log = Log()
-    pool = LocalPool(2, log.on_start, log.on_done, reserve=1)
-    try:
-        bgs = [Task(job_id=f"bg{i}", fn="simulation", args=(SHORT,), timeout_s=120, background=True)
-               for i in range(3)]
-        for t in bgs:
-            pool.submit(t)
-        wait_for(lambda: log.starts(), 120, what="the first background task to start")
-        pool.submit(Task(job_id="run", fn="pack_json", args=({},), timeout_s=60, priority=INTERACTIVE))
-        log.wait_done(4)
-        assert log.most_at_once("bg") == 1, log.events
+        # Never two of them at once; the run took the reserved worker as soon as it came.
+        assert log.most_at_once(prefix) == 1, log.events
         assert log.starts().index("run") == 1, log.events
     finally:
         pool.close()
