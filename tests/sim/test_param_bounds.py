@@ -56,7 +56,6 @@ def test_the_issues_overflowing_requests_are_refused_naming_the_field(body, fiel
 
 def _extremes(spec, kinds):
     """(params, stimulus kind, stimulus values) with one declaration at one end of its range."""
-    base = {kind: {} for kind in kinds}
     for k, info in spec.params.items():
         if info.numeric and not info.allow_inf:
             for v in (info.lo, info.hi):
@@ -65,17 +64,17 @@ def _extremes(spec, kinds):
         for k, info in spec.stimulus_infos(kind).items():
             if info.numeric:
                 for v in (info.lo, info.hi):
-                    yield {}, kind, {**base[kind], k: v}
+                    yield {}, kind, {k: v}
 
 
 def _engine_case(model, params, kind, stim_values):
-    spec = models.MODELS[model]
+    """(the stimulus, the full parameter arrays), or None where a whole-set rule refuses them."""
     try:
-        checked = spec.build_stimulus(kind, stim_values)
-        P, full = engine.pack_params(model, params, 1)
+        stimulus = models.MODELS[model].build_stimulus(kind, stim_values)
+        _, full = engine.pack_params(model, params, 1)
     except ParameterError:
-        return None  # a whole-set rule (theta_min below theta_max, ...) refuses it: not run
-    return spec, checked, full
+        return None
+    return stimulus, full
 
 
 @pytest.mark.parametrize("model", ["single_mtu", "antagonistic"])
@@ -90,7 +89,7 @@ def test_one_value_at_its_bound_leaves_the_engines_arithmetic_finite(model):
             case = _engine_case(model, params, kind, stim_values)
             if case is None:
                 continue
-            _, stimulus, full = case
+            stimulus, full = case
             code, S, samp_t, _ = kernel_inputs(stimulus, 1, duration)
             n_sub, h = engine.step_sizes(model, full, S, code, samp_t, dt_out, "rk4",
                                          engine.H_MAX_DEFAULT, engine.SAFETY_DEFAULT)
@@ -98,7 +97,7 @@ def test_one_value_at_its_bound_leaves_the_engines_arithmetic_finite(model):
             assert np.all(np.isfinite(h) & (h > 0)), where
             assert 1 <= int(n_sub[0]) and float(n_sub[0]) * round(duration / dt_out) < INT64_MAX, where
             t = np.array([0.0, 0.5 * duration])
-            a_fl, a_ext = activation_of(stimulus, t, duration)
+            _, a_ext = activation_of(stimulus, t, duration)
             theta = np.radians(np.full(2, float(np.atleast_1d(full["theta0_deg"])[0])))
             torque = engine.net_torque(model, params, theta, np.zeros(2), np.ones(2), np.ones(2))
             assert np.all(np.isfinite(torque)) and np.all(np.isfinite(a_ext)), where
@@ -114,7 +113,7 @@ def test_one_physical_value_at_its_bound_leaves_the_torque_finite(model):
     spec = models.MODELS[model]
     checked = 0
     with np.errstate(over="raise", invalid="raise"):
-        for params, kind, _ in _extremes(spec, ()):
+        for params, _, _ in _extremes(spec, ()):
             try:
                 q, joint = spec.build(params)
             except ParameterError:
