@@ -23,7 +23,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim.data.thesis import G_CGS, RANGE_DEG, TABLE_4_2_BODY, TABLE_4_2_LEGS, TABLE_4_3, TABLE_7_1
+from sim.data.thesis import (G_CGS, RANGE_DEG, TABLE_4_2_BODY, TABLE_4_2_LEGS, TABLE_4_3, TABLE_7_1,
+                             TORSO_COM_HEIGHT_CM)
 from sim.joints.groups import MN_MM_IN_DYN_CM
 from sim.params import ParameterError, Validated, param
 from sim.bodies.timestep import compiled, timestep_param
@@ -75,6 +76,23 @@ GEOMETRY = {"front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=40.0),
             "middle": LegGeometry(attach=(-0.07, 0.20, -0.12), yaw_deg=-5.0),
             "hind": LegGeometry(attach=(-0.22, 0.16, -0.12), yaw_deg=-40.0, coxa_down_deg=35.0,
                                 femur_up_deg=40.0)}
+#: The placement solved from the thesis's statements (docs/model.md §10, "The posture as a
+#: reading"; re-derived by ``python -m sim.tools.solve_posture``): our attach points, the angles
+#: closest to ours that meet the criteria of :mod:`sim.bodies.posture` at 0.8 cm.
+GEOMETRY_SOLVED = GEOMETRY
+
+
+@dataclass(frozen=True)
+class Posture:
+    """A leg placement per pair and the thorax centre's height above flat ground [cm] at rest."""
+
+    geometry: dict
+    height_cm: float
+
+
+#: The ``posture`` reading's choices: ours (0.42 cm), and the one solved from the thesis at
+#: sec. 7.2.3's 0.8 cm torso height.
+POSTURES = {"ours": Posture(GEOMETRY, 0.42), "solved": Posture(GEOMETRY_SOLVED, TORSO_COM_HEIGHT_CM)}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -87,9 +105,13 @@ class BeetleParams(Validated):
                               doc="trunk: S_mass multiplies the thorax and abdomen masses; body_weight: the "
                                   "trunk carries (S_mass - 1) whole-body weights more (Fig. 7.6: 'multiples of "
                                   "the insect body weight')")
-    stand_height_cm: float = param(0.42, symbol="h", unit="cm", lo=0.1, hi=1.0,
-                                   doc="thorax centre above the ground in the rest posture (sec. 7.2.3's blocks "
-                                       "imply about 0.8)")
+    posture: str = param("ours", symbol="posture", choices=tuple(POSTURES),
+                         doc="leg placement and standing height: ours (0.42 cm), or solved from the thesis "
+                             "(the torso's centre at sec. 7.2.3's 0.8 cm, passive support, no self-contact "
+                             "over the 1.2 Hz gait; docs/model.md §10)")
+    stand_height_cm: float | None = param(None, symbol="h", unit="cm", lo=0.1, hi=1.0, kind="float", optional=True,
+                                          doc="thorax centre above the ground in the rest posture; null: the "
+                                              "posture's own (ours 0.42, solved 0.8)")
     contact_exclusions: str = param("contralateral", symbol="no contact", choices=("all_pairs", "contralateral"),
                                     doc="all_pairs: body and leg segments touch only the ground; contralateral: "
                                         "only contralateral leg-segment pairs never collide (sec. 4.7)")
@@ -126,27 +148,36 @@ def _unit(v):
     return v / np.linalg.norm(v)
 
 
-def leg_frame(leg: str):
+def posture_of(p: "BeetleParams") -> Posture:
+    """The placement and standing height [cm] of ``p``: its ``posture``, at ``stand_height_cm``
+    where that is set."""
+    base = POSTURES[p.posture]
+    return base if p.stand_height_cm is None else Posture(base.geometry, p.stand_height_cm)
+
+
+def leg_frame(leg: str, geometry: dict = GEOMETRY):
     """(side s = +1 left / -1 right, pair, lateral direction e, across axis a) of a leg."""
     s = 1.0 if leg[0] == "L" else -1.0
     pair = PAIRS[int(leg[1]) - 1]
-    psi = math.radians(GEOMETRY[pair].yaw_deg)
+    psi = math.radians(geometry[pair].yaw_deg)
     e = np.array([math.sin(psi), s * math.cos(psi), 0.0])
     a = np.cross(e, [0.0, 0.0, 1.0])
     a = a if s > 0 else a  # e x z is +x for the left leg and, mirrored, -x for the right
     return s, pair, e, a
 
 
-def rest_points(leg: str, p: BeetleParams = BeetleParams()):
-    """ThC, CFe, FeTi and foot positions [cm] in the thorax frame at rest."""
-    s, pair, e, _ = leg_frame(leg)
-    g = GEOMETRY[pair]
+def rest_points(leg: str, p: BeetleParams = BeetleParams(), posture: Posture | None = None):
+    """ThC, CFe, FeTi and foot positions [cm] in the thorax frame at rest (``posture``: instead
+    of ``p``'s, e.g. a candidate of the posture solver)."""
+    post = posture or posture_of(p)
+    s, pair, e, _ = leg_frame(leg, post.geometry)
+    g = post.geometry[pair]
     coxa, femur, tibia = SEGMENTS[pair]
     thc = np.array([g.attach[0], s * g.attach[1], g.attach[2]])
     dc, df = math.radians(g.coxa_down_deg), math.radians(g.femur_up_deg)
     cfe = thc + coxa.length * (math.cos(dc) * e - math.sin(dc) * np.array([0, 0, 1.0]))
     feti = cfe + femur.length * (math.cos(df) * e + math.sin(df) * np.array([0, 0, 1.0]))
-    drop = feti[2] + p.stand_height_cm  # the foot must reach z = -stand_height_cm
+    drop = feti[2] + post.height_cm  # the foot must reach z = -height
     if drop > tibia.length:
         raise ParameterError("stand_height_cm", f"the {pair} tibia cannot reach the ground at this height")
     phi = math.asin(max(-1.0, min(1.0, math.sqrt(max(tibia.length ** 2 - drop ** 2, 0.0)) / tibia.length)))
@@ -172,9 +203,11 @@ def total_mass(p: BeetleParams = BeetleParams()) -> float:
     return trunk_scale(p) * (THORAX[3] + ABDOMEN[3]) + _legs_mass()
 
 
-def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
+def build_spec(p: BeetleParams = BeetleParams(), terrain=None, posture: Posture | None = None) -> mujoco.MjSpec:
     """The beetle as an MjSpec on ``terrain`` (a callable adding ground geoms to the world
-    body; default a flat plane). One motor per joint, named ``<leg>_<joint>``."""
+    body; default a flat plane). One motor per joint, named ``<leg>_<joint>``. ``posture``:
+    instead of ``p``'s (the posture solver's candidates)."""
+    posture = posture or posture_of(p)
     spec = mujoco.MjSpec()
     spec.modelname = "dung_beetle"
     spec.compiler.degree = False
@@ -192,7 +225,7 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
         terrain = Flat()
     terrain(world, friction=friction, solref=solref)
     # Start above the highest ground under the body (uneven ground), then settle.
-    z0 = p.stand_height_cm + 0.005 + getattr(terrain, "h_max", 0.0)
+    z0 = posture.height_cm + 0.005 + getattr(terrain, "h_max", 0.0)
     body = world.add_body(name="thorax", pos=[0, 0, z0])
     if p.fixed_body:
         body.pos = [0, 0, z0 + 0.5]
@@ -208,7 +241,7 @@ def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
                      mass=ma * trunk_scale(p), contype=2, conaffinity=_affinity(p), condim=6, friction=friction,
                      solref=solref, rgba=[0.2, 0.3, 0.45, 1])
     for leg in LEGS:
-        _add_leg(spec, body, leg, p, friction, solref)
+        _add_leg(spec, body, leg, p, friction, solref, posture)
     if p.contact_exclusions == "contralateral":
         _exclude_contralateral(spec)
     return spec
@@ -257,9 +290,9 @@ def _seg_geom(parent, name, kind, start, end, width, mass, friction, solref, rgb
                         friction=friction, solref=solref, rgba=rgba)
 
 
-def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
-    s, pair, e, a = leg_frame(leg)
-    thc, cfe, feti, foot = rest_points(leg, p)
+def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref, posture: Posture):
+    s, pair, e, a = leg_frame(leg, posture.geometry)
+    thc, cfe, feti, foot = rest_points(leg, p, posture)
     coxa_seg, femur_seg, tibia_seg = SEGMENTS[pair]
     axes = {"ThC": [0.0, 0.0, -s], "CFe": list(a), "FeTi": list(a)}
     colours = {"coxa": [0.55, 0.35, 0.2, 1], "femur": [0.75, 0.5, 0.25, 1], "tibia": [0.9, 0.65, 0.3, 1]}
@@ -301,8 +334,8 @@ def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
     spec.add_exclude(bodyname1="thorax", bodyname2=f"{leg}_coxa")
 
 
-def compile_model(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjModel:
-    return compiled(build_spec(p, terrain))
+def compile_model(p: BeetleParams = BeetleParams(), terrain=None, posture: Posture | None = None) -> mujoco.MjModel:
+    return compiled(build_spec(p, terrain, posture))
 
 
 def to_mjcf(p: BeetleParams = BeetleParams(), terrain=None) -> str:

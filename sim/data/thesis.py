@@ -173,6 +173,11 @@ FETI_P2P_CONTOUR_DEG = 17.0
 #: (nondimensional joint) and C-D (fixed-body limb); A's is Fig. 6.4's star.
 FIG7_3_DEFAULTS = {"A": (FIG6_4_STAR["eta_a"], FIG6_4_STAR["eta_j"]), "B": (500.0, 5.0),
                    "C": (100.0, 5.0), "D": (100.0, 5.0)}
+#: Sec. 7.2.3: the uneven ground's blocks [cm], "ranging from 0.01 cm and 0.35 cm".
+BLOCK_HEIGHTS_CM = (0.01, 0.35)
+#: Sec. 7.2.3: the tallest block is "43.75%" of "the torso's centre of mass height" [cm]:
+#: 0.35 / 0.4375 = 0.8 (the lowest, 0.01 cm, is then 1.25 %, printed "1.2%").
+TORSO_COM_HEIGHT_CM = BLOCK_HEIGHTS_CM[1] / 0.4375
 #: Sec. 7.2.3: the stride frequency [Hz] of the walk with accurate CFe tracking (Fig. 7.5).
 WALK_F_HZ = 1.2
 #: Sec. 7.2.3: the eps = 3 deg contour of CFe tracking (RMSE [deg]) of Figs. 7.5D and 7.6A.

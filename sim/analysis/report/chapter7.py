@@ -43,8 +43,8 @@ def _in_band(x: float) -> bool:
 
 
 def _stand_height_cm() -> float:
-    from sim.bodies.beetle_body import BeetleParams
-    return BeetleParams().stand_height_cm
+    from sim.bodies.beetle_body import BeetleParams, posture_of
+    return posture_of(BeetleParams()).height_cm
 
 
 @dataclass(frozen=True, kw_only=True)
