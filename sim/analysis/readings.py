@@ -92,10 +92,14 @@ READINGS: tuple[Reading, ...] = (
             equation="sec. 7.2.3 and the Fig. 7.6 caption", doc="docs/model.md 7q",
             why="The text scales the body mass; the caption gives S_mass in 'multiples of the insect body "
                 "weight', which adds (S_mass - 1) whole-body weights to the trunk."),
-    Reading(name="standing height", param="stand_height_cm", choices=(0.42, 0.8),
-            equation="sec. 7.2.3 (obstacle blocks as a share of the centre-of-mass height)", doc="docs/model.md 7q",
-            why="Blocks of 0.01 and 0.35 cm 'correspond to 1.2% and 43.75%' of the torso's centre-of-mass "
-                "height, about 0.8 cm; our rest posture stands at 0.42 cm."),
+    Reading(name="posture", param="posture", choices=("ours", "solved"),
+            equation="sec. 4.7 (Blender armature, passive support, contralateral exclusions) and sec. 7.2.3 "
+                     "(blocks as a share of the centre-of-mass height)", doc="docs/model.md 10",
+            why="The thesis built its legs from an armature whose numbers it does not print; its blocks of 0.01 "
+                "and 0.35 cm 'correspond to 1.2% and 43.75%' of the torso's centre-of-mass height, 0.8 cm. Ours "
+                "stands at 0.42 cm and its legs touch the body under contralateral exclusions; 'solved' is the "
+                "placement closest to ours that stands at 0.8 cm on its passive joints with no self-contact over "
+                "the 1.2 Hz gait."),
     Reading(name="contact exclusions", param="contact_exclusions", choices=("all_pairs", "contralateral"),
             equation="sec. 4.7", doc="docs/model.md 7q",
             why="Sec. 4.7 excludes 'contralateral leg-segment pairs' from collision; we excluded every "

@@ -27,7 +27,8 @@ SAG_STAND_S = 2.0
 SAG_MAX_CM = 0.1 * TORSO_COM_HEIGHT_CM
 RISE_MAX_CM = 0.01
 SAG_TILT_MAX_DEG = 5.0
-#: 2, in the optimiser: the static estimate of a leg's drop under W/6 [cm].
+#: 2, the static estimate of a leg's drop under W/6 [cm], bounded in the optimiser before the
+#: first solve showed it cannot be met (docs/model.md §10); reported, not a constraint.
 SAG_ESTIMATE_MAX_CM = 0.5 * SAG_MAX_CM
 #: 3: instants per gait cycle, and the least clearance between geoms that may collide [cm].
 GAIT_SAMPLES = 96
@@ -54,6 +55,9 @@ TOL_DEG = 1e-3
 MAXITER = 4000
 BUFFER = 1e-3  # each constraint asked with this buffer in its unit (cm or deg)
 RESTARTS, SEED = 8, 0
+#: Added after the first solve (every start ended within 0.04 of feasible, none inside): each
+#: end is polished by a second COBYLA from it with this larger buffer.
+POLISH_BUFFER = 0.02
 ROUND_DEG = 2  # stored angles: 0.01 deg
 
 
@@ -218,23 +222,37 @@ def measure(posture: B.Posture, targets=None) -> dict:
             "foot_min_y_cm": min_y, "tripod_margin_cm": tri, "range_margin_deg": range_margin_deg(targets)}
 
 
-def _constraints(x, targets) -> np.ndarray:
-    """g(x) >= 0 for criteria 2 (estimate), 3, 4(b), 5, 6, each with BUFFER; an unreachable
-    height gives -1 on every one."""
-    posture = B.Posture(_geometry(x), TORSO_COM_HEIGHT_CM)
-    try:
-        v = measure(posture, targets)
-    except B.ParameterError:
-        return -np.ones(11)
+def reach_cm(geometry: dict, height: float = TORSO_COM_HEIGHT_CM) -> dict[str, float]:
+    """Criterion 1's condition per pair: tibia length minus the drop from FeTi to the ground [cm]
+    (negative: the foot cannot reach the ground from ``height``)."""
+    out = {}
+    for pair in B.PAIRS:
+        g, (coxa, femur, tibia) = geometry[pair], B.SEGMENTS[pair]
+        z = g.attach[2] - coxa.length * math.sin(math.radians(g.coxa_down_deg)) \
+            + femur.length * math.sin(math.radians(g.femur_up_deg))
+        out[pair] = tibia.length - (z + height)
+    return out
+
+
+def _constraints(x, targets, buffer: float = BUFFER) -> np.ndarray:
+    """g(x) >= 0 for criterion 1's reach and criteria 3, 4(b), 5, 6 (not 2's estimate: docs/model.md
+    §10, changed after the first solve), each with
+    BUFFER; where a foot cannot reach the ground, the others take the worst shortfall less 1."""
+    geometry = _geometry(x)
+    reach = np.array(list(reach_cm(geometry).values())) - buffer
+    if reach.min() < 0:
+        return np.concatenate([reach, np.full(len(CONSTRAINT_NAMES) - 3, reach.min() - 1.0)])
+    v = measure(B.Posture(geometry, TORSO_COM_HEIGHT_CM), targets)
     inner = [a - (RANGE_DEG[pair]["CFe"] / 2 + RANGE_MARGIN_DEG) for pair, (a, _) in v["interior_deg"].items()]
     inner += [b - (RANGE_DEG[pair]["FeTi"] / 2 + RANGE_MARGIN_DEG) for pair, (_, b) in v["interior_deg"].items()]
-    return np.array([SAG_ESTIMATE_MAX_CM - v["sag_estimate_cm"], v["clearance_cm"] - CLEARANCE_MIN_CM,
-                     *inner, v["ground_cm"] - GROUND_CLEARANCE_CM, v["foot_min_y_cm"] - SPRAWL_MIN_Y_CM,
-                     v["tripod_margin_cm"] - TRIPOD_MARGIN_CM]) - BUFFER
+    return np.concatenate([reach, np.array([v["clearance_cm"] - CLEARANCE_MIN_CM, *inner,
+                                            v["ground_cm"] - GROUND_CLEARANCE_CM,
+                                            v["foot_min_y_cm"] - SPRAWL_MIN_Y_CM,
+                                            v["tripod_margin_cm"] - TRIPOD_MARGIN_CM]) - buffer])
 
 
-CONSTRAINT_NAMES = ("sag estimate", "gait clearance", "front CFe angle", "middle CFe angle", "hind CFe angle",
-                    "front FeTi angle", "middle FeTi angle", "hind FeTi angle", "ground clearance",
+CONSTRAINT_NAMES = ("front reach", "middle reach", "hind reach", "gait clearance", "front CFe angle",
+                    "middle CFe angle", "hind CFe angle", "front FeTi angle", "middle FeTi angle", "hind FeTi angle", "ground clearance",
                     "foot lateral", "tripod margin")
 
 
@@ -250,14 +268,18 @@ def solve(verbose: bool = False) -> B.Posture:
     starts = [X_OURS] + list(np.random.default_rng(SEED).uniform(LO, HI, size=(RESTARTS, len(LO))))
     best = None
     for k, x0 in enumerate(starts):
-        r = minimize(objective, x0, method="COBYLA", constraints=cons,
-                     options={"rhobeg": RHOBEG_DEG, "tol": TOL_DEG, "maxiter": MAXITER})
-        x = np.round(np.clip(r.x, LO, HI), ROUND_DEG)
-        g = _constraints(x, targets) + BUFFER
+        x = x0
+        for buffer in (BUFFER, POLISH_BUFFER):
+            cons[0] = {"type": "ineq", "fun": lambda x, b=buffer: _constraints(x, targets, b)}
+            r = minimize(objective, x, method="COBYLA", constraints=cons,
+                         options={"rhobeg": RHOBEG_DEG, "tol": TOL_DEG, "maxiter": MAXITER})
+            x = np.clip(r.x, LO, HI)
+        x = np.round(x, ROUND_DEG)
+        g = _constraints(x, targets, 0.0)
         feasible = bool(np.all(g >= 0))
         if verbose:
             print(f"start {k}: objective {objective(x):.4f}, feasible {feasible}, nfev {r.nfev}, "
-                  f"worst {CONSTRAINT_NAMES[int(np.argmin(g))]} {g.min():+.4f}")
+                  f"worst {CONSTRAINT_NAMES[int(np.argmin(g))]} {g.min():+.4f}", flush=True)
         if feasible and (best is None or objective(x) < objective(best)):
             best = x
         if best is not None and k == 0:

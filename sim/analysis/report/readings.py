@@ -29,7 +29,7 @@ REST_TOL_DEG = 1.0
 DECAYED = 0.01
 #: The readings in the order the rule takes them, each (parameter, printed choice, other).
 BEETLE_READINGS = (("length_convention", "printed", "rest"), ("S_m_unit", "mN_mm", "dyn_cm"),
-                   ("mass_scaling", "body_weight", "trunk"), ("stand_height_cm", 0.8, 0.42),
+                   ("mass_scaling", "body_weight", "trunk"), ("posture", "solved", "ours"),
                    ("contact_exclusions", "contralateral", "all_pairs"))
 AS_PRINTED = {k: printed for k, printed, _ in BEETLE_READINGS}
 #: Chapter 7's region of interest, the points of the issue's table: (f [Hz], S_mass).
