@@ -79,7 +79,10 @@ GEOMETRY = {"front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=40.0),
 #: The placement solved from the thesis's statements (docs/model.md §10, "The posture as a
 #: reading"; re-derived by ``python -m sim.tools.solve_posture``): our attach points, the angles
 #: closest to ours that meet the criteria of :mod:`sim.bodies.posture` at 0.8 cm.
-GEOMETRY_SOLVED = GEOMETRY
+GEOMETRY_SOLVED = {
+    "front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=54.18, coxa_down_deg=42.55, femur_up_deg=-26.94),
+    "middle": LegGeometry(attach=(-0.07, 0.20, -0.12), yaw_deg=10.31, coxa_down_deg=66.01, femur_up_deg=-23.02),
+    "hind": LegGeometry(attach=(-0.22, 0.16, -0.12), yaw_deg=-38.51, coxa_down_deg=47.13, femur_up_deg=15.64)}
 
 
 @dataclass(frozen=True)

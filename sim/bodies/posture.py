@@ -251,6 +251,27 @@ def _constraints(x, targets, buffer: float = BUFFER) -> np.ndarray:
                                             v["tripod_margin_cm"] - TRIPOD_MARGIN_CM]) - buffer])
 
 
+def passive_stand(posture: B.Posture) -> tuple[float, float, bool]:
+    """Criterion 2's simulation: (thorax centre height [cm] after SAG_STAND_S of standing with no
+    activation, largest tilt [deg], all six feet in stance at the end)."""
+    from sim.bodies import beetle
+    stored = B.POSTURES["solved"]
+    B.POSTURES["solved"] = posture  # the engine builds its model from the params' posture name
+    try:
+        run = beetle.simulate(B.BeetleParams(posture="solved"), gait=None, duration=SAG_STAND_S)
+    finally:
+        B.POSTURES["solved"] = stored
+    return float(run.path[-1, 2]), float(run.metrics["max_tilt_deg"]), bool(run.stance[-1].all())
+
+
+def _stand_constraints(x, buffer: float = BUFFER) -> np.ndarray:
+    """g(x) >= 0 for criterion 2's simulation (height band, tilt, six feet)."""
+    h = TORSO_COM_HEIGHT_CM
+    z, tilt, six = passive_stand(B.Posture(_geometry(x), h))
+    return np.array([z - (h - SAG_MAX_CM), h + RISE_MAX_CM - z, SAG_TILT_MAX_DEG - tilt, 1.0 if six else -1.0]) - buffer
+
+
+STAND_NAMES = ("sag", "rise", "standing tilt", "six feet")
 CONSTRAINT_NAMES = ("front reach", "middle reach", "hind reach", "gait clearance", "front CFe angle",
                     "middle CFe angle", "hind CFe angle", "front FeTi angle", "middle FeTi angle", "hind FeTi angle", "ground clearance",
                     "foot lateral", "tripod margin")
@@ -258,7 +279,9 @@ CONSTRAINT_NAMES = ("front reach", "middle reach", "hind reach", "gait clearance
 
 def solve(verbose: bool = False) -> B.Posture:
     """The placement closest to ours meeting the criteria (docs/model.md §10): COBYLA from ours,
-    then, if that ends infeasible, from RESTARTS seeded points; angles rounded to 0.01 deg."""
+    then, if that ends infeasible, from RESTARTS seeded points, on the kinematic criteria; then,
+    where the kinematic solution does not stand within criterion 2, COBYLA from it with the
+    passive-standing simulation as well; angles rounded to 0.01 deg."""
     from scipy.optimize import minimize
 
     targets = gait_targets()
@@ -287,4 +310,21 @@ def solve(verbose: bool = False) -> B.Posture:
     if best is None:
         raise RuntimeError("no placement meets the criteria; the last start's worst: "
                            f"{CONSTRAINT_NAMES[int(np.argmin(g))]} ({g.min():+.4f})")
+    # Stage 3 (added after the second solve, whose posture sagged 0.092 cm): from the kinematic
+    # solution, criterion 2's simulation joins the constraints.
+    stand = {"type": "ineq", "fun": lambda x: _stand_constraints(x)}
+    cons[0] = {"type": "ineq", "fun": lambda x: _constraints(x, targets)}
+    if np.any(_stand_constraints(best, 0.0) < 0):
+        r = minimize(objective, best, method="COBYLA", constraints=[*cons, stand],
+                     options={"rhobeg": RHOBEG_DEG, "tol": TOL_DEG, "maxiter": MAXITER})
+        x = np.round(np.clip(r.x, LO, HI), ROUND_DEG)
+        g = np.concatenate([_constraints(x, targets, 0.0), _stand_constraints(x, 0.0)])
+        names = (*CONSTRAINT_NAMES, *STAND_NAMES)
+        if verbose:
+            print(f"stage 3: objective {objective(x):.4f}, nfev {r.nfev}, worst {names[int(np.argmin(g))]} "
+                  f"{g.min():+.4f}", flush=True)
+        if g.min() < 0:
+            raise RuntimeError(f"no placement meets the criteria with passive standing: {names[int(np.argmin(g))]} "
+                               f"({g.min():+.4f})")
+        best = x
     return B.Posture(_geometry(best), TORSO_COM_HEIGHT_CM)
