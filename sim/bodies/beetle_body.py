@@ -80,8 +80,8 @@ GEOMETRY = {"front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=40.0),
 #: reading"; re-derived by ``python -m sim.tools.solve_posture``): our attach points, the angles
 #: closest to ours that meet the criteria of :mod:`sim.bodies.posture` at 0.8 cm.
 GEOMETRY_SOLVED = {
-    "front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=54.18, coxa_down_deg=42.55, femur_up_deg=-26.94),
-    "middle": LegGeometry(attach=(-0.07, 0.20, -0.12), yaw_deg=10.31, coxa_down_deg=66.01, femur_up_deg=-23.02),
+    "front": LegGeometry(attach=(0.20, 0.17, -0.10), yaw_deg=54.75, coxa_down_deg=47.73, femur_up_deg=-21.76),
+    "middle": LegGeometry(attach=(-0.07, 0.20, -0.12), yaw_deg=10.31, coxa_down_deg=66.01, femur_up_deg=-18.02),
     "hind": LegGeometry(attach=(-0.22, 0.16, -0.12), yaw_deg=-38.51, coxa_down_deg=47.13, femur_up_deg=15.64)}
 
 
