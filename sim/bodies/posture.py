@@ -324,7 +324,7 @@ def solve(verbose: bool = False) -> B.Posture:
             print(f"stage 3: objective {objective(x):.4f}, nfev {r.nfev}, worst {names[int(np.argmin(g))]} "
                   f"{g.min():+.4f}", flush=True)
         if g.min() < 0:
-            raise RuntimeError(f"no placement meets the criteria with passive standing: {names[int(np.argmin(g))]} "
-                               f"({g.min():+.4f})")
+            raise RuntimeError("no placement meets the criteria with passive standing: "
+                               f"{names[int(np.argmin(g))]} ({g.min():+.4f})")
         best = x
     return B.Posture(_geometry(best), TORSO_COM_HEIGHT_CM)

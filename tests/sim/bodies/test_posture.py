@@ -4,9 +4,6 @@ re-solving reproduces the stored angles; the CLI echoes the reading."""
 
 import json
 import math
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -65,7 +62,7 @@ def test_3_the_measure_finds_our_placements_contacts():
     walk's 47-49 %, platform notes), so the kinematic check can fail."""
     m = B.compile_model(B.BeetleParams(posture="ours", contact_exclusions="contralateral"))
     hits = P.self_contacts(m, 0.42)
-    share = sum(1 for pair in hits if pair == ("L3_femur", "abdomen") or pair == ("abdomen", "L3_femur")) / P.GAIT_SAMPLES
+    share = sum(1 for pair in hits if set(pair) == {"L3_femur", "abdomen"}) / P.GAIT_SAMPLES
     assert 0.3 < share < 0.7
     assert P.gait_clearance(m, 0.42)[0] < 0
 
@@ -76,7 +73,8 @@ def test_4_every_joint_inside_its_range(model, values):
     for leg in B.LEGS:
         pair = B.PAIRS[int(leg[1]) - 1]
         for joint in B.JOINTS:
-            assert math.degrees(np.ptp(model.joint(f"{leg}_{joint}").range)) == pytest.approx(thesis.RANGE_DEG[pair][joint])
+            span = math.degrees(np.ptp(model.joint(f"{leg}_{joint}").range))
+            assert span == pytest.approx(thesis.RANGE_DEG[pair][joint])
     assert values["range_margin_deg"] >= P.RANGE_MARGIN_DEG
     for pair, (cfe, feti) in values["interior_deg"].items():
         assert cfe >= thesis.RANGE_DEG[pair]["CFe"] / 2 + P.RANGE_MARGIN_DEG
@@ -102,13 +100,13 @@ def test_the_default_posture_is_ours():
         B.BeetleParams(posture="thesis")
 
 
-def test_the_cli_echoes_the_posture():
-    env = {**os.environ, "PYTHONPATH": os.getcwd()}
-    p = subprocess.run([sys.executable, "-m", "sim", "simulate", "beetle", "--set", "posture=solved",
-                        "--duration", "0.05", "--format", "json"], capture_output=True, text=True, env=env,
-                       check=True)
-    out = json.loads(p.stdout)
+def test_the_cli_echoes_the_posture(capsys):
+    """`python -m sim simulate beetle --set posture=solved --format json` echoes the reading."""
+    from sim.tools import cli
+    assert cli.main(["simulate", "beetle", "--set", "posture=solved", "--duration", "0.02", "--format", "json"]) == 0
+    out = json.loads(capsys.readouterr().out)
     assert out["params"]["posture"] == "solved" and out["request"]["params"]["posture"] == "solved"
+    assert out["params"]["stand_height_cm"] is None
 
 
 @pytest.mark.slow
