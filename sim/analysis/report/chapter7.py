@@ -16,7 +16,8 @@ import numpy as np
 from sim.analysis.report import ch7_words as W
 from sim.analysis.report.readings import MAX_TILT_DEG
 from sim.analysis.report.replicates import REPLICATES, Spread, Walks, replicated, works_of
-from sim.analysis.report.rows import Check, share, verdict, verdict_of_parts
+from sim.analysis.report.fig7_8 import beyond
+from sim.analysis.report.rows import Check, share, verdict, verdict_of_claim, verdict_of_parts
 from sim.data import thesis
 
 #: The length readings chapter 7 runs under, side by side (docs/model.md 7q).
@@ -40,6 +41,54 @@ def replicates(small: bool) -> int:
 
 def _in_band(x: float) -> bool:
     return W.P2P_LOW <= x <= W.P2P_HIGH
+
+
+def tracking_verdict(eps: Spread, p2p: Spread, tilt: Spread) -> str:
+    """Fig. 7.5D's "accurate tracking" at 1.2 Hz: its two stated parts are ε < 3 deg and a P2P
+    ratio ≈ 1 (reproduced: both; partly: one of them). The body within MAX_TILT_DEG of level is
+    our precondition for a walk to be judged at all, not a part of the thesis's claim: a walk
+    that tips over is "not reproduced", and an upright body alone is never "partly"."""
+    if not tilt.holds(lambda x: x <= MAX_TILT_DEG):
+        return "not reproduced"
+    return verdict_of_parts([eps.holds(lambda x: x < W.EPS), p2p.holds(_in_band)])
+
+
+def tilt_right_verdict(lateral: Spread, heading: Spread) -> str:
+    """Fig. 7.5B's "tilts slightly to the right": the condition is the direction (lateral drift
+    < 0, +y being left, on the median and four fifths of the replicates); "slightly" (|heading
+    drift| under SLIGHT_DEG) only qualifies it. A path that drifts left is not reproduced, however
+    slight; one that drifts right but turns by more is partly."""
+    return verdict_of_claim(lateral.holds(lambda x: x < 0), [heading.holds(lambda x: abs(x) < SLIGHT_DEG)])
+
+
+def falls_along(cells, st: dict, axis: int) -> bool:
+    """The median straightness falls along ``cells`` as their coordinate ``axis`` (0: f, 1:
+    S_mass) rises: a negative rank correlation."""
+    x = [c[axis] for c in cells]
+    r = np.corrcoef(np.argsort(np.argsort(x)), np.argsort(np.argsort([st[c].median for c in cells])))[0, 1]
+    return bool(r < 0)
+
+
+def paths_verdict(st: dict, cross: tuple, e_cells, f_cells) -> str:
+    """Fig. 7.6E-F: "increasingly erratic and curved trajectories as frequency rises or load
+    increases, whereas [...] (f = 1 Hz and S_mass = 1) exhibits a stable locomotor path". The
+    statement is a contrast with the blue cross, so the cross's path being the straightest
+    (its median straightness above every other cell's of E and F) is its condition; "increasingly"
+    along E (f) and along F (S_mass) are its qualifiers. A cross less straight than a faster or
+    heavier walk is not reproduced, whatever the trends."""
+    best = all(st[cross].median > st[c].median for c in st if c != cross)
+    return verdict_of_claim(best, [falls_along(e_cells, st, 0), falls_along(f_cells, st, 1)])
+
+
+def rise_verdict(eps: dict, knee: float) -> str:
+    """Sec. 7.2.3's "At frequencies above 3 Hz, the error increases": the condition is the rise,
+    ε at every frequency above ``knee`` [Hz] beyond (fig7_8.beyond) ε at every one at or below
+    it; its baseline is the accurate tracking below the knee that the sentence contrasts with
+    (ε < 3 deg, the thesis's contour, at each frequency at or below it). A rise from an already
+    inaccurate baseline is partly; no rise is not, however accurate the baseline."""
+    lo, hi = [f for f in eps if f <= knee], [f for f in eps if f > knee]
+    rises = bool(hi and lo) and all(beyond(eps[f], eps[g], above=True) for f in hi for g in lo)
+    return verdict_of_claim(rises, [all(eps[g].holds(lambda x: x < W.EPS) for g in lo)])
 
 
 def _stand_height_cm() -> float:
@@ -74,9 +123,10 @@ def _walking_checks(lengths: str, w: Walks, rough: Walks, free: Walks) -> tuple[
         Check(claim=f"accurate CFe tracking at {thesis.WALK_F_HZ:g} Hz (Fig. 7.5D){tag}", section=W.SEC,
               quote=W.QUOTE_TRACKING, thesis=f"ε < {W.EPS:g}°, P2P/P2P_target ≈ 1",
               ours=f"ε {eps.text()}°, P2P ratio {p2p.text()}, largest tilt {tilt.text(0)}°",
-              criterion=f"{crit}: ε < {W.EPS:g}° and P2P ratio within {W.P2P_LOW:g}-{W.P2P_HIGH:g}, body within "
-                        f"{MAX_TILT_DEG:g}° of level (partly: some of the three)",
-              verdict=verdict_of_parts([eps.holds(lambda x: x < W.EPS), p2p.holds(_in_band), upright])),
+              criterion=f"{crit}: ε < {W.EPS:g}° and P2P ratio within {W.P2P_LOW:g}-{W.P2P_HIGH:g} (partly: one of "
+                        f"the two), the body within {MAX_TILT_DEG:g}° of level for the walk to count at all "
+                        f"({'upright' if upright else 'it is not'})",
+              verdict=tracking_verdict(eps, p2p, tilt)),
         Check(claim=f"the uneven terrain walked without retuning the controller{tag}", section=W.SEC,
               quote=W.QUOTE_UNEVEN, thesis="the flat ground's gait and controller cross it",
               ours=f"d_fwd {rough['forward_distance_cm'].text(1)} cm over {len(rough)} terrain seeds, "
@@ -91,10 +141,10 @@ def _walking_checks(lengths: str, w: Walks, rough: Walks, free: Walks) -> tuple[
               quote=W.QUOTE_TILT_RIGHT, thesis="to the right, slightly",
               ours=f"lateral drift {w['lateral_drift_cm'].text(2)} cm (+ left) over d_fwd "
                    f"{w['forward_distance_cm'].text(1)} cm; heading drift {w['heading_drift_deg'].text(1)}°",
-              criterion=f"{crit}: lateral drift to the right (< 0) and |heading drift| under {SLIGHT_DEG:g}° "
-                        "(partly: one)",
-              verdict=verdict_of_parts([w["lateral_drift_cm"].holds(lambda x: x < 0),
-                                        w["heading_drift_deg"].holds(lambda x: abs(x) < SLIGHT_DEG)])),
+              criterion=f"{crit}: lateral drift to the right (< 0), the condition; |heading drift| under "
+                        f"{SLIGHT_DEG:g}° (\"slightly\") qualifies it (partly: to the right, not slightly); "
+                        f"{w['lateral_drift_cm'].count(lambda x: x < 0)} of {n} replicates drift right",
+              verdict=tilt_right_verdict(w["lateral_drift_cm"], w["heading_drift_deg"])),
         Check(claim=f"the largest tracking deviations at the FeTi (Fig. 7.5D){tag}", section="Fig. 7.5D",
               quote=W.QUOTE_FETI, thesis="FeTi deviates most",
               ours="right hind RMSE " + ", ".join(f"{j} {s.text(2)}°" for j, s in per_joint.items()),
@@ -172,12 +222,6 @@ def _grid_checks(lengths: str, fs, ss, m: dict, ef: tuple) -> tuple[Check, ...]:
     e_cells, f_cells = ef
     st = {c: m[c]["straightness"] for c in (*e_cells, *f_cells)}
     cross = (thesis.FIG7_6_BLUE_CROSS["f_hz"], thesis.FIG7_6_BLUE_CROSS["S_mass"])
-
-    def falls(cells):
-        x = [c[0] if cells is e_cells else c[1] for c in cells]
-        return np.corrcoef(np.argsort(np.argsort(x)), np.argsort(np.argsort([st[c].median for c in cells])))[0, 1] < 0
-
-    best = all(st[cross].median > st[c].median for c in st if c != cross)
     return (
         Check(claim=f"speed roughly linear in f, 0.1-4 Hz (Fig. 7.6C){tag}", section=W.SEC, quote=W.QUOTE_LINEAR,
               thesis="linear", ours=f"slope {slope.text(2)} cm/s per Hz, R² {r2.text(2)} over f = "
@@ -205,9 +249,10 @@ def _grid_checks(lengths: str, fs, ss, m: dict, ef: tuple) -> tuple[Check, ...]:
               section="Fig. 7.6E-F", quote=W.QUOTE_PATHS, thesis="erratic, curved paths outside the region",
               ours="straightness (net over travelled distance, 1 straight): " + "; ".join(
                   f"({f:g} Hz, {s:g}) {st[(f, s)].text(2)}" for f, s in st),
-              criterion="(1 Hz, 1) the straightest median path of E and F, and the medians fall with f along E "
-                        "and with S_mass along F (rank correlation < 0) (partly: some of the three)",
-              verdict=verdict_of_parts([best, falls(e_cells), falls(f_cells)])),
+              criterion="the condition: (1 Hz, 1) the straightest median path of E and F (the contrast the "
+                        "statement makes); its qualifiers: the medians fall with f along E and with S_mass along F "
+                        "(rank correlation < 0) (partly: the cross straightest, not both falls)",
+              verdict=paths_verdict(st, cross, e_cells, f_cells)),
     )
 
 
@@ -252,17 +297,17 @@ def fast_tracking(small: bool) -> FastTracking:
     got = replicated([{"mode": "fixed", "f_hz": f, "tau_filter": t} for f, t in conds], run_seconds(small),
                      replicates(small))
     walks = dict(zip(conds, got))
-    hi = [f for f in fs if f > thesis.ERROR_RISES_F_HZ]
-    lo = [f for f in fs if f <= thesis.ERROR_RISES_F_HZ]
-    rises = all(walks[(f, tau)]["cfe_rmse_deg"].median > max(walks[(g, tau)]["cfe_rmse_deg"].median for g in lo)
-                for f in hi)
+    eps = {f: walks[(f, tau)]["cfe_rmse_deg"] for f in fs}
     ours = "; ".join(f"{f:g} Hz: ε {walks[(f, tau)]['cfe_rmse_deg'].text(2)}° (filter off: "
                      f"{walks[(f, 0.0)]['cfe_rmse_deg'].text(2)}°), P2P {walks[(f, tau)]['p2p_ratio'].text(2)}"
                      for f in fs)
     check = Check(claim="with the body held, the CFe's error rises above 3 Hz", section=W.SEC, quote=W.QUOTE_TORQUE,
                   thesis="ε rises above 3 Hz", ours=ours,
-                  criterion="the median ε at every frequency above 3 Hz exceeds every one at or below it",
-                  verdict=verdict(rises))
+                  criterion=f"the condition: ε at every frequency above {thesis.ERROR_RISES_F_HZ:g} Hz beyond ε at "
+                            "every one at or below it (its median above their range, four fifths of its replicates "
+                            f"above their median); the baseline it rises from: ε < {W.EPS:g}° at and below "
+                            f"{thesis.ERROR_RISES_F_HZ:g} Hz (partly: a rise from an inaccurate baseline)",
+                  verdict=rise_verdict(eps, thesis.ERROR_RISES_F_HZ))
     return FastTracking(fs=fs, walks=walks, tau_filter=tau, checks=(check,))
 
 

@@ -10,8 +10,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.analysis.report.rows import Check, verdict, verdict_of_parts
+from sim.analysis.report.rows import Check, verdict, verdict_of_claim, verdict_of_parts
 from sim.data import thesis
+
+#: Fig. 7.3D's "higher peak-to-peak amplitudes [...] at low values of η_a": the lowest η_a
+#: column's mean θ_p2p above C's by at least this [deg]; less is the free CFe doing nothing.
+HIGHER_DEG = 1.0
+#: "the regime structure [...] remain[s] largely unchanged": log θ_p2p of D and C correlated
+#: above this over the map.
+SAME_STRUCTURE = 0.8
+
+
+def d_verdict(correlation: float, low_gain_deg: float) -> str:
+    """Fig. 7.3D against C: "largely unchanged [...] However, in this case, higher peak-to-peak
+    amplitudes are observed at low values of η_a". The condition is what sets D apart from C,
+    the higher θ_p2p at low η_a (``low_gain_deg`` >= HIGHER_DEG); the unchanged structure
+    (``correlation`` > SAME_STRUCTURE) is its baseline, which a D identical to C meets trivially,
+    so it alone is never "partly"."""
+    return verdict_of_claim(low_gain_deg >= HIGHER_DEG, [correlation > SAME_STRUCTURE])
 
 def _grid(r, a_name: str, j_name: str):
     """(eta_a values, eta_j values, map as [eta_a, eta_j]) of a two-axis sweep result."""
@@ -204,9 +220,9 @@ def _fig7_3_checks(panels: dict, maps: dict, lengths: str) -> tuple[Check, ...]:
               verdict(near)),
         check("D", "D: the structure of C persists; more θ_p2p at low η_a", f"correlation of log θ_p2p with C "
               f"{c_d:.2f}; lowest η_a column {low:+.1f}° against C",
-              "correlation above 0.8 and the lowest column at least 1° above C's (above C's by less: partly)",
-              "reproduced" if c_d > 0.8 and low >= 1.0 else ("partly reproduced" if c_d > 0.8 and low > 0
-                                                              else "not reproduced")))
+              f"the condition: the lowest η_a column at least {HIGHER_DEG:g}° above C's; its baseline: the "
+              f"correlation above {SAME_STRUCTURE:g} (partly: higher at low η_a, the structure changed; the "
+              "structure alone, which a D identical to C has, is not a part)", d_verdict(c_d, low)))
 
 
 def fig7_3(small: bool, lengths=("rest", "printed")) -> tuple[Fig73, ...]:

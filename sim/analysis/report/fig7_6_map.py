@@ -178,8 +178,9 @@ def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
               thesis="fastest at f ≈ 8-10 Hz",
               ours=f"the fastest frequency of each S_mass ≤ 10 column: " + ", ".join(f"{x:.2g}" for x in fastest[moving])
                    + f" Hz ({int(fast_cols.sum())} of {int(moving.sum())} at f ≥ {f8:g} Hz)",
-              criterion=f"in more than half of the S_mass ≤ 10 columns the speed peaks at f ≥ {f8:g} Hz",
-              verdict=verdict(bool(fast_cols.sum() > 0.5 * moving.sum()))),
+              criterion=f"in more than half of the S_mass ≤ 10 columns (\"across low to moderate mass scales\") the "
+                        f"speed peaks at f ≥ {f8:g} Hz (partly: in some of them)",
+              verdict=share(int(fast_cols.sum()), int(moving.sum()))),
     )
 
 

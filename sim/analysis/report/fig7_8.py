@@ -14,11 +14,14 @@ from dataclasses import dataclass
 
 from sim.analysis.report import ch7_words as W
 from sim.analysis.report.replicates import REPLICATES, Spread, Walks, replicated, works_of
-from sim.analysis.report.rows import Check, verdict, verdict_of_parts
+from sim.analysis.report.rows import Check, verdict, verdict_of_claim, verdict_of_parts
 
 #: Fig. 7.8's conditions: each scale at 0.2x, 1x, 5x of its baseline.
 SCALES = (0.2, 1.0, 5.0)
 BASE = {"eta_j_scale": 1.0, "eta_a": 100.0, "alpha": 1.0}
+#: A body tilted past this [deg] has turned over: it walks on its back, and its heading is
+#: no longer a walking direction.
+OVERTURNED_DEG = 90.0
 #: A "broadly tripod-like coordination pattern": a tripod index above this (1 perfect, 0 none).
 TRIPOD_LIKE = 0.5
 QUOTES = {
@@ -59,6 +62,25 @@ def within(cond: Spread, base: Spread) -> bool:
     return bool(cond.finite and base.finite) and base.lo <= cond.median <= base.hi
 
 
+def traversed(w: Walks, body: float = W.BODY) -> Spread:
+    """Per replicate, d_fwd [cm] where the body stayed on its feet (largest tilt at most
+    OVERTURNED_DEG), undefined where it turned over: a walk on its back does not "traverse"."""
+    return Spread(tuple(float(r["forward_distance_cm"]) if r["max_tilt_deg"] <= OVERTURNED_DEG else float("nan")
+                        for r in w.records))
+
+
+def traverses_not_straight(cond: Walks, base: Walks) -> str:
+    """"traverses [...] although not in a straight forward direction" (η_a 5x) and "a stable
+    gait [...] progressively tilt away from the forward direction" (η_j 0.2x): the condition is
+    the traverse (d_fwd over a body length, upright, on the median and four fifths of the seeds),
+    the heading is its qualifier (|heading drift| beyond the baseline's). A walk that does not
+    traverse (or ends on its back, where a heading is no walking direction) is not reproduced,
+    however much it turns."""
+    d = "heading_drift_deg"
+    return verdict_of_claim(traversed(cond).holds(lambda x: x > W.BODY),
+                            [beyond(_abs(cond[d]), _abs(base[d]), above=True)])
+
+
 def undefined_tripod(w: Walks) -> str:
     """Why a replicate's tripod index is undefined: the legs that never stepped (in stance
     throughout, or never down), which leave no stride-frequency component to take a phase of."""
@@ -88,9 +110,6 @@ def _checks(w: dict, lengths: str) -> tuple[Check, ...]:
     d, drift, lat, tri = "forward_distance_cm", "heading_drift_deg", "lateral_drift_cm", "tripod_index"
     body = W.BODY
 
-    def far(c):
-        return w[c][d].holds(lambda x: x > body)
-
     def stuck(c):
         return w[c][d].holds(lambda x: x < body)
 
@@ -109,16 +128,17 @@ def _checks(w: dict, lengths: str) -> tuple[Check, ...]:
          f"d_fwd under a body length ({body:g} cm) and below the baseline's (beyond it)",
          verdict(stuck(("eta_j_scale", 5.0)) and beyond(w[("eta_j_scale", 5.0)][d], base[d], above=False))),
         ("eta_j02", "η_j 0.2×: traverses but tilts away from the forward direction",
-         "d_fwd over a body length, and |heading drift| beyond the baseline's (partly: one)",
-         verdict_of_parts([far(("eta_j_scale", 0.2)),
-                           beyond(_abs(w[("eta_j_scale", 0.2)][drift]), _abs(base[drift]), above=True)])),
+         f"the condition: d_fwd over a body length with the body upright (tilt ≤ {OVERTURNED_DEG:g}°); its "
+         "qualifier: |heading drift| beyond the baseline's (partly: traverses, straight)",
+         traverses_not_straight(w[("eta_j_scale", 0.2)], base)),
         ("eta_a02", "η_a 0.2×: fails the tripod gait and the terrain",
          "d_fwd under a body length and below the baseline's; tripod index below the baseline's (partly: one)",
          verdict_of_parts([stuck(("eta_a", 0.2)) and beyond(w[("eta_a", 0.2)][d], base[d], above=False),
                            beyond(w[("eta_a", 0.2)][tri], base[tri], above=False)])),
         ("eta_a5", "η_a 5×: traverses, not straight",
-         "d_fwd over a body length, and |heading drift| beyond the baseline's (partly: one)",
-         verdict_of_parts([far(("eta_a", 5.0)), beyond(_abs(w[("eta_a", 5.0)][drift]), _abs(base[drift]), above=True)])),
+         f"the condition: d_fwd over a body length with the body upright (tilt ≤ {OVERTURNED_DEG:g}°); its "
+         "qualifier: |heading drift| beyond the baseline's (partly: traverses, straight)",
+         traverses_not_straight(w[("eta_a", 5.0)], base)),
         ("alpha", "α has the mildest effect on gait structure and heading",
          "α's largest change of the median tripod index and of the median |heading drift| from the baseline's the "
          "smallest of the three scales (partly: one)",
@@ -144,14 +164,17 @@ def _ours(key: str, w: dict) -> str:
     """Our numbers behind one verdict (median (range) over the seeds)."""
     names = {"eta_j5": ("eta_j_scale",), "eta_j02": ("eta_j_scale",), "eta_a02": ("eta_a",), "eta_a5": ("eta_a",),
              "alpha_drift": ("alpha", "eta_a")}.get(key, tuple(BASE))
-    keys = {"alpha_drift": ("lateral_drift_cm",), "tripod": ("tripod_index",), "alpha": ("tripod_index",
-            "heading_drift_deg")}.get(key, ("forward_distance_cm", "heading_drift_deg", "tripod_index"))
+    turned = ("forward_distance_cm", "heading_drift_deg", "max_tilt_deg")
+    keys = {"eta_j02": turned, "eta_a5": turned, "alpha_drift": ("lateral_drift_cm",), "tripod": ("tripod_index",),
+            "alpha": ("tripod_index", "heading_drift_deg")}.get(key, ("forward_distance_cm", "heading_drift_deg",
+                                                                       "tripod_index"))
     return "; ".join(f"{n} × {x:g}: " + ", ".join(f"{_LABEL[k]} {w[(n, x)][k].text(2)}" for k in keys)
                      for n in names for x in SCALES)
 
 
 _LABEL = {"forward_distance_cm": "d_fwd [cm]", "heading_drift_deg": "heading drift [deg]",
-          "tripod_index": "tripod index", "lateral_drift_cm": "lateral drift [cm]"}
+          "tripod_index": "tripod index", "max_tilt_deg": "largest tilt [deg]",
+          "lateral_drift_cm": "lateral drift [cm]"}
 
 
 def fig7_8(small: bool, lengths=("rest", "printed")) -> tuple[Fig78, ...]:

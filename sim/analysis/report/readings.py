@@ -169,6 +169,20 @@ _QUOTE_5_5 = "Table 5.5: Comparison of simulated and experimental joint angle me
 #: settling band of control engineering; docs/model.md §10).
 CONVERGED_SHARE = 0.05
 MAX_OVERSHOOT_PCT = 5.0
+#: The length readings whose gains this same band picked (TUNED_KP, docs/model.md §10: the
+#: smallest K_p whose ramps settle within CONVERGED_SHARE with at most MAX_OVERSHOOT_PCT):
+#: there the ramp check cannot fail, so its pass is only "partly". Under rest lengths no K_p
+#: met the band and the gains came from the walking bounds, so there the check is a test.
+GAINS_FROM_THE_BAND = ("printed",)
+
+
+def ramp_verdict(converged: bool, smooth: bool, gains_from_the_band: bool) -> str:
+    """Fig. 7.4's "the error consistently converges to zero once the commanded position is
+    reached": reproduced if every ramp settles within the band without overshoot, unless the
+    band is the one that chose the gains, where a pass holds by construction and is partly
+    (the part that holds is the implementation's agreement with its own tuning rule)."""
+    ok = converged and smooth
+    return "partly reproduced" if ok and gains_from_the_band else verdict(ok)
 
 
 def tuning_checks(r: Readings) -> list:
@@ -181,7 +195,11 @@ def tuning_checks(r: Readings) -> list:
         out.append(Check(claim=f"Fig. 7.4 ramp errors converge, {conv} lengths (K_p = {'/'.join(f'{k:g}' for k in kp)})",
                          section="sec. 7.2.3, Fig. 7.4", quote=_QUOTE_7_4, thesis="0 once reached", ours=ours,
                          criterion=f"every joint's settled error within {CONVERGED_SHARE:.0%} of its step, "
-                                   f"overshoot ≤ {MAX_OVERSHOOT_PCT:g} %", verdict=verdict(converged and smooth)))
+                                   f"overshoot ≤ {MAX_OVERSHOOT_PCT:g} %"
+                                   + ("; partly: the band is the one that chose the gains, so it cannot fail here"
+                                      if conv in GAINS_FROM_THE_BAND else
+                                      "; the gains were not chosen by this band (no K_p met it)"),
+                         verdict=ramp_verdict(converged, smooth, conv in GAINS_FROM_THE_BAND)))
     return out
 
 

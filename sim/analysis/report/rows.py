@@ -57,6 +57,16 @@ def verdict_of_parts(parts) -> str:
     return "partly reproduced" if any(parts) and not all(parts) else verdict(all(parts))
 
 
+def verdict_of_claim(condition: bool, qualifiers=()) -> str:
+    """A claim made of a condition and qualifiers of it ("tilts *slightly* to the *right*": the
+    direction is the condition, "slightly" qualifies it): not reproduced unless the condition
+    holds, whatever the qualifiers do; then reproduced if every qualifier holds, else partly.
+    A "partly" so always means that the stated condition holds, never that some test passed."""
+    if not condition:
+        return "not reproduced"
+    return "reproduced" if all(bool(q) for q in qualifiers) else "partly reproduced"
+
+
 def share(hits: int, cells: int) -> str:
     """Verdict on a region: reproduced over half its cells, partly for fewer, not for none."""
     return "reproduced" if hits > 0.5 * cells else "partly reproduced" if hits else "not reproduced"
