@@ -74,10 +74,12 @@ def paths_verdict(st: dict, cross: tuple, e_cells, f_cells) -> str:
     increases, whereas [...] (f = 1 Hz and S_mass = 1) exhibits a stable locomotor path". The
     statement is a contrast with the blue cross, so the cross's path being the straightest
     (its median straightness above every other cell's of E and F) is its condition; "increasingly"
-    along E (f) and along F (S_mass) are its qualifiers. A cross less straight than a faster or
-    heavier walk is not reproduced, whatever the trends."""
+    along E (f) and along F (S_mass) are its qualifiers, judged over the cells beyond the cross
+    (with the cross, the straightest, at one end a fall would be implied). A cross less straight
+    than a faster or heavier walk is not reproduced, whatever the trends."""
     best = all(st[cross].median > st[c].median for c in st if c != cross)
-    return verdict_of_claim(best, [falls_along(e_cells, st, 0), falls_along(f_cells, st, 1)])
+    return verdict_of_claim(best, [falls_along([c for c in e_cells if c != cross], st, 0),
+                                   falls_along([c for c in f_cells if c != cross], st, 1)])
 
 
 def rise_verdict(eps: dict, knee: float) -> str:
@@ -250,8 +252,8 @@ def _grid_checks(lengths: str, fs, ss, m: dict, ef: tuple) -> tuple[Check, ...]:
               ours="straightness (net over travelled distance, 1 straight): " + "; ".join(
                   f"({f:g} Hz, {s:g}) {st[(f, s)].text(2)}" for f, s in st),
               criterion="the condition: (1 Hz, 1) the straightest median path of E and F (the contrast the "
-                        "statement makes); its qualifiers: the medians fall with f along E and with S_mass along F "
-                        "(rank correlation < 0) (partly: the cross straightest, not both falls)",
+                        "statement makes); its qualifiers: beyond the cross, the medians fall with f along E and with "
+                        "S_mass along F (rank correlation < 0) (partly: the cross straightest, not both falls)",
               verdict=paths_verdict(st, cross, e_cells, f_cells)),
     )
 
