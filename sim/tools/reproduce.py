@@ -19,6 +19,7 @@ from sim.data import thesis
 from sim.tools.chapter7 import chapter_7_section
 from sim.tools.claims56_report import claims56_section
 from sim.tools.digest import digest_field, report_digest
+from sim.tools.exploration_report import contacts_section, exploration_section
 from sim.tools.readings_report import structural_readings_section
 from sim.tools.report_format import _row
 
@@ -251,7 +252,8 @@ def render(r: analysis.Results) -> str:
     L += boundaries_section(r.boundaries, r.n) + antagonistic_lmin_section(r.antagonistic_lmin)
     L += table_5_5_section(r.table_5_5) + locust_lmin_section(r.locust_lmin)
     L += transitions_section(r.transitions, r.gain_after_5) + claims56_section(r.claims56)
-    L += chapter_7_section(r) + structural_readings_section(r.readings) + NOT_REPRODUCED
+    L += chapter_7_section(r) + structural_readings_section(r.readings) + contacts_section(r.contacts)
+    L += exploration_section(r.exploration) + NOT_REPRODUCED
     return "\n".join(L)
 
 

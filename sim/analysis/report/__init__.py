@@ -9,11 +9,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.analysis.report import chapter5, chapter6, chapter7, claims56, fig7_3, fig7_6_map, fig7_8, readings
+from sim.analysis.report import (chapter5, chapter6, chapter7, claims56, exploration, fig7_3, fig7_6_map, fig7_8,
+                                 readings)
 from sim.analysis.report.rows import VERDICTS, Check
 
 __all__ = ["Check", "VERDICTS", "Results", "compute", "chapter5", "chapter6", "chapter7", "fig7_3", "fig7_6_map",
-           "fig7_8", "claims56", "readings"]
+           "fig7_8", "claims56", "readings", "exploration"]
 
 
 def cells_per_axis(small: bool) -> int:
@@ -48,6 +49,8 @@ class Results:
     fig7_3: tuple[fig7_3.Fig73, ...]
     beetle_lmin: chapter7.BeetleLminScan
     readings: readings.Readings
+    exploration: exploration.Exploration
+    contacts: exploration.Contacts
 
     def checks(self) -> list[Check]:
         """Every check, in the report's order."""
@@ -77,4 +80,5 @@ def compute(small: bool = False, fig7_6=None) -> Results:
         fig7_6_more=tuple((m.spec.title, fig7_6_map.fig7_6_map(m)) for m in maps[1:]),
         fig7_8=fig7_8.fig7_8(small, chapter7.LENGTHS), fast_tracking=chapter7.fast_tracking(small),
         fig7_3=fig7_3.fig7_3(small, chapter7.LENGTHS), beetle_lmin=chapter7.beetle_lmin_scan(small),
-        readings=readings.compute(small))
+        readings=readings.compute(small), exploration=exploration.compute(small),
+        contacts=exploration.contacts(small))

@@ -43,6 +43,10 @@ QUOTE_FETI = ("Joint motions closely follow their targets, with the largest devi
 QUOTE_PATHS = ("Simulations outside the region of interest show increasingly erratic and curved trajectories as "
                "frequency rises or load increases, whereas the simulation marked by the blue cross (f = 1 Hz and "
                "S_mass = 1) exhibits a stable locomotor path.")
+#: "ε converges to zero" (Fig. 7.6 at 0.1 Hz): under this [deg].
+ZERO_EPS_DEG = 1.0
+#: "P2P/P2P_target drops near zero" (Fig. 7.6 at high S_mass and f): under this.
+P2P_NEAR_ZERO = 0.2
 QUOTE_ZERO = "Overall, the RMSE(ε) converges to zero at the lowest tested frequency 0.1 Hz."
 QUOTE_LAG = ("Interestingly, at low mass scales and high frequencies, the amplitude ratio remains close to one, "
              "indicating that the joint can still achieve excursions close to the target. However, in this region, "

@@ -152,9 +152,9 @@ def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
         Check(claim="ε converges to zero at the lowest frequency", section=W.SEC, quote=W.QUOTE_ZERO,
               thesis=f"ε → 0 at f = {f.min():g} Hz",
               ours=f"ε {_span(eps, low_f)}° along f = {f.min():.2g} Hz "
-                   f"({int((eps[low_f] < 1.0).sum())} of {int(low_f.sum())} cells under 1°)",
-              criterion="ε under 1° in more than half of the lowest frequency's cells (partly: some)",
-              verdict=share(int((eps[low_f] < 1.0).sum()), int(low_f.sum()))),
+                   f"({int((eps[low_f] < W.ZERO_EPS_DEG).sum())} of {int(low_f.sum())} cells under {W.ZERO_EPS_DEG:g}°)",
+              criterion=f"ε under {W.ZERO_EPS_DEG:g}° in more than half of the lowest frequency's cells (partly: some)",
+              verdict=share(int((eps[low_f] < W.ZERO_EPS_DEG).sum()), int(low_f.sum()))),
         Check(claim="at low S_mass and high f: ε of 15-20° with the amplitude kept (phase lag)", section=W.SEC,
               quote=W.QUOTE_LAG, thesis=f"ε {lo:g}-{hi:g}°, P2P ≈ 1 at f ≥ 5 Hz, S_mass ≤ 3",
               ours=f"ε {_span(eps, lag)}°, P2P {_span(p2p, lag)} over the {_cells(lag)} at f ≥ 5 Hz, S_mass ≤ 3; "
@@ -164,9 +164,9 @@ def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
         Check(claim="P2P ratio near zero at high S_mass and high f", section=W.SEC, quote=W.QUOTE_P2P_ZERO,
               thesis="P2P/P2P_target → 0 at S_mass 10-20, f 5-10 Hz",
               ours=f"P2P {_span(p2p, zero)} over the {_cells(zero)} there; "
-                   f"{int((p2p[zero] < 0.2).sum())} under 0.2",
-              criterion="P2P ratio under 0.2 in more than half of those cells (partly: some)",
-              verdict=share(int((p2p[zero] < 0.2).sum()), int(zero.sum()))),
+                   f"{int((p2p[zero] < W.P2P_NEAR_ZERO).sum())} under {W.P2P_NEAR_ZERO:g}",
+              criterion=f"P2P ratio under {W.P2P_NEAR_ZERO:g} in more than half of those cells (partly: some)",
+              verdict=share(int((p2p[zero] < W.P2P_NEAR_ZERO).sum()), int(zero.sum()))),
         Check(claim="beyond S_mass ≈ 5 the load stops forward progression", section=W.SEC, quote=W.QUOTE_SUPPRESS,
               thesis="almost no forward progression at S_mass > 5",
               ours=f"{int((stalled & heavy).sum())} of the {_cells(heavy)} at S_mass > 5 end less than a body length "
