@@ -10,6 +10,7 @@ import math
 from sim.analysis.report import chapter7 as ch7
 from sim.analysis.report import fig7_3, fig7_6_map
 from sim.analysis.report.fig7_8 import undefined_tripod
+from sim.analysis.report.replicates import Spread
 from sim.data import thesis
 from sim.tools.report_format import _row
 
@@ -35,6 +36,7 @@ def walking_section(ws, gs, fast: ch7.FastTracking, small: bool) -> list[str]:
          "four fifths of the replicates satisfy its criterion. Each claim is run under both length readings "
          "(docs/model.md 7q: `rest` and `printed`, the default), the other readings at their defaults.", ""]
     L += _checks_table([c for w, gg in zip(ws, gs) for c in (*w.checks, *gg.checks)])
+    L += [""] + flat_walk_table(ws)
     L += ["", f"Fig. 7.6 grid here: f = {', '.join(f'{f:g}' for f in g.fs)} Hz × S_mass = "
           f"{', '.join(f'{s:g}' for s in g.ss)}, with Fig. 7.6E's paths (S_mass = 1, f = "
           f"{', '.join(f'{c[0]:g}' for c in g.cells if c[1] == 1.0 and c[0] not in g.fs)} Hz beside the grid's) and "
@@ -42,6 +44,20 @@ def walking_section(ws, gs, fast: ch7.FastTracking, small: bool) -> list[str]:
           "maps.", ""]
     L += fast_tracking_section(fast)
     return L
+
+
+def flat_walk_table(ws) -> list[str]:
+    """The 1.2 Hz flat walk under each length reading: what docs/model.md §10 cites for the walk
+    (distance, tilt, tripod index, duty factors), so that it is written once, here."""
+    legs = list(ws[0].walk.records[0]["duty_factor"])
+    L = [f"#### The {thesis.WALK_F_HZ:g} Hz flat walk (median (range) over the replicates)", "",
+         _row(["lengths", "d_fwd [cm]", "largest tilt [deg]", "tripod index"] + [f"duty factor {leg}" for leg in legs]),
+         _row(["---"] * (4 + len(legs)))]
+    for w in ws:
+        duty = {leg: Spread(tuple(float(r["duty_factor"][leg]) for r in w.walk.records)) for leg in legs}
+        L.append(_row([w.lengths, w.walk["forward_distance_cm"].text(1), w.walk["max_tilt_deg"].text(0),
+                       w.walk["tripod_index"].text(2)] + [duty[leg].text(2) for leg in legs]))
+    return L + [""]
 
 
 def fast_tracking_section(x: ch7.FastTracking) -> list[str]:
