@@ -71,6 +71,19 @@ def test_report_has_every_section(report):
     assert "readings, not the model" in report and readings.count("| B: pulses of") == 5
 
 
+
+@pytest.mark.slow
+def test_report_carries_its_digest_the_exploration_and_the_self_contacts(report):
+    """The header names the code it was made from; the exploration and the 1.2 Hz walk's
+    self-contacts are sections of their own, the flat walk's figures a table of chapter 7."""
+    from sim.tools import digest
+    assert digest.parse_digest(report.split("\n## ")[0]) == digest.report_digest()
+    assert "### Exploration: every combination of the structural readings" in report
+    assert "### Self-contacts of the 1.2 Hz walk under each `contact_exclusions` reading" in report
+    walk = report.split("#### The 1.2 Hz flat walk")[1].split("\n#")[0]
+    assert all(f"| {lengths} | " in walk for lengths in ("rest", "printed")) and "duty factor R3" in walk
+
+
 @pytest.mark.slow
 def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
     """Chapter 7: walking, Fig. 7.6, Fig. 7.8 and Fig. 7.3, each claim with its criterion and
