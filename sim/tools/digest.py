@@ -51,7 +51,7 @@ def part_of(path: str) -> str:
 
 def manifest(root: Path = ROOT) -> dict[str, str]:
     """Per part, the short sha256 of its files' paths and contents, in path order."""
-    hashes: dict[str, hashlib._Hash] = {}
+    hashes: dict = {}
     for f in tracked_files(root):
         h = hashes.setdefault(part_of(f), hashlib.sha256())
         h.update(f.encode() + b"\0" + (root / f).read_bytes() + b"\0")

@@ -152,8 +152,10 @@ def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
         Check(claim="ε converges to zero at the lowest frequency", section=W.SEC, quote=W.QUOTE_ZERO,
               thesis=f"ε → 0 at f = {f.min():g} Hz",
               ours=f"ε {_span(eps, low_f)}° along f = {f.min():.2g} Hz "
-                   f"({int((eps[low_f] < W.ZERO_EPS_DEG).sum())} of {int(low_f.sum())} cells under {W.ZERO_EPS_DEG:g}°)",
-              criterion=f"ε under {W.ZERO_EPS_DEG:g}° in more than half of the lowest frequency's cells (partly: some)",
+                   f"({int((eps[low_f] < W.ZERO_EPS_DEG).sum())} of {int(low_f.sum())} cells under "
+                   f"{W.ZERO_EPS_DEG:g}°)",
+              criterion=f"ε under {W.ZERO_EPS_DEG:g}° in more than half of the lowest frequency's cells "
+                        "(partly: some)",
               verdict=share(int((eps[low_f] < W.ZERO_EPS_DEG).sum()), int(low_f.sum()))),
         Check(claim="at low S_mass and high f: ε of 15-20° with the amplitude kept (phase lag)", section=W.SEC,
               quote=W.QUOTE_LAG, thesis=f"ε {lo:g}-{hi:g}°, P2P ≈ 1 at f ≥ 5 Hz, S_mass ≤ 3",
