@@ -198,7 +198,8 @@ def tuning_checks(r: Readings) -> list:
                                    f"overshoot ≤ {MAX_OVERSHOOT_PCT:g} %"
                                    + ("; partly: the band is the one that chose the gains, so it cannot fail here"
                                       if conv in GAINS_FROM_THE_BAND else
-                                      "; the gains were not chosen by this band (TUNED_KP, docs/model.md §10), so it is a test here"),
+                                      "; the gains were not chosen by this band (TUNED_KP, docs/model.md §10), "
+                                      "so it is a test here"),
                          verdict=ramp_verdict(converged, smooth, conv in GAINS_FROM_THE_BAND)))
     return out
 
