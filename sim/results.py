@@ -43,7 +43,12 @@ class RunResult:
     ``joint_torque`` (T, 18) [``torque_unit``], per-leg ``stance`` booleans, the thorax ``path`` [cm] and its run
     ``metrics``. ``flag`` is one of :data:`sim.flags.FLAG_NAMES`; MuJoCo runs count
     MuJoCo's warnings and may carry a ``replay`` (:mod:`sim.bodies.replay`); a beetle names the
-    ``backend`` that stepped it (:mod:`sim.bodies.backends`)."""
+    ``backend`` that stepped it (:mod:`sim.bodies.backends`). ``torque_budget`` (MuJoCo runs
+    that recorded one, :mod:`sim.bodies.torque_budget`): part -> (T, n_joints) [``torque_unit``],
+    each joint's generalised force split into the MTU pair, the implicit MTU stiffness term, the
+    passive spring and damper, joint limits, contacts, gravity and velocity products, and their
+    sum M q̈ (``inertia``), in the joints of ``joint_names`` (the beetle) or the one joint (the
+    locust joint, n_joints = 1)."""
 
     model: str
     time_unit: str
@@ -68,6 +73,7 @@ class RunResult:
     path: np.ndarray | None = None
     metrics: dict = field(default_factory=dict)
     backend: str | None = None  # the engine that stepped a beetle (sim.bodies.backends)
+    torque_budget: dict[str, np.ndarray] | None = None
 
     @property
     def flag_name(self) -> str:
@@ -93,6 +99,10 @@ class RunResult:
                 res.update({"torque": self.torque, "torque_unit": self.torque_unit})
             if self.deactivation_rate is not None:
                 res["deactivation_rate"] = self.deactivation_rate
+            if self.metrics:
+                res["metrics"] = self.metrics
+        if self.torque_budget is not None:
+            res.update({"torque_budget": self.torque_budget, "torque_unit": self.torque_unit})
         if self.mujoco_warnings is not None:
             res["mujoco_warnings"] = self.mujoco_warnings
         if self.backend is not None:

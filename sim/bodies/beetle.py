@@ -31,13 +31,14 @@ def simulate(p: BeetleParams = BeetleParams(), gait=TripodGait(),
              controller: PDMuscleController = PDMuscleController(), duration: float = 10.0, *,
              terrain=None, eta_a: float = 100.0, record_every: int = 10, replay_fps: float | None = None,
              activation_profile=None, feti_eta_a: float | None = None,
-             on_frame: OnFrame | None = None) -> BeetleRun:
+             on_frame: OnFrame | None = None, budget: bool = True) -> BeetleRun:
     """One beetle for ``duration`` [s]: a batch of one of :func:`sim.bodies.beetle_engine.run`
-    (see :class:`~sim.bodies.beetle_engine.Cell` for ``gait`` and ``activation_profile``)."""
+    (see :class:`~sim.bodies.beetle_engine.Cell` for ``gait`` and ``activation_profile``), with
+    its torque budget and self-contacts unless ``budget`` is false."""
     cell = Cell(body=p, gait=gait, controller=controller, terrain=terrain, eta_a=eta_a, feti_eta_a=feti_eta_a,
                 profile=activation_profile)
     return beetle_engine.run([cell], duration, record_every=record_every, replay_fps=replay_fps,
-                             on_frame=on_frame)[0]
+                             on_frame=on_frame, budget=budget)[0]
 
 
 # --- flat parameters (CLI, HTTP, sweeps) ---
@@ -152,16 +153,22 @@ def cell_of(values: dict) -> Cell:
 
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,
              on_frame: OnFrame | None = None,
-             stop: Callable[[], bool] | None = None, backend: str = "cpu") -> BeetleRun:
-    """A beetle run from flat names on ``backend`` (sim.bodies.backends); ``on_frame`` and
-    ``stop`` as in :func:`sim.bodies.beetle_engine.run`."""
-    return engine(backend)([cell_of(values)], duration, replay_fps=replay_fps, on_frame=on_frame, stop=stop)[0]
+             stop: Callable[[], bool] | None = None, backend: str = "cpu", budget: bool = True) -> BeetleRun:
+    """A beetle run from flat names on ``backend`` (sim.bodies.backends); ``on_frame``,
+    ``stop`` and ``budget`` as in :func:`sim.bodies.beetle_engine.run` (a single run records
+    its torque budget and self-contacts by default)."""
+    return engine(backend)([cell_of(values)], duration, replay_fps=replay_fps, on_frame=on_frame, stop=stop,
+                           budget=budget)[0]
 
 
 def _simulate_cells(batch: CellBatch) -> list[BeetleRun]:
-    """Every cell of a sweep task in one batch, on the task's threads or on MuJoCo Warp's device."""
+    """Every cell of a sweep task in one batch, on the task's threads or on MuJoCo Warp's device;
+    the torque budget and self-contacts are recorded only when a metric the sweep measures
+    needs them (:data:`sim.bodies.beetle_metrics.BUDGET_METRICS`: they cost one more forward
+    pass per cell and record, docs/benchmarks.md)."""
+    budget = any(m in beetle_metrics.BUDGET_METRICS for m in batch.metrics)
     return engine(batch.options.backend)([cell_of(batch.cell(i)) for i in range(batch.n)], batch.duration,
-                                         nthread=batch.nthread)
+                                         nthread=batch.nthread, budget=budget)
 
 
 def _run(params: dict, stimulus, duration: float, options: BeetleOptions) -> RunResult:
@@ -182,7 +189,8 @@ def run_result(run: BeetleRun, params: dict, backend: str = "cpu") -> RunResult:
                      activation=run.activation.reshape(n, -1, 2),
                      joint_torque=run.mtu_torque.reshape(n, -1), torque_unit="dyn cm",
                      stance={leg: run.stance[:, i] for i, leg in enumerate(LEGS)}, path=run.path,
-                     metrics=run.metrics)
+                     metrics=run.metrics,
+                     torque_budget=None if run.budget is None else {k: v.reshape(n, -1) for k, v in run.budget.items()})
 
 
 #: Beetles per sweep task: one batch. Measured on 2 cores (docs/benchmarks.md, 64 cells of the
@@ -212,9 +220,11 @@ SPEC = ModelSpec(
                    "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})
 
 
-def run_records(cells: list[dict], duration: float, *, nthread: int = 1, backend: str = "cpu") -> list[dict]:
-    """Everything each run reports (:func:`sim.bodies.beetle_metrics.record`) and its MuJoCo
-    warning count, one dict per flat parameter set, all in one batch on ``nthread`` threads
-    (or on MuJoCo Warp's device, ``backend="warp"``)."""
-    runs = engine(backend)([cell_of(v) for v in cells], duration, nthread=nthread)
+def run_records(cells: list[dict], duration: float, *, nthread: int = 1, backend: str = "cpu",
+                budget: bool = True) -> list[dict]:
+    """Everything each run reports (:func:`sim.bodies.beetle_metrics.record`, with the torque
+    budget's shares and the self-contacts unless ``budget`` is false) and its MuJoCo warning
+    count, one dict per flat parameter set, all in one batch on ``nthread`` threads (or on
+    MuJoCo Warp's device, ``backend="warp"``)."""
+    runs = engine(backend)([cell_of(v) for v in cells], duration, nthread=nthread, budget=budget)
     return [{**r.metrics, "warnings": float(r.warnings)} for r in runs]

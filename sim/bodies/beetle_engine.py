@@ -37,6 +37,7 @@ from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
 from sim.bodies import beetle_metrics
 from sim.bodies.gait_analysis import debounce, debounce_window
 from sim.bodies.replay import body_replay
+from sim.bodies.torque_budget import Probe
 from sim.data.thesis import G_CGS
 from sim.joints.antagonistic import mtu_pair_torque_hat
 from sim.params import ParameterError
@@ -86,7 +87,11 @@ class BeetleRun:
     positive in the joint's positive direction; stance (T, 6) booleans; thorax and abdomen centre paths [cm];
     the body's z and x axes in the world (T, 3); the gait's stride frequency [Hz] (None without
     a gait); metrics (:func:`sim.bodies.beetle_metrics.record`); MuJoCo warnings; optional
-    replay; seconds spent inside MuJoCo's step (shared by the cells of a batch)."""
+    replay; seconds spent inside MuJoCo's step (shared by the cells of a batch); with
+    ``budget=True`` the torque budget (:mod:`sim.bodies.torque_budget`: part -> (T, 6, 3)
+    [dyn cm], positive in the joint's positive direction, parts in the order of its ``PARTS``)
+    and the self-contacts (``"<geom1>|<geom2>"``, names sorted -> (T,) booleans: that pair
+    touches at the record; only pairs that touch at some record), else None."""
 
     t: np.ndarray
     q_deg: np.ndarray
@@ -103,6 +108,8 @@ class BeetleRun:
     warnings: int
     replay: dict | None = None
     mujoco_s: float = 0.0
+    budget: dict[str, np.ndarray] | None = None
+    self_contacts: dict[str, np.ndarray] | None = None
 
 
 @njit(cache=True)
@@ -206,12 +213,14 @@ def _per_simulation(batch: Batch, models: list[mujoco.MjModel]) -> None:
 
 def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, replay_fps: float | None = None,
         on_frame: OnFrame | None = None, nthread: int = 1,
-        stop: Callable[[], bool] | None = None) -> list[BeetleRun]:
+        stop: Callable[[], bool] | None = None, budget: bool = False) -> list[BeetleRun]:
     """Run every cell for ``duration`` [s]; one :class:`BeetleRun` per cell, in order.
     ``on_frame(t [s], pos (nb, 3) [cm], quat (nb, 4) wxyz, stance (6,) bool)`` is called at each
     replay frame of the first cell (needs ``replay_fps``), for viewers that stream a run while it
     simulates; ``stance`` is :func:`live_stance` of the records so far;
-    ``stop()`` is asked every record interval and ends the batch with :class:`RunCancelled`."""
+    ``stop()`` is asked every record interval and ends the batch with :class:`RunCancelled`;
+    ``budget``: record each run's torque budget and self-contacts (:class:`BeetleRun`), one
+    more forward pass per cell and record."""
     if not (math.isfinite(duration) and duration > 0):
         raise ParameterError("duration", "must be a positive finite number [s]")
     if not cells:
@@ -223,7 +232,7 @@ def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, repla
     out: list[BeetleRun | None] = [None] * len(cells)
     for idx in groups.values():
         runs = _run_group([cells[i] for i in idx], [models[i] for i in idx], duration, record_every,
-                          replay_fps, on_frame if idx[0] == 0 else None, nthread, stop)
+                          replay_fps, on_frame if idx[0] == 0 else None, nthread, stop, budget)
         for i, r in zip(idx, runs):
             out[i] = r
     return out
@@ -332,7 +341,7 @@ class _Recorder:
         self.k += 1
 
     def runs(self, cells, m, h: float, record_every: int, warnings, frames, stride: int,
-             mujoco_s: float) -> list[BeetleRun]:
+             mujoco_s: float, probe: Probe | None = None) -> list[BeetleRun]:
         out = []
         nrec = self.nrec
         for b, c in enumerate(cells):
@@ -348,12 +357,15 @@ class _Recorder:
                 stance=stance, path=self.path[b], abdomen_path=self.apath[b], up=self.up[b],
                 heading=self.heading[b], f_hz=f_hz, metrics={}, warnings=int(warnings[b]), replay=replay,
                 mujoco_s=mujoco_s)
+            if probe is not None:
+                run.budget, run.self_contacts = probe.of_cell(b, (nrec, 6, 3))
             run.metrics.update(beetle_metrics.record(run, total_mass(c.body)))
             out.append(run)
         return out
 
 
-def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthread, stop) -> list[BeetleRun]:
+def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthread, stop,
+               budget: bool = False) -> list[BeetleRun]:
     m = models[0]
     N = len(cells)
     batch = Batch(m, N, nthread)
@@ -381,6 +393,8 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     target = np.zeros((N, N_J))
     mtu = np.zeros((N, N_J))
     rec = _Recorder(N, n, record_every)
+    probe = Probe(models, vadr, beta0, rec.nrec) if budget else None
+    warmstart = batch.bind("qacc_warmstart")
     frames = []
     stride = max(1, int(round(1.0 / (replay_fps * h)))) if replay_fps else 0
     batch.forward()
@@ -391,6 +405,8 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
                  ctrl, damping, mtu)
         rec.touching |= touch[:, touch_ids] > threshold  # stance: any step of the record interval
         if i % record_every == 0:
+            if probe is not None:
+                probe.record(rec.k, qpos, qvel, ctrl, damping, mtu, time_, warmstart)
             rec.record(time_[0], np.degrees(qpos[:, qadr]), np.degrees(target), act, mtu, xipos, xmat, thorax, abdomen)
             if stop is not None and stop():
                 raise RunCancelled()
@@ -404,4 +420,5 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
         t0 = time.perf_counter()
         batch.step()
         mujoco_s += time.perf_counter() - t0
-    return rec.runs(cells, m, h, record_every, batch.warning[:, :, 1].sum(axis=1), frames, stride, mujoco_s)
+    return rec.runs(cells, m, h, record_every, batch.warning[:, :, 1].sum(axis=1), frames, stride, mujoco_s,
+                    probe)

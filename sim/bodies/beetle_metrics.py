@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from sim.bodies import gait_analysis as gait
-from sim.bodies.beetle_body import LEGS
+from sim.bodies import torque_budget
+from sim.bodies.beetle_body import JOINTS, LEGS
 from sim.contract import Metric
 
 _RH = LEGS.index("R3")
@@ -47,6 +48,55 @@ def max_tilt(run, ctx=None) -> float:
     return float(np.degrees(np.arccos(np.clip(run.up[:, 2], -1, 1))).max())
 
 
+def budget_shares(run) -> dict | None:
+    """Each joint's torque-budget shares over the steady state, ``{"R3_CFe": {part: share}}``
+    (:func:`sim.bodies.torque_budget.shares`: RMS of the part over the sum of the parts' RMS,
+    every part but the inertia; the shares of a joint sum to 1); None without a budget."""
+    if run.budget is None:
+        return None
+    x = torque_budget.shares(run.budget, gait.steady_state(run.t))  # (parts, 6, 3)
+    return {f"{leg}_{j}": {p: float(x[i, a, b]) for i, p in enumerate(torque_budget.SHARE_PARTS)}
+            for a, leg in enumerate(LEGS) for b, j in enumerate(JOINTS)}
+
+
+def self_contact_shares(run) -> dict | None:
+    """Per self-contact pair ``"<geom1>|<geom2>"`` (ground excluded, names sorted), the
+    fraction of the steady state's records in which it touches; only pairs above 0; None
+    without a record of the contacts."""
+    if run.self_contacts is None:
+        return None
+    steady = gait.steady_state(run.t)
+    out = {k: float(np.mean(v[steady])) if steady.any() else 0.0 for k, v in run.self_contacts.items()}
+    return {k: v for k, v in out.items() if v > 0}
+
+
+def self_contact_fraction(run, ctx=None) -> float:
+    """Fraction of the steady state's records with any leg-leg or leg-body contact (NaN
+    without a record of the contacts)."""
+    if run.self_contacts is None:
+        return float("nan")
+    steady = gait.steady_state(run.t)
+    if not steady.any():
+        return float("nan")
+    if not run.self_contacts:
+        return 0.0
+    return float(np.mean(np.any(np.stack(list(run.self_contacts.values()))[:, steady], axis=0)))
+
+
+def _rh_cfe_share(part: str):
+    i = torque_budget.SHARE_PARTS.index(part)
+
+    def of_run(run, ctx=None) -> float:
+        if run.budget is None:
+            return float("nan")
+        return float(torque_budget.shares(run.budget, gait.steady_state(run.t))[i, _RH, 1])
+    return of_run
+
+
+#: The metrics that need a run's torque budget and self-contacts (``budget=True`` of the
+#: engines: one more forward pass per cell and record).
+BUDGET_METRICS = ("self_contact_fraction",) + tuple(f"rh_cfe_share_{p}" for p in torque_budget.SHARE_PARTS)
+
 METRICS = (
     Metric(name="cfe_rmse_deg", symbol="ε_CFe", unit="deg", description="right-hind CFe tracking RMSE",
            of_run=cfe_rmse),
@@ -71,15 +121,27 @@ METRICS = (
            of_run=lambda r, ctx=None: gait.stride_length(r.t, r.f_hz, r.path)),
     Metric(name="heading_drift_deg", symbol="Δψ", unit="deg", description="change of the body's heading, + to the left",
            of_run=lambda r, ctx=None: gait.heading_drift(r.t, r.heading)),
+    Metric(name="self_contact_fraction", symbol="f_self", unit="1",
+           description="fraction of the steady walk with any leg-leg or leg-body contact", of_run=self_contact_fraction),
+    *(Metric(name=f"rh_cfe_share_{p}", symbol=f"s_{p}", unit="1",
+             description=f"right-hind CFe: share of the {p} torque in the joint's torque budget (RMS over the sum "
+                         f"of the parts' RMS)", of_run=_rh_cfe_share(p))
+      for p in torque_budget.SHARE_PARTS),
 )
 
 
 def record(run, total_mass_g: float) -> dict:
     """Everything a run reports: every metric by name, the body's total mass [g], the thorax
     path's straightness (net over travelled horizontal distance) and, per leg, the duty factor,
-    the phase relative to L1 [deg] and each joint's tracking RMSE [deg]."""
-    return {"total_mass_g": total_mass_g, **{m.name: m.of_run(run) for m in METRICS},
-            "straightness": gait.straightness(run.t, run.path),
-            "duty_factor": gait.duty_factors(run.t, run.stance),
-            "phase_deg": gait.leg_phases(run.t, run.stance, run.f_hz),
-            "joint_rmse_deg": gait.joint_rmse(run.t, run.q_deg, run.target_deg)}
+    the phase relative to L1 [deg] and each joint's tracking RMSE [deg]; with a torque budget,
+    its shares per joint (``torque_budget_share``, :func:`budget_shares`) and the self-contacts
+    (``self_contacts``, :func:`self_contact_shares`)."""
+    out = {"total_mass_g": total_mass_g, **{m.name: m.of_run(run) for m in METRICS},
+           "straightness": gait.straightness(run.t, run.path),
+           "duty_factor": gait.duty_factors(run.t, run.stance),
+           "phase_deg": gait.leg_phases(run.t, run.stance, run.f_hz),
+           "joint_rmse_deg": gait.joint_rmse(run.t, run.q_deg, run.target_deg)}
+    if run.budget is not None:
+        out["torque_budget_share"] = budget_shares(run)
+        out["self_contacts"] = self_contact_shares(run)
+    return out

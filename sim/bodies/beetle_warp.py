@@ -40,6 +40,7 @@ from sim.bodies.beetle_body import LEGS, compile_model, total_mass
 from sim.bodies.beetle_engine import (_PHASES, N_J, REPLICATE_SIGMA_RAD, STANCE_FRACTION, BeetleRun, Cell, OnFrame,
                                       RunCancelled, _per_cell_controls, _prescribed, _Recorder, _signature,
                                       live_stance)
+from sim.bodies.torque_budget import Probe
 from sim.data.thesis import G_CGS
 from sim.params import ParameterError
 
@@ -108,10 +109,13 @@ def _per_world(wp, holder, name: str, values: list[np.ndarray], n: int) -> None:
 
 def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, replay_fps: float | None = None,
         on_frame: OnFrame | None = None, nthread: int = 1,
-        stop: Callable[[], bool] | None = None, device: str | None = None) -> list[BeetleRun]:
+        stop: Callable[[], bool] | None = None, device: str | None = None,
+        budget: bool = False) -> list[BeetleRun]:
     """:func:`sim.bodies.beetle_engine.run` on MuJoCo Warp; ``nthread`` is unused (a device
     runs every world at once); ``device`` a Warp device ("cpu", "cuda:0"; default Warp's
-    preferred one)."""
+    preferred one); ``budget``: the torque budget and self-contacts, by the CPU engine's own
+    probe (:class:`sim.bodies.torque_budget.Probe`: C MuJoCo's float64 forward pass of each
+    world's state, copied to the host at each record)."""
     if not (math.isfinite(duration) and duration > 0):
         raise ParameterError("duration", "must be a positive finite number [s]")
     if not cells:
@@ -127,7 +131,8 @@ def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, repla
     with wp.ScopedDevice(dev):
         for idx in groups.values():
             runs = _run_group([cells[i] for i in idx], [models[i] for i in idx], duration, record_every,
-                              replay_fps, on_frame if idx[0] == 0 else None, stop, (model_fields, option_fields))
+                              replay_fps, on_frame if idx[0] == 0 else None, stop, (model_fields, option_fields),
+                              budget)
             for i, r in zip(idx, runs):
                 out[i] = r
     return out
@@ -167,7 +172,8 @@ def _put(wp, mjw, models, fields, qpos0: np.ndarray):
     return wm, wd
 
 
-def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop, fields) -> list[BeetleRun]:
+def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop, fields,
+               budget: bool = False) -> list[BeetleRun]:
     wp, mjw, k = _warp()
     m = models[0]
     N = len(cells)
@@ -227,6 +233,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop
         control()
 
     rec = _Recorder(N, n, record_every)
+    probe = Probe(models, vadr, beta0, rec.nrec) if budget else None
     thorax, abdomen = m.body("thorax").id, m.body("abdomen").id
     warnings = np.zeros(N, dtype=np.int64)
     frames = []
@@ -242,6 +249,10 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop
         qpos = wd.qpos.numpy().astype(np.float64)
         rec.touching[:] = touching.numpy() != 0
         touching.zero_()
+        if probe is not None:
+            f64 = np.float64
+            probe.record(rec.k, qpos, wd.qvel.numpy().astype(f64), wd.ctrl.numpy().astype(f64),
+                         wm.dof_damping.numpy().astype(f64), mtu.numpy(), np.full(N, i * h))
         rec.record(i * h, np.degrees(qpos[:, qadr]), np.degrees(target.numpy()), act.numpy(), mtu.numpy(),
                    wd.xipos.numpy().astype(np.float64), xmat, thorax, abdomen)
         warnings[:] += (wd.overflow.numpy() != 0) | ~np.all(np.isfinite(qpos), axis=1)
@@ -288,4 +299,4 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, stop
             record(i)
     wp.synchronize()
     loop_s = time.perf_counter() - t_start
-    return rec.runs(cells, m, h, record_every, warnings, frames, stride, loop_s)
+    return rec.runs(cells, m, h, record_every, warnings, frames, stride, loop_s, probe)

@@ -24,6 +24,7 @@ from sim.params import Validated, param
 from sim.bodies.timestep import compiled, timestep_param
 from sim.joints.stimuli import Pulses, Spikes, Stimulus, activation_of, deactivation_rate_of
 from sim.bodies.replay import static_geometry
+from sim.bodies import torque_budget
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -210,7 +211,10 @@ class PhysicsRun:
     """A run of the physics joint: ``t`` [s], ``theta`` [rad], ``omega`` [rad/s], activation
     ``a`` [1], extensor torque [dyn cm] (eq. 4.17, viscous part included), ``warnings`` (MuJoCo warning counters) and an optional
     replay; ``g_a`` [1], the deactivation rate of eq. 4.21 behind ``a`` (None when the
-    stimulus prescribes the activation, e.g. square pulses)."""
+    stimulus prescribes the activation, e.g. square pulses); ``budget`` (with ``budget=True``):
+    the joint's torque budget, part -> (T,) [dyn cm] (:mod:`sim.bodies.torque_budget`;
+    ``mtu_implicit`` and ``contact`` are zero: the extensor's stiffness is explicit and the
+    tibia touches nothing)."""
 
     t: np.ndarray
     theta: np.ndarray
@@ -220,14 +224,17 @@ class PhysicsRun:
     warnings: int
     replay: dict | None = None
     g_a: np.ndarray | None = None
+    budget: dict[str, np.ndarray] | None = None
 
 
 def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, duration: float = 1.0,
              o: PhysicsJointOptions = PhysicsJointOptions(), *, replay_fps: float | None = None,
-             model: mujoco.MjModel | None = None) -> PhysicsRun:
+             model: mujoco.MjModel | None = None, budget: bool = False) -> PhysicsRun:
     """Step the MuJoCo joint for ``duration`` [s] under ``stimulus`` (times in s; default one
     3 ms pulse). Each step the extensor torque is computed from the current state and applied
-    to the motor. With ``replay_fps`` the tibia pose is recorded at that frame rate."""
+    to the motor. With ``replay_fps`` the tibia pose is recorded at that frame rate; with
+    ``budget`` the joint's torque budget at every sample (the forward pass of each step, and
+    one more at the last sample, whose motor is off as its ``torque`` is 0)."""
     stimulus = stimulus if stimulus is not None else protocol("single_spike", "pulse")
     if isinstance(stimulus, Protocol):
         stimulus = stimulus.resolve(p.activation)
@@ -250,6 +257,10 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
     lmin = o.lmin_ratio
     printed = o.length_convention == "printed"
     beta0 = float(m.dof_damping[0])
+    parts = np.zeros((n + 1, len(torque_budget.PARTS), 1)) if budget else None
+    if budget:
+        torque_budget.check_model(m)
+    dof, beta = np.zeros(1, dtype=np.int64), np.array([beta0])
     for i in range(n + 1):
         th, om = d.qpos[0] + rest, d.qvel[0]
         theta[i], omega[i] = th, om
@@ -257,6 +268,11 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
             mujoco.mj_kinematics(m, d)  # poses of the current qpos (mj_step leaves them one step old)
             frames.append((d.time, *d.xpos[tibia], *d.xquat[tibia], th))
         if i == n:
+            if parts is not None:
+                d.ctrl[0] = 0.0
+                m.dof_damping[0] = beta0
+                mujoco.mj_forward(m, d)
+                torque_budget.split(m, d, dof, d.qvel[:1].copy(), torque[i:i + 1], d.ctrl[:1], beta, parts[i])
             break
         if a_ext[i] > 0.0:
             # The MTU's viscous term is handed to MuJoCo as joint damping, which its Euler
@@ -271,6 +287,8 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
             m.dof_damping[0] = beta0
         d.ctrl[0] = tq
         mujoco.mj_step(m, d)
+        if parts is not None:  # mj_step's forward pass is sample i's state
+            torque_budget.split(m, d, dof, omega[i:i + 1], torque[i:i + 1], d.ctrl[:1], beta, parts[i])
     m.dof_damping[0] = beta0
     warnings = int(sum(w.number for w in d.warning))
     rep = None
@@ -280,7 +298,9 @@ def simulate(p: LocustFeTi = LocustFeTi(), stimulus: Stimulus | None = None, dur
                "body": np.array(["tibia"]), "pos": f[:, 1:4][:, None, :], "quat": f[:, 4:8][:, None, :],
                "theta_deg": np.degrees(f[:, 8])}
     g_a = deactivation_rate_of(stimulus, t, duration) if o.mtu else None
-    return PhysicsRun(t=t, theta=theta, omega=omega, a=a_ext, torque=torque, warnings=warnings, replay=rep, g_a=g_a)
+    bud = None if parts is None else {p: parts[:, k, 0] for k, p in enumerate(torque_budget.PARTS)}
+    return PhysicsRun(t=t, theta=theta, omega=omega, a=a_ext, torque=torque, warnings=warnings, replay=rep, g_a=g_a,
+                      budget=bud)
 
 
 # --- flat parameter names (CLI, sweeps, HTTP) ---

@@ -69,13 +69,23 @@ def _simulate_cells(batch: CellBatch) -> list[CellRun]:
 
 def _run(params: dict, stimulus, duration: float, options: ReplayOptions) -> RunResult:
     joint, opts = locust.from_flat(params)
-    run = locust.simulate(joint, stimulus, duration, opts, replay_fps=options.replay_fps)
+    run = locust.simulate(joint, stimulus, duration, opts, replay_fps=options.replay_fps, budget=True)
     flag = flags.of_physics(bool(np.all(np.isfinite(run.theta))), run.warnings)
     used = {**{k: v for k, v in joint.as_dict().items() if k != "activation"},
             **joint.activation.as_dict(), **opts.as_dict()}
     return RunResult(model="locust_joint", time_unit="s", t=run.t, flag=flag, params=used, theta=run.theta,
                      omega=run.omega, a_fl=np.zeros_like(run.a), a_ext=run.a, torque=run.torque,
-                     torque_unit="dyn cm", deactivation_rate=run.g_a, mujoco_warnings=run.warnings, replay=run.replay)
+                     torque_unit="dyn cm", deactivation_rate=run.g_a, mujoco_warnings=run.warnings, replay=run.replay,
+                     torque_budget={k: v[:, None] for k, v in run.budget.items()},
+                     metrics={"torque_budget_share": {"FeTi": budget_shares(run)}})
+
+
+def budget_shares(run: locust.PhysicsRun) -> dict[str, float]:
+    """The joint's torque-budget shares over the whole run (a transient response has no steady
+    state): RMS of each part over the sum of the parts' RMS (:func:`sim.bodies.torque_budget.shares`)."""
+    from sim.bodies import torque_budget
+    x = torque_budget.shares(run.budget, np.ones(len(run.t), dtype=bool))
+    return {p: float(x[i]) for i, p in enumerate(torque_budget.SHARE_PARTS)}
 
 
 def _axis(name, start, stop, count):
