@@ -16,14 +16,15 @@ CELLS = [{}, {"S_mass": 3.0, "f_hz": 2.0}, {"alpha": 2.0, "eta_a": 50.0, "passiv
 @pytest.mark.parametrize("nthread", [1, 2])
 def test_a_batch_equals_its_single_runs_exactly(nthread):
     """Cells that differ in body, gait, controller, muscles and terrain seed: the batch's
-    recordings and metrics equal each cell run alone, on any number of threads."""
+    recordings, torque budgets and metrics equal each cell run alone, on any number of threads."""
     duration = 0.6
-    batch = beetle_engine.run([beetle.cell_of(c) for c in CELLS], duration, nthread=nthread)
+    batch = beetle_engine.run([beetle.cell_of(c) for c in CELLS], duration, nthread=nthread, budget=True)
     for values, got in zip(CELLS, batch):
         alone = beetle.run_flat(values, duration)
         assert json.dumps(got.metrics, sort_keys=True) == json.dumps(alone.metrics, sort_keys=True), values
         assert np.array_equal(got.q_deg, alone.q_deg) and np.array_equal(got.stance, alone.stance)
         assert np.array_equal(got.activation, alone.activation) and np.array_equal(got.path, alone.path)
+        assert all(np.array_equal(got.budget[k], alone.budget[k]) for k in alone.budget)
     assert batch[0].metrics["cfe_rmse_deg"] != batch[1].metrics["cfe_rmse_deg"]  # the cells do differ
 
 
