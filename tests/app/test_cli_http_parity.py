@@ -30,10 +30,13 @@ def test_cli_and_http_runs_of_the_defaults_agree(client, name):
     assert cli["request"]["duration"] == spec.default_duration
     assert cli["request"]["stimulus"] == spec.default_stimulus
     assert cli["t"] == http["t"] and cli["t"][-1] == pytest.approx(spec.default_duration)
-    if "metrics" in http:  # the beetle: its joint angles and its gait metrics
-        assert cli["joint_deg"] == http["joint_deg"] and cli["metrics"] == http["metrics"]
+    if "joint_deg" in http:  # the beetle: its joint angles
+        assert cli["joint_deg"] == http["joint_deg"]
     else:
         assert cli["theta_deg"] == http["theta_deg"]
+    # the beetle's gait metrics, and the MuJoCo models' torque budgets and their shares
+    for key in ("metrics", "torque_budget"):
+        assert (key in cli) == (key in http) and cli.get(key) == http.get(key), key
     assert cli["params"] == http["params"]
 
 
