@@ -8,6 +8,7 @@
 import { api, ApiError, waitForJob } from "./api.js";
 import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel } from "./registry.js";
 import { hasSignals, isBodyRun, jointLabel, signalsFigure } from "./signals.js";
+import { budgetFigure, hasBudget } from "./budget.js";
 import { hasPath, pathFigures } from "./body_path.js";
 import { DEFAULT_REPLICATES, MAX_REPLICATES, replicateLegend, replicateName, replicateTrace } from "./replicates.js";
 
@@ -16,7 +17,7 @@ const JOINTS = ["ThC", "CFe", "FeTi"];
 const LEG_COLOURS = { L1: "#1f77b4", L2: "#2ca02c", L3: "#9467bd", R1: "#d62728", R2: "#ff7f0e", R3: "#8c564b" };
 const POLL_MS = 100; // ~10 state reads per second while a replay is loaded
 const RUN_PATH_COLOUR = "#222"; // the selected run's body path (its replicates: the same, dashed)
-const PANELS = ["gait", "joints", "signals"]; // the plots that follow the replay time
+const PANELS = ["gait", "joints", "signals", "budget"]; // the plots that follow the replay time
 const LIVE_ID = "live"; // the viewer's name of a live run (GET /api/viewer/state `loaded`)
 const PLOT_CONFIG = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 
@@ -631,6 +632,21 @@ export class ViewerPanel {
     Plotly.react($("signals"), fig.data, fig.layout, PLOT_CONFIG);
     this.plottedT = t0;
     this.bindSeek(["signals"]);
+    this.drawBudget(r, t0);
+  }
+
+  /** The torque budget of the joint the muscle signals show (budget.js), when the run has one. */
+  drawBudget(r, t0) {
+    const panel = $("budget-panel");
+    const gd = $("budget");
+    panel.hidden = !hasBudget(r);
+    if (panel.hidden) {
+      Plotly.purge(gd);
+      return;
+    }
+    const fig = budgetFigure(r, { joint: this.signalJoint, t0 });
+    Plotly.react(gd, fig.data, fig.layout, PLOT_CONFIG);
+    this.bindSeek(["budget"]);
   }
 
   /** How many replicates to overlay (the count field, within 1..MAX_REPLICATES). */

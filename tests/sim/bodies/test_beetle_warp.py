@@ -135,3 +135,19 @@ def test_a_run_on_warp_through_the_request_names_its_backend_and_records_its_rep
     assert np.abs(b["pos"][1:] - a["pos"][1:]).max() < EARLY_CM
     assert b["pos"][0, 0, 2] == pytest.approx(b["pos"][1, 0, 2], abs=0.01) and b["pos"][0, 0, 2] > 0.4
     np.testing.assert_allclose(on_warp.joint_deg, on_cpu.joint_deg, atol=SMOOTH_DEG)
+
+
+def test_the_torque_budget_of_a_warp_walk_sums_to_its_inertia_term():
+    """The budget by the CPU engine's probe, on Warp's state: the parts sum to M q̈ (C MuJoCo's
+    forward pass of each record's state), the MTU part is the torque Warp's kernel applied, and
+    the walk itself is the one without the budget (the probe only reads)."""
+    from sim.bodies.torque_budget import PARTS
+    (plain,) = warp([Cell()], 0.1)
+    (run,) = warp([Cell()], 0.1, budget=True)
+    np.testing.assert_array_equal(run.q_deg, plain.q_deg)
+    parts = np.stack([run.budget[p] for p in PARTS])
+    scale = np.abs(parts).max(axis=(0, 1))
+    assert np.max(np.abs(parts[:-1].sum(axis=0) - parts[-1]) / scale) < 1e-6
+    np.testing.assert_allclose(run.budget["mtu"], run.mtu_torque, rtol=1e-9, atol=1e-9 * np.abs(run.mtu_torque).max())
+    assert np.abs(run.budget["contact"]).max() > 0  # standing on the ground
+    assert isinstance(run.self_contacts, dict) and "torque_budget_share" in run.metrics
