@@ -187,7 +187,9 @@ def beetle_numbers(full_map: bool = False, sample_cells: int = 64) -> dict:
     """The beetle engine against MuJoCo's own time, in one run: a 10 s walk on flat and uneven
     ground (one beetle, one thread), a sample of the Fig. 7.6 map (``sample_cells`` cells of
     10 s, in the sweep's batches) on every core and on one, and with ``full_map`` the whole
-    20 x 20 map. ``*_mujoco_s`` are the seconds spent inside ``Batch.step``."""
+    20 x 20 map. ``*_mujoco_s`` are the seconds spent inside ``Batch.step``. The engine's
+    numbers are without the torque budget (as sweeps run); ``budget_s`` is the flat walk with
+    it (as single runs record it) and ``budget_cost`` its wall time over ``run_s``."""
     from sim import models
     from sim.bodies import beetle, beetle_engine
     from sim.bodies.terrain import UnevenBoxes
@@ -195,12 +197,16 @@ def beetle_numbers(full_map: bool = False, sample_cells: int = 64) -> dict:
     out = {}
     for name, kw in (("flat", {}), ("uneven", {"terrain": UnevenBoxes()})):
         t0 = time.perf_counter()
-        run = beetle.simulate(duration=10.0, **kw)
+        run = beetle.simulate(duration=10.0, budget=False, **kw)
         wall = time.perf_counter() - t0
         out[f"rt_{name}"] = 10.0 / wall
         if name == "flat":
             out.update(mujoco_s=run.mujoco_s, run_s=wall, run_overhead=wall / run.mujoco_s,
                        physics_only_rt_flat=10.0 / run.mujoco_s)
+            t0 = time.perf_counter()
+            beetle.simulate(duration=10.0, budget=True)
+            out["budget_s"] = time.perf_counter() - t0
+            out["budget_cost"] = out["budget_s"] / wall
     spec = presets.get("fig7_6_mean_speed_cm_s")
     cores = os.cpu_count() or 1
     batch = models.get("beetle").sweep_chunk
@@ -230,6 +236,8 @@ def beetle_rows(full_map: bool = False) -> str:
             f"inside MuJoCo's step: run_overhead {n['run_overhead']:.2f} (target <= 1.3)",
             f"real-time factors: physics only {n['physics_only_rt_flat']:.1f}x, flat {n['rt_flat']:.1f}x, "
             f"uneven {n['rt_uneven']:.1f}x",
+            f"the same walk recording its torque budget and self-contacts (one more forward pass per record): "
+            f"{n['budget_s']:.2f} s, budget_cost {n['budget_cost']:.2f}",
             f"Fig. 7.6 sample of {n['sweep_cells']} cells of 10 s in batches of {n['batch']} on {n['cores']} threads: "
             f"{n['sweep_s']:.1f} s, {n['sweep_mujoco_s']:.1f} s inside MuJoCo: sweep_overhead "
             f"{n['sweep_overhead']:.2f} (target <= 1.15)",

@@ -158,10 +158,11 @@ def test_beetle_benchmark_reports_its_ratios_against_mujoco():
     """--beetle --json: every key of the issue, and MuJoCo's time inside each wall time."""
     n = bench.beetle_numbers(sample_cells=2)
     for key in ("mujoco_s", "run_s", "run_overhead", "physics_only_rt_flat", "rt_flat", "rt_uneven", "sweep_s",
-                "sweep_mujoco_s", "sweep_overhead", "thread_speedup"):
+                "sweep_mujoco_s", "sweep_overhead", "thread_speedup", "budget_s", "budget_cost"):
         assert n[key] > 0, key
     assert n["run_s"] >= n["mujoco_s"] and n["sweep_s"] >= n["sweep_mujoco_s"]
     assert n["run_overhead"] == pytest.approx(n["run_s"] / n["mujoco_s"])
+    assert n["budget_cost"] == pytest.approx(n["budget_s"] / n["run_s"])
 
 
 @pytest.mark.slow
