@@ -114,6 +114,10 @@ class Probe:
         self.dofs, self.beta0 = np.asarray(dofs, dtype=np.int64), np.asarray(beta0, dtype=float)
         self.budget = np.zeros((len(models), nrec, len(PARTS), len(dofs)))
         self.contacts: list[dict[str, list[int]]] = [{} for _ in models]
+        # each joint's motor (one joint-transmission motor per joint, as the models build them)
+        m = models[0]
+        motor_of = {int(m.actuator_trnid[a, 0]): a for a in range(m.nu)}
+        self.aids = np.array([motor_of[int(j)] for j in m.dof_jntid[self.dofs]], dtype=np.int64)
 
     def record(self, k: int, qpos, qvel, ctrl, damping, mtu, time, warmstart=None) -> None:
         """Record ``k``: per cell b, the state (qpos, qvel, ctrl, time [s]; the solver's warm
@@ -126,18 +130,10 @@ class Probe:
                 d.qacc_warmstart[:] = warmstart[b]
             mm.dof_damping[:] = damping[b]
             mujoco.mj_forward(mm, d)
-            split(mm, d, self.dofs, d.qvel[self.dofs], mtu[b], d.ctrl[self._aids(mm)], self.beta0[b],
+            split(mm, d, self.dofs, d.qvel[self.dofs], mtu[b], d.ctrl[self.aids], self.beta0[b],
                   self.budget[b, k])
             for pair in self_contact_pairs(mm, d):
                 self.contacts[b].setdefault(pair, []).append(k)
-
-    def _aids(self, mm) -> np.ndarray:
-        """Each joint's motor (one joint-transmission motor per joint, as the models build them)."""
-        if not hasattr(self, "_aid"):
-            by_joint = {int(mm.actuator_trnid[a, 0]): a for a in range(mm.nu)}
-            jnt_of_dof = mm.dof_jntid[self.dofs]
-            self._aid = np.array([by_joint[int(j)] for j in jnt_of_dof], dtype=np.int64)
-        return self._aid
 
     def of_cell(self, b: int, shape: tuple) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """Cell b's budget, each part reshaped to ``shape`` (records first), and its
