@@ -59,8 +59,9 @@ export function budgetFigure(result, { joint = "L1_CFe", t0 = 0 } = {}) {
     layout: {
       title: { text: `${title}: torque budget (share of the RMS torque, ${over})`, font: { size: 13 },
                x: 0.01, y: 0.99, yanchor: "top" },
-      margin: { l: 62, r: 12, t: 34, b: 40 }, clickanywhere: true, hovermode: "x unified", dragmode: false,
-      legend: { orientation: "h", x: 0, y: -0.16, yanchor: "top", font: { size: 11 } },
+      // the legend (eight parts, one to three rows) below the time axis's title, not over it
+      margin: { l: 62, r: 12, t: 34, b: 120 }, clickanywhere: true, hovermode: "x unified", dragmode: false,
+      legend: { orientation: "h", x: 0, y: -0.25, yanchor: "top", font: { size: 11 } },
       font: { family: "system-ui, sans-serif", size: 11 }, paper_bgcolor: "rgba(0,0,0,0)",
       xaxis: { title: { text: "t [s]" }, zeroline: false },
       yaxis: { title: { text: unit ? `torque [${unit}]` : "torque" }, zeroline: true, zerolinecolor: "#bbb" },

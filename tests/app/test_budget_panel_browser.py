@@ -10,7 +10,7 @@ import pytest
 from app.polling import wait_for
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 from tests.app.test_dashboard_browser import browser, tab, viewer_state  # noqa: F401  (fixtures)
-from tests.app.test_dashboard_reading import check_words, internal_names
+from tests.app.test_dashboard_reading import SIZES, check_words, internal_names, overlaps, settle
 from tests.app.test_walk_view_browser import load_in_viewer, run
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
@@ -63,6 +63,12 @@ def test_a_beetle_runs_torque_budget_follows_the_chosen_joint_and_the_cursor(tab
         page.wait_for_function(
             f"Math.abs(document.getElementById('{plot}').layout.shapes[0].x0 - {seeked['t']}) < 1e-6")
     check_words(tab, internal_names(live_server), "a run's torque budget")
+    # Its legend of eight parts covers no other text (the time axis's title) at either size.
+    for width, height in SIZES:
+        page.set_viewport_size({"width": width, "height": height})
+        page.locator("#budget-panel").scroll_into_view_if_needed()
+        settle(tab)
+        assert overlaps(tab) == [], (width, overlaps(tab))
     assert tab.errors == []
 
 
