@@ -70,7 +70,9 @@ class Metric:
     its computation: ``compute(trajectories, stimulus, ctx) -> (values, flags)`` over a batch of
     engine trajectories, or ``of_run(run, ctx) -> float`` over one recorded run of a body.
     ``needs_param``: a stimulus parameter the metric needs (``f_hat``: measured per period);
-    ``needs_trace``: a reference trajectory (the RMSE of eq. 5.1)."""
+    ``needs_trace``: a reference trajectory (the RMSE of eq. 5.1); ``on_demand``: a sweep of a
+    model whose runs measure every metric at once measures this one only when it maps it (its
+    runs cost more: the beetle's torque budget and self-contacts)."""
 
     name: str
     symbol: str
@@ -80,6 +82,7 @@ class Metric:
     of_run: Callable | None = None
     needs_param: str = ""
     needs_trace: bool = False
+    on_demand: bool = False
 
     def __post_init__(self):
         if (self.compute is None) == (self.of_run is None):

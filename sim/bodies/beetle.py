@@ -163,9 +163,9 @@ def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,
 
 def _simulate_cells(batch: CellBatch) -> list[BeetleRun]:
     """Every cell of a sweep task in one batch, on the task's threads or on MuJoCo Warp's device;
-    the torque budget and self-contacts are recorded only when a metric the sweep measures
-    needs them (:data:`sim.bodies.beetle_metrics.BUDGET_METRICS`: they cost one more forward
-    pass per cell and record, docs/benchmarks.md)."""
+    the torque budget and self-contacts are recorded only when the sweep measures a metric that
+    needs them (:data:`sim.bodies.beetle_metrics.BUDGET_METRICS`, ``on_demand``: measured only
+    when mapped; they cost one more forward pass per cell and record, docs/model.md §10)."""
     budget = any(m in beetle_metrics.BUDGET_METRICS for m in batch.metrics)
     return engine(batch.options.backend)([cell_of(batch.cell(i)) for i in range(batch.n)], batch.duration,
                                          nthread=batch.nthread, budget=budget)

@@ -94,7 +94,8 @@ def _rh_cfe_share(part: str):
 
 
 #: The metrics that need a run's torque budget and self-contacts (``budget=True`` of the
-#: engines: one more forward pass per cell and record).
+#: engines: one more forward pass per cell and record), so a sweep measures them only when
+#: it maps one (``Metric.on_demand``).
 BUDGET_METRICS = ("self_contact_fraction",) + tuple(f"rh_cfe_share_{p}" for p in torque_budget.SHARE_PARTS)
 
 METRICS = (
@@ -122,10 +123,11 @@ METRICS = (
     Metric(name="heading_drift_deg", symbol="Δψ", unit="deg", description="change of the body's heading, + to the left",
            of_run=lambda r, ctx=None: gait.heading_drift(r.t, r.heading)),
     Metric(name="self_contact_fraction", symbol="f_self", unit="1",
-           description="fraction of the steady walk with any leg-leg or leg-body contact", of_run=self_contact_fraction),
+           description="fraction of the steady walk with any leg-leg or leg-body contact", of_run=self_contact_fraction,
+           on_demand=True),
     *(Metric(name=f"rh_cfe_share_{p}", symbol=f"s_{p}", unit="1",
              description=f"right-hind CFe: share of the {p} torque in the joint's torque budget (RMS over the sum "
-                         f"of the parts' RMS)", of_run=_rh_cfe_share(p))
+                         f"of the parts' RMS)", of_run=_rh_cfe_share(p), on_demand=True)
       for p in torque_budget.SHARE_PARTS),
 )
 

@@ -85,16 +85,20 @@ def split(m: mujoco.MjModel, d: mujoco.MjData, dofs: np.ndarray, qd: np.ndarray,
     out[7] = res[dofs]
 
 
-def self_contact_pairs(m: mujoco.MjModel, d: mujoco.MjData) -> set[str]:
+def self_contact_pairs(m: mujoco.MjModel, d: mujoco.MjData, names: list[str] | None = None) -> set[str]:
     """The geom pairs ``"<geom1>|<geom2>"`` (names sorted) of ``d``'s contacts that touch no
-    geom of the world body (the ground and its boxes): leg-leg and leg-body contacts."""
+    geom of the world body (the ground and its boxes): leg-leg and leg-body contacts.
+    ``names``: the model's geom names, if the caller has them."""
     n = d.ncon
     if not n:
         return set()
     g = d.contact.geom[:n]
     body = m.geom_bodyid[g]
     keep = (body[:, 0] != 0) & (body[:, 1] != 0)
-    return {"|".join(sorted((m.geom(int(a)).name, m.geom(int(b)).name))) for a, b in g[keep]}
+    if not keep.any():
+        return set()
+    names = names or [m.geom(i).name for i in range(m.ngeom)]
+    return {"|".join(sorted((names[a], names[b]))) for a, b in g[keep].tolist()}
 
 
 class Probe:
@@ -118,6 +122,7 @@ class Probe:
         m = models[0]
         motor_of = {int(m.actuator_trnid[a, 0]): a for a in range(m.nu)}
         self.aids = np.array([motor_of[int(j)] for j in m.dof_jntid[self.dofs]], dtype=np.int64)
+        self.names = [m.geom(i).name for i in range(m.ngeom)]
 
     def record(self, k: int, qpos, qvel, ctrl, damping, mtu, time, warmstart=None) -> None:
         """Record ``k``: per cell b, the state (qpos, qvel, ctrl, time [s]; the solver's warm
@@ -132,7 +137,7 @@ class Probe:
             mujoco.mj_forward(mm, d)
             split(mm, d, self.dofs, d.qvel[self.dofs], mtu[b], d.ctrl[self.aids], self.beta0[b],
                   self.budget[b, k])
-            for pair in self_contact_pairs(mm, d):
+            for pair in self_contact_pairs(mm, d, self.names):
                 self.contacts[b].setdefault(pair, []).append(k)
 
     def of_cell(self, b: int, shape: tuple) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:

@@ -212,11 +212,13 @@ class SweepSpec:
 
     def measured(self) -> tuple[str, ...]:
         """What a cell records: the mapped metric and, for models whose runs measure every
-        metric at once, the others that apply (the RMSE only with a trace)."""
+        metric at once, the others that apply (the RMSE only with a trace; an ``on_demand``
+        metric only when it is the mapped one)."""
         spec = self.model_spec
         if not spec.records_every_metric:
             return (self.metric,)
-        others = [m.name for m in spec.metrics if m.name != self.metric and (not m.needs_trace or self.trace() is not None)]
+        others = [m.name for m in spec.metrics if m.name != self.metric and not m.on_demand
+                  and (not m.needs_trace or self.trace() is not None)]
         return (self.metric, *others)
 
     def cell_batch(self, cells, nthread: int = 1) -> CellBatch:

@@ -166,3 +166,17 @@ def test_cli_json_carries_budget_and_self_contacts():
     assert isinstance(res["metrics"]["self_contacts"], dict)
     assert 0 <= res["metrics"]["self_contact_fraction"] <= 1
     assert sum(res["metrics"]["torque_budget_share"]["R3_CFe"].values()) == pytest.approx(1.0)
+
+
+def test_a_beetle_sweep_measures_the_budget_metrics_only_when_it_maps_one():
+    """The budget metrics are on demand: a map of another metric measures every other metric
+    but them (its cells run without the budget's forward passes), a map of one measures it."""
+    from sim.analysis import presets
+    from sim.analysis.sweeps import SweepSpec
+    from sim.bodies.beetle_metrics import BUDGET_METRICS
+    d = presets.get("fig7_6_mean_speed_cm_s").with_count(2).to_dict()
+    plain = SweepSpec.from_dict(d).measured()
+    assert "cfe_rmse_deg" in plain and not set(BUDGET_METRICS) & set(plain)
+    mapped = SweepSpec.from_dict({**d, "metric": "self_contact_fraction"}).measured()
+    assert mapped[0] == "self_contact_fraction" and "cfe_rmse_deg" in mapped
+    assert not set(BUDGET_METRICS[1:]) & set(mapped)
