@@ -7,7 +7,8 @@
 
 import { jointLabel } from "./signals.js";
 
-/** The parts in the order the JSON gives them, with their words and colours. */
+/** The words and colours of the parts (sim/bodies/torque_budget.py's PARTS, in its order; a part
+ * the JSON has and this list lacks is drawn under its own name). */
 export const PARTS = [
   ["mtu", "MTU pair", "#2ca02c"], ["mtu_implicit", "MTU implicit h·k", "#98df8a"],
   ["spring", "passive spring", "#1f77b4"], ["damper", "passive damper", "#17becf"],
@@ -41,7 +42,9 @@ export function budgetFigure(result, { joint = "L1_CFe", t0 = 0 } = {}) {
   const t = result.t_joint || result.t;
   const shares = ((result.metrics || {}).torque_budget_share || {})[shareKey(result, col)] || {};
   const unit = result.torque_unit || "";
-  const data = PARTS.filter(([key]) => Array.isArray(b[key])).map(([key, words, color]) => {
+  const known = new Map(PARTS.map(([key, words, color]) => [key, [words, color]]));
+  const data = Object.keys(b).filter((key) => Array.isArray(b[key])).map((key) => {
+    const [words, color] = known.get(key) || [key, "#999"];
     const y = b[key].map((row) => (Array.isArray(row) ? row[col] : row));
     const share = Number.isFinite(shares[key]) ? ` (${(100 * shares[key]).toFixed(1)} %)` : "";
     return {

@@ -8,6 +8,7 @@ from __future__ import annotations
 import pytest
 
 from app.polling import wait_for
+from sim.bodies import torque_budget
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 from tests.app.test_dashboard_browser import browser, tab, viewer_state  # noqa: F401  (fixtures)
 from tests.app.test_dashboard_reading import SIZES, check_words, internal_names, overlaps, settle
@@ -15,7 +16,7 @@ from tests.app.test_walk_view_browser import load_in_viewer, run
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
-PARTS = ["mtu", "mtu_implicit", "spring", "damper", "limit", "contact", "bias", "inertia"]
+PARTS = list(torque_budget.PARTS)
 
 
 def budget_traces(page) -> dict[str, dict]:

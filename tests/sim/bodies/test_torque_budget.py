@@ -180,3 +180,18 @@ def test_a_beetle_sweep_measures_the_budget_metrics_only_when_it_maps_one():
     mapped = SweepSpec.from_dict({**d, "metric": "self_contact_fraction"}).measured()
     assert mapped[0] == "self_contact_fraction" and "cfe_rmse_deg" in mapped
     assert not set(BUDGET_METRICS[1:]) & set(mapped)
+
+
+def test_uneven_grounds_boxes_are_not_self_contacts():
+    """The terrain's boxes belong to the world body, as the plane does: on uneven ground every
+    recorded pair is still two of the beetle's own geoms, and the feet's box contacts are in
+    the contact part of the budget."""
+    from sim.bodies.beetle_body import compile_model
+    values = {"terrain": "uneven", "terrain_seed": 1}
+    run = beetle.run_flat(values, 1.0)
+    f = beetle.setup_flat(values)
+    m = compile_model(f.body, f.terrain)
+    own = {m.geom(i).name for i in range(m.ngeom) if m.geom_bodyid[i] != 0}
+    assert all(set(pair.split("|")) <= own for pair in run.self_contacts)
+    assert _identity_error(run.budget) < REL
+    assert np.abs(run.budget["contact"]).max() > 0
