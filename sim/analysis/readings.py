@@ -59,7 +59,7 @@ class Reading:
 
 
 READINGS: tuple[Reading, ...] = (
-    Reading(name="L_min/L_0", param="lmin_ratio", choices=(0.5, 0.25, 0.1),
+    Reading(name="L_min/L_0", param="lmin_ratio", choices=(0.05, 0.5, 0.25, 0.1),
             equation="eq. 4.6 / A.11 (sec. 4.2)", doc="docs/model.md 7b",
             why="L_min, 'the minimum spring length during full activation', is never given a value; it "
                 "bounds the extension an activation can hold."),

@@ -130,8 +130,9 @@ class PhysicsJointOptions(Validated):
                                  doc="full extension (sec. 5.2.1)")
     theta0_deg: float = param(90.0, symbol="θ_0", unit="deg", lo=0.0, hi=180.0,
                               doc="initial angle (sec. 4.6.1: at rest, 90 deg)")
-    lmin_ratio: float = param(0.5, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
-                              doc="shortest extensor length at full activation over L_0")
+    lmin_ratio: float = param(0.0, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
+                              doc="shortest extensor length at full activation over L_0 (picked by the "
+                                  "scan of docs/model.md 7b against Table 5.5's peaks)")
     mtu: bool = param(True, symbol="MTU", doc="drive the joint by the extensor MTU (false: passive joint only)")
     length_convention: str = param("rest", symbol="L_m origin", choices=LENGTH_CONVENTIONS,
                                    doc="rest: lengths measured from the rest length (docs/model.md 7a); printed: "

@@ -50,6 +50,10 @@ class AntagonisticParams(JointCommon):
                          doc="gravitational-to-viscous torque ratio m g l τ / (2 β_j)")
     J_hat: float = param(CHAPTER_6_REFERENCE.J_hat, symbol="Ĵ", unit="1", lo=0.0, lo_open=True,
                          doc="dimensionless moment of inertia J / (β_j τ)")
+    lmin_ratio: float = param(0.05, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
+                              doc="shortest MTU length at full activation over resting length, both MTUs "
+                                  "(not given in the thesis; picked by the scan of docs/model.md 7b against "
+                                  "Fig. 6.4B's I → II boundary)")
 
     @classmethod
     def chapter_6_reference(cls, **overrides) -> "AntagonisticParams":

@@ -31,7 +31,8 @@ SINGLE_DIM_PARAMS = {**infos(JointCommon), **renamed(_MUSCLE, defaults=_SINGLE.m
                      **infos(SingleMTUPhysical)}
 # The antagonistic pair: active elements only; one L_min/L_0 from the joint.
 _ACTIVE = {k: v for k, v in _MUSCLE.items() if k not in ("kappa_p", "beta_p", "lmin_ratio")}
-ANTAG_DIM_PARAMS = {**infos(JointCommon), **renamed(_ACTIVE, suffix="_fl", defaults=_ANTAG.flexor.as_dict()),
+# Its L_min/L_0 is the nondimensional joint's (one declaration: AntagonisticParams).
+ANTAG_DIM_PARAMS = {**infos(JointCommon), "lmin_ratio": infos(AntagonisticParams)["lmin_ratio"], **renamed(_ACTIVE, suffix="_fl", defaults=_ANTAG.flexor.as_dict()),
                     **renamed(_ACTIVE, suffix="_ext", defaults=_ANTAG.extensor.as_dict()),
                     **infos(AntagonisticPhysical)}
 
@@ -120,7 +121,7 @@ def _run_single_dimensional(params: dict, stimulus: Stimulus, duration: float,
 
 
 def _antagonistic_physical(params: dict) -> tuple[AntagonisticPhysical, JointCommon]:
-    joint = _joint_of(params)
+    joint = _joint_of({"lmin_ratio": ANTAG_DIM_PARAMS["lmin_ratio"].default, **params})
     rest = {k: v for k, v in params.items() if k not in infos(JointCommon)}
     muscles = {}
     for side, default in (("fl", _ANTAG.flexor), ("ext", _ANTAG.extensor)):

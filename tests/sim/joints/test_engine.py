@@ -108,7 +108,9 @@ def test_a_sine_from_t0_advanced_by_rotation_equals_the_sine_evaluated_each_step
     """A sine that starts at t = 0 does not go through _activation in the kernel: it is advanced
     by rotation (the test above covers _activation only). The same sine, started an
     indistinguishable 1e-300 later, is evaluated afresh at each step: both runs agree."""
-    p = {**REF, "eta_a": [1.0, 30.0, 100.0]}
+    # L_min/L_0 = 0.5 keeps the fastest, strongest drive inside [0, 180] deg (at the default
+    # 0.05 it overshoots past full extension and the run is cut off): a bounded run to compare.
+    p = {**REF, "eta_a": [1.0, 30.0, 100.0], "lmin_ratio": 0.5}
     f = np.array([0.3, 1.7, 3.0])
     rotated = engine.simulate_batch("antagonistic", p, Sine(f_hat=f, shape="rectified"), 3.0, scheme=scheme)
     evaluated = engine.simulate_batch("antagonistic", p, Sine(f_hat=f, shape="rectified", onset=1e-300), 3.0,
