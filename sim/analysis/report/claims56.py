@@ -287,10 +287,14 @@ def rises_to(x: np.ndarray, y: np.ndarray, level: float) -> float:
     return float(10 ** np.interp(level, [y[i - 1], y[i]], np.log10([x[i - 1], x[i]])))
 
 
-def eta_a_reaching(mu_c: str, eta_j: float, n: int, level: float = COMPARABLE_P2P_DEG) -> float:
+def eta_a_reaching(mu_c: str, eta_j: float, n: int, level: float = COMPARABLE_P2P_DEG,
+                   lmin_ratio: float | None = None) -> float:
     """The eta_a at which theta_p2p of the Fig. 6.5 preset at ``mu_c`` (its name's tag) first
-    reaches ``level`` [deg] at ``eta_j``, on an n-cell eta_a scan over the preset's range."""
+    reaches ``level`` [deg] at ``eta_j``, on an n-cell eta_a scan over the preset's range (at the
+    default L_min/L_0 or at ``lmin_ratio``)."""
     base = presets.get(f"fig6_5_mu_c{mu_c}")
+    if lmin_ratio is not None:
+        base = dataclasses.replace(base, fixed={**base.fixed, "lmin_ratio": lmin_ratio})
     a = next(ax for ax in base.axes if ax.name == "eta_a")
     spec = dataclasses.replace(base, axes=(dataclasses.replace(a, count=n),
                                            sweeps.Axis(name="eta_j", start=eta_j, stop=eta_j, count=1)))

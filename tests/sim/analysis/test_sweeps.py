@@ -17,7 +17,9 @@ from sim.joints.stimuli import NoStimulus, Sine
 from sim.analysis.sweeps import Axis, SweepSpec, run_sweep
 from sim.requests import RunRequest
 
-REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0}
+# L_min/L_0 = 0.5: every cell of the tiny sweep stays inside [0, 180] deg (at the antagonistic
+# default 0.05 the strongest, fastest cells overshoot full extension and are cut off).
+REF = {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "lmin_ratio": 0.5}
 
 
 def tiny_spec(**kw):

@@ -70,7 +70,7 @@ def test_agrees_with_nondimensional_model_where_assumptions_coincide():
     """No contact with the range limits, gravity zero at rest (theta_g = 90 deg: the tibia hangs),
     the same inertia: the MuJoCo joint under a pulse equals the nondimensional antagonistic model
     with the flexor silent, mu_c mu_m = (L_0^ext)^2 beta_max / beta_pass, eta_j, gamma and J_hat
-    of the joint (Table 5.4's groups), to the MuJoCo integrator's accuracy."""
+    of the joint (Table 5.4's groups) and the same L_min/L_0, to the MuJoCo integrator's accuracy."""
     p = LocustFeTi(kappa_pass=0.5, beta_pass=1.0)
     o = PhysicsJointOptions(timestep=2e-5, theta_min_deg=0.5, theta_max_deg=179.5)
     m = locust.compile_model(p, o)
@@ -82,7 +82,7 @@ def test_agrees_with_nondimensional_model_where_assumptions_coincide():
     run = locust.simulate(p, stim, 0.6, o, model=m)
     groups = {"eta_a": p.eta_a, "eta_j": p.kappa_pass_cgs * p.tau / b, "mu_c": p.L0 ** 2 * p.beta_max / b,
               "mu_m": 1.0, "gamma": p.tibia_mass * 981.0 * p.tibia_length * p.tau / (2 * b),
-              "J_hat": J / (b * p.tau), "gravity_zero_deg": 90.0}
+              "J_hat": J / (b * p.tau), "gravity_zero_deg": 90.0, "lmin_ratio": o.lmin_ratio}
     tr = engine.simulate_batch("antagonistic", groups, stim, 0.6, dt_out=2e-5)
     assert np.degrees(run.theta).max() > 100.0  # it really moved
     np.testing.assert_allclose(np.degrees(run.theta), np.degrees(tr.theta[0]), atol=0.3)

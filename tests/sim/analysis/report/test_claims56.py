@@ -104,8 +104,8 @@ def test_rises_to_interpolates_in_log_x():
 def test_no_eta_a_reaches_past_the_muscles_length_equilibria():
     """Each muscle pulls the joint only to its own length-equilibrium (60 and 120 deg at
     L_min/L_0 = 0.5), so theta_p2p never reaches 90 deg however strong the muscles."""
-    assert math.isnan(c56.eta_a_reaching("5", 1.0, 5, 90.0))
-    assert c56.eta_a_reaching("5", 1.0, 5, c56.COMPARABLE_P2P_DEG) > 0
+    assert math.isnan(c56.eta_a_reaching("5", 1.0, 5, 90.0, lmin_ratio=0.5))
+    assert c56.eta_a_reaching("5", 1.0, 5, c56.COMPARABLE_P2P_DEG, lmin_ratio=0.5) > 0
 
 
 def test_regime_i_amplitude_does_not_depend_on_the_passive_joint():
