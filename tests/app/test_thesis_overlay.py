@@ -20,7 +20,9 @@ def test_models_list_the_readings(client):
     got = client.get("/api/models").json()["readings"]
     assert [r["name"] for r in got] == [r.name for r in readings.READINGS]
     lmin = next(r for r in got if r["param"] == "lmin_ratio")
-    assert lmin["switchable"] and lmin["choices"][0] == 0.5 and lmin["why"]
+    # The first choice is the one the chapter 6 presets use: the antagonistic joint's default.
+    from sim.joints.antagonistic import AntagonisticParams
+    assert lmin["switchable"] and lmin["choices"][0] == AntagonisticParams().lmin_ratio and lmin["why"]
     assert any(not r["switchable"] for r in got)
 
 
