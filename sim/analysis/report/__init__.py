@@ -1,6 +1,6 @@
 """The reproduction report as data: every experiment behind ``python -m sim reproduce`` and
 every check it states, one module per chapter (:mod:`.chapter5`, :mod:`.chapter6`,
-:mod:`.chapter7`), each check a :class:`~sim.analysis.report.rows.Check` (claim, section, the
+:mod:`.chapter7`; the L_min/L_0 scans of the joints in :mod:`.lmin_scans`), each check a :class:`~sim.analysis.report.rows.Check` (claim, section, the
 thesis's words, its value, ours, the criterion, the verdict). :mod:`sim.tools.reproduce`
 renders a :class:`Results` to Markdown and JSON; nothing here writes prose or files.
 """
@@ -9,11 +9,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sim.analysis.report import chapter5, chapter6, chapter7, claims56, fig7_3, fig7_6_map, fig7_8, readings
+from sim.analysis.report import (chapter5, chapter6, chapter7, claims56, fig7_3, fig7_6_map, fig7_8, lmin_scans,
+                                 readings)
 from sim.analysis.report.rows import VERDICTS, Check
 
 __all__ = ["Check", "VERDICTS", "Results", "compute", "chapter5", "chapter6", "chapter7", "fig7_3", "fig7_6_map",
-           "fig7_8", "claims56", "readings"]
+           "fig7_8", "claims56", "lmin_scans", "readings"]
+
+#: Cells per axis of the maps beside the antagonistic L_min/L_0 scan in a small report.
+SMALL_MAP_CELLS = 6
 
 
 def cells_per_axis(small: bool) -> int:
@@ -33,9 +37,9 @@ class Results:
     table_5_4: tuple[Check, ...]
     adaptive_gain: tuple[Check, ...]
     boundaries: chapter6.Boundaries
-    antagonistic_lmin: chapter6.AntagonisticLminScan
+    antagonistic_lmin: lmin_scans.AntagonisticLminScan
     table_5_5: tuple[Check, ...]
-    locust_lmin: chapter5.LminScan
+    locust_lmin: lmin_scans.LocustLminScan
     transitions: tuple[Check, ...]
     claims56: claims56.Claims56
     gain_after_5: float
@@ -68,8 +72,8 @@ def compute(small: bool = False, fig7_6=None) -> Results:
     return Results(
         small=small, n=n, table_5_2=chapter5.table_5_2(), readings_5_2=chapter5.table_5_2_readings(),
         table_5_4=chapter5.table_5_4(), adaptive_gain=chapter5.adaptive_gain(), boundaries=chapter6.boundaries(n),
-        antagonistic_lmin=chapter6.antagonistic_lmin_scan(small), table_5_5=chapter5.table_5_5(),
-        locust_lmin=chapter5.lmin_scan(), transitions=chapter5.stiffness_transitions(n),
+        antagonistic_lmin=lmin_scans.antagonistic_lmin_scan(map_cells=SMALL_MAP_CELLS if small else lmin_scans.MAP_CELLS),
+        table_5_5=chapter5.table_5_5(), locust_lmin=lmin_scans.locust_lmin_scan(), transitions=chapter5.stiffness_transitions(n),
         claims56=claims56.compute(small, n),
         gain_after_5=chapter5.gain_after(5), walking=chapter7.walking(small),
         fig7_6_grid=chapter7.fig7_6_grid(small),

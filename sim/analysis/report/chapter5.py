@@ -212,13 +212,15 @@ def _locust_metrics(name: str, lmin_ratio: float | None = None) -> dict:
     return locust_model.run_metrics(locust.simulate(p, locust.protocol(name), 2.0, o), o)
 
 
-#: The L_min/L_0 of Table 5.5's sensitivity column (not a fit: one round value).
-SENSITIVITY_LMIN = 0.1
+#: The L_min/L_0 of Table 5.5's sensitivity column: the classical 0.5 (a sarcomere-limited muscle
+#: shortens to about half its rest length), the default before docs/model.md 7b's scan over [0, 1].
+SENSITIVITY_LMIN = 0.5
+SENSITIVITY_LABEL = f"sensitivity: L_min/L_0 = {SENSITIVITY_LMIN:g}"
 
 
 def table_5_5() -> tuple[Check, ...]:
     """Table 5.5 and the measured peak velocities against the MuJoCo joint (Table 5.3, adaptive
-    activation), with the L_min/L_0 = 0.1 sensitivity as a detail."""
+    activation), with the SENSITIVITY_LMIN sensitivity as a detail."""
     out = []
     for name, tt in thesis.TABLE_5_5.items():
         ours, alt = _locust_metrics(name), _locust_metrics(name, SENSITIVITY_LMIN)
@@ -232,33 +234,8 @@ def table_5_5() -> tuple[Check, ...]:
             out.append(Check(claim=f"Table 5.5, {label}: {metric}", section="sec. 5.3.3, Table 5.5", quote=quote,
                              thesis=text, ours=f"{ours[key]:{fmt}}", criterion=_NO_CRITERION, verdict="n/a",
                              details=(("protocol", label), ("metric", metric), ("difference", pct(ours[key], val)),
-                                      ("sensitivity: L_min/L_0 = 0.1", f"{alt[key]:{fmt}}"))))
+                                      (SENSITIVITY_LABEL, f"{alt[key]:{fmt}}"))))
     return tuple(out)
-
-
-@dataclass(frozen=True, kw_only=True)
-class LminScan:
-    """Table 5.5's metrics of the MuJoCo joint per L_min/L_0: ``rows`` of (value, single-spike
-    metrics, five-spike metrics); ``default`` the model's L_min/L_0."""
-
-    rows: tuple[tuple[float, dict, dict], ...]
-    default: float
-
-    @property
-    def peaks(self) -> list[float]:
-        return [a["theta_peak"] for _, a, _ in self.rows]
-
-    @property
-    def reaches(self) -> bool:
-        """Whether some value reaches the thesis's single-spike peak."""
-        return max(self.peaks) >= thesis.TABLE_5_5["single_spike"].theta_peak
-
-
-def lmin_scan(values=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5)) -> LminScan:
-    """A one-parameter scan of L_min/L_0 (the thesis gives none) against Table 5.5's peaks."""
-    from sim.bodies import locust
-    rows = tuple((v, _locust_metrics("single_spike", v), _locust_metrics("spikes_5_at_20hz", v)) for v in values)
-    return LminScan(rows=rows, default=locust.PhysicsJointOptions().lmin_ratio)
 
 
 def kappa_transition(drive: str, n: int, beta_pass: float = thesis.TABLE_5_3.beta_pass) -> float:

@@ -1,6 +1,7 @@
 """Chapter 6 of the reproduction report: the regime boundaries of sec. 6.2 on the antagonistic
 joint (the I -> II boundary against eta_a, the best eta_j under asymmetry, Fig. 6.6's fall of
-theta_p2p away from mu_m = 1) and the joint's L_min/L_0 scan, as checks and table data."""
+theta_p2p away from mu_m = 1), as checks and table data (the joint's L_min/L_0 scan is in
+sim.analysis.report.lmin_scans)."""
 
 from __future__ import annotations
 
@@ -110,59 +111,3 @@ def boundaries(n: int) -> Boundaries:
     """Sec. 6.2's regime statements on ``n``-cell eta_j scans."""
     rows, flat = _boundary_checks(n)
     return Boundaries(checks=tuple(rows + _asymmetry_checks(n) + _fig6_6_checks()), flat=tuple(flat))
-
-
-@dataclass(frozen=True, kw_only=True)
-class AntagonisticLminRow:
-    """One L_min/L_0 of the antagonistic joint's scan: the I -> II boundary eta_j at each of
-    :data:`SCAN_ETA_A`, its spread [decades], flagged cells of Figs. 6.4C, 6.4D, 6.6A and Fig.
-    7.3B's largest theta_p2p [deg]."""
-
-    value: float
-    boundary: tuple[float, ...]
-    spread: float
-    flagged: tuple[int, int, int]
-    top: float
-
-
-@dataclass(frozen=True, kw_only=True)
-class AntagonisticLminScan:
-    """The scan on ``n``-cell eta_j scans and ``m``-cell maps; ``best``: the value whose boundary
-    spread is least; ``reach``: the values whose Fig. 7.3B reaches the 17 deg contour."""
-
-    n: int
-    m: int
-    rows: tuple[AntagonisticLminRow, ...]
-
-    @property
-    def spreads(self) -> dict:
-        return {r.value: r.spread for r in self.rows}
-
-    @property
-    def best(self) -> float:
-        s = self.spreads
-        return min(s, key=lambda v: s[v] if np.isfinite(s[v]) else np.inf)
-
-    @property
-    def reach(self) -> list[float]:
-        return [r.value for r in self.rows if r.top >= thesis.FETI_P2P_CONTOUR_DEG]
-
-
-def antagonistic_lmin_scan(small: bool) -> AntagonisticLminScan:
-    """A one-parameter scan of the antagonistic joint's L_min/L_0 against Fig. 6.4B's statement
-    that the I -> II boundary sits at an approximately constant eta_j ~ 10, with the cells it
-    leaves flagged (unbounded, not periodic) on the chapter 6 maps, and Fig. 7.3B's 17 deg."""
-    values = (0.1, 0.5) if small else (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7)
-    n, m = (9, 6) if small else (33, 12)
-    rows = []
-    for v in values:
-        b = np.array([regime_I_to_II(n, eta_a, fixed={"lmin_ratio": v}) for eta_a in SCAN_ETA_A])
-        spread = np.nanmax(np.log10(b)) - np.nanmin(np.log10(b)) if np.isfinite(b).any() else float("nan")
-
-        def at_v(name):  # the preset at m cells per axis under this L_min/L_0
-            base = presets.get(name).with_count(m)
-            return sweeps.run_sweep(dataclasses.replace(base, fixed={**base.fixed, "lmin_ratio": v}))
-        flagged = tuple(int(np.sum(at_v(name).flags != 0)) for name in ("fig6_4C", "fig6_4D", "fig6_6A_gamma1"))
-        rows.append(AntagonisticLminRow(value=v, boundary=tuple(b), spread=spread, flagged=flagged,
-                                        top=np.nanmax(at_v("fig7_3B").values)))
-    return AntagonisticLminScan(n=n, m=m, rows=tuple(rows))
