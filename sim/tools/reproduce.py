@@ -154,6 +154,8 @@ def adaptive_section(checks) -> list[str]:
 
 
 def boundaries_section(b: analysis.chapter6.Boundaries, n: int) -> list[str]:
+    lam = _lmin()["antagonistic"]
+    fl, ext = _equilibria(lam)
     L = ["## Regime boundaries of section 6.2", "",
          _row(["statement", "thesis", "ours", "note"]), _row(["---"] * 4)]
     L += [_row([c.claim, c.thesis, c.ours, c.detail("note")]) for c in b.checks]
@@ -166,8 +168,9 @@ def boundaries_section(b: analysis.chapter6.Boundaries, n: int) -> list[str]:
           "**Gap.** In our model the I → II boundary moves with η_a (it sits where the passive "
           "stiffness η_j matches the active stiffness μ_c η_a), so it is near η_j ≈ 10 only for "
           "η_a ≈ 10; at large η_a each muscle drives the joint to its own length-equilibrium "
-          "(θ = arccos(±(L_min/L_0 − 1)), 60° and 120° for L_min/L_0 = 0.5), θ_p2p saturates at "
-          "about 60° and the passive joint barely matters up to η_j = 100. Under asymmetry we find "
+          f"(θ = arccos(±(L_min/L_0 − 1)), {fl:.0f}° and {ext:.0f}° at the joint's L_min/L_0 = {lam:g}), θ_p2p "
+          f"saturates near {ext - fl:.0f}° and the passive joint matters little until η_j nears μ_c η_a. Under "
+          "asymmetry we find "
           "the largest excursion at the smallest η_j, not in 1 < η_j < 10, and asymmetry does not "
           "shrink the excursion: with η_a^eff = 1000 even the weaker muscle (η_a ≥ 180) reaches its "
           "own length-equilibrium. We report these as they "
