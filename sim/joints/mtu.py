@@ -36,7 +36,9 @@ FAST_MATH = {"contract", "arcp", "reassoc", "nsz"}
 from sim.params import Validated, param
 
 #: L_min / L_0 is not given in the thesis. 0.5 is the classical shortest length of a
-#: sarcomere-limited muscle (about half its rest length) and is a parameter everywhere.
+#: sarcomere-limited muscle (about half its rest length): the default of a physical MTU and of
+#: the single-MTU joint. The antagonistic and MuJoCo joints declare their own, picked by the
+#: scans of docs/model.md 7b; it is a parameter everywhere.
 LMIN_RATIO_DEFAULT = 0.5
 
 LENGTH_CONVENTIONS = ("rest", "printed")

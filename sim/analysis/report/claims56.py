@@ -153,7 +153,7 @@ def plateau_run(lmin_ratio: float | None = None, band: float = PLATEAU_BAND) -> 
 
 def plateau_20hz() -> tuple[Check, ...]:
     """Sec. 5.2.3's 250 ms plateau against the neuromechanical joint, with a narrower band and
-    L_min/L_0 = 0.1 as details."""
+    SENSITIVITY_LMIN as details."""
     target = thesis.PLATEAU_20HZ_S
     p, narrow = plateau_run(), plateau_run(band=PLATEAU_BAND / 2)
     alt = plateau_run(SENSITIVITY_LMIN)
