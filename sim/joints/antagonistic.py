@@ -99,12 +99,16 @@ def stiffness_bound(p) -> tuple[float, float]:
 
 # --- dimensional form (eq. 4.7) ---
 
+_JOINT_LMIN = AntagonisticParams.__dataclass_fields__["lmin_ratio"].default
+
 @dataclass(frozen=True, kw_only=True)
 class AntagonisticPhysical(DistalLink):
     """Physical antagonistic joint, CGS: two active MTUs on a viscoelastic hinge."""
 
-    flexor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0)
-    extensor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0)
+    # The muscles' L_min/L_0 is the nondimensional joint's (its one declaration), so that the
+    # default physical joint has the default groups' L_min/L_0.
+    flexor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0, lmin_ratio=_JOINT_LMIN)
+    extensor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0, lmin_ratio=_JOINT_LMIN)
     kappa_j: float = param(84.0, symbol="κ_j", unit="dyn cm/rad", lo=0.0, doc="joint rotational stiffness")
     beta_j: float = param(84.0, symbol="β_j", unit="dyn cm s/rad", lo=0.0, lo_open=True,
                           doc="joint rotational damping")
