@@ -32,7 +32,8 @@ SINGLE_DIM_PARAMS = {**infos(JointCommon), **renamed(_MUSCLE, defaults=_SINGLE.m
 # The antagonistic pair: active elements only; one L_min/L_0 from the joint.
 _ACTIVE = {k: v for k, v in _MUSCLE.items() if k not in ("kappa_p", "beta_p", "lmin_ratio")}
 # Its L_min/L_0 is the nondimensional joint's (one declaration: AntagonisticParams).
-ANTAG_DIM_PARAMS = {**infos(JointCommon), "lmin_ratio": infos(AntagonisticParams)["lmin_ratio"], **renamed(_ACTIVE, suffix="_fl", defaults=_ANTAG.flexor.as_dict()),
+ANTAG_DIM_PARAMS = {**infos(JointCommon), "lmin_ratio": infos(AntagonisticParams)["lmin_ratio"],
+                    **renamed(_ACTIVE, suffix="_fl", defaults=_ANTAG.flexor.as_dict()),
                     **renamed(_ACTIVE, suffix="_ext", defaults=_ANTAG.extensor.as_dict()),
                     **infos(AntagonisticPhysical)}
 

@@ -212,7 +212,8 @@ def antagonistic_lmin_section(s: analysis.lmin_scans.AntagonisticLminScan) -> li
                        f"{r.distance:.3f}" if math.isfinite(r.distance) else "∞", f"{r.spread:.2f}"]
                       + ([" / ".join(map(str, r.flagged)), f"{r.top:.1f}"] if maps else [])))
     L += ["", _rule_result(s.chosen, s.default) + " No value makes the boundary constant: at every value it sits "
-          "near 20 for η_a ≤ 10 and rises with η_a above, and a smaller L_min/L_0 (a stronger muscle) lowers it at large η_a, until at "
+          "near 20 for η_a ≤ 10 and rises with η_a above, and a smaller L_min/L_0 (a stronger muscle) "
+          "lowers it at large η_a, until at "
           "L_min/L_0 = 0 the strongest joints leave [0°, 180°] at small η_j and the boundary at η_a = "
           f"{sc.ANTAGONISTIC_ETA_A[-1]:g} is not found; at 1 activation only stiffens the muscles about their rest "
           "lengths, nothing moves and there is no boundary."]

@@ -1,6 +1,7 @@
 """The reproduction report as data: every experiment behind ``python -m sim reproduce`` and
 every check it states, one module per chapter (:mod:`.chapter5`, :mod:`.chapter6`,
-:mod:`.chapter7`; the L_min/L_0 scans of the joints in :mod:`.lmin_scans`), each check a :class:`~sim.analysis.report.rows.Check` (claim, section, the
+:mod:`.chapter7`; the joints' L_min/L_0 scans in :mod:`.lmin_scans`), each check a
+:class:`~sim.analysis.report.rows.Check` (claim, section, the
 thesis's words, its value, ours, the criterion, the verdict). :mod:`sim.tools.reproduce`
 renders a :class:`Results` to Markdown and JSON; nothing here writes prose or files.
 """
@@ -72,8 +73,10 @@ def compute(small: bool = False, fig7_6=None) -> Results:
     return Results(
         small=small, n=n, table_5_2=chapter5.table_5_2(), readings_5_2=chapter5.table_5_2_readings(),
         table_5_4=chapter5.table_5_4(), adaptive_gain=chapter5.adaptive_gain(), boundaries=chapter6.boundaries(n),
-        antagonistic_lmin=lmin_scans.antagonistic_lmin_scan(map_cells=SMALL_MAP_CELLS if small else lmin_scans.MAP_CELLS),
-        table_5_5=chapter5.table_5_5(), locust_lmin=lmin_scans.locust_lmin_scan(), transitions=chapter5.stiffness_transitions(n),
+        antagonistic_lmin=lmin_scans.antagonistic_lmin_scan(
+            map_cells=SMALL_MAP_CELLS if small else lmin_scans.MAP_CELLS),
+        table_5_5=chapter5.table_5_5(), locust_lmin=lmin_scans.locust_lmin_scan(),
+        transitions=chapter5.stiffness_transitions(n),
         claims56=claims56.compute(small, n),
         gain_after_5=chapter5.gain_after(5), walking=chapter7.walking(small),
         fig7_6_grid=chapter7.fig7_6_grid(small),
