@@ -50,6 +50,10 @@ class AntagonisticParams(JointCommon):
                          doc="gravitational-to-viscous torque ratio m g l τ / (2 β_j)")
     J_hat: float = param(CHAPTER_6_REFERENCE.J_hat, symbol="Ĵ", unit="1", lo=0.0, lo_open=True,
                          doc="dimensionless moment of inertia J / (β_j τ)")
+    lmin_ratio: float = param(0.05, symbol="L_min/L_0", unit="1", lo=0.0, hi=1.0,
+                              doc="shortest MTU length at full activation over resting length, both MTUs "
+                                  "(not given in the thesis; picked by the scan of docs/model.md 7b against "
+                                  "Fig. 6.4B's I → II boundary)")
 
     @classmethod
     def chapter_6_reference(cls, **overrides) -> "AntagonisticParams":
@@ -95,12 +99,16 @@ def stiffness_bound(p) -> tuple[float, float]:
 
 # --- dimensional form (eq. 4.7) ---
 
+_JOINT_LMIN = AntagonisticParams.__dataclass_fields__["lmin_ratio"].default
+
 @dataclass(frozen=True, kw_only=True)
 class AntagonisticPhysical(DistalLink):
     """Physical antagonistic joint, CGS: two active MTUs on a viscoelastic hinge."""
 
-    flexor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0)
-    extensor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0)
+    # The muscles' L_min/L_0 is the nondimensional joint's (its one declaration), so that the
+    # default physical joint has the default groups' L_min/L_0.
+    flexor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0, lmin_ratio=_JOINT_LMIN)
+    extensor: MTUParams = MTUParams(kappa_max=2000.0, beta_max=20.0, lmin_ratio=_JOINT_LMIN)
     kappa_j: float = param(84.0, symbol="κ_j", unit="dyn cm/rad", lo=0.0, doc="joint rotational stiffness")
     beta_j: float = param(84.0, symbol="β_j", unit="dyn cm s/rad", lo=0.0, lo_open=True,
                           doc="joint rotational damping")
