@@ -88,10 +88,12 @@ READINGS: tuple[Reading, ...] = (
     Reading(name="unit of S_m", param="S_m_unit", choices=("dyn_cm", "mN_mm"),
             equation="Table 4.3 (S_m, no unit printed) against Table 7.1 (mN mm)", doc="docs/model.md 7q",
             why="Table 4.3's torque scales carry no unit; Table 7.1's joint values are in mN mm (10 dyn cm)."),
-    Reading(name="what S_mass scales", param="mass_scaling", choices=("trunk", "body_weight"),
+    Reading(name="what S_mass scales", param="mass_scaling", choices=("trunk", "body_weight", "all_segments"),
             equation="sec. 7.2.3 and the Fig. 7.6 caption", doc="docs/model.md 7q",
-            why="The text scales the body mass; the caption gives S_mass in 'multiples of the insect body "
-                "weight', which adds (S_mass - 1) whole-body weights to the trunk."),
+            why="The text scales the body mass ('S_mass x m_body') and blames 'the greater gravitational and "
+                "inertial demands placed on the legs'; the caption gives S_mass in 'multiples of the insect body "
+                "weight', which adds (S_mass - 1) whole-body weights to the trunk; every segment's mass and "
+                "inertia times S_mass loads the legs' own swing as well."),
     Reading(name="standing height", param="stand_height_cm", choices=(0.42, 0.8),
             equation="sec. 7.2.3 (obstacle blocks as a share of the centre-of-mass height)", doc="docs/model.md 7q",
             why="Blocks of 0.01 and 0.35 cm 'correspond to 1.2% and 43.75%' of the torso's centre-of-mass "

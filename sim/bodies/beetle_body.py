@@ -83,10 +83,12 @@ class BeetleParams(Validated):
 
     S_mass: float = param(1.0, symbol="S_mass", unit="1", lo=0.0, lo_open=True, hi=100.0,
                           doc="load scale (sec. 7.2.3); what it scales: \"S_mass of\"")
-    mass_scaling: str = param("body_weight", symbol="S_mass of", choices=("trunk", "body_weight"),
+    mass_scaling: str = param("body_weight", symbol="S_mass of", choices=("trunk", "body_weight", "all_segments"),
                               doc="trunk: S_mass multiplies the thorax and abdomen masses; body_weight: the "
                                   "trunk carries (S_mass - 1) whole-body weights more (Fig. 7.6: 'multiples of "
-                                  "the insect body weight')")
+                                  "the insect body weight'); all_segments: S_mass multiplies every body's mass and "
+                                  "inertia, legs included (sec. 7.2.3: 'S_mass x m_body', 'greater gravitational "
+                                  "and inertial demands placed on the legs')")
     stand_height_cm: float = param(0.42, symbol="h", unit="cm", lo=0.1, hi=1.0,
                                    doc="thorax centre above the ground in the rest posture (sec. 7.2.3's blocks "
                                        "imply about 0.8)")
@@ -155,12 +157,20 @@ def rest_points(leg: str, p: BeetleParams = BeetleParams()):
 
 
 def trunk_scale(p: BeetleParams = BeetleParams()) -> float:
-    """The factor on Table 4.2's thorax and abdomen masses: S_mass (``mass_scaling="trunk"``),
-    or the one that adds (S_mass - 1) whole-body masses to the trunk (``"body_weight"``)."""
+    """The factor on Table 4.2's thorax and abdomen masses: S_mass (``mass_scaling="trunk"`` or
+    ``"all_segments"``), or the one that adds (S_mass - 1) whole-body masses to the trunk
+    (``"body_weight"``)."""
     trunk = THORAX[3] + ABDOMEN[3]
-    if p.mass_scaling == "trunk":
+    if p.mass_scaling in ("trunk", "all_segments"):
         return p.S_mass
     return 1.0 + (p.S_mass - 1.0) * (trunk + _legs_mass()) / trunk
+
+
+def leg_scale(p: BeetleParams = BeetleParams()) -> float:
+    """The factor on Table 4.2's leg segment masses: S_mass under ``"all_segments"``, else 1.
+    Inertia follows the mass: MuJoCo computes it from each geom at uniform density, so a mass
+    S_mass times larger on the same geom has S_mass times its inertia."""
+    return p.S_mass if p.mass_scaling == "all_segments" else 1.0
 
 
 def _legs_mass() -> float:
@@ -168,8 +178,8 @@ def _legs_mass() -> float:
 
 
 def total_mass(p: BeetleParams = BeetleParams()) -> float:
-    """Table 4.2's mass [g] with the trunk scaled (:func:`trunk_scale`)."""
-    return trunk_scale(p) * (THORAX[3] + ABDOMEN[3]) + _legs_mass()
+    """Table 4.2's mass [g] with the trunk (:func:`trunk_scale`) and legs (:func:`leg_scale`) scaled."""
+    return trunk_scale(p) * (THORAX[3] + ABDOMEN[3]) + leg_scale(p) * _legs_mass()
 
 
 def build_spec(p: BeetleParams = BeetleParams(), terrain=None) -> mujoco.MjSpec:
@@ -282,7 +292,7 @@ def _add_leg(spec, thorax, leg, p: BeetleParams, friction, solref):
                     solref_limit=[2 * p.timestep, 1.0])
         seg = segs[joint]
         _seg_geom(b, f"{leg}_{names[joint]}", "ellipsoid" if joint == "ThC" else "capsule",
-                  np.zeros(3), ends[joint] - points[joint], seg.width, seg.mass, friction, solref,
+                  np.zeros(3), ends[joint] - points[joint], seg.width, seg.mass * leg_scale(p), friction, solref,
                   colours[names[joint]], _affinity(p))
         spec.add_actuator(name=f"{leg}_{joint}", target=f"{leg}_{joint}", trntype=mujoco.mjtTrn.mjTRN_JOINT)
         if joint == "FeTi":

@@ -27,6 +27,26 @@ def test_compiles_and_steps_under_random_activations_without_warnings():
     assert np.all(np.isfinite(run.path))
 
 
+def test_all_segments_scales_every_body_s_mass_times():
+    """mass_scaling="all_segments": each of the 20 bodies' mass and principal inertia is S_mass
+    times the S_mass = 1 model's (legs included), and the total is S_mass times Table 4.2's sum."""
+    from sim.data.thesis import TABLE_4_2_BODY, TABLE_4_2_LEGS
+    table_sum = (TABLE_4_2_BODY["thorax"][3] + TABLE_4_2_BODY["abdomen"][3]
+                 + 2 * sum(m for segs in TABLE_4_2_LEGS.values() for _, _, m in segs))
+    one = B.compile_model(B.BeetleParams(mass_scaling="all_segments"))
+    for s_mass in (0.5, 3.0, 10.0):
+        p = B.BeetleParams(S_mass=s_mass, mass_scaling="all_segments")
+        m = B.compile_model(p)
+        assert m.nbody == one.nbody
+        np.testing.assert_allclose(m.body_mass[1:], s_mass * one.body_mass[1:], rtol=1e-12)
+        np.testing.assert_allclose(m.body_inertia[1:], s_mass * one.body_inertia[1:], rtol=1e-9)
+        assert m.body_mass.sum() == pytest.approx(s_mass * table_sum, rel=1e-12)
+        assert B.total_mass(p) == pytest.approx(s_mass * table_sum, rel=1e-12)
+    legs = [i for i in range(1, one.nbody) if one.body(i).name not in ("thorax", "abdomen")]
+    trunk_only = B.compile_model(B.BeetleParams(S_mass=3.0, mass_scaling="body_weight"))
+    np.testing.assert_array_equal(trunk_only.body_mass[legs], one.body_mass[legs])  # the other readings leave the legs
+
+
 def test_model_structure_and_total_mass():
     """20 bodies, 18 hinges with their ranges, 18 motors; mass is Table 4.2's sum (S_mass scales the body)."""
     m = B.compile_model()
