@@ -19,6 +19,20 @@ from sim.bodies.beetle_body import JOINTS, LEGS, BeetleParams
 from sim.bodies.controllers import PDMuscleController
 
 R3 = LEGS.index("R3")
+
+# --- the tuning procedure's criterion (docs/model.md §10), fixed before its first run ---
+#: The settling band [share of the commanded step]: the settled error, the overshoot and the
+#: settling time are all judged against it (control engineering's default 2 % band).
+SETTLE_BAND = 0.02
+#: The proportional gains [1/rad] the procedure chooses among, per joint.
+TUNING_KP_GRID = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 20.0, 25.0)
+#: The derivative gain [s/rad] on every joint during (and after) tuning; not tuned.
+TUNING_KD = 0.02
+#: Ramp run length and the final window whose mean is the settled angle [s].
+TUNING_DURATION_S = 1.5
+HOLD_S = 0.2
+#: Where no gain converges: settled errors within this share of the step count as equal.
+TIE_SHARE = 0.001
 #: Ramp goals [deg] of Fig. 7.4's test: a protraction, an elevation and a flexion of the right
 #: hind leg within its ranges of motion.
 GOALS_DEG = {"ThC": 30.0, "CFe": 25.0, "FeTi": -40.0}
