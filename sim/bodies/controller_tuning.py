@@ -53,18 +53,18 @@ class Ramp:
         return out
 
 
-def response(t: np.ndarray, q: np.ndarray, goal: float, ramp_s: float, hold_s: float = 0.2) -> dict:
+def response(t: np.ndarray, q: np.ndarray, goal: float, ramp_s: float, hold_s: float = HOLD_S) -> dict:
     """Overshoot [% of the step], settling time [s] and settled error [deg] of ``q`` [deg]."""
     after = t >= ramp_s
     final = float(q[t >= t[-1] - hold_s].mean())
     sign = np.sign(goal) or 1.0
     overshoot = 100.0 * max(0.0, float(np.max(sign * q[after])) - sign * final) / abs(goal)
-    outside = np.flatnonzero(after & (np.abs(q - final) > 0.02 * abs(goal)))
+    outside = np.flatnonzero(after & (np.abs(q - final) > SETTLE_BAND * abs(goal)))
     settle = float(t[outside[-1]] - ramp_s) if outside.size else 0.0
     return {"overshoot_pct": overshoot, "settle_s": settle, "error_deg": final - goal}
 
 
-def ramp_responses(controllers: list[PDMuscleController], duration: float = 1.5, nthread: int = 1,
+def ramp_responses(controllers: list[PDMuscleController], duration: float = TUNING_DURATION_S, nthread: int = 1,
                    lmin_ratio: float = beetle_engine.LMIN_RATIO, printed: bool = False) -> list[dict]:
     """For each controller, each joint's ramp response: {joint: response}. All ramps of all
     controllers run as one batch; ``printed``: the printed length reading (docs/model.md 7q)."""
@@ -93,3 +93,55 @@ def gain_scan(kps=(2.0, 4.0, 6.0, 10.0, 16.0, 25.0), kds=(0.0, 0.02, 0.1), base=
                    for kp, kd in grid]
     rows = ramp_responses(controllers, nthread=nthread, lmin_ratio=lmin_ratio, printed=printed)
     return [(kp, kd, row) for (kp, kd), row in zip(grid, rows)]
+
+
+def meets(resp: dict, goal_deg: float, duration: float = TUNING_DURATION_S, ramp_s: float = Ramp(0, 0.0).ramp_s) -> bool:
+    """The procedure's criterion on one ramp response (docs/model.md §10): settled error and
+    overshoot within :data:`SETTLE_BAND` of the step, settled before the final window."""
+    step = abs(goal_deg)
+    return (abs(resp["error_deg"]) <= SETTLE_BAND * step and resp["overshoot_pct"] <= 100.0 * SETTLE_BAND
+            and resp["settle_s"] <= duration - ramp_s - HOLD_S)
+
+
+@dataclass(frozen=True)
+class Tuning:
+    """What :func:`tune` chose: ``kp`` (ThC, CFe, FeTi) [1/rad], whether each joint's pick met
+    the criterion (``converged``), and the grid's responses ``rows`` (K_p, {joint: response})."""
+
+    convention: str
+    lmin_ratio: float
+    kp: tuple[float, float, float]
+    converged: tuple[bool, bool, bool]
+    rows: tuple
+
+
+def pick(rows, goals=GOALS_DEG) -> tuple[tuple[float, ...], tuple[bool, ...]]:
+    """Per joint, the smallest K_p of ``rows`` [(K_p, {joint: response})] meeting the criterion;
+    where none does, the K_p with the smallest settled error share (ties within
+    :data:`TIE_SHARE` of the step to the smaller K_p)."""
+    rows = sorted(rows, key=lambda r: r[0])
+    kp, ok = [], []
+    for name in JOINTS:
+        passing = [k for k, row in rows if meets(row[name], goals[name])]
+        if passing:
+            kp.append(passing[0])
+            ok.append(True)
+            continue
+        share = {k: abs(row[name]["error_deg"]) / abs(goals[name]) for k, row in rows}
+        least = min(share.values())
+        kp.append(min(k for k, v in share.items() if v <= least + TIE_SHARE))
+        ok.append(False)
+    return tuple(kp), tuple(ok)
+
+
+def tune(convention: str, lmin_ratio: float = beetle_engine.LMIN_RATIO, grid=TUNING_KP_GRID,
+         nthread: int = 1) -> Tuning:
+    """The tuning procedure of docs/model.md §10 under the length reading ``convention``: Fig.
+    7.4's ramps for every K_p of ``grid`` (the same K_p on every joint in a run, each ramp moving
+    one joint, K_d = :data:`TUNING_KD`) in one batch, then :func:`pick` per joint."""
+    controllers = [PDMuscleController(kp_thc=k, kp_cfe=k, kp_feti=k, kd_thc=TUNING_KD, kd_cfe=TUNING_KD,
+                                      kd_feti=TUNING_KD) for k in grid]
+    rows = ramp_responses(controllers, nthread=nthread, lmin_ratio=lmin_ratio, printed=convention == "printed")
+    pairs = tuple(zip(grid, rows))
+    kp, ok = pick(pairs)
+    return Tuning(convention, lmin_ratio, kp, ok, pairs)

@@ -67,13 +67,13 @@ class TripodGait(Validated):
 _PHASES = np.array([TRIPOD_PHASE[leg] for leg in LEGS])
 
 
-#: The proportional gains per MTU length reading (docs/model.md §10), by the thesis's procedure
-#: (Fig. 7.4's ramps of the right hind leg, body fixed, alpha = 1): the smallest K_p of the grid
-#: 0.25-10/rad (the same on every joint, K_d = 0.02 s/rad) whose settled error on each joint is
-#: within 5 % of its commanded step with at most 5 % overshoot. Printed lengths: 2/rad. Rest
-#: lengths: no K_p of the grid converges (a P controller there pulls only to a length
-#: equilibrium), so the gains chosen before against the walking bounds stay (4, 6, 6).
-TUNED_KP = {"rest": (4.0, 6.0, 6.0), "printed": (2.0, 2.0, 2.0)}
+#: The proportional gains (ThC, CFe, FeTi) [1/rad] per MTU length reading: the output of the
+#: tuning procedure (:func:`sim.bodies.controller_tuning.tune`, docs/model.md §10: Fig. 7.4's
+#: ramps, per joint the smallest K_p of its grid whose settled error and overshoot stay within
+#: 2 % of the step) at the committed L_min/L_0; a test reruns it and compares. Printed lengths
+#: converge at (4, 5, 4); rest lengths converge at no K_p of the grid, so the procedure's
+#: fallback (the smallest settled error) gives the grid's largest, 25.
+TUNED_KP = {"rest": (25.0, 25.0, 25.0), "printed": (4.0, 5.0, 4.0)}
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -266,32 +266,69 @@ def fast_tracking(small: bool) -> FastTracking:
     return FastTracking(fs=fs, walks=walks, tau_filter=tau, checks=(check,))
 
 
+#: §7b's beetle rule (docs/model.md): the values of L_min/L_0 it scans, and the largest tilt [deg]
+#: its 1.2 Hz flat walk may reach (median and four fifths of the replicates).
+LMIN_VALUES = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+LMIN_MAX_TILT_DEG = 20.0
+
+
+def tuned_gains(lmin_ratio: float, convention: str | None = None) -> dict:
+    """The flat K_p parameters the tuning procedure (docs/model.md §10) gives at ``lmin_ratio``
+    under ``convention`` (default: the default length reading)."""
+    from sim.bodies import beetle, controller_tuning
+    conv = convention or beetle.BeetleSetup().length_convention
+    kp = controller_tuning.tune(conv, lmin_ratio=lmin_ratio, nthread=_threads()).kp
+    return dict(zip(("kp_thc", "kp_cfe", "kp_feti"), kp))
+
+
+def _threads() -> int:
+    import os
+    return os.cpu_count() or 1
+
+
 @dataclass(frozen=True, kw_only=True)
 class BeetleLminScan:
-    """The beetle's L_min/L_0 scan under the default readings: per value, the flat 1.2 Hz
-    walk's replicates and the uneven seeds' walks; the run length [s] and the default."""
+    """The beetle's L_min/L_0 scan under the default readings: per value, the gains the tuning
+    procedure gives there, the flat 1.2 Hz walk's replicates and the uneven seeds' walks; the
+    run length [s] and the default."""
 
     values: tuple[float, ...]
     flat: tuple[Walks, ...]
     rough: tuple[Walks, ...]
     duration: float
     default: float
+    gains: tuple[dict, ...] = ()
 
     @property
     def pick(self) -> float | None:
-        """The rule's choice: the smallest value whose walk keeps the body within 20 deg of level
-        (median and four fifths of the replicates)."""
-        upright = [v for v, w in zip(self.values, self.flat) if w["max_tilt_deg"].holds(lambda x: x < 20.0)]
-        return min(upright) if upright else None
+        """The rule's choice: the smallest value whose walk keeps the body within
+        :data:`LMIN_MAX_TILT_DEG` of level (median and four fifths of the replicates); None if none does."""
+        return lmin_pick(self.values, self.flat)
+
+
+def lmin_pick(values, flat) -> float | None:
+    upright = [v for v, w in zip(values, flat) if w is not None
+               and w["max_tilt_deg"].holds(lambda x: x < LMIN_MAX_TILT_DEG)]
+    return min(upright) if upright else None
+
+
+def lmin_rule_walks(values=LMIN_VALUES, duration: float = 10.0, n: int = REPLICATES,
+                    rough: bool = True) -> tuple[tuple[dict, ...], list, list]:
+    """§7b's rule's walks: per value its tuned gains, the flat 1.2 Hz walk's ``n`` replicates
+    and (``rough``) the uneven seeds' walks, all at the other defaults."""
+    gains = tuple(tuned_gains(v) for v in values)
+    flat_cells = [{"f_hz": thesis.WALK_F_HZ, "terrain": "flat", "lmin_ratio": v, **g} for v, g in zip(values, gains)]
+    rough_cells = [{"terrain": "uneven", "lmin_ratio": v, **g} for v, g in zip(values, gains)] if rough else []
+    got = replicated(flat_cells + rough_cells, duration, n)
+    return gains, got[:len(values)], got[len(values):]
 
 
 def beetle_lmin_scan(small: bool) -> BeetleLminScan:
     """A one-parameter scan of the beetle's L_min/L_0 against what the thesis reports of its walk
     at 1.2 Hz, with our design goals beside it (upright, tripod, the uneven ground crossed)."""
     from sim.bodies import beetle_engine
-    values = (0.3, 0.5) if small else (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+    values = (0.3, 0.5) if small else LMIN_VALUES
     T, n = run_seconds(small), replicates(small)
-    got = replicated([{"f_hz": thesis.WALK_F_HZ, "lmin_ratio": v} for v in values]
-                     + [{"terrain": "uneven", "lmin_ratio": v} for v in values], T, n)
-    return BeetleLminScan(values=values, flat=tuple(got[:len(values)]), rough=tuple(got[len(values):]), duration=T,
-                          default=beetle_engine.LMIN_RATIO)
+    gains, flat, rough = lmin_rule_walks(values, T, n)
+    return BeetleLminScan(values=values, flat=tuple(flat), rough=tuple(rough), duration=T,
+                          default=beetle_engine.LMIN_RATIO, gains=gains)

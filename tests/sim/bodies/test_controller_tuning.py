@@ -1,6 +1,7 @@
 """Fig. 7.4's ramps: how the PD muscle controller approaches its targets, per joint."""
 
 import numpy as np
+import pytest
 
 from sim.bodies import controller_tuning as T
 from sim.bodies.controllers import PDMuscleController
@@ -34,3 +35,42 @@ def test_feti_flexion_saturates_where_the_flexor_is_fully_active():
                                               gait=T.Ramp(2, -40.0), controller=c, lmin_ratio=0.5, printed=False)],
                           1.0)[0]
     assert np.isclose(r.activation[-1, T.R3, 2, 0], 1.0, atol=1e-3)  # (flexor side, extensor side)
+
+
+@pytest.mark.slow
+def test_the_tuning_procedure_reruns_to_the_committed_gains():
+    """TUNED_KP is the procedure's output (docs/model.md §10): Fig. 7.4's ramps over the grid at
+    the committed L_min/L_0 give back each length reading's committed gains."""
+    from sim.bodies import beetle_engine
+    from sim.bodies.controllers import TUNED_KP
+    for convention, committed in TUNED_KP.items():
+        got = T.tune(convention, lmin_ratio=beetle_engine.LMIN_RATIO, nthread=2)
+        assert got.kp == committed, convention
+        assert got.lmin_ratio == beetle_engine.LMIN_RATIO
+
+
+def test_the_pick_takes_the_smallest_gain_within_the_band_per_joint():
+    """The criterion per joint: settled error and overshoot within SETTLE_BAND of the step, settled
+    before the final window; the smallest such K_p; none: the smallest error, ties to the smaller K_p."""
+    band = T.SETTLE_BAND
+
+    def resp(share, overshoot=0.0, settle=0.0, goal=1.0):
+        return {"error_deg": -share * goal, "overshoot_pct": overshoot, "settle_s": settle}
+
+    goals = T.GOALS_DEG
+
+    def row(thc, cfe, feti):
+        return {"ThC": {**thc, "error_deg": thc["error_deg"] * goals["ThC"]},
+                "CFe": {**cfe, "error_deg": cfe["error_deg"] * goals["CFe"]},
+                "FeTi": {**feti, "error_deg": feti["error_deg"] * abs(goals["FeTi"])}}
+
+    rows = [(1.0, row(resp(3 * band), resp(1.5 * band), resp(0.5 * band))),
+            (2.0, row(resp(0.9 * band, overshoot=300 * band), resp(0.99 * band), resp(0.1 * band))),
+            (4.0, row(resp(0.5 * band, settle=5.0), resp(0.5 * band), resp(0.1 * band))),
+            (8.0, row(resp(0.4 * band), resp(0.2 * band), resp(0.1 * band)))]
+    kp, ok = T.pick(rows)
+    assert kp == (8.0, 2.0, 1.0) and ok == (True, True, True)  # overshoot and late settling fail ThC at 2 and 4
+    stuck = [(k, row(resp(5 * band), resp(5 * band - k * T.TIE_SHARE / 10), resp(9 * band / k))) for k in (1.0, 2.0, 4.0)]
+    kp, ok = T.pick(stuck)
+    assert ok == (False, False, False)
+    assert kp == (1.0, 1.0, 4.0)  # equal errors (within TIE_SHARE) go to the smaller K_p
