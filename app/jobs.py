@@ -27,7 +27,7 @@ from app.pool import BACKGROUND, INTERACTIVE, SWEEP, DaskPool, LocalPool, Task
 from app.results import npz_load, unpack_json
 from app.settings import Settings
 from app.store import ACTIVE, Store
-from sim import code_version
+from sim import code_version, models
 from sim.flags import BY_NAME, LOST, UNDEFINED
 from sim.params import ParameterError
 
@@ -203,21 +203,35 @@ class JobManager:
         else:
             slots = self.pool.snapshot()["workers"]
         tasks_left = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
-        return left * float(spec.duration) * rate / max(1, min(slots, tasks_left))
+        # a cell's simulated time is its own (a slow beetle walk lasts longer: ModelSpec.seconds)
+        return left * float(spec.cell_seconds().mean()) * rate / max(1, min(slots, tasks_left))
+
+    def _task_seconds(self, t: Task) -> float:
+        """The simulated time a sweep or simulation task runs, over all its cells [model time
+        unit]: each cell's or the run's own (ModelSpec.seconds), not the requested duration."""
+        if t.fn == "sweep_cells":
+            spec = self._specs.get(t.job_id) or SweepSpec.from_dict(t.args[0])
+            return float(spec.cell_seconds(t.args[1]).sum()) if len(t.args[1]) else 0.0
+        request = t.args[0]
+        duration = float(request.get("duration") or 0)
+        try:
+            return models.get(request.get("model")).seconds(request.get("params") or {}, duration)
+        except Exception:  # a model this service no longer knows: the request's own duration
+            return duration
 
     def _task_cost(self, t: Task) -> float:
         """Expected wall time of a task [s]: its model's measured time per cell or per simulated
         second, else its model's prior cost (app.costs), else the running mean of any task."""
         if t.fn in ("sweep_cells", "simulation"):
-            model, duration = t.args[0].get("model"), float(t.args[0].get("duration") or 0)
+            model, seconds = t.args[0].get("model"), self._task_seconds(t)
             cells = len(t.args[1]) if t.fn == "sweep_cells" else 1
             if t.fn == "sweep_cells" and (per := self._cell_s.get(model)) is not None:
                 return per * cells
             if t.fn == "simulation" and (rate := self._run_rate.get(model)) is not None:
-                return rate * duration
+                return rate * seconds
             threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
             prior = costs.prior(model, threads) if model else None
-            return prior * cells * duration if prior is not None else self._task_s
+            return prior * seconds if prior is not None else self._task_s
         return self._fn_s.get(t.fn, self._task_s)
 
     def queue_state(self, job: dict) -> tuple[int | None, float | None]:
@@ -455,7 +469,7 @@ class JobManager:
                 model, per_cell = task.args[0].get("model"), took / len(task.args[1])
                 old = self._cell_s.get(model)
                 self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
-                units = len(task.args[1]) * float(task.args[0].get("duration") or 0)
+                units = self._task_seconds(task)
                 if units > 0:
                     key = (model, task.args[2] if len(task.args) > 2 else self.settings.threads_per_worker)
                     old = self._rate.get(key)
@@ -463,8 +477,8 @@ class JobManager:
                     own = self._sweep_rate.setdefault(task.job_id, [0.0, 0.0])
                     own[0] += took
                     own[1] += units
-            elif task.fn == "simulation" and float(task.args[0].get("duration") or 0) > 0:
-                model, rate = task.args[0].get("model"), took / float(task.args[0]["duration"])
+            elif task.fn == "simulation" and self._task_seconds(task) > 0:
+                model, rate = task.args[0].get("model"), took / self._task_seconds(task)
                 old = self._run_rate.get(model)
                 self._run_rate[model] = rate if old is None else 0.7 * old + 0.3 * rate
             else:

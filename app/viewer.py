@@ -386,11 +386,14 @@ class Viewer:
         return self.state()
 
     def _start_live(self, params: Mapping, duration: float, name: str, title: str | None = None) -> None:
+        from sim import models
         ctx = mp.get_context("spawn")
         q = ctx.Queue()
-        proc = ctx.Process(target=live_worker, args=(dict(params), float(duration), LIVE_FPS, q),
+        # the walk lasts what a run of these parameters lasts (a slow gait's steady strides)
+        seconds = models.get(LIVE_MODEL).seconds(dict(params), float(duration))
+        proc = ctx.Process(target=live_worker, args=(dict(params), seconds, LIVE_FPS, q),
                            name="viewer-live", daemon=True)
-        live = _LiveRun(proc, q, float(duration))
+        live = _LiveRun(proc, q, seconds)
         live.request = {"model": LIVE_MODEL, "params": dict(params), "duration": float(duration)}
         with self._lock:
             self._live = live

@@ -219,6 +219,11 @@ class ModelSpec:
       2-vCPU development machine, by the threads the task steps on ({threads: seconds};
       empty: not measured). The service's ETA starts from it before it has timed a task.
 
+    * ``run_seconds(params, duration)``: how long a run of these (checked, flat) parameters
+      asked for ``duration`` lasts (unset: ``duration``); the beetle lengthens a slow walk until
+      its steady part holds its strides (``min_steady_strides``). Requests, sweeps, limits and
+      the service's cost model ask :meth:`seconds`.
+
     ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields);
     ``part_names`` names the parts its results list by code (a joint "L1_CFe") in words ("L1
     coxa-femur"), for what a reader sees."""
@@ -246,6 +251,11 @@ class ModelSpec:
     sweep_example: dict = field(default_factory=dict)
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
+    run_seconds: Callable[[dict, float], float] | None = None
+
+    def seconds(self, params: dict, duration: float) -> float:
+        """How long a run of ``params`` asked for ``duration`` lasts [model time unit]."""
+        return float(duration) if self.run_seconds is None else float(self.run_seconds(params, duration))
 
     def __post_init__(self):
         names = [m.name for m in self.metrics]

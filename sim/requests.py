@@ -96,6 +96,17 @@ class Limits:
         if not 0 < duration <= limit:
             raise ParameterError(field, f"must be in (0, {limit:g}]")
 
+    def check_run_seconds(self, spec: ModelSpec, params: dict, duration: float, field: str = "duration") -> float:
+        """The simulated time a run of ``params`` asked for ``duration`` really lasts
+        (ModelSpec.seconds), within the duration limit; returned."""
+        seconds = spec.seconds(params, duration)
+        limit = self.duration_limit(spec)
+        if seconds > limit:
+            raise ParameterError(field, f"this run lasts {seconds:g} (its steady part must hold min_steady_strides "
+                                        f"strides of f_hz); at most {limit:g}: a higher f_hz or fewer "
+                                        "min_steady_strides")
+        return seconds
+
     def check_samples(self, duration: float, dt_out: float, limit: int, field: str, too_coarse: str) -> None:
         if dt_out > duration:
             raise ParameterError(too_coarse, f"the output interval {dt_out:g} must not exceed the duration")
@@ -115,9 +126,13 @@ class Limits:
         if sweep.n_cells > self.max_cells:
             raise ParameterError("spec.axes", f"{sweep.n_cells} cells; at most {self.max_cells}")
         self.check_duration(spec, sweep.duration, "spec.duration")
-        if spec.costly and sweep.n_cells * sweep.duration > self.max_costly_sweep_s:
-            raise ParameterError("spec.axes", f"{sweep.n_cells} cells x {sweep.duration:g} s of simulated time; at "
-                                              f"most {self.max_costly_sweep_s:g} s in one sweep")
+        seconds = sweep.cell_seconds()
+        if seconds.size and seconds.max() > self.duration_limit(spec):
+            raise ParameterError("spec.duration", f"its longest cell lasts {seconds.max():g} (a steady part of "
+                                                  f"min_steady_strides strides); at most {self.duration_limit(spec):g}")
+        if spec.costly and float(seconds.sum()) > self.max_costly_sweep_s:
+            raise ParameterError("spec.axes", f"{sweep.n_cells} cells, {float(seconds.sum()):g} s of simulated time in "
+                                              f"all; at most {self.max_costly_sweep_s:g} s in one sweep")
         if "dt_out" in spec.option_infos:
             self.check_samples(sweep.duration, sweep.dt_out, self.max_samples_per_cell, "spec.dt_out", "spec.dt_out")
 
@@ -165,6 +180,7 @@ class RunRequest:
     def _check_limits(self, limits: Limits) -> None:
         spec = self.spec
         limits.check_duration(spec, self.duration)
+        limits.check_run_seconds(spec, self.params, self.duration)
         if "dt_out" in spec.option_infos:
             dt = self.options.get("dt_out", spec.option_infos["dt_out"].default)
             limits.check_samples(self.duration, dt, limits.max_samples, "options.dt_out",
@@ -191,8 +207,9 @@ class RunRequest:
         return json.loads(self.key())
 
     def run(self) -> RunResult:
+        """The run, for as long as the model says a run of these parameters lasts (ModelSpec.seconds)."""
         params, stimulus, opts = self.build()
-        return self.spec.run(params, stimulus, self.duration, opts)
+        return self.spec.run(params, stimulus, self.spec.seconds(params, self.duration), opts)
 
 
 def stimulus_request(stimulus) -> dict:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim import flags
-from sim.bodies import beetle_engine, beetle_metrics, beetle_sketch
+from sim.bodies import beetle_engine, beetle_metrics, beetle_sketch, gait_analysis
 from sim.bodies.beetle_body import JOINT_WORDS, JOINTS, LEGS, BeetleParams
 from sim.bodies.beetle_engine import BeetleRun, Cell, OnFrame
 from sim.bodies.controllers import PDMuscleController, TripodGait
@@ -79,6 +79,10 @@ class BeetleSetup(Validated):
     S_m_unit: str = param("dyn_cm", symbol="[S_m]", choices=tuple(S_M_UNITS),
                           doc="unit of Table 4.3's torque scales S_m (printed without one): dyn cm, or mN mm "
                               "as Table 7.1 prints its joint values (10 dyn cm)")
+    min_steady_strides: int = param(3, symbol="n_steady", unit="1", lo=0, hi=1000,
+                                    doc="a walk lasts at least until its steady part (after the 2 s transient the "
+                                        "gait metrics leave out) holds this many strides of f_hz: at 0.1 Hz 32 s, "
+                                        "at 1.2 Hz no change to a 10 s walk; 0: the duration as asked")
     replicate: int = param(0, symbol="replicate", lo=0, hi=10_000,
                            doc="0: the walk as specified; k > 0: its initial joint angles moved by "
                                "N(0, 1e-6 rad) seeded by k (a replicate of a chaotic walk)")
@@ -106,6 +110,11 @@ def parameter_infos() -> dict:
     the uneven terrain's as ``terrain_<name>``."""
     return {**infos(BeetleParams), **infos(TripodGait), **infos(PDMuscleController),
             **renamed(infos(UnevenBoxes), prefix="terrain_"), **infos(BeetleSetup)}
+
+
+_DEFAULTS = {k: i.default for k, i in parameter_infos().items()}
+#: Steps per record of a flat-parameter run (beetle_engine.run's default).
+RECORD_EVERY = 10
 
 
 @dataclass(frozen=True)
@@ -150,21 +159,52 @@ def cell_of(values: dict) -> Cell:
                 replicate=f.setup.replicate)
 
 
+def walk_seconds(values: dict, duration: float) -> float:
+    """How long a run of the flat parameters ``values`` asked for ``duration`` [s] lasts [s]: at
+    least until its steady part (:func:`sim.bodies.gait_analysis.steady_state`) holds
+    ``min_steady_strides`` strides of ``f_hz`` (no gait frequency, or 0 strides: ``duration``)."""
+    # Read directly (with the declared defaults), not through setup_flat: a sweep asks this of
+    # every cell, and the service of every task it costs.
+    f_hz = float(values.get("f_hz", _DEFAULTS["f_hz"]))
+    n = int(values.get("min_steady_strides", _DEFAULTS["min_steady_strides"]))
+    if n <= 0 or f_hz <= 0:
+        return float(duration)
+    timestep = float(values.get("timestep", _DEFAULTS["timestep"]))
+    record_s = RECORD_EVERY * timestep  # the metrics read records, every RECORD_EVERY steps
+    return max(float(duration), gait_analysis.run_for_steady(n / f_hz, record_s))
+
+
+def _run_by_duration(run_cells, values: list[dict], duration: float, **kw) -> list[BeetleRun]:
+    """``run_cells(cells, seconds, **kw)`` (an engine) over ``values``, each cell for its
+    :func:`walk_seconds`: cells of equal length as one batch (the engine steps a batch for one
+    duration), the runs back in the order of ``values``."""
+    seconds = [walk_seconds(v, duration) for v in values]
+    out: list = [None] * len(values)
+    for d in sorted(set(seconds)):
+        idx = [i for i, s in enumerate(seconds) if s == d]
+        for i, r in zip(idx, run_cells([cell_of(values[i]) for i in idx], d, **kw)):
+            out[i] = r
+    return out
+
+
 def run_flat(values: dict, duration: float, *, replay_fps: float | None = None,
              on_frame: OnFrame | None = None,
              stop: Callable[[], bool] | None = None, backend: str = "cpu") -> BeetleRun:
-    """A beetle run from flat names on ``backend`` (sim.bodies.backends); ``on_frame`` and
-    ``stop`` as in :func:`sim.bodies.beetle_engine.run`."""
+    """A beetle run from flat names for exactly ``duration`` [s] on ``backend``
+    (sim.bodies.backends); ``on_frame`` and ``stop`` as in :func:`sim.bodies.beetle_engine.run`.
+    The requests, the live viewer and the sweeps ask :func:`walk_seconds` first."""
     return engine(backend)([cell_of(values)], duration, replay_fps=replay_fps, on_frame=on_frame, stop=stop)[0]
 
 
 def _simulate_cells(batch: CellBatch) -> list[BeetleRun]:
-    """Every cell of a sweep task in one batch, on the task's threads or on MuJoCo Warp's device."""
-    return engine(batch.options.backend)([cell_of(batch.cell(i)) for i in range(batch.n)], batch.duration,
-                                         nthread=batch.nthread)
+    """Every cell of a sweep task, each for its :func:`walk_seconds` (cells of one length in one
+    batch), on the task's threads or on MuJoCo Warp's device."""
+    return _run_by_duration(engine(batch.options.backend), [batch.cell(i) for i in range(batch.n)], batch.duration,
+                            nthread=batch.nthread)
 
 
 def _run(params: dict, stimulus, duration: float, options: BeetleOptions) -> RunResult:
+    """The request layer's run: ``duration`` is already the walk's (ModelSpec.seconds)."""
     run = run_flat(params, duration, replay_fps=options.replay_fps, backend=options.backend)
     return run_result(run, params, options.backend)
 
@@ -202,7 +242,7 @@ SPEC = ModelSpec(
                                "gait (sec. 4.7, 7)",
     kind="mujoco", time_unit="s", params=parameter_infos(), options=BeetleOptions, run=_run, build=setup_flat,
     stimulus_kinds={"none": StimulusKind.of(NoStimulus)}, default_stimulus={"kind": "none"}, default_duration=10.0,
-    has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH,
+    has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH, run_seconds=walk_seconds,
     run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS, beetle_sketch.sketch), batched=True, costly=True,
     # docs/benchmarks.md (`--beetle --json`): 64 walks of 10 s in batches of 32, 76.83 s on one
     # thread, 48.26 s on two [s per simulated s of one beetle]
@@ -214,7 +254,8 @@ SPEC = ModelSpec(
 
 def run_records(cells: list[dict], duration: float, *, nthread: int = 1, backend: str = "cpu") -> list[dict]:
     """Everything each run reports (:func:`sim.bodies.beetle_metrics.record`) and its MuJoCo
-    warning count, one dict per flat parameter set, all in one batch on ``nthread`` threads
+    warning count, one dict per flat parameter set, each for its :func:`walk_seconds` (one batch
+    per length) on ``nthread`` threads
     (or on MuJoCo Warp's device, ``backend="warp"``)."""
-    runs = engine(backend)([cell_of(v) for v in cells], duration, nthread=nthread)
+    runs = _run_by_duration(engine(backend), cells, duration, nthread=nthread)
     return [{**r.metrics, "warnings": float(r.warnings)} for r in runs]

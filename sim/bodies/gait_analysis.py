@@ -64,9 +64,27 @@ def stance_bars(stance: np.ndarray) -> list[int]:
     return [sum(1 for _, _, v in _runs(stance[:, i]) if v) for i in range(stance.shape[1])]
 
 
+#: The transient the steady-state measures leave out [s] (half the run if that is shorter).
+TRANSIENT_S = 2.0
+
+
 def steady_state(t: np.ndarray) -> np.ndarray:
-    """The samples after the first 2 s, or after half the run if it is shorter than 4 s."""
-    return t >= min(t[-1] / 2, 2.0)
+    """The samples after the first :data:`TRANSIENT_S` (2 s), or after half the run if it is
+    shorter than twice that."""
+    return t >= min(t[-1] / 2, TRANSIENT_S)
+
+
+def run_for_steady(steady_s: float, dt: float = 0.0) -> float:
+    """The shortest run [s] whose steady part (:func:`steady_state`) lasts ``steady_s`` [s]:
+    twice it while that is under twice the transient, else the transient plus it. Recorded
+    every ``dt`` [s], it gets one record more (the steady part starts at the first record at or
+    after its start, and a record's time, summed step by step, may fall a rounding short of
+    it) and is rounded up to whole records."""
+    if steady_s < TRANSIENT_S:
+        d = 2.0 * (steady_s + dt)
+    else:
+        d = TRANSIENT_S + steady_s + dt
+    return math.ceil(d / dt - 1e-9) * dt if dt > 0 else d
 
 
 def leg_phases(t: np.ndarray, stance: np.ndarray, f_hz: float | None) -> dict:

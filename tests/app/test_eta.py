@@ -55,3 +55,22 @@ def test_the_prior_is_the_cost_each_model_declares():
     assert costs.prior("beetle", 2) == beetle[2] < beetle[1] == costs.prior("beetle", 1)
     assert costs.prior("beetle", 8) == beetle[2]  # the most threads measured up to 8
     assert costs.prior("antagonistic_dimensional") is None and costs.prior("no such model") is None
+
+
+def test_the_service_costs_a_task_by_its_cells_own_lengths():
+    """A beetle map's task costs its cells' own simulated time (a 0.1 Hz walk lasts 32 s to hold
+    3 steady strides: ModelSpec.seconds), and so does a single run; not cells x the duration."""
+    from types import SimpleNamespace
+
+    from app.jobs import JobManager
+    from app.pool import Task
+    from sim.analysis import presets
+    spec = presets.get("fig7_6_cfe_rmse_deg").with_count(2)  # f = 0.1 and 10 Hz
+    fake = SimpleNamespace(_specs={}, _cell_s={}, _run_rate={}, _task_s=1.0,
+                           settings=SimpleNamespace(threads_per_worker=1))
+    fake._task_seconds = lambda t: JobManager._task_seconds(fake, t)
+    task = Task(job_id="j", fn="sweep_cells", args=(spec.to_dict(), [0, 1, 2, 3], 1), timeout_s=60.0)
+    assert JobManager._task_seconds(fake, task) == pytest.approx(2 * 32.01 + 2 * 10.0)
+    assert JobManager._task_cost(fake, task) == pytest.approx(costs.prior("beetle", 1) * 84.02)
+    run = Task(job_id="k", fn="simulation", args=({"model": "beetle", "params": {"f_hz": 0.1}, "duration": 10.0},), timeout_s=60.0)
+    assert JobManager._task_seconds(fake, run) == pytest.approx(32.01)

@@ -203,6 +203,21 @@ class SweepSpec:
         grid = self.grid()
         return [{**self.fixed, **{k: v[c].item() for k, v in grid.items()}} for c in cells]
 
+    def cell_seconds(self, cells=None) -> np.ndarray:
+        """How long each run of the given flat cells (default: every cell) lasts [model time
+        unit]: the sweep's duration, or what the model makes of it for that cell
+        (ModelSpec.seconds: a slow beetle walk lasts until its steady part holds its strides).
+        Replicates of a cell last as long as it."""
+        spec = self.model_spec
+        idx = np.arange(self.n_cells) if cells is None else np.asarray(cells, dtype=int)
+        if spec.run_seconds is None:
+            return np.full(len(idx), float(self.duration))
+        every = self.__dict__.get("_cell_seconds")
+        if every is None:  # a frozen spec: computed once, kept beside its fields
+            every = np.array([spec.seconds(v, self.duration) for v in self.cell_values(range(self.n_cells))])
+            object.__setattr__(self, "_cell_seconds", every)
+        return every[idx]
+
     def run_options(self) -> dict:
         """The sweep's integration settings that the model's run options declare."""
         given = {"dt_out": self.dt_out, "scheme": self.scheme, "h_max": self.h_max}
