@@ -146,22 +146,27 @@ def beetle_lmin_section(s: ch7.BeetleLminScan) -> list[str]:
     n = len(s.rough[0])
     L = ["### L_min/L_0 of the beetle: a one-parameter scan against the 1.2 Hz walk", "",
          f"Flat ground at 1.2 Hz ({len(s.flat[0])} replicates) and uneven ground ({n} terrain seeds) with the same "
-         f"gait and controller, {s.duration:g} s each, default readings; median (range). The thesis: accurate CFe "
+         f"gait, {s.duration:g} s each, default readings, each value with the gains the tuning procedure gives "
+         "at it (docs/model.md §10); median (range). The thesis: accurate CFe "
          "tracking at 1.2 Hz (ε < 3°, P2P ratio ≈ 1, Fig. 7.5D); ours to keep: the body within 20° of level, "
          "the tripod.", "",
-         _row(["L_min/L_0", "ε_CFe [deg]", "P2P ratio", "largest tilt [deg]", "tripod index", "d_fwd [cm]",
-               f"uneven: d_fwd [cm], seeds over a body length (of {n})"]), _row(["---"] * 7)]
-    for v, w, r in zip(s.values, s.flat, s.rough):
+         _row(["L_min/L_0", "K_p (ThC/CFe/FeTi) [1/rad]", "ε_CFe [deg]", "P2P ratio", "largest tilt [deg]",
+               "tripod index", "d_fwd [cm]", f"uneven: d_fwd [cm], seeds over a body length (of {n})"]),
+         _row(["---"] * 8)]
+    for k, (v, w, r) in enumerate(zip(s.values, s.flat, s.rough)):
         tag = " (default)" if v == s.default else ""
         d = r["forward_distance_cm"]
-        L.append(_row([f"{v:g}{tag}", w["cfe_rmse_deg"].text(2), w["p2p_ratio"].text(2), w["max_tilt_deg"].text(0),
+        g = s.gains[k] if k < len(s.gains) else {}
+        kp = "/".join(f"{g[x]:g}" for x in ("kp_thc", "kp_cfe", "kp_feti")) if g else "TUNED_KP"
+        L.append(_row([f"{v:g}{tag}", kp, w["cfe_rmse_deg"].text(2), w["p2p_ratio"].text(2), w["max_tilt_deg"].text(0),
                        w["tripod_index"].text(2), w["forward_distance_cm"].text(1),
                        f"{d.text(1)}; {d.count(lambda x: x > body)}"]))
     pick = s.pick
-    L += ["", f"The rule that chose L_min/L_0 = {s.default:g} under the rest lengths (docs/model.md 7b: the "
-              "smallest value whose 1.2 Hz walk keeps the body within 20° of level) picks "
-              f"{pick if pick is not None else 'none'} on this scan at the default readings. The default was not "
-              "changed with the readings: it is reported here, not re-chosen.", ""]
+    L += ["", f"The rule (docs/model.md 7b: the smallest value whose 1.2 Hz walk keeps the body within "
+              f"{ch7.LMIN_MAX_TILT_DEG:g}° of level on the median and four fifths of the replicates) picks "
+              f"{pick if pick is not None else 'none'} on this scan at the default readings"
+              + (f"; picking none, it leaves the default {s.default:g} (§10)." if pick is None else
+                 f" (the default: {s.default:g})."), ""]
     return L
 
 

@@ -92,9 +92,10 @@ def locust_lmin_scan(convention: str, values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5)) ->
 # --- the beetle ---
 
 def ramp_tuning(convention: str) -> tuple[tuple[float, float, float], dict]:
-    """The gains the Fig. 7.4 procedure gives under ``convention`` and the ramp responses with
-    them (per joint: overshoot %, settling s, settled error deg)."""
-    kp = TUNED_KP[convention]
+    """The gains the tuning procedure (docs/model.md §10, :func:`controller_tuning.tune`) gives
+    under ``convention``, rerun here, and the ramp responses with them (per joint: overshoot %,
+    settling s, settled error deg)."""
+    kp = controller_tuning.tune(convention, lmin_ratio=beetle.beetle_engine.LMIN_RATIO, nthread=_threads()).kp
     c = PDMuscleController(kp_thc=kp[0], kp_cfe=kp[1], kp_feti=kp[2])
     row = controller_tuning.ramp_responses([c], nthread=_threads(), lmin_ratio=beetle.beetle_engine.LMIN_RATIO,
                                            printed=convention == "printed")[0]
@@ -165,10 +166,11 @@ _QUOTE_7_4 = ("Note that the error consistently converges to zero once the comma
 _QUOTE_GAINS = ("The K_p and K_d gains were tuned to produce smooth responses approaching critically damped behaviour, "
                 "ensuring that the joints reached their targets without excessive overshoot or oscillation.")
 _QUOTE_5_5 = "Table 5.5: Comparison of simulated and experimental joint angle metrics"
-#: A settled ramp error within this share of the commanded step counts as converged (the 5 %
-#: settling band of control engineering; docs/model.md §10).
-CONVERGED_SHARE = 0.05
-MAX_OVERSHOOT_PCT = 5.0
+#: A settled ramp error within this share of the commanded step counts as converged, and an
+#: overshoot within it as smooth: the tuning procedure's band (docs/model.md §10; 5 % before
+#: issue 27).
+CONVERGED_SHARE = controller_tuning.SETTLE_BAND
+MAX_OVERSHOOT_PCT = 100.0 * controller_tuning.SETTLE_BAND
 
 
 def tuning_checks(r: Readings) -> list:
@@ -177,11 +179,14 @@ def tuning_checks(r: Readings) -> list:
         goals = controller_tuning.GOALS_DEG
         converged = all(abs(row[j]["error_deg"]) <= CONVERGED_SHARE * abs(goals[j]) for j in row)
         smooth = all(row[j]["overshoot_pct"] <= MAX_OVERSHOOT_PCT for j in row)
+        committed = tuple(kp) == tuple(TUNED_KP[conv])  # the procedure reruns to the committed gains
         ours = ", ".join(f"{j} {row[j]['error_deg']:+.2f}° ({row[j]['overshoot_pct']:.1f} % overshoot)" for j in row)
         out.append(Check(claim=f"Fig. 7.4 ramp errors converge, {conv} lengths (K_p = {'/'.join(f'{k:g}' for k in kp)})",
                          section="sec. 7.2.3, Fig. 7.4", quote=_QUOTE_7_4, thesis="0 once reached", ours=ours,
                          criterion=f"every joint's settled error within {CONVERGED_SHARE:.0%} of its step, "
-                                   f"overshoot ≤ {MAX_OVERSHOOT_PCT:g} %", verdict=verdict(converged and smooth)))
+                                   f"overshoot ≤ {MAX_OVERSHOOT_PCT:g} %, with the gains the procedure reruns to "
+                                   f"({'the committed TUNED_KP' if committed else 'NOT the committed TUNED_KP'})",
+                         verdict=verdict(converged and smooth and committed)))
     return out
 
 

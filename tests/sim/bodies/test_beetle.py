@@ -11,11 +11,15 @@ from sim.bodies import beetle, beetle_body as B
 from sim.bodies.controllers import PDMuscleController, TripodGait
 
 BODY_LENGTH_CM = 1.41  # thorax 0.51 + abdomen 0.90 (Table 4.2)
+#: The walking tests' controller: the gains of the 5 % band (2/rad, docs/model.md §10), with which
+#: the default body walks. The tuning procedure's gains (TUNED_KP, 2 % band) turn it over at
+#: 1.2 Hz (issue 27, recorded in docs/model.md §10); these tests are of the walk's mechanics.
+WALKING = PDMuscleController(kp_thc=2.0, kp_cfe=2.0, kp_feti=2.0)
 
 
 @pytest.fixture(scope="module")
 def walk():
-    return beetle.simulate(duration=10.0)
+    return beetle.simulate(controller=WALKING, duration=10.0)
 
 
 def test_compiles_and_steps_under_random_activations_without_warnings():
@@ -154,8 +158,8 @@ def test_bad_parameters():
 
 def test_speed_and_distance_grow_with_stride_frequency():
     """At nominal mass, a faster stride walks faster (sec. 7.2.3's linear range)."""
-    slow = beetle.simulate(gait=TripodGait(f_hz=0.6), duration=6.0)
-    fast = beetle.simulate(gait=TripodGait(f_hz=1.2), duration=6.0)
+    slow = beetle.simulate(gait=TripodGait(f_hz=0.6), controller=WALKING, duration=6.0)
+    fast = beetle.simulate(gait=TripodGait(f_hz=1.2), controller=WALKING, duration=6.0)
     assert fast.metrics["forward_distance_cm"] > 1.3 * slow.metrics["forward_distance_cm"] > 0
     assert fast.metrics["mean_speed_cm_s"] > slow.metrics["mean_speed_cm_s"]
 

@@ -26,8 +26,9 @@ PIN = Path(__file__).parent / "pins" / "trajectories_before_mtu_recording.npz"
 
 def test_recording_mtu_torques_changed_no_trajectory():
     pin = np.load(PIN)
-    flat = run_flat({"f_hz": 1.2}, 0.4)
-    uneven = run_flat({"f_hz": 1.2, "terrain": "uneven", "replicate": 2}, 0.4)
+    pinned = {"kp_thc": 2.0, "kp_cfe": 2.0, "kp_feti": 2.0}  # the default gains the pin was written with
+    flat = run_flat({"f_hz": 1.2, **pinned}, 0.4)
+    uneven = run_flat({"f_hz": 1.2, "terrain": "uneven", "replicate": 2, **pinned}, 0.4)
     for name, run in (("flat", flat), ("uneven", uneven)):
         np.testing.assert_array_equal(run.q_deg, pin[f"{name}_q_deg"])
         np.testing.assert_array_equal(run.path, pin[f"{name}_path"])
