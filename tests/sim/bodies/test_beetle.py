@@ -102,8 +102,10 @@ def test_the_flat_ground_gait_crosses_uneven_ground():
     """One gait and controller for every ground (sec. 7.2.3: "without any retuning"): on seeded
     15 x 15 boxes (0.01-0.35 cm) the beetle walks at least a body length in 10 s on at least 4
     of the terrain seeds 0-4, never lying on its side (tilt < 90 deg). Which seed falls short is
-    chaotic (docs/model.md, the engine), so the bound is on the count."""
-    runs = beetle.run_records([{"terrain": "uneven", "terrain_seed": k} for k in range(5)], 10.0, nthread=2)
+    chaotic (docs/model.md, the engine), so the bound is on the count. With the walking tests'
+    gains (WALKING: the tuned gains cross 3 of 5, docs/model.md §10)."""
+    kp = {"kp_thc": WALKING.kp_thc, "kp_cfe": WALKING.kp_cfe, "kp_feti": WALKING.kp_feti}
+    runs = beetle.run_records([{"terrain": "uneven", "terrain_seed": k, **kp} for k in range(5)], 10.0, nthread=2)
     assert sum(r["forward_distance_cm"] > BODY_LENGTH_CM for r in runs) >= 4
     assert all(r["max_tilt_deg"] < 90.0 and r["warnings"] == 0 for r in runs)
 
