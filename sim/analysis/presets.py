@@ -19,6 +19,8 @@ from sim.analysis.sweeps import Axis, SweepSpec
 from sim.data.thesis import CHAPTER_6_REFERENCE, FIG6_6_ETA_A_EFF, TABLE_5_2_EXPERIMENTAL
 
 N = 64  # default cells per axis
+#: Steady strides every Fig. 7.6 walk holds (the beetle's ``min_steady_strides``, docs/model.md §10).
+FIG7_6_STEADY_STRIDES = 3
 # Chapter 6 reference point. Chapter 6 describes gravity as a torque *restoring* the joint to
 # rest that makes passive flexion and extension identical (section 6.2.1), which holds only
 # when the gravity torque vanishes at theta_rest: theta_g = 90 deg (docs/model.md, gravity).
@@ -102,16 +104,18 @@ def _chapter_7() -> dict[str, SweepSpec]:
     fixed-body limb driven by the optimised activation profiles; the beetle maps of sec. 7.2.3:
     Fig. 7.6 over target frequency f (0.1-10 Hz, log) and body mass scale S_mass (1-20), 10 s
     per cell on flat ground, longer where the gait is slow (every walk's steady part holds
-    ``min_steady_strides`` strides: 32 s at 0.1 Hz); Fig. 7.8's passive and active scales on
+    :data:`FIG7_6_STEADY_STRIDES` strides: 32.01 s at 0.1 Hz); Fig. 7.8's passive and active scales on
     uneven ground (0.2x to 5x): eta_j (joint stiffness at fixed damping), the MTUs' eta_a and
     the controller's alpha."""
     from sim.bodies import beetle, gait_analysis
     base = dict(model="beetle", stimulus={"kind": "none"}, duration=10.0)
-    n_steady = beetle.BeetleSetup().min_steady_strides
-    # below this frequency [Hz] a 10 s walk is lengthened to hold its steady strides
-    slow_hz = n_steady / (base["duration"] - gait_analysis.TRANSIENT_S)
-    walks = (f"{base['duration']:g} s, longer below {slow_hz:.2g} Hz: {n_steady} strides after the "
-             f"{gait_analysis.TRANSIENT_S:g} s transient, {beetle.walk_seconds({'f_hz': 0.1}, base['duration']):g} s at 0.1 Hz")
+    # Every Fig. 7.6 walk's steady part holds this many strides (the thesis's 0.1 Hz row is a
+    # steady-state statement); below slow_hz [Hz] a 10 s walk is lengthened to hold them.
+    steady = {"min_steady_strides": FIG7_6_STEADY_STRIDES}
+    slow_hz = FIG7_6_STEADY_STRIDES / (base["duration"] - gait_analysis.TRANSIENT_S)
+    walks = (f"{base['duration']:g} s, longer below {slow_hz:.2g} Hz: {FIG7_6_STEADY_STRIDES} strides after the "
+             f"{gait_analysis.TRANSIENT_S:g} s transient, "
+             f"{beetle.walk_seconds({'f_hz': 0.1, **steady}, base['duration']):g} s at 0.1 Hz")
     p = {}
     p["fig7_3B"] = _p2p("Fig. 7.3B: θ_p2p over η_a × η_j, driven by the beetle's optimised FeTi profile (f̂ = 1)",
                         {}, (_log("eta_a", 1e-1, 1e4), _log("eta_j", 1e-2, 1e2)), 5.0,
@@ -119,8 +123,7 @@ def _chapter_7() -> dict[str, SweepSpec]:
     for limb, panel, driven in (("feti", "C", "the FeTi alone (CFe locked)"), ("cfe_feti", "D", "CFe and FeTi")):
         p[f"fig7_3{panel}"] = SweepSpec(
             title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {driven} driven "
-                  f"by the optimised activation profiles at 1.2 Hz ({beetle.walk_seconds({'f_hz': 1.2}, 4.0):g} s: "
-                  f"{n_steady} strides after {gait_analysis.TRANSIENT_S:g} s)",
+                  "by the optimised activation profiles at 1.2 Hz (4 s)",
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
             fixed={"mode": "fixed", "drive": "profile", "limb": limb, **PROFILE_READINGS["rest"]}, model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
@@ -129,7 +132,7 @@ def _chapter_7() -> dict[str, SweepSpec]:
         p[f"fig7_6_{metric}"] = SweepSpec(
             title=f"Fig. 7.6: {symbol[metric]} over f × S_mass (beetle, flat ground, {walks})", metric=metric,
             axes=(_log("f_hz", 0.1, 10.0, 20), Axis(name="S_mass", start=1.0, stop=20.0, count=20, scale="linear")),
-            fixed={"terrain": "flat"}, **base)
+            fixed={"terrain": "flat", **steady}, **base)
     for name, what in (("eta_j_scale", "the joints' stiffness (η_j)"), ("eta_a", "the MTUs' η_a"),
                        ("alpha", "the controller's α")):
         start, stop = (0.2, 5.0) if name != "eta_a" else (20.0, 500.0)

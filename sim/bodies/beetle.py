@@ -79,10 +79,11 @@ class BeetleSetup(Validated):
     S_m_unit: str = param("dyn_cm", symbol="[S_m]", choices=tuple(S_M_UNITS),
                           doc="unit of Table 4.3's torque scales S_m (printed without one): dyn cm, or mN mm "
                               "as Table 7.1 prints its joint values (10 dyn cm)")
-    min_steady_strides: int = param(3, symbol="n_steady", unit="1", lo=0, hi=1000,
+    min_steady_strides: int = param(0, symbol="n_steady", unit="1", lo=0, hi=1000,
                                     doc="a walk lasts at least until its steady part (after the 2 s transient the "
-                                        "gait metrics leave out) holds this many strides of f_hz: at 0.1 Hz 32 s, "
-                                        "at 1.2 Hz no change to a 10 s walk; 0: the duration as asked")
+                                        "gait metrics leave out) holds this many strides of f_hz (3 at 0.1 Hz: "
+                                        "32.01 s; no change to a 10 s walk from 0.375 Hz on); 0: the duration as "
+                                        "asked. The Fig. 7.6 maps set 3")
     replicate: int = param(0, symbol="replicate", lo=0, hi=10_000,
                            doc="0: the walk as specified; k > 0: its initial joint angles moved by "
                                "N(0, 1e-6 rad) seeded by k (a replicate of a chaotic walk)")

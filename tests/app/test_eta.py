@@ -72,5 +72,5 @@ def test_the_service_costs_a_task_by_its_cells_own_lengths():
     task = Task(job_id="j", fn="sweep_cells", args=(spec.to_dict(), [0, 1, 2, 3], 1), timeout_s=60.0)
     assert JobManager._task_seconds(fake, task) == pytest.approx(2 * 32.01 + 2 * 10.0)
     assert JobManager._task_cost(fake, task) == pytest.approx(costs.prior("beetle", 1) * 84.02)
-    run = Task(job_id="k", fn="simulation", args=({"model": "beetle", "params": {"f_hz": 0.1}, "duration": 10.0},), timeout_s=60.0)
+    run = Task(job_id="k", fn="simulation", args=({"model": "beetle", "params": {"f_hz": 0.1, "min_steady_strides": 3}, "duration": 10.0},), timeout_s=60.0)
     assert JobManager._task_seconds(fake, run) == pytest.approx(32.01)

@@ -1,6 +1,7 @@
-"""A walk's steady part holds its strides (``min_steady_strides``, docs/model.md §10): a slow
-gait's run is lengthened past the 2 s transient, in single runs, sweep cells, limits and the
-service's cost model alike; a fast gait's is not."""
+"""A walk's steady part holds its strides (``min_steady_strides``, docs/model.md §10; the Fig.
+7.6 maps set 3): a slow gait's run is lengthened past the 2 s transient, in single runs, sweep
+cells, limits and the service's cost model alike; a fast gait's is not; unset (0), a run lasts
+what it was asked."""
 
 import numpy as np
 import pytest
@@ -19,13 +20,16 @@ def steady_strides(t: np.ndarray, f_hz: float) -> float:
     return (ts[-1] - ts[0]) * f_hz
 
 
+THREE = {"min_steady_strides": 3}
+
+
 def test_the_shortest_run_whose_steady_part_holds_the_strides():
-    assert beetle.walk_seconds({"f_hz": 0.1}, 10.0) == pytest.approx(32.01)  # 2 s + 3 strides of 10 s + a record
-    assert beetle.walk_seconds({"f_hz": 1.2}, 10.0) == 10.0  # 2 + 2.5 s < 10 s: unchanged
-    assert beetle.walk_seconds({"f_hz": 1.2}, 4.0) == pytest.approx(4.51)
-    assert beetle.walk_seconds({"f_hz": 0.1, "min_steady_strides": 0}, 10.0) == 10.0
-    assert beetle.walk_seconds({"f_hz": 0.0}, 10.0) == 10.0  # no gait, no stride
-    assert beetle.walk_seconds({"f_hz": 10.0}, 0.2) == pytest.approx(0.62)  # short: steady from half the run
+    assert beetle.walk_seconds({"f_hz": 0.1, **THREE}, 10.0) == pytest.approx(32.01)  # 2 s + 3 strides + a record
+    assert beetle.walk_seconds({"f_hz": 1.2, **THREE}, 10.0) == 10.0  # 2 + 2.5 s < 10 s: unchanged
+    assert beetle.walk_seconds({"f_hz": 1.2, **THREE}, 4.0) == pytest.approx(4.51)
+    assert beetle.walk_seconds({"f_hz": 0.1}, 10.0) == 10.0  # the default, 0: as asked
+    assert beetle.walk_seconds({"f_hz": 0.0, **THREE}, 10.0) == 10.0  # no gait, no stride
+    assert beetle.walk_seconds({"f_hz": 10.0, **THREE}, 0.2) == pytest.approx(0.62)  # short: steady from half the run
     for f in (0.1, 0.37, 1.2, 3.0, 10.0):
         for n in (1, 3, 5):
             d = beetle.walk_seconds({"f_hz": f, "min_steady_strides": n}, 0.1)
@@ -38,18 +42,19 @@ def test_the_fig_7_6_map_asks_for_each_cells_own_length():
     spec = presets.get("fig7_6_cfe_rmse_deg").with_count(3)  # f = 0.1, 1, 10 Hz
     seconds = spec.cell_seconds().reshape(spec.shape)
     f = spec.axis_values()["f_hz"]
-    np.testing.assert_allclose(seconds, np.array([[beetle.walk_seconds({"f_hz": x}, 10.0)] * 3 for x in f]))
+    np.testing.assert_allclose(seconds, np.array([[beetle.walk_seconds({"f_hz": x, **THREE}, 10.0)] * 3 for x in f]))
+    assert spec.fixed["min_steady_strides"] == presets.FIG7_6_STEADY_STRIDES == 3
     assert seconds[0, 0] == pytest.approx(32.01) and np.all(seconds[1:] == 10.0)
     assert "10 s," in spec.title and "32.01 s at 0.1 Hz" in spec.title
     assert models.get("antagonistic").seconds({}, 5.0) == 5.0  # a model without a rule: the duration
 
 
 def test_limits_judge_the_real_length_of_a_run():
-    slow = {"model": "beetle", "params": {"f_hz": 0.02}, "duration": 10.0}  # 2 s + 150 s
+    slow = {"model": "beetle", "params": {"f_hz": 0.02, **THREE}, "duration": 10.0}  # 2 s + 150 s
     with pytest.raises(ParameterError, match="duration.*152"):
         RunRequest.parse(slow, Limits(max_duration_costly_s=60.0))
     RunRequest.parse({**slow, "params": {"f_hz": 0.02, "min_steady_strides": 0}}, Limits(max_duration_costly_s=60.0))
-    sweep = SweepSpec(model="beetle", metric="cfe_rmse_deg", duration=10.0,
+    sweep = SweepSpec(model="beetle", metric="cfe_rmse_deg", duration=10.0, fixed=THREE,
                       axes=(Axis(name="f_hz", start=0.02, stop=1.0, count=2, scale="log"),))
     with pytest.raises(ParameterError, match="spec.duration"):
         Limits(max_duration_costly_s=60.0).check_sweep(sweep)
@@ -62,13 +67,13 @@ def test_a_slow_cell_walks_three_steady_strides_and_a_fast_cell_is_unchanged():
     """A sweep task's cells at 0.1 and 1.2 Hz, one batch each: the 0.1 Hz walk lasts 32 s and its
     metrics' steady part holds 3 strides; the 1.2 Hz walk lasts the asked 10 s and equals its
     single run of 10 s (the cells of another length do not change it)."""
-    spec = SweepSpec(model="beetle", metric="cfe_rmse_deg", duration=10.0, fixed={"terrain": "flat"},
+    spec = SweepSpec(model="beetle", metric="cfe_rmse_deg", duration=10.0, fixed={"terrain": "flat", **THREE},
                      axes=(Axis(name="f_hz", start=0.1, stop=1.2, count=2, scale="log"),))
     batch = spec.cell_batch(np.arange(2))
     slow, fast = beetle._simulate_cells(batch)
     assert slow.t[-1] >= 32.0 and steady_strides(slow.t, 0.1) >= 3.0
     assert fast.t[-1] == pytest.approx(10.0)
-    alone = beetle.run_flat({"terrain": "flat", "f_hz": batch.cell(1)["f_hz"]}, 10.0)
+    alone = beetle.run_flat({"terrain": "flat", "f_hz": batch.cell(1)["f_hz"], **THREE}, 10.0)
     np.testing.assert_array_equal(fast.q_deg, alone.q_deg)
     assert fast.metrics["cfe_rmse_deg"] == alone.metrics["cfe_rmse_deg"]
     # The request layer runs a clicked cell as long as its sweep did.
