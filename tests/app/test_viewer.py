@@ -28,7 +28,8 @@ def locust_replay() -> dict:
 
 @pytest.fixture(scope="module")
 def beetle_replay() -> dict:
-    return beetle.run_flat({}, 1.0, replay_fps=30).replay
+    # the walk the framing was written for: the 5 % band's gains (docs/model.md §10, issue 27)
+    return beetle.run_flat({"kp_thc": 2.0, "kp_cfe": 2.0, "kp_feti": 2.0}, 1.0, replay_fps=30).replay
 
 
 @pytest.fixture()
