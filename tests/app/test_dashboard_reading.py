@@ -363,7 +363,8 @@ def test_the_visible_text_has_no_internal_name_and_no_long_float(tab, live_serve
 
 def test_a_dimensional_axis_has_no_line_at_1(tab, live_server):
     spec = {k: v for k, v in preset(live_server, "fig7_6_cfe_rmse_deg")["spec"].items() if k not in ("title", "preset")}
-    spec = {**spec, "duration": 0.2, "axes": [{**a, "count": 2} for a in spec["axes"]]}
+    spec = {**spec, "duration": 0.2, "fixed": {**spec["fixed"], "min_steady_strides": 0},  # 0.2 s as asked
+            "axes": [{**a, "count": 2} for a in spec["axes"]]}
     tab.open(live_server, spec_hash(spec))
     tab.page.wait_for_function("window.dashboardState().sweepStatus === 'done' && "
                                "((document.getElementById('map').layout || {}).shapes || null)")
