@@ -17,7 +17,7 @@ def messy_beetle_spec(server) -> dict:
     """Fig. 7.6's beetle sweep on a 3 x 3 log grid of 0.5 s runs: the middle cell's f
     (sqrt(0.8 * 2) Hz) and S_mass (sqrt(3)) have 16 significant digits."""
     spec = {k: v for k, v in preset(server, "fig7_6_mean_speed_cm_s")["spec"].items() if k not in ("title", "preset")}
-    # 0.5 s as asked: min_steady_strides 0 (the preset's 3 would make each walk 5.76-3.76 s)
+    # 0.5 s as asked: min_steady_strides 0 (the preset's 3 would make these walks 3.02-5.76 s)
     return {**spec, "duration": 0.5, "fixed": {**spec["fixed"], "min_steady_strides": 0},
             "axes": [{"name": "f_hz", "start": 0.8, "stop": 2.0, "count": 3, "scale": "log"},
                      {"name": "S_mass", "start": 1.0, "stop": 3.0, "count": 3, "scale": "log"}]}
