@@ -12,8 +12,8 @@ from sim.bodies.controllers import PDMuscleController, TripodGait
 
 BODY_LENGTH_CM = 1.41  # thorax 0.51 + abdomen 0.90 (Table 4.2)
 #: The walking tests' controller: the gains of the 5 % band (2/rad, docs/model.md §10), with which
-#: the default body walks. The tuning procedure's gains (TUNED_KP, 2 % band) turn it over at
-#: 1.2 Hz (issue 27, recorded in docs/model.md §10); these tests are of the walk's mechanics.
+#: the default body walks. With the tuning procedure's gains (TUNED_KP, 2 % band) it leans beyond
+#: 30 deg at 1.2 Hz (issue 27, recorded in docs/model.md §10); these tests are of the walk's mechanics.
 WALKING = PDMuscleController(kp_thc=2.0, kp_cfe=2.0, kp_feti=2.0)
 
 

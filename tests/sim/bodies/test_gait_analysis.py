@@ -41,7 +41,7 @@ def test_walking_shows_one_stance_bar_per_leg_per_stride(f_hz):
     """As in Fig. 7.5C: over the steady 4 s, each leg's stance bars number its strides (the
     window's edges may cut one), and the two tripods are half a cycle apart. Rest lengths and
     the gains (4, 6, 6/rad) the debounce window was set with (docs/model.md §10; the tuning
-    procedure's rest-length gains since issue 27, 25/rad, turn the body over); the printed
+    procedure's rest-length gains since issue 27, 25/rad, are not those); the printed
     default walks a tripod too (tests/sim/bodies/test_readings.py) with, at 1.2 Hz, one hind
     leg's extra brush."""
     r = beetle.run_flat({"f_hz": f_hz, "length_convention": "rest", "kp_thc": 4.0, "kp_cfe": 6.0, "kp_feti": 6.0},

@@ -101,7 +101,7 @@ def test_the_gains_follow_the_length_reading_unless_set():
 @pytest.mark.slow
 def test_the_printed_default_walks_a_tripod_upright():
     """The default readings (printed lengths, contralateral exclusions) at 1.2 Hz with the 5 %
-    band's gains (2/rad, docs/model.md §10: the tuning procedure's 4/5/4 turn this body over): a
+    band's gains (2/rad, docs/model.md §10: with the tuning procedure's 4/5/4 this body leans beyond 30 deg): a
     tripod-like gait, the body within 30 deg of level, the CFe amplitude near its target. With
     every body pair excluded from contact the printed lengths also track within 3 deg RMSE;
     with contralateral exclusions the ipsilateral legs touch and the error grows
