@@ -28,10 +28,10 @@ def test_the_axes_are_the_declared_readings_with_their_declared_choices():
 def test_a_choice_added_to_a_declaration_is_explored(monkeypatch):
     infos = beetle.parameter_infos()
     more = {**infos, "mass_scaling": dataclasses.replace(infos["mass_scaling"],
-                                                         choices=(*infos["mass_scaling"].choices, "all_segments"))}
+                                                         choices=(*infos["mass_scaling"].choices, "a_fourth_reading"))}
     monkeypatch.setattr(beetle, "parameter_infos", lambda: more)
     combos = ex.combinations()
-    assert sum(c["mass_scaling"] == "all_segments" for c in combos) == len(combos) // len(more["mass_scaling"].choices)
+    assert sum(c["mass_scaling"] == "a_fourth_reading" for c in combos) == len(combos) // len(more["mass_scaling"].choices)
 
 
 def test_the_small_table_is_the_defaults_and_the_first_readings_other_choices():

@@ -26,13 +26,14 @@ PIN = Path(__file__).parent / "pins" / "trajectories_before_mtu_recording.npz"
 
 def test_recording_mtu_torques_changed_no_trajectory():
     pin = np.load(PIN)
-    flat = run_flat({"f_hz": 1.2}, 0.4)
-    uneven = run_flat({"f_hz": 1.2, "terrain": "uneven", "replicate": 2}, 0.4)
+    pinned = {"kp_thc": 2.0, "kp_cfe": 2.0, "kp_feti": 2.0}  # the default gains the pin was written with
+    flat = run_flat({"f_hz": 1.2, **pinned}, 0.4)
+    uneven = run_flat({"f_hz": 1.2, "terrain": "uneven", "replicate": 2, **pinned}, 0.4)
     for name, run in (("flat", flat), ("uneven", uneven)):
         np.testing.assert_array_equal(run.q_deg, pin[f"{name}_q_deg"])
         np.testing.assert_array_equal(run.path, pin[f"{name}_path"])
         np.testing.assert_array_equal(run.activation, pin[f"{name}_activation"])
-    joint, opts = locust.from_flat({})
+    joint, opts = locust.from_flat({"lmin_ratio": 0.5})  # the default L_min/L_0 the pin was written with
     lr = locust.simulate(joint, locust.protocol("spikes_5_at_20hz", "activation", joint.activation), 0.3, opts)
     np.testing.assert_array_equal(lr.theta, pin["locust_theta"])
     np.testing.assert_array_equal(lr.torque, pin["locust_torque"])
