@@ -238,6 +238,14 @@ def run(cells: Sequence[Cell], duration: float, *, record_every: int = 10, repla
     return out
 
 
+def _initial_poses(batch: Batch, models: list[mujoco.MjModel]) -> None:
+    """Each simulation starts from its own model's initial pose (``qpos0``: its standing height,
+    its uneven ground's highest box). The batch's data are made from the first model, so without
+    this every cell started at the first cell's height, and a 0.8 cm posture batched behind a
+    0.42 cm one started with its legs in the ground and turned over."""
+    batch.bind("qpos")[:] = np.stack([m.qpos0 for m in models])
+
+
 def _per_cell_controls(cells, h: float) -> dict:
     """Per cell: the gait's numbers, the drive mode, PD gains, the activation filter's weight
     per step, eta_a per joint and L_min/L_0 (arrays over the batch, as :func:`_control` takes them)."""
@@ -370,6 +378,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
     N = len(cells)
     batch = Batch(m, N, nthread)
     _per_simulation(batch, models)
+    _initial_poses(batch, models)
     damping = batch.expand("dof_damping")
     jids = np.array([m.joint(f"{leg}_{j}").id for leg in LEGS for j in JOINTS])
     qadr = m.jnt_qposadr[jids].astype(np.int64)

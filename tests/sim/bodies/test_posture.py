@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from sim.bodies import beetle, beetle_body as B, posture as P
+from sim.bodies import beetle, beetle_body as B, beetle_engine, posture as P
 from sim.data import thesis
 from sim.params import ParameterError
 
@@ -117,3 +117,15 @@ def test_re_solving_reproduces_the_stored_posture():
         a, b = again.geometry[pair], SOLVED.geometry[pair]
         for k in ("yaw_deg", "coxa_down_deg", "femur_up_deg"):
             assert getattr(a, k) == pytest.approx(getattr(b, k), abs=0.5)
+
+
+def test_a_batch_of_both_postures_equals_their_single_runs():
+    """Each simulation of a batch starts from its own model's pose: the solved posture stands
+    0.38 cm higher than ours, and batched behind ours it once started with its legs in the ground."""
+    cells = [{"f_hz": 1.2, "posture": "ours"}, {"f_hz": 1.2, "posture": "solved"}]
+    batched = beetle_engine.run([beetle.cell_of(c) for c in cells], 0.3)
+    for c, b in zip(cells, batched):
+        (single,) = beetle_engine.run([beetle.cell_of(c)], 0.3)
+        np.testing.assert_array_equal(b.q_deg, single.q_deg)
+        np.testing.assert_array_equal(b.path, single.path)
+    assert batched[1].path[0, 2] > batched[0].path[0, 2] + 0.3
