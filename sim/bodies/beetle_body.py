@@ -110,7 +110,7 @@ class BeetleParams(Validated):
                                   "the insect body weight'); all_segments: S_mass multiplies every body's mass and "
                                   "inertia, legs included (sec. 7.2.3: 'S_mass x m_body', 'greater gravitational "
                                   "and inertial demands placed on the legs')")
-    posture: str = param("ours", symbol="posture", choices=tuple(POSTURES),
+    posture: str = param("solved", symbol="posture", choices=tuple(POSTURES),
                          doc="leg placement and standing height: ours (0.42 cm), or solved from the thesis "
                              "(the torso's centre at sec. 7.2.3's 0.8 cm, passive support, no self-contact "
                              "over the 1.2 Hz gait; docs/model.md §10)")

@@ -36,6 +36,31 @@ def rule_section(r: rd.Readings) -> list[str]:
           _row(["reading", "printed choice", "its walk", "other", "its walk", "kept"]), _row(["---"] * 6)]
     for st in r.rule:
         L.append(_row([st.param, st.printed, _walk(st.printed_walk), st.other, _walk(st.other_walk), st.chosen]))
+    return L + [""] + sets_section(r)
+
+
+def sets_section(r: rd.Readings) -> list[str]:
+    """The rule over whole sets (docs/model.md 7q): every candidate in the order of preference."""
+    from sim.bodies.beetle import parameter_infos
+    defaults = {n: parameter_infos()[n].default for n, _, _ in rd.BEETLE_READINGS}
+    L = ["### The rule over whole sets (docs/model.md 7q)", "",
+         f"Every combination of the readings walks the 1.2 Hz flat gait ({r.duration:g} s, replicates "
+         f"0-{rd.REPLICATES - 1}, median (range)) with its length reading's tuned gains; the chosen set is the "
+         "first that works, in this order (fewest non-printed choices first). A reading whose choices build the same "
+         "model here keeps its printed choice.", "",
+         _row(["not printed", "choices", "walk", "works"]), _row(["---"] * 4)]
+    for st in r.sets:
+        L.append(_row([", ".join(st.non_printed) or "none (the set as printed)",
+                       ", ".join(f"{k} = {v}" for k, v in st.choices.items()), _walk(st.walk),
+                       "yes" if st.works else "no"]))
+    if r.chosen_set is None:
+        L += ["", "No set works: the defaults stay as they were."]
+    else:
+        moved = [f"{k}: {defaults[k]} (default) against {v} (the rule)" for k, v in r.chosen_set.items()
+                 if defaults[k] != v]
+        L += ["", "Chosen: " + ", ".join(f"{k} = {v}" for k, v in r.chosen_set.items()) + ". "
+              + ("The defaults are this set." if not moved else "**The defaults differ from it:** " + "; ".join(moved)
+                 + ".")]
     return L + [""]
 
 

@@ -129,6 +129,56 @@ def beetle_rule(duration: float = 10.0) -> list[RuleStep]:
     return steps
 
 
+@dataclass(frozen=True)
+class SetWalk:
+    """One candidate of :func:`closest_working_set`: its choices, how many are not the printed
+    one, its walk (None: the model refuses it) and whether it works."""
+
+    choices: dict
+    non_printed: tuple[str, ...]
+    walk: Walks | None
+    works: bool
+
+
+def _same_model(name: str, a, b, base: dict) -> bool:
+    """Whether two choices of reading ``name`` build the same beetle at ``base``: every array of
+    the compiled MuJoCo models equal (masses, inertias, geometry, contact filters, ...) and the
+    engine's cells equal otherwise. Then the rule's walk cannot tell them apart."""
+    from sim.bodies import beetle_body
+    ca, cb = beetle.cell_of({**base, name: a}), beetle.cell_of({**base, name: b})
+    if {**vars(ca), "body": None} != {**vars(cb), "body": None}:
+        return False
+    ma, mb = beetle_body.compile_model(ca.body), beetle_body.compile_model(cb.body)
+    for k in dir(ma):
+        va = getattr(ma, k, None)
+        if isinstance(va, np.ndarray) and not np.array_equal(va, getattr(mb, k), equal_nan=True):
+            return False
+    return True
+
+
+def closest_working_set(duration: float = 10.0) -> tuple[dict | None, list[SetWalk]]:
+    """docs/model.md 7q's rule over whole sets: every combination of :data:`BEETLE_READINGS`
+    (printed or other choice) walks the 1.2 Hz flat gait (replicates 0-4, each set with its
+    length reading's tuned gains); the chosen set is the working one with the fewest non-printed
+    choices, ties going to the set whose non-printed choices stand latest in the table. Returns
+    (the chosen choices or None, every candidate in the order of preference)."""
+    import itertools
+    base = {"f_hz": 1.2, "terrain": "flat"}
+    tested = [(n, p, o) for n, p, o in BEETLE_READINGS if not _same_model(n, p, o, {**base, **AS_PRINTED})]
+    fixed = {n: p for n, p, _ in BEETLE_READINGS}
+    sets = []
+    for flips in itertools.product((False, True), repeat=len(tested)):
+        choices = {**fixed, **{n: (o if f else p) for (n, p, o), f in zip(tested, flips)}}
+        # preference: fewer non-printed choices, then non-printed ones later in the table
+        rank = (sum(flips), tuple(flips))
+        sets.append((rank, choices, tuple(n for (n, _, _), f in zip(tested, flips) if f)))
+    sets.sort(key=lambda x: x[0])
+    walks = replicated([{**base, **c} for _, c, _ in sets], duration)
+    out = [SetWalk(c, non, w, upright(w)[0]) for (_, c, non), w in zip(sets, walks)]
+    chosen = next((s.choices for s in out if s.works), None)
+    return chosen, out
+
+
 def region(readings: dict[str, dict], points=POINTS, duration: float = 10.0) -> dict[str, list]:
     """The region-of-interest points (flat, 5 replicates) under each named set of readings."""
     return {label: replicated([{**r, "f_hz": f, "S_mass": s, "terrain": "flat"} for f, s in points], duration)
@@ -142,6 +192,8 @@ class Readings:
     tuning: dict[str, tuple]
     rule: tuple[RuleStep, ...]
     region: dict[str, list]
+    chosen_set: dict | None = None  # closest_working_set's choice (None: no set works)
+    sets: tuple[SetWalk, ...] = ()
     points: tuple = POINTS
     duration: float = 10.0
 
@@ -152,10 +204,12 @@ def compute(small: bool = False) -> Readings:
     convs = ("rest", "printed")
     duration, points = (4.0, POINTS[:1]) if small else (10.0, POINTS)
     sets = {"rest": {"length_convention": "rest"}, "printed": {"length_convention": "printed"}, "as printed": AS_PRINTED}
+    chosen, candidates = closest_working_set(duration)
     return Readings(locust=tuple(locust_reading(c) for c in convs),
                     locust_lmin={c: locust_lmin_scan(c) for c in convs},
                     tuning={c: ramp_tuning(c) for c in convs}, rule=tuple(beetle_rule(duration)),
-                    region=region(sets, points, duration), points=points, duration=duration)
+                    region=region(sets, points, duration), points=points, duration=duration,
+                    chosen_set=chosen, sets=tuple(candidates))
 
 
 
