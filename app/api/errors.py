@@ -3,6 +3,7 @@ a full queue is a 429 with Retry-After; nothing escapes as a 500 without a reaso
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 import sqlite3
@@ -39,7 +40,7 @@ class MessageOut(BaseModel):
 def field_error(field: str, reason: str, status: int = 422, where: str = "body",
                 type_: str = "value_error") -> JSONResponse:
     loc = [where, *[p for p in field.split(".") if p]]
-    return JSONResponse({"detail": [{"loc": loc, "msg": reason, "type": type_}]}, status_code=status)
+    return JSONResponse({"detail": bounded([{"loc": loc, "msg": reason, "type": type_}], 1)}, status_code=status)
 
 
 #: Responses every route may give, for the OpenAPI document.
@@ -53,6 +54,17 @@ BUSY = {429: {"model": MessageOut, "description": "queue full; retry after the R
 MAX_ERRORS = 5
 #: The echo of refused input keeps this many levels, items and characters (a refusal is small).
 ECHO_DEPTH, ECHO_ITEMS, ECHO_CHARS = 3, 10, 200
+#: Every other text of a refusal is cut too: a message (pydantic repeats a union's whole tag in
+#: it), each part of a location (an unknown field's name is the client's) and how many parts.
+MSG_CHARS, LOC_CHARS, LOC_PARTS = 240, 64, 12
+#: The whole refusal stays under this many bytes of JSON, whatever the body: past it the
+#: echoes go first, then the last listed errors (counted in the "more_errors" entry).
+MAX_REFUSAL_BYTES = 2000
+
+
+def _cut(text, limit: int) -> str:
+    text = str(text)
+    return text if len(text) <= limit else text[:limit] + "…"
 
 
 def _clean(x, depth: int = ECHO_DEPTH):
@@ -76,13 +88,37 @@ def _clean(x, depth: int = ECHO_DEPTH):
     return x if isinstance(x, (int, float, bool, type(None))) else str(x)[:ECHO_CHARS]
 
 
+def _item(e: dict) -> dict:
+    """One error with every text cut: its message, its location's parts, its type, its echo."""
+    loc = [p if isinstance(p, int) else _cut(p, LOC_CHARS) for p in list(e.get("loc", ()))[:LOC_PARTS]]
+    if len(e.get("loc", ())) > LOC_PARTS:
+        loc.append("…")
+    out = {"loc": loc, "msg": _cut(e.get("msg", "invalid"), MSG_CHARS), "type": _cut(e.get("type", "value_error"), 64)}
+    if "input" in e:
+        out["input"] = _clean(e["input"])
+        if len(json.dumps(out["input"])) > 2 * ECHO_CHARS:  # many items of the longest strings
+            out["input"] = _cut(json.dumps(out["input"]), ECHO_CHARS)
+    return out
+
+
 def bounded(detail: list[dict], total: int) -> list[dict]:
-    """The first MAX_ERRORS of ``total`` errors, and one entry saying how many more."""
-    shown = detail[:MAX_ERRORS]
-    if total > len(shown):
-        shown.append({"loc": ["body"], "msg": f"and {total - len(shown)} more errors (only the first "
-                                              f"{len(shown)} are listed)", "type": "more_errors"})
-    return shown
+    """The first MAX_ERRORS of ``total`` errors, each cut (``_item``), and one entry saying how
+    many more; under MAX_REFUSAL_BYTES in all."""
+    shown = [_item(e) for e in detail[:MAX_ERRORS]]
+
+    def with_more(items):
+        if total > len(items):
+            return items + [{"loc": ["body"], "msg": f"and {total - len(items)} more errors (only the first "
+                                                     f"{len(items)} are listed)", "type": "more_errors"}]
+        return items
+
+    for i in reversed(range(len(shown))):  # the echoes go first, from the last error on
+        if len(json.dumps(with_more(shown))) <= MAX_REFUSAL_BYTES:
+            break
+        shown[i].pop("input", None)
+    while len(shown) > 1 and len(json.dumps(with_more(shown))) > MAX_REFUSAL_BYTES:
+        shown.pop()
+    return with_more(shown)
 
 
 def install_error_handlers(app: FastAPI) -> None:
@@ -91,7 +127,7 @@ def install_error_handlers(app: FastAPI) -> None:
         body = {"body": exc.body} if isinstance(exc.body, (dict, list)) else None
         errors = exc.errors()
         detail = [{"loc": error_loc(e, body), "msg": error_message(e), "type": e.get("type", "value_error"),
-                   **({"input": _clean(e["input"])} if "input" in e else {})} for e in errors[:MAX_ERRORS]]
+                   **({"input": e["input"]} if "input" in e else {})} for e in errors[:MAX_ERRORS]]
         return JSONResponse({"detail": bounded(detail, len(errors))}, status_code=422)
 
     @app.exception_handler(ParameterError)
@@ -100,7 +136,7 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException):
-        if exc.status_code == 422 and isinstance(exc.detail, list) and len(exc.detail) > MAX_ERRORS:
+        if exc.status_code == 422 and isinstance(exc.detail, list):
             return JSONResponse({"detail": bounded(list(exc.detail), len(exc.detail))}, status_code=422,
                                 headers=getattr(exc, "headers", None))
         # FastAPI answers a JSON body that is not UTF-8 with a bare 400; it is invalid JSON like any

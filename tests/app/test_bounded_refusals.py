@@ -84,3 +84,35 @@ def test_json_of_any_depth_is_a_422(client, depth, shape):
 def test_a_live_run_takes_a_bounded_set_of_parameters(client):
     r = client.post("/api/viewer/live", json={"params": {f"p{i}": 1 for i in range(65)}, "duration": 1})
     assert r.status_code == 422 and r.json()["detail"][0]["type"] == "too_long"
+
+
+HUGE = 1_900_000  # characters: under the 2 MB body limit, so the body is read and refused field by field
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    from tests.app.live_server import running_server
+    with running_server(tmp_path_factory.mktemp("bounded-http"), env={"IJL_WORKERS": "1"}) as s:
+        yield s
+
+
+@pytest.mark.parametrize("url,body", [
+    ("/api/simulations", {"model": "x" * HUGE}),  # a union's tag: pydantic repeats it in its message
+    ("/api/sweeps", {"spec": {"model": "x" * HUGE}}),
+    ("/api/simulations", {"model": "antagonistic", "stimulus": {"kind": "x" * HUGE}}),
+    ("/api/simulations", {"model": "antagonistic", "params": {"x" * HUGE: 1}}),  # a field's name in loc
+    ("/api/simulations", {"model": "antagonistic", "params": {"eta_a": "x" * HUGE}}),  # check_value's reason
+    ("/api/fits", {"model": "x" * (HUGE // 2), "trace_id": "y" * (HUGE // 2)}),
+    ("/api/simulations", {"model": "antagonistic", "params": {f"p{i}": {f"q{j}": "x" * 300 for j in range(10)}
+                                                             for i in range(10)}}),  # wide echoes
+    ("/api/viewer/live", {"model": "x" * HUGE, "duration": 1}),
+])
+def test_every_refusal_over_http_stays_under_2_kb_whatever_the_body(server, url, body):
+    from app.api.errors import MAX_REFUSAL_BYTES
+    with server.api() as api:
+        r = api.post(url, json=body)
+    assert r.status_code == 422, r.text[:300]
+    assert len(r.content) <= MAX_REFUSAL_BYTES <= 2048
+    detail = r.json()["detail"]
+    assert detail and all(isinstance(d["msg"], str) and d["loc"][0] == "body" for d in detail)
+    assert "x" * 300 not in r.text
