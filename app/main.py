@@ -45,7 +45,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         if settings.viewer:
             from app.viewer import Viewer
             app.state.viewer = Viewer(host=settings.host, port=settings.viewer_port,
-                                      allowed_hosts=settings.allowed_hosts)
+                                      allowed_hosts=settings.allowed_hosts, dashboard_port=settings.port)
         try:
             yield
         finally:

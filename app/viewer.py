@@ -145,12 +145,13 @@ class Viewer:
     taken, so the real one is read back) showing one replay at a time."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = 8080, *, fps: float = 60.0,
-                 allowed_hosts=None):
+                 allowed_hosts=None, dashboard_port: int = 0):
         import viser
 
         from app.api.security import default_hosts
         from app.viewer_guard import install
-        install(allowed_hosts or default_hosts(host))  # Host and Origin checks on viser's port
+        # Host and Origin checks on viser's port; only the dashboard may frame it.
+        install(allowed_hosts or default_hosts(host), dashboard_port)
         self._viser = viser
         self._host = host
         self._server = viser.ViserServer(host=host, port=port, label="Insect joint lab", verbose=False)

@@ -11,6 +11,15 @@ puts a subclass there that puts a check in front of viser's own ``process_reques
 * a WebSocket upgrade whose ``Origin`` is not the viewer's own page (``http://`` and the
   request's ``Host``) is answered 403. A request without ``Origin`` (not a browser) passes.
 
+Every HTTP answer of the port (viser's page and files, and these 403s) carries a
+Content-Security-Policy whose ``frame-ancestors`` names the dashboard's origins only (the
+dashboard frames the viewer from its own port; any other site may not, so it cannot trick
+clicks into it), with ``object-src 'none'`` and ``base-uri 'none'``, and ``X-Frame-Options:
+SAMEORIGIN`` for browsers that know no ``frame-ancestors`` (browsers that do follow the
+policy and ignore this header, so the dashboard's frame still loads), ``X-Content-Type-Options:
+nosniff`` and ``Referrer-Policy: same-origin``. viser's page runs its own scripts, so the
+policy restricts framing, plugins and the base URL, not scripts.
+
 The subclass changes nothing else; ``tests/app/test_viewer_guard.py`` fails if a viser or
 websockets upgrade stops calling it.
 """
@@ -20,10 +29,35 @@ from __future__ import annotations
 import http
 import threading
 
-from app.api.security import host_name
+from app.api.security import host_name, host_names
 
 _lock = threading.Lock()
 _allowed: set[str] = {"localhost", "127.0.0.1", "::1"}
+_ancestors: list[str] = []  # origins that may frame the viewer (the dashboard's)
+
+
+def frame_ancestors(allowed_hosts, dashboard_port: int) -> list[str]:
+    """The dashboard's origins under every allowed host name ("http://127.0.0.1:8000",
+    "http://[::1]:8000"); any host on that port where "*" is allowed."""
+    names = sorted(host_names(allowed_hosts))
+    port = f":{dashboard_port}" if dashboard_port else ":*"
+    return [f"http://{'*' if n == '*' else f'[{n}]' if ':' in n else n}{port}" for n in names]
+
+
+def headers() -> list[tuple[str, str]]:
+    with _lock:
+        ancestors = " ".join(_ancestors) or "'none'"
+    return [("Content-Security-Policy", f"frame-ancestors {ancestors}; object-src 'none'; base-uri 'none'"),
+            ("X-Frame-Options", "SAMEORIGIN"), ("X-Content-Type-Options", "nosniff"),
+            ("Referrer-Policy", "same-origin")]
+
+
+def _with_headers(response):
+    if response is not None and hasattr(response, "headers"):
+        for k, v in headers():
+            if k not in response.headers:
+                response.headers[k] = v
+    return response
 
 
 def check(connection, request):
@@ -41,15 +75,17 @@ def check(connection, request):
     return None
 
 
-def install(allowed_hosts) -> None:
+def install(allowed_hosts, dashboard_port: int = 0) -> None:
     """Check every later ``websockets.asyncio.server.serve`` (viser's) against ``allowed_hosts``
-    (names, as settings ``allowed_hosts``; "*" turns the host check off, not the Origin one)."""
+    (names, as settings ``allowed_hosts``; "*" turns the host check off, not the Origin one);
+    the dashboard on ``dashboard_port`` (0: any port of an allowed host) may frame it."""
     import websockets.asyncio.server as server
 
-    names = {h if h == "*" else host_name(h) for h in allowed_hosts}
+    names = host_names(allowed_hosts)
     with _lock:
         _allowed.clear()
         _allowed.update(names)
+        _ancestors[:] = frame_ancestors(allowed_hosts, dashboard_port)
     if getattr(server.serve, "_ijl_guarded", False):
         return
     original = server.serve
@@ -61,8 +97,9 @@ def install(allowed_hosts) -> None:
             def process(connection, request):
                 refused = check(connection, request)
                 if refused is not None:
-                    return refused
-                return process_request(connection, request) if process_request is not None else None
+                    return _with_headers(refused)
+                answer = process_request(connection, request) if process_request is not None else None
+                return _with_headers(answer)
             super().__init__(*args, process_request=process, **kwargs)
 
     server.serve = guarded_serve

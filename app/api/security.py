@@ -19,7 +19,9 @@ Requests are refused before any route runs when:
 
 from __future__ import annotations
 
+import ipaddress
 import json
+import re
 from urllib.parse import urlsplit
 
 STATE_CHANGING = {b"POST", b"PUT", b"PATCH", b"DELETE"}
@@ -36,12 +38,35 @@ def default_hosts(bound: str) -> list[str]:
     return hosts
 
 
-def host_name(host: str) -> str:
-    """The name of a Host header without its port ("[::1]:8000" -> "::1")."""
+_NAME = re.compile(r"([a-z0-9_](?:[a-z0-9_.-]*[a-z0-9_])?|\*)(?::([0-9]{1,5}))?")
+_BRACKETED = re.compile(r"\[([0-9a-f:.]+)\](?::([0-9]{1,5}))?")
+
+
+def host_name(host: str) -> str | None:
+    """The name of a Host header without its port ("[::1]:8000" -> "::1"), or None when it is
+    not one: a name (letters, digits, ".", "-", "_") or a bracketed IPv6 address, then at most
+    ":" and a port of digits. ``[::1]evil.com`` and ``localhost:evil`` are None, so no allowed
+    name is read out of a header that is not that name. A bare IPv6 address (as settings
+    ``allowed_hosts`` write "::1") is itself."""
     host = host.strip().lower()
-    if host.startswith("["):
-        return host[1:host.find("]")] if "]" in host else host
-    return host.rsplit(":", 1)[0] if host.count(":") == 1 else host
+    m = _BRACKETED.fullmatch(host) or _NAME.fullmatch(host)
+    if m:
+        name = m.group(1)
+        if m.re is _BRACKETED:
+            try:
+                return str(ipaddress.IPv6Address(name))
+            except ValueError:
+                return None
+        return name
+    try:
+        return str(ipaddress.IPv6Address(host)) if ":" in host else None
+    except ValueError:
+        return None
+
+
+def host_names(hosts) -> set[str]:
+    """The names of settings ``allowed_hosts`` ("*" stays "*"; an entry that is no name is left out)."""
+    return {n for n in (host_name(h) for h in hosts) if n is not None}
 
 
 #: FastAPI's interactive API pages: their HTML starts Swagger UI and ReDoc with an inline
@@ -80,7 +105,7 @@ class EdgeGuard:
     def __init__(self, app, *, allowed_hosts, cors_origins=(), frame_origin=lambda: None):
         self.app = app
         self.any_host = "*" in allowed_hosts
-        self.hosts = {host_name(h) for h in allowed_hosts}
+        self.hosts = host_names(allowed_hosts)
         self.origins = {o.rstrip("/").lower() for o in cors_origins}
         self.frame_origin = frame_origin
 

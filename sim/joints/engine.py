@@ -262,9 +262,14 @@ def pack_params(model: str, params: dict, n: int) -> tuple[np.ndarray, dict]:
     defaults = cls(length_convention=convention)  # validates the convention too
     full = {k: v for k, v in defaults.as_dict().items() if k != "length_convention"}
     full.update(check_batch(cls, numeric))
+    for k, none in (("theta_min_deg", -np.inf), ("theta_max_deg", np.inf)):  # null: no stop
+        if full.get(k) is None:
+            full[k] = none
     full = _broadcast(full, n)
     if np.any(full["theta_min_deg"] >= full["theta_max_deg"]):
         raise ParameterError("theta_min_deg", "must be below theta_max_deg")
+    if np.any(full["valid_min_deg"] >= full["valid_max_deg"]):
+        raise ParameterError("valid_min_deg", "must be below valid_max_deg")
     P = np.zeros((n, N_P))
     rad = np.radians
     if model == "single_mtu":

@@ -14,6 +14,16 @@ from sim.joints.mtu import LENGTH_CONVENTIONS, LMIN_RATIO_DEFAULT
 from sim.params import ParameterError, Validated, param
 
 
+#: The declared range of every angle limit (stops and the valid range) [deg]: one turn either
+#: way, as the initial angle's.
+ANGLE_LIMIT_DEG = 360.0
+
+
+def stop_rad(deg: float | None, side: int) -> float:
+    """A range-of-motion stop in rad; null (no stop) is -inf (``side`` -1) or +inf (+1) inside."""
+    return side * math.inf if deg is None else math.radians(deg)
+
+
 @dataclass(frozen=True, kw_only=True)
 class JointCommon(Validated):
     """Geometry, initial state and limits common to the single-MTU and antagonistic joints."""
@@ -29,14 +39,19 @@ class JointCommon(Validated):
     gravity_zero_deg: float = param(0.0, symbol="θ_g", unit="deg", lo=-360.0, hi=360.0,
                                     doc="angle where the gravity torque -γ sin(θ-θ_g) vanishes "
                                         "(0 as printed in eqs. 4.4-4.15; 90 for a tibia hanging at rest)")
-    theta_min_deg: float = param(-math.inf, symbol="θ_min", unit="deg", allow_inf=True,
-                                 doc="range-of-motion stop (flexion); -inf for none")
-    theta_max_deg: float = param(math.inf, symbol="θ_max", unit="deg", allow_inf=True,
-                                 doc="range-of-motion stop (extension); +inf for none")
-    valid_min_deg: float = param(0.0, symbol="θ_valid,min", unit="deg", allow_inf=True,
+    # The angle limits have finite declared ranges like every number (docs/parameters.md): a stop
+    # that is not wanted is null, never infinity, and the valid range cannot be opened to
+    # +-infinity, so the unbounded flag cannot be switched off (a run beyond +-360 deg is flagged).
+    theta_min_deg: float | None = param(None, symbol="θ_min", unit="deg", lo=-ANGLE_LIMIT_DEG, hi=ANGLE_LIMIT_DEG,
+                                        kind="float", optional=True,
+                                        doc="range-of-motion stop (flexion); null for none")
+    theta_max_deg: float | None = param(None, symbol="θ_max", unit="deg", lo=-ANGLE_LIMIT_DEG, hi=ANGLE_LIMIT_DEG,
+                                        kind="float", optional=True,
+                                        doc="range-of-motion stop (extension); null for none")
+    valid_min_deg: float = param(0.0, symbol="θ_valid,min", unit="deg", lo=-ANGLE_LIMIT_DEG, hi=ANGLE_LIMIT_DEG,
                                  doc="below this angle a run is flagged unbounded (the lever "
                                      "geometry L = 1 ± cos θ folds over at 0 deg)")
-    valid_max_deg: float = param(180.0, symbol="θ_valid,max", unit="deg", allow_inf=True,
+    valid_max_deg: float = param(180.0, symbol="θ_valid,max", unit="deg", lo=-ANGLE_LIMIT_DEG, hi=ANGLE_LIMIT_DEG,
                                  doc="above this angle a run is flagged unbounded")
     length_convention: str = param("rest", symbol="L(θ)", choices=LENGTH_CONVENTIONS,
                                    doc="MTU length convention: rest (lengths measured from theta_rest) or "
@@ -44,8 +59,10 @@ class JointCommon(Validated):
 
     def __post_init__(self):
         super().__post_init__()
-        if self.theta_min_deg >= self.theta_max_deg:
+        if stop_rad(self.theta_min_deg, -1) >= stop_rad(self.theta_max_deg, 1):
             raise ParameterError("theta_min_deg", "must be below theta_max_deg")
+        if self.valid_min_deg >= self.valid_max_deg:
+            raise ParameterError("valid_min_deg", "must be below valid_max_deg")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -16,7 +16,7 @@ import numpy as np
 from dataclasses import dataclass
 
 from sim.joints import antagonistic, single_mtu
-from sim.joints.joint import JointCommon
+from sim.joints.joint import JointCommon, stop_rad
 from sim.joints.stimuli import Stimulus, activation_of
 from sim.params import Validated, param
 
@@ -49,7 +49,7 @@ def simulate_dimensional(q, joint: JointCommon, stimulus: Stimulus, duration_s: 
             return antagonistic.torque_physical(q, joint, th, om, a_fl[k2], a_ext[k2]) / q.J
     th = math.radians(joint.theta0_deg)
     om = joint.omega0
-    lo, hi = math.radians(joint.theta_min_deg), math.radians(joint.theta_max_deg)
+    lo, hi = stop_rad(joint.theta_min_deg, -1), stop_rad(joint.theta_max_deg, 1)
     out_th = np.empty(n_out + 1)
     out_om = np.empty(n_out + 1)
     out_th[0], out_om[0] = th, om

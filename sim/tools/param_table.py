@@ -25,8 +25,8 @@ leaves the joint engines' step count, torque and activation finite
 (`tests/sim/test_param_bounds.py`); several values at their bounds together can still
 overflow, and such a run or cell is flagged `overflow` (nondimensional engine) or `nonfinite`
 (the dimensional joints; MuJoCo models, which are flagged whenever MuJoCo warns), never "ok".
-docs/model.md ("Engine bounds") gives the reasons. Angle limits marked "±inf allowed" take
-infinity for "no limit".
+docs/model.md ("Engine bounds") gives the reasons. No parameter takes infinity: a
+range-of-motion stop that is not wanted is null.
 """
 
 

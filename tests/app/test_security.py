@@ -132,3 +132,70 @@ def test_over_http_a_cross_site_upload_is_refused(live_server):
         assert c.get("/api/simulations", params={"limit": 500}).json()["items"] == before
         ok = c.post("/api/simulations", json=RUN, headers={"origin": live_server.url.rstrip("/")})
         assert ok.status_code == 202, ok.text
+
+
+# ---------- issue 29: the viewer port's framing policy, a strict Host parser, finite angle limits ----------
+
+@pytest.mark.slow
+def test_over_http_the_viewer_port_may_be_framed_by_the_dashboard_only(live_server):
+    port = live_server.url.rsplit(":", 1)[1].strip("/")
+    viewer = f"http://127.0.0.1:{live_server.viewer_port}/"
+    import httpx
+    for answer in (httpx.get(viewer, timeout=20), httpx.get(viewer + "no-such-file", timeout=20),
+                   httpx.get(viewer, headers={"host": "evil.example"}, timeout=20)):
+        csp = directives(answer.headers["content-security-policy"])
+        # The dashboard's origins under the allowed hosts (the tests' settings add "testserver").
+        assert {f"http://127.0.0.1:{port}", f"http://localhost:{port}", f"http://[::1]:{port}"} <= set(
+            csp["frame-ancestors"])
+        assert all(a.endswith(f":{port}") and "*" not in a for a in csp["frame-ancestors"])
+        assert csp["object-src"] == ["'none'"] and csp["base-uri"] == ["'none'"]
+        assert answer.headers["x-frame-options"] == "SAMEORIGIN"
+        assert answer.headers["x-content-type-options"] == "nosniff"
+
+
+BAD_HOSTS = ["[::1]evil.com", "localhost:evil", "localhost:80:80", "[::1]:80evil", "127.0.0.1 evil", "[evil]",
+             "localhost.", "localhost@evil.example", "evil.example#localhost", "", "[::1", "::1]"]
+
+
+@pytest.mark.slow
+def test_over_http_a_host_header_that_is_not_strictly_an_allowed_name_is_refused(live_server):
+    import httpx
+    port = live_server.url.rsplit(":", 1)[1].strip("/")
+    with live_server.api() as c:
+        for host in BAD_HOSTS:
+            assert c.get("/api/health", headers={"host": host}).status_code == 400, host
+        for host in (f"[::1]:{port}", "[::1]", "LOCALHOST", f"127.0.0.1:{port}", f"[0:0::1]:{port}"):
+            assert c.get("/api/health", headers={"host": host}).status_code == 200, host
+    for host in BAD_HOSTS[:6]:
+        r = httpx.get(f"http://127.0.0.1:{live_server.viewer_port}/", headers={"host": host}, timeout=20)
+        assert r.status_code in (400, 403), host
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["theta_min_deg", "theta_max_deg", "valid_min_deg", "valid_max_deg"])
+@pytest.mark.parametrize("value", ["Infinity", "-Infinity", "1e308", "-1e308", "361", "-361"])
+def test_over_http_the_angle_limits_have_finite_ranges(live_server, name, value):
+    body = ('{"model": "single_mtu_dimensional", "params": {"%s": %s}, "duration": 0.01}' % (name, value)).encode()
+    with live_server.api() as c:
+        r = c.post("/api/simulations", content=body, headers={"content-type": "application/json"})
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"][0]["loc"] == ["body", "params", name]
+
+
+@pytest.mark.slow
+def test_over_http_no_stop_is_null_and_the_valid_range_cannot_be_opened(live_server):
+    from tests.app.conftest import wait_job
+    with live_server.api() as c:
+        r = c.post("/api/simulations", json={"model": "single_mtu_dimensional", "duration": 0.01,
+                                             "params": {"theta_min_deg": None, "theta_max_deg": None}})
+        assert r.status_code in (200, 202), r.text
+        assert wait_job(c, f"/api/simulations/{r.json()['id']}")["status"] == "done"
+        r = c.post("/api/simulations", json={"model": "antagonistic", "duration": 1.0,
+                                             "params": {"valid_min_deg": 100.0, "valid_max_deg": 100.0}})
+        assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "params", "valid_min_deg"]
+        models = {m["name"]: m for m in c.get("/api/models").json()["models"]} if isinstance(
+            c.get("/api/models").json(), dict) else {m["name"]: m for m in c.get("/api/models").json()}
+    params = {p["name"]: p for p in models["antagonistic"]["params"]}
+    for name in ("theta_min_deg", "theta_max_deg", "valid_min_deg", "valid_max_deg"):
+        assert params[name]["min"] == -360 and params[name]["max"] == 360, params[name]
+    assert params["theta_min_deg"]["default"] is None

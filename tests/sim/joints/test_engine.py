@@ -58,13 +58,15 @@ def test_euler_at_thesis_step_converges_to_rk4():
 def test_stiff_euler_cell_is_flagged_not_raised():
     """Table 5.1 (J_hat = 1e-4) under Euler at h = 1e-3 blows up: flagged NONFINITE (or UNBOUNDED), not raised."""
     p = SingleMTUParams.table_5_1().as_dict()
-    open_range = {"valid_min_deg": -math.inf, "valid_max_deg": math.inf}
-    for extra, allowed in (({}, {flag_codes.NONFINITE, flag_codes.UNBOUNDED}), (open_range, {flag_codes.NONFINITE})):
+    # The widest declared valid range: the valid range cannot be opened to +-inf, so a run that
+    # blows up is flagged whatever the range (unbounded once it passes +-360 deg, or nonfinite).
+    widest = {"valid_min_deg": -360.0, "valid_max_deg": 360.0}
+    for extra in ({}, widest):
         tr = engine.simulate_batch("single_mtu", {**p, **extra}, Pulses(), 1.0, scheme="euler", h_max=1e-3)
-        assert int(tr.flags[0]) in allowed
+        assert int(tr.flags[0]) in {flag_codes.NONFINITE, flag_codes.UNBOUNDED}
         assert np.isnan(tr.theta[0, -1]) and np.isnan(tr.omega[0, -1])
     rk = engine.simulate_batch("single_mtu", p, Pulses(), 1.0)  # the adaptive RK4 step is stable
-    assert tr.flags[0] == flag_codes.NONFINITE and rk.flags[0] == flag_codes.OK
+    assert rk.flags[0] == flag_codes.OK
 
 
 def test_batch_equals_separate_runs():
