@@ -15,6 +15,7 @@ import heapq
 import importlib.metadata
 import io
 import json
+import logging
 import math
 import threading
 import time
@@ -26,7 +27,7 @@ from app import costs
 from app.pool import BACKGROUND, INTERACTIVE, SWEEP, DaskPool, LocalPool, Task
 from app.results import npz_load, unpack_json
 from app.settings import Settings
-from app.store import ACTIVE, Store
+from app.store import ACTIVE, ResultDamaged, Store
 from sim import code_version
 from sim.flags import BY_NAME, LOST, UNDEFINED
 from sim.params import ParameterError
@@ -36,6 +37,9 @@ from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
 from sim.analysis.sweeps.order import coarse_to_fine, region_mask
 from sim.analysis.sweeps.runner import extra_metrics, metric_unit
+
+
+log = logging.getLogger("app")
 
 
 class QueueFull(Exception):
@@ -558,12 +562,33 @@ class JobManager:
             spec = self._specs[job["id"]] = SweepSpec.from_dict(json.loads(job["request"]))
         return spec
 
+    def _decoded(self, job: dict, sub: str, ext: str, decode):
+        """``decode`` of the job's result file (None when there is none). A file that cannot be
+        decoded raises ResultDamaged after marking the job failed with that reason (one log
+        line, no traceback), so that the same request posted again runs afresh."""
+        data = self.store.read(sub, job["id"], ext)
+        if data is None:
+            return None
+        try:
+            return decode(data)
+        except Exception as exc:  # noqa: BLE001  (gzip, zlib, zip, JSON, numpy: any reading error)
+            damaged = ResultDamaged(self.store.path(sub, job["id"], ext), f"{type(exc).__name__}: {exc}", job["kind"])
+            log.error("%s", damaged)
+            self._mark_damaged(job["id"], str(damaged))
+            raise damaged from None
+
+    def _mark_damaged(self, job_id: str, reason: str) -> None:
+        try:
+            self.store.update(job_id, only_if_active=False, status="failed", error=reason)
+        except Exception as exc:  # noqa: BLE001  (a store that cannot be written: the 503 still names the file)
+            log.error("job %s: cannot mark its result damaged: %s", job_id, exc)
+
     def sweep_result(self, job: dict) -> SweepResult:
         """The grid so far: NaN and flag UNDEFINED where a cell is not finished."""
         if job["status"] == "done":
-            data = self.store.read("sweeps", job["id"], "npz")
-            if data is not None:
-                return SweepResult.load(io.BytesIO(data))
+            result = self._decoded(job, "sweeps", "npz", lambda data: SweepResult.load(io.BytesIO(data)))
+            if result is not None:
+                return result
         spec = self.spec(job)
         n = spec.n_cells
         values = np.full(n, np.nan)
@@ -601,18 +626,20 @@ class JobManager:
         return {"computed": True, "metrics": metrics}
 
     def result(self, job: dict) -> dict | None:
-        data = self.store.read("results", job["id"], "json.gz")
-        return unpack_json(data) if data is not None else None
+        return self._decoded(job, "results", "json.gz", unpack_json)
 
     def replay(self, job_id: str) -> dict:
-        """The replay arrays of a finished run; KeyError when there is none."""
+        """The replay arrays of a finished run; KeyError when there is none, ResultDamaged
+        when its file cannot be read."""
         try:
-            data = self.store.read("replays", job_id, "npz")
+            self.store.path("replays", job_id, "npz")
         except ValueError:
-            data = None
-        if data is None:
+            raise KeyError(job_id) from None
+        job = self.store.job(job_id)
+        arrays = self._decoded(job, "replays", "npz", npz_load) if job is not None else None
+        if arrays is None:
             raise KeyError(job_id)
-        return npz_load(data)
+        return arrays
 
     def has_replay(self, job_id: str) -> bool:
         return self.store.path("replays", job_id, "npz").exists()

@@ -56,6 +56,18 @@ class StoreDamaged(SystemExit):
                          f"a backup, then start again")
 
 
+class ResultDamaged(Exception):
+    """A result file of a finished job cannot be read back (truncated, garbage): ``path`` and
+    ``what`` say which and why. The job is marked failed with this reason, so posting the same
+    request again runs it afresh (a sweep's finished cells are copied, not recomputed)."""
+
+    def __init__(self, path: Path, what: str, kind: str):
+        self.path, self.what = Path(path), " ".join(str(what).split())[:200] or "unreadable"
+        again = {"sweep": "POST /api/sweeps", "fit": "POST /api/fits"}.get(kind, "POST /api/simulations")
+        super().__init__(f"the result file {self.path} is damaged ({self.what}); the result is marked damaged "
+                         f"(the job is failed): re-run it ({again} with the same request)")
+
+
 class TraceQuotaFull(Exception):
     """As many traces as settings ``max_traces`` are kept already."""
 

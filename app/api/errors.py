@@ -17,7 +17,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from pydantic import BaseModel
 
 from app.jobs import QueueFull
-from app.store import STORE_FILE
+from app.store import STORE_FILE, ResultDamaged
 from sim.params import ParameterError, error_loc, error_message
 
 log = logging.getLogger("app")
@@ -155,6 +155,11 @@ def install_error_handlers(app: FastAPI) -> None:
     async def _full(request: Request, exc: QueueFull):
         return JSONResponse({"detail": "the job queue is full; retry later"}, status_code=429,
                             headers={"Retry-After": str(exc.retry_after)})
+
+    @app.exception_handler(ResultDamaged)
+    async def _damaged(request: Request, exc: ResultDamaged):
+        # Logged once, as one line, where it was found (JobManager._decoded).
+        return JSONResponse({"detail": str(exc)}, status_code=503)
 
     @app.exception_handler(sqlite3.DatabaseError)
     async def _store(request: Request, exc: sqlite3.DatabaseError):

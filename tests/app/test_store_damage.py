@@ -116,3 +116,51 @@ def test_damage_found_while_serving_is_a_named_503(tmp_path):
         r = client.get("/api/simulations/" + "0" * 32)
         assert r.status_code == 503
         assert "malformed" in r.json()["detail"] and str(tmp_path / STORE_FILE) in r.json()["detail"]
+
+
+# ---------- issue 29: a damaged result file is a named 503, the job marked so that it re-runs ----------
+
+def _cut_in_half(path: Path):
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+
+
+def _garbage(path: Path):
+    path.write_bytes(b"\x1f\x8b" + os.urandom(64))  # a gzip magic, then noise
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("damage", [_cut_in_half, _garbage], ids=["truncated", "garbage"])
+def test_over_http_a_damaged_result_file_is_a_named_503_and_the_run_can_be_posted_again(tmp_path, damage):
+    from tests.app.conftest import wait_job
+    run = {"model": "antagonistic", "duration": 2.0, "stimulus": {"kind": "sine", "f_hat": 1.0}}
+    sweep = {"spec": {"model": "antagonistic", "metric": "theta_p2p", "duration": 2.0,
+                      "stimulus": {"kind": "sine", "f_hat": 1.0},
+                      "axes": [{"name": "eta_a", "start": 1, "stop": 10, "count": 3}]}}
+    with running_server(tmp_path, env={"IJL_VIEWER": "false", "IJL_WORKERS": "1"}) as server, server.api() as c:
+        ids = {}
+        for kind, body, sub, ext in (("simulations", run, "results", "json.gz"), ("sweeps", sweep, "sweeps", "npz")):
+            job = c.post(f"/api/{kind}", json=body).json()
+            assert wait_job(c, f"/api/{kind}/{job['id']}")["status"] == "done"
+            ids[kind] = job["id"]
+        for kind, sub, ext in (("simulations", "results", "json.gz"), ("sweeps", "sweeps", "npz")):
+            path = tmp_path / sub / f"{ids[kind]}.{ext}"
+            damage(path)
+    # A fresh server: no answer of the first one is cached in memory.
+    with running_server(tmp_path, env={"IJL_VIEWER": "false", "IJL_WORKERS": "1"}) as server, server.api() as c:
+        for kind, sub, ext, body in (("simulations", "results", "json.gz", run), ("sweeps", "sweeps", "npz", sweep)):
+            path = tmp_path / sub / f"{ids[kind]}.{ext}"
+            r = c.get(f"/api/{kind}/{ids[kind]}")
+            assert r.status_code == 503, r.text
+            detail = r.json()["detail"]
+            assert str(path) in detail and "damaged" in detail and f"POST /api/{kind}" in detail
+            job = c.get(f"/api/{kind}/{ids[kind]}").json()  # marked: failed, with the reason
+            assert job["status"] == "failed" and str(path) in job["error"]
+            again = c.post(f"/api/{kind}", json=body)
+            assert again.status_code == 202 and again.json()["id"] != ids[kind], again.text
+            assert wait_job(c, f"/api/{kind}/{again.json()['id']}")["status"] == "done"
+            assert c.get(f"/api/{kind}/{again.json()['id']}").status_code == 200
+        log = server.log()
+    assert "Traceback" not in log
+    for kind, sub, ext in (("simulations", "results", "json.gz"), ("sweeps", "sweeps", "npz")):
+        assert sum(f"{ids[kind]}.{ext} is damaged" in line for line in log.splitlines()) == 1
