@@ -8,6 +8,10 @@ import os
 
 import uvicorn
 
+#: Seconds a request other than an event stream (those end at once) may take to finish after
+#: SIGTERM; the process exits within about this plus the pool's stop (docs/service.md).
+SHUTDOWN_GRACE_S = 2
+
 
 def settings_help() -> str:
     """Every setting of :class:`app.settings.Settings`: its ``IJL_`` variable, default and meaning."""
@@ -46,7 +50,19 @@ def main(argv: list[str] | None = None) -> None:
         settings = Settings(host=args.host, port=args.port, viewer_port=args.viewer_port, data_dir=args.data_dir)
     except ValidationError as e:  # settings are checked before anything starts
         parser.error(str(e))
-    uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info")
+    app = create_app(settings)
+
+    class Server(uvicorn.Server):
+        def handle_exit(self, sig, frame):
+            # Before uvicorn waits for open connections: the event streams end at once.
+            app.state.stopping.set()
+            super().handle_exit(sig, frame)
+
+    # Any other request still open after SHUTDOWN_GRACE_S is cut; then the lifespan stops the
+    # viewer, the precompute and the pool (running tasks' workers are killed: their jobs stay
+    # "running" in the store and are resumed at the next start).
+    Server(uvicorn.Config(app, host=settings.host, port=settings.port, log_level="info",
+                          timeout_graceful_shutdown=SHUTDOWN_GRACE_S)).run()
 
 
 if __name__ == "__main__":

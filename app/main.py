@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import threading
 from contextlib import asynccontextmanager
 from pathlib import Path
 
@@ -49,6 +50,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         try:
             yield
         finally:
+            app.state.stopping.set()
             if app.state.viewer is not None:
                 app.state.viewer.close()
             if app.state.precompute is not None:
@@ -61,6 +63,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                               "a walking dung beetle). Jobs run in worker processes; results persist.",
                   docs_url=None, redoc_url=None)  # served from installed files: app/docs_pages.py
     app.state.settings = settings
+    # Set when the server is told to stop (SIGTERM, SIGINT: app.__main__): every open event
+    # stream then sends a last "server stopping" event and ends, so none holds up the exit.
+    app.state.stopping = threading.Event()
     install_docs(app)
     install_error_handlers(app)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)

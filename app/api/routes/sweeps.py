@@ -105,9 +105,14 @@ async def sweep_events(job_id: str, request: Request):
     jobs = manager(request)
     store = jobs.store
 
+    stopping = request.app.state.stopping
+
     async def stream():
         last = None
         while True:
+            if stopping.is_set():  # SIGTERM: a last event, then the stream ends (docs/service.md)
+                yield f"event: stopping\ndata: {json.dumps({'status': 'server stopping'})}\n\n"
+                return
             job = store.job(job_id)
             eta = jobs.eta_s(job)
             # An event when the state changes, and each second of the ETA's count-down (the
