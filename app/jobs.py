@@ -27,7 +27,7 @@ from app import costs
 from app.pool import BACKGROUND, INTERACTIVE, SWEEP, DaskPool, LocalPool, Task
 from app.results import npz_load, unpack_json
 from app.settings import Settings
-from app.store import ACTIVE, ResultDamaged, Store
+from app.store import ACTIVE, DiskFull, ResultDamaged, Store
 from sim import code_version
 from sim.flags import BY_NAME, LOST, UNDEFINED
 from sim.params import ParameterError
@@ -119,6 +119,9 @@ class JobManager:
         return self.store.find(kind, h, ("done",)) or self.store.find(kind, h, ACTIVE)
 
     def _admit(self) -> None:
+        full = self.store.disk_full()  # new work is refused while the disk is full (507)
+        if full is not None:
+            raise full
         if self.store.count_active() >= self.settings.max_queue:
             raise QueueFull(retry_after=max(1, math.ceil(self.drain_s())))
 
@@ -505,6 +508,8 @@ class JobManager:
                     self.store.write("replays", task.job_id, "npz", value["replay"])
                 self.store.update(task.job_id, status="done", done=1, finished=time.time(),
                                   elapsed_s=value["elapsed_s"])
+        except DiskFull as e:  # a named condition: the job fails with it, the server goes on
+            self._fail(task.job_id, f"{e}: the result could not be stored; free space and run it again")
         except Exception as e:  # a result that cannot be stored fails its job, not the server
             self._fail(task.job_id, f"storing the result failed: {type(e).__name__}: {e}")
 
@@ -519,7 +524,7 @@ class JobManager:
             if n >= job["total"]:
                 self._finish_sweep(job["id"])
         except Exception as e:
-            self._fail(job["id"], f"storing the lost cells failed: {type(e).__name__}: {e}")
+            self._fail(job["id"], f"storing the lost cells failed: {e if isinstance(e, DiskFull) else type(e).__name__ + ': ' + str(e)}")
 
     def _fail(self, job_id: str, reason: str) -> None:
         if self.store.update(job_id, status="failed", error=reason, finished=time.time()):

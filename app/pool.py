@@ -13,6 +13,7 @@ Both call ``on_start(task)`` when a task begins and ``on_done(task, ok, value)``
 from __future__ import annotations
 
 import itertools
+import logging
 import math
 import multiprocessing
 import os
@@ -22,6 +23,19 @@ from collections import deque
 from dataclasses import dataclass, field
 from multiprocessing.connection import wait
 from typing import Any, Callable
+
+log = logging.getLogger("app")
+
+
+def _guarded(callback: Callable, *args) -> None:
+    """A job manager's callback on the executor's thread: whatever it raises (a store that cannot
+    be written, a bug) is one log line, never the end of that thread, which serves every task."""
+    try:
+        callback(*args)
+    except Exception as exc:  # noqa: BLE001
+        task = args[0]
+        log.error("%s of task %s (job %s) failed: %s: %s", getattr(callback, "__name__", "callback"),
+                  getattr(task, "fn", "?"), getattr(task, "job_id", "?"), type(exc).__name__, exc)
 
 
 #: Task priorities, highest first: what a person waits for (a run, a map click, a fit), a
@@ -194,17 +208,24 @@ class LocalPool:
 
     def _loop(self) -> None:
         while not self._closed:
-            self._dispatch()
-            with self._lock:
-                waitables = [self._wake_r] + [w.conn for w in self._workers] + [w.proc.sentinel for w in self._workers]
-                deadlines = [w.task.deadline for w in self._workers if w.task is not None]
-            timeout = max(0.0, min(deadlines) - time.time()) if deadlines else None
-            ready = wait(waitables, timeout=timeout)
-            if self._wake_r in ready:
-                while self._wake_r.poll():
-                    self._wake_r.recv_bytes()
-            self._collect(ready)
-            self._enforce_deadlines()
+            try:
+                self._turn()
+            except Exception as exc:  # noqa: BLE001  (this thread serves every task: it never ends on an error)
+                log.error("local pool: %s: %s", type(exc).__name__, exc)
+                time.sleep(0.1)
+
+    def _turn(self) -> None:
+        self._dispatch()
+        with self._lock:
+            waitables = [self._wake_r] + [w.conn for w in self._workers] + [w.proc.sentinel for w in self._workers]
+            deadlines = [w.task.deadline for w in self._workers if w.task is not None]
+        timeout = max(0.0, min(deadlines) - time.time()) if deadlines else None
+        ready = wait(waitables, timeout=timeout)
+        if self._wake_r in ready:
+            while self._wake_r.poll():
+                self._wake_r.recv_bytes()
+        self._collect(ready)
+        self._enforce_deadlines()
 
     def _next(self) -> Task | None:
         """Take the first queued task that may start now: an interactive one always; a long or a
@@ -237,7 +258,7 @@ class LocalPool:
                     w.task = task
                     started.append(task)
         for t in started:
-            self._on_start(t)
+            _guarded(self._on_start, t)
 
     def _collect(self, ready) -> None:
         finished = []
@@ -273,7 +294,7 @@ class LocalPool:
                     w.conn.close()
                     self._workers[i] = _Worker(self._ctx, self._threads)
         for task, ok, value in finished:
-            self._on_done(task, ok, value)
+            _guarded(self._on_done, task, ok, value)
 
     def _enforce_deadlines(self) -> None:
         with self._lock:
@@ -306,7 +327,7 @@ class DaskPool:
                                   priority=task.priority - SWEEP)
         with self._lock:
             self._futures[task.id] = (task, fut)
-        self._on_start(task)
+        _guarded(self._on_start, task)
         fut.add_done_callback(lambda f, t=task: self._finished(t, f))
 
     def _finished(self, task: Task, fut) -> None:
@@ -320,7 +341,7 @@ class DaskPool:
                 ok, value = True, fut.result()
             except Exception as e:  # the task's failure is data for its job, as in a local worker
                 ok, value = False, self._reason(e)
-        self._on_done(task, ok, value)
+        _guarded(self._on_done, task, ok, value)
 
     @staticmethod
     def _reason(e: Exception) -> str:

@@ -7,14 +7,20 @@ with every finished cell and result. File names are job ids made here, never req
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
+import logging
 import math
 import os
+import shutil
 import sqlite3
 import threading
 import time
 import uuid
 from pathlib import Path
+
+log = logging.getLogger("app")
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -42,6 +48,35 @@ JOB_COLUMNS = ("id", "kind", "hash", "status", "request", "code_version", "error
 
 
 STORE_FILE = "lab.sqlite3"
+
+#: The errors of a write that failed for space: no space left, over quota.
+SPACE_ERRNOS = (errno.ENOSPC, errno.EDQUOT)
+#: While the disk is full, space counts as back when a probe of this many bytes can be written
+#: (and fsynced) beside the store, at most once per PROBE_EVERY_S; then the job states kept in
+#: memory meanwhile are written and new work is accepted again.
+PROBE_BYTES = 256 * 1024
+PROBE_EVERY_S = 1.0
+
+
+class DiskFull(Exception):
+    """A write of the store failed for space (or the disk is still full): a named condition,
+    not damage. ``path`` is the data directory and ``free_kb`` what was free there."""
+
+    def __init__(self, path: Path, free_kb: int | None):
+        self.path, self.free_kb = Path(path), free_kb
+        free = "?" if free_kb is None else f"{free_kb}"
+        super().__init__(f"disk full ({free} kB free at {self.path})")
+
+
+def is_space_error(exc: BaseException) -> bool:
+    """An OSError of :data:`SPACE_ERRNOS`, or SQLite's "database or disk is full" (SQLITE_FULL)."""
+    if isinstance(exc, DiskFull):
+        return True
+    if isinstance(exc, OSError):
+        return exc.errno in SPACE_ERRNOS
+    if isinstance(exc, sqlite3.Error):
+        return getattr(exc, "sqlite_errorcode", None) == sqlite3.SQLITE_FULL or "disk is full" in str(exc)
+    return False
 
 
 class StoreDamaged(SystemExit):
@@ -116,10 +151,88 @@ class Store:
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=NORMAL")
         self._db.executescript(SCHEMA)
+        self._full: DiskFull | None = None  # set while writes fail for space
+        self._probed = 0.0  # when space was last probed [s, monotonic]
+        # Job fields the database could not take while the disk was full (a job failed with
+        # "disk full"): read as if written, and written once space is back.
+        self._pending: dict[str, dict] = {}
 
     def close(self) -> None:
         with self._lock:
             self._db.close()
+
+    # --- a full disk: a named condition, not a crash ---
+
+    def free_kb(self) -> int | None:
+        try:
+            return shutil.disk_usage(self.dir).free // 1024
+        except OSError:
+            return None
+
+    def _space(self, exc: BaseException) -> DiskFull:
+        """Record that a write failed for space; the DiskFull to raise."""
+        full = DiskFull(self.dir, self.free_kb())
+        if self._full is None:
+            log.error("store %s: a write failed for space (%s); %s: new work is refused until space is freed",
+                      self.dir, exc if not isinstance(exc, DiskFull) else "no space", full)
+        self._full = full
+        self._probed = time.monotonic()
+        return full
+
+    @contextlib.contextmanager
+    def _writing(self, transaction: bool = False):
+        """Around a database write (under ``_lock``): a failure for space rolls back and raises
+        DiskFull; any other error is raised as it is."""
+        try:
+            if transaction:
+                self._db.execute("BEGIN")
+            yield
+            if transaction:
+                self._db.execute("COMMIT")
+        except (OSError, sqlite3.Error) as exc:
+            if transaction:
+                with contextlib.suppress(sqlite3.Error):
+                    self._db.execute("ROLLBACK")
+            if is_space_error(exc):
+                raise self._space(exc) from None
+            raise
+
+    def disk_full(self) -> DiskFull | None:
+        """The condition while the disk is full, else None. While full, at most once per
+        PROBE_EVERY_S: a probe write; when it succeeds the job states kept in memory are
+        written and the condition ends (so work resumes without a restart)."""
+        if self._full is None:
+            return None
+        if time.monotonic() - self._probed < PROBE_EVERY_S:
+            return self._full
+        self._probed = time.monotonic()
+        probe = self.dir / ".space-probe"
+        try:
+            self._write_file(probe, b"\0" * PROBE_BYTES)
+            with self._lock:
+                with self._writing(transaction=True):
+                    for job_id, fields in self._pending.items():
+                        self._db.execute(f"UPDATE jobs SET {', '.join(f'{k} = ?' for k in fields)} WHERE id = ?",
+                                         (*fields.values(), job_id))
+                recorded = len(self._pending)
+                self._pending.clear()
+        except (OSError, sqlite3.Error, DiskFull) as exc:
+            if not is_space_error(exc):
+                raise
+            self._full = DiskFull(self.dir, self.free_kb())
+            return self._full
+        finally:
+            with contextlib.suppress(OSError):
+                probe.unlink()
+        log.warning("store %s: space is back (%s kB free); %d job states kept in memory were written",
+                    self.dir, self.free_kb(), recorded)
+        self._full = None
+        return None
+
+    def _overlay(self, job: dict | None) -> dict | None:
+        if job is not None and job["id"] in self._pending:
+            job = {**job, **self._pending[job["id"]]}
+        return job
 
     # --- jobs ---
 
@@ -128,7 +241,7 @@ class Store:
                "request": json.dumps(request), "code_version": code_version, "error": None,
                "created": time.time(), "started": None, "finished": None, "elapsed_s": None,
                "done": 0, "total": total}
-        with self._lock:
+        with self._lock, self._writing():
             self._db.execute(f"INSERT INTO jobs ({','.join(JOB_COLUMNS)}) VALUES ({','.join('?' * len(JOB_COLUMNS))})",
                              [job[c] for c in JOB_COLUMNS])
         return job
@@ -136,15 +249,16 @@ class Store:
     def job(self, job_id: str) -> dict | None:
         with self._lock:
             row = self._db.execute(f"SELECT {','.join(JOB_COLUMNS)} FROM jobs WHERE id = ?", (job_id,)).fetchone()
-        return dict(zip(JOB_COLUMNS, row)) if row else None
+            return self._overlay(dict(zip(JOB_COLUMNS, row))) if row else None
 
     def find(self, kind: str, hash_: str, statuses: tuple[str, ...]) -> dict | None:
         """The newest job of that request in one of ``statuses``."""
         q = (f"SELECT {','.join(JOB_COLUMNS)} FROM jobs WHERE kind = ? AND hash = ? AND status IN "
-             f"({','.join('?' * len(statuses))}) ORDER BY created DESC LIMIT 1")
+             f"({','.join('?' * len(statuses))}) ORDER BY created DESC LIMIT 8")
         with self._lock:
-            row = self._db.execute(q, (kind, hash_, *statuses)).fetchone()
-        return dict(zip(JOB_COLUMNS, row)) if row else None
+            rows = self._db.execute(q, (kind, hash_, *statuses)).fetchall()
+            jobs = [self._overlay(dict(zip(JOB_COLUMNS, r))) for r in rows]
+        return next((j for j in jobs if j["status"] in statuses), None)
 
     def jobs(self, kind: str | None = None, statuses: tuple[str, ...] | None = None, limit: int = 100) -> list[dict]:
         where, args = [], []
@@ -158,18 +272,38 @@ class Store:
             f"ORDER BY created DESC LIMIT ?"
         with self._lock:
             rows = self._db.execute(q, (*args, limit)).fetchall()
-        return [dict(zip(JOB_COLUMNS, r)) for r in rows]
+            jobs = [self._overlay(dict(zip(JOB_COLUMNS, r))) for r in rows]
+        return [j for j in jobs if not statuses or j["status"] in statuses]
 
     def count_active(self) -> int:
         with self._lock:
-            return self._db.execute("SELECT COUNT(*) FROM jobs WHERE status IN ('queued','running')").fetchone()[0]
+            ids = [r[0] for r in self._db.execute("SELECT id FROM jobs WHERE status IN ('queued','running')")]
+            return sum(self._pending.get(i, {}).get("status", "queued") in ACTIVE for i in ids)
 
     def update(self, job_id: str, *, only_if_active: bool = True, **fields) -> bool:
         """Set job fields; with ``only_if_active`` a finished or cancelled job is left as it is."""
         sets = ", ".join(f"{k} = ?" for k in fields)
         q = f"UPDATE jobs SET {sets} WHERE id = ?" + (" AND status IN ('queued','running')" if only_if_active else "")
         with self._lock:
-            cur = self._db.execute(q, (*fields.values(), job_id))
+            if job_id in self._pending:  # a state kept in memory: it is the job's state
+                current = self._pending[job_id].get("status")
+                if only_if_active and current is not None and current not in ACTIVE:
+                    return False
+                self._pending[job_id].update(fields)
+                return True
+            try:
+                with self._writing():
+                    cur = self._db.execute(q, (*fields.values(), job_id))
+            except DiskFull:
+                if "status" not in fields:
+                    raise
+                # The job's new state (failed: "disk full", or another) is kept in memory, read as
+                # if written, and written once space is back (disk_full()).
+                row = self._db.execute("SELECT status FROM jobs WHERE id = ?", (job_id,)).fetchone()
+                if row is None or (only_if_active and row[0] not in ACTIVE):
+                    return False
+                self._pending[job_id] = dict(fields)
+                return True
         return cur.rowcount > 0
 
     # --- sweep cells ---
@@ -180,12 +314,10 @@ class Store:
         rows = [(job_id, int(c), _real(v), int(f),
                  json.dumps({k: _real(extra[k][i]) for k in names}) if names else None)
                 for i, (c, v, f) in enumerate(zip(cells, values, flags))]
-        with self._lock:
-            self._db.execute("BEGIN")
+        with self._lock, self._writing(transaction=True):
             self._db.executemany("INSERT OR REPLACE INTO cells VALUES (?, ?, ?, ?, ?)", rows)
             n = self._db.execute("SELECT COUNT(*) FROM cells WHERE job_id = ?", (job_id,)).fetchone()[0]
             self._db.execute("UPDATE jobs SET done = ? WHERE id = ?", (n, job_id))
-            self._db.execute("COMMIT")
         return n
 
     def cell(self, job_id: str, cell: int) -> tuple | None:
@@ -213,10 +345,8 @@ class Store:
     def put_cell_runs(self, rows: list[tuple[str, dict]]) -> None:
         """(key, {metric: [value or None, flag]}) of finished cells, in one transaction."""
         data = [(k, json.dumps({m: [_real(v), int(f)] for m, (v, f) in d.items()})) for k, d in rows]
-        with self._lock:
-            self._db.execute("BEGIN")
+        with self._lock, self._writing(transaction=True):
             self._db.executemany("INSERT OR REPLACE INTO cell_runs VALUES (?, ?)", data)
-            self._db.execute("COMMIT")
 
     def cell_runs(self, keys: list[str]) -> dict[str, dict]:
         """The stored runs among ``keys``: key -> {metric: [value or None, flag]}."""
@@ -231,10 +361,8 @@ class Store:
     def put_cell_sketches(self, rows: list[tuple[str, dict]]) -> None:
         """(key, sketch) of finished cells whose model draws its runs small, in one transaction."""
         data = [(k, json.dumps(d, allow_nan=False)) for k, d in rows]
-        with self._lock:
-            self._db.execute("BEGIN")
+        with self._lock, self._writing(transaction=True):
             self._db.executemany("INSERT OR REPLACE INTO cell_sketches VALUES (?, ?)", data)
-            self._db.execute("COMMIT")
 
     def cell_sketches(self, keys: list[str]) -> dict[str, dict]:
         """The stored sketches among ``keys``: key -> sketch."""
@@ -249,14 +377,14 @@ class Store:
     # --- the task log: one row per task a worker started, in the order they started ---
 
     def task_started(self, job_id: str, fn: str, cells: list[int] | None, started: float) -> int:
-        with self._lock:
+        with self._lock, self._writing():
             cur = self._db.execute("INSERT INTO tasks (job_id, fn, cells, started) VALUES (?, ?, ?, ?)",
                                    (job_id, fn, None if cells is None else json.dumps([int(c) for c in cells]),
                                     started))
         return cur.lastrowid
 
     def task_finished(self, seq: int, finished: float, ok: bool) -> None:
-        with self._lock:
+        with self._lock, self._writing():
             self._db.execute("UPDATE tasks SET finished = ?, ok = ? WHERE seq = ?", (finished, int(ok), seq))
 
     def tasks(self, job_id: str | None = None) -> list[dict]:
@@ -277,12 +405,13 @@ class Store:
         with self._lock:
             if limit is not None and self._db.execute("SELECT count(*) FROM traces").fetchone()[0] >= limit:
                 raise TraceQuotaFull(limit)
-            self._db.execute("INSERT INTO traces VALUES (?, ?, ?, ?)", (tid, time.time(), len(t), data))
+            with self._writing():
+                self._db.execute("INSERT INTO traces VALUES (?, ?, ?, ?)", (tid, time.time(), len(t), data))
         return tid
 
     def delete_trace(self, trace_id: str) -> bool:
         """Remove a trace (jobs made from it keep their own copy); False when there is none."""
-        with self._lock:
+        with self._lock, self._writing():
             return self._db.execute("DELETE FROM traces WHERE id = ?", (trace_id,)).rowcount > 0
 
     def trace(self, trace_id: str) -> dict | None:
@@ -296,15 +425,28 @@ class Store:
         uuid.UUID(hex=job_id)  # never a name that came from outside
         return self.dir / sub / f"{job_id}.{ext}"
 
-    def write(self, sub: str, job_id: str, ext: str, data: bytes) -> None:
-        """Atomic: a reader sees the whole file or none."""
-        p = self.path(sub, job_id, ext)
-        tmp = p.with_suffix(p.suffix + ".tmp")
-        with open(tmp, "wb") as f:
+    @staticmethod
+    def _write_file(path: Path, data: bytes) -> None:
+        """The file layer: every file the store writes goes through here (written and fsynced)."""
+        with open(path, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp, p)
+
+    def write(self, sub: str, job_id: str, ext: str, data: bytes) -> None:
+        """Atomic: a reader sees the whole file or none. A write that fails for space leaves no
+        partial file and raises DiskFull."""
+        p = self.path(sub, job_id, ext)
+        tmp = p.with_suffix(p.suffix + ".tmp")
+        try:
+            self._write_file(tmp, data)
+            os.replace(tmp, p)
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+            if is_space_error(exc):
+                raise self._space(exc) from None
+            raise
 
     def read(self, sub: str, job_id: str, ext: str) -> bytes | None:
         p = self.path(sub, job_id, ext)

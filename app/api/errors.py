@@ -17,7 +17,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from pydantic import BaseModel
 
 from app.jobs import QueueFull
-from app.store import STORE_FILE, ResultDamaged
+from app.store import STORE_FILE, DiskFull, ResultDamaged, is_space_error
 from sim.params import ParameterError, error_loc, error_message
 
 log = logging.getLogger("app")
@@ -121,6 +121,12 @@ def bounded(detail: list[dict], total: int) -> list[dict]:
     return with_more(shown)
 
 
+def disk_full_response(exc: DiskFull) -> JSONResponse:
+    """507 Insufficient Storage: new work is refused while the disk is full; nothing is damaged."""
+    return JSONResponse({"detail": f"{exc}: new work is refused until space is freed there; finished results "
+                                   f"are kept, and work resumes by itself once space is back"}, status_code=507)
+
+
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError):
@@ -161,8 +167,15 @@ def install_error_handlers(app: FastAPI) -> None:
         # Logged once, as one line, where it was found (JobManager._decoded).
         return JSONResponse({"detail": str(exc)}, status_code=503)
 
+    @app.exception_handler(DiskFull)
+    async def _disk_full(request: Request, exc: DiskFull):
+        return disk_full_response(exc)
+
     @app.exception_handler(sqlite3.DatabaseError)
     async def _store(request: Request, exc: sqlite3.DatabaseError):
+        if is_space_error(exc):  # not damage: nothing is to be moved aside
+            store = request.app.state.jobs.store
+            return disk_full_response(store._space(exc))
         # Damage found while serving (the start's quick_check found none): named, not a bare 500.
         path = Path(request.app.state.settings.data_dir) / STORE_FILE
         log.error("store %s: %s on %s %s", path, exc, request.method, request.url.path)

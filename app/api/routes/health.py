@@ -2,7 +2,7 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from pydantic import BaseModel
 
 router = APIRouter(tags=["health"])
@@ -22,5 +22,9 @@ class Health(BaseModel):
 
 
 @router.get("/health", response_model=Health)
-def health() -> Health:
-    return Health(status="ok", version=package_version())
+def health(request: Request) -> Health:
+    """"ok", or "degraded: disk full (N kB free at PATH)" while writes fail for space (new work
+    is refused with 507 then; the server answers and resumes by itself once space is back)."""
+    jobs = getattr(request.app.state, "jobs", None)
+    full = jobs.store.disk_full() if jobs is not None else None
+    return Health(status="ok" if full is None else f"degraded: {full}", version=package_version())
