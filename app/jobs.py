@@ -42,6 +42,11 @@ from sim.analysis.sweeps.runner import extra_metrics, metric_unit
 log = logging.getLogger("app")
 
 
+#: A fit's wall time per model step before one has been timed here [s]: about 3e-7 on one core
+#: of the 2-core development machine (docs/service.md, Limits).
+FIT_STEP_S = 3e-7
+
+
 class QueueFull(Exception):
     """Too many queued and running jobs; retry after ``retry_after`` seconds."""
 
@@ -97,6 +102,8 @@ class JobManager:
         self._sweep_rate: dict[str, list[float]] = {}  # job -> [wall time of its tasks, their cell-units]
         self._eta_at: dict[str, tuple[float, tuple]] = {}  # job -> (when it should end, the state it was made at)
         self._lost: dict[str, str] = {}  # sweep job -> why some of its cells were lost (their worker died twice)
+        self._work: dict[str, float] = {}  # sweep job -> its cells' work over the default options' (Task.work)
+        self._fit_step_s = FIT_STEP_S  # running mean of a fit's wall time per model step [s]
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
                                   threads_per_worker=settings.threads_per_worker,
@@ -210,7 +217,8 @@ class JobManager:
         else:
             slots = self.pool.snapshot()["workers"]
         tasks_left = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
-        return left * float(spec.duration) * rate / max(1, min(slots, tasks_left))
+        work = self._work.get(job["id"], 1.0)  # own rates are per unit of work already
+        return left * float(spec.duration) * work * rate / max(1, min(slots, tasks_left))
 
     def _task_cost(self, t: Task) -> float:
         """Expected wall time of a task [s]: its model's measured time per cell or per simulated
@@ -219,12 +227,14 @@ class JobManager:
             model, duration = t.args[0].get("model"), float(t.args[0].get("duration") or 0)
             cells = len(t.args[1]) if t.fn == "sweep_cells" else 1
             if t.fn == "sweep_cells" and (per := self._cell_s.get(model)) is not None:
-                return per * cells
+                return per * cells * t.work
             if t.fn == "simulation" and (rate := self._run_rate.get(model)) is not None:
-                return rate * duration
+                return rate * duration * t.work
             threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
             prior = costs.prior(model, threads) if model else None
-            return prior * cells * duration if prior is not None else self._task_s
+            return prior * cells * duration * t.work if prior is not None else self._task_s
+        if t.fn == "fit":  # the model steps of the fit at the measured (or prior) time per step
+            return self._fit_step_s * t.work
         return self._fn_s.get(t.fn, self._task_s)
 
     def queue_state(self, job: dict) -> tuple[int | None, float | None]:
@@ -263,7 +273,9 @@ class JobManager:
         ensemble, maxiter = options.get("ensemble", 1), options.get("maxiter", 1000)
         self.settings.limits.check_fit(fit_steps(trace["t"], free=free, ensemble=ensemble, maxiter=maxiter),
                                        f"{ensemble} members x a population of {FIT_POPSIZE * free} x "
-                                       f"{maxiter + 1} generations x {trace_steps(trace['t'])} steps of the trace")
+                                       f"{maxiter + 1} generations x {trace_steps(trace['t'])} steps of one run over "
+                                       f"the trace ({trace_steps(trace['t']) - len(trace['t'])} steps of its span + "
+                                       f"{len(trace['t'])} rows)")
         request = {"trace": trace, "options": options}
         return self._submit("fit", request, 1, lambda job: self._queue_fit(job["id"], request))
 
@@ -287,13 +299,45 @@ class JobManager:
     # pool keeps ``IJL_INTERACTIVE_RESERVE`` workers for interactive work, long tasks hold the
     # others only, and a batched model's batch is stepped on the threads of the kept workers.
 
+    @staticmethod
+    def _run_work(request: dict) -> float:
+        """A run's predicted steps over those of the same run at the default options (1 where
+        the model predicts none): the ETA's factor (docs/service.md, Limits)."""
+        try:
+            req = RunRequest.parse(request)
+            _, stimulus, opts = req.build()
+            return req.spec.work(stimulus, req.duration, opts)
+        except Exception:  # noqa: BLE001  (an estimate; the run itself reports any problem)
+            return 1.0
+
+    @staticmethod
+    def _sweep_work(spec: SweepSpec) -> float:
+        """As :meth:`_run_work`, for a sweep's costliest cell."""
+        from sim.requests import sweep_cell_inputs
+        ms = spec.model_spec
+        if ms.steps is None:
+            return 1.0
+        try:
+            stimulus, duration, opts, _ = sweep_cell_inputs(spec)
+            return ms.work(stimulus, duration, opts)
+        except Exception:  # noqa: BLE001
+            return 1.0
+
+    @staticmethod
+    def _fit_work(request: dict) -> float:
+        from sim.analysis.calibration import FIT_PARAMS, fit_steps
+        options = request["options"]
+        free = max(1, len([n for n in FIT_PARAMS if n not in options.get("fixed", {})]))
+        return fit_steps(request["trace"]["t"], free=free, ensemble=options.get("ensemble", 1),
+                         maxiter=options.get("maxiter", 1000))
+
     def _queue_simulation(self, job_id: str, request: dict) -> None:
         self.pool.submit(Task(job_id=job_id, fn="simulation", args=(request,), timeout_s=self._timeout(),
-                              priority=INTERACTIVE))
+                              priority=INTERACTIVE, work=self._run_work(request)))
 
     def _queue_fit(self, job_id: str, request: dict) -> None:
         self.pool.submit(Task(job_id=job_id, fn="fit", args=(request["trace"], request["options"]),
-                              timeout_s=self._timeout(), priority=INTERACTIVE))
+                              timeout_s=self._timeout(), priority=INTERACTIVE, work=self._fit_work(request)))
 
     def _batch_threads(self, spec: SweepSpec) -> int | None:
         """Threads a long task of a batched model steps its batch on: its worker's and a share
@@ -404,10 +448,11 @@ class JobManager:
         d = spec.to_dict()
         threads = self._batch_threads(spec)
         extra = () if threads is None else (threads,)
+        work = self._work[job_id] = self._sweep_work(spec)
         for i in range(0, len(todo), chunk):
             self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist(), *extra),
                                   timeout_s=self._timeout(), priority=BACKGROUND if background else SWEEP,
-                                  long=spec.model_spec.costly))
+                                  long=spec.model_spec.costly, work=work))
 
     def _recover(self) -> None:
         """Requeue what a previous server left queued or running: a sweep only its missing cells."""
@@ -458,11 +503,11 @@ class JobManager:
         if ok and math.isfinite(task.deadline):
             took = max(0.0, time.time() - (task.deadline - task.timeout_s))
             self._task_s = 0.9 * self._task_s + 0.1 * took
-            if task.fn == "sweep_cells" and task.args[1]:
-                model, per_cell = task.args[0].get("model"), took / len(task.args[1])
+            if task.fn == "sweep_cells" and task.args[1]:  # rates per unit of work (Task.work)
+                model, per_cell = task.args[0].get("model"), took / len(task.args[1]) / task.work
                 old = self._cell_s.get(model)
                 self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
-                units = len(task.args[1]) * float(task.args[0].get("duration") or 0)
+                units = len(task.args[1]) * float(task.args[0].get("duration") or 0) * task.work
                 if units > 0:
                     key = (model, task.args[2] if len(task.args) > 2 else self.settings.threads_per_worker)
                     old = self._rate.get(key)
@@ -471,9 +516,11 @@ class JobManager:
                     own[0] += took
                     own[1] += units
             elif task.fn == "simulation" and float(task.args[0].get("duration") or 0) > 0:
-                model, rate = task.args[0].get("model"), took / float(task.args[0]["duration"])
+                model, rate = task.args[0].get("model"), took / float(task.args[0]["duration"]) / task.work
                 old = self._run_rate.get(model)
                 self._run_rate[model] = rate if old is None else 0.7 * old + 0.3 * rate
+            elif task.fn == "fit" and task.work > 0:
+                self._fit_step_s = 0.7 * self._fit_step_s + 0.3 * took / task.work
             else:
                 old = self._fn_s.get(task.fn)
                 self._fn_s[task.fn] = took if old is None else 0.7 * old + 0.3 * took

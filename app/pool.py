@@ -66,6 +66,9 @@ class Task:
     attempt: int = 1  # 2: a retry after its first worker died (app.jobs, docs/service.md)
     died: bool = False  # set by the pool when the task failed because its worker process died
     started: float | None = None  # when a worker took it [s since the epoch], as the job manager logged it
+    # What its options make of its cost (the job manager's ETA): a run's or a sweep cell's predicted
+    # steps over those at the default options (sim ModelSpec.work); a fit's model steps.
+    work: float = 1.0
 
     def __post_init__(self):
         if self.priority is None:

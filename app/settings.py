@@ -38,6 +38,12 @@ class Settings(BaseSettings):
     max_fit_steps: float = Field(1e9, gt=0, description="model steps of one fit: members x population x "
                                                         "generations x the trace's steps (about 3e-7 s each "
                                                         "on the 2-core development machine)")
+    max_run_steps: float = Field(2e8, gt=0, description="integrator steps of one run or sweep cell (the "
+                                                       "output samples x the steps per sample that h_max, dt_out, "
+                                                       "substeps, the scheme and the stimulus set; about 0.6 us "
+                                                       "each for a nondimensional RK4 run here)")
+    max_sweep_steps: float = Field(1e10, gt=0, description="integrator steps of one sweep: cells x a cell's steps "
+                                                          "(about 9e-8 s each in a batched sweep task here)")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
     live_runs: int = Field(1, ge=0, le=1, description="live viewer runs at once (the one viewer shows one; "
                                                        "0: live runs off); another start is refused with 429")
@@ -55,7 +61,8 @@ class Settings(BaseSettings):
         from sim.requests import Limits
         return Limits(max_duration=self.max_duration, max_duration_costly_s=self.max_duration_mujoco_s,
                       max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s,
-                      max_fit_steps=self.max_fit_steps)
+                      max_fit_steps=self.max_fit_steps, max_run_steps=self.max_run_steps,
+                      max_sweep_steps=self.max_sweep_steps)
 
     @field_validator("sweep_backend")
     @classmethod

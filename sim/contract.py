@@ -246,6 +246,10 @@ class ModelSpec:
     sweep_example: dict = field(default_factory=dict)
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
+    #: (stimulus object, duration, options object) -> (integrator steps of one run, how they
+    #: multiply, in words), from the options and the stimulus; None: not predicted. The
+    #: service's limits (``sim.requests.Limits.max_run_steps``) and its ETA use it.
+    steps: Callable[[Any, float, Any], tuple[float, str]] | None = None
 
     def __post_init__(self):
         names = [m.name for m in self.metrics]
@@ -263,6 +267,15 @@ class ModelSpec:
         unknown = set(self.sweep_stimuli) - set(self.stimuli)
         if unknown or self.default_stimulus.get("kind") not in self.stimuli:
             raise ValueError(f"model {self.name!r}: sweep or default stimuli {sorted(unknown)} not among its stimuli")
+
+    def work(self, stimulus, duration: float, options) -> float:
+        """How many times the work of the same run at the default options ``options`` make a
+        run (its predicted steps over theirs; 1 where steps are not predicted): what the ETA
+        scales the measured cost per simulated time by."""
+        if self.steps is None:
+            return 1.0
+        base = self.steps(stimulus, duration, self.options())[0]
+        return self.steps(stimulus, duration, options)[0] / base if base > 0 else 1.0
 
     @property
     def stimuli(self) -> tuple[str, ...]:

@@ -22,6 +22,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Annotated, Literal, Optional, Union
 
+import numpy as np
+
 from sim import models
 from sim.contract import ModelSpec
 from sim.params import ParameterError, error_of, field_type, schema, under
@@ -87,6 +89,34 @@ class Limits:
     max_cells: int = 2 ** 31  # cells in one sweep
     max_costly_sweep_s: float = math.inf  # cells x duration of one sweep of a costly model [s]
     max_fit_steps: float = math.inf  # model steps of one fit (sim.analysis.calibration.fit_steps)
+    max_run_steps: float = math.inf  # integrator steps of one run or one sweep cell (ModelSpec.steps)
+    max_sweep_steps: float = math.inf  # integrator steps of one sweep: cells x a cell's steps
+
+    @staticmethod
+    def steps_field(options: dict, prefix: str) -> str:
+        """The field a refusal for steps names: the option given that sets them (h_max, then
+        dt_out, then substeps, then scheme), else the stimulus that bounds the step, else the duration."""
+        given = next((k for k in ("h_max", "dt_out", "substeps", "timestep", "scheme") if k in options), None)
+        if given:  # a run's options are under "options"; a sweep spec's (prefix "spec.") are its own fields
+            return f"{prefix}{given}" if prefix else f"options.{given}"
+        return f"{prefix}stimulus"
+
+    def check_run_steps(self, spec: ModelSpec, stimulus, duration: float, opts, options_given: dict,
+                        prefix: str = "", cells: int = 1) -> float:
+        """The predicted steps of a run (``cells`` = 1) or of each of a sweep's cells; a refusal
+        names the field that set them and spells out the product. Returns the steps per run."""
+        if spec.steps is None:
+            return 0.0
+        steps, how = spec.steps(stimulus, duration, opts)
+        field_ = self.steps_field(options_given, prefix) if (options_given or stimulus is not None) else "duration"
+        if steps > self.max_run_steps:
+            raise ParameterError(field_, f"{how} = {steps:.3g} integrator steps; at most {self.max_run_steps:.3g} "
+                                         "in one run: a larger h_max or dt_out, or a shorter duration")
+        if cells > 1 and cells * steps > self.max_sweep_steps:
+            raise ParameterError(field_, f"{cells} cells x ({how}) = {cells * steps:.3g} integrator steps; at most "
+                                         f"{self.max_sweep_steps:.3g} in one sweep: fewer cells, a larger h_max or "
+                                         "dt_out, or a shorter duration")
+        return steps
 
     def duration_limit(self, spec: ModelSpec) -> float:
         return self.max_duration_costly_s if spec.costly else self.max_duration
@@ -120,6 +150,30 @@ class Limits:
                                               f"most {self.max_costly_sweep_s:g} s in one sweep")
         if "dt_out" in spec.option_infos:
             self.check_samples(sweep.duration, sweep.dt_out, self.max_samples_per_cell, "spec.dt_out", "spec.dt_out")
+        if spec.steps is not None and (math.isfinite(self.max_run_steps) or math.isfinite(self.max_sweep_steps)):
+            self.check_run_steps(spec, *sweep_cell_inputs(sweep), prefix="spec.", cells=sweep.n_cells)
+
+
+
+def sweep_cell_inputs(sweep) -> tuple:
+    """(stimulus object, duration, options object, the options given) of a sweep's costliest
+    cell as far as its steps go: the cells at the corners of its grid hold each stimulus
+    axis's extremes (a sine's step bound falls with its frequency, a pulse's with its width)."""
+    spec = sweep.model_spec
+    corners = {int(np.ravel_multi_index(tuple(0 if b == "0" else n - 1 for b, n in zip(bits, sweep.shape)), sweep.shape))
+               for bits in (format(i, f"0{len(sweep.shape)}b") for i in range(2 ** len(sweep.shape)))}
+    worst = None
+    for cell in sorted(corners):
+        d = sweep.cell_request(cell)
+        kind = d["stimulus"].get("kind", "none")
+        stim = spec.build_stimulus(kind, {k: v for k, v in d["stimulus"].items() if k != "kind"})
+        opts = spec.options(**d["options"])
+        steps = spec.steps(stim, sweep.duration, opts)[0]
+        if worst is None or steps > worst[0]:
+            worst = (steps, stim, opts, d["options"])
+    _, stim, opts, given = worst
+    return stim, sweep.duration, opts, {k: v for k, v in given.items() if k in ("h_max", "dt_out", "scheme")
+                                        and v != spec.option_infos[k].default}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -159,7 +213,8 @@ class RunRequest:
         req = cls(model=spec.name, params=got.get("params", {}), stimulus=stimulus, duration=duration,
                   options=got.get("options", {}))
         req._check_limits(limits)
-        req.build()
+        _, stimulus_obj, opts = req.build()
+        limits.check_run_steps(spec, stimulus_obj, duration, opts, req.options)
         return req
 
     def _check_limits(self, limits: Limits) -> None:

@@ -104,9 +104,14 @@ def fit_steps(trace_t, *, free: int, ensemble: int, maxiter: int, popsize: int =
 
 
 def trace_steps(trace_t, tau: float = 1.0) -> int:
-    """Steps of :data:`FIT_H_MAX` that a fit's run over the trace takes (``trace_t`` [s])."""
-    duration = float(np.asarray(trace_t, dtype=float)[-1]) / tau
-    return math.ceil(max(duration, 0.0) / FIT_H_MAX) + 1
+    """The work of one run over the trace (``trace_t`` [s]) in model steps: the steps of
+    :data:`FIT_H_MAX` it spans, plus one per row of the trace, at which the run is read and
+    compared. The rows count because a fit's generation costs them too: 242 ms at 60,000 rows
+    against 17.5 ms at 100 over the same 0.13 s (1,301 steps; issue 29), about 0.3 of a step
+    per row; a whole step per row keeps the bound on the safe side."""
+    t = np.asarray(trace_t, dtype=float)
+    duration = float(t[-1]) / tau
+    return math.ceil(max(duration, 0.0) / FIT_H_MAX) + 1 + int(t.size)
 
 
 def simulate_at(trace_t: np.ndarray, params: dict, stimulus: Stimulus, *, tau: float = 1.0,

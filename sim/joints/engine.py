@@ -300,6 +300,44 @@ def pack_params(model: str, params: dict, n: int) -> tuple[np.ndarray, dict]:
     return P, full
 
 
+def stimulus_step(kind: int, S: np.ndarray, samp_t: np.ndarray) -> np.ndarray:
+    """Per cell, the largest RK4 step the stimulus allows [τ] (inf: no bound): a hundredth of a
+    sine's period, a tenth of a pulse's width, a sampled stimulus's shortest interval."""
+    n = S.shape[0]
+    with np.errstate(divide="ignore"):
+        if kind == KIND_SINE:
+            return 1.0 / (100.0 * S[:, S_FREQ])
+        if kind == KIND_PULSES:
+            return S[:, S_WIDTH] / 10.0
+    if kind == KIND_SAMPLED:
+        return np.full(n, float(np.min(np.diff(samp_t))))
+    return np.full(n, np.inf)
+
+
+def predicted_steps(stimulus: Stimulus, duration: float, dt_out: float, scheme: str,
+                    h_max: float | None) -> tuple[float, str]:
+    """(integrator steps, how they multiply) of one run, from what sets them before the
+    parameters do: the output samples (``duration`` / ``dt_out``) times the steps per sample
+    (Euler and IMEX: ``dt_out`` / ``h_max``; RK4: ``dt_out`` over the smaller of ``h_max`` and
+    the stimulus's bound, :func:`stimulus_step`). The parameters' stiffness bound only makes
+    RK4's step smaller still, so this is what the run costs at least."""
+    if h_max is None:
+        h_max = H_MAX_DEFAULT if scheme == "rk4" else 1e-4
+    n_out = max(1, int(round(duration / dt_out)))
+    if scheme in ("euler", "imex"):
+        h = dt_out / max(1, int(round(dt_out / h_max)))
+        why = f"h_max {h_max:g}"
+    else:
+        kind, S, samp_t, _ = kernel_inputs(stimulus, 1, duration)
+        bound = float(stimulus_step(kind, S, samp_t)[0])
+        h = min(h_max, bound)
+        why = f"h_max {h_max:g}" if h_max <= bound else f"the stimulus's bound {bound:g} (h_max {h_max:g})"
+    n_sub = max(1.0, math.ceil(dt_out / h - 1e-9)) if h > 0 else math.inf
+    steps = n_out * n_sub
+    return steps, (f"{n_out} output samples (duration {duration:g} / dt_out {dt_out:g}) x {n_sub:.4g} {scheme} "
+                   f"steps each (step {dt_out / n_sub:.3g}: {why})")
+
+
 def step_sizes(model: str, full: dict, S: np.ndarray, kind: int, samp_t: np.ndarray,
                dt_out: float, scheme: str, h_max: float, safety: float) -> tuple[np.ndarray, np.ndarray]:
     """Per-cell (substeps per output interval, step) for ``scheme``."""
@@ -311,13 +349,7 @@ def step_sizes(model: str, full: dict, S: np.ndarray, kind: int, samp_t: np.ndar
     k, c = bound(full)
     J = full["J_hat"]
     rho = c / J + np.sqrt(k / J)
-    h = np.minimum(h_max, safety / rho)
-    if kind == KIND_SINE:
-        h = np.minimum(h, 1.0 / (100.0 * S[:, S_FREQ]))
-    elif kind == KIND_PULSES:
-        h = np.minimum(h, S[:, S_WIDTH] / 10.0)
-    elif kind == KIND_SAMPLED:
-        h = np.minimum(h, float(np.min(np.diff(samp_t))))
+    h = np.minimum(np.minimum(h_max, safety / rho), stimulus_step(kind, S, samp_t))
     with np.errstate(invalid="ignore"):  # a count past int64 wraps; the cell is flagged overflow
         n_sub = np.maximum(1, np.ceil(dt_out / h - 1e-9)).astype(np.int64)
     return n_sub, dt_out / n_sub

@@ -151,6 +151,13 @@ def _axis(name, start, stop, count=16, scale="log"):
 ENGINE_CELL_COST_S = {1: 2 * 0.448 / (4096 * 5)}
 
 
+def _reference_steps(stimulus, duration: float, o: ReferenceOptions) -> tuple[float, str]:
+    """RK4 steps of a dimensional run: output samples x ``substeps`` (sim.joints.reference)."""
+    n_out = max(1, int(round(duration / o.dt_out)))
+    return n_out * o.substeps, (f"{n_out} output samples (duration {duration:g} / dt_out {o.dt_out:g}) x "
+                                f"{o.substeps} substeps")
+
+
 def _engine_spec(name: str, description: str, params: type, example: dict) -> ModelSpec:
     return ModelSpec(name=name, description=description, kind="nondimensional", time_unit="tau",
                      params=infos(params), options=EngineOptions, run=_run_nondim(name),
@@ -158,7 +165,9 @@ def _engine_spec(name: str, description: str, params: type, example: dict) -> Mo
                      default_stimulus={"kind": "none"}, default_duration=5.0, metrics=ENGINE, sweep_chunk=256,
                      run_cells=_engine_cells(name), batched=True, stimulus_axes=True,
                      scale_inputs=groups.scale_inputs(name), sweep_example=example,
-                     cell_cost_s=ENGINE_CELL_COST_S)
+                     cell_cost_s=ENGINE_CELL_COST_S,
+                     steps=lambda stim, duration, o: engine.predicted_steps(stim, duration, o.dt_out, o.scheme,
+                                                                            o.h_max))
 
 
 SPECS = (
@@ -173,9 +182,9 @@ SPECS = (
     ModelSpec(name="single_mtu_dimensional", description="single-MTU joint, CGS (eqs. 4.1-4.5)",
               kind="dimensional", time_unit="s", params=SINGLE_DIM_PARAMS, options=ReferenceOptions,
               run=_run_single_dimensional, build=_single_physical, stimulus_kinds=stimuli.kinds(),
-              default_stimulus={"kind": "none"}, default_duration=5.0),
+              default_stimulus={"kind": "none"}, default_duration=5.0, steps=_reference_steps),
     ModelSpec(name="antagonistic_dimensional", description="antagonistic-MTU joint, CGS (eqs. 4.1, 4.6-4.7)",
               kind="dimensional", time_unit="s", params=ANTAG_DIM_PARAMS, options=ReferenceOptions,
               run=_run_antagonistic_dimensional, build=_antagonistic_physical, stimulus_kinds=stimuli.kinds(),
-              default_stimulus={"kind": "none"}, default_duration=5.0),
+              default_stimulus={"kind": "none"}, default_duration=5.0, steps=_reference_steps),
 )

@@ -50,7 +50,7 @@ def test_valid_fixed_values_are_accepted(client, trace_id):
 def test_a_fit_larger_than_the_limit_is_refused_naming_maxiter(client, trace_id):
     from sim.analysis.calibration import FIT_PARAMS, FIT_POPSIZE, trace_steps
     limit = client.app.state.jobs.settings.limits.max_fit_steps
-    steps = trace_steps([0.002 * 1999])  # the trace's last time [s]
+    steps = trace_steps([0.002 * k for k in range(2000)])  # the trace's times [s]: its span and its rows
     population = FIT_POPSIZE * len(FIT_PARAMS)
     most = int(limit // (population * steps)) - 1  # the most iterations within the limit
     assert 1 <= most < 1000
@@ -61,7 +61,8 @@ def test_a_fit_larger_than_the_limit_is_refused_naming_maxiter(client, trace_id)
         assert r.status_code == 422, r.text
         (err,) = r.json()["detail"]
         assert err["loc"] == ["body", "maxiter"], err
-        assert f"a population of {population}" in err["msg"] and f"{steps} steps of the trace" in err["msg"]
+        assert f"a population of {population}" in err["msg"] and f"{steps} steps of one run over the trace" in err["msg"]
+        assert "+ 2000 rows" in err["msg"]
     assert fits() == before, "nothing was queued"
     ok = client.post("/api/fits", json={"trace_id": trace_id, "maxiter": most})
     assert ok.status_code == 202, ok.text
