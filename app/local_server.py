@@ -51,9 +51,13 @@ class LiveServer:
 
 
 @contextlib.contextmanager
-def running_server(data_dir: Path, *, env: dict | None = None, start_timeout_s: float = START_TIMEOUT_S):
+def running_server(data_dir: Path, *, env: dict | None = None, start_timeout_s: float = START_TIMEOUT_S,
+                   host: str | None = None, token: str | None = None):
     """Start the app on free ports with ``data_dir``; yield a :class:`LiveServer` once its
-    /api/health answers; terminate it afterwards (unless it was killed meanwhile)."""
+    /api/health answers; terminate it afterwards (unless it was killed meanwhile). ``host``:
+    the address it binds (default loopback; its URL stays 127.0.0.1); ``token``: the token it
+    was given (IJL_TOKEN in ``env``) to ask its health with; bound beyond loopback without one,
+    a 401 (a token was generated) counts as up."""
     data_dir = Path(data_dir)
     data_dir.mkdir(parents=True, exist_ok=True)
     port, viewer_port = free_port(), free_port()
@@ -62,7 +66,7 @@ def running_server(data_dir: Path, *, env: dict | None = None, start_timeout_s: 
     log = log_path.open("ab")
     proc = subprocess.Popen(
         [sys.executable, "-m", "app", "--port", str(port), "--viewer-port", str(viewer_port),
-         "--data-dir", str(data_dir)],
+         "--data-dir", str(data_dir), *(["--host", host] if host else [])],
         cwd=REPO_ROOT, stdout=log, stderr=subprocess.STDOUT, env={**os.environ, **(env or {})})
     server = LiveServer(url=f"http://127.0.0.1:{port}/", viewer_port=viewer_port, data_dir=data_dir,
                         log_path=log_path, proc=proc)
@@ -71,7 +75,9 @@ def running_server(data_dir: Path, *, env: dict | None = None, start_timeout_s: 
         if proc.poll() is not None:
             raise RuntimeError(f"server exited early ({proc.returncode}):\n{server.log()}")
         try:
-            return httpx.get(server.url + "api/health", timeout=2).status_code == 200
+            headers = {"authorization": f"Bearer {token}"} if token else {}
+            up = (200,) if token or not host else (200, 401)
+            return httpx.get(server.url + "api/health", timeout=2, headers=headers).status_code in up
         except httpx.TransportError:
             return False
 

@@ -14,7 +14,7 @@ from fastapi.staticfiles import StaticFiles
 
 from app.api.errors import install_error_handlers
 from app.api.limits import BodySizeLimit
-from app.api.security import EdgeGuard, default_hosts, viewer_origin
+from app.api.security import EdgeGuard, TokenGuard, default_hosts, server_token, viewer_origin
 from app.api.routes import fits, gallery, health, models, presets, scale, simulations, sweeps, traces, viewer
 from app.docs_pages import install_docs
 from app.jobs import JobManager
@@ -34,9 +34,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     # A damaged store ends the start here with one line (app.store.StoreDamaged, a SystemExit).
     store_state = check_store(settings.data_dir)
 
+    # Beyond loopback every request gives this token (app.api.security.TokenGuard); on loopback None.
+    token = server_token(settings)
+
     @asynccontextmanager
     async def lifespan(app: FastAPI):
         logging.getLogger("uvicorn.error").info(store_state)
+        if token is not None:
+            how = "from IJL_TOKEN" if settings.token else "generated for this start"
+            print(f"this server listens beyond loopback ({settings.host}): every client gives the token ({how}); "
+                  f"open http://HOST:{settings.port}/?token={token}", flush=True)
         app.state.jobs = JobManager(settings)
         app.state.precompute = None
         if settings.precompute:
@@ -46,7 +53,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         if settings.viewer:
             from app.viewer import Viewer
             app.state.viewer = Viewer(host=settings.host, port=settings.viewer_port,
-                                      allowed_hosts=settings.allowed_hosts, dashboard_port=settings.port)
+                                      allowed_hosts=settings.allowed_hosts, dashboard_port=settings.port,
+                                      token=token)
         try:
             yield
         finally:
@@ -69,6 +77,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_docs(app)
     install_error_handlers(app)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    app.state.token = token
+    app.add_middleware(TokenGuard, token=lambda: app.state.token)
     app.add_middleware(EdgeGuard, allowed_hosts=settings.allowed_hosts or default_hosts(settings.host),
                        cors_origins=settings.cors_origins, frame_origin=lambda: viewer_origin(app))
     if settings.cors_origins:

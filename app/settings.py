@@ -52,6 +52,9 @@ class Settings(BaseSettings):
     precompute: bool = Field(True, description="at start-up, compute in the background the cheap (nondimensional) "
                                                "thesis maps the store lacks")
     cors_origins: list[str] = Field(default_factory=list, description="allowed CORS origins (empty: CORS off)")
+    token: str | None = Field(None, min_length=16, description="the token clients must give when the server binds "
+                                                           "beyond loopback (unset: one is generated and printed at "
+                                                           "start); ignored on loopback")
     allowed_hosts: list[str] | None = Field(None, description="Host headers the API answers (default: the bound "
                                                               "address, localhost, 127.0.0.1, ::1; '*': any)")
 

@@ -145,13 +145,13 @@ class Viewer:
     taken, so the real one is read back) showing one replay at a time."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = 8080, *, fps: float = 60.0,
-                 allowed_hosts=None, dashboard_port: int = 0):
+                 allowed_hosts=None, dashboard_port: int = 0, token: str | None = None):
         import viser
 
         from app.api.security import default_hosts
         from app.viewer_guard import install
         # Host and Origin checks on viser's port; only the dashboard may frame it.
-        install(allowed_hosts or default_hosts(host), dashboard_port)
+        install(allowed_hosts or default_hosts(host), dashboard_port, token)
         self._viser = viser
         self._host = host
         self._server = viser.ViserServer(host=host, port=port, label="Insect joint lab", verbose=False)

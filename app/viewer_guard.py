@@ -29,11 +29,12 @@ from __future__ import annotations
 import http
 import threading
 
-from app.api.security import host_name, host_names
+from app.api.security import host_name, host_names, token_of, token_problem
 
 _lock = threading.Lock()
 _allowed: set[str] = {"localhost", "127.0.0.1", "::1"}
 _ancestors: list[str] = []  # origins that may frame the viewer (the dashboard's)
+_token: list[str | None] = [None]  # the server's token beyond loopback (app.api.security.TokenGuard)
 
 
 def frame_ancestors(allowed_hosts, dashboard_port: int) -> list[str]:
@@ -67,6 +68,13 @@ def check(connection, request):
     host = request.headers.get("Host", "")
     if "*" not in allowed and host_name(host) not in allowed:
         return connection.respond(http.HTTPStatus.FORBIDDEN, f"host {host!r} is not served here\n")
+    with _lock:
+        expected = _token[0]
+    if expected is not None:  # beyond loopback: the page and the socket give the token (its cookie)
+        headers = {k.lower().encode(): v.encode("latin-1", "replace") for k, v in request.headers.raw_items()}
+        problem = token_problem(expected, token_of(headers, request.path.partition("?")[2]))
+        if problem is not None:
+            return connection.respond(http.HTTPStatus(problem[0]), problem[1] + "\n")
     origin = request.headers.get("Origin")
     if origin is not None and request.headers.get("Upgrade", "").lower() == "websocket":
         # The viewer's own page (served here, under this Host) is the one origin it talks to.
@@ -75,7 +83,7 @@ def check(connection, request):
     return None
 
 
-def install(allowed_hosts, dashboard_port: int = 0) -> None:
+def install(allowed_hosts, dashboard_port: int = 0, token: str | None = None) -> None:
     """Check every later ``websockets.asyncio.server.serve`` (viser's) against ``allowed_hosts``
     (names, as settings ``allowed_hosts``; "*" turns the host check off, not the Origin one);
     the dashboard on ``dashboard_port`` (0: any port of an allowed host) may frame it."""
@@ -86,6 +94,7 @@ def install(allowed_hosts, dashboard_port: int = 0) -> None:
         _allowed.clear()
         _allowed.update(names)
         _ancestors[:] = frame_ancestors(allowed_hosts, dashboard_port)
+        _token[0] = token
     if getattr(server.serve, "_ijl_guarded", False):
         return
     original = server.serve

@@ -155,6 +155,95 @@ class EdgeGuard:
         await self.app(scope, receive, send_with_headers)
 
 
+# ---------- a token beyond loopback ----------
+
+#: The cookie the dashboard keeps the token in (set from ``/?token=``; sent to both ports: a
+#: cookie is not bound to a port).
+TOKEN_COOKIE = "ijl_token"
+
+
+def is_loopback(host: str) -> bool:
+    """Whether binding ``host`` serves this machine only (127.0.0.0/8, ::1, "localhost")."""
+    if host.strip().lower() == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def server_token(settings) -> str | None:
+    """The token clients must give: None on loopback (today's behaviour); beyond it settings
+    ``token`` (IJL_TOKEN), else a new random one."""
+    if is_loopback(settings.host):
+        return None
+    import secrets
+    return settings.token or secrets.token_urlsafe(24)
+
+
+def token_of(headers: dict, query: str) -> str | None:
+    """The token a request gives: ``Authorization: Bearer``, the cookie, or ``?token=``."""
+    auth = headers.get(b"authorization", b"").decode("latin-1")
+    if auth.lower().startswith("bearer "):
+        return auth[7:].strip()
+    from http.cookies import SimpleCookie
+    cookie = SimpleCookie()
+    try:
+        cookie.load(headers.get(b"cookie", b"").decode("latin-1"))
+    except Exception:  # noqa: BLE001  (a malformed cookie header gives no token)
+        cookie = SimpleCookie()
+    if TOKEN_COOKIE in cookie:
+        return cookie[TOKEN_COOKIE].value
+    from urllib.parse import parse_qs
+    given = parse_qs(query).get("token")
+    return given[0] if given else None
+
+
+def token_problem(expected: str | None, given: str | None) -> tuple[int, str] | None:
+    """None when the token is not needed or matches; else (401 none given | 403 wrong, why)."""
+    import hmac
+    if expected is None:
+        return None
+    if not given:
+        return 401, "a token is required (this server listens beyond loopback): open /?token=TOKEN once, or send " \
+                    "Authorization: Bearer TOKEN; the token is printed at start or set by IJL_TOKEN"
+    if not hmac.compare_digest(given.encode(), expected.encode()):
+        return 403, "wrong token"
+    return None
+
+
+class TokenGuard:
+    """Beyond loopback every request gives the token (``token()``: None on loopback, nothing
+    is checked). ``GET /?token=T`` with the right token stores it in an HttpOnly, SameSite
+    Strict cookie and redirects to ``/`` without it, so the dashboard, its fetches, its event
+    streams and the viewer's frame (another port of the same host) carry it from then on."""
+
+    def __init__(self, app, *, token):
+        self.app = app
+        self.token = token
+
+    async def __call__(self, scope, receive, send):
+        expected = self.token()
+        if scope["type"] != "http" or expected is None:
+            return await self.app(scope, receive, send)
+        headers = dict(scope.get("headers") or [])
+        query = scope.get("query_string", b"").decode("latin-1")
+        problem = token_problem(expected, token_of(headers, query))
+        if problem is not None:
+            for message in _refuse(*problem):
+                await send(message)
+            return
+        from urllib.parse import parse_qs
+        if scope.get("path") == "/" and parse_qs(query).get("token"):
+            cookie = f"{TOKEN_COOKIE}={expected}; Path=/; HttpOnly; SameSite=Strict"
+            await send({"type": "http.response.start", "status": 303,
+                        "headers": [(b"location", b"/"), (b"set-cookie", cookie.encode()),
+                                    (b"content-length", b"0")]})
+            await send({"type": "http.response.body", "body": b""})
+            return
+        await self.app(scope, receive, send)
+
+
 def viewer_origin(app) -> str | None:
     """The origin of the app's viser viewer (None when it is off or not started)."""
     viewer = getattr(app.state, "viewer", None)
