@@ -127,7 +127,9 @@ def test_a_queued_job_reports_its_position_and_eta(tmp_path):
         b = c.post("/api/simulations", json={**RUN, "duration": 3}).json()
         assert a["progress"]["position"] == 0 and b["progress"]["position"] == 1
         assert c.get(sweep["url"]).json()["progress"]["position"] == 2  # both runs go first
-        eta_a, eta_b = (c.get(j["url"]).json()["progress"]["eta_s"] for j in (a, b))
+        # b first: the running task's time left counts down between the two reads (its ETA now
+        # counts its h_max's work), which can only lower a's.
+        eta_b, eta_a = (c.get(j["url"]).json()["progress"]["eta_s"] for j in (b, a))
         assert eta_a is not None and eta_b is not None and 0 <= eta_a <= eta_b
         assert c.get(busy["url"]).json()["progress"]["position"] is None  # running
         c.delete(busy["url"])
