@@ -258,6 +258,11 @@ def pack_params(model: str, params: dict, n: int) -> tuple[np.ndarray, dict]:
         raise ParameterError("model", f"unknown model {model!r}; known: {', '.join(MODELS)}")
     _, cls = MODELS[model]
     numeric = {k: v for k, v in params.items() if k != "length_convention"}
+    for k, none in (("theta_min_deg", -np.inf), ("theta_max_deg", np.inf)):
+        # A stop of the engine's own per-cell arrays (Trajectories.params, packed again by the
+        # metrics): its "none" is infinity inside, read back as null.
+        if k in numeric and numeric[k] is not None and np.all(np.asarray(numeric[k], dtype=float) == none):
+            numeric[k] = None
     convention = params.get("length_convention", "rest")
     defaults = cls(length_convention=convention)  # validates the convention too
     full = {k: v for k, v in defaults.as_dict().items() if k != "length_convention"}

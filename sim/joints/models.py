@@ -6,6 +6,8 @@ reference integrator; time in s). Dimensional parameters are flat names (``kappa
 
 from __future__ import annotations
 
+import math
+
 import dataclasses
 
 import numpy as np
@@ -61,6 +63,9 @@ def _run_nondim(model: str):
         tr = engine.simulate_batch(model, params, stimulus, duration, dt_out=options.dt_out,
                                    scheme=options.scheme, h_max=options.h_max)
         used = {k: (v[0] if isinstance(v, np.ndarray) else v) for k, v in tr.params.items()}
+        for k in ("theta_min_deg", "theta_max_deg"):  # no stop: null, as the request gives it
+            if k in used and not math.isfinite(float(used[k])):
+                used[k] = None
         with np.errstate(all="ignore"):  # an overflow is flagged below, not warned about
             a_fl, a_ext = activation_of(stimulus, tr.t, duration)
             torque = engine.net_torque(model, params, tr.theta[0], tr.omega[0], a_fl, a_ext)
