@@ -15,6 +15,7 @@ import heapq
 import importlib.metadata
 import io
 import json
+import logging
 import math
 import threading
 import time
@@ -26,7 +27,7 @@ from app import costs
 from app.pool import BACKGROUND, INTERACTIVE, SWEEP, DaskPool, LocalPool, Task
 from app.results import npz_load, unpack_json
 from app.settings import Settings
-from app.store import ACTIVE, Store
+from app.store import ACTIVE, DiskFull, ResultDamaged, Store
 from sim import code_version, models
 from sim.flags import BY_NAME, LOST, UNDEFINED
 from sim.params import ParameterError
@@ -36,6 +37,14 @@ from sim.requests import RunRequest
 from sim.analysis.sweeps import SweepResult, SweepSpec
 from sim.analysis.sweeps.order import coarse_to_fine, region_mask
 from sim.analysis.sweeps.runner import extra_metrics, metric_unit
+
+
+log = logging.getLogger("app")
+
+
+#: A fit's wall time per model step before one has been timed here [s]: about 3e-7 on one core
+#: of the 2-core development machine (docs/service.md, Limits).
+FIT_STEP_S = 3e-7
 
 
 class QueueFull(Exception):
@@ -93,6 +102,8 @@ class JobManager:
         self._sweep_rate: dict[str, list[float]] = {}  # job -> [wall time of its tasks, their cell-units]
         self._eta_at: dict[str, tuple[float, tuple]] = {}  # job -> (when it should end, the state it was made at)
         self._lost: dict[str, str] = {}  # sweep job -> why some of its cells were lost (their worker died twice)
+        self._work: dict[str, float] = {}  # sweep job -> its cells' work over the default options' (Task.work)
+        self._fit_step_s = FIT_STEP_S  # running mean of a fit's wall time per model step [s]
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
                                   threads_per_worker=settings.threads_per_worker,
@@ -115,6 +126,9 @@ class JobManager:
         return self.store.find(kind, h, ("done",)) or self.store.find(kind, h, ACTIVE)
 
     def _admit(self) -> None:
+        full = self.store.disk_full()  # new work is refused while the disk is full (507)
+        if full is not None:
+            raise full
         if self.store.count_active() >= self.settings.max_queue:
             raise QueueFull(retry_after=max(1, math.ceil(self.drain_s())))
 
@@ -204,7 +218,8 @@ class JobManager:
             slots = self.pool.snapshot()["workers"]
         tasks_left = math.ceil(left / max(1, spec.model_spec.sweep_chunk))
         # a cell's simulated time is its own (a slow beetle walk lasts longer: ModelSpec.seconds)
-        return left * float(spec.cell_seconds().mean()) * rate / max(1, min(slots, tasks_left))
+        work = self._work.get(job["id"], 1.0)  # own rates are per unit of work already
+        return left * float(spec.cell_seconds().mean()) * work * rate / max(1, min(slots, tasks_left))
 
     def _task_seconds(self, t: Task) -> float:
         """The simulated time a sweep or simulation task runs, over all its cells [model time
@@ -226,12 +241,14 @@ class JobManager:
             model, seconds = t.args[0].get("model"), self._task_seconds(t)
             cells = len(t.args[1]) if t.fn == "sweep_cells" else 1
             if t.fn == "sweep_cells" and (per := self._cell_s.get(model)) is not None:
-                return per * cells
+                return per * cells * t.work
             if t.fn == "simulation" and (rate := self._run_rate.get(model)) is not None:
-                return rate * seconds
+                return rate * seconds * t.work
             threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
             prior = costs.prior(model, threads) if model else None
-            return prior * seconds if prior is not None else self._task_s
+            return prior * seconds * t.work if prior is not None else self._task_s
+        if t.fn == "fit":  # the model steps of the fit at the measured (or prior) time per step
+            return self._fit_step_s * t.work
         return self._fn_s.get(t.fn, self._task_s)
 
     def queue_state(self, job: dict) -> tuple[int | None, float | None]:
@@ -270,7 +287,9 @@ class JobManager:
         ensemble, maxiter = options.get("ensemble", 1), options.get("maxiter", 1000)
         self.settings.limits.check_fit(fit_steps(trace["t"], free=free, ensemble=ensemble, maxiter=maxiter),
                                        f"{ensemble} members x a population of {FIT_POPSIZE * free} x "
-                                       f"{maxiter + 1} generations x {trace_steps(trace['t'])} steps of the trace")
+                                       f"{maxiter + 1} generations x {trace_steps(trace['t'])} steps of one run over "
+                                       f"the trace ({trace_steps(trace['t']) - len(trace['t'])} steps of its span + "
+                                       f"{len(trace['t'])} rows)")
         request = {"trace": trace, "options": options}
         return self._submit("fit", request, 1, lambda job: self._queue_fit(job["id"], request))
 
@@ -294,13 +313,45 @@ class JobManager:
     # pool keeps ``IJL_INTERACTIVE_RESERVE`` workers for interactive work, long tasks hold the
     # others only, and a batched model's batch is stepped on the threads of the kept workers.
 
+    @staticmethod
+    def _run_work(request: dict) -> float:
+        """A run's predicted steps over those of the same run at the default options (1 where
+        the model predicts none): the ETA's factor (docs/service.md, Limits)."""
+        try:
+            req = RunRequest.parse(request)
+            _, stimulus, opts = req.build()
+            return req.spec.work(stimulus, req.duration, opts)
+        except Exception:  # noqa: BLE001  (an estimate; the run itself reports any problem)
+            return 1.0
+
+    @staticmethod
+    def _sweep_work(spec: SweepSpec) -> float:
+        """As :meth:`_run_work`, for a sweep's costliest cell."""
+        from sim.requests import sweep_cell_inputs
+        ms = spec.model_spec
+        if ms.steps is None:
+            return 1.0
+        try:
+            stimulus, duration, opts, _ = sweep_cell_inputs(spec)
+            return ms.work(stimulus, duration, opts)
+        except Exception:  # noqa: BLE001
+            return 1.0
+
+    @staticmethod
+    def _fit_work(request: dict) -> float:
+        from sim.analysis.calibration import FIT_PARAMS, fit_steps
+        options = request["options"]
+        free = max(1, len([n for n in FIT_PARAMS if n not in options.get("fixed", {})]))
+        return fit_steps(request["trace"]["t"], free=free, ensemble=options.get("ensemble", 1),
+                         maxiter=options.get("maxiter", 1000))
+
     def _queue_simulation(self, job_id: str, request: dict) -> None:
         self.pool.submit(Task(job_id=job_id, fn="simulation", args=(request,), timeout_s=self._timeout(),
-                              priority=INTERACTIVE))
+                              priority=INTERACTIVE, work=self._run_work(request)))
 
     def _queue_fit(self, job_id: str, request: dict) -> None:
         self.pool.submit(Task(job_id=job_id, fn="fit", args=(request["trace"], request["options"]),
-                              timeout_s=self._timeout(), priority=INTERACTIVE))
+                              timeout_s=self._timeout(), priority=INTERACTIVE, work=self._fit_work(request)))
 
     def _batch_threads(self, spec: SweepSpec) -> int | None:
         """Threads a long task of a batched model steps its batch on: its worker's and a share
@@ -411,10 +462,11 @@ class JobManager:
         d = spec.to_dict()
         threads = self._batch_threads(spec)
         extra = () if threads is None else (threads,)
+        work = self._work[job_id] = self._sweep_work(spec)
         for i in range(0, len(todo), chunk):
             self.pool.submit(Task(job_id=job_id, fn="sweep_cells", args=(d, todo[i:i + chunk].tolist(), *extra),
                                   timeout_s=self._timeout(), priority=BACKGROUND if background else SWEEP,
-                                  long=spec.model_spec.costly))
+                                  long=spec.model_spec.costly, work=work))
 
     def _recover(self) -> None:
         """Requeue what a previous server left queued or running: a sweep only its missing cells."""
@@ -465,11 +517,11 @@ class JobManager:
         if ok and math.isfinite(task.deadline):
             took = max(0.0, time.time() - (task.deadline - task.timeout_s))
             self._task_s = 0.9 * self._task_s + 0.1 * took
-            if task.fn == "sweep_cells" and task.args[1]:
-                model, per_cell = task.args[0].get("model"), took / len(task.args[1])
+            if task.fn == "sweep_cells" and task.args[1]:  # rates per unit of work (Task.work)
+                model, per_cell = task.args[0].get("model"), took / len(task.args[1]) / task.work
                 old = self._cell_s.get(model)
                 self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
-                units = self._task_seconds(task)
+                units = self._task_seconds(task) * task.work
                 if units > 0:
                     key = (model, task.args[2] if len(task.args) > 2 else self.settings.threads_per_worker)
                     old = self._rate.get(key)
@@ -478,9 +530,11 @@ class JobManager:
                     own[0] += took
                     own[1] += units
             elif task.fn == "simulation" and self._task_seconds(task) > 0:
-                model, rate = task.args[0].get("model"), took / self._task_seconds(task)
+                model, rate = task.args[0].get("model"), took / self._task_seconds(task) / task.work
                 old = self._run_rate.get(model)
                 self._run_rate[model] = rate if old is None else 0.7 * old + 0.3 * rate
+            elif task.fn == "fit" and task.work > 0:
+                self._fit_step_s = 0.7 * self._fit_step_s + 0.3 * took / task.work
             else:
                 old = self._fn_s.get(task.fn)
                 self._fn_s[task.fn] = took if old is None else 0.7 * old + 0.3 * took
@@ -515,6 +569,8 @@ class JobManager:
                     self.store.write("replays", task.job_id, "npz", value["replay"])
                 self.store.update(task.job_id, status="done", done=1, finished=time.time(),
                                   elapsed_s=value["elapsed_s"])
+        except DiskFull as e:  # a named condition: the job fails with it, the server goes on
+            self._fail(task.job_id, f"{e}: the result could not be stored; free space and run it again")
         except Exception as e:  # a result that cannot be stored fails its job, not the server
             self._fail(task.job_id, f"storing the result failed: {type(e).__name__}: {e}")
 
@@ -529,7 +585,7 @@ class JobManager:
             if n >= job["total"]:
                 self._finish_sweep(job["id"])
         except Exception as e:
-            self._fail(job["id"], f"storing the lost cells failed: {type(e).__name__}: {e}")
+            self._fail(job["id"], f"storing the lost cells failed: {e if isinstance(e, DiskFull) else type(e).__name__ + ': ' + str(e)}")
 
     def _fail(self, job_id: str, reason: str) -> None:
         if self.store.update(job_id, status="failed", error=reason, finished=time.time()):
@@ -572,12 +628,33 @@ class JobManager:
             spec = self._specs[job["id"]] = SweepSpec.from_dict(json.loads(job["request"]))
         return spec
 
+    def _decoded(self, job: dict, sub: str, ext: str, decode):
+        """``decode`` of the job's result file (None when there is none). A file that cannot be
+        decoded raises ResultDamaged after marking the job failed with that reason (one log
+        line, no traceback), so that the same request posted again runs afresh."""
+        data = self.store.read(sub, job["id"], ext)
+        if data is None:
+            return None
+        try:
+            return decode(data)
+        except Exception as exc:  # noqa: BLE001  (gzip, zlib, zip, JSON, numpy: any reading error)
+            damaged = ResultDamaged(self.store.path(sub, job["id"], ext), f"{type(exc).__name__}: {exc}", job["kind"])
+            log.error("%s", damaged)
+            self._mark_damaged(job["id"], str(damaged))
+            raise damaged from None
+
+    def _mark_damaged(self, job_id: str, reason: str) -> None:
+        try:
+            self.store.update(job_id, only_if_active=False, status="failed", error=reason)
+        except Exception as exc:  # noqa: BLE001  (a store that cannot be written: the 503 still names the file)
+            log.error("job %s: cannot mark its result damaged: %s", job_id, exc)
+
     def sweep_result(self, job: dict) -> SweepResult:
         """The grid so far: NaN and flag UNDEFINED where a cell is not finished."""
         if job["status"] == "done":
-            data = self.store.read("sweeps", job["id"], "npz")
-            if data is not None:
-                return SweepResult.load(io.BytesIO(data))
+            result = self._decoded(job, "sweeps", "npz", lambda data: SweepResult.load(io.BytesIO(data)))
+            if result is not None:
+                return result
         spec = self.spec(job)
         n = spec.n_cells
         values = np.full(n, np.nan)
@@ -615,18 +692,20 @@ class JobManager:
         return {"computed": True, "metrics": metrics}
 
     def result(self, job: dict) -> dict | None:
-        data = self.store.read("results", job["id"], "json.gz")
-        return unpack_json(data) if data is not None else None
+        return self._decoded(job, "results", "json.gz", unpack_json)
 
     def replay(self, job_id: str) -> dict:
-        """The replay arrays of a finished run; KeyError when there is none."""
+        """The replay arrays of a finished run; KeyError when there is none, ResultDamaged
+        when its file cannot be read."""
         try:
-            data = self.store.read("replays", job_id, "npz")
+            self.store.path("replays", job_id, "npz")
         except ValueError:
-            data = None
-        if data is None:
+            raise KeyError(job_id) from None
+        job = self.store.job(job_id)
+        arrays = self._decoded(job, "replays", "npz", npz_load) if job is not None else None
+        if arrays is None:
             raise KeyError(job_id)
-        return npz_load(data)
+        return arrays
 
     def has_replay(self, job_id: str) -> bool:
         return self.store.path("replays", job_id, "npz").exists()

@@ -19,7 +19,9 @@ Requests are refused before any route runs when:
 
 from __future__ import annotations
 
+import ipaddress
 import json
+import re
 from urllib.parse import urlsplit
 
 STATE_CHANGING = {b"POST", b"PUT", b"PATCH", b"DELETE"}
@@ -36,12 +38,35 @@ def default_hosts(bound: str) -> list[str]:
     return hosts
 
 
-def host_name(host: str) -> str:
-    """The name of a Host header without its port ("[::1]:8000" -> "::1")."""
+_NAME = re.compile(r"([a-z0-9_](?:[a-z0-9_.-]*[a-z0-9_])?|\*)(?::([0-9]{1,5}))?")
+_BRACKETED = re.compile(r"\[([0-9a-f:.]+)\](?::([0-9]{1,5}))?")
+
+
+def host_name(host: str) -> str | None:
+    """The name of a Host header without its port ("[::1]:8000" -> "::1"), or None when it is
+    not one: a name (letters, digits, ".", "-", "_") or a bracketed IPv6 address, then at most
+    ":" and a port of digits. ``[::1]evil.com`` and ``localhost:evil`` are None, so no allowed
+    name is read out of a header that is not that name. A bare IPv6 address (as settings
+    ``allowed_hosts`` write "::1") is itself."""
     host = host.strip().lower()
-    if host.startswith("["):
-        return host[1:host.find("]")] if "]" in host else host
-    return host.rsplit(":", 1)[0] if host.count(":") == 1 else host
+    m = _BRACKETED.fullmatch(host) or _NAME.fullmatch(host)
+    if m:
+        name = m.group(1)
+        if m.re is _BRACKETED:
+            try:
+                return str(ipaddress.IPv6Address(name))
+            except ValueError:
+                return None
+        return name
+    try:
+        return str(ipaddress.IPv6Address(host)) if ":" in host else None
+    except ValueError:
+        return None
+
+
+def host_names(hosts) -> set[str]:
+    """The names of settings ``allowed_hosts`` ("*" stays "*"; an entry that is no name is left out)."""
+    return {n for n in (host_name(h) for h in hosts) if n is not None}
 
 
 #: FastAPI's interactive API pages: their HTML starts Swagger UI and ReDoc with an inline
@@ -80,7 +105,7 @@ class EdgeGuard:
     def __init__(self, app, *, allowed_hosts, cors_origins=(), frame_origin=lambda: None):
         self.app = app
         self.any_host = "*" in allowed_hosts
-        self.hosts = {host_name(h) for h in allowed_hosts}
+        self.hosts = host_names(allowed_hosts)
         self.origins = {o.rstrip("/").lower() for o in cors_origins}
         self.frame_origin = frame_origin
 
@@ -128,6 +153,95 @@ class EdgeGuard:
                 await send_with_headers(message)
             return
         await self.app(scope, receive, send_with_headers)
+
+
+# ---------- a token beyond loopback ----------
+
+#: The cookie the dashboard keeps the token in (set from ``/?token=``; sent to both ports: a
+#: cookie is not bound to a port).
+TOKEN_COOKIE = "ijl_token"
+
+
+def is_loopback(host: str) -> bool:
+    """Whether binding ``host`` serves this machine only (127.0.0.0/8, ::1, "localhost")."""
+    if host.strip().lower() == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def server_token(settings) -> str | None:
+    """The token clients must give: None on loopback (today's behaviour); beyond it settings
+    ``token`` (IJL_TOKEN), else a new random one."""
+    if is_loopback(settings.host):
+        return None
+    import secrets
+    return settings.token or secrets.token_urlsafe(24)
+
+
+def token_of(headers: dict, query: str) -> str | None:
+    """The token a request gives: ``Authorization: Bearer``, the cookie, or ``?token=``."""
+    auth = headers.get(b"authorization", b"").decode("latin-1")
+    if auth.lower().startswith("bearer "):
+        return auth[7:].strip()
+    from http.cookies import SimpleCookie
+    cookie = SimpleCookie()
+    try:
+        cookie.load(headers.get(b"cookie", b"").decode("latin-1"))
+    except Exception:  # noqa: BLE001  (a malformed cookie header gives no token)
+        cookie = SimpleCookie()
+    if TOKEN_COOKIE in cookie:
+        return cookie[TOKEN_COOKIE].value
+    from urllib.parse import parse_qs
+    given = parse_qs(query).get("token")
+    return given[0] if given else None
+
+
+def token_problem(expected: str | None, given: str | None) -> tuple[int, str] | None:
+    """None when the token is not needed or matches; else (401 none given | 403 wrong, why)."""
+    import hmac
+    if expected is None:
+        return None
+    if not given:
+        return 401, "a token is required (this server listens beyond loopback): open /?token=TOKEN once, or send " \
+                    "Authorization: Bearer TOKEN; the token is printed at start or set by IJL_TOKEN"
+    if not hmac.compare_digest(given.encode(), expected.encode()):
+        return 403, "wrong token"
+    return None
+
+
+class TokenGuard:
+    """Beyond loopback every request gives the token (``token()``: None on loopback, nothing
+    is checked). ``GET /?token=T`` with the right token stores it in an HttpOnly, SameSite
+    Strict cookie and redirects to ``/`` without it, so the dashboard, its fetches, its event
+    streams and the viewer's frame (another port of the same host) carry it from then on."""
+
+    def __init__(self, app, *, token):
+        self.app = app
+        self.token = token
+
+    async def __call__(self, scope, receive, send):
+        expected = self.token()
+        if scope["type"] != "http" or expected is None:
+            return await self.app(scope, receive, send)
+        headers = dict(scope.get("headers") or [])
+        query = scope.get("query_string", b"").decode("latin-1")
+        problem = token_problem(expected, token_of(headers, query))
+        if problem is not None:
+            for message in _refuse(*problem):
+                await send(message)
+            return
+        from urllib.parse import parse_qs
+        if scope.get("path") == "/" and parse_qs(query).get("token"):
+            cookie = f"{TOKEN_COOKIE}={expected}; Path=/; HttpOnly; SameSite=Strict"
+            await send({"type": "http.response.start", "status": 303,
+                        "headers": [(b"location", b"/"), (b"set-cookie", cookie.encode()),
+                                    (b"content-length", b"0")]})
+            await send({"type": "http.response.body", "body": b""})
+            return
+        await self.app(scope, receive, send)
 
 
 def viewer_origin(app) -> str | None:
