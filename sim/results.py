@@ -74,6 +74,7 @@ class RunResult:
     metrics: dict = field(default_factory=dict)
     backend: str | None = None  # the engine that stepped a beetle (sim.bodies.backends)
     torque_budget: dict[str, np.ndarray] | None = None
+    torque_budget_words: dict[str, str] = field(default_factory=dict)  # each part in words
 
     @property
     def flag_name(self) -> str:
@@ -102,7 +103,8 @@ class RunResult:
             if self.metrics:
                 res["metrics"] = self.metrics
         if self.torque_budget is not None:
-            res.update({"torque_budget": self.torque_budget, "torque_unit": self.torque_unit})
+            res.update({"torque_budget": self.torque_budget, "torque_unit": self.torque_unit,
+                        "torque_budget_words": {k: self.torque_budget_words.get(k, k) for k in self.torque_budget}})
         if self.mujoco_warnings is not None:
             res["mujoco_warnings"] = self.mujoco_warnings
         if self.backend is not None:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim import flags
-from sim.bodies import beetle_engine, beetle_metrics, beetle_sketch, gait_analysis
+from sim.bodies import beetle_engine, beetle_metrics, beetle_sketch, gait_analysis, torque_budget
 from sim.bodies.beetle_body import JOINT_WORDS, JOINTS, LEGS, BeetleParams
 from sim.bodies.beetle_engine import BeetleRun, Cell, OnFrame
 from sim.bodies.controllers import PDMuscleController, TripodGait
@@ -232,7 +232,8 @@ def run_result(run: BeetleRun, params: dict, backend: str = "cpu") -> RunResult:
                      joint_torque=run.mtu_torque.reshape(n, -1), torque_unit="dyn cm",
                      stance={leg: run.stance[:, i] for i, leg in enumerate(LEGS)}, path=run.path,
                      metrics=run.metrics,
-                     torque_budget=None if run.budget is None else {k: v.reshape(n, -1) for k, v in run.budget.items()})
+                     torque_budget=None if run.budget is None else {k: v.reshape(n, -1) for k, v in run.budget.items()},
+                     torque_budget_words=torque_budget.PART_WORDS)
 
 
 #: Beetles per sweep task: one batch. Measured on 2 cores (docs/benchmarks.md, 64 cells of the

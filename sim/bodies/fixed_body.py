@@ -70,8 +70,9 @@ def profile_function(knots: np.ndarray, f_hz: float, joints=(1, 2)):
 
 #: The readings (docs/model.md 7q) each stored profile was fitted under, by length reading; the
 #: Fig. 7.3 maps that drive the limb with one run under them too (refit: sim.tools.fit_profile).
-PROFILE_READINGS = {"rest": {"length_convention": "rest", "contact_exclusions": "all_pairs"},
-                    "printed": {"length_convention": "printed", "contact_exclusions": "contralateral"}}
+PROFILE_READINGS = {"rest": {"length_convention": "rest", "contact_exclusions": "all_pairs", "posture": "ours"},
+                    "printed": {"length_convention": "printed", "contact_exclusions": "contralateral",
+                                "posture": "ours"}}
 
 
 def tracking_rmse(knot_sets, gait: TripodGait, duration: float, settle: float, body: BeetleParams,
@@ -101,7 +102,8 @@ def optimise(gait: TripodGait = TARGETS, *, budget: int = 200, knots: int = 6,
         raise ParameterError("budget", "budget must be in 1..100000, knots in 2..64 and batch in 1..256")
     readings = PROFILE_READINGS[lengths]
     printed = readings["length_convention"] == "printed"
-    body = BeetleParams(fixed_body=True, lock_thc=True, contact_exclusions=readings["contact_exclusions"])
+    body = BeetleParams(fixed_body=True, lock_thc=True, contact_exclusions=readings["contact_exclusions"],
+                        posture=readings["posture"])
     duration = strides / gait.f_hz
     settle = 0.5 / gait.f_hz
     shape = (len(PAIRS), 2, 2, knots)

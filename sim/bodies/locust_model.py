@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim import flags
-from sim.bodies import locust
+from sim.bodies import locust, torque_budget
 from sim.bodies.replay import ReplayOptions
 from sim.contract import CellBatch, Metric, MetricContext, ModelSpec, StimulusKind, measured_runs
 from sim.joints import measures, stimuli
@@ -77,6 +77,7 @@ def _run(params: dict, stimulus, duration: float, options: ReplayOptions) -> Run
                      omega=run.omega, a_fl=np.zeros_like(run.a), a_ext=run.a, torque=run.torque,
                      torque_unit="dyn cm", deactivation_rate=run.g_a, mujoco_warnings=run.warnings, replay=run.replay,
                      torque_budget={k: v[:, None] for k, v in run.budget.items()},
+                     torque_budget_words=torque_budget.PART_WORDS,
                      metrics={"torque_budget_share": {"FeTi": budget_shares(run)}})
 
 

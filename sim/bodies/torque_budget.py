@@ -36,6 +36,10 @@ import numpy as np
 
 #: The budget's parts, in order (see the module).
 PARTS = ("mtu", "mtu_implicit", "spring", "damper", "limit", "contact", "bias", "inertia")
+#: Each part in words, as the dashboard's legend writes it (the last, "inertia", is their sum).
+PART_WORDS = {"mtu": "MTU pair", "mtu_implicit": "MTU implicit h·k", "spring": "passive spring",
+              "damper": "passive damper", "limit": "joint limit", "contact": "contacts",
+              "bias": "gravity + velocity terms", "inertia": "M q̈ (sum)"}
 #: The parts whose RMS shares a run summary gives (every part but their sum).
 SHARE_PARTS = PARTS[:-1]
 

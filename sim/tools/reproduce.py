@@ -38,11 +38,12 @@ def versions() -> str:
 
 def _lmin() -> dict[str, float]:
     """The joints' default L_min/L_0, each from its one declaration."""
+    from sim.bodies.beetle_engine import LMIN_RATIO
     from sim.bodies.locust import PhysicsJointOptions
     from sim.joints.antagonistic import AntagonisticParams
     from sim.joints.single_mtu import SingleMTUParams
     return {"single": SingleMTUParams().lmin_ratio, "locust": PhysicsJointOptions().lmin_ratio,
-            "antagonistic": AntagonisticParams().lmin_ratio}
+            "antagonistic": AntagonisticParams().lmin_ratio, "beetle": LMIN_RATIO}
 
 
 def _equilibria(lmin: float) -> tuple[float, float]:
@@ -61,13 +62,14 @@ def _header(small: bool) -> list[str]:
             f"chosen, and against what: L_min/L_0 = {_lmin()['locust']:g} for the MuJoCo locust joint and "
             f"{_lmin()['antagonistic']:g} for the antagonistic joint by the scans of docs/model.md 7b over [0, 1] "
             "(against Table 5.5's peaks and Fig. 6.4B's I → II boundary, below); "
-            "the beetle's L_min/L_0 = 0.3 by the smallest value whose 1.2 Hz walk stays within 20° of "
-            "level under the rest lengths (docs/model.md 7b; the thesis's walking bounds are reported, not "
-            "used); the gains under each length reading by Fig. 7.4's ramp procedure, responses approaching "
-            "critically damped (§10); the fixed-body profiles by the thesis's optimiser procedure, once per "
-            "length reading (7r); each structural reading's default by the rule of docs/model.md 7q (written "
-            "before the comparison below). No parameter was fitted to a figure; every chapter 7 number is a "
-            "median and range over replicates.", ""]
+            f"the beetle's L_min/L_0 = {_lmin()['beetle']:g}: its rule (the smallest value whose 1.2 Hz walk "
+            "stays within 20° of level, docs/model.md 7b) picks none under the tuned gains, so the earlier value "
+            "stays (below); the gains under each length reading by the tuning procedure of Fig. 7.4's ramps "
+            "(§10, a 2 % band written before its run); the fixed-body profiles by the thesis's optimiser "
+            "procedure, once per length reading (7r); each structural reading's default by the rule over whole "
+            "sets of docs/model.md 7q (the closest-to-printed set that walks; written after the step-by-step rule "
+            "was seen to fail, before its own run, and listed below). No parameter was fitted to a figure; every "
+            "chapter 7 number is a median and range over replicates.", ""]
 
 
 def table_5_2_section(t: analysis.chapter5.Table52) -> list[str]:

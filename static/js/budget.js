@@ -7,14 +7,10 @@
 
 import { jointLabel } from "./signals.js";
 
-/** The words and colours of the parts (sim/bodies/torque_budget.py's PARTS, in its order; a part
- * the JSON has and this list lacks is drawn under its own name). */
-export const PARTS = [
-  ["mtu", "MTU pair", "#2ca02c"], ["mtu_implicit", "MTU implicit h·k", "#98df8a"],
-  ["spring", "passive spring", "#1f77b4"], ["damper", "passive damper", "#17becf"],
-  ["limit", "joint limit", "#9467bd"], ["contact", "contacts", "#ff7f0e"],
-  ["bias", "gravity + velocity terms", "#8c564b"], ["inertia", "M q̈ (sum)", "#222"],
-];
+/** The parts' colours, in the order the result lists them (sim/bodies/torque_budget.py's PARTS;
+ * their words come with the result, `torque_budget_words`); the last part is their sum. */
+const COLOURS = ["#2ca02c", "#98df8a", "#1f77b4", "#17becf", "#9467bd", "#ff7f0e", "#8c564b"];
+const SUM_COLOUR = "#222";
 
 /** Whether a result carries a torque budget. */
 export function hasBudget(result) {
@@ -42,14 +38,17 @@ export function budgetFigure(result, { joint = "L1_CFe", t0 = 0 } = {}) {
   const t = result.t_joint || result.t;
   const shares = ((result.metrics || {}).torque_budget_share || {})[shareKey(result, col)] || {};
   const unit = result.torque_unit || "";
-  const known = new Map(PARTS.map(([key, words, color]) => [key, [words, color]]));
-  const data = Object.keys(b).filter((key) => Array.isArray(b[key])).map((key) => {
-    const [words, color] = known.get(key) || [key, "#999"];
+  const wordsOf = result.torque_budget_words || {};
+  const keys = Object.keys(b).filter((key) => Array.isArray(b[key]));
+  const data = keys.map((key, i) => {
+    const sum = i === keys.length - 1;
+    const words = wordsOf[key] || key;
+    const color = sum ? SUM_COLOUR : COLOURS[i % COLOURS.length];
     const y = b[key].map((row) => (Array.isArray(row) ? row[col] : row));
     const share = Number.isFinite(shares[key]) ? ` (${(100 * shares[key]).toFixed(1)} %)` : "";
     return {
       type: "scatter", mode: "lines", x: t, y, name: `${words}${share}`, meta: key,
-      line: { color, width: key === "inertia" ? 2 : 1.3, dash: key === "inertia" ? "dot" : "solid" },
+      line: { color, width: sum ? 2 : 1.3, dash: sum ? "dot" : "solid" },
       hovertemplate: `${words} = %{y:.3g} ${unit}<extra></extra>`,
     };
   });

@@ -19,6 +19,7 @@ import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from sim.analysis.presets import FIG7_6_STEADY_STRIDES
 from sim.analysis.report import ch7_words as W
 from sim.analysis.report.readings import BEETLE_READINGS, MAX_TILT_DEG
 from sim.analysis.report.replicates import Spread, Walks, replicated
@@ -107,13 +108,14 @@ def combinations(small: bool = False) -> list[dict]:
 
 
 def walk_seconds(params: dict, small: bool = False) -> float:
-    """A walk's length [s]: the beetle model's default duration (its rule for slow strides, where
-    it has one: ``default_duration`` may be a function of the parameters); 4 s when ``small``."""
+    """A walk's length [s]: the beetle's default duration, lengthened by its rule for slow
+    strides (:func:`sim.bodies.beetle.walk_seconds`, ``min_steady_strides`` in ``params``, which
+    :func:`compute` sets as the Fig. 7.6 maps do); 4 s when ``small``."""
     if small:
         return 4.0
+    from sim.bodies import beetle
     from sim.models import MODELS
-    d = MODELS["beetle"].default_duration
-    return float(d(params) if callable(d) else d)
+    return beetle.walk_seconds(params, float(MODELS["beetle"].default_duration))
 
 
 def _batches(params: list[dict], small: bool, n: int) -> list[Walks | None]:
@@ -171,9 +173,12 @@ def compute(small: bool = False) -> Exploration:
     points = POINTS[:1] if small else POINTS
     n = 1 if small else REPLICATES
     cells = [(i, pt) for i in range(len(combos)) for pt in points]
-    params = [{**combos[i], "f_hz": f, "S_mass": s, "terrain": "flat"} for i, (f, s) in cells]
+    # as in the Fig. 7.6 maps: each walk holds FIG7_6_STEADY_STRIDES steady strides (32 s at 0.1 Hz)
+    params = [{**combos[i], "f_hz": f, "S_mass": s, "terrain": "flat", "min_steady_strides": FIG7_6_STEADY_STRIDES}
+              for i, (f, s) in cells]
     walks = dict(zip(cells, _batches(params, small, n)))
-    durations = {pt: walk_seconds({**combos[0], "f_hz": pt[0], "S_mass": pt[1]}, small) for pt in points}
+    durations = {pt: walk_seconds({**combos[0], "f_hz": pt[0], "S_mass": pt[1],
+                                   "min_steady_strides": FIG7_6_STEADY_STRIDES}, small) for pt in points}
     return Exploration(axes=axes(), combos=tuple(combos), points=points, walks=walks, replicates=n,
                        durations=durations)
 

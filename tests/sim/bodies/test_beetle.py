@@ -86,8 +86,11 @@ def test_walks_forward_on_flat_ground(walk):
     assert walk.warnings == 0
 
 
-def test_tripod_contact_pattern(walk):
-    """Stance phases: L1, R2, L3 move together and in anti-phase with R1, L2, R3."""
+def test_tripod_contact_pattern():
+    """Stance phases: L1, R2, L3 move together and in anti-phase with R1, L2, R3. Our placement
+    (posture "ours"): the solved default's front feet do not reach the ground while it walks
+    (docs/model.md §10), so it has no front stance phases to compare."""
+    walk = beetle.simulate(p=B.BeetleParams(posture="ours"), controller=WALKING, duration=10.0)
     st = walk.stance[walk.t > 2.0].astype(float)
     c = np.corrcoef(st.T)
     idx = {leg: i for i, leg in enumerate(B.LEGS)}

@@ -29,10 +29,12 @@ def test_a_batch_equals_its_single_runs_exactly(nthread):
 
 
 def test_stance_is_read_from_the_touch_sensors():
-    """Standing passively, every leg carries weight; in a walking tripod, legs lift in turn."""
-    stand = beetle.simulate(gait=None, duration=1.0)
+    """Standing passively, every leg carries weight; in a walking tripod, legs lift in turn (our
+    placement: the solved posture's front feet stay up while it walks, docs/model.md §10)."""
+    ours = BeetleParams(posture="ours")
+    stand = beetle.simulate(ours, gait=None, duration=1.0)
     assert stand.stance[50:].all()
-    walk = beetle.simulate(duration=4.0)
+    walk = beetle.simulate(ours, duration=4.0)
     late = walk.stance[200:]
     assert late.mean() < 0.95 and all(late[:, i].any() and not late[:, i].all() for i in range(len(LEGS)))
 

@@ -26,7 +26,8 @@ PIN = Path(__file__).parent / "pins" / "trajectories_before_mtu_recording.npz"
 
 def test_recording_mtu_torques_changed_no_trajectory():
     pin = np.load(PIN)
-    pinned = {"kp_thc": 2.0, "kp_cfe": 2.0, "kp_feti": 2.0}  # the default gains the pin was written with
+    # the default gains and placement the pin was written with
+    pinned = {"kp_thc": 2.0, "kp_cfe": 2.0, "kp_feti": 2.0, "posture": "ours"}
     flat = run_flat({"f_hz": 1.2, **pinned}, 0.4)
     uneven = run_flat({"f_hz": 1.2, "terrain": "uneven", "replicate": 2, **pinned}, 0.4)
     for name, run in (("flat", flat), ("uneven", uneven)):

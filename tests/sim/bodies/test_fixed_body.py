@@ -49,7 +49,8 @@ def test_the_stored_profile_tracks_as_well_as_its_file_says(lengths):
     assert s.f_hz == gait.f_hz and s.knots.shape == (3, 2, 2, s.settings["knots"])
     rmse = fixed_body.tracking_rmse([s.knots], gait, s.settings["strides"] / gait.f_hz, 0.5 / gait.f_hz,
                                     BeetleParams(fixed_body=True, lock_thc=True,
-                                                 contact_exclusions=readings["contact_exclusions"]),
+                                                 contact_exclusions=readings["contact_exclusions"],
+                                                 posture=readings["posture"]),
                                     printed=readings["length_convention"] == "printed")[0]
     assert rmse == pytest.approx(s.best_rmse_deg, rel=1e-3)
     assert rmse < 0.5 * s.initial_rmse_deg

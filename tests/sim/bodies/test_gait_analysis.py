@@ -44,8 +44,8 @@ def test_walking_shows_one_stance_bar_per_leg_per_stride(f_hz):
     procedure's rest-length gains since issue 27, 25/rad, are not those); the printed
     default walks a tripod too (tests/sim/bodies/test_readings.py) with, at 1.2 Hz, one hind
     leg's extra brush."""
-    r = beetle.run_flat({"f_hz": f_hz, "length_convention": "rest", "kp_thc": 4.0, "kp_cfe": 6.0, "kp_feti": 6.0},
-                        6.0)
+    r = beetle.run_flat({"f_hz": f_hz, "length_convention": "rest", "kp_thc": 4.0, "kp_cfe": 6.0, "kp_feti": 6.0,
+                         "posture": "ours"}, 6.0)  # the placement the window was set with
     steady = r.t >= 2.0
     strides = f_hz * (r.t[steady][-1] - r.t[steady][0])
     assert all(abs(n - strides) <= 1.2 for n in stance_bars(r.stance[steady])), stance_bars(r.stance[steady])
@@ -72,7 +72,8 @@ def test_cli_contract_of_a_beetle_run():
     """The CLI contract of issue 12: metrics with the gait analysis, params with every default."""
     args = ["simulate", "beetle", "--set", "f_hz=1.2", "--set", "S_mass=1", "--set", "terrain=flat",
             "--set", "terrain_seed=0", "--set", "eta_j_scale=1", "--set", "eta_a=100", "--set", "alpha=1",
-            "--set", "mode=free", "--duration", "2.5", "--format", "json"]
+            "--set", "mode=free", "--set", "posture=ours", "--duration", "2.5", "--format", "json"]
+    # our placement: every leg steps, so every leg has a phase (the solved posture's front feet stay up)
     p = subprocess.run([sys.executable, "-m", "sim", *args], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)

@@ -92,9 +92,11 @@ def test_6_a_sprawl(values):
     assert values["tripod_margin_cm"] >= P.TRIPOD_MARGIN_CM
 
 
-def test_the_default_posture_is_ours():
+def test_the_default_posture_is_the_rules_and_each_stands_at_its_height():
+    """The default is the rule's (docs/model.md 7q, the rule over whole sets): the solved posture."""
     p = B.BeetleParams()
-    assert p.posture == "ours" and B.posture_of(p).height_cm == pytest.approx(0.42)
+    assert p.posture == "solved" and B.posture_of(p).height_cm == pytest.approx(thesis.TORSO_COM_HEIGHT_CM)
+    assert B.posture_of(B.BeetleParams(posture="ours")).height_cm == pytest.approx(0.42)
     assert B.posture_of(B.BeetleParams(stand_height_cm=0.4)).height_cm == 0.4
     with pytest.raises(ParameterError, match="posture"):
         B.BeetleParams(posture="thesis")

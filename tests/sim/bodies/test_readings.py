@@ -87,7 +87,7 @@ def test_the_switches_do_what_their_words_say():
     excluded = beetle_body.compile_model(BeetleParams(contact_exclusions="contralateral")).nexclude
     assert excluded == beetle_body.compile_model(BeetleParams(contact_exclusions="all_pairs")).nexclude + 3 ** 4
     with pytest.raises(ParameterError, match="stand_height_cm"):
-        beetle_body.compile_model(BeetleParams(stand_height_cm=0.8))
+        beetle_body.compile_model(BeetleParams(posture="ours", stand_height_cm=0.8))
 
 
 def test_the_gains_follow_the_length_reading_unless_set():

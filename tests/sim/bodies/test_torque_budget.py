@@ -33,13 +33,14 @@ def _identity_error(budget: dict) -> float:
 
 @pytest.fixture(scope="module")
 def walk() -> beetle_engine.BeetleRun:
-    """The default 1.2 Hz walk on flat ground (contralateral exclusions: self-contacts happen)."""
-    return beetle.run_flat({}, 2.0)
+    """The 1.2 Hz walk on flat ground with our placement (contralateral exclusions: self-contacts
+    happen; the solved default posture has none)."""
+    return beetle.run_flat({"posture": "ours"}, 2.0)
 
 
 @pytest.fixture(scope="module")
 def walk_all_pairs() -> beetle_engine.BeetleRun:
-    return beetle.run_flat({"contact_exclusions": "all_pairs"}, 2.0)
+    return beetle.run_flat({"contact_exclusions": "all_pairs", "posture": "ours"}, 2.0)
 
 
 def test_beetle_budget_sums_to_the_inertia_term(walk):
@@ -79,8 +80,15 @@ def test_shares_sum_to_one(walk):
     assert walk.metrics["rh_cfe_share_mtu"] == shares["R3_CFe"]["mtu"]
 
 
-def test_self_contacts_of_the_default_walk(walk):
-    """PLATFORM.md: on the default walk the hind femurs touch the abdomen and the middle femurs
+def test_the_solved_default_walks_without_self_contact():
+    """The solved posture was solved for no self-contact over the nominal gait (docs/model.md §10):
+    the default walk records none, under the thesis's contralateral exclusions."""
+    run = beetle.run_flat({}, 2.0)
+    assert run.metrics["self_contacts"] == {} and run.metrics["self_contact_fraction"] == 0.0
+
+
+def test_self_contacts_of_our_placements_walk(walk):
+    """PLATFORM.md: on our placement's walk the hind femurs touch the abdomen and the middle femurs
     the hind coxae; every pair recorded is a pair of the beetle's own geoms."""
     contacts = walk.metrics["self_contacts"]
     assert any(k in contacts for k in ("L3_femur|abdomen", "R3_femur|abdomen"))
