@@ -32,8 +32,9 @@ BEETLE_READINGS = (("length_convention", "printed", "rest"), ("S_m_unit", "mN_mm
                    ("mass_scaling", "body_weight", "trunk"), ("posture", "solved", "ours"),
                    ("contact_exclusions", "contralateral", "all_pairs"))
 AS_PRINTED = {k: printed for k, printed, _ in BEETLE_READINGS}
-#: Chapter 7's region of interest, the points of the issue's table: (f [Hz], S_mass).
-POINTS = ((1.2, 1.0), (0.8, 1.0), (2.0, 1.0), (0.8, 10.0), (2.0, 10.0))
+#: Chapter 7's region of interest, the points of the issue's table, then Fig. 7.6's failure
+#: corners (fast and heavy, fast and light, the slowest stride): (f [Hz], S_mass).
+POINTS = ((1.2, 1.0), (0.8, 1.0), (2.0, 1.0), (0.8, 10.0), (2.0, 10.0), (8.0, 20.0), (10.0, 1.0), (0.1, 1.0))
 
 
 def _threads() -> int:
@@ -181,7 +182,10 @@ def closest_working_set(duration: float = 10.0) -> tuple[dict | None, list[SetWa
 
 def region(readings: dict[str, dict], points=POINTS, duration: float = 10.0) -> dict[str, list]:
     """The region-of-interest points (flat, 5 replicates) under each named set of readings."""
-    return {label: replicated([{**r, "f_hz": f, "S_mass": s, "terrain": "flat"} for f, s in points], duration)
+    from sim.analysis.presets import FIG7_6_STEADY_STRIDES
+    # each walk holds FIG7_6_STEADY_STRIDES steady strides, as in the Fig. 7.6 maps (32 s at 0.1 Hz)
+    return {label: replicated([{**r, "f_hz": f, "S_mass": s, "terrain": "flat",
+                                "min_steady_strides": FIG7_6_STEADY_STRIDES} for f, s in points], duration)
             for label, r in readings.items()}
 
 
