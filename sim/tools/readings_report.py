@@ -66,7 +66,8 @@ def sets_section(r: rd.Readings) -> list[str]:
 
 def region_section(r: rd.Readings) -> list[str]:
     L = ["### The region of interest and Fig. 7.6's failure corners under each set of readings", "",
-         f"Flat ground, {r.duration:g} s, median (range) over replicates 0-4. \"as printed\": " +
+         f"Flat ground, {r.duration:g} s (longer where a stride is slow: 3 steady strides, as in the Fig. 7.6 maps), "
+         "median (range) over replicates 0-4. \"as printed\": " +
          ", ".join(f"{k} = {v}" for k, v in rd.AS_PRINTED.items()) + ".", "",
          _row(["readings", "(f [Hz], S_mass)", *[m[1] for m in _METRICS]]), _row(["---"] * (2 + len(_METRICS)))]
     for label, pts in r.region.items():
