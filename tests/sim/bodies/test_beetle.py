@@ -106,8 +106,9 @@ def test_the_flat_ground_gait_crosses_uneven_ground():
     15 x 15 boxes (0.01-0.35 cm) the beetle walks at least a body length in 10 s on at least 4
     of the terrain seeds 0-4, never lying on its side (tilt < 90 deg). Which seed falls short is
     chaotic (docs/model.md, the engine), so the bound is on the count. With the walking tests'
-    gains (WALKING: the tuned gains cross 3 of 5, docs/model.md §10)."""
-    kp = {"kp_thc": WALKING.kp_thc, "kp_cfe": WALKING.kp_cfe, "kp_feti": WALKING.kp_feti}
+    gains (WALKING: the tuned gains cross 3 of 5, docs/model.md §10) and our placement (the solved
+    default posture walks on four legs and crosses 3 of 5 with them; the report gives its count)."""
+    kp = {"kp_thc": WALKING.kp_thc, "kp_cfe": WALKING.kp_cfe, "kp_feti": WALKING.kp_feti, "posture": "ours"}
     runs = beetle.run_records([{"terrain": "uneven", "terrain_seed": k, **kp} for k in range(5)], 10.0, nthread=2)
     assert sum(r["forward_distance_cm"] > BODY_LENGTH_CM for r in runs) >= 4
     assert all(r["max_tilt_deg"] < 90.0 and r["warnings"] == 0 for r in runs)

@@ -105,8 +105,9 @@ def test_the_printed_default_walks_a_tripod_upright():
     tripod-like gait, the body within 30 deg of level, the CFe amplitude near its target. With
     every body pair excluded from contact the printed lengths also track within 3 deg RMSE;
     with contralateral exclusions the ipsilateral legs touch and the error grows
-    (docs/model.md 7q)."""
-    kp = {"kp_thc": 2.0, "kp_cfe": 2.0, "kp_feti": 2.0}
+    (docs/model.md 7q). Our placement (posture "ours"): the solved default's front feet stay up
+    while it walks, and it has no self-contact to make the error grow (docs/model.md §10)."""
+    kp = {"kp_thc": 2.0, "kp_cfe": 2.0, "kp_feti": 2.0, "posture": "ours"}
     walks = beetle.run_records([{"f_hz": 1.2, **kp}, {"f_hz": 1.2, "contact_exclusions": "all_pairs", **kp}], 6.0,
                                nthread=2)
     m, alone = walks

@@ -102,10 +102,10 @@ def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
         fig7_3 = fig7_3.split("\n### ")[0]
         assert all(f"| {p} | " in fig7_3 for p in "ABCD") and "17° contour" in fig7_3
     assert "A: the I → II boundary" in part and "with the body held" in part
-    # a range where the legs step; "undefined" where one does not (the rest lengths' tuned 25/rad)
+    # a range where the legs step; "undefined" where one does not (the rest lengths' tuned 25/rad,
+    # and the solved default posture, whose front feet stay up while it walks: docs/model.md §10)
     tripod = [line for line in part.splitlines() if "tripod gait (Fig. 7.5C)" in line]
-    assert tripod and any(" to " in line for line in tripod) and all(" to " in line or "undefined" in line
-                                                                   for line in tripod)
+    assert len(tripod) == 2 and all(" to " in line or "undefined" in line for line in tripod)
 
 
 @pytest.mark.slow
