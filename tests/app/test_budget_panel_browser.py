@@ -12,7 +12,7 @@ from sim.bodies import torque_budget
 from tests.app.live_server import live_server  # noqa: F401  (pytest fixture)
 from tests.app.test_dashboard_browser import browser, tab, viewer_state  # noqa: F401  (fixtures)
 from tests.app.test_dashboard_reading import SIZES, check_words, internal_names, overlaps, settle
-from tests.app.test_walk_view_browser import load_in_viewer, run
+from tests.app.test_walk_view_browser import click_plot, load_in_viewer, run
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
@@ -26,9 +26,7 @@ def budget_traces(page) -> dict[str, dict]:
 
 
 def click_budget(page, fx: float):
-    page.locator("#budget").scroll_into_view_if_needed()
-    box = page.locator("#budget .nsewdrag").first.bounding_box()
-    page.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
+    click_plot(page, "budget", fx)
 
 
 def test_a_beetle_runs_torque_budget_follows_the_chosen_joint_and_the_cursor(tab, live_server):

@@ -113,10 +113,15 @@ def signal_traces(page) -> list[dict]:
                          ".map(t => ({name: t.name, y: t.y, x: t.x, axis: t.yaxis, legend: t.showlegend}))")
 
 
-def click_signals(page, fx: float):
-    page.locator("#signals").scroll_into_view_if_needed()
-    box = page.locator("#signals .nsewdrag").first.bounding_box()
+def click_plot(page, plot_id: str, fx: float):
+    """A click at the share ``fx`` of a plotly plot's width, half-way up its plotting area."""
+    page.locator(f"#{plot_id}").scroll_into_view_if_needed()
+    box = page.locator(f"#{plot_id} .nsewdrag").first.bounding_box()
     page.mouse.click(box["x"] + fx * box["width"], box["y"] + 0.5 * box["height"])
+
+
+def click_signals(page, fx: float):
+    click_plot(page, "signals", fx)
 
 
 def test_the_muscle_signals_of_a_beetle_joint_by_name_seek_the_replay(tab, live_server):
