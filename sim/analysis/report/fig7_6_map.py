@@ -22,6 +22,7 @@ class Fig76Map:
     the frequencies [Hz] where a cell turns the body over (tilt > 90 deg) and the checks."""
 
     lengths: str
+    readings: str  # the saved map's structural readings in words (length reading first)
     f: np.ndarray
     sm: np.ndarray
     overturned: int
@@ -47,23 +48,32 @@ def _eps_edge(f, sm, eps, roi) -> str:
 def _map_region_checks(f, sm, eps, p2p, tilt, roi) -> tuple[Check, Check]:
     below3 = eps < W.EPS
     near1 = (p2p >= W.P2P_LOW) & (p2p <= W.P2P_HIGH)
-    i, j = np.unravel_index(np.nanargmin(eps), eps.shape)
     (f0, f1), (s0, s1) = thesis.ROI_F_HZ, thesis.ROI_S_MASS
+    if not np.isfinite(eps).any():  # no cell keeps its body upright: nothing tracks
+        none = "no cell keeps the body within 30° of level, so no cell's tracking counts"
+        return (Check(claim="ε = 3° contour encloses the region of interest", section=W.SEC, quote=W.QUOTE_EPS,
+                      thesis=f"ε < {W.EPS:g}° for f = {f0:g}-{f1:g} Hz, S_mass = {s0:g}-{s1:g}", ours=none,
+                      criterion=_share_criterion(f"ε < {W.EPS:g}°"), verdict=share(0, roi.sum())),
+                Check(claim="P2P ratio ≈ 1 in the region of interest", section=W.SEC, quote=W.QUOTE_P2P,
+                      thesis="close to one at low S_mass", ours=none,
+                      criterion=_share_criterion(f"a P2P ratio within {W.P2P_LOW:g}-{W.P2P_HIGH:g}"),
+                      verdict=share(0, roi.sum())))
+    i, j = np.unravel_index(np.nanargmin(eps), eps.shape)
     eps_row = Check(
         claim="ε = 3° contour encloses the region of interest", section=W.SEC, quote=W.QUOTE_EPS,
         thesis=f"ε < {W.EPS:g}° for f = {f0:g}-{f1:g} Hz, S_mass = {s0:g}-{s1:g}",
         ours=f"{int(below3.sum())} of {eps.size} cells have ε < 3° ({int((below3 & roi).sum())} of the "
              f"{int(roi.sum())} in the region); ε spans {np.nanmin(eps):.2f}-{np.nanmax(eps):.2f}°, least at "
-             f"f = {f[i]:.2g} Hz, S_mass = {sm[j]:g}; inside the region {np.nanmin(eps[roi]):.2f}-"
-             f"{np.nanmax(eps[roi]):.2f}°" + _eps_edge(f, sm, eps, roi),
+             f"f = {f[i]:.2g} Hz, S_mass = {sm[j]:g}; inside the region {_span(eps, roi)}°"
+             + _eps_edge(f, sm, eps, roi),
         criterion=_share_criterion(f"ε < {W.EPS:g}°"), verdict=share((below3 & roi).sum(), roi.sum()))
     rows = np.nonzero(near1)[0]
     p2p_row = Check(
         claim="P2P ratio ≈ 1 in the region of interest", section=W.SEC, quote=W.QUOTE_P2P,
         thesis="close to one at low S_mass",
-        ours=f"P2P ratio {np.nanmin(p2p):.2f}-{np.nanmax(p2p):.2f} on the map ({np.nanmin(p2p[roi]):.2f}-"
-             f"{np.nanmax(p2p[roi]):.2f} in the region): the P2P = 1 contour "
-             + ("does not exist" if np.nanmax(p2p) < 1 else "exists") + f"; {int(near1.sum())} cells within 0.9-1.1"
+        ours=f"P2P ratio {_span(p2p, np.ones_like(roi))} on the map ({_span(p2p, roi)} in the region; upright "
+             "cells only): the P2P = 1 contour "
+             + ("does not exist" if not (np.nanmax(p2p) >= 1) else "exists") + f"; {int(near1.sum())} cells within 0.9-1.1"
              + (f", at f = {f[rows].min():.2g}-{f[rows].max():.2g} Hz, of which "
                 f"{int((near1 & (tilt > 90)).sum())} turn the body over" if near1.any() else ""),
         criterion=_share_criterion(f"a P2P ratio within {W.P2P_LOW:g}-{W.P2P_HIGH:g}"),
@@ -108,12 +118,28 @@ def fig7_6_map(r) -> Fig76Map:
     (f0, f1), (s0, s1) = thesis.ROI_F_HZ, thesis.ROI_S_MASS
     roi = (f[:, None] >= f0) & (f[:, None] <= f1) & (sm[None, :] >= s0) & (sm[None, :] <= s1)
     over = tilt > 90
+    # A cell's tracking counts only where its body stays within MAX_TILT_DEG of level, as for the
+    # replicated walks (chapter7.tracking_verdict; docs/model.md 7r): a walk on its back tracks
+    # its targets in the air.
+    from sim.analysis.report.readings import MAX_TILT_DEG
+    fallen = ~(tilt <= MAX_TILT_DEG)
+    eps, p2p = np.where(fallen, np.nan, eps), np.where(fallen, np.nan, p2p)
     checks = (_map_region_checks(f, sm, eps, p2p, tilt, roi) + _map_speed_checks(f, sm, v, d)
               + _map_failure_checks(f, sm, eps, p2p, v, d))
-    tag = f" [whole map, {lengths_of(r)} lengths]"
-    return Fig76Map(lengths=lengths_of(r), f=f, sm=sm, overturned=int(over.sum()),
+    words = readings_of(r)
+    tag = f" [whole map, {words}]"
+    return Fig76Map(lengths=lengths_of(r), readings=words, f=f, sm=sm, overturned=int(over.sum()),
                     overturned_f=tuple(np.unique(f[np.nonzero(over)[0]])),
                     checks=tuple(dataclasses.replace(c, claim=c.claim + tag) for c in checks))
+
+
+def readings_of(r) -> str:
+    """The saved map's readings in words: its length reading, then every other structural
+    reading it fixes (docs/model.md 7q), e.g. "printed lengths, mass_scaling = all_segments"."""
+    from sim.analysis.report.readings import BEETLE_READINGS
+    fixed = r.spec.fixed or {}
+    others = [f"{n} = {fixed[n]}" for n, _, _ in BEETLE_READINGS if n != "length_convention" and n in fixed]
+    return ", ".join([f"{lengths_of(r)} lengths", *others])
 
 
 def lengths_of(r) -> str:
