@@ -74,7 +74,8 @@ def exploration_section(x: ex.Exploration) -> list[str]:
 def contacts_section(c: ex.Contacts) -> list[str]:
     choices = list(c.walks)
     L = [f"### Self-contacts of the 1.2 Hz walk under each `{ex.EXCLUSIONS}` reading", "",
-         f"Flat ground, {c.duration:g} s, the other readings at their defaults; per pair of geoms, the fraction of "
+         f"Flat ground, {c.duration:g} s, the other readings at their defaults (and beside them under each other "
+         f"`{ex.POSTURE}`); per pair of geoms, the fraction of "
          "the steady walk (after the first 2 s) they touch, median (range) over the replicates (`self_contacts`); "
          "the whole body's `self_contact_fraction` first.", "",
          _row(["pair", "kind"] + [f"`{ch}`" for ch in choices]), _row(["---"] * (2 + len(choices)))]

@@ -32,6 +32,8 @@ REPLICATES = 3
 BUDGET_JOINT = "R3_CFe"
 #: The contact-exclusion reading's parameter, whose contacts :func:`contacts` lists.
 EXCLUSIONS = "contact_exclusions"
+#: The posture reading's parameter: :func:`contacts` lists each posture's contacts too.
+POSTURE = "posture"
 
 
 def _in_band(x: float) -> bool:
@@ -222,14 +224,20 @@ class Contacts:
 
 
 def contacts(small: bool = False) -> Contacts:
-    """The 1.2 Hz flat walk under each choice of the contact-exclusion reading, with chapter 7's
-    replicates and walk length (2 of 4 s when ``small``)."""
+    """The 1.2 Hz flat walk under each choice of the contact-exclusion reading, and under each
+    posture (the placement decides which segments meet), with chapter 7's replicates and walk
+    length (2 of 4 s when ``small``); keyed "<exclusions>" under the default posture, else
+    "<exclusions>, posture = <choice>"."""
     from sim.analysis.report.chapter7 import replicates, run_seconds
+    from sim.bodies.beetle import parameter_infos
     choices = axes().get(EXCLUSIONS, ())
+    default = parameter_infos()[POSTURE].default
+    postures = [default, *(p for p in axes().get(POSTURE, ()) if p != default)]
+    sets = [(c if p == default else f"{c}, {POSTURE} = {p}", {EXCLUSIONS: c, POSTURE: p})
+            for p in postures for c in choices]
     T = run_seconds(small)
-    got = replicated([{EXCLUSIONS: c, "f_hz": thesis.WALK_F_HZ, "terrain": "flat"} for c in choices], T,
-                     replicates(small))
-    return Contacts(walks=dict(zip(choices, got)), duration=T)
+    got = replicated([{**s, "f_hz": thesis.WALK_F_HZ, "terrain": "flat"} for _, s in sets], T, replicates(small))
+    return Contacts(walks=dict(zip((label for label, _ in sets), got)), duration=T)
 
 
 __all__ = ["SIGNATURES", "POINTS", "REPLICATES", "axes", "combinations", "compute", "contacts",
