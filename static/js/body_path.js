@@ -37,6 +37,18 @@ function baseLayout(title) {
   };
 }
 
+/** Equal x and y ranges (the larger span, 8 % padded) centred on the traces' points. */
+function squareRanges(traces) {
+  const xs = traces.flatMap((t) => t.x).filter(Number.isFinite);
+  const ys = traces.flatMap((t) => t.y).filter(Number.isFinite);
+  if (!xs.length || !ys.length) return [undefined, undefined];
+  const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+  const half = 0.54 * Math.max(x1 - x0, y1 - y0, 1e-3);
+  const cx = (x0 + x1) / 2;
+  const cy = (y0 + y1) / 2;
+  return [[cx - half, cx + half], [cy - half, cy + half]];
+}
+
 /**
  * The two figures ({xy, xz}, each {data, layout}) of the runs ([{label, color, result}]) that
  * carry a path; the others are left out. `xy` is the top view (equal aspect), `xz` the side view.
@@ -59,10 +71,13 @@ export function pathFigures(runs) {
     });
   }
   const top = baseLayout("Top view");
+  // A square window around the paths (equal aspect): a path mostly along one axis would
+  // otherwise squeeze the other axis's domain until its tick labels overlap.
+  const [xr, yr] = squareRanges(xy);
   top.xaxis = { title: axisTitle("x"), zeroline: false, constrain: "domain", nticks: 4, tickangle: 0,
-                ticklabelstandoff: 4 };
+                ticklabelstandoff: 4, range: xr };
   top.yaxis = { title: axisTitle("y"), zeroline: false, scaleanchor: "x", scaleratio: 1, constrain: "domain",
-                ticklabelstandoff: 4 };
+                ticklabelstandoff: 4, range: yr };
   const side = baseLayout("Side view");
   side.xaxis = { title: axisTitle("x"), zeroline: false, ticklabelstandoff: 4 };
   side.yaxis = { title: axisTitle("z"), zeroline: false, ticklabelstandoff: 4 };

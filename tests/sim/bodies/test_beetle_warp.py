@@ -97,7 +97,12 @@ def test_a_batch_of_different_cells_equals_its_single_runs():
 
 
 def test_a_sweep_runs_on_warp_through_the_same_contract():
+    """A sweep on Warp through the CPU engine's contract, its 0.1 s cells within 1 % of the CPU's.
+    Our placement (posture "ours"), which settles from 0.42 cm: the solved default settles from
+    0.8 cm, and over its first 0.1 s Warp's float32 departs from C MuJoCo by about 4 % in ε_CFe,
+    the spread a chaotic walk's touchdowns give (docs/model.md §10, "How it is compared")."""
     spec = dataclasses.replace(presets.get("fig7_6_cfe_rmse_deg").with_count(2), duration=0.1)
+    spec = dataclasses.replace(spec, fixed={**spec.fixed, "posture": "ours"})
     spec = SweepSpec.from_dict({**spec.to_dict(), "axes": [{**a, "count": c} for a, c in
                                                            zip(spec.to_dict()["axes"], (2, 1))]})
     on_cpu = run_sweep(spec, workers=1)
