@@ -123,9 +123,12 @@ def _chapter_7() -> dict[str, SweepSpec]:
     for limb, panel, driven in (("feti", "C", "the FeTi alone (CFe locked)"), ("cfe_feti", "D", "CFe and FeTi")):
         p[f"fig7_3{panel}"] = SweepSpec(
             title=f"Fig. 7.3{panel}: FeTi θ_p2p over η_a × η_j, fixed body, {driven} driven "
-                  "by the optimised activation profiles at 1.2 Hz (4 s)",
+                  f"by the optimised activation profiles at 1.2 Hz "
+                  f"({beetle.walk_seconds({'f_hz': 1.2, **steady}, 4.0):g} s: {FIG7_6_STEADY_STRIDES} strides after "
+                  "the 2 s transient)",
             metric="feti_p2p_deg", axes=(_log("feti_eta_a", 1.0, 1e4, 12), _log("feti_eta_j", 0.1, 100.0, 12)),
-            fixed={"mode": "fixed", "drive": "profile", "limb": limb, **PROFILE_READINGS["rest"]}, model="beetle",
+            fixed={"mode": "fixed", "drive": "profile", "limb": limb, **PROFILE_READINGS["rest"], **steady},
+            model="beetle",
             stimulus={"kind": "none"}, duration=4.0)
     symbol = {m.name: m.symbol for m in models.get("beetle").metrics}
     for metric in ("cfe_rmse_deg", "p2p_ratio", "mean_speed_cm_s", "forward_distance_cm"):
