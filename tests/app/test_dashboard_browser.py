@@ -799,9 +799,12 @@ def test_beetle_replay_loads_plays_and_seeks_in_the_3d_view(tab, live_server):
     wait_for(lambda: viewer_state(live_server), 10, 0.1, "the pause", until=lambda v: not v["playing"])
 
     # Seek by clicking the gait diagram near its end; the cursor follows the replay time.
+    # Scrolled into the window first: a click outside the viewport reaches nothing (seen in CI,
+    # where the panels above the gait diagram drew late and pushed it down).
+    page.locator("#gait").scroll_into_view_if_needed()
     box = page.locator("#gait .nsewdrag").first.bounding_box()
     page.mouse.click(box["x"] + 0.9 * box["width"], box["y"] + 0.5 * box["height"])
-    late = wait_for(lambda: viewer_state(live_server), 10, 0.1, "the seek",
+    late = wait_for(lambda: viewer_state(live_server), 30, 0.1, "the seek",
                     until=lambda v: v["t"] > 0.7 * v["duration"])
     assert late["frame"] > 0 and not late["playing"]
     page.wait_for_function(
