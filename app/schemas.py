@@ -280,6 +280,8 @@ class PresetOut(BaseModel):
     caption: str = Field(description="the figure in one line")
     claims: list[ClaimOut] = Field(description="what the thesis states about it (sim.analysis.thesis_claims)")
     regimes: list[RegimeOut] = Field(description="the regimes the thesis names on it")
+    variant: str = Field("", description="what tells it from the other presets of its figure, e.g. 'γ = 0.1'")
+    note: str = Field("", description="where our map shows another quantity than the thesis's figure: what and why")
 
 
 class RegimeLabelOut(BaseModel):

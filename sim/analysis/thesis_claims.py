@@ -100,17 +100,23 @@ class Regime:
 class Figure:
     """A preset's thesis figure: ``figure`` ("Fig. 6.4B"), ``caption`` (one line), the
     ``claims`` drawn over it, the ``regimes`` it names (in order of falling amplitude) and the
-    ``summary``: the metrics (by name) its text reads each cell by, for a table beside it."""
+    ``summary``: the metrics (by name) its text reads each cell by, for a table beside it.
+    ``variant``: what tells this preset from the others of the same figure ("γ = 0.1"; "" when
+    it is the figure's only one); ``note``: where our map shows another quantity than the
+    thesis's figure, what and why ("" when it shows the same)."""
 
     figure: str
     caption: str
     claims: tuple[Claim, ...] = ()
     regimes: tuple[Regime, ...] = ()
     summary: tuple[str, ...] = ()
+    variant: str = ""
+    note: str = ""
 
     def public(self) -> dict:
         return {"figure": self.figure, "caption": self.caption, "claims": [c.public() for c in self.claims],
-                "regimes": [dataclasses.asdict(r) for r in self.regimes], "summary": list(self.summary)}
+                "regimes": [dataclasses.asdict(r) for r in self.regimes], "summary": list(self.summary),
+                "variant": self.variant, "note": self.note}
 
 
 # ---------- the statements, each quoted once ----------
@@ -212,6 +218,12 @@ FIG59_CROSSES = (
 )
 
 
+#: What the chapter 5 maps show instead of the thesis's: Figs. 5.5, 5.8 and 5.9 map the RMSE
+#: (eq. 5.1) against recorded FeTi traces (sec. 5.3), which are not public.
+PEAK_NOT_RMSE = ("Our map shows the peak angle θ_peak and not the RMSE: the thesis maps the RMSE against recorded "
+                 "traces, which are not public; upload a trace of your own (CSV: time [s], angle [deg]; POST /api/traces, or "
+                 "python -m sim sweep --trace) for the RMSE map.")
+
 #: Sec. 7.2.3 reads each Fig. 7.8 condition by whether it traverses (forward distance), how
 #: far it turns ("progressively tilt away from the forward direction", "lateral drift"), whether
 #: the tripod is "somewhat preserved" and how it tilts.
@@ -221,9 +233,9 @@ FIG7_8_SUMMARY = ("forward_distance_cm", "heading_drift_deg", "tripod_index", "m
 def _build() -> dict[str, Figure]:
     f: dict[str, Figure] = {}
     for g in ("0.1", "1", "100"):
-        f[f"fig6_2_gamma{g}"] = Figure(figure="Fig. 6.2",
+        f[f"fig6_2_gamma{g}"] = Figure(figure="Fig. 6.2", variant=f"γ = {g}",
                                        caption=f"Passive flexion from 140°: relaxation time over η_j × Ĵ (γ = {g})")
-        f[f"fig6_3_gamma{g}"] = Figure(figure="Fig. 6.3",
+        f[f"fig6_3_gamma{g}"] = Figure(figure="Fig. 6.3", variant=f"γ = {g}",
                                        caption=f"Passive extension from 40°: relaxation time over η_j × Ĵ (γ = {g})")
     f["fig6_4B"] = Figure(figure="Fig. 6.4B", caption="Symmetric actuation: joint amplitude over η_a × η_j, the "
                                                        "three dynamical regimes",
@@ -234,23 +246,25 @@ def _build() -> dict[str, Figure]:
                           claims=(STAR,))
     f["fig6_5_mu_c5"] = Figure(figure="Fig. 6.5A", caption="Active-to-passive ratio μ_c = 5: joint amplitude over "
                                                            "η_a × η_j, with the representative circles",
-                               claims=CIRCLES, regimes=REGIMES_I_III)
+                               claims=CIRCLES, regimes=REGIMES_I_III, variant="μ_c = 5")
     for mu_c, panel in (("0.5", "B"), ("50", "C")):
         f[f"fig6_5_mu_c{mu_c}"] = Figure(figure=f"Fig. 6.5{panel}",
                                          caption=f"Active-to-passive ratio μ_c = {mu_c}: joint amplitude over η_a × η_j",
-                                         regimes=REGIMES_I_III)
+                                         regimes=REGIMES_I_III, variant=f"μ_c = {mu_c}")
     for g in ("1", "100"):
-        f[f"fig6_6A_gamma{g}"] = Figure(figure="Fig. 6.6A",
+        f[f"fig6_6A_gamma{g}"] = Figure(figure="Fig. 6.6A", variant=f"γ = {g}",
                                         caption=f"Asymmetric actuation: joint amplitude over μ_m × f̂ (γ = {g})")
-        f[f"fig6_6B_gamma{g}"] = Figure(figure="Fig. 6.6B",
+        f[f"fig6_6B_gamma{g}"] = Figure(figure="Fig. 6.6B", variant=f"γ = {g}",
                                         caption=f"Asymmetric actuation: joint amplitude over μ_m × η_j (γ = {g})")
     f["fig5_5"] = Figure(figure="Fig. 5.5", caption="Locust FeTi joint, 3 ms pulse: peak angle over passive "
-                                                     "stiffness × damping")
+                                                     "stiffness × damping", note=PEAK_NOT_RMSE)
     f["fig5_9"] = Figure(figure="Fig. 5.9", caption="Locust FeTi joint with activation dynamics: peak angle over "
-                                                     "passive stiffness × damping", claims=FIG59_CROSSES)
+                                                     "passive stiffness × damping", claims=FIG59_CROSSES,
+                         note=PEAK_NOT_RMSE)
     for C_a in ("175", "210", "250"):
         f[f"fig5_8_Ca{C_a}"] = Figure(figure="Fig. 5.8", caption=f"Activation parameters: peak angle over τ_s × g_u "
-                                                                 f"(C_a = {C_a})")
+                                                                 f"(C_a = {C_a})", variant=f"C_a = {C_a}",
+                                      note=PEAK_NOT_RMSE)
     f["fig7_3A"] = Figure(figure="Fig. 7.3A", caption="Nondimensional antagonistic joint under sinusoidal "
                                                        "activation: amplitude over η_a × η_j, Regimes I-III "
                                                        "(adopted from Fig. 6.4)",
@@ -272,9 +286,12 @@ def _build() -> dict[str, Figure]:
     f["fig7_6_forward_distance_cm"] = Figure(figure="Fig. 7.6D",
                                              caption="Walking beetle: forward distance over f × S_mass",
                                              claims=(*walking, BLUE_CROSS))
-    for name, what in (("eta_j_scale", "joint stiffness"), ("eta_a", "muscle stiffness"), ("alpha", "controller gain")):
-        f[f"fig7_8_{name}"] = Figure(figure="Fig. 7.8", caption=f"Uneven ground: forward distance at 0.2×, 1×, 5× "
-                                                                f"{what}", summary=FIG7_8_SUMMARY)
+    # The thesis's panels: (A) eta_j, (B) eta_a, (C) the feedback gain alpha (Fig. 7.8's caption).
+    for panel, name, what, symbol in (("A", "eta_j_scale", "joint stiffness", "η_j"), ("B", "eta_a", "muscle stiffness", "η_a"),
+                                      ("C", "alpha", "controller gain", "α")):
+        f[f"fig7_8_{name}"] = Figure(figure=f"Fig. 7.8{panel}", caption=f"Uneven ground: forward distance at 0.2×, "
+                                                                         f"1×, 5× {what}", summary=FIG7_8_SUMMARY,
+                                     variant=symbol)
     return f
 
 

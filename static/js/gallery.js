@@ -1,10 +1,12 @@
 // The gallery of the thesis's figures (GET /api/gallery, in the thesis's order): one card per
-// preset with its figure, a one-line caption, whether our map is ready (or computing, with its
-// ETA) and a thumbnail of our map once computed, in a wrapped grid per chapter. A click on a
+// preset with its figure and what tells it from the figure's other presets ("γ = 0.1"), a
+// one-line caption, where our map shows another quantity than the thesis's and why, whether
+// our map is ready (or computing, with its ETA) and a thumbnail of our map once computed, in a
+// wrapped grid per chapter that the page scrolls (no scrolling box of its own). A click on a
 // card draws that map.
 
 import { api } from "./api.js";
-import { setMarkup, subscripted } from "./registry.js";
+import { plainSymbol, setMarkup, subscripted } from "./registry.js";
 
 const REFRESH_MS = 3000; // while any map is computing
 // Plotly's "Portland" colour scale (the maps'), as [stop, [r, g, b]].
@@ -133,6 +135,7 @@ export class Gallery {
         canvas.height = 72;
         canvas.setAttribute("aria-hidden", "true");
         const fig = document.createElement("strong");
+        fig.className = "gallery-figure";
         const cap = document.createElement("span");
         cap.className = "caption";
         const st = document.createElement("span");
@@ -145,11 +148,14 @@ export class Gallery {
         this.chapterList(chapter ? Number(chapter[1]) : 0).append(li);
       }
       const [canvas, fig, cap, st] = li.querySelector("button").children;
-      fig.textContent = it.figure;
+      // The figure, then what tells it from the figure's other presets, never cut off.
+      setMarkup(fig, subscripted(it.variant ? `${it.figure} · ${it.variant}` : it.figure));
       setMarkup(cap, subscripted(it.caption));
       st.textContent = statusText(it);
       li.dataset.status = it.status || "absent";
-      li.querySelector("button").title = `${it.figure}: ${it.caption} (${statusText(it)})`;
+      // The tooltip in plain text: symbols as Unicode ("τₛ × gᵤ"), never the notation "τ_s".
+      li.querySelector("button").title = plainSymbol(
+        `${it.figure}${it.variant ? ` (${it.variant})` : ""}: ${it.caption} — ${statusText(it)}${it.note ? `. ${it.note}` : ""}`);
       if (it.thumbnail && this.drawn.get(it.name) !== it.sweep_id) {
         drawThumbnail(canvas, it.thumbnail);
         this.drawn.set(it.name, it.sweep_id);
@@ -158,6 +164,34 @@ export class Gallery {
         this.drawn.delete(it.name);
       }
     }
+    this.notes();
     this.mark(this.current);
+  }
+
+  /** Under each chapter's grid, once each, what its maps show instead of the thesis's and why
+   * (the presets' `note`: the chapter 5 maps' θ_peak), naming the figures it concerns. */
+  notes() {
+    for (const group of this.el.querySelectorAll("li.chapter")) {
+      const names = new Set([...group.querySelectorAll("li[data-name]")].map((li) => li.dataset.name));
+      const byNote = new Map();
+      for (const it of this.items) {
+        if (!names.has(it.name) || !it.note) continue;
+        const figs = byNote.get(it.note) || [];
+        if (!figs.includes(it.figure)) figs.push(it.figure);
+        byNote.set(it.note, figs);
+      }
+      let box = group.querySelector(".gallery-notes");
+      if (!byNote.size) { if (box) box.remove(); continue; }
+      if (!box) {
+        box = document.createElement("div");
+        box.className = "gallery-notes";
+        group.append(box);
+      }
+      box.replaceChildren(...[...byNote].map(([text, figs]) => {
+        const p = document.createElement("p");
+        setMarkup(p, subscripted(`${figs.join(", ")}: ${text}`));
+        return p;
+      }));
+    }
   }
 }

@@ -75,8 +75,12 @@ def test_the_framing_camera_fills_a_third_of_the_view_with_the_beetle(walk):
 
 def test_the_title_names_the_runs_parameters_by_symbol_and_unit():
     assert run_title("beetle", {"f_hz": 1.23456, "S_mass": 3.0, "terrain": "uneven"}) == \
-        "MuJoCo dung beetle: f = 1.23 Hz, S_mass = 3, terrain = uneven"
+        "MuJoCo dung beetle: f = 1.23 Hz, Sₘₐₛₛ = 3, terrain = uneven"
     assert run_title("beetle", {"f_hz": 1.2}).endswith(": defaults")  # f = 1.2 Hz is the default
+    # The symbols in plain text (never "τ_s"), a unit after each number, booleans as the page
+    # writes them.
+    title = run_title("locust_joint", {"g_u": 10.8, "tau_s": 5.09, "adaptive": False})
+    assert title.endswith(": gᵤ = 10.8, τₛ = 5.09 ms, adaptive = false") and "_" not in title
 
 
 def test_the_routes_set_follow_loop_frame_and_title_the_panel(viewer, walk):

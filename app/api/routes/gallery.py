@@ -28,6 +28,8 @@ class GalleryItem(BaseModel):
     name: str
     figure: str
     caption: str
+    variant: str = Field("", description="what tells it from the other presets of its figure, e.g. 'γ = 0.1'")
+    note: str = Field("", description="where our map shows another quantity than the thesis's figure: what and why")
     model: str
     costly: bool = Field(description="each cell costs real time (MuJoCo runs: minutes per map, not seconds)")
     metric: str
@@ -77,7 +79,8 @@ def gallery(request: Request, size: int = Query(24, ge=2, le=64, description="th
     for name, spec in presets.PRESETS.items():
         fig = thesis_claims.figure_of(name, spec.title)
         job = jobs.find_sweep(spec)
-        item = {"name": name, "figure": fig.figure, "caption": fig.caption, "model": spec.model,
+        item = {"name": name, "figure": fig.figure, "caption": fig.caption, "variant": fig.variant,
+                "note": fig.note, "model": spec.model,
                 "costly": models.MODELS[spec.model].costly, "metric": spec.metric, "n_cells": spec.n_cells,
                 "status": job["status"] if job else None, "sweep_id": job["id"] if job else None,
                 "done": job["done"] if job else 0, "eta_s": jobs.eta_s(job) if job else None}
