@@ -7,12 +7,12 @@ from fastapi.responses import JSONResponse, PlainTextResponse, Response
 from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
-from app.downloads import attachment, run_bundle, run_stem
+from app.downloads import attachment, run_bundle, run_csv, run_stem
+from app.viewer_title import run_title
 from app.api.errors import BUSY, INVALID, NOT_FOUND, MessageOut
 from app.api.jobs_view import Limit, job_or_404, live_view, manager, request_of, submitted, summary, view
 from app.schemas import SIMULATION_EXAMPLES, JobList, JobOut, SimulationOut, SimulationRequest
 from sim.requests import RunRequest
-from sim.results import csv_of
 
 router = APIRouter(prefix="/simulations", tags=["simulations"])
 
@@ -57,7 +57,7 @@ def _get_simulation(job_id: str, request: Request, format: str):
     if format == "csv":
         if result is None:
             return JSONResponse({"detail": f"simulation {job_id} is {job['status']}; no CSV yet"}, status_code=409)
-        return PlainTextResponse(csv_of(result), media_type="text/csv",
+        return PlainTextResponse(run_csv(result), media_type="text/csv",
                                  headers=attachment(f"{run_stem(request_of(job))}.csv"))
     return {**live_view(request, job), "request": request_of(job), "result": result}
 
@@ -90,8 +90,9 @@ def get_bundle(job_id: str, request: Request):
     html = None
     if jobs.has_replay(job_id):
         from app.viewer_scene import standalone_html
-        html = standalone_html(jobs.replay(job_id), stem)
-    return Response(run_bundle(stem, {**view(job), "request": request_of(job), "result": result}, csv_of(result), html),
+        req = request_of(job)
+        html = standalone_html(jobs.replay(job_id), run_title(req.get("model", ""), req.get("params")))
+    return Response(run_bundle(stem, {**view(job), "request": request_of(job), "result": result}, run_csv(result), html),
                     media_type="application/zip", headers=attachment(f"{stem}.zip"))
 
 

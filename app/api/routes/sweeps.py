@@ -13,10 +13,11 @@ from starlette.concurrency import run_in_threadpool
 
 from app.api.body_cache import cached_json, finished_json
 from app.api.errors import BUSY, INVALID, NOT_FOUND
+from app.downloads import map_csv, map_stem
 from app.api.jobs_view import Limit, job_or_404, live_view, manager, submitted, summary, uploaded_trace, view
 from app.schemas import CellMetrics, CellRequest, CellSketches, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
-from sim.analysis import presets, readings
+from sim.analysis import presets, readings, thesis_claims
 from sim.analysis.overlay import thesis_overlay
 from sim.params import ParameterError, under
 from sim.analysis.sweeps import SweepSpec
@@ -216,13 +217,16 @@ def sweep_export(job_id: str, request: Request, format: str = Query("json", patt
     result = manager(request).sweep_result(job)
     if format == "json":
         return JSONResponse({**view(job), "result": result.to_json()})
-    name = f"sweep-{job_id}"
+    # Named by the map's figure (its preset's), metric and axes, as the page names its images.
+    preset = result.spec.preset
+    figure = thesis_claims.figure_of(preset, result.spec.title).figure if preset else None
+    name = map_stem(result.spec, figure)
     if format == "npz":
         buf = io.BytesIO()
         result.save(buf)
         return Response(buf.getvalue(), media_type="application/octet-stream",
                         headers={"Content-Disposition": f'attachment; filename="{name}.npz"'})
-    return PlainTextResponse(result.to_csv(), media_type="text/csv",
+    return PlainTextResponse(map_csv(result), media_type="text/csv",
                              headers={"Content-Disposition": f'attachment; filename="{name}.csv"'})
 
 

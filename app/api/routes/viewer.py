@@ -254,7 +254,9 @@ def standalone(request: Request, simulation_id: Annotated[str, Path(min_length=1
     from app.viewer_scene import standalone_html
     replay = _replay(request, simulation_id)
     try:
-        page = standalone_html(replay, f"Replay {simulation_id}", follow=follow)
+        # Titled by its run (model and parameters), as the viewer's panel is; its id only when
+        # the run is not in the store.
+        page = standalone_html(replay, _title(request, simulation_id) or f"Replay {simulation_id}", follow=follow)
     except ValueError as exc:
         raise HTTPException(422, detail=[{"loc": ["path", "simulation_id"], "msg": f"replay cannot be shown: {exc}",
                                           "type": "value_error"}]) from None
