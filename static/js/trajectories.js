@@ -1,10 +1,21 @@
 // The linked trajectory panel: joint angle, activations and torque of the clicked cells,
-// one colour per run, overlaid on shared time axes.
+// one colour per run, overlaid on one time axis (from the earliest start to the latest end of
+// the runs, whatever their lengths). Each panel's range comes from the runs' steady state (the
+// samples after STEADY_FROM of each run's duration) of the runs that are not flagged; a sample
+// outside it (the opening torque spike) is clipped and marked by a triangle at the panel's
+// edge, its value on hover. A flagged run (unbounded, non-finite, ...) is drawn faint, named
+// with its flag in the legend and left out of the ranges.
+
+import { escapeHtml } from "./registry.js";
 
 export const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
                         "#8c564b", "#e377c2", "#bcbd22", "#7f7f7f"];
 
 const MAX_POINTS = 4000; // per trace; the SVG stays responsive and the shape is unchanged
+/** The steady state of a run: its samples after this fraction of its duration. */
+export const STEADY_FROM = 0.5;
+const RANGE_PAD = 0.08; // of the steady span, above and below
+const MAX_CLIP_MARKS = 40; // per trace: the largest excursions beyond the range
 
 function stride(n) {
   return Math.max(1, Math.ceil(n / MAX_POINTS));
@@ -66,9 +77,12 @@ function runTraces(run, sr, { hasAct, hasTorque }) {
   const s = stride((sr.t || []).length);
   const t = thin(sr.t, s);
   const group = run.label;
-  const line = (extra) => ({ type: "scatter", mode: "lines", x: t, legendgroup: group, showlegend: false, ...extra });
+  const flag = flagOf(run.result);
+  const line = (extra) => ({ type: "scatter", mode: "lines", x: t, legendgroup: group, showlegend: false,
+                             ...(flag ? { opacity: 0.45 } : {}), ...extra });
   out.push(line({
-    y: thin(sr.angle, s), name: run.label, showlegend: true,
+    y: thin(sr.angle, s), name: flag ? `${run.label} (${escapeHtml(flag)}: left out of the ranges)` : run.label,
+    showlegend: true,
     line: { color: run.color, width: 1.8, dash: run.dash || "solid" }, yaxis: AXIS_OF.theta,
     hovertemplate: `${sr.angleName} = %{y:.2f}°<extra>${run.label}</extra>`,
   }));
@@ -95,6 +109,82 @@ function runTraces(run, sr, { hasAct, hasTorque }) {
   return out;
 }
 
+/** A run's flag in words ("unbounded", "not periodic"), or "" when it is ok. */
+export function flagOf(result) {
+  const name = (result && result.flag_name) || "ok";
+  return name === "ok" ? "" : name.replace(/_/g, " ");
+}
+
+/** The arrays each panel draws of a run's series. */
+const PANEL_SERIES = { theta: (sr) => [sr.angle, sr.target], act: (sr) => [sr.a_ext, sr.a_fl], torque: (sr) => [sr.torque] };
+
+/**
+ * A panel's range [lo, hi] from the steady state (t after STEADY_FROM of each run's span) of
+ * the series `pick(sr)` of the runs not flagged (`ok[k]`), padded by RANGE_PAD of the span; a
+ * flat steady state gets a span of 1 % of its size (or 1). null when nothing is finite there.
+ */
+export function steadyRange(series, ok, pick) {
+  let lo = Infinity;
+  let hi = -Infinity;
+  series.forEach((sr, k) => {
+    const t = sr.t || [];
+    if (!ok[k] || !t.length) return;
+    const from = t[0] + STEADY_FROM * (t[t.length - 1] - t[0]);
+    for (const arr of pick(sr)) {
+      if (!Array.isArray(arr)) continue;
+      for (let i = 0; i < arr.length; i++) {
+        const v = arr[i];
+        if (t[i] < from || v === null || !Number.isFinite(v)) continue;
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+      }
+    }
+  });
+  if (!(hi >= lo)) return null;
+  const span = hi - lo || Math.max(Math.abs(hi) * 0.01, 1);
+  return [lo - RANGE_PAD * span, hi + RANGE_PAD * span];
+}
+
+/**
+ * Where `arr` (at times `t`) leaves [lo, hi]: one mark per excursion, at its extreme sample,
+ * {t, v, above}; the MAX_CLIP_MARKS farthest kept.
+ */
+export function clippedPeaks(t, arr, [lo, hi]) {
+  const out = [];
+  let cur = null;
+  for (let i = 0; i <= arr.length; i++) {
+    const v = i < arr.length ? arr[i] : null;
+    const side = v === null || !Number.isFinite(v) ? 0 : v > hi ? 1 : v < lo ? -1 : 0;
+    if (cur && side !== cur.side) { out.push(cur.mark); cur = null; }
+    if (!side) continue;
+    const far = side > 0 ? v - hi : lo - v;
+    if (!cur) cur = { side, mark: { t: t[i], v, above: side > 0, far } };
+    else if (far > cur.mark.far) cur.mark = { t: t[i], v, above: side > 0, far };
+  }
+  return out.sort((a, b) => b.far - a.far).slice(0, MAX_CLIP_MARKS).sort((a, b) => a.t - b.t);
+}
+
+/** The marks of one panel's clipped samples of the runs not flagged: triangles at the edge. */
+function clipTraces(runs, series, ok, panel, range) {
+  const out = [];
+  series.forEach((sr, k) => {
+    if (!ok[k]) return;
+    for (const arr of PANEL_SERIES[panel](sr)) {
+      if (!Array.isArray(arr)) continue;
+      const marks = clippedPeaks(sr.t, arr, range);
+      if (!marks.length) continue;
+      out.push({
+        type: "scatter", mode: "markers", x: marks.map((m) => m.t), y: marks.map((m) => (m.above ? range[1] : range[0])),
+        yaxis: AXIS_OF[panel], legendgroup: runs[k].label, showlegend: false, cliponaxis: false,
+        name: `clipped ${runs[k].label}`, customdata: marks.map((m) => m.v),
+        marker: { symbol: marks.map((m) => (m.above ? "triangle-up" : "triangle-down")), size: 8, color: runs[k].color },
+        hovertemplate: `clipped: %{customdata:.3g}<extra>${runs[k].label}</extra>`,
+      });
+    }
+  });
+  return out;
+}
+
 const note = (x, y, xanchor, text, color = "#555") => ({
   xref: "paper", yref: "paper", x, y, xanchor, yanchor: "bottom", showarrow: false, font: { size: 10, color }, text,
 });
@@ -114,6 +204,15 @@ function annotationsOf(series, domains, hasAct) {
   return out;
 }
 
+/** A torque axis's unit: " [mN mm]"; a scaled, dimensionless torque ("1 (scaled)") in words,
+ * " (scaled, no unit)"; "" for none. */
+function torqueSuffix(unit) {
+  if (!unit) return "";
+  const scaled = /^1\s*\((.*)\)$/.exec(unit);
+  if (scaled) return ` (${scaled[1]}, no unit)`;
+  return unit === "1" ? "" : ` [${unit}]`;
+}
+
 /** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw;
  * `timeSymbol`: the runs' time unit as written (GET /api/models `time_unit_symbol`);
  * `partName(code)`: a joint's name in words (GET /api/models `part_names`). */
@@ -125,6 +224,19 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "", partNam
   const domains = panelDomains(panels);
   const data = runs.flatMap((run, k) => runTraces(run, series[k], { hasAct, hasTorque }));
   const torqueUnit = (series.find((s) => s.torqueUnit) || {}).torqueUnit;
+  // The ranges: each panel's from the steady state of the runs not flagged (all runs when
+  // every one is flagged), samples beyond it marked; one time axis over every run.
+  const flagged = runs.map((r) => !!flagOf(r.result));
+  const ok = flagged.every(Boolean) ? flagged.map(() => true) : flagged.map((f) => !f);
+  const ranges = {};
+  for (const p of panels) {
+    ranges[p] = steadyRange(series, ok, PANEL_SERIES[p]);
+    if (p === "act" && ranges[p]) ranges[p] = [Math.min(0, ranges[p][0]), ranges[p][1]];
+    if (ranges[p]) data.push(...clipTraces(runs, series, ok, p, ranges[p]));
+  }
+  const ends = series.flatMap((sr) => (sr.t && sr.t.length ? [sr.t[0], sr.t[sr.t.length - 1]] : []));
+  const tRange = ends.length ? [Math.min(...ends), Math.max(...ends)] : null;
+  const ranged = (p, axis) => (ranges[p] ? { ...axis, range: ranges[p], autorange: false } : axis);
   const layout = {
     margin: { l: 60, r: 15, t: 10, b: 45 },
     showlegend: true,
@@ -135,18 +247,24 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "", partNam
     // Tick labels set off their axes: the corner's first t and the lowest panel's first value
     // would otherwise touch.
     xaxis: { title: { text: timeSymbol ? `t [${timeSymbol}]` : "t" }, anchor: AXIS_OF[panels[panels.length - 1]],
-             zeroline: false, ticklabelstandoff: 4 },
-    yaxis: { title: { text: "θ [deg]" }, domain: domains.theta, zeroline: false, ticklabelstandoff: 4 },
+             zeroline: false, ticklabelstandoff: 4, ...(tRange && tRange[1] > tRange[0] ? { range: tRange } : {}) },
+    yaxis: ranged("theta", { title: { text: "θ [deg]" }, domain: domains.theta, zeroline: false, ticklabelstandoff: 4 }),
   };
   if (hasAct) {
-    layout.yaxis2 = { title: { text: "A [1]" }, domain: domains.act, anchor: "x", zeroline: false,
-                      rangemode: "tozero", ticklabelstandoff: 4 };
+    layout.yaxis2 = ranged("act", { title: { text: "A [1]" }, domain: domains.act, anchor: "x", zeroline: false,
+                                    rangemode: "tozero", ticklabelstandoff: 4 });
   }
   if (hasTorque) {
-    layout.yaxis3 = { title: { text: torqueUnit ? `T [${torqueUnit}]` : "T" }, domain: domains.torque, anchor: "x", zeroline: false,
-                      ticklabelstandoff: 4 };
+    layout.yaxis3 = ranged("torque", { title: { text: `T${torqueSuffix(torqueUnit)}` }, domain: domains.torque, anchor: "x",
+                                       zeroline: false, ticklabelstandoff: 4 });
   }
   const annotations = annotationsOf(series, domains, hasAct);
+  if (data.some((tr) => tr.mode === "markers" && String(tr.name).startsWith("clipped "))) {
+    // One legend entry says what the triangles are (they themselves follow their run's entry).
+    data.push({ type: "scatter", mode: "markers", x: [null], y: [null], yaxis: AXIS_OF.theta, hoverinfo: "skip",
+                name: "clipped beyond the steady-state range (hover: its value)", legendgroup: "clipped",
+                marker: { symbol: "triangle-up", size: 8, color: "#777" } });
+  }
   if (annotations.length) layout.annotations = annotations;
   // The notes above the plot sit below the toolbar's row (28 px at the top).
   if (series.some((sr) => Array.isArray(sr.target))) layout.margin.t = series.some((sr) => sr.duty) ? 62 : 46;
