@@ -6,7 +6,7 @@
 
 import { api, ApiError, waitForJob } from "./api.js";
 import { axesOf, cellAt, transpose } from "./map.js";
-import { escapeHtml, modelInfo, paramInfo, metricInfo, setMarkup, subscripted, textLabel, unitSuffix } from "./registry.js";
+import { escapeHtml, modelInfo, paramInfo, metricInfo, plainSymbol, setMarkup, subscripted, textLabel, unitSuffix } from "./registry.js";
 import { PALETTE } from "./trajectories.js";
 import { $, el, PLOT_CONFIG, showProblems, simulateCell, sourceKey, sweepBody } from "./util.js";
 
@@ -168,13 +168,13 @@ export class ComparePanel {
     const readings = this.applicable(spec);
     if (readings.length) {
       const g = el("optgroup", { label: "An ambiguity of the thesis" });
-      for (const r of readings) g.append(el("option", { value: r.name }, `${r.name} (${r.equation})`));
+      for (const r of readings) g.append(el("option", { value: r.name }, plainSymbol(`${r.name} (${r.equation})`)));
       sel.append(g);
     }
     const others = this.sameAxes(spec, source);
     if (others.length) {
       const g = el("optgroup", { label: "Another figure over the same axes" });
-      for (const p of others) g.append(el("option", { value: OTHER + p.name }, `${p.figure}: ${p.caption}`));
+      for (const p of others) g.append(el("option", { value: OTHER + p.name }, plainSymbol(`${p.figure}: ${p.caption}`)));
       sel.append(g);
     }
     // Maps drawn before on this page: offered only over the very same grid (B − A cell by cell).
@@ -199,7 +199,7 @@ export class ComparePanel {
     // The readings no map can switch, of this map's model only (GET /api/models `models`).
     const none = (this.catalog.readings || []).filter((r) => !r.switchable && (r.models || []).includes(spec.model));
     $("compare-unswitchable").textContent = none.length
-      ? `Not switchable: ${none.map((r) => `${r.name} (${r.why})`).join(" ")}` : "";
+      ? plainSymbol(`Not switchable: ${none.map((r) => `${r.name} (${r.why})`).join(" ")}`) : "";
     $("compare-unswitchable").hidden = !none.length;
     if ([...sel.options].some((o) => o.value === keep)) sel.value = keep;
     this.fillChoices();
@@ -218,13 +218,13 @@ export class ComparePanel {
       if (!r) continue;
       const info = paramInfo(this.catalog, spec.model, r.param, spec.stimulus && spec.stimulus.kind);
       for (const c of r.choices) {
-        sel.append(el("option", { value: String(c) }, `${info ? info.symbol : r.name} = ${c}${unitSuffix(info && info.unit)}`));
+        sel.append(el("option", { value: String(c) }, `${plainSymbol(info ? info.symbol : r.name)} = ${c}${unitSuffix(info && info.unit)}`));
       }
       sel.selectedIndex = k === "a" ? 0 : Math.min(1, r.choices.length - 1);
       if (kept && [...sel.options].some((o) => o.value === kept[k])) sel.value = kept[k];
     }
     const drawn = name.startsWith(DRAWN) ? this.drawn()[Number(name.slice(DRAWN.length))] : null;
-    $("compare-why").textContent = r ? `${r.why} (thesis: ${r.equation})`
+    $("compare-why").textContent = r ? plainSymbol(`${r.why} (thesis: ${r.equation})`)
       : drawn ? "A is the map shown, B the map drawn before: the same grid, so B − A is taken cell by cell." : "";
   }
 

@@ -6,7 +6,7 @@
 // reduced orange, increased green.
 
 import { api } from "./api.js";
-import { htmlLabel, metricInfo, paramInfo, setMarkup, unitSuffix } from "./registry.js";
+import { escapeHtml, htmlLabel, metricInfo, paramInfo, setMarkup, unitSuffix } from "./registry.js";
 import { $, SMALL_PLOT_CONFIG, fileName } from "./util.js";
 
 const MAX_CONDITIONS = 5; // a one-axis map of at most this many cells is drawn as conditions
@@ -161,9 +161,15 @@ export function summaryRows(result, conds, catalog, summary) {
   const names = (summary && summary.length ? summary : [spec.metric]).filter((m) => metricInfo(catalog, spec.model, m));
   const column = (m) => (m === spec.metric ? result.values : (result.extra || {})[m]);
   const cols = names.filter((m) => Array.isArray(column(m)));
+  // What each symbol means, in words (the metrics' declarations): the table's columns, then the
+  // other metrics the cells recorded (shown on hover and beside a clicked cell).
+  const said = (m) => { const info = metricInfo(catalog, spec.model, m); return `${htmlLabel(info, m, { unit: false })}: ${escapeHtml(info.description || "")}`; };
+  const others = [spec.metric, ...Object.keys(result.extra || {})]
+    .filter((m, k, all) => all.indexOf(m) === k && !cols.includes(m) && metricInfo(catalog, spec.model, m));
   return {
     head: cols.map((m) => { const info = metricInfo(catalog, spec.model, m); return htmlLabel(info, m, { unit: false }) + unitSuffix(info.unit); }),
     rows: conds.map((c, i) => ({ label: c.label, color: c.color, cells: cols.map((m) => sig(column(m)[i])) })),
+    words: [`The columns: ${cols.map(said).join("; ")}.`, ...(others.length ? [`Each cell also records ${others.map(said).join("; ")}.`] : [])],
   };
 }
 
@@ -234,7 +240,8 @@ export class ConditionsPanel {
     Plotly.react($("cond-xz"), paths.xz.data, paths.xz.layout, SMALL_PLOT_CONFIG);
   }
 
-  fillTable({ head, rows }) {
+  fillTable({ head, rows, words = [] }) {
+    setMarkup($("conditions-words"), words.join("<br>"));
     const thead = $("conditions-table").querySelector("thead");
     const tbody = $("conditions-table").querySelector("tbody");
     const tr = document.createElement("tr");

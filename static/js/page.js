@@ -4,7 +4,7 @@
 
 import { api } from "./api.js";
 import { writeState } from "./url_state.js";
-import { paramInfo as registryParam, htmlLabel, metricInfo } from "./registry.js";
+import { paramInfo as registryParam, escapeHtml, htmlLabel, metricInfo, valueText } from "./registry.js";
 import { sourceKey } from "./util.js";
 
 // GET /api/models and GET /api/presets: {models: {name: model}, stimuli, protocols, readings,
@@ -74,8 +74,12 @@ export function metricLabel(model, name) {
 
 /** "η<sub>a</sub>=1.00, η<sub>j</sub>=10.0": a cell's parameters by their symbols. */
 export function shortLabel(model, params, spec = null) {
-  return Object.entries(params).map(([k, v]) =>
-    `${htmlLabel(paramInfo(model, k, spec), k, { unit: false })}=${Number(v).toPrecision(3)}`).join(", ");
+  return Object.entries(params).map(([k, v]) => {
+    const info = paramInfo(model, k, spec);
+    const number = typeof v === "number" ? Number(v).toPrecision(3) : valueText(info, v);
+    const unit = typeof v === "number" ? valueText(info, 1).replace(/^1/, "") : ""; // " Hz", or ""
+    return `${htmlLabel(info, k, { unit: false })}=${escapeHtml(number + unit)}`;
+  }).join(", ");
 }
 
 export function setStatus(text) {

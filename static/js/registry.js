@@ -48,9 +48,21 @@ export function subscripted(symbol) {
     (_, op, text) => (op === "_" ? `<sub>${text}</sub>` : `<sup>${text}</sup>`));
 }
 
-/** " [unit]", or "" for a dimensionless quantity (unit "1") or none. */
+/** " [unit]", or "" for a dimensionless quantity (unit "1") or none; a scaled dimensionless
+ * one ("1 (scaled)") in words, " (scaled, no unit)". */
 export function unitSuffix(unit) {
+  const scaled = /^1\s*\((.*)\)$/.exec(unit || "");
+  if (scaled) return ` (${scaled[1]}, no unit)`;
   return unit && unit !== "1" ? ` [${unit}]` : "";
+}
+
+/** A parameter's value as the page writes it (`info`: its declaration, or null): a number to 3
+ * significant digits with its unit ("0.886 Hz"), a boolean "true" or "false", a word as it is. */
+export function valueText(info, v) {
+  if (typeof v === "boolean") return v ? "true" : "false";
+  if (typeof v !== "number") return String(v);
+  const unit = info && info.unit && !/^1(\s|$)/.test(info.unit) ? ` ${info.unit}` : "";
+  return `${Number(v.toPrecision(3))}${unit}`;
 }
 
 export function modelInfo(catalog, model) {

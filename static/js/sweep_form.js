@@ -140,9 +140,7 @@ export class CustomSweepForm {
       sel.replaceChildren();
       for (const p of params) {
         const label = textLabel(p, p.name);
-        const opt = el("option", { value: p.name }, p.description ? `${label}: ${p.description}` : label);
-        opt.title = p.name;
-        sel.append(opt);
+        sel.append(el("option", { value: p.name }, p.description ? `${label}: ${plainSymbol(p.description)}` : label));
       }
       if (params.some((p) => p.name === chosen)) sel.value = chosen;
     }
@@ -157,7 +155,7 @@ export class CustomSweepForm {
     const hasTrace = !!(this.extras.metric_options && this.extras.metric_options.trace);
     for (const mtr of (m && m.metrics) || []) {
       const usable = metricUsable(mtr, kind, hasTrace);
-      const text = `${textLabel(mtr, mtr.name)}: ${mtr.description || mtr.name}` +
+      const text = `${textLabel(mtr, mtr.name)}: ${plainSymbol(mtr.description || mtr.name)}` +
         (usable ? "" : ` (${metricNeeds(mtr, kind, hasTrace)})`);
       const opt = el("option", { value: mtr.name }, text);
       opt.disabled = !usable;
@@ -196,7 +194,7 @@ export class CustomSweepForm {
     const stimSel = $("custom-stimulus");
     stimSel.replaceChildren();
     const kinds = sweepStimulusKinds(m);
-    for (const k of kinds) stimSel.append(el("option", { value: k }, k));
+    for (const k of kinds) stimSel.append(el("option", { value: k }, k.replace(/_/g, " "))); // "beetle profile"
     const stimulus = d.stimulus || (m && m.default_stimulus) || { kind: kinds[0] };
     if (kinds.includes(stimulus.kind)) stimSel.value = stimulus.kind;
     this.fillMetrics(model, stimSel.value, d.metric);

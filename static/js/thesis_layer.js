@@ -88,10 +88,14 @@ export const REGIME_SQUARE_PX = 30;
 export function regimeTraces(regimes, ax) {
   if (!regimes || ax.length !== 2) return [];
   const meaning = Object.fromEntries((regimes.names || []).map((r) => [r.name, r.meaning]));
-  return (regimes.labels || []).map((r) => ({
+  // Each label its own dark colour (white text reads on it over any map colour), so that the
+  // legend's swatches tell the labels apart as the squares on the map do.
+  const colours = ["rgb(84,39,143)", "rgb(0,90,50)", "rgb(40,40,40)"];
+  return (regimes.labels || []).map((r, k) => ({
     type: "scatter", mode: "markers+text", x: [r.at[ax[0].name]], y: [r.at[ax[1].name]],
     text: [`<b>${esc(r.name)}</b>`], textposition: "middle center", textfont: { size: 17, color: "white" },
-    marker: { symbol: "square", size: REGIME_SQUARE_PX, color: "rgba(0,0,0,0.5)", line: { width: 1, color: "white" } },
+    marker: { symbol: "square", size: REGIME_SQUARE_PX, color: colours[k % colours.length], opacity: 0.85,
+              line: { width: 1, color: "white" } },
     name: `Ours: regime ${esc(r.name)}, ${esc(r.rule || "")}`, showlegend: true, legendgroup: "regimes",
     hoverlabel: { align: "left" },
     hovertemplate: `<b>Our regime ${esc(r.name)}</b>: ${wrap(meaning[r.name] || "")}<br>` +

@@ -6,7 +6,7 @@
 // in the joint angles, the body path and the muscle signals (replicates.js).
 
 import { api, ApiError, waitForJob } from "./api.js";
-import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel } from "./registry.js";
+import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel, valueText } from "./registry.js";
 import { hasSignals, isBodyRun, jointLabel, signalsFigure } from "./signals.js";
 import { budgetFigure, hasBudget } from "./budget.js";
 import { hasPath, pathFigures } from "./body_path.js";
@@ -301,9 +301,9 @@ export class ViewerPanel {
     const pick = document.createElement("button");
     pick.type = "button";
     pick.className = "link run-pick";
-    const label = (k) => textLabel(paramInfo(this.catalog, run.model, k), k, { unit: false });
+    const info = (k) => paramInfo(this.catalog, run.model, k);
     const params = run.params ? Object.entries(run.params).slice(0, 3)
-      .map(([k, v]) => `${label(k)} = ${typeof v === "number" ? Number(Number(v).toPrecision(3)) : v}`).join(", ") : "";
+      .map(([k, v]) => `${textLabel(info(k), k, { unit: false })} = ${valueText(info(k), v)}`).join(", ") : "";
     const m = modelInfo(this.catalog, run.model);
     const what = m ? m.description.split(/[,(]/)[0].trim() : "run";
     pick.textContent = `${what}: ${params || run.id.slice(0, 8)}`;
