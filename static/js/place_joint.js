@@ -3,7 +3,7 @@
 // map's axes are among them.
 
 import { api } from "./api.js";
-import { htmlLabel, setMarkup, textLabel } from "./registry.js";
+import { htmlLabel, plainSymbol, setMarkup, textLabel } from "./registry.js";
 import { $, el, showProblems } from "./util.js";
 import { catalog, view, currentSpec, paramInfo } from "./page.js";
 import { drawMap } from "./map_panel.js";
@@ -20,7 +20,7 @@ function buildFields(model) {
     const id = `scale-${p.name}`;
     const label = el("label", { for: id });
     setMarkup(label, htmlLabel(p, p.name));
-    if (p.description) label.title = p.description;
+    if (p.description) label.title = plainSymbol(p.description);
     const input = el("input", { id, name: p.name, type: "number", step: p.type === "int" ? "1" : "any", required: "" });
     if (p.default !== null && p.default !== undefined) input.value = String(p.default);
     // An exclusive minimum (a length, a mass) is left to the server, which names it.

@@ -262,7 +262,7 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "", partNam
   if (data.some((tr) => tr.mode === "markers" && String(tr.name).startsWith("clipped "))) {
     // One legend entry says what the triangles are (they themselves follow their run's entry).
     data.push({ type: "scatter", mode: "markers", x: [null], y: [null], yaxis: AXIS_OF.theta, hoverinfo: "skip",
-                name: "clipped beyond the steady-state range (hover: its value)", legendgroup: "clipped",
+                name: "clipped beyond the steady-state range (hover: its value)", legendgroup: "clipped", showlegend: true,
                 marker: { symbol: "triangle-up", size: 8, color: "#777" } });
   }
   if (annotations.length) layout.annotations = annotations;

@@ -6,7 +6,7 @@
 // in the joint angles, the body path and the muscle signals (replicates.js).
 
 import { api, ApiError, waitForJob } from "./api.js";
-import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel, valueText } from "./registry.js";
+import { htmlLabel, modelInfo, paramInfo, plainSymbol, replayableModels, setMarkup, textLabel, valueText } from "./registry.js";
 import { hasSignals, isBodyRun, jointLabel, signalsFigure } from "./signals.js";
 import { budgetFigure, hasBudget } from "./budget.js";
 import { hasPath, pathFigures } from "./body_path.js";
@@ -384,7 +384,7 @@ export class ViewerPanel {
       const label = document.createElement("label");
       label.htmlFor = id;
       setMarkup(label, htmlLabel(info, name));
-      label.title = info.description || "";
+      label.title = plainSymbol(info.description || "");
       let input;
       if (info.type === "choice") {
         input = document.createElement("select");
