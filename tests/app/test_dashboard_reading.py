@@ -179,7 +179,12 @@ def internal_names(server) -> set[str]:
             names.add((p["name"], p["symbol"]))
     for s in body["stimuli"]:
         names.update((p["name"], p["symbol"]) for p in s["params"])
-    return {n for n, sym in names if n != sym and (re.search(r"[_\d]", n) or not sym.isascii())}
+    # A name the metrics' descriptions (which the page shows as words) write as a word
+    # ("phase" in the tripod index's "mean cos(phase - tripod phase)") is a word there, not code.
+    prose = " ".join(p.get("description") or "" for m in body["models"] for p in m["metrics"])
+    worded = lambda n: re.search(rf"(?<![\w-]){re.escape(n)}(?![\w-])", prose) is not None  # noqa: E731
+    return {n for n, sym in names
+            if n != sym and (re.search(r"[_\d]", n) or (not sym.isascii() and not worded(n)))}
 
 
 FLOAT = re.compile(r"(?<![\w.])[-−]?\d*\.\d+(?![\w.])")
@@ -239,6 +244,13 @@ def test_fig7_8_draws_each_conditions_path_and_gait_with_no_click(tab, live_serv
     assert [r.split("\t")[0] for r in rows] == ["0.2×", "1×", "5×"]
     d_fwd = [float(r.split("\t")[1]) for r in rows]
     assert d_fwd == pytest.approx(result["values"], rel=5e-3)
+    # What each symbol means, in the metrics' declared words, on the page: TCI, Δψ, λ.
+    words = page.inner_text("#conditions-words")
+    with live_server.api() as c:
+        beetle = next(m for m in c.get("/api/models").json()["models"] if m["name"] == result["spec"]["model"])
+    said = {m["symbol"]: m["description"] for m in beetle["metrics"]}
+    for symbol in ("TCI", "Δψ", "λ"):
+        assert f"{symbol}: {said[symbol]}" in words, symbol
     # A click on the 0.2x marker registers that cell.
     box = page.locator("#map .nsewdrag").first.bounding_box()
     page.mouse.click(box["x"] + box["width"] / 6, box["y"] + box["height"] / 2)
