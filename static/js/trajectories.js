@@ -259,12 +259,15 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "", partNam
                                        zeroline: false, ticklabelstandoff: 4 });
   }
   const annotations = annotationsOf(series, domains, hasAct);
-  if (data.some((tr) => tr.mode === "markers" && String(tr.name).startsWith("clipped "))) {
-    // One legend entry says what the triangles are (they themselves follow their run's entry).
-    data.push({ type: "scatter", mode: "markers", x: [null], y: [null], yaxis: AXIS_OF.theta, hoverinfo: "skip",
-                name: "clipped beyond the steady-state range (hover: its value)", legendgroup: "clipped", showlegend: true,
-                marker: { symbol: "triangle-up", size: 8, color: "#777" } });
-  }
+  // What the triangles are, once, in the gap above the first panel below the angle's that has
+  // some (the activations' or the torque's; right, where an opening spike is not).
+  const marked = new Set(data.filter((tr) => tr.mode === "markers" && String(tr.name).startsWith("clipped "))
+    .map((tr) => tr.yaxis));
+  const where = ["act", "torque"].find((p) => panels.includes(p) && marked.has(AXIS_OF[p]))
+    || (marked.size ? panels.find((p) => p !== "theta") : null);
+  const text = "▲▼ clipped beyond the steady-state range (hover: value)";
+  // The activations' panel has its own note on the right.
+  if (where) annotations.push(where === "act" ? note(0, domains.act[1], "left", text) : note(1, domains[where][1], "right", text));
   if (annotations.length) layout.annotations = annotations;
   // The notes above the plot sit below the toolbar's row (28 px at the top).
   if (series.some((sr) => Array.isArray(sr.target))) layout.margin.t = series.some((sr) => sr.duty) ? 62 : 46;

@@ -209,6 +209,7 @@ def test_overlaid_runs_share_one_time_axis_with_ranges_from_the_steady_state(tab
     marks = [t for t in fig["traces"] if t["mode"] == "markers" and str(t["name"]).startswith("clipped ")
              and t["yaxis"] == "y3"]
     assert marks and all(y in fig["layout"]["y3"] for t in marks for y in t["y"])
-    assert any("clipped beyond the steady-state range" in str(t["name"]) and t["legend"] for t in fig["traces"])
+    notes = page.evaluate("document.getElementById('traj').layout.annotations.map(a => a.text)")
+    assert any("clipped beyond the steady-state range" in n for n in notes)
     assert "_" not in fig["layout"]["torque"] and "[1" not in fig["layout"]["torque"]
     assert tab.errors == []
