@@ -5,6 +5,7 @@
 // the colour of each signal, thin, each in its own dash pattern (replicates.js).
 
 import { replicateLegend, replicateName, replicateTrace } from "./replicates.js";
+import { unitSuffix } from "./registry.js";
 
 const SIDES = { L: "left", R: "right" };
 const PAIRS = { 1: "front", 2: "middle", 3: "hind" };
@@ -65,7 +66,7 @@ function layoutOf(title, axes, t0, torqueUnit) {
     xaxis: { title: { text: "t [s]" }, anchor: "y3", zeroline: false },
     yaxis: { title: { text: axes[0] }, domain: DOMAINS.top, zeroline: false },
     yaxis2: { title: { text: axes[1] }, domain: DOMAINS.mid, anchor: "x", zeroline: false, rangemode: "tozero" },
-    yaxis3: { title: { text: torqueUnit ? `${axes[2]} [${torqueUnit}]` : axes[2] }, domain: DOMAINS.low, anchor: "x",
+    yaxis3: { title: { text: `${axes[2]}${unitSuffix(torqueUnit)}` }, domain: DOMAINS.low, anchor: "x",
               zeroline: true, zerolinecolor: "#bbb" },
     shapes: [cursorShape(t0)],
   };

@@ -6,7 +6,7 @@
 // edge, its value on hover. A flagged run (unbounded, non-finite, ...) is drawn faint, named
 // with its flag in the legend and left out of the ranges.
 
-import { escapeHtml } from "./registry.js";
+import { escapeHtml, unitSuffix } from "./registry.js";
 
 export const PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
                         "#8c564b", "#e377c2", "#bcbd22", "#7f7f7f"];
@@ -204,15 +204,6 @@ function annotationsOf(series, domains, hasAct) {
   return out;
 }
 
-/** A torque axis's unit: " [mN mm]"; a scaled, dimensionless torque ("1 (scaled)") in words,
- * " (scaled, no unit)"; "" for none. */
-function torqueSuffix(unit) {
-  if (!unit) return "";
-  const scaled = /^1\s*\((.*)\)$/.exec(unit);
-  if (scaled) return ` (${scaled[1]}, no unit)`;
-  return unit === "1" ? "" : ` [${unit}]`;
-}
-
 /** The figure of `runs` ([{label, color, result}]); `joint`: which beetle joint to draw;
  * `timeSymbol`: the runs' time unit as written (GET /api/models `time_unit_symbol`);
  * `partName(code)`: a joint's name in words (GET /api/models `part_names`). */
@@ -255,7 +246,7 @@ export function trajectoryFigure(runs, { joint = "CFe", timeSymbol = "", partNam
                                     rangemode: "tozero", ticklabelstandoff: 4 });
   }
   if (hasTorque) {
-    layout.yaxis3 = ranged("torque", { title: { text: `T${torqueSuffix(torqueUnit)}` }, domain: domains.torque, anchor: "x",
+    layout.yaxis3 = ranged("torque", { title: { text: `T${unitSuffix(torqueUnit)}` }, domain: domains.torque, anchor: "x",
                                        zeroline: false, ticklabelstandoff: 4 });
   }
   const annotations = annotationsOf(series, domains, hasAct);
