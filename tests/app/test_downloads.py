@@ -74,8 +74,9 @@ def test_a_runs_csv_has_units_and_its_bundle_holds_json_csv_and_the_replay(tmp_p
         # The offline replay is titled by its run (model and parameters), not its id.
         assert b"<title>MuJoCo dung beetle: f = 1.2 Hz" not in replay_html  # 1.2 Hz is the default
         assert "<title>MuJoCo dung beetle: Sₘₐₛₛ = 3</title>".encode() in replay_html
-        page = c.get(f"/api/viewer/standalone/{beetle['id']}").content
-        assert "<title>MuJoCo dung beetle: Sₘₐₛₛ = 3</title>".encode() in page
+        standalone = c.get(f"/api/viewer/standalone/{beetle['id']}")
+        assert "<title>MuJoCo dung beetle: Sₘₐₛₛ = 3</title>".encode() in standalone.content
+        assert standalone.headers["content-disposition"] == f'attachment; filename="{stem}-replay.html"'
         # The bundle's replay is framed on the beetle and follows it, as the live viewer does.
         messages = recorded_messages(replay_html)
         end = scene_at(messages, float("inf"))

@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from app.api.errors import BUSY, MessageOut, ValidationErrorOut
 from app.viewer import SPEED_RANGE, LiveBusy
 from app.viewer_live import LIVE_FORM, LIVE_MODEL, MAX_LIVE_S, check_live_request
+from app.downloads import attachment, run_stem
 from app.viewer_title import run_title
 from sim.params import ParameterError
 
@@ -141,14 +142,19 @@ def viewer_framing(request: Request) -> ViewerFraming:
     return ViewerFraming(t=t, clients=[ClientFraming(**c) for c in viewer.framing()])
 
 
-def _title(request: Request, simulation_id: str) -> str | None:
-    """The panel's title of a simulation: its model and the parameters it was asked with."""
+def _request(request: Request, simulation_id: str) -> dict | None:
+    """The request a stored simulation was asked with, or None."""
     read = getattr(getattr(request.app.state, "jobs", None), "job", None)
     job = read(simulation_id) if read is not None else None
     if not job:
         return None
-    req = json.loads(job["request"]) if isinstance(job["request"], str) else job["request"]
-    return run_title(req.get("model", ""), req.get("params"))
+    return json.loads(job["request"]) if isinstance(job["request"], str) else job["request"]
+
+
+def _title(request: Request, simulation_id: str) -> str | None:
+    """The panel's title of a simulation: its model and the parameters it was asked with."""
+    req = _request(request, simulation_id)
+    return run_title(req.get("model", ""), req.get("params")) if req else None
 
 
 @router.post("/replay", response_model=ViewerState, responses={**NOT_FOUND, **INVALID, **DISABLED},
@@ -260,6 +266,8 @@ def standalone(request: Request, simulation_id: Annotated[str, Path(min_length=1
     except ValueError as exc:
         raise HTTPException(422, detail=[{"loc": ["path", "simulation_id"], "msg": f"replay cannot be shown: {exc}",
                                           "type": "value_error"}]) from None
-    filename = re.sub(r"[^A-Za-z0-9_.-]", "_", simulation_id)[:80] or "replay"
-    return Response(page, media_type="text/html",
-                    headers={"Content-Disposition": f'attachment; filename="replay-{filename}.html"'})
+    # Named as the run's bundle names it (model and parameters), its id only when unknown.
+    req = _request(request, simulation_id)
+    name = (f"{run_stem(req)}-replay" if req else
+            f"replay-{re.sub(r'[^A-Za-z0-9_.-]', '_', simulation_id)[:80] or 'replay'}")
+    return Response(page, media_type="text/html", headers=attachment(f"{name}.html"))
