@@ -320,7 +320,7 @@ class JobManager:
         try:
             req = RunRequest.parse(request)
             _, stimulus, opts = req.build()
-            return req.spec.work(stimulus, req.duration, opts)
+            return req.spec.work(stimulus, req.spec.seconds(req.params, req.duration), opts, req.params)
         except Exception:  # noqa: BLE001  (an estimate; the run itself reports any problem)
             return 1.0
 
@@ -332,8 +332,7 @@ class JobManager:
         if ms.steps is None:
             return 1.0
         try:
-            stimulus, duration, opts, _ = sweep_cell_inputs(spec)
-            return ms.work(stimulus, duration, opts)
+            return sweep_cell_inputs(spec).work(ms)
         except Exception:  # noqa: BLE001
             return 1.0
 

@@ -44,6 +44,12 @@ class Settings(BaseSettings):
                                                        "each for a nondimensional RK4 run here)")
     max_sweep_steps: float = Field(1e10, gt=0, description="integrator steps of one sweep: cells x a cell's steps "
                                                           "(about 9e-8 s each in a batched sweep task here)")
+    max_mujoco_run_steps: float = Field(6e4, gt=0, description="MuJoCo steps of one run or sweep cell of a costly "
+                                                             "model (duration / timestep): the longest run "
+                                                             "(max_duration_mujoco_s) at the thesis's 1 ms step")
+    max_mujoco_sweep_steps: float = Field(2e7, gt=0, description="MuJoCo steps of one sweep of a costly model "
+                                                               "(runs x a run's steps, replicates counted): "
+                                                               "max_mujoco_sweep_s at the thesis's 1 ms step")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
     live_runs: int = Field(1, ge=0, le=1, description="live viewer runs at once (the one viewer shows one; "
                                                        "0: live runs off); another start is refused with 429")
@@ -65,7 +71,8 @@ class Settings(BaseSettings):
         return Limits(max_duration=self.max_duration, max_duration_costly_s=self.max_duration_mujoco_s,
                       max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s,
                       max_fit_steps=self.max_fit_steps, max_run_steps=self.max_run_steps,
-                      max_sweep_steps=self.max_sweep_steps)
+                      max_sweep_steps=self.max_sweep_steps, max_costly_run_steps=self.max_mujoco_run_steps,
+                      max_costly_sweep_steps=self.max_mujoco_sweep_steps)
 
     @field_validator("sweep_backend")
     @classmethod

@@ -255,10 +255,15 @@ class ModelSpec:
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
     run_seconds: Callable[[dict, float], float] | None = None
-    #: (stimulus object, duration, options object) -> (integrator steps of one run, how they
-    #: multiply, in words), from the options and the stimulus; None: not predicted. The
-    #: service's limits (``sim.requests.Limits.max_run_steps``) and its ETA use it.
-    steps: Callable[[Any, float, Any], tuple[float, str]] | None = None
+    #: (stimulus object, seconds, options object, flat params) -> (integrator steps of one run,
+    #: how they multiply, in words), from the options, the stimulus and the parameters that set
+    #: the step (``step_params``); ``seconds`` is how long the run lasts (:meth:`seconds`), the
+    #: params the checked flat ones given (unset: defaults). None: not predicted. The service's
+    #: limits (``sim.requests.Limits.max_run_steps``) and its ETA use it.
+    steps: Callable[[Any, float, Any, dict], tuple[float, str]] | None = None
+    #: The parameters (not options) that set ``steps``: a MuJoCo body's ``timestep``. A refusal
+    #: names the one given; the ETA's work factor compares with their defaults.
+    step_params: tuple[str, ...] = ()
 
     def seconds(self, params: dict, duration: float) -> float:
         """How long a run of ``params`` asked for ``duration`` lasts [model time unit]."""
@@ -281,14 +286,17 @@ class ModelSpec:
         if unknown or self.default_stimulus.get("kind") not in self.stimuli:
             raise ValueError(f"model {self.name!r}: sweep or default stimuli {sorted(unknown)} not among its stimuli")
 
-    def work(self, stimulus, duration: float, options) -> float:
-        """How many times the work of the same run at the default options ``options`` make a
-        run (its predicted steps over theirs; 1 where steps are not predicted): what the ETA
-        scales the measured cost per simulated time by."""
+    def work(self, stimulus, duration: float, options, params: dict | None = None) -> float:
+        """How many times the work of the same run at the default options and default
+        ``step_params`` a run of ``options`` and ``params`` is (its predicted steps over theirs;
+        1 where steps are not predicted): what the ETA scales the measured cost per simulated
+        time by. ``duration``: the run's seconds (:meth:`seconds`)."""
         if self.steps is None:
             return 1.0
-        base = self.steps(stimulus, duration, self.options())[0]
-        return self.steps(stimulus, duration, options)[0] / base if base > 0 else 1.0
+        params = dict(params or {})
+        base_params = {k: v for k, v in params.items() if k not in self.step_params}
+        base = self.steps(stimulus, duration, self.options(), base_params)[0]
+        return self.steps(stimulus, duration, options, params)[0] / base if base > 0 else 1.0
 
     @property
     def stimuli(self) -> tuple[str, ...]:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from typing import Annotated, Literal, Optional, Union
+from typing import Annotated, Any, Literal, Optional, Union
 
 import numpy as np
 
@@ -91,31 +91,60 @@ class Limits:
     max_fit_steps: float = math.inf  # model steps of one fit (sim.analysis.calibration.fit_steps)
     max_run_steps: float = math.inf  # integrator steps of one run or one sweep cell (ModelSpec.steps)
     max_sweep_steps: float = math.inf  # integrator steps of one sweep: cells x a cell's steps
+    max_costly_run_steps: float = math.inf  # as max_run_steps, for a costly model (MuJoCo steps)
+    max_costly_sweep_steps: float = math.inf  # as max_sweep_steps, for a costly model (replicates counted)
+
+    def step_limits(self, spec: ModelSpec) -> tuple[float, float]:
+        """(steps of one run, steps of one sweep) allowed for ``spec``: a costly model's steps
+        cost far more than an engine's (docs/service.md, Limits), so they have their own."""
+        if spec.costly:
+            return self.max_costly_run_steps, self.max_costly_sweep_steps
+        return self.max_run_steps, self.max_sweep_steps
 
     @staticmethod
-    def steps_field(options: dict, prefix: str) -> str:
-        """The field a refusal for steps names: the option given that sets them (h_max, then
-        dt_out, then substeps, then scheme), else the stimulus that bounds the step, else the duration."""
-        given = next((k for k in ("h_max", "dt_out", "substeps", "timestep", "scheme") if k in options), None)
+    def steps_field(options: dict, prefix: str, params_given: dict | None = None,
+                    step_params: tuple[str, ...] = ()) -> str:
+        """The field a refusal for steps names: the parameter given that sets them (a body's
+        timestep: ``params.timestep``, a sweep's ``spec.fixed.timestep`` or
+        ``spec.axes.timestep``), else the option given (h_max, then dt_out, then substeps, then
+        scheme), else the stimulus that bounds the step."""
+        param = next((k for k in step_params if k in (params_given or {})), None)
+        if param:
+            if not prefix:
+                return f"params.{param}"
+            return f"{prefix}{params_given[param]}.{param}"  # a sweep's: where it is given (axes or fixed)
+        given = next((k for k in ("h_max", "dt_out", "substeps", "scheme") if k in options), None)
         if given:  # a run's options are under "options"; a sweep spec's (prefix "spec.") are its own fields
             return f"{prefix}{given}" if prefix else f"options.{given}"
         return f"{prefix}stimulus"
 
     def check_run_steps(self, spec: ModelSpec, stimulus, duration: float, opts, options_given: dict,
-                        prefix: str = "", cells: int = 1) -> float:
-        """The predicted steps of a run (``cells`` = 1) or of each of a sweep's cells; a refusal
-        names the field that set them and spells out the product. Returns the steps per run."""
+                        prefix: str = "", cells: int = 1, params: dict | None = None,
+                        params_given: dict | None = None, replicates: int = 1) -> float:
+        """The predicted steps of a run (``cells`` = 1) or of each of a sweep's cells (each run
+        ``replicates`` times), ``duration`` the run's seconds (ModelSpec.seconds) and
+        ``params`` its flat parameters; a refusal names the field that set them and spells
+        out the product. ``params_given``: the step parameters given, by name (a sweep's map
+        each to where it is given: "axes" or "fixed"). Returns the steps per run."""
         if spec.steps is None:
             return 0.0
-        steps, how = spec.steps(stimulus, duration, opts)
-        field_ = self.steps_field(options_given, prefix) if (options_given or stimulus is not None) else "duration"
-        if steps > self.max_run_steps:
-            raise ParameterError(field_, f"{how} = {steps:.3g} integrator steps; at most {self.max_run_steps:.3g} "
-                                         "in one run: a larger h_max or dt_out, or a shorter duration")
-        if cells > 1 and cells * steps > self.max_sweep_steps:
-            raise ParameterError(field_, f"{cells} cells x ({how}) = {cells * steps:.3g} integrator steps; at most "
-                                         f"{self.max_sweep_steps:.3g} in one sweep: fewer cells, a larger h_max or "
-                                         "dt_out, or a shorter duration")
+        steps, how = spec.steps(stimulus, duration, opts, dict(params or {}))
+        given = {k: v for k, v in (params_given if params_given is not None else (params or {})).items()
+                 if k in spec.step_params}
+        field_ = (self.steps_field(options_given, prefix, given, spec.step_params)
+                  if (options_given or given or stimulus is not None) else "duration")
+        run_limit, sweep_limit = self.step_limits(spec)
+        larger = (f"a larger {' or '.join(spec.step_params)}" if spec.step_params
+                  else "a larger h_max or dt_out")
+        if steps > run_limit:
+            raise ParameterError(field_, f"{how} = {steps:.3g} integrator steps; at most {run_limit:.3g} "
+                                         f"in one run: {larger}, or a shorter duration")
+        runs = cells * max(1, replicates)
+        if runs > 1 and runs * steps > sweep_limit:
+            times = f"{cells} cells x " + (f"{replicates} replicates x " if replicates > 1 else "")
+            raise ParameterError(field_, f"{times}({how}) = {runs * steps:.3g} integrator steps; at most "
+                                         f"{sweep_limit:.3g} in one sweep: fewer cells or replicates, {larger}, "
+                                         "or a shorter duration")
         return steps
 
     def duration_limit(self, spec: ModelSpec) -> float:
@@ -165,15 +194,37 @@ class Limits:
                                               f"all; at most {self.max_costly_sweep_s:g} s in one sweep")
         if "dt_out" in spec.option_infos:
             self.check_samples(sweep.duration, sweep.dt_out, self.max_samples_per_cell, "spec.dt_out", "spec.dt_out")
-        if spec.steps is not None and (math.isfinite(self.max_run_steps) or math.isfinite(self.max_sweep_steps)):
-            self.check_run_steps(spec, *sweep_cell_inputs(sweep), prefix="spec.", cells=sweep.n_cells)
+        if spec.steps is not None and any(math.isfinite(x) for x in self.step_limits(spec)):
+            worst = sweep_cell_inputs(sweep)
+            self.check_run_steps(spec, worst.stimulus, worst.seconds, worst.options, worst.options_given,
+                                 prefix="spec.", cells=sweep.n_cells, params=worst.params,
+                                 params_given=worst.params_given, replicates=sweep.replicates)
 
 
 
-def sweep_cell_inputs(sweep) -> tuple:
-    """(stimulus object, duration, options object, the options given) of a sweep's costliest
-    cell as far as its steps go: the cells at the corners of its grid hold each stimulus
-    axis's extremes (a sine's step bound falls with its frequency, a pulse's with its width)."""
+@dataclass(frozen=True)
+class CellInputs:
+    """What sets a sweep cell's steps (:func:`sweep_cell_inputs`): its stimulus object, how
+    long it runs (ModelSpec.seconds) [model time unit], its options object, the options given
+    away from their defaults, its flat parameters, and the step parameters the sweep gives, by
+    name -> where ("axes" or "fixed")."""
+
+    stimulus: Any
+    seconds: float
+    options: Any
+    options_given: dict
+    params: dict
+    params_given: dict
+
+    def work(self, spec: ModelSpec) -> float:
+        """The cell's work over the same cell's at the default options and step (ModelSpec.work)."""
+        return spec.work(self.stimulus, self.seconds, self.options, self.params)
+
+
+def sweep_cell_inputs(sweep) -> CellInputs:
+    """What sets the steps of a sweep's costliest cell: the cells at the corners of its grid
+    hold each axis's extremes (a sine's step bound falls with its frequency, a pulse's with
+    its width; a body's steps with its timestep, and its walk's length with f_hz)."""
     spec = sweep.model_spec
     corners = {int(np.ravel_multi_index(tuple(0 if b == "0" else n - 1 for b, n in zip(bits, sweep.shape)), sweep.shape))
                for bits in (format(i, f"0{len(sweep.shape)}b") for i in range(2 ** len(sweep.shape)))}
@@ -183,12 +234,17 @@ def sweep_cell_inputs(sweep) -> tuple:
         kind = d["stimulus"].get("kind", "none")
         stim = spec.build_stimulus(kind, {k: v for k, v in d["stimulus"].items() if k != "kind"})
         opts = spec.options(**d["options"])
-        steps = spec.steps(stim, sweep.duration, opts)[0]
+        seconds = float(sweep.cell_seconds([cell])[0])
+        steps = spec.steps(stim, seconds, opts, d["params"])[0]
         if worst is None or steps > worst[0]:
-            worst = (steps, stim, opts, d["options"])
-    _, stim, opts, given = worst
-    return stim, sweep.duration, opts, {k: v for k, v in given.items() if k in ("h_max", "dt_out", "scheme")
-                                        and v != spec.option_infos[k].default}
+            worst = (steps, stim, seconds, opts, d["options"], d["params"])
+    _, stim, seconds, opts, given, params = worst
+    axes = {a.name for a in sweep.axes}
+    return CellInputs(stimulus=stim, seconds=seconds, options=opts,
+                      options_given={k: v for k, v in given.items() if k in ("h_max", "dt_out", "scheme")
+                                     and v != spec.option_infos[k].default},
+                      params=params, params_given={k: ("axes" if k in axes else "fixed") for k in spec.step_params
+                                                   if k in params})
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -229,7 +285,8 @@ class RunRequest:
                   options=got.get("options", {}))
         req._check_limits(limits)
         _, stimulus_obj, opts = req.build()
-        limits.check_run_steps(spec, stimulus_obj, duration, opts, req.options)
+        limits.check_run_steps(spec, stimulus_obj, spec.seconds(req.params, duration), opts, req.options,
+                               params=req.params)
         return req
 
     def _check_limits(self, limits: Limits) -> None:

@@ -18,6 +18,7 @@ from sim.bodies.beetle_body import JOINT_WORDS, JOINTS, LEGS, BeetleParams
 from sim.bodies.beetle_engine import BeetleRun, Cell, OnFrame
 from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.terrain import TERRAINS, UnevenBoxes
+from sim.bodies.timestep import mujoco_steps
 from sim.bodies.backends import BeetleOptions, engine
 from sim.contract import CellBatch, ModelSpec, StimulusKind, measured_runs
 from sim.joints.groups import MN_MM_IN_DYN_CM
@@ -254,6 +255,7 @@ SPEC = ModelSpec(
     kind="mujoco", time_unit="s", params=parameter_infos(), options=BeetleOptions, run=_run, build=setup_flat,
     stimulus_kinds={"none": StimulusKind.of(NoStimulus)}, default_stimulus={"kind": "none"}, default_duration=10.0,
     has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH, run_seconds=walk_seconds,
+    steps=mujoco_steps, step_params=("timestep",),
     run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS, beetle_sketch.sketch), batched=True, costly=True,
     # docs/benchmarks.md (`--beetle --json`): 64 walks of 10 s in batches of 32, 76.83 s on one
     # thread, 48.26 s on two [s per simulated s of one beetle]

@@ -15,10 +15,25 @@ from sim.params import ParameterError, param
 STEP_RANGE_S = (1e-5, 1e-2)
 
 
+#: The thesis's MuJoCo time step [s] (sec. 4.6.1), each body's default.
+TIMESTEP_DEFAULT_S = 1e-3
+
+
 def timestep_param(doc: str):
     """The ``timestep`` field [s] of a MuJoCo body's options, 1 ms by default."""
     lo, hi = STEP_RANGE_S
-    return param(1e-3, symbol="Δt", unit="s", lo=lo, hi=hi, doc=doc)
+    return param(TIMESTEP_DEFAULT_S, symbol="Δt", unit="s", lo=lo, hi=hi, doc=doc)
+
+
+def mujoco_steps(stimulus, seconds: float, options, params: dict) -> tuple[float, str]:
+    """A body's ``ModelSpec.steps``: the MuJoCo steps of one run of ``seconds`` [s] at the flat
+    parameters' ``timestep`` [s] (unset: the default), as both bodies step it
+    (``round(duration / timestep)`` calls of mj_step: sim.bodies.locust.simulate,
+    sim.bodies.beetle_engine.run; the torque budget's extra forward passes are not counted).
+    The stimulus and the options (replay, backend) do not change the step count."""
+    dt = float(params.get("timestep", TIMESTEP_DEFAULT_S))
+    n = max(1, int(round(seconds / dt)))
+    return float(n), f"{n} MuJoCo steps (duration {seconds:g} s / timestep {dt:g} s)"
 
 
 def compiled(spec: "mujoco.MjSpec") -> "mujoco.MjModel":

@@ -158,7 +158,7 @@ def _axis(name, start, stop, count=16, scale="log"):
 ENGINE_CELL_COST_S = {1: 2 * 0.448 / (4096 * 5)}
 
 
-def _reference_steps(stimulus, duration: float, o: ReferenceOptions) -> tuple[float, str]:
+def _reference_steps(stimulus, duration: float, o: ReferenceOptions, params: dict) -> tuple[float, str]:
     """RK4 steps of a dimensional run: output samples x ``substeps`` (sim.joints.reference)."""
     n_out = max(1, int(round(duration / o.dt_out)))
     return n_out * o.substeps, (f"{n_out} output samples (duration {duration:g} / dt_out {o.dt_out:g}) x "
@@ -173,8 +173,8 @@ def _engine_spec(name: str, description: str, params: type, example: dict) -> Mo
                      run_cells=_engine_cells(name), batched=True, stimulus_axes=True,
                      scale_inputs=groups.scale_inputs(name), sweep_example=example,
                      cell_cost_s=ENGINE_CELL_COST_S,
-                     steps=lambda stim, duration, o: engine.predicted_steps(stim, duration, o.dt_out, o.scheme,
-                                                                            o.h_max))
+                     steps=lambda stim, duration, o, params: engine.predicted_steps(stim, duration, o.dt_out,
+                                                                                    o.scheme, o.h_max))
 
 
 SPECS = (
