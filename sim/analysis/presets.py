@@ -11,7 +11,9 @@ choices are listed in docs/model.md ("Sweep presets").
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+from collections.abc import Mapping
 
 from sim import models
 from sim.bodies.fixed_body import PROFILE_READINGS
@@ -175,9 +177,40 @@ def _chapter_5() -> dict[str, SweepSpec]:
     return p
 
 
+def _named(spec: SweepSpec, name: str) -> SweepSpec:
+    """``spec`` naming itself ``name``: a copy with only its ``preset`` label set, the spec
+    already checked when it was made (``dataclasses.replace`` would check it again, doubling
+    the registry's cost; the names' pattern is checked by tests/sim/analysis)."""
+    named = copy.copy(spec)
+    object.__setattr__(named, "preset", name)
+    return named
+
+
+class _Presets(Mapping):
+    """The presets by name, built (each spec checked) when first read, so that importing this
+    module, the CLI's ``--help`` among its importers, costs nothing (issue 30: a light registry)."""
+
+    def __init__(self):
+        self._specs: dict[str, SweepSpec] | None = None
+
+    def _all(self) -> dict[str, SweepSpec]:
+        if self._specs is None:  # two threads may both build it: the same specs, one kept
+            self._specs = {name: _named(s, name) for name, s in _build().items()}
+        return self._specs
+
+    def __getitem__(self, name: str) -> SweepSpec:
+        return self._all()[name]
+
+    def __iter__(self):
+        return iter(self._all())
+
+    def __len__(self) -> int:
+        return len(self._all())
+
+
 #: Each preset names itself in its spec (``preset``): what identifies it when resized, read
 #: another way or sent back by a client, never its title.
-PRESETS: dict[str, SweepSpec] = {name: dataclasses.replace(s, preset=name) for name, s in _build().items()}
+PRESETS: Mapping[str, SweepSpec] = _Presets()
 
 
 def get(name: str) -> SweepSpec:

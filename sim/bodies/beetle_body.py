@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import mujoco
+from sim.lazy import mujoco  # loaded when a model is first built or run (sim.lazy)
 import numpy as np
 
 from sim.data.thesis import (G_CGS, RANGE_DEG, TABLE_4_2_BODY, TABLE_4_2_LEGS, TABLE_4_3, TABLE_7_1,

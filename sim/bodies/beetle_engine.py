@@ -27,10 +27,10 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
-import mujoco
+from sim.lazy import mujoco  # loaded when a model is first built or run (sim.lazy)
 import numpy as np
-from mujoco.batch import MODEL_FIELDS, Batch
-from numba import njit
+from sim.lazy import mujoco_batch
+from sim.lazy import njit
 
 from sim.bodies.beetle_body import JOINTS, LEGS, PAIRS, S_M, BeetleParams, compile_model, total_mass
 from sim.bodies.controllers import TRIPOD_PHASE, PDMuscleController, TripodGait
@@ -198,7 +198,7 @@ def _signature(m: mujoco.MjModel) -> tuple:
 
 def _per_simulation(batch: Batch, models: list[mujoco.MjModel]) -> None:
     """Give every model field in which the models differ its per-simulation values."""
-    for name in sorted(MODEL_FIELDS):
+    for name in sorted(mujoco_batch.MODEL_FIELDS):
         if name.startswith("opt."):
             values = [np.asarray(getattr(m.opt, name[4:])) for m in models]
         else:
@@ -376,7 +376,7 @@ def _run_group(cells, models, duration, record_every, replay_fps, on_frame, nthr
                budget: bool = False) -> list[BeetleRun]:
     m = models[0]
     N = len(cells)
-    batch = Batch(m, N, nthread)
+    batch = mujoco_batch.Batch(m, N, nthread)
     _per_simulation(batch, models)
     _initial_poses(batch, models)
     damping = batch.expand("dof_damping")

@@ -33,7 +33,7 @@ import math
 import time
 from typing import Callable, Sequence
 
-import mujoco
+from sim.lazy import mujoco  # loaded when a model is first built or run (sim.lazy)
 import numpy as np
 
 from sim.bodies.beetle_body import LEGS, compile_model, total_mass

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import mujoco
+from sim.lazy import mujoco  # loaded when a model is first built or run (sim.lazy)
 import numpy as np
 
 from sim.params import Validated, param

@@ -7,7 +7,7 @@ leg (solref = 2 x the step) are no longer resolved. The thesis steps at 1 ms (se
 
 from __future__ import annotations
 
-import mujoco
+from sim.lazy import mujoco  # loaded when a model is first built or run (sim.lazy)
 
 from sim.params import ParameterError, param
 

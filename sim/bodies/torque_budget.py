@@ -30,8 +30,9 @@ next velocity differs from q̇ + h q̈ by O(h D q̈). The budget is the forward 
 from __future__ import annotations
 
 import copy
+import functools
 
-import mujoco
+from sim.lazy import mujoco  # loaded when a model is first built or run (sim.lazy)
 import numpy as np
 
 #: The budget's parts, in order (see the module).
@@ -43,11 +44,15 @@ PART_WORDS = {"mtu": "MTU pair", "mtu_implicit": "MTU implicit h·k", "spring": 
 #: The parts whose RMS shares a run summary gives (every part but their sum).
 SHARE_PARTS = PARTS[:-1]
 
-_LIMIT = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT)
-_CONTACT = sorted(int(c) for c in (mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS,
-                                   mujoco.mjtConstraint.mjCNSTR_CONTACT_PYRAMIDAL,
-                                   mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC))
-assert _CONTACT == list(range(_CONTACT[0], _CONTACT[0] + 3))  # the contact types are the last three
+@functools.cache
+def _constraint_kinds() -> tuple[int, int]:
+    """(MuJoCo's joint-limit constraint type, its first contact type): read from MuJoCo when a
+    budget is first split, not when this module is imported (sim.lazy)."""
+    contact = sorted(int(c) for c in (mujoco.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS,
+                                      mujoco.mjtConstraint.mjCNSTR_CONTACT_PYRAMIDAL,
+                                      mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC))
+    assert contact == list(range(contact[0], contact[0] + 3))  # the contact types are the last three
+    return int(mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT), contact[0]
 
 
 def check_model(m: mujoco.MjModel) -> None:
@@ -78,7 +83,8 @@ def split(m: mujoco.MjModel, d: mujoco.MjData, dofs: np.ndarray, qd: np.ndarray,
     nefc = d.nefc
     res = np.zeros(m.nv)
     kind, force = d.efc_type[:nefc], d.efc_force[:nefc]
-    for row, mask in ((4, kind == _LIMIT), (5, kind >= _CONTACT[0])):
+    limit, contact = _constraint_kinds()
+    for row, mask in ((4, kind == limit), (5, kind >= contact)):
         if mask.any():
             mujoco.mj_mulJacTVec(m, d, res, np.where(mask, force, 0.0))
             out[row] = res[dofs]

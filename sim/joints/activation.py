@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from sim.lazy import njit
 
 from sim.data.thesis import TABLE_5_3
 from sim.params import ParameterError, Validated, param

@@ -20,7 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from sim.lazy import njit
 
 from sim.data.thesis import CHAPTER_6_REFERENCE
 from sim.joints.joint import DistalLink, JointCommon

@@ -30,7 +30,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit, prange
+from sim.lazy import njit, prange
 
 from sim.joints import antagonistic, single_mtu
 from sim.joints.mtu import FAST_MATH as _FAST, length_offsets

@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from sim.lazy import njit
 
 from sim.data.thesis import EXTENSOR_BETA_MAX, EXTENSOR_L0_CM
 

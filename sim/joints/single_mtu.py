@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from sim.lazy import njit
 
 from sim.data.thesis import TABLE_5_1, TABLE_5_2_REFIT_ETA_P
 from sim.joints.joint import DistalLink, JointCommon

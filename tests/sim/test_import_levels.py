@@ -13,7 +13,7 @@ from pathlib import Path
 
 SIM = Path(__file__).resolve().parents[2] / "sim"
 LEVELS = [
-    ("sim.params", "sim.flags", "sim.contract", "sim.results", "sim.data", "sim.worker_process"),
+    ("sim.params", "sim.flags", "sim.contract", "sim.results", "sim.data", "sim.worker_process", "sim.lazy"),
     ("sim.joints",),
     ("sim.bodies",),
     ("sim.models",),
