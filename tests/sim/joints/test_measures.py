@@ -104,5 +104,11 @@ def test_nan_samples_are_ignored_by_extremes():
     t, th = sampled_sine(dt=0.005)
     th = th.copy()
     th[len(t) // 2:] = np.nan
-    assert np.isfinite(metrics.theta_peak(t, th)[0])
+    # the 1.5 s run holds a whole period: its peak is the sine's, rest + A, refined between samples
+    peak = metrics.theta_peak(t, th)[0]
+    assert peak == pytest.approx(math.degrees(math.pi / 2 + AMP), abs=1e-3)
+    assert peak >= math.degrees(np.nanmax(th))
+    lower = th.copy()
+    lower[: len(t) // 2] = math.pi / 2 + 0.5 * (lower[: len(t) // 2] - math.pi / 2)  # half the amplitude
+    assert metrics.theta_peak(t, lower)[0] == pytest.approx(math.degrees(math.pi / 2 + AMP / 2), abs=1e-3)
     assert np.isnan(metrics.theta_peak(t, np.full_like(t, np.nan))[0])
