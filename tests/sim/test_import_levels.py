@@ -155,9 +155,20 @@ def test_no_import_circle():
     assert cycles(graph()) == []
 
 
-def test_the_checks_can_fail():
+def test_the_checks_can_fail(tmp_path):
+    """Each check, fed through imports_of, fails on a file that breaks it."""
     assert cycles({"a": {"b"}, "b": {"a"}}) == [["a", "b", "a"]]
     assert level("sim.analysis.sweeps.spec") > level("sim.models") > level("sim.bodies.beetle") > level("sim.flags")
+    bad = tmp_path / "metrics.py"
+    bad.write_text("from sim.analysis import presets\nfrom sim.joints import engine\n", encoding="utf-8")
+    deps = imports_of(bad, "sim.joints.metrics")
+    assert deps == {"sim.analysis.presets", "sim.joints.engine"}
+    assert upward({"sim.joints.metrics": deps}) == [
+        "sim.joints.metrics (level 1) imports sim.analysis.presets (level 5)"]
+    back = tmp_path / "engine.py"
+    back.write_text("from sim.joints import metrics\n", encoding="utf-8")
+    g = {"sim.joints.metrics": deps, "sim.joints.engine": imports_of(back, "sim.joints.engine")}
+    assert cycles(g) == [["sim.joints.engine", "sim.joints.metrics", "sim.joints.engine"]]
 
 
 METRICS = "sim.joints.metrics"  # the module the issue injected into (level 1)
