@@ -12,6 +12,7 @@ Each check is shown failing on injected source (a copy, never the real tree)."""
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import pytest
@@ -101,8 +102,14 @@ def imports_of(path: Path, module: str | None = None) -> set[str]:
     return imports_in(path.read_text(encoding="utf-8"), module or module_name(path), path.name == "__init__.py")
 
 
+@functools.cache
+def _tree_graph() -> dict[str, frozenset[str]]:
+    return {module_name(p): frozenset(imports_of(p)) for p in SIM.rglob("*.py")}
+
+
 def graph() -> dict[str, set[str]]:
-    return {module_name(p): imports_of(p) for p in SIM.rglob("*.py")}
+    """Each module of sim/ -> the first-party modules it imports (read once per session)."""
+    return {m: set(deps) for m, deps in _tree_graph().items()}
 
 
 def upward(g: dict[str, set[str]]) -> list[str]:

@@ -35,22 +35,20 @@ def test_the_registry_the_presets_and_the_parameters_load_no_engine():
     assert loaded_after(code) == {"numba": False, "mujoco": False}
 
 
-@pytest.mark.parametrize("model, engine", [("antagonistic", "numba"), ("locust_joint", "mujoco")])
-def test_a_models_engine_loads_when_it_first_runs(model, engine):
-    code = (f"import sim.models\nfrom sim.requests import run\n"
-            f"r = run({model!r}, duration=0.01)\nassert r.flag == 0, r.flag")
-    assert loaded_after(code)[engine] is True
-
-
-def test_a_deferred_kernel_runs_as_numbas_own_once_loaded():
-    """After the first run every placeholder is numba's dispatcher, and the parallel engine
-    loop is numba's prange (a placeholder left there would make numba refuse to compile it)."""
-    code = ("import sim.models\nfrom sim.requests import run\nrun('antagonistic', duration=0.01)\n"
+@pytest.mark.slow  # a fresh interpreter loads both engines (3-4 s on the loaded 2-core machine)
+def test_each_engine_loads_when_its_model_first_runs_and_runs_as_numbas_own():
+    """The joint's first run loads numba and not MuJoCo, the locust joint's then MuJoCo; after
+    them every placeholder is numba's dispatcher and the parallel engine loop is numba's prange
+    (a placeholder left there would make numba refuse to compile it)."""
+    code = ("import sim.models, sys\nfrom sim.requests import run\n"
+            "assert run('antagonistic', duration=0.01).flag == 0\n"
+            "assert 'numba' in sys.modules and 'mujoco' not in sys.modules\n"
+            "assert run('locust_joint', duration=0.01).flag == 0\n"
             "import numba\nfrom sim.joints import engine, mtu\nfrom sim import lazy\n"
             "assert engine.prange is numba.prange and lazy.prange is numba.prange\n"
             "assert isinstance(engine._integrate, numba.core.registry.CPUDispatcher)\n"
             "assert isinstance(mtu.active_force_hat, numba.core.registry.CPUDispatcher)")
-    loaded_after(code)
+    assert loaded_after(code) == {"numba": True, "mujoco": True}
 
 
 def test_every_preset_names_itself_in_its_spec_as_a_checked_spec_would():
