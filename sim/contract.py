@@ -200,6 +200,44 @@ class StimulusKind:
 
 
 @dataclass(frozen=True, kw_only=True)
+class Scale:
+    """How a model places a physical joint on its groups ("place my joint", POST /api/scale):
+    ``inputs`` the physical parameters by flat name (CGS, ``tau`` [s]), ``to_groups(physical,
+    convention)`` their groups, ``from_groups(groups, scales)`` a physical joint of those groups
+    (flat names, CGS) given the scales L0 [cm], beta_max [dyn s/cm], tau [s], l [cm], g [cm/s^2]."""
+
+    inputs: dict[str, ParamInfo]
+    to_groups: Callable[[dict, str], dict]
+    from_groups: Callable[[dict, dict], dict]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Fit:
+    """A model's fit to a measured trace (POST /api/fits, ``python -m sim fit``): the
+    parameters the fit adjusts and the further run parameters a fit may hold fixed."""
+
+    params: tuple[str, ...]
+    also_fixed: tuple[str, ...] = ()
+
+    @property
+    def fixable(self) -> tuple[str, ...]:
+        return self.params + self.also_fixed
+
+
+@dataclass(frozen=True, kw_only=True)
+class Live:
+    """A model's live run (the viewer plays it as it simulates): ``form`` the parameters the
+    dashboard's live form offers, and ``stream(params, duration, fps, on_geometry, on_frame)``,
+    which runs checked flat ``params`` for ``duration`` [s], hands ``on_geometry`` a one-step
+    replay (the static geometry) before the first frame and ``on_frame(t [s], pos (nb, 3) [cm],
+    quat (nb, 4) wxyz, stance)`` each replay frame at ``fps``, and returns (the run's JSON
+    result, the replay's frame times [s], its stance per frame)."""
+
+    form: tuple[str, ...]
+    stream: Callable[..., tuple]
+
+
+@dataclass(frozen=True, kw_only=True)
 class ModelSpec:
     """A runnable model and what it can do.
 
@@ -215,8 +253,11 @@ class ModelSpec:
       its tasks over processes);
     * ``costly``: each simulated second costs real time (the bodies): the service bounds its
       duration and sweep size by their own limits (:class:`sim.requests.Limits`);
-    * ``scale_inputs``: the physical inputs that ``sim.joints.groups`` converts to this
-      model's groups ("place my joint"), by name;
+    * ``scale``: how a physical joint is placed on this model's groups (:class:`Scale`; its
+      ``inputs`` are ``scale_inputs``); ``fit``: the model's fit to a trace (:class:`Fit`);
+      ``live``: its live run (:class:`Live`); ``protocols``: the named stimulus protocols it
+      takes; ``readings``: the names of the declared readings (sim.analysis.readings) its
+      results have;
     * ``cell_cost_s``: what one sweep cell costs per unit of its simulated time [s per model
       time unit], measured by the benchmark (docs/benchmarks.md) on one worker task of the
       2-vCPU development machine, by the threads the task steps on ({threads: seconds};
@@ -250,7 +291,11 @@ class ModelSpec:
     costly: bool = False
     sweep_stimuli: tuple[str, ...] = ()
     stimulus_axes: bool = False
-    scale_inputs: dict[str, ParamInfo] = field(default_factory=dict)
+    scale: Scale | None = None
+    fit: Fit | None = None
+    live: Live | None = None
+    protocols: tuple[str, ...] = ()
+    readings: tuple[str, ...] = ()
     sweep_example: dict = field(default_factory=dict)
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
@@ -297,6 +342,11 @@ class ModelSpec:
         base_params = {k: v for k, v in params.items() if k not in self.step_params}
         base = self.steps(stimulus, duration, self.options(), base_params)[0]
         return self.steps(stimulus, duration, options, params)[0] / base if base > 0 else 1.0
+
+    @property
+    def scale_inputs(self) -> dict[str, ParamInfo]:
+        """The physical inputs of :attr:`scale`, by flat name (empty: the model does not scale)."""
+        return self.scale.inputs if self.scale is not None else {}
 
     @property
     def stimuli(self) -> tuple[str, ...]:
@@ -370,4 +420,6 @@ class ModelSpec:
                 "metrics": [m.public(self.time_unit, self.metric_stimuli(m)) for m in self.metrics],
                 "scalable": bool(self.scale_inputs),
                 "physical_inputs": [i.public() for i in self.scale_inputs.values()],
-                "sweep_example": self.sweep_example, "part_names": self.part_names}
+                "sweep_example": self.sweep_example, "part_names": self.part_names,
+                "fittable": self.fit is not None, "live": self.live is not None,
+                "protocols": list(self.protocols), "readings": list(self.readings)}

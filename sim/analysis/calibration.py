@@ -26,7 +26,7 @@ from sim.joints import engine
 from sim.params import ParameterError
 from sim.joints.stimuli import Pulses, Stimulus
 
-FIT_PARAMS = ("eta_a", "eta_p", "mu_j", "gamma", "J_hat")
+from sim.joints.single_mtu import FIT_PARAMS  # noqa: F401  (declared with the model it fits)
 THESIS_BOUNDS = {"eta_a": (35.0, 80.0), "eta_p": (0.1, 20.0), "mu_j": (0.1, 20.0),
                  "gamma": (0.01, 5.0), "J_hat": (1e-5, 1e-2)}
 MAX_TRACE_BYTES = 1_000_000

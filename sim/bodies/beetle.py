@@ -20,9 +20,9 @@ from sim.bodies.controllers import PDMuscleController, TripodGait
 from sim.bodies.terrain import TERRAINS, UnevenBoxes
 from sim.bodies.timestep import mujoco_steps
 from sim.bodies.backends import BeetleOptions, engine
-from sim.contract import CellBatch, ModelSpec, StimulusKind, measured_runs
+from sim.contract import CellBatch, Live, ModelSpec, StimulusKind, measured_runs
 from sim.joints.groups import MN_MM_IN_DYN_CM
-from sim.joints.mtu import LENGTH_CONVENTIONS
+from sim.joints.mtu import LENGTH_CONVENTIONS, SIGMA_READING
 from sim.joints.stimuli import NoStimulus
 from sim.params import Validated, check_flat, infos, param, pick, renamed
 from sim.results import RunResult
@@ -249,6 +249,21 @@ def _axis(name, start, stop, count, scale):
     return {"name": name, "start": start, "stop": stop, "count": count, "scale": scale}
 
 
+#: The parameters the dashboard's live form offers (the rest take the clicked cell's values or
+#: the defaults).
+LIVE_FORM = ("f_hz", "S_mass", "terrain", "terrain_seed")
+
+
+def stream(params: dict, duration: float, fps: float, on_geometry: Callable, on_frame: OnFrame) -> tuple:
+    """A live run (:class:`sim.contract.Live`): checked flat ``params`` for ``duration`` [s];
+    ``on_geometry`` gets a one-step replay (the static geometry and body names) before the first
+    frame, ``on_frame(t [s], pos [cm], quat, stance)`` each replay frame at ``fps``. Returns (the
+    run's JSON result, the replay's frame times [s], its debounced stance per frame)."""
+    on_geometry(run_flat(params, 1e-3, replay_fps=fps).replay)
+    run = run_flat(params, duration, replay_fps=fps, on_frame=on_frame)
+    return run_result(run, params).to_json(), run.replay["t"], run.replay["stance"]
+
+
 SPEC = ModelSpec(
     name="beetle", description="MuJoCo dung beetle, 6 legs x 3 joints, antagonistic MTUs under PD control, tripod "
                                "gait (sec. 4.7, 7)",
@@ -261,6 +276,7 @@ SPEC = ModelSpec(
     # thread, 48.26 s on two [s per simulated s of one beetle]
     cell_cost_s={1: 76.83 / 640, 2: 48.26 / 640},
     part_names={f"{leg}_{j}": f"{leg} {JOINT_WORDS[j]}" for leg in LEGS for j in JOINTS},
+    live=Live(form=LIVE_FORM, stream=stream), readings=(SIGMA_READING,),
     sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4, "log"), _axis("S_mass", 1.0, 20.0, 4, "linear")],
                    "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})
 

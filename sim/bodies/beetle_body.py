@@ -93,9 +93,12 @@ class Posture:
     height_cm: float
 
 
-#: The ``posture`` reading's choices: ours (0.42 cm), and the one solved from the thesis at
-#: sec. 7.2.3's 0.8 cm torso height.
-POSTURES = {"ours": Posture(GEOMETRY, 0.42), "solved": Posture(GEOMETRY_SOLVED, TORSO_COM_HEIGHT_CM)}
+#: Our placement's standing height [cm]: where GEOMETRY's legs hold the thorax at rest (ours,
+#: not the thesis's; the one declaration every layer asks, through POSTURES).
+OUR_HEIGHT_CM = 0.42
+#: The ``posture`` reading's choices: ours (OUR_HEIGHT_CM), and the one solved from the thesis
+#: at sec. 7.2.3's torso height (thesis.TORSO_COM_HEIGHT_CM).
+POSTURES = {"ours": Posture(GEOMETRY, OUR_HEIGHT_CM), "solved": Posture(GEOMETRY_SOLVED, TORSO_COM_HEIGHT_CM)}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -111,12 +114,13 @@ class BeetleParams(Validated):
                                   "inertia, legs included (sec. 7.2.3: 'S_mass x m_body', 'greater gravitational "
                                   "and inertial demands placed on the legs')")
     posture: str = param("solved", symbol="posture", choices=tuple(POSTURES),
-                         doc="leg placement and standing height: ours (0.42 cm), or solved from the thesis "
-                             "(the torso's centre at sec. 7.2.3's 0.8 cm, passive support, no self-contact "
-                             "over the 1.2 Hz gait; docs/model.md §10)")
+                         doc=f"leg placement and standing height: ours ({OUR_HEIGHT_CM:g} cm), or solved from "
+                             f"the thesis (the torso's centre at sec. 7.2.3's {TORSO_COM_HEIGHT_CM:g} cm, passive "
+                             "support, no self-contact over the 1.2 Hz gait; docs/model.md §10)")
     stand_height_cm: float | None = param(None, symbol="h", unit="cm", lo=0.1, hi=1.0, kind="float", optional=True,
                                           doc="thorax centre above the ground in the rest posture; null: the "
-                                              "posture's own (ours 0.42, solved 0.8)")
+                                              f"posture's own (ours {OUR_HEIGHT_CM:g}, solved "
+                                              f"{TORSO_COM_HEIGHT_CM:g})")
     contact_exclusions: str = param("contralateral", symbol="no contact", choices=("all_pairs", "contralateral"),
                                     doc="all_pairs: body and leg segments touch only the ground; contralateral: "
                                         "only contralateral leg-segment pairs never collide (sec. 4.7)")

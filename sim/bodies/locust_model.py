@@ -15,6 +15,7 @@ from sim.bodies.replay import ReplayOptions
 from sim.bodies.timestep import mujoco_steps
 from sim.contract import CellBatch, Metric, MetricContext, ModelSpec, StimulusKind, measured_runs
 from sim.joints import measures, stimuli
+from sim.joints.mtu import SIGMA_READING
 from sim.results import RunResult
 
 
@@ -100,7 +101,7 @@ SPEC = ModelSpec(
     build=locust.from_flat, stimulus_kinds={"protocol": StimulusKind.of(locust.Protocol), **stimuli.kinds()},
     default_stimulus={"kind": "protocol"}, default_duration=1.0, has_replay=True, metrics=METRICS,
     sweep_chunk=16, run_cells=measured_runs(_simulate_cells, METRICS), costly=True, sweep_stimuli=("protocol",),
-    steps=mujoco_steps, step_params=("timestep",),
+    steps=mujoco_steps, step_params=("timestep",), protocols=tuple(locust.PROTOCOLS), readings=(SIGMA_READING,),
     # docs/benchmarks.md (`--physics`): the Fig. 5.9 map, 1600 cells of 1 s, 10.66 s on 2 worker
     # processes [s per simulated s of one cell, on one]
     cell_cost_s={1: 2 * 10.66 / 1600},

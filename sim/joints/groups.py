@@ -22,6 +22,7 @@ import dataclasses
 import functools
 import math
 
+from sim.contract import Scale
 from sim.data.thesis import EXTENSOR_BETA_MAX, EXTENSOR_L0_CM, G_CGS, TAU_S, TIBIA_LENGTH_CM, TIBIA_MASS_G
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
 from sim.joints.mtu import MTUParams
@@ -172,66 +173,85 @@ def _finite(fn):
     return checked
 
 
-@_finite
-def groups_from_flat(model: str, physical: dict, convention: str = "exact") -> dict:
-    """Groups of a physical joint given by flat names (CGS, ``tau`` [s]): for ``antagonistic``
-    kappa_j, beta_j, m, l, J, g and the muscles' kappa_max, beta_max, L0, lmin_ratio (both
-    muscles, or one with a ``_fl``/``_ext`` suffix); for ``single_mtu`` m, l, J, g and the
-    muscle's kappa_max, beta_max, kappa_p, beta_p, L0, lmin_ratio. Unset names take the
-    defaults of :class:`AntagonisticPhysical` or :class:`SingleMTUPhysical`."""
+def _tau_of(physical: dict) -> float:
     tau = float(physical.get("tau", TAU_S))
     if not tau > 0:
         raise ParameterError("tau", "must be > 0 s")
-    mtu_names = {f.name for f in dataclasses.fields(MTUParams)}
-    if model == "antagonistic":
-        known = {"tau", "kappa_j", "beta_j", *_LINK, *mtu_names,
-                 *(n + s for n in mtu_names for s in ("_fl", "_ext"))}
-    elif model == "single_mtu":
-        known = {"tau", *_LINK, *mtu_names}
-    else:
-        raise ParameterError("model", "must be single_mtu or antagonistic")
+    return tau
+
+
+def _known(physical: dict, known: set) -> None:
     for k in physical:
         if k not in known:
             raise ParameterError(f"physical.{k}", f"unknown; known: {', '.join(sorted(known))}")
+
+
+def _scales(scales: dict) -> dict:
+    allowed = {"L0", "beta_max", "tau", "l", "g"}
+    for k in scales:
+        if k not in allowed:
+            raise ParameterError(f"physical.{k}", f"as scales only {', '.join(sorted(allowed))} are used")
+    return {k: float(v) for k, v in scales.items()}
+
+
+@_finite
+def antagonistic_from_flat(physical: dict, convention: str = "exact") -> dict:
+    """Groups of a physical antagonistic joint given by flat names (CGS, ``tau`` [s]): kappa_j,
+    beta_j, m, l, J, g and the muscles' kappa_max, beta_max, L0, lmin_ratio (both muscles, or
+    one with a ``_fl``/``_ext`` suffix); unset names take :class:`AntagonisticPhysical`'s defaults."""
+    tau = _tau_of(physical)
+    mtu_names = {f.name for f in dataclasses.fields(MTUParams)}
+    _known(physical, {"tau", "kappa_j", "beta_j", *_LINK, *mtu_names,
+                      *(n + s for n in mtu_names for s in ("_fl", "_ext"))})
     link = {k: float(physical[k]) for k in _LINK if k in physical}
-    if model == "antagonistic":
-        d = AntagonisticPhysical()
-        q = AntagonisticPhysical(flexor=_muscle(physical, d.flexor, "_fl"),
-                                 extensor=_muscle(physical, d.extensor, "_ext"),
-                                 **{k: float(physical[k]) for k in ("kappa_j", "beta_j") if k in physical}, **link)
-        return antagonistic_groups(q, tau, convention)
+    d = AntagonisticPhysical()
+    q = AntagonisticPhysical(flexor=_muscle(physical, d.flexor, "_fl"),
+                             extensor=_muscle(physical, d.extensor, "_ext"),
+                             **{k: float(physical[k]) for k in ("kappa_j", "beta_j") if k in physical}, **link)
+    return antagonistic_groups(q, tau, convention)
+
+
+@_finite
+def single_mtu_from_flat(physical: dict, convention: str = "exact") -> dict:
+    """Groups of a physical single-MTU joint given by flat names (CGS, ``tau`` [s]): m, l, J, g
+    and the muscle's kappa_max, beta_max, kappa_p, beta_p, L0, lmin_ratio; unset names take
+    :class:`SingleMTUPhysical`'s defaults."""
+    tau = _tau_of(physical)
+    _known(physical, {"tau", *_LINK, *(f.name for f in dataclasses.fields(MTUParams))})
+    link = {k: float(physical[k]) for k in _LINK if k in physical}
     d = SingleMTUPhysical()
     return single_mtu_groups(SingleMTUPhysical(muscle=_muscle(physical, d.muscle), **link), tau, convention)
 
 
 @_finite
-def physical_from_groups(model: str, groups: dict, scales: dict) -> dict:
-    """A physical joint (flat names, CGS) whose groups are ``groups`` (unset ones: the model's
-    defaults), given the scales L0 [cm], beta_max [dyn s/cm], tau [s], l [cm], g [cm/s^2]."""
-    allowed = {"L0", "beta_max", "tau", "l", "g"}
-    for k in scales:
-        if k not in allowed:
-            raise ParameterError(f"physical.{k}", f"as scales only {', '.join(sorted(allowed))} are used")
-    s = {k: float(v) for k, v in scales.items()}
-    if model == "antagonistic":
-        from sim.params import check_batch
-        check_batch(AntagonisticParams, groups)
-        p = AntagonisticParams(**{k: float(v) for k, v in groups.items()})
-        q = antagonistic_physical(p, L0_fl=s.get("L0", EXTENSOR_L0_CM), L0_ext=s.get("L0", EXTENSOR_L0_CM),
-                                  beta_max_fl=s.get("beta_max", EXTENSOR_BETA_MAX), tau=s.get("tau", TAU_S),
-                                  l=s.get("l", TIBIA_LENGTH_CM), g=s.get("g", G_CGS))
-        out = {"kappa_j": q.kappa_j, "beta_j": q.beta_j}
-        out.update({f"{k}_fl": getattr(q.flexor, k) for k in ("kappa_max", "beta_max", "L0")})
-        out.update({f"{k}_ext": getattr(q.extensor, k) for k in ("kappa_max", "beta_max", "L0")})
-    elif model == "single_mtu":
-        from sim.params import check_batch
-        check_batch(SingleMTUParams, groups)
-        p = SingleMTUParams(**{k: float(v) for k, v in groups.items()})
-        q = single_mtu_physical(p, L0=s.get("L0", EXTENSOR_L0_CM), beta_max=s.get("beta_max", EXTENSOR_BETA_MAX),
-                                tau=s.get("tau", TAU_S), l=s.get("l", TIBIA_LENGTH_CM), g=s.get("g", G_CGS))
-        out = {k: getattr(q.muscle, k) for k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")}
-    else:
-        raise ParameterError("model", "must be single_mtu or antagonistic")
+def antagonistic_from_groups(groups: dict, scales: dict) -> dict:
+    """A physical antagonistic joint (flat names, CGS) whose groups are ``groups`` (unset ones:
+    the defaults), given the scales L0 [cm], beta_max [dyn s/cm], tau [s], l [cm], g [cm/s^2]."""
+    from sim.params import check_batch
+    s = _scales(scales)
+    check_batch(AntagonisticParams, groups)
+    p = AntagonisticParams(**{k: float(v) for k, v in groups.items()})
+    q = antagonistic_physical(p, L0_fl=s.get("L0", EXTENSOR_L0_CM), L0_ext=s.get("L0", EXTENSOR_L0_CM),
+                              beta_max_fl=s.get("beta_max", EXTENSOR_BETA_MAX), tau=s.get("tau", TAU_S),
+                              l=s.get("l", TIBIA_LENGTH_CM), g=s.get("g", G_CGS))
+    out = {"kappa_j": q.kappa_j, "beta_j": q.beta_j}
+    out.update({f"{k}_fl": getattr(q.flexor, k) for k in ("kappa_max", "beta_max", "L0")})
+    out.update({f"{k}_ext": getattr(q.extensor, k) for k in ("kappa_max", "beta_max", "L0")})
+    out.update({"m": q.m, "l": q.l, "J": q.J, "g": q.g, "tau": s.get("tau", TAU_S)})
+    return out
+
+
+@_finite
+def single_mtu_from_groups(groups: dict, scales: dict) -> dict:
+    """A physical single-MTU joint (flat names, CGS) whose groups are ``groups`` (unset ones:
+    the defaults), given the scales as :func:`antagonistic_from_groups`."""
+    from sim.params import check_batch
+    s = _scales(scales)
+    check_batch(SingleMTUParams, groups)
+    p = SingleMTUParams(**{k: float(v) for k, v in groups.items()})
+    q = single_mtu_physical(p, L0=s.get("L0", EXTENSOR_L0_CM), beta_max=s.get("beta_max", EXTENSOR_BETA_MAX),
+                            tau=s.get("tau", TAU_S), l=s.get("l", TIBIA_LENGTH_CM), g=s.get("g", G_CGS))
+    out = {k: getattr(q.muscle, k) for k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")}
     out.update({"m": q.m, "l": q.l, "J": q.J, "g": q.g, "tau": s.get("tau", TAU_S)})
     return out
 
@@ -243,21 +263,55 @@ class TimeScale(Validated):
     tau: float = param(1.0, symbol="τ", unit="s", lo=0.0, lo_open=True, doc="time scale of the groups")
 
 
-def scale_inputs(model: str) -> dict[str, ParamInfo]:
-    """The physical joint a user places on the maps of ``model`` ("place my joint"), by flat
-    name with its declaration and the physical model's default: for ``antagonistic`` the joint's
-    kappa_j, beta_j, the link's m and l, both muscles' L0 and beta_max, and tau; for
-    ``single_mtu`` the link's m and l, the muscle's kappa_max, beta_max, kappa_p, beta_p, L0,
-    and tau (:func:`groups_from_flat` takes them)."""
-    link = {k: i for k, i in infos(DistalLink).items() if k in ("m", "l")}
-    tau = infos(TimeScale)
-    if model == "antagonistic":
-        q = AntagonisticPhysical()
-        joint = {k: i for k, i in infos(AntagonisticPhysical).items() if k in ("kappa_j", "beta_j")}
-        muscle = renamed({k: i for k, i in infos(MTUParams).items() if k in ("L0", "beta_max")},
-                         defaults=q.flexor.as_dict())
-        return {**joint, **link, **muscle, **tau}
+def antagonistic_inputs() -> dict[str, ParamInfo]:
+    """The physical antagonistic joint a user places on its maps ("place my joint"), by flat
+    name with its declaration and the physical model's default: the joint's kappa_j, beta_j,
+    the link's m and l, both muscles' L0 and beta_max, and tau."""
+    q = AntagonisticPhysical()
+    joint = {k: i for k, i in infos(AntagonisticPhysical).items() if k in ("kappa_j", "beta_j")}
+    muscle = renamed({k: i for k, i in infos(MTUParams).items() if k in ("L0", "beta_max")},
+                     defaults=q.flexor.as_dict())
+    return {**joint, **_link_inputs(), **muscle, **infos(TimeScale)}
+
+
+def single_mtu_inputs() -> dict[str, ParamInfo]:
+    """As :func:`antagonistic_inputs` for the single-MTU joint: the link's m and l, the muscle's
+    kappa_max, beta_max, kappa_p, beta_p, L0, and tau."""
     q = SingleMTUPhysical()
     muscle = renamed({k: i for k, i in infos(MTUParams).items()
                       if k in ("kappa_max", "beta_max", "kappa_p", "beta_p", "L0")}, defaults=q.muscle.as_dict())
-    return {**link, **muscle, **tau}
+    return {**_link_inputs(), **muscle, **infos(TimeScale)}
+
+
+def _link_inputs() -> dict[str, ParamInfo]:
+    return {k: i for k, i in infos(DistalLink).items() if k in ("m", "l")}
+
+
+#: Each engine model's scale (sim.contract.Scale), by its engine name (sim.joints.engine).
+SCALES = {"antagonistic": Scale(inputs=antagonistic_inputs(), to_groups=antagonistic_from_flat,
+                                from_groups=antagonistic_from_groups),
+          "single_mtu": Scale(inputs=single_mtu_inputs(), to_groups=single_mtu_from_flat,
+                              from_groups=single_mtu_from_groups)}
+
+
+def _scale(model: str) -> Scale:
+    if model not in SCALES:
+        raise ParameterError("model", f"must be {' or '.join(sorted(SCALES))}")
+    return SCALES[model]
+
+
+def groups_from_flat(model: str, physical: dict, convention: str = "exact") -> dict:
+    """Groups of a physical joint of engine model ``model`` given by flat names (its
+    :data:`SCALES` entry's ``to_groups``)."""
+    return _scale(model).to_groups(physical, convention)
+
+
+def physical_from_groups(model: str, groups: dict, scales: dict) -> dict:
+    """A physical joint of engine model ``model`` whose groups are ``groups`` (its
+    :data:`SCALES` entry's ``from_groups``)."""
+    return _scale(model).from_groups(groups, scales)
+
+
+def scale_inputs(model: str) -> dict[str, ParamInfo]:
+    """The physical inputs of engine model ``model`` (its :data:`SCALES` entry's ``inputs``)."""
+    return _scale(model).inputs

@@ -13,15 +13,15 @@ import dataclasses
 import numpy as np
 
 from sim import flags
-from sim.contract import CellBatch, CellResults, CellRunner, ModelSpec, settled
+from sim.contract import CellBatch, CellResults, CellRunner, Fit, ModelSpec, settled
 from sim.joints import engine, groups, stimuli
 from sim.joints.antagonistic import AntagonisticParams, AntagonisticPhysical
 from sim.joints.engine import EngineOptions
 from sim.joints.joint import JointCommon
 from sim.joints.metrics import ENGINE
-from sim.joints.mtu import MTUParams
+from sim.joints.mtu import SIGMA_READING, MTUParams
 from sim.joints.reference import ReferenceOptions, simulate_dimensional
-from sim.joints.single_mtu import SingleMTUParams, SingleMTUPhysical
+from sim.joints.single_mtu import FIT_ALSO_FIXED, FIT_PARAMS, SingleMTUParams, SingleMTUPhysical
 from sim.joints.stimuli import Stimulus, activation_of
 from sim.params import infos, renamed
 from sim.results import RunResult
@@ -165,13 +165,13 @@ def _reference_steps(stimulus, duration: float, o: ReferenceOptions, params: dic
                                 f"{o.substeps} substeps")
 
 
-def _engine_spec(name: str, description: str, params: type, example: dict) -> ModelSpec:
+def _engine_spec(name: str, description: str, params: type, example: dict, **own) -> ModelSpec:
     return ModelSpec(name=name, description=description, kind="nondimensional", time_unit="tau",
                      params=infos(params), options=EngineOptions, run=_run_nondim(name),
                      build=lambda p: engine.pack_params(name, p, 1), stimulus_kinds=stimuli.kinds(),
                      default_stimulus={"kind": "none"}, default_duration=5.0, metrics=ENGINE, sweep_chunk=256,
                      run_cells=_engine_cells(name), batched=True, stimulus_axes=True,
-                     scale_inputs=groups.scale_inputs(name), sweep_example=example,
+                     scale=groups.SCALES[name], sweep_example=example, **own,
                      cell_cost_s=ENGINE_CELL_COST_S,
                      steps=lambda stim, duration, o, params: engine.predicted_steps(stim, duration, o.dt_out,
                                                                                     o.scheme, o.h_max))
@@ -180,12 +180,15 @@ def _engine_spec(name: str, description: str, params: type, example: dict) -> Mo
 SPECS = (
     _engine_spec("single_mtu", "single-MTU joint, nondimensional (eqs. 4.8-4.12)", SingleMTUParams,
                  {"axes": [_axis("eta_a", 0.1, 1e4), _axis("eta_p", 0.01, 100.0)],
-                  "metric": "theta_peak", "stimulus": {"kind": "pulse"}, "duration": 5.0}),
+                  "metric": "theta_peak", "stimulus": {"kind": "pulse"}, "duration": 5.0},
+                 # sec. 5.3.1: differential evolution of its groups to a measured trace
+                 fit=Fit(params=FIT_PARAMS, also_fixed=FIT_ALSO_FIXED)),
     _engine_spec("antagonistic", "antagonistic-MTU joint, nondimensional (eqs. 4.13-4.15)", AntagonisticParams,
                  {"axes": [_axis("eta_a", 0.1, 1e4), _axis("eta_j", 0.01, 100.0)],
                   "metric": "theta_p2p", "stimulus": {"kind": "sine", "f_hat": 1.0}, "duration": 5.0,
                   # the joint of Fig. 6.4: gravity, heavy segment, hanging at rest
-                  "fixed": {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0}}),
+                  "fixed": {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0}},
+                 readings=(SIGMA_READING,)),
     ModelSpec(name="single_mtu_dimensional", description="single-MTU joint, CGS (eqs. 4.1-4.5)",
               kind="dimensional", time_unit="s", params=SINGLE_DIM_PARAMS, options=ReferenceOptions,
               run=_run_single_dimensional, build=_single_physical, stimulus_kinds=stimuli.kinds(),

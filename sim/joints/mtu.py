@@ -44,6 +44,11 @@ LMIN_RATIO_DEFAULT = 0.5
 LENGTH_CONVENTIONS = ("rest", "printed")
 
 
+#: The reading of eq. 4.13's σ(A_m) (sim.analysis.readings; docs/model.md 7c): no parameter
+#: switches it, so the models whose forces follow eq. 4.13 list it (ModelSpec.readings).
+SIGMA_READING = "σ in eq. 4.13"
+
+
 @njit(cache=True, error_model="numpy", fastmath=FAST_MATH)
 def sigma(a):
     """Clip an activation to [0, 1] (the piecewise-linear sigma of section 4.2)."""

@@ -25,6 +25,11 @@ from sim.joints.mtu import (FAST_MATH as _FAST, MTUParams, active_force_hat, ext
                             passive_force_hat, total_force)
 from sim.params import param
 
+#: The groups a fit to a measured trace adjusts (sec. 5.3.1; sim.analysis.calibration), and the
+#: further parameter a fit may hold fixed (the trace's starting angle).
+FIT_PARAMS = ("eta_a", "eta_p", "mu_j", "gamma", "J_hat")
+FIT_ALSO_FIXED = ("theta0_deg",)
+
 
 @dataclass(frozen=True, kw_only=True)
 class SingleMTUParams(JointCommon):

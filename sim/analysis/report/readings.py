@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim.analysis.readings import READINGS
 from sim.analysis.report.replicates import REPLICATES, Walks, replicated, works_of
 from sim.analysis.report.rows import Check, verdict
 from sim.bodies import beetle, controller_tuning, locust, locust_model
@@ -27,10 +28,11 @@ WORKS_OF = works_of(REPLICATES)
 #: DECAYED.
 REST_TOL_DEG = 1.0
 DECAYED = 0.01
-#: The readings in the order the rule takes them, each (parameter, printed choice, other).
-BEETLE_READINGS = (("length_convention", "printed", "rest"), ("S_m_unit", "mN_mm", "dyn_cm"),
-                   ("mass_scaling", "body_weight", "trunk"), ("posture", "solved", "ours"),
-                   ("contact_exclusions", "contralateral", "all_pairs"))
+#: The readings in the order the rule takes them, each (parameter, printed choice, other): the
+#: declared readings (sim.analysis.readings.READINGS) of the beetle's parameters that name a
+#: printed choice, the other being the reading's first choice.
+BEETLE_READINGS = tuple((r.param, r.printed, r.choices[0]) for r in READINGS
+                        if r.printed is not None and r.concerns(beetle.SPEC))
 AS_PRINTED = {k: printed for k, printed, _ in BEETLE_READINGS}
 #: Chapter 7's region of interest, the points of the issue's table, then Fig. 7.6's failure
 #: corners (fast and heavy, fast and light, the slowest stride): (f [Hz], S_mass).

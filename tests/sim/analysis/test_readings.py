@@ -35,11 +35,15 @@ def test_a_switch_names_a_declared_parameter_and_its_choices_are_valid(reading):
 def test_a_reading_names_the_existing_models_it_concerns(reading):
     named = reading.public()["models"]
     assert named and set(named) <= set(models.MODELS)
-    assert set(reading.models) <= set(models.MODELS)  # a name that is no model is a typo
     if reading.param is not None:  # a parameter's reading: the models that declare it, no list of its own
-        assert reading.models == () and named == [m.name for m, _ in declared(reading)]
-    else:
-        assert named == [n for n in models.MODELS if n in reading.models]
+        assert named == [m.name for m, _ in declared(reading)]
+    else:  # no parameter: the models that list it (ModelSpec.readings)
+        assert named == [n for n, spec in models.MODELS.items() if reading.name in spec.readings]
+
+
+def test_a_model_lists_only_declared_readings():
+    for spec in models.MODELS.values():
+        assert set(spec.readings) <= set(readings.BY_NAME), spec.name  # a name that is no reading is a typo
 
 
 def test_sigma_in_eq_4_13_concerns_the_models_built_on_that_force():
@@ -47,12 +51,19 @@ def test_sigma_in_eq_4_13_concerns_the_models_built_on_that_force():
     assert [n for n, spec in models.MODELS.items() if r.concerns(spec)] == ["antagonistic", "locust_joint", "beetle"]
 
 
-def test_a_reading_names_its_models_exactly_when_no_parameter_switches_it():
-    with pytest.raises(ValueError, match="models"):
-        readings.Reading(name="x", param=None, equation="eq. 1", why="w", doc="docs/model.md 7c")
-    with pytest.raises(ValueError, match="models"):
-        readings.Reading(name="x", param="lmin_ratio", models=("beetle",), equation="eq. 1", why="w",
+def test_a_printed_choice_is_one_of_the_readings_choices():
+    with pytest.raises(ValueError, match="printed"):
+        readings.Reading(name="x", param="lmin_ratio", choices=(0.5, 0.1), printed=0.3, equation="eq. 1", why="w",
                          doc="docs/model.md 7b")
+
+
+def test_the_standing_heights_are_the_postures_declared_heights():
+    """The posture reading's words take the two heights from their one declaration."""
+    from sim.bodies.beetle_body import POSTURES
+    from sim.data.thesis import TORSO_COM_HEIGHT_CM
+    why = readings.BY_NAME["posture"].why
+    assert f"stands at {POSTURES['ours'].height_cm:g} cm" in why
+    assert POSTURES["solved"].height_cm == TORSO_COM_HEIGHT_CM and f"{TORSO_COM_HEIGHT_CM:g} cm" in why
 
 
 def test_a_reading_without_a_parameter_is_listed_but_not_switchable():
