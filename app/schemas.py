@@ -9,6 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictStr
 from sim import models
 from sim.analysis import presets, readings
 from sim.analysis.sweeps.schema import sweep_spec_schema
+from sim.contract import Kind
 from sim.requests import request_schema
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -30,17 +31,14 @@ class Strict(BaseModel):
 #: from their declarations and told apart by ``model``. Times are in the model's unit.
 SimulationRequest = Annotated[Union[tuple(request_schema(name) for name in models.MODELS)],
                               Field(discriminator="model")]
-SIMULATION_EXAMPLES = {
-    "antagonistic": {"summary": "antagonistic joint under a sine", "value": {
-        "model": "antagonistic", "params": {"eta_a": 100, "eta_j": 1}, "stimulus": {"kind": "sine", "f_hat": 1},
-        "duration": 5}},
-    "locust": {"summary": "locust joint, 5 spikes at 20 Hz, with a replay", "value": {
-        "model": "locust_joint", "stimulus": {"kind": "protocol", "name": "spikes_5_at_20hz", "drive": "activation"},
-        "duration": 1, "options": {"replay_fps": 30}}},
-    "beetle": {"summary": "the beetle walking on flat ground", "value": {
-        "model": "beetle", "params": {"f_hz": 1.2, "S_mass": 1, "terrain": "flat", "mode": "free"}, "duration": 2,
-        "options": {"replay_fps": 30}}},
-}
+#: One small run of each model that declares one (ModelSpec.run_example), named by the model.
+SIMULATION_EXAMPLES = {name: {"summary": spec.description, "value": {"model": name, **spec.run_example}}
+                       for name, spec in models.MODELS.items() if spec.run_example}
+#: A sweep of the first sweepable model, from its own example (ModelSpec.sweep_example).
+SWEEP_EXAMPLE = next({"model": name, **spec.sweep_example} for name, spec in models.MODELS.items()
+                     if spec.sweepable and spec.sweep_example)
+#: The models POST /api/scale places a physical joint on (ModelSpec.scale).
+SCALABLE = tuple(name for name, spec in models.MODELS.items() if spec.scale is not None)
 
 
 class Progress(BaseModel):
@@ -104,10 +102,7 @@ class SweepRequest(Strict):
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
         {"preset": "fig6_4B"}, {"preset": "fig6_4B", "count": 16},
-        {"spec": {"model": "antagonistic", "metric": "theta_p2p", "duration": 5,
-                  "stimulus": {"kind": "sine", "f_hat": 1},
-                  "axes": [{"name": "eta_a", "start": 1, "stop": 1000, "count": 8, "scale": "log"},
-                           {"name": "eta_j", "start": 0.1, "stop": 100, "count": 8, "scale": "log"}]}}]})
+        {"spec": SWEEP_EXAMPLE}]})
 
 
 class SweepOut(JobOut):
@@ -183,7 +178,7 @@ class ModelOut(BaseModel):
 
     name: str
     description: str
-    kind: Literal["nondimensional", "dimensional", "mujoco"]
+    kind: Kind
     replicate_param: str | None = Field(None, description="the parameter that numbers a chaotic run's replicates "
                                                          "(null: the model's runs are deterministic)")
     time_unit: str
@@ -206,6 +201,11 @@ class ModelOut(BaseModel):
     sweep_example: dict[str, Any] = Field(description="a small map to start a custom sweep from")
     part_names: dict[str, str] = Field(default_factory=dict,
                                        description="the parts a result names by code (joint 'L1_CFe') in words")
+    fittable: bool = Field(False, description="POST /api/fits fits this model's groups to a trace")
+    live: bool = Field(False, description="the viewer can play a run of this model as it simulates")
+    protocols: list[str] = Field(default_factory=list, description="the named stimulus protocols it takes")
+    readings: list[str] = Field(default_factory=list,
+                                description="the readings without a parameter that concern its equations")
 
 
 class StimulusOut(BaseModel):
@@ -330,20 +330,30 @@ class FitOut(JobOut):
     result: dict[str, Any] | None = None
 
 
+def _scale_defaults(model: str) -> dict:
+    return {k: i.default for k, i in models.get(model).scale_inputs.items()}
+
+
+def _groups_of_defaults(model: str) -> dict:
+    spec = models.get(model)
+    return {k: v for k, v in spec.scale.to_groups(_scale_defaults(model), "exact").items() if k in spec.params}
+
+
 class ScaleRequest(Strict):
     """Physical parameters (CGS) to the nondimensional groups (Table 4.1), or back."""
 
-    model: Literal["single_mtu", "antagonistic"] = "antagonistic"
+    model: Literal[SCALABLE] = Field(description="a model whose spec declares a scale (GET /api/models: scalable)")
     physical: dict[Name, StrictFinite] = Field(default_factory=dict, max_length=64,
                                          description="kappa_j, beta_j, m, l, L0, beta_max, tau, ... (CGS, s)")
     groups: dict[Name, StrictFinite] | None = Field(None, max_length=64,
                                               description="groups to convert back to a physical joint")
     convention: Literal["exact", "table_4_1"] = "exact"
 
+    # Each scalable model's physical inputs at their declared defaults (sim.contract.Scale), and
+    # back from their groups: the numbers come from the declarations, not from here.
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
-        {"model": "antagonistic", "physical": {"kappa_j": 200, "beta_j": 20, "m": 0.015, "l": 2.28,
-                                               "L0": 2.052, "beta_max": 20, "kappa_max": 2000, "tau": 1}},
-        {"model": "antagonistic", "groups": {"eta_a": 100, "eta_j": 10}}]})
+        *({"model": name, "physical": _scale_defaults(name)} for name in SCALABLE),
+        *({"model": name, "groups": _groups_of_defaults(name)} for name in SCALABLE)]})
 
 
 class ScaleOut(BaseModel):

@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from functools import lru_cache
 from pathlib import Path
 
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+#: Settings renamed to the names of sim.requests.Limits (old -> new); the old ones still work.
+RENAMED = {"max_duration_mujoco_s": "max_duration_costly_s", "max_mujoco_sweep_s": "max_costly_sweep_s",
+           "max_mujoco_run_steps": "max_costly_run_steps", "max_mujoco_sweep_steps": "max_costly_sweep_steps"}
 
 
 class Settings(BaseSettings):
@@ -33,8 +40,8 @@ class Settings(BaseSettings):
     job_timeout_s: float = Field(900.0, gt=0, description="wall-clock limit of one job")
     max_cells: int = Field(65536, ge=1, description="cells in one sweep")
     max_duration: float = Field(100.0, gt=0, description="longest simulated time of one run [model time unit]")
-    max_duration_mujoco_s: float = Field(60.0, gt=0, description="longest run of a costly model (the MuJoCo locust joint and beetle) [s]")
-    max_mujoco_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one sweep of a costly model [s]")
+    max_duration_costly_s: float = Field(60.0, gt=0, description="longest run of a costly model (the MuJoCo locust joint and beetle) [s]")
+    max_costly_sweep_s: float = Field(20000.0, gt=0, description="cells x duration of one sweep of a costly model [s]")
     max_fit_steps: float = Field(1e9, gt=0, description="model steps of one fit: members x population x "
                                                         "generations x the trace's steps (about 3e-7 s each "
                                                         "on the 2-core development machine)")
@@ -44,12 +51,13 @@ class Settings(BaseSettings):
                                                        "each for a nondimensional RK4 run here)")
     max_sweep_steps: float = Field(1e10, gt=0, description="integrator steps of one sweep: cells x a cell's steps "
                                                           "(about 9e-8 s each in a batched sweep task here)")
-    max_mujoco_run_steps: float = Field(6e4, gt=0, description="MuJoCo steps of one run or sweep cell of a costly "
+    max_costly_run_steps: float = Field(6e4, gt=0, description="MuJoCo steps of one run or sweep cell of a costly "
                                                              "model (duration / timestep): the longest run "
-                                                             "(max_duration_mujoco_s) at the thesis's 1 ms step")
-    max_mujoco_sweep_steps: float = Field(2e7, gt=0, description="MuJoCo steps of one sweep of a costly model "
+                                                             "(max_duration_costly_s) at the thesis's 1 ms step")
+    max_costly_sweep_steps: float = Field(2e7, gt=0, description="MuJoCo steps of one sweep of a costly model "
                                                                "(runs x a run's steps, replicates counted): "
-                                                               "max_mujoco_sweep_s at the thesis's 1 ms step")
+                                                               "max_costly_sweep_s at the thesis's 1 ms step")
+    max_live_s: float = Field(60.0, gt=0, description="longest live viewer run [s]")
     max_body_bytes: int = Field(2_000_000, ge=1024, description="largest request body")
     live_runs: int = Field(1, ge=0, le=1, description="live viewer runs at once (the one viewer shows one; "
                                                        "0: live runs off); another start is refused with 429")
@@ -68,11 +76,24 @@ class Settings(BaseSettings):
     def limits(self):
         """The one :class:`sim.requests.Limits` every door applies (runs, sweeps, live runs)."""
         from sim.requests import Limits
-        return Limits(max_duration=self.max_duration, max_duration_costly_s=self.max_duration_mujoco_s,
-                      max_cells=self.max_cells, max_costly_sweep_s=self.max_mujoco_sweep_s,
-                      max_fit_steps=self.max_fit_steps, max_run_steps=self.max_run_steps,
-                      max_sweep_steps=self.max_sweep_steps, max_costly_run_steps=self.max_mujoco_run_steps,
-                      max_costly_sweep_steps=self.max_mujoco_sweep_steps)
+        return Limits(**{f.name: getattr(self, f.name) for f in dataclasses.fields(Limits)
+                         if f.name in type(self).model_fields})
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed(cls, data):
+        """The settings named for MuJoCo before they took the Limits' names (``costly``): the
+        old name, given or in the environment (``IJL_`` + its name), still sets the new one."""
+        if not isinstance(data, dict):
+            return data
+        data = dict(data)
+        for old, new in RENAMED.items():
+            given = data.pop(old, None)
+            if given is None:
+                given = os.environ.get(f"IJL_{old.upper()}")
+            if given is not None and new not in data:
+                data[new] = given
+        return data
 
     @field_validator("sweep_backend")
     @classmethod

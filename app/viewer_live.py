@@ -16,29 +16,47 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-MAX_LIVE_S = 60.0
-#: The model a live run simulates, and the parameters the dashboard's live form offers (the
-#: rest take the clicked cell's values or the model's defaults).
-LIVE_MODEL = "beetle"
-LIVE_FORM = ("f_hz", "S_mass", "terrain", "terrain_seed")
+def _live_spec():
+    """The one model whose spec declares a live run (sim.contract.Live)."""
+    from sim import models
+    live = [spec for spec in models.MODELS.values() if spec.live is not None]
+    if len(live) != 1:
+        raise RuntimeError(f"one model must declare a live run; {[s.name for s in live]} do")
+    return live[0]
 
 
-def check_live_request(params: Mapping, duration: float) -> None:
+def __getattr__(name: str):
+    """LIVE_MODEL (the model a live run simulates), LIVE_FORM (the parameters the dashboard's
+    live form offers; the rest take the clicked cell's values or the model's defaults), both
+    from that model's spec, and MAX_LIVE_S (the settings' ``max_live_s`` [s], Settings.limits),
+    read when first asked so that the spawned child imports no registry it does not need."""
+    if name == "LIVE_MODEL":
+        return _live_spec().name
+    if name == "LIVE_FORM":
+        return _live_spec().live.form
+    if name == "MAX_LIVE_S":
+        from app.settings import Settings
+        return Settings().max_live_s
+    raise AttributeError(name)
+
+
+def check_live_request(params: Mapping, duration: float, limits=None) -> None:
     """Raise sim.params.ParameterError (``field``, ``reason``) unless ``params`` are valid flat
-    beetle parameters (sim.bodies.beetle.run_flat) and ``duration`` [s] is in (0, MAX_LIVE_S]."""
-    from sim.requests import Limits, RunRequest
-    RunRequest.parse({"model": LIVE_MODEL, "params": dict(params), "duration": duration},
-                     Limits(max_duration_costly_s=MAX_LIVE_S))
+    parameters of the live model and ``duration`` [s] is in (0, max_live_s] (``limits``: a
+    sim.requests.Limits, default the settings'; its live-run bounds, Limits.for_live)."""
+    from sim.requests import RunRequest
+    if limits is None:
+        from app.settings import Settings
+        limits = Settings().limits
+    RunRequest.parse({"model": _live_spec().name, "params": dict(params), "duration": duration}, limits.for_live())
 
 
 def live_worker(params: dict, duration: float, fps: float, queue) -> None:
-    """Process target: run the beetle and put its frames on ``queue`` as it simulates."""
+    """Process target: run the live model and put its frames on ``queue`` as it simulates."""
     try:
-        from sim.bodies.beetle import run_flat, run_result
-        # One step gives the geometry the viewer must build before the first pose arrives.
-        queue.put(("geometry", run_flat(params, 1e-3, replay_fps=fps).replay))
-        run = run_flat(params, duration, replay_fps=fps,
-                       on_frame=lambda t, pos, quat, stance: queue.put(("frame", t, pos, quat, stance)))
-        queue.put(("done", run_result(run, params).to_json(), run.replay["t"], run.replay["stance"]))
+        result, replay_t, replay_stance = _live_spec().live.stream(
+            params, duration, fps, lambda replay: queue.put(("geometry", replay)),
+            lambda t, pos, quat, stance: queue.put(("frame", t, pos, quat, stance)))
+        queue.put(("done", result, replay_t, replay_stance))
     except Exception as exc:  # reported to the viewer's state, the process ends either way
         queue.put(("error", f"{type(exc).__name__}: {exc}"))

@@ -269,6 +269,7 @@ class ModelSpec:
       the service's cost model ask :meth:`seconds`.
 
     ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields);
+    ``run_example`` a small run (a run request's fields besides ``model``: the API's example);
     ``part_names`` names the parts its results list by code (a joint "L1_CFe") in words ("L1
     coxa-femur"), for what a reader sees."""
 
@@ -297,6 +298,7 @@ class ModelSpec:
     protocols: tuple[str, ...] = ()
     readings: tuple[str, ...] = ()
     sweep_example: dict = field(default_factory=dict)
+    run_example: dict = field(default_factory=dict)
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
     run_seconds: Callable[[dict, float], float] | None = None

@@ -93,6 +93,12 @@ class Limits:
     max_sweep_steps: float = math.inf  # integrator steps of one sweep: cells x a cell's steps
     max_costly_run_steps: float = math.inf  # as max_run_steps, for a costly model (MuJoCo steps)
     max_costly_sweep_steps: float = math.inf  # as max_sweep_steps, for a costly model (replicates counted)
+    max_live_s: float = math.inf  # a live run (the viewer plays it as it simulates) [s]
+
+    def for_live(self) -> "Limits":
+        """The limits of a live run: its duration bound ``max_live_s`` in place of a costly
+        run's; the live viewer's one run is bounded by its duration alone."""
+        return Limits(max_duration_costly_s=self.max_live_s)
 
     def step_limits(self, spec: ModelSpec) -> tuple[float, float]:
         """(steps of one run, steps of one sweep) allowed for ``spec``: a costly model's steps

@@ -277,6 +277,8 @@ SPEC = ModelSpec(
     cell_cost_s={1: 76.83 / 640, 2: 48.26 / 640},
     part_names={f"{leg}_{j}": f"{leg} {JOINT_WORDS[j]}" for leg in LEGS for j in JOINTS},
     live=Live(form=LIVE_FORM, stream=stream), readings=(SIGMA_READING,),
+    run_example={"params": {"f_hz": 1.2, "S_mass": 1, "terrain": "flat", "mode": "free"}, "duration": 2,
+                 "options": {"replay_fps": 30}},
     sweep_example={"axes": [_axis("f_hz", 0.1, 10.0, 4, "log"), _axis("S_mass", 1.0, 20.0, 4, "linear")],
                    "metric": "forward_distance_cm", "stimulus": {"kind": "none"}, "duration": 4.0})
 

@@ -105,6 +105,8 @@ SPEC = ModelSpec(
     # docs/benchmarks.md (`--physics`): the Fig. 5.9 map, 1600 cells of 1 s, 10.66 s on 2 worker
     # processes [s per simulated s of one cell, on one]
     cell_cost_s={1: 2 * 10.66 / 1600},
+    run_example={"stimulus": {"kind": "protocol", "name": "spikes_5_at_20hz", "drive": "activation"},
+                 "duration": 1, "options": {"replay_fps": 30}},
     sweep_example={"axes": [_axis("kappa_pass", 1e-4, 100.0, 8), _axis("beta_pass", 1e-3, 10.0, 8)],
                    "metric": "theta_peak", "stimulus": {"kind": "protocol"}, "duration": 1.0})
 

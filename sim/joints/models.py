@@ -188,7 +188,9 @@ SPECS = (
                   "metric": "theta_p2p", "stimulus": {"kind": "sine", "f_hat": 1.0}, "duration": 5.0,
                   # the joint of Fig. 6.4: gravity, heavy segment, hanging at rest
                   "fixed": {"gamma": 1.0, "J_hat": 0.1, "mu_c": 1.0, "mu_m": 1.0, "gravity_zero_deg": 90.0}},
-                 readings=(SIGMA_READING,)),
+                 readings=(SIGMA_READING,),
+                 run_example={"params": {"eta_a": 100, "eta_j": 1}, "stimulus": {"kind": "sine", "f_hat": 1},
+                              "duration": 5}),
     ModelSpec(name="single_mtu_dimensional", description="single-MTU joint, CGS (eqs. 4.1-4.5)",
               kind="dimensional", time_unit="s", params=SINGLE_DIM_PARAMS, options=ReferenceOptions,
               run=_run_single_dimensional, build=_single_physical, stimulus_kinds=stimuli.kinds(),

@@ -5,12 +5,17 @@ from fastapi import APIRouter, Request
 from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import job_or_404, live_view, manager, submitted, uploaded_trace, view
 from app.schemas import FitOut, FitRequest, JobOut
-from sim.analysis.calibration import FIT_PARAMS
+from sim import models
 from sim.params import ParameterError
 from sim.requests import RunRequest
 
-#: The model a fit fits (sim.analysis.calibration.fit_single_mtu).
-FIT_MODEL = "single_mtu"
+
+def fitted_model():
+    """The model whose spec declares a fit (sim.contract.Fit): the one a fit fits."""
+    fitted = [spec for spec in models.MODELS.values() if spec.fit is not None]
+    if len(fitted) != 1:
+        raise RuntimeError(f"one model must declare a fit; {[s.name for s in fitted]} do")
+    return fitted[0]
 
 router = APIRouter(prefix="/fits", tags=["calibration"])
 
@@ -19,9 +24,11 @@ router = APIRouter(prefix="/fits", tags=["calibration"])
              responses={200: {"model": JobOut, "description": "answered from an identical earlier fit"},
                         **INVALID, **BUSY})
 def create_fit(body: FitRequest, request: Request):
+    fit = fitted_model().fit
     for k in body.fixed:
-        if k not in FIT_PARAMS and k != "theta0_deg":
-            raise ParameterError(f"fixed.{k}", f"fits fix one of {', '.join(FIT_PARAMS)} or theta0_deg")
+        if k not in fit.fixable:
+            raise ParameterError(f"fixed.{k}", f"fits fix one of {', '.join(fit.params)} or "
+                                               f"{', '.join(fit.also_fixed)}")
     check_fixed(body.fixed)
     trace = uploaded_trace(request, body.trace_id)
     options = {"seed": body.seed, "ensemble": body.ensemble, "maxiter": body.maxiter, "fixed": body.fixed}
@@ -30,11 +37,11 @@ def create_fit(body: FitRequest, request: Request):
 
 
 def check_fixed(fixed: dict) -> None:
-    """Check a fit's ``fixed`` values by the declarations of the model it fits (the single-MTU
-    joint's run parameters, as POST /api/simulations does); a ParameterError names
+    """Check a fit's ``fixed`` values by the declarations of the model it fits (its run
+    parameters, as POST /api/simulations does); a ParameterError names
     ``fixed.NAME``."""
     try:
-        RunRequest.parse({"model": FIT_MODEL, "params": dict(fixed), "duration": 1.0})
+        RunRequest.parse({"model": fitted_model().name, "params": dict(fixed), "duration": 1.0})
     except ParameterError as exc:
         name = exc.field.split(".", 1)[1] if exc.field.startswith("params.") else exc.field
         raise ParameterError(f"fixed.{name}" if name in fixed else "fixed", exc.reason) from None
