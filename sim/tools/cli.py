@@ -91,8 +91,7 @@ def cmd_sweep(a) -> int:
     if a.trace:
         from sim.analysis.calibration import load_trace_csv
         tr = load_trace_csv(Path(a.trace).read_bytes())
-        spec = dataclasses.replace(spec, metric="rmse", metric_options={
-            **spec.metric_options, "trace": {"t": tr.t.tolist(), "theta_deg": tr.theta_deg.tolist()}})
+        spec = spec.with_trace({"t": tr.t.tolist(), "theta_deg": tr.theta_deg.tolist()})
     from tqdm import tqdm
     with tqdm(total=spec.n_cells, unit="cells", file=sys.stderr, disable=a.quiet, dynamic_ncols=True) as bar:
         result = sweeps.run_sweep(spec, progress=lambda done, total: bar.update(done - bar.n))

@@ -16,10 +16,11 @@ from app.api.errors import BUSY, INVALID, NOT_FOUND
 from app.api.jobs_view import Limit, job_or_404, live_view, manager, submitted, summary, uploaded_trace, view
 from app.schemas import CellMetrics, CellRequest, CellSketches, JobList, JobOut, SweepOut, SweepRequest, ThesisOverlay
 from app.store import TERMINAL
-from sim.analysis import presets, readings
+from sim.analysis import presets
 from sim.analysis.overlay import thesis_overlay
 from sim.params import ParameterError, under
 from sim.analysis.sweeps import SweepSpec
+from sim.analysis.sweeps.spec import traced
 
 router = APIRouter(prefix="/sweeps", tags=["sweeps"])
 
@@ -36,32 +37,17 @@ def _spec(body: SweepRequest, request: Request) -> SweepSpec:
             raise ParameterError("count", "count resizes a preset; a spec gives its own counts")
         d = body.spec.model_dump(exclude_unset=True)
         if body.trace_id is not None:  # the uploaded trace is the spec's reference before it is checked
-            d["metric"] = "rmse"
-            d["metric_options"] = {**d.get("metric_options", {}), "trace": uploaded_trace(request, body.trace_id)}
+            d = traced(d, uploaded_trace(request, body.trace_id))
         try:
             with under("spec"):  # located in the body, as pydantic locates the spec's own fields
                 spec = SweepSpec.from_dict(d)
         except TypeError as e:  # a spec field of the wrong type or missing
             raise ParameterError("spec", str(e)) from None
     if body.reading is not None:
-        spec = _with_reading(spec, body.reading.name, body.reading.choice)
+        spec = spec.with_reading(body.reading.name, body.reading.choice)
     if body.trace_id is not None and body.preset is not None:
-        trace = uploaded_trace(request, body.trace_id)
-        import dataclasses
-        spec = dataclasses.replace(spec, metric="rmse", metric_options={**spec.metric_options, "trace": trace})
+        spec = spec.with_trace(uploaded_trace(request, body.trace_id))
     return spec
-
-
-def _with_reading(spec: SweepSpec, name: str, choice) -> SweepSpec:
-    r = readings.BY_NAME[name]
-    m = spec.model_spec
-    kind = spec.stimulus.get("kind") if spec.stimulus else None
-    stimuli = {k: set(m.stimulus_infos(k)) for k in m.stimuli}
-    if not readings.applies(r, set(m.params), kind, stimuli, {a.name for a in spec.axes}):
-        raise ParameterError("reading.name", f"{name!r} ({r.param}) cannot be switched on this sweep: its model or "
-                                             "stimulus has no such parameter, or it is an axis")
-    with under("reading.choice", whole=True):
-        return SweepSpec.from_dict(readings.apply(spec.to_dict(), r, choice))
 
 
 def _view(request: Request, job: dict, cached: bool = False) -> dict:

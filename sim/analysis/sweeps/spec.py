@@ -15,7 +15,7 @@ import numpy as np
 from sim import models
 from sim.analysis.sweeps import schema
 from sim.analysis.sweeps.schema import AXIS_FIELDS, SWEEP_DT_OUT
-from sim.contract import CellBatch, MetricContext, MetricOptions, ModelSpec
+from sim.contract import REPLICATE_PARAM, CellBatch, MetricContext, MetricOptions, ModelSpec
 from sim.params import ParameterError, check_value, infos, under
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,7 +91,7 @@ class SweepSpec:
         schema.check(self.to_dict())
         if self.replicates > 1 and spec.replicate_param is None:
             raise ParameterError("replicates", f"{self.model} has no replicate parameter: its runs are deterministic")
-        if "replicate" in {a.name for a in self.axes} or (self.replicates > 1 and "replicate" in self.fixed):
+        if REPLICATE_PARAM in {a.name for a in self.axes} or (self.replicates > 1 and REPLICATE_PARAM in self.fixed):
             raise ParameterError("replicates", "replicates set the replicate parameter; do not also fix or sweep it")
         names = [a.name for a in self.axes]
         if len(set(names)) != len(names):
@@ -156,6 +156,28 @@ class SweepSpec:
         if t.ndim != 1 or t.shape != th.shape or t.size < 2 or not np.all(np.diff(t) > 0):
             raise ParameterError("metric_options.trace", "needs equal-length t (increasing) and theta_deg")
         return t, th
+
+    def with_trace(self, trace: dict) -> "SweepSpec":
+        """This sweep mapping its model's trace metric (the RMSE of eq. 5.1) against ``trace``
+        ({t, theta_deg}): the one switch HTTP (``trace_id``) and the CLI (``--trace``) make."""
+        d = traced({"model": self.model, "metric": self.metric, "metric_options": self.metric_options}, trace)
+        return dataclasses.replace(self, metric=d["metric"], metric_options=d["metric_options"])
+
+    def with_reading(self, name: str, choice) -> "SweepSpec":
+        """This sweep with the declared reading ``name`` (sim.analysis.readings) set to
+        ``choice``; a ParameterError names ``reading.name`` when the sweep cannot take it (its
+        model or stimulus lacks the parameter, or it is an axis) and ``reading.choice`` when
+        the value is not one of the parameter's."""
+        from sim.analysis import readings
+        r = readings.BY_NAME[name]
+        m = self.model_spec
+        kind = self.stimulus.get("kind") if self.stimulus else None
+        stimuli = {k: set(m.stimulus_infos(k)) for k in m.stimuli}
+        if not readings.applies(r, set(m.params), kind, stimuli, {a.name for a in self.axes}):
+            raise ParameterError("reading.name", f"{name!r} ({r.param}) cannot be switched on this sweep: its model "
+                                                 "or stimulus has no such parameter, or it is an axis")
+        with under("reading.choice", whole=True):
+            return SweepSpec.from_dict(readings.apply(self.to_dict(), r, choice))
 
     def with_count(self, n: int) -> "SweepSpec":
         """The same sweep with ``n`` cells along every axis (a coarse preview or a finer map)."""
@@ -282,3 +304,17 @@ class SweepSpec:
         if unknown:
             raise ParameterError(sorted(unknown)[0], "unknown field of a sweep spec")
         return cls(**d)
+
+
+def traced(d: dict, trace: dict) -> dict:
+    """A sweep spec as a dict (unchecked) mapping its model's trace metric (``needs_trace``: the
+    RMSE of eq. 5.1) against ``trace`` ({t, theta_deg}): the trace is its reference before the
+    spec is checked. A model without one is refused (``metric``); an unknown model is left to
+    the spec's own check, which names it."""
+    spec = models.MODELS.get(d.get("model")) if isinstance(d.get("model"), str) else None
+    metric = d.get("metric")
+    if spec is not None:
+        metric = next((m.name for m in spec.metrics if m.needs_trace), None)
+        if metric is None:
+            raise ParameterError("metric", f"{spec.name} maps no metric against a reference trace")
+    return {**d, "metric": metric, "metric_options": {**d.get("metric_options", {}), "trace": trace}}
