@@ -19,10 +19,7 @@ from collections.abc import Mapping
 def _live_spec():
     """The one model whose spec declares a live run (sim.contract.Live)."""
     from sim import models
-    live = [spec for spec in models.MODELS.values() if spec.live is not None]
-    if len(live) != 1:
-        raise RuntimeError(f"one model must declare a live run; {[s.name for s in live]} do")
-    return live[0]
+    return models.declaring("live")
 
 
 def __getattr__(name: str):

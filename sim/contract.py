@@ -72,7 +72,9 @@ class Metric:
     ``needs_param``: a stimulus parameter the metric needs (``f_hat``: measured per period);
     ``needs_trace``: a reference trajectory (the RMSE of eq. 5.1); ``on_demand``: a sweep of a
     model whose runs measure every metric at once measures this one only when it maps it (its
-    runs cost more: the beetle's torque budget and self-contacts)."""
+    runs cost more: the beetle's torque budget and self-contacts); ``iso_option``: the metric
+    option (:class:`MetricOptions`) that, when set, asks a two-axis map of this metric for its
+    iso line at that level."""
 
     name: str
     symbol: str
@@ -83,8 +85,11 @@ class Metric:
     needs_param: str = ""
     needs_trace: bool = False
     on_demand: bool = False
+    iso_option: str = ""
 
     def __post_init__(self):
+        if self.iso_option and self.iso_option not in infos(MetricOptions):
+            raise ValueError(f"metric {self.name!r}: iso_option {self.iso_option!r} is no metric option")
         if (self.compute is None) == (self.of_run is None):
             raise ValueError(f"metric {self.name!r}: declare exactly one of compute (a batch of trajectories) "
                              "or of_run (one recorded run)")

@@ -52,3 +52,17 @@ def get(name: Any) -> ModelSpec:
     if not isinstance(name, str) or name not in MODELS:
         raise ParameterError("model", f"unknown model {name!r}; known: {', '.join(MODELS)}")
     return MODELS[name]
+
+
+def declaring(capability: str) -> ModelSpec:
+    """The one model whose spec declares ``capability`` (a ModelSpec field: ``fit``, ``live``):
+    what a fit fits, what the live viewer runs. None or two: an error of the registry."""
+    found = [spec for spec in MODELS.values() if getattr(spec, capability) is not None]
+    if len(found) != 1:
+        raise LookupError(f"one model must declare {capability}; {[s.name for s in found] or 'none'} do")
+    return found[0]
+
+
+def protocols() -> tuple[str, ...]:
+    """Every named stimulus protocol some model takes (ModelSpec.protocols), in registry order."""
+    return tuple(dict.fromkeys(p for spec in MODELS.values() for p in spec.protocols))

@@ -39,7 +39,7 @@ def _tau_relax(c: CellRun, ctx: MetricContext) -> float:
 
 METRICS = (
     Metric(name="theta_peak", symbol="θ_peak", unit="deg", description="largest joint angle",
-           of_run=lambda c, ctx: measures.theta_peak(c.run.t, c.run.theta)[0]),
+           iso_option="target_peak_deg", of_run=lambda c, ctx: measures.theta_peak(c.run.t, c.run.theta)[0]),
     Metric(name="peak_velocity", symbol="|ω|_max", unit="deg/{t}", description="largest angular speed",
            of_run=lambda c, ctx: measures.peak_velocity(c.run.t, c.run.omega)[0]),
     Metric(name="tau_relax", symbol="τ_relax", unit="{t}",

@@ -43,7 +43,7 @@ def _rmse(tr, stimulus, ctx: MetricContext):
 
 
 THETA_PEAK = Metric(name="theta_peak", symbol="θ_peak", unit="deg", description="largest joint angle",
-                    compute=lambda tr, s, c: _ok(measures.theta_peak(tr.t, tr.theta)))
+                    iso_option="target_peak_deg", compute=lambda tr, s, c: _ok(measures.theta_peak(tr.t, tr.theta)))
 PEAK_VELOCITY = Metric(name="peak_velocity", symbol="|ω|_max", unit="deg/{t}",
                        description="largest angular speed",
                        compute=lambda tr, s, c: _ok(measures.peak_velocity(tr.t, tr.omega)))

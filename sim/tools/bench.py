@@ -22,7 +22,7 @@ import time
 import numba
 import numpy as np
 
-from sim import __version__
+from sim import __version__, models
 
 from sim.analysis import presets, sweeps
 from sim.contract import settled
@@ -137,11 +137,24 @@ def format_report(r: dict) -> str:
     ])
 
 
+#: A preset whose predicted time exceeds this is not timed by :func:`preset_times` [s]: the
+#: beetle's maps take minutes each (its own rows time the Fig. 7.6 map).
+PRESET_BUDGET_S = 60.0
+
+
+def predicted_s(spec) -> float:
+    """A sweep's predicted time on one thread [s]: its cells' simulated time (each run's
+    seconds, replicates counted) x the model's measured cost per simulated time
+    (ModelSpec.cell_cost_s; 0 where not measured)."""
+    cost = models.get(spec.model).cell_cost_s.get(1, 0.0)
+    return float(np.sum(spec.cell_seconds())) * max(1, spec.replicates) * cost
+
+
 def preset_times() -> str:
     """Wall time of every sweep preset at its default grid (one run each, warm JIT)."""
     rows = ["| preset | cells | seconds | valid cells |", "| --- | --- | --- | --- |"]
     for name, spec in presets.PRESETS.items():
-        if spec.model == "beetle":
+        if predicted_s(spec) > PRESET_BUDGET_S:
             continue  # minutes each; the beetle rows time the Fig. 7.6 map
         t0 = time.perf_counter()
         r = sweeps.run_sweep(spec)
@@ -209,7 +222,7 @@ def beetle_numbers(full_map: bool = False, sample_cells: int = 64) -> dict:
             out["budget_cost"] = out["budget_s"] / wall
     spec = presets.get("fig7_6_mean_speed_cm_s")
     cores = os.cpu_count() or 1
-    batch = models.get("beetle").sweep_chunk
+    batch = models.get(spec.model).sweep_chunk
     sample = np.linspace(0, spec.n_cells - 1, sample_cells).round().astype(int)
 
     def sweep(cells, nthread):
@@ -271,7 +284,7 @@ def warp_numbers(cells: int | None = None, duration: float | None = None, device
     warp_s = time.perf_counter() - t0
     steps = int(round(duration / float(todo[0].body.timestep)))
     cores = os.cpu_count() or 1
-    batch = models.get("beetle").sweep_chunk
+    batch = models.get(spec.model).sweep_chunk
     t0 = time.perf_counter()
     for i in range(0, n, batch):
         beetle_engine.run(todo[i:i + batch], duration, nthread=cores)

@@ -18,7 +18,6 @@ from pathlib import Path
 from sim import models
 from sim.analysis import presets, sweeps
 from sim.bodies.backends import BACKENDS
-from sim.bodies.locust import PROTOCOLS
 from sim.data.thesis import PULSE_WIDTH_S
 from sim.joints.stimuli import STIMULI
 from sim.params import ParameterError, validate
@@ -45,7 +44,7 @@ def simulate_request(model: str, stimulus: str | None, sets: list[str], duration
     if stimulus is None:
         stim = dict(spec.default_stimulus)
     else:
-        stim = {"kind": "protocol", "name": stimulus} if stimulus in PROTOCOLS else {"kind": stimulus}
+        stim = {"kind": "protocol", "name": stimulus} if stimulus in models.protocols() else {"kind": stimulus}
     stim_names = set(spec.stimulus_infos(stim["kind"])) if stim["kind"] in spec.stimuli else set()
     options = {k: v for k, v in values.items() if k in spec.option_infos}
     given = {k: v for k, v in values.items() if k in stim_names and k not in options}
@@ -107,10 +106,10 @@ def cmd_sweep(a) -> int:
 def cmd_fit(a) -> int:
     from sim.analysis import calibration
     from sim.results import jsonable
-    spec = models.get("single_mtu")
+    spec = models.declaring("fit")
     tr = calibration.load_trace_csv(Path(a.trace).read_bytes())
     stim = spec.build_stimulus("pulse", {"width": a.width, "count": a.count, "rate": a.rate})
-    fixed = validate(params_schema("single_mtu"), _pairs(a.set or []), "fixed", strings=True)
+    fixed = validate(params_schema(spec.name), _pairs(a.set or []), "fixed", strings=True)
     fit = calibration.fit_single_mtu(tr, stim, fixed=fixed, seed=a.seed, ensemble=a.ensemble,
                                      maxiter=a.maxiter)
     json.dump(jsonable({"params": fit.params, "sse_deg2": fit.sse, "rmse_deg": fit.rmse,
@@ -133,10 +132,12 @@ def cmd_reproduce(a) -> int:
         os.environ["IJL_REPORT_CACHE"] = str(Path(a.cache).resolve())
     from sim.tools import reproduce
     maps = []
+    # what a Fig. 7.6 map is: the model and axes of the fig7_6_* presets
+    fig7_6_maps = [(p.model, {ax.name for ax in p.axes}) for n, p in presets.PRESETS.items() if n.startswith("fig7_6")]
     for path in a.fig7_6 or ():
         from sim.analysis.sweeps import SweepResult
         m = SweepResult.load(path)
-        if m.spec.model != "beetle" or {ax.name for ax in m.spec.axes} != {"f_hz", "S_mass"}:
+        if (m.spec.model, {ax.name for ax in m.spec.axes}) not in fig7_6_maps:
             sys.stderr.write(f"error: --fig7-6: {path} is not a beetle map over f_hz x S_mass (a fig7_6_* preset)\n")
             return 2
         maps.append(m)
@@ -170,7 +171,7 @@ def _param_help() -> str:
                      f"default duration {spec.default_duration:g}; stimuli {', '.join(spec.stimuli)}):")
         lines += [f"    {_describe(p)}" for p in (*spec.params.values(), *spec.option_infos.values())]
     lines.append("stimulus parameters (--stimulus KIND):")
-    spec = models.get("locust_joint")  # takes every kind
+    spec = max(models.MODELS.values(), key=lambda m: len(m.stimuli))  # the one that takes every kind
     for kind in spec.stimuli:
         lines.append(f"  {kind}:" + ("" if spec.stimulus_infos(kind) else " (none)"))
         lines += [f"    {_describe(p)}" for p in spec.stimulus_infos(kind).values()]
@@ -185,8 +186,9 @@ def main(argv=None) -> int:
     s = sub.add_parser("simulate", help="print one trajectory", epilog=_param_help(),
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     s.add_argument("model", choices=list(models.MODELS))
-    s.add_argument("--stimulus", default=None, choices=["protocol", *STIMULI, *PROTOCOLS],
-                   help="stimulus kind (unset: the model's default); for locust_joint also a protocol "
+    s.add_argument("--stimulus", default=None, choices=["protocol", *STIMULI, *models.protocols()],
+                   help="stimulus kind (unset: the model's default); for "
+                        + ", ".join(m.name for m in models.MODELS.values() if m.protocols) + " also a protocol "
                         "name, with --set drive=pulse|activation")
     s.add_argument("--set", action="append", metavar="NAME=VALUE")
     s.add_argument("--duration", default=None, help="in tau (nondimensional) or s; unset: the model's default")

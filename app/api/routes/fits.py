@@ -10,13 +10,6 @@ from sim.params import ParameterError
 from sim.requests import RunRequest
 
 
-def fitted_model():
-    """The model whose spec declares a fit (sim.contract.Fit): the one a fit fits."""
-    fitted = [spec for spec in models.MODELS.values() if spec.fit is not None]
-    if len(fitted) != 1:
-        raise RuntimeError(f"one model must declare a fit; {[s.name for s in fitted]} do")
-    return fitted[0]
-
 router = APIRouter(prefix="/fits", tags=["calibration"])
 
 
@@ -24,7 +17,7 @@ router = APIRouter(prefix="/fits", tags=["calibration"])
              responses={200: {"model": JobOut, "description": "answered from an identical earlier fit"},
                         **INVALID, **BUSY})
 def create_fit(body: FitRequest, request: Request):
-    fit = fitted_model().fit
+    fit = models.declaring("fit").fit
     for k in body.fixed:
         if k not in fit.fixable:
             raise ParameterError(f"fixed.{k}", f"fits fix one of {', '.join(fit.params)} or "
@@ -41,7 +34,7 @@ def check_fixed(fixed: dict) -> None:
     parameters, as POST /api/simulations does); a ParameterError names
     ``fixed.NAME``."""
     try:
-        RunRequest.parse({"model": fitted_model().name, "params": dict(fixed), "duration": 1.0})
+        RunRequest.parse({"model": models.declaring("fit").name, "params": dict(fixed), "duration": 1.0})
     except ParameterError as exc:
         name = exc.field.split(".", 1)[1] if exc.field.startswith("params.") else exc.field
         raise ParameterError(f"fixed.{name}" if name in fixed else "fixed", exc.reason) from None

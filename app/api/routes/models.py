@@ -18,7 +18,7 @@ def list_models(request: Request) -> dict:
             "flags": flags.public(), "flag_codes": {f.name: f.code for f in flags.FLAGS},
             "stimuli": [{"kind": k, "params": [i.public() for i in spec.stimulus_infos(k).values()]}
                         for k, spec in every.items()],
-            "protocols": list(dict.fromkeys(p for spec in models.MODELS.values() for p in spec.protocols)),
+            "protocols": list(models.protocols()),
             "readings": [r.public() for r in readings.READINGS],
             "backends": {"choices": list(backends.BACKENDS), "available": list(backends.available()),
                          "sweep_default": request.app.state.settings.sweep_backend}}

@@ -32,15 +32,19 @@ class SweepResult:
         field_ = self.values if of in (None, self.spec.metric) else self.extra[of]
         return iso_line(self.spec.axes, field_, level)
 
+    def _iso(self) -> dict:
+        """The iso line a two-axis map asks for: of the first metric it records whose declared
+        ``iso_option`` (sim.contract.Metric) is set among its metric options, at that level."""
+        if len(self.spec.axes) != 2:
+            return {}
+        for m in self.spec.model_spec.metrics:
+            level = self.spec.metric_options.get(m.iso_option) if m.iso_option else None
+            if level is not None and (m.name == self.spec.metric or m.name in self.extra):
+                return {"iso_line": {"metric": m.name, "level": level, "points": self.iso_line(level, of=m.name)}}
+        return {}
+
     def to_json(self) -> dict:
-        target = self.spec.metric_options.get("target_peak_deg")
-        iso = {}
-        if target is not None and len(self.spec.axes) == 2:
-            peak = "theta_peak" if self.spec.metric == "theta_peak" or "theta_peak" in self.extra else None
-            if peak:
-                iso = {"iso_line": {"metric": "theta_peak", "level": target,
-                                    "points": self.iso_line(target, of=peak)}}
-        return {**iso, "spec": self.spec.to_dict(), "unit": self.unit, "code_version": self.code_version,
+        return {**self._iso(), "spec": self.spec.to_dict(), "unit": self.unit, "code_version": self.code_version,
                 "elapsed_s": self.elapsed_s,
                 "axes": {k: v.tolist() for k, v in self.axes.items()},
                 "values": np.where(np.isfinite(self.values), self.values, None).tolist(),
