@@ -45,9 +45,11 @@ from pathlib import Path
 import httpx
 
 from app.local_server import running_server
+from sim import models
 
-SIMULATION = {"model": "antagonistic", "params": {"eta_a": 100.0, "eta_j": 1.0},
-              "stimulus": {"kind": "sine", "f_hat": 1.0}, "duration": 2.0}
+#: A run of the first model that is not costly and declares an example (ModelSpec.run_example), 2 long.
+_MODEL = next(spec for spec in models.MODELS.values() if spec.run_example and not spec.costly)
+SIMULATION = {"model": _MODEL.name, **_MODEL.run_example, "duration": 2.0}
 SWEEP = {"preset": "fig6_4B", "count": 16}
 #: Relative weights of the request classes.
 MIX = {"cached_simulation": 3, "cached_sweep": 3, "repost_simulation": 2, "new_simulation": 2}

@@ -120,7 +120,8 @@ def simulate_at(trace_t: np.ndarray, params: dict, stimulus: Stimulus, *, tau: f
     duration = float(trace_t[-1]) / tau
     dt_out = min(1e-3, duration / 10)
     dt_out = h_max * max(1, round(dt_out / h_max))
-    tr = engine.simulate_batch("single_mtu", params, stimulus, duration + dt_out, dt_out=dt_out,
+    from sim import models  # the engine model whose spec declares the fit (ModelSpec.fit)
+    tr = engine.simulate_batch(models.declaring("fit").name, params, stimulus, duration + dt_out, dt_out=dt_out,
                                scheme=scheme, h_max=h_max)
     th = np.degrees(tr.theta)
     return np.stack([np.interp(trace_t / tau, tr.t, row) for row in th])

@@ -43,7 +43,7 @@ def _lmin() -> dict[str, float]:
     from sim.joints.antagonistic import AntagonisticParams
     from sim.joints.single_mtu import SingleMTUParams
     return {"single": SingleMTUParams().lmin_ratio, "locust": PhysicsJointOptions().lmin_ratio,
-            "antagonistic": AntagonisticParams().lmin_ratio, "beetle": LMIN_RATIO}
+            "antagonist": AntagonisticParams().lmin_ratio, "body": LMIN_RATIO}
 
 
 def _equilibria(lmin: float) -> tuple[float, float]:
@@ -60,9 +60,9 @@ def _header(small: bool) -> list[str]:
             "ours are computed with the thesis's parameters and the documented defaults of docs/model.md "
             f"(L_min/L_0 = {_lmin()['single']:g} for the single-MTU joint, gravity −γ sin θ as printed). What was "
             f"chosen, and against what: L_min/L_0 = {_lmin()['locust']:g} for the MuJoCo locust joint and "
-            f"{_lmin()['antagonistic']:g} for the antagonistic joint by the scans of docs/model.md 7b over [0, 1] "
+            f"{_lmin()['antagonist']:g} for the antagonistic joint by the scans of docs/model.md 7b over [0, 1] "
             "(against Table 5.5's peaks and Fig. 6.4B's I → II boundary, below); "
-            f"the beetle's L_min/L_0 = {_lmin()['beetle']:g}: its rule (the smallest value whose 1.2 Hz walk "
+            f"the beetle's L_min/L_0 = {_lmin()['body']:g}: its rule (the smallest value whose 1.2 Hz walk "
             "stays within 20° of level, docs/model.md 7b) picks none under the tuned gains, so the earlier value "
             "stays (below); the gains under each length reading by the tuning procedure of Fig. 7.4's ramps "
             "(§10, a 2 % band written before its run); the fixed-body profiles by the thesis's optimiser "
@@ -159,7 +159,7 @@ def adaptive_section(checks) -> list[str]:
 
 
 def boundaries_section(b: analysis.chapter6.Boundaries, n: int) -> list[str]:
-    lam = _lmin()["antagonistic"]
+    lam = _lmin()["antagonist"]
     fl, ext = _equilibria(lam)
     L = ["## Regime boundaries of section 6.2", "",
          _row(["statement", "thesis", "ours", "note"]), _row(["---"] * 4)]

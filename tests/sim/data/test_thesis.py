@@ -61,3 +61,10 @@ def test_no_key_value_is_repeated_in_static():
     files = [p for p in sorted((ROOT / "static").rglob("*")) if p.suffix in {".html", ".js", ".css"}]
     found = [h for p in files for h in hits(p)]
     assert not found, "\n".join(found)
+
+
+def test_no_key_value_is_repeated_in_app():
+    """The service's examples and defaults take the thesis's numbers from sim (POST /api/scale's
+    example: the physical inputs' declared defaults)."""
+    found = [h for p in sorted((ROOT / "app").rglob("*.py")) for h in hits(p)]
+    assert not found, "the thesis's numbers belong in sim/data/thesis.py:\n" + "\n".join(found)
