@@ -105,3 +105,12 @@ def test_a_bad_choice_is_refused_by_the_spec():
     r = readings.BY_NAME["L_min/L_0"]
     with pytest.raises(ParameterError):
         SweepSpec.from_dict(readings.apply(presets.PRESETS["fig6_4B"].to_dict(), r, 2.0))
+
+
+def test_the_beetles_readings_are_the_declared_ones_with_a_printed_choice():
+    """The report's rule takes the readings from READINGS: each (parameter, printed, other)."""
+    from sim.analysis.report.readings import AS_PRINTED, BEETLE_READINGS
+    beetle = models.MODELS["beetle"]
+    want = [r for r in readings.READINGS if r.printed is not None and r.param in beetle.params]
+    assert [(r.param, r.printed, r.choices[0]) for r in want] == list(BEETLE_READINGS)
+    assert all(AS_PRINTED[p] == printed != other for p, printed, other in BEETLE_READINGS)
