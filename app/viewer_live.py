@@ -32,8 +32,8 @@ def __getattr__(name: str):
     if name == "LIVE_FORM":
         return _live_spec().live.form
     if name == "MAX_LIVE_S":
-        from app.settings import Settings
-        return Settings().max_live_s
+        from app.settings import get_settings
+        return get_settings().max_live_s
     raise AttributeError(name)
 
 
@@ -43,8 +43,8 @@ def check_live_request(params: Mapping, duration: float, limits=None) -> None:
     sim.requests.Limits, default the settings'; its live-run bounds, Limits.for_live)."""
     from sim.requests import RunRequest
     if limits is None:
-        from app.settings import Settings
-        limits = Settings().limits
+        from app.settings import get_settings
+        limits = get_settings().limits
     RunRequest.parse({"model": _live_spec().name, "params": dict(params), "duration": duration}, limits.for_live())
 
 

@@ -9,7 +9,7 @@ import dataclasses
 import pytest
 
 from app import viewer_live
-from app.settings import RENAMED, Settings
+from app.settings import RENAMED, Settings, get_settings
 from sim import models
 from sim.params import ParameterError
 from sim.requests import Limits
@@ -60,7 +60,7 @@ def test_a_live_run_is_bounded_by_the_limits_max_live_s():
     with pytest.raises(ParameterError, match=r"\(0, 2\]") as e:
         viewer_live.check_live_request({}, 2.5, Limits(max_live_s=2.0))
     assert e.value.field == "duration"
-    assert viewer_live.MAX_LIVE_S == Settings().max_live_s == Settings().limits.max_live_s
+    assert viewer_live.MAX_LIVE_S == get_settings().max_live_s == get_settings().limits.max_live_s
     with pytest.raises(ParameterError):
         viewer_live.check_live_request({"no_such_param": 1}, 1.0, Limits())
     assert spec.costly  # a live run is a costly model's: its own bound replaces max_duration_costly_s

@@ -265,7 +265,7 @@ class SweepSpec:
         r = self.replicates
         params, stimulus = self.cell_inputs(np.repeat(cells, r))
         if r > 1:
-            params["replicate"] = np.tile(np.arange(r), len(cells))
+            params[REPLICATE_PARAM] = np.tile(np.arange(r), len(cells))
         return CellBatch(n=len(cells) * r, params=params, stimulus=stimulus, duration=self.duration,
                          options=self.model_spec.options(**self.run_options()), metrics=self.measured(),
                          context=self.metric_context(), nthread=nthread)
