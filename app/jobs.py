@@ -83,6 +83,12 @@ def identity(code: str) -> str:
 #: How many of the last finished tasks the queue's measured drain (Retry-After) averages over.
 DRAIN_WINDOW = 32
 
+#: The weight of the last finished task in a model's measured rate (the exponentially weighted
+#: mean over its recent tasks, per worker; docs/service.md, ETA): 0.5, so that the rate
+#: follows the machine's load within two or three tasks (the whole sweep's mean, used before,
+#: kept a rate measured at a load that had passed; docs/service.md, the whole-map run).
+RATE_WEIGHT = 0.5
+
 
 class JobManager:
     def __init__(self, settings: Settings, *, dask_client=None):
@@ -95,21 +101,21 @@ class JobManager:
         self._drain: deque[float] = deque(maxlen=DRAIN_WINDOW)  # busy seconds per finished task (Retry-After)
         self._last_finish = -math.inf  # when the last task ended [s since the epoch]
         self._drain_lock = threading.Lock()  # not _lock: _admit reads the drain while _submit holds that
-        self._cell_s: dict[str, float] = {}  # model -> running mean of a sweep cell's wall time [s]
         self._run_rate: dict[str, float] = {}  # model -> a run's wall time per simulated time [s/unit]
         self._fn_s: dict[str, float] = {}  # task function -> running mean of its wall time [s] (fits)
         self._rate: dict[tuple[str, int], float] = {}  # (model, threads) -> sweep task wall time per cell-unit [s]
-        self._sweep_rate: dict[str, list[float]] = {}  # job -> [wall time of its tasks, their cell-units]
-        self._eta_at: dict[str, tuple[float, tuple]] = {}  # job -> (when it should end, the state it was made at)
+        self._eta_at: dict[str, tuple] = {}  # job -> (when it should end, when it starts, jobs ahead, state made at)
+        self._ends = 0  # tasks ended so far: a queued job's estimate is remade when the work ahead of it moves
         self._lost: dict[str, str] = {}  # sweep job -> why some of its cells were lost (their worker died twice)
         self._work: dict[str, float] = {}  # sweep job -> its cells' work over the default options' (Task.work)
         self._fit_step_s = FIT_STEP_S  # running mean of a fit's wall time per model step [s]
         if settings.executor == "local":
             self.pool = LocalPool(settings.workers, self._on_start, self._on_done,
                                   threads_per_worker=settings.threads_per_worker,
-                                  reserve=settings.interactive_reserve)
+                                  reserve=settings.interactive_reserve, time_limit=self.time_limit)
         else:
-            self.pool = DaskPool(settings.executor, self._on_start, self._on_done, client=dask_client)
+            self.pool = DaskPool(settings.executor, self._on_start, self._on_done, client=dask_client,
+                                 time_limit=self.time_limit)
         self._recover()
 
     def close(self) -> None:
@@ -176,40 +182,130 @@ class JobManager:
         """The finished, else the queued or running, job of exactly ``spec``; None when there is none."""
         return self._existing("sweep", self._hash("sweep", self.with_backend(spec).to_dict()))
 
+    def latest_sweep(self, spec: SweepSpec) -> dict | None:
+        """As :meth:`find_sweep`, else the newest failed or cancelled job of ``spec`` (what its
+        gallery card shows: why it stopped; posting it again resumes it)."""
+        h = self._hash("sweep", self.with_backend(spec).to_dict())
+        return self._existing("sweep", h) or self.store.find("sweep", h, ("failed", "cancelled"))
+
     def eta_s(self, job: dict) -> float | None:
-        """Seconds until a queued or running sweep is done: one estimate (:meth:`_sweep_estimate`)
-        made when the sweep starts and again each time a task of it ends, counting down in
-        between, so that every reader (the gallery card, the map panel, its event stream) gets
-        the same number at the same moment. None when the job is not an active sweep or its
-        model has no cost yet."""
+        """Seconds until a queued or running sweep is done: one estimate (:meth:`_sweep_schedule`:
+        the work ahead of it, then its own) made when the sweep starts and again each time a
+        task ends (of it, or of the work ahead), counting down in between, so that every reader
+        (the gallery card, the map panel, its event stream) gets the same number at the same
+        moment. None when the job is not an active sweep or its model has no cost yet."""
+        at = self._estimate(job)
+        return None if at is None else max(0.0, at[0] - time.time())
+
+    def ahead_of(self, job: dict) -> tuple[float | None, list[dict]]:
+        """(seconds until the first task of a queued sweep starts, the jobs whose work is ahead
+        of it: [{id, kind, label}] in the order they hold the workers). (None, []) once it runs,
+        or for a job that is not an active sweep."""
+        at = self._estimate(job)
+        if at is None or job["status"] != "queued":
+            return None, []
+        return max(0.0, at[1] - time.time()), [self.job_label(j) for j in at[2]]
+
+    def _estimate(self, job: dict) -> tuple | None:
         if job["kind"] != "sweep" or job["status"] not in ACTIVE:
             self._eta_at.pop(job["id"], None)
-            self._sweep_rate.pop(job["id"], None)
             return None
-        state = (job["status"], job["done"])
+        state = (job["status"], job["done"], self._ends)
         at = self._eta_at.get(job["id"])
-        if at is None or at[1] != state:
-            est = self._sweep_estimate(job)
-            if est is None:
+        if at is None or at[3] != state:
+            plan = self._sweep_schedule(job)
+            if plan is None:
                 return None
-            at = self._eta_at[job["id"]] = (time.time() + est, state)
-        return max(0.0, at[0] - time.time())
+            now = time.time()
+            at = self._eta_at[job["id"]] = (now + plan[0], now + plan[1], plan[2], state)
+        return at
+
+    def job_label(self, job_id: str) -> dict:
+        """A job as the page names it in a queue: a thesis map by its figure ("Fig. 7.6A"),
+        another sweep, run or fit by its model."""
+        job = self.store.job(job_id)
+        if job is None:
+            return {"id": job_id, "kind": None, "label": "a job"}
+        request = json.loads(job["request"])
+        model = request.get("model") if isinstance(request.get("model"), str) else None
+        if job["kind"] == "sweep" and request.get("preset"):
+            from sim.analysis import thesis_claims
+            label = thesis_claims.figure_of(request["preset"], request.get("title") or "").figure
+        elif job["kind"] == "fit":
+            label = "a fit"
+        else:
+            label = f"a {model or 'model'} {'map' if job['kind'] == 'sweep' else 'run'}"
+        return {"id": job_id, "kind": job["kind"], "label": label}
+
+    def _sweep_schedule(self, job: dict) -> tuple[float, float, list[str]] | None:
+        """(seconds until the sweep is done, seconds until its first queued task starts (0 when
+        one runs), the other jobs whose tasks run or start before its first) from the pool's
+        tasks laid on its workers in the order they start, each with its expected time
+        (:meth:`_task_cost`; a running task its time left): a long or background task only on
+        the workers the reserve leaves them (LocalPool._next). Without tasks of it in the pool,
+        its own work alone (:meth:`_sweep_estimate`); None when its model has no cost yet."""
+        spec = self.spec(job)
+        if self._model_rate(spec.model, self._sweep_threads(spec)) is None:
+            return None
+        snap = self.pool.snapshot()
+        jid = job["id"]
+        mine_left = sum(t.job_id == jid for t in snap["queued"])
+        if not mine_left and not any(t.job_id == jid for t, _ in snap["running"]):
+            own = self._sweep_estimate(job)
+            return None if own is None else (own, 0.0, [])
+        workers = max(1, snap["workers"])
+        local = isinstance(self.pool, LocalPool)
+        any_free = [0.0] * workers  # when each worker is free [s from now]
+        long_free = [0.0] * max(1, workers - self.pool.reserve if local else workers)
+        ahead: list[str] = []
+        end, start = 0.0, None
+
+        def place(t: Task, cost: float) -> tuple[float, float]:
+            limited = local and (t.long or t.background) and t.priority < INTERACTIVE
+            a = heapq.heappop(any_free)
+            b = heapq.heappop(long_free) if limited else 0.0
+            begin = max(a, b)
+            heapq.heappush(any_free, begin + cost)
+            if limited:
+                heapq.heappush(long_free, begin + cost)
+            return begin, begin + cost
+
+        for t, ran in snap["running"]:
+            _, fin = place(t, max(0.0, self._task_cost(t) - ran))
+            if t.job_id == jid:
+                end, start = max(end, fin), 0.0
+            elif t.job_id not in ahead:
+                ahead.append(t.job_id)
+        for t in snap["queued"]:
+            if not mine_left:
+                break
+            begin, fin = place(t, self._task_cost(t))
+            if t.job_id == jid:
+                mine_left -= 1
+                end = max(end, fin)
+                start = begin if start is None else min(start, begin)
+            elif start is None and t.job_id not in ahead:
+                ahead.append(t.job_id)
+        return end, start or 0.0, ahead if job["status"] == "queued" else []
 
     def _sweep_threads(self, spec: SweepSpec) -> int:
         t = self._batch_threads(spec)
         return t if t is not None else self.settings.threads_per_worker
 
+    def _model_rate(self, model: str, threads: int) -> float | None:
+        """A sweep task's wall time per cell-unit (simulated time x work) on one worker [s]: the
+        exponentially weighted mean over the model's recent tasks here (:data:`RATE_WEIGHT`),
+        else its benchmark prior (app.costs); None when neither is known."""
+        return self._rate.get((model, threads)) or costs.prior(model, threads)
+
     def _sweep_estimate(self, job: dict) -> float | None:
-        """The cost model: cells left x their simulated time x the wall time per cell-unit, over
-        the tasks that run at once. The rate is this sweep's own (its finished tasks' wall time
-        over their cell-units), else the model's from earlier sweeps here, else its prior from
-        the benchmark (app.costs)."""
+        """The sweep's own work: cells left x their simulated time x the model's rate
+        (:meth:`_model_rate`: its recent tasks', else its prior), over the tasks of it that
+        run at once."""
         spec = self.spec(job)
         left = job["total"] - job["done"]
         threads = self._sweep_threads(spec)
-        own = self._sweep_rate.get(job["id"])
-        rate = (own[0] / own[1] if own and own[1] > 0 else
-                self._rate.get((spec.model, threads)) or costs.prior(spec.model, threads))
+        rate = self._model_rate(spec.model, threads)
         if rate is None:
             return None
         if spec.model_spec.costly and isinstance(self.pool, LocalPool):
@@ -235,21 +331,39 @@ class JobManager:
             return duration
 
     def _task_cost(self, t: Task) -> float:
-        """Expected wall time of a task [s]: its model's measured time per cell or per simulated
-        second, else its model's prior cost (app.costs), else the running mean of any task."""
+        """Expected wall time of a task [s]: its model's measured time per simulated second of
+        its cells (sweep tasks: the recent tasks' rate on as many threads, :meth:`_model_rate`)
+        or of the run, else its model's prior cost (app.costs), else the running mean of any task."""
         if t.fn in ("sweep_cells", "simulation"):
             model, seconds = t.args[0].get("model"), self._task_seconds(t)
-            cells = len(t.args[1]) if t.fn == "sweep_cells" else 1
-            if t.fn == "sweep_cells" and (per := self._cell_s.get(model)) is not None:
-                return per * cells * t.work
+            threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
+            if t.fn == "sweep_cells" and (rate := self._rate.get((model, threads))) is not None:
+                return rate * seconds * t.work
             if t.fn == "simulation" and (rate := self._run_rate.get(model)) is not None:
                 return rate * seconds * t.work
-            threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
             prior = costs.prior(model, threads) if model else None
             return prior * seconds * t.work if prior is not None else self._task_s
         if t.fn == "fit":  # the model steps of the fit at the measured (or prior) time per step
             return self._fit_step_s * t.work
         return self._fn_s.get(t.fn, self._task_s)
+
+    def time_limit(self, t: Task) -> float:
+        """A task's time limit [s], set when a worker takes it (docs/service.md, Time limits):
+        ``IJL_TASK_LIMIT_MARGIN`` x its expected cost, at least ``IJL_JOB_TIMEOUT_S``. The
+        expected cost is the larger of the measured one (:meth:`_task_cost`) and the one its
+        model's benchmark prior gives, so a rate measured on an idle moment does not cut a
+        task short when the load comes back. A job as a whole has no limit: a map of any size
+        the limits accept finishes, task by task."""
+        cost = self._task_cost(t)
+        if t.fn in ("sweep_cells", "simulation"):
+            model = t.args[0].get("model")
+            threads = t.args[2] if t.fn == "sweep_cells" and len(t.args) > 2 else self.settings.threads_per_worker
+            prior = costs.prior(model, threads) if model else None
+            if prior is not None:
+                cost = max(cost, prior * self._task_seconds(t) * t.work)
+        elif t.fn == "fit":
+            cost = max(cost, FIT_STEP_S * t.work)
+        return max(self.settings.job_timeout_s, self.settings.task_limit_margin * cost)
 
     def queue_state(self, job: dict) -> tuple[int | None, float | None]:
         """(position, eta_s) of an active job. ``position``: how many queued tasks start before
@@ -305,6 +419,7 @@ class JobManager:
         return self.store.job(job["id"]) or job, False  # a sweep the cell store filled is done already
 
     def _timeout(self) -> float:
+        """A task's limit until a worker takes it and :meth:`time_limit` prices it."""
         return self.settings.job_timeout_s
 
     # Priorities (app.pool; docs/service.md, Priorities): runs (map clicks among them) and fits
@@ -500,8 +615,6 @@ class JobManager:
         job = self.store.job(task.job_id)
         if job and job["status"] == "queued":
             self.store.update(task.job_id, status="running", started=job["started"] or time.time())
-        elif job and job["started"] and time.time() - job["started"] > self.settings.job_timeout_s:
-            self._fail(task.job_id, "time limit exceeded")
 
     def _on_done(self, task: Task, ok: bool, value) -> None:
         now = time.time()
@@ -514,30 +627,29 @@ class JobManager:
             with self._drain_lock:
                 self._drain.append(max(0.0, now - max(self._last_finish, task.started)))
                 self._last_finish = max(self._last_finish, now)
+        self._ends += 1  # the queued jobs' estimates are remade (eta_s)
+        w = RATE_WEIGHT
         if ok and math.isfinite(task.deadline):
             took = max(0.0, time.time() - (task.deadline - task.timeout_s))
             self._task_s = 0.9 * self._task_s + 0.1 * took
-            if task.fn == "sweep_cells" and task.args[1]:  # rates per unit of work (Task.work)
-                model, per_cell = task.args[0].get("model"), took / len(task.args[1]) / task.work
-                old = self._cell_s.get(model)
-                self._cell_s[model] = per_cell if old is None else 0.7 * old + 0.3 * per_cell
+            # Every rate is per worker and per unit of work (Task.work), the exponentially
+            # weighted mean over the recent tasks (RATE_WEIGHT: the last task's weight).
+            if task.fn == "sweep_cells" and task.args[1]:
+                model = task.args[0].get("model")
                 units = self._task_seconds(task) * task.work
                 if units > 0:
                     key = (model, task.args[2] if len(task.args) > 2 else self.settings.threads_per_worker)
                     old = self._rate.get(key)
-                    self._rate[key] = took / units if old is None else 0.7 * old + 0.3 * took / units
-                    own = self._sweep_rate.setdefault(task.job_id, [0.0, 0.0])
-                    own[0] += took
-                    own[1] += units
+                    self._rate[key] = took / units if old is None else (1 - w) * old + w * took / units
             elif task.fn == "simulation" and self._task_seconds(task) > 0:
                 model, rate = task.args[0].get("model"), took / self._task_seconds(task) / task.work
                 old = self._run_rate.get(model)
-                self._run_rate[model] = rate if old is None else 0.7 * old + 0.3 * rate
+                self._run_rate[model] = rate if old is None else (1 - w) * old + w * rate
             elif task.fn == "fit" and task.work > 0:
-                self._fit_step_s = 0.7 * self._fit_step_s + 0.3 * took / task.work
+                self._fit_step_s = (1 - w) * self._fit_step_s + w * took / task.work
             else:
                 old = self._fn_s.get(task.fn)
-                self._fn_s[task.fn] = took if old is None else 0.7 * old + 0.3 * took
+                self._fn_s[task.fn] = took if old is None else (1 - w) * old + w * took
         if ok and task.fn == "sweep_cells":
             try:
                 self._store_cell_runs(task, value)
@@ -556,7 +668,13 @@ class JobManager:
             self._fail(task.job_id, f"{value}, twice (the task was retried once on a new worker)")
             return
         if not ok:
-            self._fail(task.job_id, str(value))
+            reason = str(value)
+            if reason.startswith("time limit exceeded"):
+                reason += (f": {self.settings.task_limit_margin:g} x its expected {self._task_cost(task):.0f} s, at "
+                           f"least IJL_JOB_TIMEOUT_S = {self.settings.job_timeout_s:g} s (docs/service.md, Time limits)")
+            if task.fn == "sweep_cells":
+                reason += "; POST the same sweep again to resume it: its finished cells are kept"
+            self._fail(task.job_id, reason)
             return
         try:
             if task.fn == "sweep_cells":
@@ -596,7 +714,6 @@ class JobManager:
         (their worker died twice); its grid is kept either way, and the same request posted
         again reuses its finished cells (:meth:`_reuse_cells`)."""
         self._eta_at.pop(job_id, None)
-        self._sweep_rate.pop(job_id, None)
         job = self.store.job(job_id)
         lost = self.store.count_cells(job_id, LOST)
         if lost:
@@ -617,8 +734,14 @@ class JobManager:
     def job(self, job_id: str) -> dict | None:
         return self.store.job(job_id)
 
-    def cancel(self, job_id: str) -> dict | None:
-        if self.store.update(job_id, status="cancelled", finished=time.time()):
+    #: Why a job was cancelled, as its ``error`` says (the page shows it beside "Resume").
+    CANCELLED = "cancelled by a client (DELETE; the page cancels the map it started when it starts another)"
+
+    def cancel(self, job_id: str, reason: str = CANCELLED) -> dict | None:
+        job = self.store.job(job_id)
+        if self.store.update(job_id, status="cancelled", finished=time.time(),
+                             error=reason + ("; POST the same sweep again to resume it: its finished cells are kept"
+                                             if job and job["kind"] == "sweep" else "")):
             self.pool.cancel_job(job_id)
         return self.store.job(job_id)
 

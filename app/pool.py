@@ -38,6 +38,20 @@ def _guarded(callback: Callable, *args) -> None:
                   getattr(task, "fn", "?"), getattr(task, "job_id", "?"), type(exc).__name__, exc)
 
 
+def limit_reason(task: "Task") -> str:
+    """Why a task was stopped at its time limit: the words every pool uses."""
+    return f"time limit exceeded (a task ran past its limit of {task.timeout_s:.0f} s)"
+
+
+def _limit(time_limit: Callable, task: "Task") -> float:
+    """``time_limit(task)``, or the task's own ``timeout_s`` when pricing it fails."""
+    try:
+        return float(time_limit(task))
+    except Exception as exc:  # noqa: BLE001  (a limit is an estimate; the task still runs under its own)
+        log.error("time limit of task %s (job %s): %s: %s", task.fn, task.job_id, type(exc).__name__, exc)
+        return task.timeout_s
+
+
 #: Task priorities, highest first: what a person waits for (a run, a map click, a fit), a
 #: sweep's cells, the start-up computation of the cheap maps (docs/service.md, Priorities).
 INTERACTIVE, SWEEP, BACKGROUND = 2, 1, 0
@@ -46,7 +60,8 @@ INTERACTIVE, SWEEP, BACKGROUND = 2, 1, 0
 @dataclass
 class Task:
     """``fn`` (a name in app.tasks) applied to ``args``, for job ``job_id``; stopped when it
-    has run for ``timeout_s`` [s]. Queued tasks start highest ``priority`` first, in
+    has run for ``timeout_s`` [s] (set again when it starts where the pool has a ``time_limit``:
+    the job manager's limit from its expected cost, docs/service.md, Time limits). Queued tasks start highest ``priority`` first, in
     submission order within one priority: by default a ``sweep_cells`` task is a SWEEP task,
     a ``background`` one BACKGROUND (the start-up computation of the cheap maps), any other
     INTERACTIVE. A ``long`` task (a sweep task of a costly model: a minute or more) may be
@@ -78,7 +93,7 @@ class Task:
     def retry(self) -> "Task":
         """The same work as a new task (a new id, not started yet), attempt one more."""
         return Task(job_id=self.job_id, fn=self.fn, args=self.args, timeout_s=self.timeout_s,
-                    priority=self.priority, long=self.long, attempt=self.attempt + 1)
+                    priority=self.priority, long=self.long, attempt=self.attempt + 1, work=self.work)
 
 
 def _worker_main(conn, threads: int) -> None:
@@ -143,8 +158,10 @@ class LocalPool:
     worker at once."""
 
     def __init__(self, workers: int, on_start: Callable, on_done: Callable, threads_per_worker: int = 1,
-                 reserve: int = 0):
+                 reserve: int = 0, time_limit: Callable[[Task], float] | None = None):
         self._ctx = multiprocessing.get_context("spawn")
+        # A task's limit is priced when a worker takes it, from the rates measured until then.
+        self._time_limit = time_limit
         self.reserve = max(0, min(reserve, workers - 1))
         self._threads = threads_per_worker
         self._on_start, self._on_done = on_start, on_done
@@ -252,6 +269,8 @@ class LocalPool:
                     task = self._next()
                     if task is None:
                         break
+                    if self._time_limit is not None:
+                        task.timeout_s = _limit(self._time_limit, task)
                     task.deadline = time.time() + task.timeout_s
                     try:
                         w.conn.send((task.fn, task.args))
@@ -303,7 +322,7 @@ class LocalPool:
         with self._lock:
             for w in self._workers:
                 if w.task is not None and w.task.deadline <= time.time() and w.task.meta is None:
-                    w.task.meta = "time limit exceeded"
+                    w.task.meta = limit_reason(w.task)
                     w.proc.kill()
 
 
@@ -312,8 +331,10 @@ class DaskPool:
     package installed). A cancelled or over-time task is cancelled on the cluster; Dask cannot
     interrupt a task already running, so its result is then discarded."""
 
-    def __init__(self, address: str, on_start: Callable, on_done: Callable, client=None):
+    def __init__(self, address: str, on_start: Callable, on_done: Callable, client=None,
+                 time_limit: Callable[[Task], float] | None = None):
         from distributed import Client
+        self._time_limit = time_limit
         self._client = client or Client(address, timeout=10)
         self._on_start, self._on_done = on_start, on_done
         self._lock = threading.Lock()
@@ -324,6 +345,8 @@ class DaskPool:
 
     def submit(self, task: Task) -> None:
         from app import tasks
+        if self._time_limit is not None:  # from the submission: Dask does not say when a task starts
+            task.timeout_s = _limit(self._time_limit, task)
         task.deadline = time.time() + task.timeout_s
         # Dask runs higher priorities first: interactive +1, sweeps 0, background -1.
         fut = self._client.submit(getattr(tasks, task.fn), *task.args, pure=False,
@@ -382,7 +405,7 @@ class DaskPool:
             with self._lock:
                 late = [(t, f) for t, f in self._futures.values() if t.deadline <= time.time()]
             for t, f in late:
-                t.meta = "time limit exceeded"
+                t.meta = limit_reason(t)
                 f.cancel()
 
     def close(self) -> None:

@@ -43,6 +43,13 @@ SIMULATION_EXAMPLES = {
 }
 
 
+class AheadJob(BaseModel):
+    id: str
+    kind: str | None
+    label: str = Field(description="how the page names it: a thesis map by its figure (\"Fig. 7.6A\"), another "
+                                    "job by its model")
+
+
 class Progress(BaseModel):
     done: int
     total: int
@@ -51,6 +58,11 @@ class Progress(BaseModel):
                                                  "ahead of it and the measured task times; null: not known)")
     position: int | None = Field(None, description="a queued job: how many queued tasks start before its first "
                                                    "(0: it is next); null once it runs")
+    wait_s: float | None = Field(None, description="a queued sweep: seconds until its first task starts (the work "
+                                                 "ahead of it at the measured rates; its eta_s includes it); null "
+                                                 "once it runs")
+    ahead: list[AheadJob] = Field(default_factory=list, description="a queued sweep: the jobs whose tasks run or "
+                                                                    "start before its first, in that order")
 
 
 class JobOut(BaseModel):

@@ -30,7 +30,14 @@ class Settings(BaseSettings):
                                                   "included): 'cpu' (C MuJoCo) or 'warp' (MuJoCo Warp, the extra "
                                                   "gpu; float32)")
     max_queue: int = Field(64, ge=1, description="queued + running jobs before new ones get 429")
-    job_timeout_s: float = Field(900.0, gt=0, description="wall-clock limit of one job")
+    job_timeout_s: float = Field(900.0, gt=0, description="the least time limit of one task of a job [s]: a "
+                                                          "task (a run, a fit, a sweep's chunk of cells) is stopped "
+                                                          "after IJL_TASK_LIMIT_MARGIN x its expected cost or this, "
+                                                          "whichever is longer; a whole job has no limit")
+    task_limit_margin: float = Field(10.0, gt=0, description="a task's time limit over its expected cost (its "
+                                                             "model's measured rate, or benchmark prior where "
+                                                             "higher, x its cells' simulated time; at least "
+                                                             "IJL_JOB_TIMEOUT_S)")
     max_cells: int = Field(65536, ge=1, description="cells in one sweep")
     max_duration: float = Field(100.0, gt=0, description="longest simulated time of one run [model time unit]")
     max_duration_mujoco_s: float = Field(60.0, gt=0, description="longest run of a costly model (the MuJoCo locust joint and beetle) [s]")

@@ -25,10 +25,12 @@ def job_or_404(request: Request, job_id: str, kind: str) -> dict:
     return job
 
 
-def view(job: dict, cached: bool = False, eta_s: float | None = None, position: int | None = None) -> dict:
+def view(job: dict, cached: bool = False, eta_s: float | None = None, position: int | None = None,
+         wait_s: float | None = None, ahead: list | None = None) -> dict:
     return {"id": job["id"], "kind": job["kind"], "status": job["status"],
             "url": f"{BASE[job['kind']]}/{job['id']}", "cached": cached, "error": job["error"],
-            "progress": {"done": job["done"], "total": job["total"], "eta_s": eta_s, "position": position},
+            "progress": {"done": job["done"], "total": job["total"], "eta_s": eta_s, "position": position,
+                         "wait_s": wait_s, "ahead": ahead or []},
             "created": job["created"],
             "started": job["started"], "finished": job["finished"], "elapsed_s": job["elapsed_s"],
             "code_version": job["code_version"]}
@@ -36,8 +38,10 @@ def view(job: dict, cached: bool = False, eta_s: float | None = None, position: 
 
 def live_view(request: Request, job: dict, cached: bool = False) -> dict:
     """:func:`view` with an active job's place in the queue and its ETA (JobManager.queue_state)."""
-    position, eta_s = manager(request).queue_state(job)
-    return view(job, cached, eta_s, position)
+    jobs = manager(request)
+    position, eta_s = jobs.queue_state(job)
+    wait_s, ahead = jobs.ahead_of(job)
+    return view(job, cached, eta_s, position, wait_s, ahead)
 
 
 def submitted(job: dict, cached: bool, request: Request | None = None) -> JSONResponse:

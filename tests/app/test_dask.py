@@ -88,7 +88,7 @@ def test_dask_pool_cancels_and_times_out(cluster):
         pool.submit(Task(job_id="gone", fn="simulation", args=(slow,), timeout_s=60))
         pool.cancel_job("gone")
         got = {done.get(timeout=60)[0:3:2] for _ in range(2)}
-        assert got == {("late", "time limit exceeded"), ("gone", "cancelled")}
+        assert {(j, r if r == "cancelled" else r.split(" (")[0]) for j, r in got} == {("late", "time limit exceeded"), ("gone", "cancelled")}
         assert pool.pending() == 0
     finally:
         pool.close()

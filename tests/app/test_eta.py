@@ -66,7 +66,7 @@ def test_the_service_costs_a_task_by_its_cells_own_lengths():
     from app.pool import Task
     from sim.analysis import presets
     spec = presets.get("fig7_6_cfe_rmse_deg").with_count(2)  # f = 0.1 and 10 Hz
-    fake = SimpleNamespace(_specs={}, _cell_s={}, _run_rate={}, _task_s=1.0,
+    fake = SimpleNamespace(_specs={}, _rate={}, _run_rate={}, _task_s=1.0,
                            settings=SimpleNamespace(threads_per_worker=1))
     fake._task_seconds = lambda t: JobManager._task_seconds(fake, t)
     task = Task(job_id="j", fn="sweep_cells", args=(spec.to_dict(), [0, 1, 2, 3], 1), timeout_s=60.0)

@@ -32,7 +32,9 @@ class GalleryItem(BaseModel):
     costly: bool = Field(description="each cell costs real time (MuJoCo runs: minutes per map, not seconds)")
     metric: str
     n_cells: int
-    status: str | None = Field(description="our map: done, queued, running, or null (not computed)")
+    status: str | None = Field(description="our map: done, queued, running, failed or cancelled (its last job "
+                                           "stopped: posting it again resumes it), or null (not computed)")
+    error: str | None = Field(None, description="a failed or cancelled map: why")
     sweep_id: str | None
     done: int = 0
     eta_s: float | None = None
@@ -76,11 +78,12 @@ def gallery(request: Request, size: int = Query(24, ge=2, le=64, description="th
     items = []
     for name, spec in presets.PRESETS.items():
         fig = thesis_claims.figure_of(name, spec.title)
-        job = jobs.find_sweep(spec)
+        job = jobs.latest_sweep(spec)
         item = {"name": name, "figure": fig.figure, "caption": fig.caption, "model": spec.model,
                 "costly": models.MODELS[spec.model].costly, "metric": spec.metric, "n_cells": spec.n_cells,
                 "status": job["status"] if job else None, "sweep_id": job["id"] if job else None,
-                "done": job["done"] if job else 0, "eta_s": jobs.eta_s(job) if job else None}
+                "done": job["done"] if job else 0, "eta_s": jobs.eta_s(job) if job else None,
+                "error": job["error"] if job and job["status"] in ("failed", "cancelled") else None}
         if job and job["status"] == "done":
             item["thumbnail"] = _thumbnail(job["id"], lambda: jobs.sweep_result(job), size)
         items.append(item)

@@ -115,12 +115,16 @@ async def sweep_events(job_id: str, request: Request):
                 return
             job = store.job(job_id)
             eta = jobs.eta_s(job)
+            wait, ahead = jobs.ahead_of(job)  # a queued map: the work ahead of it
             # An event when the state changes, and each second of the ETA's count-down (the
             # number the gallery card shows at the same moment).
-            now = (job["status"], job["done"], job["total"], None if eta is None else math.ceil(eta))
+            now = (job["status"], job["done"], job["total"], None if eta is None else math.ceil(eta),
+                   None if wait is None else math.ceil(wait), tuple(a["id"] for a in ahead))
             if now != last:
                 last = now
-                yield f"data: {json.dumps({'status': now[0], 'done': now[1], 'total': now[2], 'eta_s': eta})}\n\n"
+                event = {"status": now[0], "done": now[1], "total": now[2], "eta_s": eta, "wait_s": wait,
+                         "ahead": ahead, "error": job["error"]}
+                yield f"data: {json.dumps(event)}\n\n"
             if job["status"] in TERMINAL or await request.is_disconnected():
                 return
             await asyncio.sleep(0.2)
