@@ -234,7 +234,8 @@ class JobManager:
         elif job["kind"] == "fit":
             label = "a fit"
         else:
-            label = f"a {model or 'model'} {'map' if job['kind'] == 'sweep' else 'run'}"
+            name = (model or "model").replace("_", " ")
+            label = f"{'an' if name[0] in 'aeiou' else 'a'} {name} {'map' if job['kind'] == 'sweep' else 'run'}"
         return {"id": job_id, "kind": job["kind"], "label": label}
 
     def _sweep_schedule(self, job: dict) -> tuple[float, float, list[str]] | None:

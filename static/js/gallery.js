@@ -60,6 +60,10 @@ function statusText(it) {
     const eta = etaText(it.eta_s);
     return `computing ${it.done} / ${it.n_cells}${eta ? ` · ${eta}` : ""}`;
   }
+  if (it.status === "failed" || it.status === "cancelled") { // its job stopped; a click resumes it
+    const why = (it.error || "").split(/[(:;]/)[0].trim();
+    return `${it.status} at ${it.done} / ${it.n_cells}${why ? `: ${why}` : ""} · click to resume`;
+  }
   return it.costly ? `not computed (${it.n_cells} costly runs, on demand)` : "not computed (seconds)";
 }
 
@@ -82,7 +86,11 @@ export class Gallery {
       this.reference = body.reference;
       this.items = body.items;
     } catch {
-      return; // the next change refreshes again
+      // A refresh that failed (a busy server) tries again, so a card never stays "computing".
+      if (this.items.some((it) => it.status === "running" || it.status === "queued")) {
+        this.timer = setTimeout(() => this.refresh(), REFRESH_MS);
+      }
+      return;
     }
     this.render();
     if (this.items.some((it) => it.status === "running" || it.status === "queued")) {

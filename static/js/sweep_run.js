@@ -4,6 +4,7 @@
 import { api, watchSweep, isTerminal } from "./api.js";
 import { modelInfo, metricInfo, plainSymbol, textLabel } from "./registry.js";
 import { $, showProblems, sweepBody } from "./util.js";
+import { etaText } from "./gallery.js";
 import { catalog, view, panels, rememberDrawn, saveUrl } from "./page.js";
 import { drawMap, progress, loadThesis, renderClaims } from "./map_panel.js";
 import { drawCellMetrics, drawTrajectories, restorePendingPoints, setTrajStatus } from "./cells.js";
@@ -12,6 +13,66 @@ import { followMapModel } from "./place_joint.js";
 const RESULT_REFRESH_MS = 700; // how often a running sweep's partial grid is re-read
 
 let stopWatching = () => {};
+
+/** "about 9 min" (a wait's order of magnitude: the queue ahead changes as it drains). */
+export function aboutText(s) {
+  if (s === null || s === undefined || !Number.isFinite(s)) return "";
+  if (s < 60) return `about ${Math.max(1, Math.round(s))} s`;
+  const m = Math.round(s / 60);
+  return m < 60 ? `about ${m} min` : `about ${Math.floor(m / 60)} h ${m % 60} min`;
+}
+
+/** "Fig. 7.6A", "Fig. 7.6A and a beetle run", "Fig. 7.6A, Fig. 7.8A and 2 more". */
+function aheadNames(ahead) {
+  const names = ahead.map((a) => a.label);
+  if (names.length <= 2) return names.join(" and ");
+  return `${names.slice(0, 2).join(", ")} and ${names.length - 2} more`;
+}
+
+/** The Resume button of a stopped sweep (made once, in the progress box). */
+function resumeButton() {
+  let b = $("sweep-resume");
+  if (!b) {
+    b = document.createElement("button");
+    b.type = "button";
+    b.id = "sweep-resume";
+    b.textContent = "Resume";
+    b.title = "Compute the missing cells of this map (its finished cells are kept)";
+    b.hidden = true;
+    b.addEventListener("click", () => {
+      b.hidden = true;
+      if (view.source) runSweep(view.source, { keepOverlays: true });
+    });
+    $("sweep-progress").append(b);
+  }
+  return b;
+}
+
+/**
+ * The progress box of the sweep shown: map_panel's bar and ETA, with a queued sweep's work
+ * ahead ("after Fig. 7.6A: about 9 min", `p.ahead`, `p.wait_s`) and a stopped one's reason
+ * and Resume button. `p`: {done, total, eta_s, wait_s, ahead}.
+ */
+function showProgress(p, status, error) {
+  progress(p.done, p.total, status, p.eta_s);
+  const stopped = status === "failed" || status === "cancelled";
+  const resume = resumeButton();
+  resume.hidden = !stopped;
+  if (stopped) {
+    $("sweep-progress").hidden = false;
+    $("sweep-progress-label").textContent =
+      `Sweep ${status} at ${p.done || 0} / ${p.total || "?"} cells: ${error || "no reason was given"}`;
+    $("sweep-eta").textContent = "Resume computes only its missing cells.";
+    return;
+  }
+  const ahead = p.ahead || [];
+  if (status === "queued" && ahead.length) {
+    const own = Number.isFinite(p.eta_s) && Number.isFinite(p.wait_s) ? p.eta_s - p.wait_s : null;
+    $("sweep-eta").textContent = `Place ${ahead.length + 1} in the queue: after ${aheadNames(ahead)}: `
+      + `${aboutText(p.wait_s) || "time not known yet"}`
+      + (own !== null ? `, then ${aboutText(own)} for this map (ETA: ${etaText(p.eta_s)})` : "");
+  }
+}
 
 /** The line under the preset <select>: its caption, size, metric and model. */
 export function presetInfo() {
@@ -69,7 +130,7 @@ function showJob(source, job, keepOverlays) {
   view.thesis = null;
   renderClaims();
   saveUrl();
-  progress(0, (job.progress || {}).total, job.status, (job.progress || {}).eta_s);
+  showProgress({ ...(job.progress || {}), done: 0 }, job.status, job.error);
   if (source.preset) $("preset-select").value = source.preset;
   presetInfo();
   loadThesis(job.id);
@@ -93,7 +154,10 @@ function resultReader(source, id) {
         restorePendingPoints();
         if (full.status === "done") rememberDrawn(source, full.result.spec);
       }
-      if (full.status === "failed") showProblems("sweep-errors", { field: "", reason: full.error || "sweep failed" });
+      if (full.status === "failed" || full.status === "cancelled") {
+        showProgress(full.progress || {}, full.status, full.error);
+        showProblems("sweep-errors", { field: "", reason: full.error || `sweep ${full.status}` });
+      }
     } catch (err) {
       showProblems("sweep-errors", err);
     } finally {
@@ -109,7 +173,7 @@ function follow(id, refresh) {
   refresh(false);
   stopWatching = watchSweep(id, (ev) => {
     if (!view.sweep || view.sweep.id !== id) return;
-    progress(ev.done, ev.total, ev.status, ev.eta_s);
+    showProgress(ev, ev.status, ev.error);
     if (isTerminal(ev.status)) {
       view.sweep.status = ev.status;
       refresh(true).then(() => loadThesis(id));
@@ -128,7 +192,7 @@ export async function runSweep(source, { keepOverlays = false } = {}) {
   showJob(source, job, keepOverlays);
   const refresh = resultReader(source, job.id);
   if (isTerminal(job.status)) {
-    progress(job.progress && job.progress.done, job.progress && job.progress.total, job.status);
+    showProgress({ ...(job.progress || {}), eta_s: null }, job.status, job.error);
     await refresh(true);
     loadThesis(job.id);
     return;
