@@ -23,10 +23,14 @@ def test_eta_from_the_prior_then_from_measured_rates_and_one_number_for_every_re
         spec = jobs.spec(jobs.job(sweep["id"]))
         want = spec.n_cells * spec.duration * costs.prior("locust_joint", 1) / 1
         assert jobs._sweep_estimate(jobs.job(sweep["id"])) == pytest.approx(want)
-        first = c.get(sweep["url"]).json()["progress"]["eta_s"]
+        view = c.get(sweep["url"]).json()["progress"]
+        first = view["eta_s"]
         card = next(i for i in c.get("/api/gallery").json()["items"] if i["sweep_id"] == sweep["id"])
         again = c.get(sweep["url"]).json()["progress"]["eta_s"]
-        assert 0 < again <= card["eta_s"] <= first <= want  # one estimate, counting down
+        assert 0 < again <= card["eta_s"] <= first  # one estimate, counting down
+        # ... of the work ahead (the busy run, named) and then its own
+        assert [a["id"] for a in view["ahead"]] == [busy["id"]]
+        assert first - view["wait_s"] == pytest.approx(want, rel=1e-6, abs=0.5)
         c.delete(sweep["url"])
         c.delete(busy["url"])
 

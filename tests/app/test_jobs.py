@@ -161,7 +161,9 @@ def test_cancel_stops_the_work(tmp_path):
 
 @pytest.mark.slow
 def test_time_limit_fails_the_job(tmp_path):
-    with make_client(tmp_path, workers=1, job_timeout_s=1.0) as c:
+    # A task's limit is the margin x its expected cost, at least IJL_JOB_TIMEOUT_S
+    # (docs/service.md, Time limits): a margin of 0.01 leaves the 1 s floor.
+    with make_client(tmp_path, workers=1, job_timeout_s=1.0, task_limit_margin=0.01) as c:
         # 60 s of beetle: several times the 1 s limit here (30 s took about 2 s, near enough to 1 s
         # that a faster machine could finish it in time)
         body = wait_job(c, c.post("/api/simulations", json={**BEETLE, "duration": 60}).json()["url"])
