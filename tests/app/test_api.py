@@ -121,7 +121,7 @@ def test_sweep_grid_equals_the_direct_sweep_and_cells_rerun(client):
     r = client.post("/api/sweeps", json={"preset": "fig6_4B", "count": 8})
     assert r.status_code in (200, 202) and r.json()["progress"]["total"] == 64
     body = wait_job(client, r.json()["url"])
-    assert body["status"] == "done" and body["progress"] == {"done": 64, "total": 64, "eta_s": None, "position": None}
+    assert body["status"] == "done" and body["progress"] == {"done": 64, "total": 64, "eta_s": None, "position": None, "wait_s": None, "ahead": []}
     got = np.array([[np.nan if v is None else v for v in row] for row in body["result"]["values"]])
     want = run_sweep(spec).values
     assert np.array_equal(np.isnan(got), np.isnan(want)) and np.allclose(got, want, rtol=0, atol=1e-12, equal_nan=True)
@@ -156,7 +156,7 @@ def test_sweep_progress_stream_ends_done(client):
         events = [line for line in s.iter_lines() if line.startswith("data:")]
     import json
     last = json.loads(events[-1][5:])
-    assert last == {"status": "done", "done": 36, "total": 36, "eta_s": None}
+    assert last == {"status": "done", "done": 36, "total": 36, "eta_s": None, "wait_s": None, "ahead": [], "error": None}
 
 
 @pytest.mark.parametrize("body, field", [

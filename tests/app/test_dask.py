@@ -45,7 +45,7 @@ def test_dask_executor_gives_the_local_results(cluster, tmp_path):
         got_sweep, got_sim = _run_both(dask)
 
     assert want_sweep["status"] == got_sweep["status"] == "done", (want_sweep["error"], got_sweep["error"])
-    assert got_sweep["progress"] == {"done": 64, "total": 64, "eta_s": None, "position": None}
+    assert got_sweep["progress"] == {"done": 64, "total": 64, "eta_s": None, "position": None, "wait_s": None, "ahead": []}
     w, g = _grid(want_sweep["result"]["values"]), _grid(got_sweep["result"]["values"])
     assert w.shape == (8, 8) and np.isfinite(w).all()
     np.testing.assert_allclose(g, w, rtol=0, atol=1e-12)
