@@ -75,6 +75,18 @@ def test_a_queued_map_names_the_work_ahead_of_it(live_server):  # noqa: F811
                 text = tab.page.text_content("#sweep-eta")
                 assert text.startswith("Place 2 in the queue: after Fig. 7.6A: about"), text
                 assert "for this map (ETA:" in text, text
+                tile = "li[data-name='fig7_8_eta_a'] .gallery-status"
+                tab.page.wait_for_function(f"document.querySelector(\"{tile}\").textContent.startsWith('computing')")
+                # Cancelled (by another client): the panel says why and offers Resume; its
+                # gallery card says so too, not "not computed".
+                mine = next(s for s in c.get("/api/sweeps").json()["items"] if s["id"] != ahead["id"])
+                c.delete(mine["url"])
+                tab.page.wait_for_function(
+                    "document.getElementById('sweep-progress-label').textContent.startsWith('Sweep cancelled')")
+                assert "cancelled by a client" in tab.page.text_content("#sweep-progress-label")
+                assert tab.page.locator("#sweep-resume").is_visible()
+                tab.page.wait_for_function(f"document.querySelector(\"{tile}\").textContent.startsWith('cancelled')")
+                assert tab.page.text_content(tile) == "cancelled at 0 / 3: cancelled by a client · click to resume"
                 assert tab.errors == []
             finally:
                 for s in c.get("/api/sweeps").json()["items"]:
