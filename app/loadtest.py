@@ -213,6 +213,9 @@ BEETLE_MAP = "fig7_6_cfe_rmse_deg"
 SECOND_MAP = "fig7_6_p2p_ratio"  # Fig. 7.6B: the same 400 walks read another way
 CLICK_MAP = {"preset": "fig6_4B"}
 ETA_AT = (0.25, 0.5, 0.75)
+#: The criterion of the ETA at those fractions (issue 28, docs/service.md, ETA from the recent
+#: tasks): its error within this fraction of the time really left.
+ETA_TOLERANCE = 0.30
 
 
 def load_average() -> float | None:
@@ -374,8 +377,10 @@ def beetle_report(r: dict) -> str:
                      + (f"{r['eta_first_s']:.0f} s" if r.get("eta_first_s") is not None else "none"))
         for k, e in r.get("eta_errors", {}).items():
             rel = f" ({100 * e['error_rel']:+.0f} %)" if e["error_rel"] is not None else ""
+            met = ("" if e["error_rel"] is None else
+                   f"; within ±{100 * ETA_TOLERANCE:.0f} %: {'met' if abs(e['error_rel']) <= ETA_TOLERANCE else 'NOT met'}")
             lines.append(f"ETA at {k} ({e['done']} cells, {e['at_s']:.0f} s): {e['eta_s']:.0f} s, really "
-                         f"{e['real_s']:.0f} s: error {e['error_s']:+.0f} s{rel}")
+                         f"{e['real_s']:.0f} s: error {e['error_s']:+.0f} s{rel}{met}")
     if "second" in r:
         b = r["second"]
         n = "not counted" if b["cells_computed"] is None else f"{b['cells_computed']} cells computed"
