@@ -15,7 +15,7 @@ from fastapi.staticfiles import StaticFiles
 from app.api.errors import install_error_handlers
 from app.api.limits import BodySizeLimit
 from app.api.security import EdgeGuard, TokenGuard, default_hosts, server_token, viewer_origin
-from app.api.routes import fits, gallery, health, models, presets, scale, simulations, sweeps, traces, viewer
+from app.api.routes import fits, gallery, health, models, presets, report, scale, simulations, sweeps, traces, viewer
 from app.docs_pages import install_docs
 from app.jobs import JobManager
 from app.settings import Settings, get_settings
@@ -84,7 +84,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
                            allow_headers=["*"])
-    for r in (health, models, presets, gallery, simulations, sweeps, traces, fits, scale, viewer):
+    for r in (health, models, presets, gallery, report, simulations, sweeps, traces, fits, scale, viewer):
         app.include_router(r.router, prefix="/api")
 
     @app.get("/", include_in_schema=False)
