@@ -16,6 +16,7 @@ import { onMapClick, clearTrajectories, drawTrajectories, setPendingPoints } fro
 import { runSweep, presetInfo } from "./js/sweep_run.js";
 import { initLevels, renderLevels } from "./js/levels.js";
 import { initPlaceJoint } from "./js/place_joint.js";
+import { presetSource, hasReplicates } from "./js/spread.js";
 
 /** The viewer, the gallery and the comparison panel. */
 function makePanels() {
@@ -37,11 +38,21 @@ function makePanels() {
 /** The preset form, its "Edit as custom sweep", and the custom sweep form. */
 function wireSweepForms(form) {
   fillPresets($("preset-select"), catalog.presets);
-  $("preset-select").addEventListener("change", presetInfo);
+  // Replicates a cell, for a preset whose model runs them (the beetle's chaotic walks).
+  const replicatesField = () => {
+    const p = catalog.presets.find((q) => q.name === $("preset-select").value);
+    const on = hasReplicates(catalog, p);
+    $("preset-replicates").hidden = !on;
+    $("preset-replicates-label").hidden = !on;
+  };
+  $("preset-select").addEventListener("change", () => { presetInfo(); replicatesField(); });
+  replicatesField();
   $("preset-form").addEventListener("submit", (ev) => {
     ev.preventDefault();
     const count = $("preset-count").value ? Number($("preset-count").value) : null;
-    runSweep({ preset: $("preset-select").value, count });
+    const p = catalog.presets.find((q) => q.name === $("preset-select").value);
+    const n = !$("preset-replicates").hidden && $("preset-replicates").value ? Number($("preset-replicates").value) : 1;
+    runSweep(p ? presetSource(p, count, n) : { preset: $("preset-select").value, count });
   });
   $("preset-edit").addEventListener("click", () => {
     const p = catalog.presets.find((q) => q.name === $("preset-select").value);
@@ -80,6 +91,7 @@ function wireOverlays() {
 function sourceOf(state, form) {
   if (state.preset && catalog.presets.some((p) => p.name === state.preset)) {
     $("preset-select").value = state.preset;
+    $("preset-select").dispatchEvent(new Event("change")); // its info and replicates field
     if (state.count) $("preset-count").value = state.count;
     return { preset: state.preset, count: state.count };
   }

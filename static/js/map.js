@@ -145,26 +145,60 @@ function baseLayout(ax, spec) {
   };
 }
 
-/** The map itself over two axes: a heatmap while it fills, contours once complete. */
+/** The map itself over two axes: a heatmap while it fills, contours once complete. Its hover is
+ * the cells' own trace (hoverGrid): plotly bins a contour's hover at arithmetic midpoints,
+ * which on a log axis is not the cell drawn nor the one a click picks. */
 function surfaceTrace(result, ax, z, m) {
   const [a, b] = ax;
-  const flagsT = transpose(result.flags || [], a.values.length, b.values.length);
-  const spread = m.o.spread ? null : spreadOf(result); // the median's range over replicates
-  const text = flagsT.map((row, j) => row.map((c, i) => spreadText(spread, i, j) +
-    (c !== null && c !== m.codes.ok ? `<br>flag: ${m.flagText(c)}` : "")));
-  const unit = result.unit && result.unit !== "1" ? " " + result.unit : "";
   return {
     type: m.o.finished ? "contour" : "heatmap",
     name: "map",
-    x: a.values, y: b.values, z, text,
+    x: a.values, y: b.values, z,
     colorscale: "Portland",
     connectgaps: false,
     contours: { coloring: "fill", showlines: true },
     line: { width: 0.5, color: "rgba(0,0,0,0.25)" },
     ncontours: 18,
     colorbar: { title: { text: m.metricTitle, side: "right" }, thickness: 14, exponentformat: "power" },
-    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.o.label(b.name)} = %{y:.3g}<br>` +
-      `${m.metricName} = %{z:.3g}${unit}%{text}<extra></extra>`,
+    hoverinfo: "skip",
+  };
+}
+
+/** The edges of the cells centred on `values` (ascending): midway between neighbours, in
+ * log10 on a log axis (where the cells are drawn and clicked), half a step beyond the ends. */
+export function cellEdges(values, scale) {
+  const f = scale === "log" ? Math.log10 : (v) => v;
+  const g = scale === "log" ? (v) => 10 ** v : (v) => v;
+  const t = values.map(f);
+  if (t.length === 1) return [g(t[0] - 0.5), g(t[0] + 0.5)];
+  const mid = t.slice(1).map((v, k) => (v + t[k]) / 2);
+  return [2 * t[0] - mid[0], ...mid, 2 * t[t.length - 1] - mid[mid.length - 1]].map(g);
+}
+
+/** What a cell's hover says: its axes (with units), its value (with unit), the replicates'
+ * median and range where it has replicates, and its flag. HTML. */
+function cellText(m, ax, i, j, value, flag, spread) {
+  const [a, b] = ax;
+  const unit = m.unit ? ` ${m.unit}` : "";
+  const computed = value !== null && value !== undefined;
+  const v = computed ? `${fmt(value)}${Number.isFinite(value) ? unit : ""}`
+    : (flag === null || flag === undefined || flag === m.codes.undefined) && !m.o.finished ? "not computed yet" : "undefined";
+  return `${m.o.label(a.name)} = ${fmt(a.values[i])}<br>${m.o.label(b.name)} = ${fmt(b.values[j])}<br>` +
+    `${m.metricName} = ${v}${computed ? spreadText(spread, i, j) : ""}` +
+    (flag !== null && flag !== undefined && flag !== m.codes.ok && flag !== m.codes.undefined ? `<br>flag: ${m.flagText(flag)}` : "");
+}
+
+/** The cells' hover: an invisible heatmap whose bricks are the cells (edges: cellEdges), so
+ * the hover names the cell under the pointer, the one a click picks (map.js cellIndexAt). */
+function hoverGrid(result, ax, z, m) {
+  const [a, b] = ax;
+  const flagsT = transpose(result.flags || [], a.values.length, b.values.length);
+  const spread = m.o.spread ? null : spreadOf(result); // the median's range over replicates
+  const text = z.map((row, j) => row.map((v, i) => cellText(m, ax, i, j, v, flagsT[j][i], spread)));
+  return {
+    type: "heatmap", name: "map cells", x: cellEdges(a.values, a.scale), y: cellEdges(b.values, b.scale),
+    z: z.map((row) => row.map((v) => (v === null || v === undefined ? 0 : 1))), text, opacity: 0, showscale: false,
+    colorscale: [[0, "#000"], [1, "#000"]], hoverlabel: { align: "left" }, hovertemplate: "%{text}<extra></extra>",
   };
 }
 
@@ -254,7 +288,8 @@ function thesisLayer(result, ax, o) {
     const values = metric === result.spec.metric ? result.values : (result.extra || {})[metric];
     return values ? transpose(values, a.values.length, b.values.length) : null;
   };
-  return thesisTraces(o.thesis.claims, ax, { grid, label: o.label, metricLabel: o.isoLabel || ((name) => name) });
+  return thesisTraces(o.thesis.claims, ax, { grid, label: o.label, metricLabel: o.isoLabel || ((name) => name),
+                                            metricUnit: o.metricUnit || (() => "") });
 }
 
 /** Traces, shapes and annotations of a map over two axes. */
@@ -266,6 +301,7 @@ function twoAxisMap(result, ax, m, fig) {
   const surface = surfaceTrace(result, ax, z, m);
   fig.data.push(surface);
   if (!m.o.finished) partialLayer(result, ax, z, m, surface, fig);
+  fig.data.push(hoverGrid(result, ax, z, m));
   // Labels set off the axes so the corner's first x and y ticks (10⁻¹, 10⁻²) do not touch.
   fig.layout.yaxis = { type: b.scale === "log" ? "log" : "linear", title: { text: "" }, exponentformat: "power",
                        zeroline: false, ticklabelstandoff: 6 };
@@ -414,6 +450,7 @@ export function mapFigure(result, o) {
   const metricName = o.metricLabel || spec.metric;
   const m = {
     o, codes: o.flagCodes, metricName, metricTitle: `${metricName}${unitSuffix(result.unit)}`,
+    unit: result.unit && result.unit !== "1" ? result.unit : "",
     flagged: flaggedCells(result, o.finished, o.flagCodes), flagText: (code) => shortFlag(result.flag_names, code),
   };
   const fig = { data: [], shapes: [], annotations: [], layout: baseLayout(ax, spec) };

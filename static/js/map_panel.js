@@ -1,11 +1,12 @@
-// The map panel: the regime map of the sweep shown, its title, flags, downloads, progress bar
-// and the thesis's claims on it.
+// The map panel: the regime map of the sweep shown, its title, flags, downloads, progress bar,
+// the thesis's claims on it and the reproduction report's rows of its figure (GET
+// /api/report/checks?figure=...: where our map and the thesis part).
 
 import { api, isTerminal } from "./api.js";
 import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
 import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted, paramInfo as declared } from "./registry.js";
-import { $, PLOT_CONFIG, fileName } from "./util.js";
+import { $, el, PLOT_CONFIG, fileName } from "./util.js";
 import { catalog, view, panels, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
 import { spreadOf, spreadResult } from "./spread.js";
 import { asConditions, clickValue, conditionsOf, isConditions } from "./conditions.js";
@@ -28,6 +29,7 @@ function mapOptions(result, div) {
     metricLabel: spread ? `range of ${metricLabel(spec.model, spec.metric)} over replicates`
       : metricLabel(spec.model, spec.metric),
     isoLabel: (name) => metricLabel(spec.model, name),
+    metricUnit: (name) => (metricInfo(catalog, spec.model, name) || {}).unit || "",
     flagCodes: catalog.flag_codes,
     // The thesis's layer and our labels read the metric itself, not its spread.
     thesis: spread ? null : view.thesis,
@@ -39,6 +41,20 @@ function mapOptions(result, div) {
     plotWidth: div.clientWidth - 130,
     plotHeight: div.clientHeight,
   };
+}
+
+/** The pointer's position of a plotly click in data units ({x, y}; a log axis's data value,
+ * not its log10), or null when it has no mouse event or lies outside the plot area. */
+function pointerData(gd, ev) {
+  const e = ev && ev.event;
+  const fl = gd._fullLayout;
+  const area = gd.querySelector(".nsewdrag");
+  if (!e || !fl || !fl.xaxis || !area || !Number.isFinite(e.clientX)) return null;
+  const box = area.getBoundingClientRect();
+  const px = e.clientX - box.left;
+  const py = e.clientY - box.top;
+  if (px < 0 || py < 0 || px > box.width || py > box.height) return null;
+  return { x: fl.xaxis.p2c(px), y: fl.yaxis ? fl.yaxis.p2c(py) : null };
 }
 
 /** Whether the map shows its replicates' spread (max − min) instead of their median. */
@@ -71,7 +87,11 @@ export function drawMap() {
     div.dataset.bound = "1";
     div.on("plotly_click", (ev) => {
       const shown = view.sweep && view.sweep.result;
-      clickHandler(shown && isConditions(shown) ? clickValue(ev, conditionsOf(shown, catalog)) : ev);
+      if (shown && isConditions(shown)) { clickHandler(clickValue(ev, conditionsOf(shown, catalog))); return; }
+      // The cell under the pointer, not the point plotly picked (a regime label's square, a
+      // thesis marker or a clicked-cell ring sits over cells of its own).
+      const at = pointerData(div, ev);
+      clickHandler(at ? { points: [at] } : ev);
     });
     div.on("plotly_relayout", onMapRelayout);
   }
@@ -158,7 +178,61 @@ export async function loadThesis(id) {
     view.thesis = t;
     renderClaims();
     drawMap();
+    loadReport(id, t.figure);
   } catch { /* a map without its layer is still a map */ }
+}
+
+/** The report's rows of `figure` ("Fig. 7.6A") beside the map of sweep `id`. */
+async function loadReport(id, figure) {
+  let rows = null;
+  let problem = "";
+  if (figure && /^Figs?\.\s*\d+\.\d+[A-Z]?$/.test(figure)) {
+    try {
+      rows = await api(`/api/report/checks?figure=${encodeURIComponent(figure)}`);
+    } catch (err) {
+      problem = (err.problems || []).map((p) => p.reason).join("; ") || String(err.message || err);
+    }
+  }
+  if (!view.sweep || view.sweep.id !== id) return;
+  renderReport(figure, rows, problem);
+}
+
+const VERDICT_CLASS = { reproduced: "ok", "partly reproduced": "partly", "not reproduced": "no", "n/a": "na" };
+
+function reportRow(c) {
+  const tr = el("tr", { class: `verdict-${VERDICT_CLASS[c.verdict] || "na"}` });
+  const claim = el("td");
+  const q = el("q", {}, c.quote);
+  const ours = el("span", { class: "hint" }, ` (${c.section}; checked: ${c.claim})`);
+  claim.append(q, ours);
+  tr.append(claim, el("td", {}, c.thesis), el("td", {}, c.ours), el("td", { class: "verdict" }, c.verdict));
+  return tr;
+}
+
+/** The report's rows of the figure shown (built after the claims list on first use): the
+ * claim in the thesis's words, the thesis's value, ours and the verdict; a line saying why
+ * when the report's data is not there. */
+export function renderReport(figure, body, problem = "") {
+  let box = $("report-rows");
+  if (!box) {
+    box = el("details", { id: "report-rows", open: "" });
+    const summary = el("summary", {}, "Where our map and the thesis part (the reproduction report)");
+    const table = el("table", { class: "report-table" });
+    const head = el("tr");
+    for (const h of ["The thesis says", "Thesis", "Ours", "Verdict"]) head.append(el("th", { scope: "col" }, h));
+    table.append(el("thead"), el("tbody"));
+    table.tHead.append(head);
+    box.append(summary, el("p", { class: "hint", id: "report-note" }), table);
+    $("thesis-details").after(box);
+  }
+  const checks = (body && body.checks) || [];
+  box.hidden = !figure;
+  box.querySelector("tbody").replaceChildren(...checks.map(reportRow));
+  box.querySelector("table").hidden = !checks.length;
+  box.querySelector("#report-note").textContent = problem ? `The report's rows are not available: ${problem}`
+    : !checks.length ? `The reproduction report has no check of ${figure}.`
+    : `${checks.length} check${checks.length > 1 ? "s" : ""} of ${figure} in docs/reproduction.md (generated ` +
+      `${body.generated}, code digest ${body.digest}${body.small ? ", a reduced run" : ""}).`;
 }
 
 function claimItem(c) {
@@ -187,6 +261,7 @@ export function renderClaims() {
   $("thesis-claims").replaceChildren(...claims.map(claimItem));
   const regimes = t && t.regimes;
   $("thesis-none").hidden = claims.length > 0;
+  if (!t && $("report-rows")) $("report-rows").hidden = true; // another map: its rows come with its layer
   $("regime-criterion").textContent = regimes && regimes.labels.length
     ? `Our regime labels (${regimes.labels.map((r) => r.name).join(", ")}) are read off our map: ${regimes.criterion}.` : "";
 }

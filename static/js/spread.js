@@ -32,3 +32,18 @@ export function spreadText(s, i, j = null) {
   const hi = j === null ? s.max[i] : (s.max[i] || [])[j];
   return `<br>median of ${s.n} replicates, range ${fmt(lo)} – ${fmt(hi)}`;
 }
+
+/** The sweep source of preset `p` ({name, model, spec} of GET /api/presets) at `count` cells
+ * per axis (null: the preset's) with `n` replicates a cell: the preset itself for one, else its
+ * spec (which names the preset, so the thesis's layer stays) with `replicates` set. */
+export function presetSource(p, count, n) {
+  if (!(n > 1)) return { preset: p.name, count };
+  const axes = p.spec.axes.map((a) => (count ? { ...a, count } : a));
+  return { spec: { ...p.spec, axes, replicates: n } };
+}
+
+/** Whether preset `p`'s model runs replicates (GET /api/models `replicate_param`). */
+export function hasReplicates(catalog, p) {
+  const m = p && catalog.models && (catalog.models[p.model] || null);
+  return !!(m && m.replicate_param);
+}

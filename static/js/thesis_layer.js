@@ -28,12 +28,29 @@ function hoverOf(c) {
   return `<b>Thesis, ${esc(c.section)}</b><br>${wrap(`“${c.quote}”`)}${note}<extra></extra>`;
 }
 
+const num = (v) => String(Number(Number(v).toPrecision(3)));
+
+/** A thesis contour's legend entry: "Thesis: ε<sub>CFe</sub> = 3 deg", and where our map (`z`,
+ * rows of cells) never reaches the level, so nothing is drawn, why: ": not reached, our least
+ * is 4.5 deg" (or "our greatest"). */
+export function contourName(c, z, metric, unit) {
+  const u = unit && unit !== "1" ? ` ${unit}` : "";
+  const name = `Thesis: ${metric} = ${num(c.level)}${u}`;
+  const values = z.flat().filter((v) => v !== null && Number.isFinite(v));
+  if (!values.length) return name;
+  const lo = Math.min(...values);
+  const hi = Math.max(...values);
+  if (c.level < lo) return `${name}: not reached, our least is ${num(lo)}${u}`;
+  if (c.level > hi) return `${name}: not reached, our greatest is ${num(hi)}${u}`;
+  return name;
+}
+
 /**
  * Traces of the claims on a map with axes `ax` ([{name, scale, values}]). `grid(metric)` gives
  * the z grid (rows = y) of a metric the map records, or null. `label(name)` a parameter's
- * HTML symbol; `metricLabel(name)` a metric's.
+ * HTML symbol; `metricLabel(name)` a metric's; `metricUnit(name)` its unit ("deg"; "1": none).
  */
-export function thesisTraces(claims, ax, { grid, label, metricLabel }) {
+export function thesisTraces(claims, ax, { grid, label, metricLabel, metricUnit = () => "" }) {
   const data = [];
   if (ax.length !== 2) return data;
   const [a, b] = ax;
@@ -56,12 +73,15 @@ export function thesisTraces(claims, ax, { grid, label, metricLabel }) {
     } else if (c.kind === "contour") {
       const z = grid(c.metric);
       if (!z) continue;
-      // White dashes (as the thesis draws them) over a dark casing: the casing is the legend's
-      // swatch, visible on the white page where a white one would not be.
-      const contour = { ...common, type: "contour", x: a.values, y: b.values, z, autocontour: false,
-                        name: `Thesis: ${metricLabel(c.metric)} = ${c.level}`,
+      // A contour covers the whole grid: with a hovertemplate plotly would show its quote over
+      // every cell (hoverinfo "skip" does not stop a template), so it has none; its quote is in
+      // the claims list, its legend says whether our map reaches its level.
+      const contour = { ...common, hovertemplate: undefined, hoverlabel: undefined, type: "contour", x: a.values, y: b.values, z, autocontour: false,
+                        name: contourName(c, z, metricLabel(c.metric), metricUnit(c.metric)),
                         contours: { start: c.level, end: c.level, size: 1, coloring: "lines" }, showscale: false,
                         hoverinfo: "skip" };
+      // White dashes (as the thesis draws them) over a dark casing: the casing is the legend's
+      // swatch, visible on the white page where a white one would not be.
       data.push({ ...contour, colorscale: [[0, "#222222"], [1, "#222222"]],
                   line: { width: 4.5, dash: "dash", color: "#222222" } });
       data.push({ ...contour, showlegend: false, colorscale: [[0, "#ffffff"], [1, "#ffffff"]],
