@@ -134,6 +134,7 @@ def test_a_click_inside_a_regime_labels_box_picks_the_cell_under_the_pointer(tab
     xs, ys = result["axes"]["eta_a"], result["axes"]["eta_j"]
     lx, ly = label["at"]["eta_a"], label["at"]["eta_j"]
     px, py = cell_pixel(tab.page, "map", lx, ly, dx=12, dy=-12)  # inside the square, a cell up and right
+    px, py = round(px), round(py)  # a mouse event's position is in whole pixels
     # The data point under that pixel, from the axis ranges alone: its nearest cell in log10.
     g = tab.page.evaluate("""(() => { const gd = document.getElementById('map');
         const b = gd.querySelector('.nsewdrag').getBoundingClientRect();
