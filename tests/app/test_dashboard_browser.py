@@ -168,7 +168,7 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
         return {z: main.z, x: main.x, y: main.y, types: [gd._fullLayout.xaxis.type, gd._fullLayout.yaxis.type],
                 shapes: gd.layout.shapes.map(s => ({x0: s.x0, y0: s.y0, xref: s.xref, yref: s.yref, dash: s.line.dash})),
                 regimes: gd.data.filter(t => t.legendgroup === 'regimes').map(t => t.text[0]),
-                colorbar: main.colorbar.title.text, hover: main.hovertemplate};
+                colorbar: main.colorbar.title.text, hover: gd.data.find(t => t.name === 'map cells').text[0][0]};
     })()""")
     nx, ny = (a["count"] for a in spec["axes"])
     assert len(fig["z"]) == ny and all(len(row) == nx for row in fig["z"])
@@ -184,7 +184,8 @@ def test_preset_map_renders_as_the_thesis_draws_it(tab, live_server):
     assert dashed == {("x", 1), ("y", 1)}  # 1 lies inside both axes
     assert {"<b>I</b>", "<b>II</b>", "<b>III</b>"} <= set(fig["regimes"])
     assert result["unit"] in fig["colorbar"]
-    assert all(part in fig["hover"] for part in ("%{x", "%{y", "%{z", result["unit"]))
+    # A cell's hover (the cells' own trace, map.js hoverGrid): both axes, the value and its unit.
+    assert fig["hover"].count(" = ") == 3 and fig["hover"].split("<br>")[2].endswith(result["unit"]), fig["hover"]
     assert tab.page.inner_text("#map-backend") == ""  # a model with one engine names none
     assert tab.errors == []
 
@@ -634,8 +635,8 @@ def test_the_thesis_layer_on_a_fig7_6_map(tab, live_server):
     assert (min(roi["x"]), max(roi["x"]), min(roi["y"]), max(roi["y"])) == (0.8, 2.0, 1.0, 10.0)
     title = tab.page.inner_text("#map-title")
     assert "mean_speed_cm_s" not in title and "v̄" in title
-    main = tab.page.evaluate("(() => { const t = document.getElementById('map').data[0]; "
-                             "return [t.colorbar.title.text, t.hovertemplate]; })()")
+    main = tab.page.evaluate("(() => { const d = document.getElementById('map').data; "
+                             "return [d[0].colorbar.title.text, d.find(t => t.name === 'map cells').text[0][0]]; })()")
     axes_titles = tab.page.evaluate("[document.getElementById('map').layout.xaxis.title.text, "
                                     "document.getElementById('map').layout.yaxis.title.text]")
     for text in (*main, *axes_titles):

@@ -179,9 +179,9 @@ def test_fig7_6s_page_shows_its_report_rows_and_replicates_in_the_hover(tab, liv
     f, s = result["axes"]["f_hz"], result["axes"]["S_mass"]
     lo, hi = result["extra"]["cfe_rmse_deg_min"], result["extra"]["cfe_rmse_deg_max"]
     tab.page.locator("#map").scroll_into_view_if_needed()
-    for i, j in ((0, 0), (1, 1)):
+    for i, j in ((0, 0), (1, 0)):  # the bottom corners (plotly's mode bar sits at the top right)
         v = result["values"][i][j]
-        text = hover_text(tab.page, "map", *cell_pixel(tab.page, "map", f[i], s[j], dx=2 - 4 * i, dy=4 * j - 2))
+        text = hover_text(tab.page, "map", *cell_pixel(tab.page, "map", f[i], s[j], dx=3 - 6 * i, dy=-3))
         if v is None:
             assert "undefined" in text, text
             continue
