@@ -188,3 +188,29 @@ def test_fig7_6s_page_shows_its_report_rows_and_replicates_in_the_hover(tab, liv
         assert f"= {js3(v)} deg" in text and "median of 2 replicates" in text, text
         assert f"range {js3(lo[i][j])} – {js3(hi[i][j])}" in text, text
     assert tab.errors == []
+
+
+def test_the_preset_form_asks_a_chapter_7_map_with_replicates(tab, live_server):
+    """The form offers replicates for a model whose runs have them (the beetle) and none for a
+    deterministic one; asked for, the request is the preset's spec (naming the preset) with them."""
+    tab.open(live_server)
+    tab.page.select_option("#preset-select", "fig6_4B")
+    assert tab.page.locator("#preset-replicates").is_hidden()
+    tab.page.select_option("#preset-select", FIG7_6A)
+    assert tab.page.locator("#preset-replicates").is_visible()
+    tab.page.fill("#preset-count", "2")
+    tab.page.fill("#preset-replicates", "3")
+    with tab.page.expect_response(lambda r: r.url.endswith("/api/sweeps") and r.request.method == "POST") as resp:
+        tab.page.click("#preset-run")
+    body = resp.value.request.post_data_json
+    spec = body["spec"]
+    want = preset(live_server, FIG7_6A)["spec"]
+    assert spec["replicates"] == 3 and spec["preset"] == FIG7_6A and spec["title"] == want["title"]
+    assert [a["count"] for a in spec["axes"]] == [2, 2]
+    assert [(a["name"], a["start"], a["stop"]) for a in spec["axes"]] == [(a["name"], a["start"], a["stop"]) for a in want["axes"]]
+    job_id = resp.value.json()["id"]
+    with live_server.api() as c:  # the server took it as a map with replicates; stop its work
+        job = c.get(f"/api/sweeps/{job_id}").json()
+        c.delete(f"/api/sweeps/{job_id}")
+    assert job["result"]["spec"]["replicates"] == 3
+    assert tab.errors == []
