@@ -199,14 +199,16 @@ async function loadReport(id, figure) {
 
 const VERDICT_CLASS = { reproduced: "ok", "partly reproduced": "partly", "not reproduced": "no", "n/a": "na" };
 
-function reportRow(c) {
-  const tr = el("tr", { class: `verdict-${VERDICT_CLASS[c.verdict] || "na"}` });
-  const claim = el("td");
-  const q = el("q", {}, c.quote);
-  const ours = el("span", { class: "hint" }, ` (${c.section}; checked: ${c.claim})`);
-  claim.append(q, ours);
-  tr.append(claim, el("td", {}, c.thesis), el("td", {}, c.ours), el("td", { class: "verdict" }, c.verdict));
-  return tr;
+/** One check as a list item: its verdict, the thesis's words (once for a run of checks on the
+ * same sentence), where it stands, what we checked, the thesis's value and ours. */
+function reportItem(c, sameQuote) {
+  const li = el("li", { class: `report-check verdict-${VERDICT_CLASS[c.verdict] || "na"}` });
+  li.append(el("strong", { class: "check-verdict" }, c.verdict), " ");
+  li.append(sameQuote ? el("span", { class: "check-quote hint" }, "(the same sentence)")
+    : el("q", { class: "check-quote" }, c.quote));
+  li.append(el("span", { class: "hint" }, ` (${c.section}) checked: ${c.claim}.`), el("br"));
+  li.append("Thesis: ", el("span", { class: "check-thesis" }, c.thesis), " · Ours: ", el("span", { class: "check-ours" }, c.ours));
+  return li;
 }
 
 /** The report's rows of the figure shown (built after the claims list on first use): the
@@ -216,19 +218,13 @@ export function renderReport(figure, body, problem = "") {
   let box = $("report-rows");
   if (!box) {
     box = el("details", { id: "report-rows", open: "" });
-    const summary = el("summary", {}, "Where our map and the thesis part (the reproduction report)");
-    const table = el("table", { class: "report-table" });
-    const head = el("tr");
-    for (const h of ["The thesis says", "Thesis", "Ours", "Verdict"]) head.append(el("th", { scope: "col" }, h));
-    table.append(el("thead"), el("tbody"));
-    table.tHead.append(head);
-    box.append(summary, el("p", { class: "hint", id: "report-note" }), table);
+    box.append(el("summary", {}, "Where our map and the thesis part (the reproduction report)"),
+               el("p", { class: "hint", id: "report-note" }), el("ul", { class: "claims report-checks" }));
     $("thesis-details").after(box);
   }
   const checks = (body && body.checks) || [];
   box.hidden = !figure;
-  box.querySelector("tbody").replaceChildren(...checks.map(reportRow));
-  box.querySelector("table").hidden = !checks.length;
+  box.querySelector("ul").replaceChildren(...checks.map((c, k) => reportItem(c, k > 0 && checks[k - 1].quote === c.quote)));
   box.querySelector("#report-note").textContent = problem ? `The report's rows are not available: ${problem}`
     : !checks.length ? `The reproduction report has no check of ${figure}.`
     : `${checks.length} check${checks.length > 1 ? "s" : ""} of ${figure} in docs/reproduction.md (generated ` +

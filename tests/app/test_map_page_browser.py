@@ -166,14 +166,16 @@ def test_fig7_6s_page_shows_its_report_rows_and_replicates_in_the_hover(tab, liv
     spec["replicates"] = 2
     tab.open(live_server, to_hash(spec))
     tab.wait_map_done()
-    tab.page.wait_for_function("document.querySelectorAll('#report-rows tbody tr').length > 0", timeout=60_000)
-    rows = tab.page.evaluate("[...document.querySelectorAll('#report-rows tbody tr')].map(r => "
-                             "[...r.children].map(td => td.textContent))")
+    tab.page.wait_for_function("document.querySelectorAll('#report-rows li.report-check').length > 0", timeout=60_000)
+    rows = tab.page.evaluate("[...document.querySelectorAll('#report-rows li.report-check')].map(li => ['quote', 'thesis', 'ours', "
+                             "'verdict'].map(k => li.querySelector('.check-' + k).textContent))")
     with live_server.api() as c:
         checks = c.get("/api/report/checks", params={"figure": "Fig. 7.6A"}).json()["checks"]
         result = c.get(f"/api/sweeps/{tab.state()['sweepId']}").json()["result"]
     assert [r[3] for r in rows] == [c["verdict"] for c in checks]
-    assert all(c["quote"] in r[0] and r[1] == c["thesis"] and r[2] == c["ours"] for r, c in zip(rows, checks))
+    for k, (r, c) in enumerate(zip(rows, checks)):  # a sentence once for a run of checks on it
+        assert r[0] == (c["quote"] if k == 0 or checks[k - 1]["quote"] != c["quote"] else "(the same sentence)")
+        assert r[1] == c["thesis"] and r[2] == c["ours"]
     assert any("3°" in r[0] for r in rows)  # the ε = 3° contour's checks
     # The hover of a cell: its median and its replicates' range.
     f, s = result["axes"]["f_hz"], result["axes"]["S_mass"]
