@@ -331,7 +331,7 @@ function oneAxisMap(result, ax, m, fig) {
   fig.data.push({
     type: "scatter", mode: "lines+markers", name: "map", x: a.values, y: result.values,
     line: { color: "#1f4e9c" }, marker: { size: 6 }, text: a.values.map((_, i) => spreadText(spread, i)),
-    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.metricName} = %{y:.3g}%{text}<extra></extra>`,
+    hovertemplate: `${m.o.label(a.name)} = %{x:.3g}<br>${m.metricName} = %{y:.3g}${m.unit ? ` ${m.unit}` : ""}%{text}<extra></extra>`,
   });
   fig.layout.yaxis = { title: { text: m.metricTitle }, exponentformat: "power" };
   if (m.flagged.length) {
