@@ -7,6 +7,9 @@ from __future__ import annotations
 from sim.data import thesis
 
 SEC = "sec. 7.2.3"
+#: The same section, naming the figure its whole-map checks are read from (the page lists a
+#: figure's checks by the figure its section or claim names).
+SEC_FIG7_6 = SEC + ", Fig. 7.6"
 BODY = thesis.BODY_LENGTH_CM
 EPS = thesis.CFE_RMSE_CONTOUR_DEG
 P2P_LOW, P2P_HIGH = thesis.P2P_RATIO_BAND

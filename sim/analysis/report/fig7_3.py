@@ -149,7 +149,7 @@ def fig7_3_cells(small: bool) -> tuple[int, int]:
     return (8, 5) if small else (32, 12)
 
 
-_SEC_722 = "sec. 7.2.2"
+_SEC_722 = "sec. 7.2.2, Fig. 7.3"
 _QUOTE_7_3 = {
     "A": "Under sinusoidal activation, the transition from Regime I to Regime II occurred at an approximately "
          "constant passive stiffness-to-damping ratio (η_j ≈ 10), resulting in an almost horizontal transition "

@@ -51,16 +51,16 @@ def _map_region_checks(f, sm, eps, p2p, tilt, roi) -> tuple[Check, Check]:
     (f0, f1), (s0, s1) = thesis.ROI_F_HZ, thesis.ROI_S_MASS
     if not np.isfinite(eps).any():  # no cell keeps its body upright: nothing tracks
         none = "no cell keeps the body within 30° of level, so no cell's tracking counts"
-        return (Check(claim="ε = 3° contour encloses the region of interest", section=W.SEC, quote=W.QUOTE_EPS,
+        return (Check(claim="ε = 3° contour encloses the region of interest", section=W.SEC_FIG7_6, quote=W.QUOTE_EPS,
                       thesis=f"ε < {W.EPS:g}° for f = {f0:g}-{f1:g} Hz, S_mass = {s0:g}-{s1:g}", ours=none,
                       criterion=_share_criterion(f"ε < {W.EPS:g}°"), verdict=share(0, roi.sum())),
-                Check(claim="P2P ratio ≈ 1 in the region of interest", section=W.SEC, quote=W.QUOTE_P2P,
+                Check(claim="P2P ratio ≈ 1 in the region of interest", section=W.SEC_FIG7_6, quote=W.QUOTE_P2P,
                       thesis="close to one at low S_mass", ours=none,
                       criterion=_share_criterion(f"a P2P ratio within {W.P2P_LOW:g}-{W.P2P_HIGH:g}"),
                       verdict=share(0, roi.sum())))
     i, j = np.unravel_index(np.nanargmin(eps), eps.shape)
     eps_row = Check(
-        claim="ε = 3° contour encloses the region of interest", section=W.SEC, quote=W.QUOTE_EPS,
+        claim="ε = 3° contour encloses the region of interest", section=W.SEC_FIG7_6, quote=W.QUOTE_EPS,
         thesis=f"ε < {W.EPS:g}° for f = {f0:g}-{f1:g} Hz, S_mass = {s0:g}-{s1:g}",
         ours=f"{int(below3.sum())} of {eps.size} cells have ε < 3° ({int((below3 & roi).sum())} of the "
              f"{int(roi.sum())} in the region); ε spans {np.nanmin(eps):.2f}-{np.nanmax(eps):.2f}°, least at "
@@ -69,7 +69,7 @@ def _map_region_checks(f, sm, eps, p2p, tilt, roi) -> tuple[Check, Check]:
         criterion=_share_criterion(f"ε < {W.EPS:g}°"), verdict=share((below3 & roi).sum(), roi.sum()))
     rows = np.nonzero(near1)[0]
     p2p_row = Check(
-        claim="P2P ratio ≈ 1 in the region of interest", section=W.SEC, quote=W.QUOTE_P2P,
+        claim="P2P ratio ≈ 1 in the region of interest", section=W.SEC_FIG7_6, quote=W.QUOTE_P2P,
         thesis="close to one at low S_mass",
         ours=f"P2P ratio {_span(p2p, np.ones_like(roi))} on the map ({_span(p2p, roi)} in the region; upright "
              "cells only): the P2P = 1 contour "
@@ -92,14 +92,14 @@ def _map_speed_checks(f, sm, v, d) -> tuple[Check, Check, Check]:
     band = (f >= 3.5) & (f <= 5.5)
     neg = d < 0
     return (
-        Check(claim="speed roughly linear in f, 0.1-4 Hz", section=W.SEC, quote=W.QUOTE_LINEAR, thesis="linear",
+        Check(claim="speed roughly linear in f, 0.1-4 Hz", section=W.SEC_FIG7_6, quote=W.QUOTE_LINEAR, thesis="linear",
               ours=f"S_mass = {sm[s1]:g}: slope {slope:.2f} cm/s per Hz, R² = {r2:.2f} over {int(lin.sum())} "
                    "frequencies",
               criterion="a rising line with R² > 0.8", verdict=verdict(bool(slope > 0 and r2 > 0.8))),
-        Check(claim="speed falls with S_mass", section=W.SEC, quote=W.QUOTE_MASS, thesis="falls",
+        Check(claim="speed falls with S_mass", section=W.SEC_FIG7_6, quote=W.QUOTE_MASS, thesis="falls",
               ours=f"speed falls with S_mass (rank correlation < 0) at {sum(falls)} of {len(f)} frequencies",
               criterion="at 80 % of the frequencies", verdict=verdict(sum(falls) >= 0.8 * len(f))),
-        Check(claim="d_fwd turns negative near 4-5 Hz", section=W.SEC, quote=W.QUOTE_BACKWARD, thesis="negative",
+        Check(claim="d_fwd turns negative near 4-5 Hz", section=W.SEC_FIG7_6, quote=W.QUOTE_BACKWARD, thesis="negative",
               ours=f"{int((neg & band[:, None]).sum())} of {int(band.sum() * len(sm))} cells at f = 3.5-5.5 Hz end "
                    f"behind their start; {int(neg.sum())} on the whole map, at f = "
                    + (", ".join(f"{x:.2g}" for x in np.unique(f[np.nonzero(neg)[0]])) or "none") + " Hz",
@@ -175,7 +175,7 @@ def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
     f8 = thesis.FASTEST_F_HZ[0] - 0.5  # the map's 7.8 and 10 Hz columns are "f ≈ 8–10 Hz"
     fast_cols = fastest[moving] >= f8
     return (
-        Check(claim="ε converges to zero at the lowest frequency", section=W.SEC, quote=W.QUOTE_ZERO,
+        Check(claim="ε converges to zero at the lowest frequency", section=W.SEC_FIG7_6, quote=W.QUOTE_ZERO,
               thesis=f"ε → 0 at f = {f.min():g} Hz",
               ours=f"ε {_span(eps, low_f)}° along f = {f.min():.2g} Hz "
                    f"({int((eps[low_f] < W.ZERO_EPS_DEG).sum())} of {int(low_f.sum())} cells under "
@@ -183,26 +183,26 @@ def _map_failure_checks(f, sm, eps, p2p, v, d) -> tuple[Check, ...]:
               criterion=f"ε under {W.ZERO_EPS_DEG:g}° in more than half of the lowest frequency's cells "
                         "(partly: some)",
               verdict=share(int((eps[low_f] < W.ZERO_EPS_DEG).sum()), int(low_f.sum()))),
-        Check(claim="at low S_mass and high f: ε of 15-20° with the amplitude kept (phase lag)", section=W.SEC,
+        Check(claim="at low S_mass and high f: ε of 15-20° with the amplitude kept (phase lag)", section=W.SEC_FIG7_6,
               quote=W.QUOTE_LAG, thesis=f"ε {lo:g}-{hi:g}°, P2P ≈ 1 at f ≥ 5 Hz, S_mass ≤ 3",
               ours=f"ε {_span(eps, lag)}°, P2P {_span(p2p, lag)} over the {_cells(lag)} at f ≥ 5 Hz, S_mass ≤ 3; "
                    f"{int((in_lag & near1 & lag).sum())} with both",
               criterion=f"ε within {lo:g}-{hi:g}° and P2P within {W.P2P_LOW:g}-{W.P2P_HIGH:g} in more than half of "
                         "those cells (partly: some)", verdict=share(int((in_lag & near1 & lag).sum()), int(lag.sum()))),
-        Check(claim="P2P ratio near zero at high S_mass and high f", section=W.SEC, quote=W.QUOTE_P2P_ZERO,
+        Check(claim="P2P ratio near zero at high S_mass and high f", section=W.SEC_FIG7_6, quote=W.QUOTE_P2P_ZERO,
               thesis="P2P/P2P_target → 0 at S_mass 10-20, f 5-10 Hz",
               ours=f"P2P {_span(p2p, zero)} over the {_cells(zero)} there; "
                    f"{int((p2p[zero] < W.P2P_NEAR_ZERO).sum())} under {W.P2P_NEAR_ZERO:g}",
               criterion=f"P2P ratio under {W.P2P_NEAR_ZERO:g} in more than half of those cells (partly: some)",
               verdict=share(int((p2p[zero] < W.P2P_NEAR_ZERO).sum()), int(zero.sum()))),
-        Check(claim="beyond S_mass ≈ 5 the load stops forward progression", section=W.SEC, quote=W.QUOTE_SUPPRESS,
+        Check(claim="beyond S_mass ≈ 5 the load stops forward progression", section=W.SEC_FIG7_6, quote=W.QUOTE_SUPPRESS,
               thesis="almost no forward progression at S_mass > 5",
               ours=f"{int((stalled & heavy).sum())} of the {_cells(heavy)} at S_mass > 5 end less than a body length "
                    f"({W.BODY:g} cm) ahead (at S_mass ≤ 5: {int((stalled & ~heavy).sum())} of "
                    f"{int((~heavy).sum())})",
               criterion="d_fwd under a body length in more than half of the cells at S_mass > 5 (partly: some)",
               verdict=share(int((stalled & heavy).sum()), int(heavy.sum()))),
-        Check(claim="the speed is highest at f ≈ 8-10 Hz", section=W.SEC, quote=W.QUOTE_FASTEST,
+        Check(claim="the speed is highest at f ≈ 8-10 Hz", section=W.SEC_FIG7_6, quote=W.QUOTE_FASTEST,
               thesis="fastest at f ≈ 8-10 Hz",
               ours=f"the fastest frequency of each S_mass ≤ 10 column: " + ", ".join(f"{x:.2g}" for x in fastest[moving])
                    + f" Hz ({int(fast_cols.sum())} of {int(moving.sum())} at f ≥ {f8:g} Hz)",
