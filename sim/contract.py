@@ -72,7 +72,9 @@ class Metric:
     ``needs_param``: a stimulus parameter the metric needs (``f_hat``: measured per period);
     ``needs_trace``: a reference trajectory (the RMSE of eq. 5.1); ``on_demand``: a sweep of a
     model whose runs measure every metric at once measures this one only when it maps it (its
-    runs cost more: the beetle's torque budget and self-contacts)."""
+    runs cost more: the beetle's torque budget and self-contacts); ``iso_option``: the metric
+    option (:class:`MetricOptions`) that, when set, asks a two-axis map of this metric for its
+    iso line at that level."""
 
     name: str
     symbol: str
@@ -83,8 +85,11 @@ class Metric:
     needs_param: str = ""
     needs_trace: bool = False
     on_demand: bool = False
+    iso_option: str = ""
 
     def __post_init__(self):
+        if self.iso_option and self.iso_option not in infos(MetricOptions):
+            raise ValueError(f"metric {self.name!r}: iso_option {self.iso_option!r} is no metric option")
         if (self.compute is None) == (self.of_run is None):
             raise ValueError(f"metric {self.name!r}: declare exactly one of compute (a batch of trajectories) "
                              "or of_run (one recorded run)")
@@ -200,6 +205,44 @@ class StimulusKind:
 
 
 @dataclass(frozen=True, kw_only=True)
+class Scale:
+    """How a model places a physical joint on its groups ("place my joint", POST /api/scale):
+    ``inputs`` the physical parameters by flat name (CGS, ``tau`` [s]), ``to_groups(physical,
+    convention)`` their groups, ``from_groups(groups, scales)`` a physical joint of those groups
+    (flat names, CGS) given the scales L0 [cm], beta_max [dyn s/cm], tau [s], l [cm], g [cm/s^2]."""
+
+    inputs: dict[str, ParamInfo]
+    to_groups: Callable[[dict, str], dict]
+    from_groups: Callable[[dict, dict], dict]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Fit:
+    """A model's fit to a measured trace (POST /api/fits, ``python -m sim fit``): the
+    parameters the fit adjusts and the further run parameters a fit may hold fixed."""
+
+    params: tuple[str, ...]
+    also_fixed: tuple[str, ...] = ()
+
+    @property
+    def fixable(self) -> tuple[str, ...]:
+        return self.params + self.also_fixed
+
+
+@dataclass(frozen=True, kw_only=True)
+class Live:
+    """A model's live run (the viewer plays it as it simulates): ``form`` the parameters the
+    dashboard's live form offers, and ``stream(params, duration, fps, on_geometry, on_frame)``,
+    which runs checked flat ``params`` for ``duration`` [s], hands ``on_geometry`` a one-step
+    replay (the static geometry) before the first frame and ``on_frame(t [s], pos (nb, 3) [cm],
+    quat (nb, 4) wxyz, stance)`` each replay frame at ``fps``, and returns (the run's JSON
+    result, the replay's frame times [s], its stance per frame)."""
+
+    form: tuple[str, ...]
+    stream: Callable[..., tuple]
+
+
+@dataclass(frozen=True, kw_only=True)
 class ModelSpec:
     """A runnable model and what it can do.
 
@@ -215,8 +258,11 @@ class ModelSpec:
       its tasks over processes);
     * ``costly``: each simulated second costs real time (the bodies): the service bounds its
       duration and sweep size by their own limits (:class:`sim.requests.Limits`);
-    * ``scale_inputs``: the physical inputs that ``sim.joints.groups`` converts to this
-      model's groups ("place my joint"), by name;
+    * ``scale``: how a physical joint is placed on this model's groups (:class:`Scale`; its
+      ``inputs`` are ``scale_inputs``); ``fit``: the model's fit to a trace (:class:`Fit`);
+      ``live``: its live run (:class:`Live`); ``protocols``: the named stimulus protocols it
+      takes; ``readings``: the names of the declared readings (sim.analysis.readings) its
+      results have;
     * ``cell_cost_s``: what one sweep cell costs per unit of its simulated time [s per model
       time unit], measured by the benchmark (docs/benchmarks.md) on one worker task of the
       2-vCPU development machine, by the threads the task steps on ({threads: seconds};
@@ -228,6 +274,7 @@ class ModelSpec:
       the service's cost model ask :meth:`seconds`.
 
     ``sweep_example`` is a small map to start a custom sweep from (a SweepSpec's fields);
+    ``run_example`` a small run (a run request's fields besides ``model``: the API's example);
     ``part_names`` names the parts its results list by code (a joint "L1_CFe") in words ("L1
     coxa-femur"), for what a reader sees."""
 
@@ -250,15 +297,25 @@ class ModelSpec:
     costly: bool = False
     sweep_stimuli: tuple[str, ...] = ()
     stimulus_axes: bool = False
-    scale_inputs: dict[str, ParamInfo] = field(default_factory=dict)
+    scale: Scale | None = None
+    fit: Fit | None = None
+    live: Live | None = None
+    protocols: tuple[str, ...] = ()
+    readings: tuple[str, ...] = ()
     sweep_example: dict = field(default_factory=dict)
+    run_example: dict = field(default_factory=dict)
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
     run_seconds: Callable[[dict, float], float] | None = None
-    #: (stimulus object, duration, options object) -> (integrator steps of one run, how they
-    #: multiply, in words), from the options and the stimulus; None: not predicted. The
-    #: service's limits (``sim.requests.Limits.max_run_steps``) and its ETA use it.
-    steps: Callable[[Any, float, Any], tuple[float, str]] | None = None
+    #: (stimulus object, seconds, options object, flat params) -> (integrator steps of one run,
+    #: how they multiply, in words), from the options, the stimulus and the parameters that set
+    #: the step (``step_params``); ``seconds`` is how long the run lasts (:meth:`seconds`), the
+    #: params the checked flat ones given (unset: defaults). None: not predicted. The service's
+    #: limits (``sim.requests.Limits.max_run_steps``) and its ETA use it.
+    steps: Callable[[Any, float, Any, dict], tuple[float, str]] | None = None
+    #: The parameters (not options) that set ``steps``: a MuJoCo body's ``timestep``. A refusal
+    #: names the one given; the ETA's work factor compares with their defaults.
+    step_params: tuple[str, ...] = ()
 
     def seconds(self, params: dict, duration: float) -> float:
         """How long a run of ``params`` asked for ``duration`` lasts [model time unit]."""
@@ -281,14 +338,22 @@ class ModelSpec:
         if unknown or self.default_stimulus.get("kind") not in self.stimuli:
             raise ValueError(f"model {self.name!r}: sweep or default stimuli {sorted(unknown)} not among its stimuli")
 
-    def work(self, stimulus, duration: float, options) -> float:
-        """How many times the work of the same run at the default options ``options`` make a
-        run (its predicted steps over theirs; 1 where steps are not predicted): what the ETA
-        scales the measured cost per simulated time by."""
+    def work(self, stimulus, duration: float, options, params: dict | None = None) -> float:
+        """How many times the work of the same run at the default options and default
+        ``step_params`` a run of ``options`` and ``params`` is (its predicted steps over theirs;
+        1 where steps are not predicted): what the ETA scales the measured cost per simulated
+        time by. ``duration``: the run's seconds (:meth:`seconds`)."""
         if self.steps is None:
             return 1.0
-        base = self.steps(stimulus, duration, self.options())[0]
-        return self.steps(stimulus, duration, options)[0] / base if base > 0 else 1.0
+        params = dict(params or {})
+        base_params = {k: v for k, v in params.items() if k not in self.step_params}
+        base = self.steps(stimulus, duration, self.options(), base_params)[0]
+        return self.steps(stimulus, duration, options, params)[0] / base if base > 0 else 1.0
+
+    @property
+    def scale_inputs(self) -> dict[str, ParamInfo]:
+        """The physical inputs of :attr:`scale`, by flat name (empty: the model does not scale)."""
+        return self.scale.inputs if self.scale is not None else {}
 
     @property
     def stimuli(self) -> tuple[str, ...]:
@@ -362,4 +427,6 @@ class ModelSpec:
                 "metrics": [m.public(self.time_unit, self.metric_stimuli(m)) for m in self.metrics],
                 "scalable": bool(self.scale_inputs),
                 "physical_inputs": [i.public() for i in self.scale_inputs.values()],
-                "sweep_example": self.sweep_example, "part_names": self.part_names}
+                "sweep_example": self.sweep_example, "part_names": self.part_names,
+                "fittable": self.fit is not None, "live": self.live is not None,
+                "protocols": list(self.protocols), "readings": list(self.readings)}

@@ -26,7 +26,7 @@ from sim.joints import engine
 from sim.params import ParameterError
 from sim.joints.stimuli import Pulses, Stimulus
 
-FIT_PARAMS = ("eta_a", "eta_p", "mu_j", "gamma", "J_hat")
+from sim.joints.single_mtu import FIT_PARAMS  # noqa: F401  (declared with the model it fits)
 THESIS_BOUNDS = {"eta_a": (35.0, 80.0), "eta_p": (0.1, 20.0), "mu_j": (0.1, 20.0),
                  "gamma": (0.01, 5.0), "J_hat": (1e-5, 1e-2)}
 MAX_TRACE_BYTES = 1_000_000
@@ -120,7 +120,8 @@ def simulate_at(trace_t: np.ndarray, params: dict, stimulus: Stimulus, *, tau: f
     duration = float(trace_t[-1]) / tau
     dt_out = min(1e-3, duration / 10)
     dt_out = h_max * max(1, round(dt_out / h_max))
-    tr = engine.simulate_batch("single_mtu", params, stimulus, duration + dt_out, dt_out=dt_out,
+    from sim import models  # the engine model whose spec declares the fit (ModelSpec.fit)
+    tr = engine.simulate_batch(models.declaring("fit").name, params, stimulus, duration + dt_out, dt_out=dt_out,
                                scheme=scheme, h_max=h_max)
     th = np.degrees(tr.theta)
     return np.stack([np.interp(trace_t / tau, tr.t, row) for row in th])

@@ -12,8 +12,10 @@ import numpy as np
 from sim import flags
 from sim.bodies import locust, torque_budget
 from sim.bodies.replay import ReplayOptions
+from sim.bodies.timestep import mujoco_steps
 from sim.contract import CellBatch, Metric, MetricContext, ModelSpec, StimulusKind, measured_runs
 from sim.joints import measures, stimuli
+from sim.joints.mtu import SIGMA_READING
 from sim.results import RunResult
 
 
@@ -37,7 +39,7 @@ def _tau_relax(c: CellRun, ctx: MetricContext) -> float:
 
 METRICS = (
     Metric(name="theta_peak", symbol="θ_peak", unit="deg", description="largest joint angle",
-           of_run=lambda c, ctx: measures.theta_peak(c.run.t, c.run.theta)[0]),
+           iso_option="target_peak_deg", of_run=lambda c, ctx: measures.theta_peak(c.run.t, c.run.theta)[0]),
     Metric(name="peak_velocity", symbol="|ω|_max", unit="deg/{t}", description="largest angular speed",
            of_run=lambda c, ctx: measures.peak_velocity(c.run.t, c.run.omega)[0]),
     Metric(name="tau_relax", symbol="τ_relax", unit="{t}",
@@ -99,9 +101,12 @@ SPEC = ModelSpec(
     build=locust.from_flat, stimulus_kinds={"protocol": StimulusKind.of(locust.Protocol), **stimuli.kinds()},
     default_stimulus={"kind": "protocol"}, default_duration=1.0, has_replay=True, metrics=METRICS,
     sweep_chunk=16, run_cells=measured_runs(_simulate_cells, METRICS), costly=True, sweep_stimuli=("protocol",),
+    steps=mujoco_steps, step_params=("timestep",), protocols=tuple(locust.PROTOCOLS), readings=(SIGMA_READING,),
     # docs/benchmarks.md (`--physics`): the Fig. 5.9 map, 1600 cells of 1 s, 10.66 s on 2 worker
     # processes [s per simulated s of one cell, on one]
     cell_cost_s={1: 2 * 10.66 / 1600},
+    run_example={"stimulus": {"kind": "protocol", "name": "spikes_5_at_20hz", "drive": "activation"},
+                 "duration": 1, "options": {"replay_fps": 30}},
     sweep_example={"axes": [_axis("kappa_pass", 1e-4, 100.0, 8), _axis("beta_pass", 1e-3, 10.0, 8)],
                    "metric": "theta_peak", "stimulus": {"kind": "protocol"}, "duration": 1.0})
 

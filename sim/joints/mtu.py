@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from sim.lazy import njit
 
 from sim.data.thesis import EXTENSOR_BETA_MAX, EXTENSOR_L0_CM
 
@@ -42,6 +42,11 @@ from sim.params import Validated, param
 LMIN_RATIO_DEFAULT = 0.5
 
 LENGTH_CONVENTIONS = ("rest", "printed")
+
+
+#: The reading of eq. 4.13's σ(A_m) (sim.analysis.readings; docs/model.md 7c): no parameter
+#: switches it, so the models whose forces follow eq. 4.13 list it (ModelSpec.readings).
+SIGMA_READING = "σ in eq. 4.13"
 
 
 @njit(cache=True, error_model="numpy", fastmath=FAST_MATH)

@@ -23,10 +23,14 @@ def test_eta_from_the_prior_then_from_measured_rates_and_one_number_for_every_re
         spec = jobs.spec(jobs.job(sweep["id"]))
         want = spec.n_cells * spec.duration * costs.prior("locust_joint", 1) / 1
         assert jobs._sweep_estimate(jobs.job(sweep["id"])) == pytest.approx(want)
-        first = c.get(sweep["url"]).json()["progress"]["eta_s"]
+        view = c.get(sweep["url"]).json()["progress"]
+        first = view["eta_s"]
         card = next(i for i in c.get("/api/gallery").json()["items"] if i["sweep_id"] == sweep["id"])
         again = c.get(sweep["url"]).json()["progress"]["eta_s"]
-        assert 0 < again <= card["eta_s"] <= first <= want  # one estimate, counting down
+        assert 0 < again <= card["eta_s"] <= first  # one estimate, counting down
+        # ... of the work ahead (the busy run, named) and then its own
+        assert [a["id"] for a in view["ahead"]] == [busy["id"]]
+        assert first - view["wait_s"] == pytest.approx(want, rel=1e-6, abs=0.5)
         c.delete(sweep["url"])
         c.delete(busy["url"])
 
@@ -66,7 +70,7 @@ def test_the_service_costs_a_task_by_its_cells_own_lengths():
     from app.pool import Task
     from sim.analysis import presets
     spec = presets.get("fig7_6_cfe_rmse_deg").with_count(2)  # f = 0.1 and 10 Hz
-    fake = SimpleNamespace(_specs={}, _cell_s={}, _run_rate={}, _task_s=1.0,
+    fake = SimpleNamespace(_specs={}, _rate={}, _run_rate={}, _task_s=1.0,
                            settings=SimpleNamespace(threads_per_worker=1))
     fake._task_seconds = lambda t: JobManager._task_seconds(fake, t)
     task = Task(job_id="j", fn="sweep_cells", args=(spec.to_dict(), [0, 1, 2, 3], 1), timeout_s=60.0)
