@@ -9,7 +9,7 @@ import math
 
 from sim.analysis.report import chapter7 as ch7
 from sim.analysis.report import fig7_3, fig7_6_map
-from sim.analysis.report.fig7_8 import undefined_tripod
+from sim.analysis.report.fig7_8 import WORDS, undefined_tripod
 from sim.analysis.report.replicates import Spread
 from sim.data import thesis
 from sim.tools.report_format import _row
@@ -107,7 +107,7 @@ def fig7_8_section(xs) -> list[str]:
     for x in xs:
         for (name, scale), w in x.walks.items():
             why = undefined_tripod(w)
-            L.append(_row([x.lengths, f"{name} × {scale:g}", w["forward_distance_cm"].text(2),
+            L.append(_row([x.lengths, f"{WORDS[name]} × {scale:g}", w["forward_distance_cm"].text(2),
                            w["heading_drift_deg"].text(1), w["lateral_drift_cm"].text(2),
                            w["tripod_index"].text(2) + (f" (undefined: {why})" if why else ""),
                            w["max_tilt_deg"].text(0)]))

@@ -5,7 +5,7 @@
 import { api, isTerminal } from "./api.js";
 import { mapFigure, flagSummary } from "./map.js";
 import { etaText } from "./gallery.js";
-import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted, paramInfo as declared } from "./registry.js";
+import { modelInfo, metricInfo, htmlLabel, setMarkup, unitSuffix, subscripted, plainSymbol, paramInfo as declared } from "./registry.js";
 import { $, el, PLOT_CONFIG, fileName } from "./util.js";
 import { catalog, view, panels, currentSpec, paramInfo, labelOf, metricLabel, saveUrl } from "./page.js";
 import { spreadOf, spreadResult } from "./spread.js";
@@ -205,9 +205,11 @@ function reportItem(c, sameQuote) {
   const li = el("li", { class: `report-check verdict-${VERDICT_CLASS[c.verdict] || "na"}` });
   li.append(el("strong", { class: "check-verdict" }, c.verdict), " ");
   li.append(sameQuote ? el("span", { class: "check-quote hint" }, "(the same sentence)")
-    : el("q", { class: "check-quote" }, c.quote));
-  li.append(el("span", { class: "hint" }, ` (${c.section}) checked: ${c.claim}.`), el("br"));
-  li.append("Thesis: ", el("span", { class: "check-thesis" }, c.thesis), " · Ours: ", el("span", { class: "check-ours" }, c.ours));
+    : el("q", { class: "check-quote" }, plainSymbol(c.quote)));
+  // The report writes symbols in its notation ("η_a"); the page writes them as text ("ηₐ").
+  li.append(el("span", { class: "hint" }, ` (${c.section}) checked: ${plainSymbol(c.claim)}.`), el("br"));
+  li.append("Thesis: ", el("span", { class: "check-thesis" }, plainSymbol(c.thesis)), " · Ours: ",
+            el("span", { class: "check-ours" }, plainSymbol(c.ours)));
   return li;
 }
 

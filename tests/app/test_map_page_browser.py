@@ -173,9 +173,13 @@ def test_fig7_6s_page_shows_its_report_rows_and_replicates_in_the_hover(tab, liv
         checks = c.get("/api/report/checks", params={"figure": "Fig. 7.6A"}).json()["checks"]
         result = c.get(f"/api/sweeps/{tab.state()['sweepId']}").json()["result"]
     assert [r[3] for r in rows] == [c["verdict"] for c in checks]
-    for k, (r, c) in enumerate(zip(rows, checks)):  # a sentence once for a run of checks on it
-        assert r[0] == (c["quote"] if k == 0 or checks[k - 1]["quote"] != c["quote"] else "(the same sentence)")
-        assert r[1] == c["thesis"] and r[2] == c["ours"]
+    # The page writes the report's symbol notation as text ("η_a" as "ηₐ"), by the page's own rule.
+    plain = tab.page.evaluate("xs => import('/static/js/registry.js').then((m) => xs.map((row) => row.map((s) => m.plainSymbol(s))))",
+                              [[c["quote"], c["thesis"], c["ours"]] for c in checks])
+    for k, (r, c, (quote, thesis_value, ours)) in enumerate(zip(rows, checks, plain)):
+        # a sentence once for a run of checks on it
+        assert r[0] == (quote if k == 0 or checks[k - 1]["quote"] != c["quote"] else "(the same sentence)")
+        assert r[1] == thesis_value and r[2] == ours
     assert any("3°" in r[0] for r in rows)  # the ε = 3° contour's checks
     # The hover of a cell: its median and its replicates' range.
     f, s = result["axes"]["f_hz"], result["axes"]["S_mass"]

@@ -19,6 +19,9 @@ from sim.analysis.report.rows import Check, verdict, verdict_of_claim, verdict_o
 #: Fig. 7.8's conditions: each scale at 0.2x, 1x, 5x of its baseline.
 SCALES = (0.2, 1.0, 5.0)
 BASE = {"eta_j_scale": 1.0, "eta_a": 100.0, "alpha": 1.0}
+#: Each condition's name as the thesis's caption writes it ("η_j = 5×"): the report and the
+#: page show these, not the parameters' names.
+WORDS = {"eta_j_scale": "η_j", "eta_a": "η_a", "alpha": "α"}
 #: A body tilted past this [deg] has turned over: it walks on its back, and its heading is
 #: no longer a walking direction.
 OVERTURNED_DEG = 90.0
@@ -168,7 +171,7 @@ def _ours(key: str, w: dict) -> str:
     keys = {"eta_j02": turned, "eta_a5": turned, "alpha_drift": ("lateral_drift_cm",), "tripod": ("tripod_index",),
             "alpha": ("tripod_index", "heading_drift_deg")}.get(key, ("forward_distance_cm", "heading_drift_deg",
                                                                        "tripod_index"))
-    return "; ".join(f"{n} × {x:g}: " + ", ".join(f"{_LABEL[k]} {w[(n, x)][k].text(2)}" for k in keys)
+    return "; ".join(f"{WORDS[n]} × {x:g}: " + ", ".join(f"{_LABEL[k]} {w[(n, x)][k].text(2)}" for k in keys)
                      for n in names for x in SCALES)
 
 
