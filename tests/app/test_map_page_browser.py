@@ -83,6 +83,10 @@ def nearest(values: list[float], v: float, log: bool) -> int:
 
 
 def hover_text(page, div: str, px: float, py: float) -> str:
+    # The last hover's label first taken down: a label still up would be read as this one's (seen
+    # under load, where the new hover came after the read).
+    page.evaluate(f"Plotly.Fx.unhover(document.getElementById('{div}'))")
+    page.wait_for_function(f"document.querySelectorAll('#{div} .hoverlayer .hovertext').length === 0")
     page.mouse.move(px - 1, py - 1)  # plotly reads a move within the plot (the first may enter it)
     page.mouse.move(px, py, steps=2)
     page.wait_for_function(f"document.querySelectorAll('#{div} .hoverlayer .hovertext').length > 0")
