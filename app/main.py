@@ -54,7 +54,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             from app.viewer import Viewer
             app.state.viewer = Viewer(host=settings.host, port=settings.viewer_port,
                                       allowed_hosts=settings.allowed_hosts, dashboard_port=settings.port,
-                                      token=token)
+                                      token=token, panel_collapsed=True)  # the dashboard has the controls
         try:
             yield
         finally:

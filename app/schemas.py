@@ -206,6 +206,8 @@ class ModelOut(BaseModel):
     sweep_example: dict[str, Any] = Field(description="a small map to start a custom sweep from")
     part_names: dict[str, str] = Field(default_factory=dict,
                                        description="the parts a result names by code (joint 'L1_CFe') in words")
+    body_word: str = Field("body", description="what a replay of this model shows, one word for labels "
+                                               "('Follow the beetle', 'Frame the joint')")
 
 
 class StimulusOut(BaseModel):

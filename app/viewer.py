@@ -1,11 +1,16 @@
 """The 3D viewer: a viser server on loopback that plays replays and streams live beetle runs.
 
-One replay is shown at a time. A playback thread advances the time at ``speed`` times real
-time and sets every moving body's pose (interpolated between the recorded frames) at ``fps``
-updates per second, each update one ``server.atomic()`` block followed by ``server.flush()``
-(without the flush the client sees at most about 60 updates/s). The GUI panel has play/pause,
-a time slider and a speed slider; its callbacks run on viser's thread pool, so all playback
-state sits behind one lock.
+One replay is shown at a time. Its time follows one monotonic clock (:class:`PlaybackClock`):
+while playing, t = t_start + speed * (now - wall_start), re-anchored at each play, seek and
+speed change. A playback thread, at up to ``fps`` updates per second, shows the poses at that
+time (interpolated between the recorded frames), each update one ``server.atomic()`` block
+followed by ``server.flush()`` (without the flush the client sees at most about 60 updates/s).
+So a loop that falls behind (a loaded machine) drops frames and never stalls the replay's
+time: after a late tick it shows the pose where the clock is, not the next frame. The GUI
+panel has play/pause, a time slider (set with every pose update, from the same t) and a speed
+slider; its callbacks run on viser's thread pool, so all playback state sits behind one lock.
+Where a page around the viewer has its own controls (the dashboard), viser's panel starts
+minimised (``panel_collapsed``): it repeats them and covers about a quarter of the view.
 
 The camera frames the bodies at the first frame (app.viewer_scene.frame_camera: the beetle
 fills about a third of the view's height); with ``follow`` on (the default for each replay)
@@ -45,6 +50,39 @@ SPEED_RANGE = (0.01, 100.0)  # playback speed, times real time
 LIVE_FPS = 30.0  # frames per second of simulated time sent by a live run
 STANCE_COLOUR = (30, 160, 70)  # the ball on a foot in stance
 STANCE_BALL = 2.2  # its radius over the tibia capsule's
+
+
+class PlaybackClock:
+    """The replay time [s] of a playing replay from a monotonic wall clock ``now`` [s]
+    (injectable for tests): t = t_start + speed * (now - wall_start). :meth:`start` anchors it
+    (play, seek, a speed change, a loop's wrap); while stopped it holds ``t_start``. Not
+    locked: the viewer calls it under its playback lock."""
+
+    def __init__(self, now=time.monotonic):
+        self.now = now
+        self.t_start = 0.0
+        self.speed = 1.0
+        self.wall_start: float | None = None  # None: stopped
+
+    @property
+    def running(self) -> bool:
+        return self.wall_start is not None
+
+    def start(self, t: float, speed: float, now: float | None = None) -> None:
+        """Run from replay time ``t`` [s] at ``speed`` (times real time) from ``now`` [s]."""
+        self.t_start, self.speed = float(t), float(speed)
+        self.wall_start = self.now() if now is None else float(now)
+
+    def stop(self, t: float) -> None:
+        """Hold replay time ``t`` [s]."""
+        self.t_start, self.wall_start = float(t), None
+
+    def time(self, now: float | None = None) -> float:
+        """The replay time [s] at wall time ``now`` [s] (read from the clock when None)."""
+        if self.wall_start is None:
+            return self.t_start
+        now = self.now() if now is None else float(now)
+        return self.t_start + self.speed * (now - self.wall_start)
 
 
 class _Track:
@@ -145,7 +183,11 @@ class Viewer:
     taken, so the real one is read back) showing one replay at a time."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = 8080, *, fps: float = 60.0,
-                 allowed_hosts=None, dashboard_port: int = 0, token: str | None = None):
+                 allowed_hosts=None, dashboard_port: int = 0, token: str | None = None,
+                 panel_collapsed: bool = False, clock=time.monotonic):
+        """``fps``: pose updates per second at most; ``panel_collapsed``: viser's own control
+        panel starts minimised (a page around the viewer has the controls); ``clock``: the
+        monotonic wall clock [s] the replay time follows (:class:`PlaybackClock`)."""
         import viser
 
         from app.api.security import default_hosts
@@ -168,6 +210,8 @@ class Viewer:
         self._frame = 0
         self._playing = False
         self._speed = 1.0
+        self._clock = PlaybackClock(clock)
+        self._body_word = "body"  # what the shown model's replay shows (ModelSpec.body_word)
         self._follow = True
         self._loop = False
         self._title: str | None = None
@@ -192,6 +236,8 @@ class Viewer:
         self._wake = threading.Event()
         self._stop = threading.Event()
         self._build_gui()
+        if panel_collapsed:
+            self._server.gui.main_panel.minimize()  # replayed to clients that connect later
         self._thread = threading.Thread(target=self._play_loop, name="viewer-playback", daemon=True)
         self._thread.start()
 
@@ -238,10 +284,12 @@ class Viewer:
                 return None
             return {"request": dict(live.request), "result": live.result}
 
-    def show_replay(self, replay: Mapping, name: str, *, play: bool = False, title: str | None = None) -> dict:
+    def show_replay(self, replay: Mapping, name: str, *, play: bool = False, title: str | None = None,
+                    body_word: str = "body") -> dict:
         """Show ``replay`` (see app.viewer_scene) under ``name`` (the panel shows ``title``, else
-        ``name``), paused at t = 0 unless ``play``; ends a live run. Raises ValueError for a
-        malformed replay."""
+        ``name``), paused at t = 0 unless ``play``; ends a live run. ``body_word``: what the
+        replay shows, in the labels "Follow the ..." and "Frame the ..." (the model's
+        ModelSpec.body_word). Raises ValueError for a malformed replay."""
         check_replay(replay)
         with self._live_gate:
             self._stop_live()
@@ -250,8 +298,9 @@ class Viewer:
             self._follow = True  # each replay starts followed (the toggle turns it off)
             self._load(replay, name)
             self._title = title
+            self._body_word = str(body_word)
             self._error = None
-            self._playing = bool(play)
+            self._set_playing(bool(play))
             self._sync_gui()
         self._wake.set()
         return self.state()
@@ -302,15 +351,19 @@ class Viewer:
             if self._track is not None:
                 if not self._live_running() and self._t >= self._duration:
                     self._t = 0.0  # play at the end starts again
-                self._playing = True
+                if not self._playing:
+                    self._set_playing(True)
                 self._sync_gui()
         state = self.state()  # where playing starts from, before the play loop is woken
         self._wake.set()
         return state
 
     def pause(self) -> dict:
+        """Stop at the clock's time now, with the poses of that time shown."""
         with self._lock:
-            self._playing = False
+            if self._playing:
+                self._advance(self._clock.now())  # where the clock is, not the last tick's time
+            self._set_playing(False)
             self._sync_gui()
         return self.state()
 
@@ -322,6 +375,8 @@ class Viewer:
         with self._lock:
             if self._track is not None:
                 self._t = min(max(t, 0.0), self._duration, self._track.end)
+                if self._playing:
+                    self._clock.start(self._t, self._speed)  # plays on from there
                 self._apply_pose()
                 self._sync_gui()
         return self.state()
@@ -332,13 +387,18 @@ class Viewer:
         if not (math.isfinite(x) and SPEED_RANGE[0] <= x <= SPEED_RANGE[1]):
             raise ValueError(f"speed must be in [{SPEED_RANGE[0]:g}, {SPEED_RANGE[1]:g}]")
         with self._lock:
+            if self._playing:
+                self._advance(self._clock.now())  # the time so far at the old speed
+                self._clock.start(self._t, x)
             self._speed = x
             self._sync_gui()
         return self.state()
 
     def state(self) -> dict:
         """{"loaded", "title", "status", "t" [s], "duration" [s], "playing", "speed", "frame",
-        "n_frames", "live", "live_records", "follow", "loop", "error"}; ``status`` is one of
+        "n_frames", "live", "live_records", "follow", "loop", "error", "body_word", "panel_t"};
+        ``panel_t`` [s] is the value of viser's own time slider (set with each pose update, from
+        the same time as ``t``); ``status`` is one of
         "empty", "live", "playing", "paused" and "ended" (stopped at the end); ``live_records``
         whether the live run shown has finished and GET /api/viewer/live has its records (not
         for a run stopped early or failed)."""
@@ -349,7 +409,8 @@ class Viewer:
                     "n_frames": int(self._track.n) if self._track is not None else 0,
                     "live": self._live_running(),
                     "live_records": self._live is not None and self._live.result is not None,
-                    "follow": self._follow, "loop": self._loop, "error": self._error}
+                    "follow": self._follow, "loop": self._loop, "error": self._error,
+                    "body_word": self._body_word, "panel_t": float(self._g_time.value)}
 
     def perf(self) -> dict:
         """Pose updates sent so far and their mean cost [ms] (Python side, atomic block + flush)."""
@@ -404,9 +465,10 @@ class Viewer:
             self._track, self._handles, self._handle_list = None, {}, []
             self._replay, self._markers = None, []
             self._name, self._title, self._error = name, title, None
+            self._body_word = models.get(LIVE_MODEL).body_word
             self._follow = True
             self._t, self._frame, self._duration = 0.0, 0, float(duration)
-            self._playing = True
+            self._set_playing(True)
             self._sync_gui()
         proc.start()
         live.reader = threading.Thread(target=self._read_live, args=(live, name), name="viewer-live-reader",
@@ -550,11 +612,36 @@ class Viewer:
         self._pose_updates += 1
         self._pose_seconds += time.perf_counter() - start
 
+    def _set_playing(self, on: bool) -> None:
+        """Play from self._t on the clock (on), or hold self._t."""
+        self._playing = on
+        if on:
+            self._clock.start(self._t, self._speed)
+        else:
+            self._clock.stop(self._t)
+
+    def _advance(self, now: float) -> None:
+        """Set self._t to the clock's time at wall time ``now`` [s] and show the poses there:
+        the frame at that time, whichever frames a late tick skipped. At the end of a replay
+        it loops or stops; a live run waits at its last arrived frame (its clock re-anchored
+        there, so that it plays on from it in real time as frames arrive)."""
+        t = self._clock.time(now)
+        if self._live_running():
+            if t > self._track.end:
+                t = self._track.end
+                self._clock.start(t, self._speed, now)
+        elif t >= self._duration:
+            if self._loop and self._duration > 0:
+                t = t % self._duration  # again from the start
+                self._clock.start(t, self._speed, now)
+            else:
+                t = self._duration
+                self._set_playing(False)
+        self._t = min(max(t, 0.0), self._track.end)
+        self._apply_pose()
+
     def _play_loop(self) -> None:
-        last = time.monotonic()
-        next_tick = last
-        gui_every = max(1, int(round(0.1 / self._period)))  # the time slider at about 10 Hz
-        ticks = 0
+        next_tick = time.monotonic()
         while not self._stop.is_set():
             with self._lock:
                 active = self._playing and self._track is not None
@@ -562,24 +649,14 @@ class Viewer:
             if not active:
                 self._wake.wait(0.2)
                 self._wake.clear()
-                last = next_tick = time.monotonic()
+                next_tick = time.monotonic()
                 continue
-            now = time.monotonic()
             with self._lock:
                 if self._playing and self._track is not None:
-                    t = self._t + (now - last) * self._speed
-                    live = self._live_running()
-                    if not live and t >= self._duration:
-                        if self._loop and self._duration > 0:
-                            t = t % self._duration  # again from the start
-                        else:
-                            t, self._playing = self._duration, False
-                    self._t = min(t, self._track.end)  # live: no further than the frames that arrived
-                    self._apply_pose()
-                    ticks += 1
-                    if ticks % gui_every == 0 or not self._playing:
-                        self._sync_gui()
-            last = now
+                    self._advance(self._clock.now())
+                    self._sync_gui()  # viser's slider from the same t (unchanged parts send nothing)
+            # The pace of updates only: the time shown comes from the clock, so a tick that is
+            # late (or sleeps long) skips frames instead of slowing the replay.
             next_tick += self._period
             delay = next_tick - time.monotonic()
             if delay > 0:
@@ -606,7 +683,7 @@ class Viewer:
                         break
                     self._load(msg[1], name)
                     self._duration = live.duration
-                    self._playing = True
+                    self._set_playing(True)  # from t = 0 now that there is a scene
                     self._sync_gui()
                 self._wake.set()
             elif kind == "frame":
@@ -661,10 +738,11 @@ class Viewer:
         self._g_play = gui.add_button("Play", icon=self._viser.Icon.PLAYER_PLAY)
         self._g_time = gui.add_slider("Time [s]", min=0.0, max=1.0, step=0.001, initial_value=0.0)
         self._g_speed = gui.add_slider("Speed [x]", min=0.05, max=4.0, step=0.05, initial_value=1.0)
-        self._g_follow = gui.add_checkbox("Follow the beetle", initial_value=True)
+        self._g_follow = gui.add_checkbox("Follow the body", initial_value=True)
         self._g_loop = gui.add_checkbox("Loop", initial_value=False)
-        self._g_frame = gui.add_button("Frame the beetle", icon=self._viser.Icon.FOCUS_CENTERED)
+        self._g_frame = gui.add_button("Frame the body", icon=self._viser.Icon.FOCUS_CENTERED)
         self._gui_label = None
+        self._gui_word = "body"
 
         # Assignments from Python also fire these callbacks (with no client): only a person's
         # input is acted on.
@@ -704,12 +782,20 @@ class Viewer:
             self._g_play.label = label
             self._g_play.icon = self._viser.Icon.PLAYER_PAUSE if self._playing else self._viser.Icon.PLAYER_PLAY
             self._gui_label = label
+        if self._body_word != self._gui_word:
+            self._g_follow.label = f"Follow the {self._body_word}"
+            self._g_frame.label = f"Frame the {self._body_word}"
+            self._gui_word = self._body_word
         top = max(self._duration, 1e-3)
         if self._g_time.max != top:
             self._g_time.value = min(self._g_time.value, top)
             self._g_time.max = top
-        self._g_time.value = min(self._t, top)
-        self._g_speed.value = min(max(self._speed, 0.05), 4.0)
+        shown = min(self._t, top)
+        if self._g_time.value != shown:
+            self._g_time.value = shown
+        speed = min(max(self._speed, 0.05), 4.0)
+        if self._g_speed.value != speed:
+            self._g_speed.value = speed
         if self._g_follow.value != self._follow:
             self._g_follow.value = self._follow
         if self._g_loop.value != self._loop:

@@ -254,6 +254,9 @@ class ModelSpec:
     sweep_example: dict = field(default_factory=dict)
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
+    #: What a reader calls the thing a replay of this model shows, one word for labels
+    #: ("Follow the beetle"; the locust model's replay shows a joint).
+    body_word: str = "body"
     run_seconds: Callable[[dict, float], float] | None = None
     #: (stimulus object, duration, options object) -> (integrator steps of one run, how they
     #: multiply, in words), from the options and the stimulus; None: not predicted. The
@@ -362,4 +365,5 @@ class ModelSpec:
                 "metrics": [m.public(self.time_unit, self.metric_stimuli(m)) for m in self.metrics],
                 "scalable": bool(self.scale_inputs),
                 "physical_inputs": [i.public() for i in self.scale_inputs.values()],
-                "sweep_example": self.sweep_example, "part_names": self.part_names}
+                "sweep_example": self.sweep_example, "part_names": self.part_names,
+                "body_word": self.body_word}

@@ -253,7 +253,7 @@ SPEC = ModelSpec(
                                "gait (sec. 4.7, 7)",
     kind="mujoco", time_unit="s", params=parameter_infos(), options=BeetleOptions, run=_run, build=setup_flat,
     stimulus_kinds={"none": StimulusKind.of(NoStimulus)}, default_stimulus={"kind": "none"}, default_duration=10.0,
-    has_replay=True, metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH, run_seconds=walk_seconds,
+    has_replay=True, body_word="beetle", metrics=beetle_metrics.METRICS, sweep_chunk=BEETLE_BATCH, run_seconds=walk_seconds,
     run_cells=measured_runs(_simulate_cells, beetle_metrics.METRICS, beetle_sketch.sketch), batched=True, costly=True,
     # docs/benchmarks.md (`--beetle --json`): 64 walks of 10 s in batches of 32, 76.83 s on one
     # thread, 48.26 s on two [s per simulated s of one beetle]

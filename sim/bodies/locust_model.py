@@ -97,7 +97,7 @@ SPEC = ModelSpec(
     name="locust_joint", description="MuJoCo locust femur-tibia joint driven by the extensor MTU (sec. 4.6, 5.3)",
     kind="mujoco", time_unit="s", params=locust.parameter_infos(), options=ReplayOptions, run=_run,
     build=locust.from_flat, stimulus_kinds={"protocol": StimulusKind.of(locust.Protocol), **stimuli.kinds()},
-    default_stimulus={"kind": "protocol"}, default_duration=1.0, has_replay=True, metrics=METRICS,
+    default_stimulus={"kind": "protocol"}, default_duration=1.0, has_replay=True, body_word="joint", metrics=METRICS,
     sweep_chunk=16, run_cells=measured_runs(_simulate_cells, METRICS), costly=True, sweep_stimuli=("protocol",),
     # docs/benchmarks.md (`--physics`): the Fig. 5.9 map, 1600 cells of 1 s, 10.66 s on 2 worker
     # processes [s per simulated s of one cell, on one]

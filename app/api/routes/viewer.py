@@ -45,6 +45,10 @@ class ViewerState(BaseModel):
     follow: bool = Field(description="the cameras follow the walking body")
     loop: bool = Field(description="the replay plays again from the start when it ends")
     error: str | None = Field(None, description="why the last live run failed, if it did")
+    body_word: str = Field("body", description="what the shown replay shows, one word for labels "
+                                               "(its model's; GET /api/models body_word)")
+    panel_t: float = Field(0.0, description="the value of the viewer's own time slider [s] (set from t with each "
+                                            "pose update)")
 
 
 class ViewerInfo(BaseModel):
@@ -141,14 +145,25 @@ def viewer_framing(request: Request) -> ViewerFraming:
     return ViewerFraming(t=t, clients=[ClientFraming(**c) for c in viewer.framing()])
 
 
-def _title(request: Request, simulation_id: str) -> str | None:
-    """The panel's title of a simulation: its model and the parameters it was asked with."""
+def _request_of(request: Request, simulation_id: str) -> dict | None:
+    """The request a simulation job was asked with (None: no such job)."""
     read = getattr(getattr(request.app.state, "jobs", None), "job", None)
     job = read(simulation_id) if read is not None else None
     if not job:
         return None
-    req = json.loads(job["request"]) if isinstance(job["request"], str) else job["request"]
-    return run_title(req.get("model", ""), req.get("params"))
+    return json.loads(job["request"]) if isinstance(job["request"], str) else job["request"]
+
+
+def _title(req: dict | None) -> str | None:
+    """The panel's title of a simulation: its model and the parameters it was asked with."""
+    return run_title(req.get("model", ""), req.get("params")) if req else None
+
+
+def _body_word(req: dict | None) -> str:
+    """What the simulation's replay shows, in one word (its model's ModelSpec.body_word)."""
+    from sim import models
+    name = (req or {}).get("model")
+    return models.MODELS[name].body_word if name in models.MODELS else "body"
 
 
 @router.post("/replay", response_model=ViewerState, responses={**NOT_FOUND, **INVALID, **DISABLED},
@@ -156,9 +171,10 @@ def _title(request: Request, simulation_id: str) -> str | None:
 def show_replay(body: ReplayRequest, request: Request) -> ViewerState:
     viewer = _viewer(request)
     replay = _replay(request, body.simulation_id)
+    req = _request_of(request, body.simulation_id)
     try:
-        return ViewerState(**viewer.show_replay(replay, body.simulation_id,
-                                                title=_title(request, body.simulation_id)))
+        return ViewerState(**viewer.show_replay(replay, body.simulation_id, title=_title(req),
+                                                body_word=_body_word(req)))
     except ValueError as exc:
         raise _invalid("simulation_id", f"replay cannot be shown: {exc}") from None
 
