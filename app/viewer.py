@@ -7,8 +7,8 @@ time (interpolated between the recorded frames), each update one ``server.atomic
 followed by ``server.flush()`` (without the flush the client sees at most about 60 updates/s).
 So a loop that falls behind (a loaded machine) drops frames and never stalls the replay's
 time: after a late tick it shows the pose where the clock is, not the next frame. The GUI
-panel has play/pause, a time slider (set with every pose update, from the same t) and a speed
-slider; its callbacks run on viser's thread pool, so all playback state sits behind one lock.
+panel has play/pause, a time slider (set from the same t: at about 10 Hz while playing, at
+once on play, pause, seek and the end) and a speed slider; its callbacks run on viser's thread pool, so all playback state sits behind one lock.
 Where a page around the viewer has its own controls (the dashboard), viser's panel starts
 minimised (``panel_collapsed``): it repeats them and covers about a quarter of the view.
 
@@ -397,8 +397,8 @@ class Viewer:
     def state(self) -> dict:
         """{"loaded", "title", "status", "t" [s], "duration" [s], "playing", "speed", "frame",
         "n_frames", "live", "live_records", "follow", "loop", "error", "body_word", "panel_t"};
-        ``panel_t`` [s] is the value of viser's own time slider (set with each pose update, from
-        the same time as ``t``); ``status`` is one of
+        ``panel_t`` [s] is the value of viser's own time slider (from the same time as ``t``, at
+        about 10 Hz while playing, at once on play, pause, seek and the end); ``status`` is one of
         "empty", "live", "playing", "paused" and "ended" (stopped at the end); ``live_records``
         whether the live run shown has finished and GET /api/viewer/live has its records (not
         for a run stopped early or failed)."""
@@ -642,6 +642,10 @@ class Viewer:
 
     def _play_loop(self) -> None:
         next_tick = time.monotonic()
+        # viser's panel at about 10 Hz while playing: each update re-renders the client's panel,
+        # which on a loaded machine slows the page around it; every stop, seek and end at once.
+        gui_every = max(1, int(round(0.1 / self._period)))
+        ticks = 0
         while not self._stop.is_set():
             with self._lock:
                 active = self._playing and self._track is not None
@@ -654,7 +658,9 @@ class Viewer:
             with self._lock:
                 if self._playing and self._track is not None:
                     self._advance(self._clock.now())
-                    self._sync_gui()  # viser's slider from the same t (unchanged parts send nothing)
+                    ticks += 1
+                    if ticks % gui_every == 0 or not self._playing:
+                        self._sync_gui()  # viser's slider from the same t
             # The pace of updates only: the time shown comes from the clock, so a tick that is
             # late (or sleeps long) skips frames instead of slowing the replay.
             next_tick += self._period

@@ -4,6 +4,13 @@
 // joint's too) that follow the replay time and seek it when clicked, and its body path from
 // above. "Overlay replicates" runs the selected beetle run's replicates once and overlays them
 // in the joint angles, the body path and the muscle signals (replicates.js).
+//
+// One clock: the viewer's state gives the replay time t (GET /api/viewer/state, the time of the
+// poses it shows and of viser's own slider). Between two state reads the page runs that time on
+// as the viewer does, t = t_state + speed * (now - when it arrived), so a late poll (a loaded
+// server) does not stall the page; each state read re-anchors it, and after a pause or a seek
+// it is the state's t exactly. That one time moves the slider, the readout and the cursor of
+// every panel (gait, joints, signals, torque budget) together (`render`).
 
 import { api, ApiError, waitForJob } from "./api.js";
 import { htmlLabel, modelInfo, paramInfo, replayableModels, setMarkup, textLabel } from "./registry.js";
@@ -16,6 +23,7 @@ const LEGS = ["L1", "L2", "L3", "R1", "R2", "R3"];
 const JOINTS = ["ThC", "CFe", "FeTi"];
 const LEG_COLOURS = { L1: "#1f77b4", L2: "#2ca02c", L3: "#9467bd", R1: "#d62728", R2: "#ff7f0e", R3: "#8c564b" };
 const POLL_MS = 100; // ~10 state reads per second while a replay is loaded
+const RENDER_MS = 50; // the page's time (slider, readout, cursors) redrawn ~20 times a second while playing
 const RUN_PATH_COLOUR = "#222"; // the selected run's body path (its replicates: the same, dashed)
 const PANELS = ["gait", "joints", "signals", "budget"]; // the plots that follow the replay time
 const LIVE_ID = "live"; // the viewer's name of a live run (GET /api/viewer/state `loaded`)
@@ -181,7 +189,8 @@ export class ViewerPanel {
     this.signalJoint = "L1_CFe"; // the beetle joint whose muscle signals are drawn
     this.replicates = new Map(); // simulation id -> [result] of its replicates 1..n (run once, shared by the panels)
     this.shownReplicates = new Map(); // simulation id -> how many of them its panels overlay
-    this.plottedT = null;
+    this.clock = null; // {t [s], speed, at [ms, performance.now()], running, duration [s], loop}: see render
+    this.renderTimer = null;
     this.details = new Map(); // simulation id -> {model, params, has_replay, result}
     this.liveModel = null; // GET /api/viewer: the model a live run simulates, and its form's parameters
     this.liveForm = [];
@@ -473,12 +482,8 @@ export class ViewerPanel {
     $("play-loop").checked = !!state.loop;
     $("play-toggle").textContent = state.playing ? "Pause" : "Play";
     $("play-toggle").setAttribute("aria-pressed", state.playing ? "true" : "false");
-    const slider = $("play-time");
-    if (state.duration) slider.max = String(state.duration);
-    if (!this.dragging && Number.isFinite(state.t)) {
-      slider.value = String(state.t);
-      $("play-readout").value = `${Number(state.t).toFixed(2)} / ${Number(state.duration || 0).toFixed(2)} s`;
-    }
+    if (state.duration) $("play-time").max = String(state.duration);
+    if (loaded) this.nameBody(state.body_word);
     if (Number.isFinite(state.speed)) {
       const sel = $("play-speed");
       if ([...sel.options].some((o) => Number(o.value) === state.speed)) sel.value = String(state.speed);
@@ -490,9 +495,70 @@ export class ViewerPanel {
     const liveEnded = this.wasLive && !state.live && state.loaded === LIVE_ID && state.live_records;
     this.wasLive = !!state.live;
     if (liveEnded) this.showLiveRecords();
-    this.moveCursors(state.t);
+    this.anchorClock(state);
+    this.render();
     if (loaded || state.live) this.startPolling();
     else this.stopPolling();
+  }
+
+  /** The labels of follow and frame name what the shown model's replay shows (the state's
+   * `body_word`, its ModelSpec's: "Follow the joint" for the locust). */
+  nameBody(word) {
+    if (!word || word === this.bodyWord) return;
+    this.bodyWord = word;
+    const follow = $("play-follow");
+    const label = follow.closest("label");
+    if (label) label.replaceChildren(follow, ` Follow the ${word}`);
+    $("play-frame").textContent = `Frame the ${word}`;
+  }
+
+  /** Anchor the page's clock at `state`'s time, now. It runs while a replay plays (not while a
+   * live run streams: that plays as far as frames have arrived, which only the viewer knows). */
+  anchorClock(state) {
+    const running = !!(state.playing && !state.live && Number.isFinite(state.speed));
+    this.clock = Number.isFinite(state.t) ? { t: state.t, speed: state.speed, at: performance.now(), running,
+                                              duration: Number(state.duration) || 0, loop: !!state.loop } : null;
+    if (running && !this.renderTimer) this.renderLater();
+  }
+
+  /** Render again RENDER_MS after this render ended while the clock runs (chained, not an
+   * interval: on a loaded machine renders never queue up behind one another). */
+  renderLater() {
+    this.renderTimer = setTimeout(() => {
+      this.renderTimer = null;
+      if (!this.clock || !this.clock.running) return;
+      this.render();
+      this.renderLater();
+    }, RENDER_MS);
+  }
+
+  /** The replay time [s] the page shows: the state's t, run on at its speed since it arrived
+   * while playing (to the end, or round again when looping, as the viewer does). */
+  replayTime() {
+    const c = this.clock;
+    if (!c) return null;
+    if (!c.running) return c.t;
+    const t = c.t + c.speed * (performance.now() - c.at) / 1000;
+    if (t < c.duration) return t;
+    return c.loop && c.duration > 0 ? t % c.duration : c.duration;
+  }
+
+  /** The one time moves the slider (unless it is being dragged), the readout and every cursor. */
+  render() {
+    const t = this.replayTime();
+    if (!Number.isFinite(t)) return;
+    if (!this.dragging) {
+      $("play-time").value = String(t);
+      $("play-readout").value = `${t.toFixed(2)} / ${Number(this.clock.duration).toFixed(2)} s`;
+    }
+    this.moveCursors(t);
+  }
+
+  /** The time the run's panels are drawn at: the replay time for the run the viewer shows, 0
+   * for another run (its cursor would mean nothing). */
+  panelTime() {
+    const t = this.state && this.state.loaded === this.selected ? this.replayTime() : null;
+    return Number.isFinite(t) ? t : 0;
   }
 
   startPolling() {
@@ -518,14 +584,20 @@ export class ViewerPanel {
     this.pollTimer = null;
   }
 
+  /** Every shown panel's cursor (its first shape) to `t` [s]: each panel is compared with `t`
+   * itself, so that a panel redrawn or left behind meanwhile is brought along with the rest.
+   * Only for the run the viewer shows: the cursor of another run's panels means nothing. */
   moveCursors(t) {
-    if (!Number.isFinite(t) || t === this.plottedT || ($("body-panels").hidden && $("signals-panel").hidden)) return;
-    // Only for the run that is playing: the cursor of another run's panels means nothing.
-    if (!this.state || this.state.loaded !== this.selected) return;
-    this.plottedT = t;
+    if (!Number.isFinite(t) || !this.state || this.state.loaded !== this.selected) return;
     for (const id of PANELS) {
       const gd = $(id);
-      if (gd.data && !gd.closest("[hidden]")) Plotly.relayout(gd, { shapes: [cursorShape(t)] });
+      if (!gd.data || gd.closest("[hidden]")) continue;
+      const [cursor, ...rest] = (gd.layout && gd.layout.shapes) || [];
+      // The whole shapes array, not "shapes[0].x0": plotly redraws only the shapes then (about
+      // 1 ms a panel, measured), where a nested edit recomputes the plot (35-140 ms).
+      if (!cursor || cursor.x0 !== t || cursor.x1 !== t) {
+        Plotly.relayout(gd, { shapes: [{ ...(cursor || cursorShape(t)), x0: t, x1: t }, ...rest] });
+      }
     }
   }
 
@@ -568,7 +640,8 @@ export class ViewerPanel {
   }
 
   drawBodyPanels() {
-    this.drawSignals();
+    const t0 = this.panelTime();
+    this.drawSignals(t0);
     const r = this.selectedResult;
     const panels = $("body-panels");
     if (!r || !r.stance) {
@@ -576,7 +649,6 @@ export class ViewerPanel {
       return;
     }
     panels.hidden = false;
-    const t0 = this.state && this.state.loaded === this.selected ? this.state.t || 0 : 0;
     const gait = gaitFigure(r, t0);
     const reps = this.overlaid(this.selected);
     const joints = jointFigure(r, this.joint, t0, reps);
@@ -590,7 +662,6 @@ export class ViewerPanel {
     } else {
       Plotly.purge(pathPlot);
     }
-    this.plottedT = t0;
     this.bindSeek(["gait", "joints"]);
   }
 
@@ -603,8 +674,9 @@ export class ViewerPanel {
     }
   }
 
-  /** The muscle signals of the selected run (a beetle joint by name, or the locust joint). */
-  drawSignals() {
+  /** The muscle signals of the selected run (a beetle joint by name, or the locust joint), its
+   * cursor at `t0` [s]. */
+  drawSignals(t0 = this.panelTime()) {
     const r = this.selectedResult;
     const panel = $("signals-panel");
     if (!hasSignals(r)) {
@@ -627,10 +699,8 @@ export class ViewerPanel {
     const model = modelInfo(this.catalog, known.model);
     const replicable = !!(body && model && model.replicate_param);
     $("replicates-tools").hidden = !replicable;
-    const t0 = this.state && this.state.loaded === this.selected ? this.state.t || 0 : 0;
     const fig = signalsFigure(r, { joint: this.signalJoint, t0, replicates: this.overlaid(this.selected) });
     Plotly.react($("signals"), fig.data, fig.layout, PLOT_CONFIG);
-    this.plottedT = t0;
     this.bindSeek(["signals"]);
     this.drawBudget(r, t0);
   }

@@ -86,7 +86,8 @@ def test_a_stalled_loop_drops_frames_and_shows_the_frame_at_the_clocks_time(view
     assert s["frame"] == 18
     assert viewer.perf()["pose_updates"] == updates + 1
     np.testing.assert_allclose(poses(viewer, replay), pos[18], atol=1e-6)
-    assert s["panel_t"] == pytest.approx(s["t"])  # viser's own slider reads the same time
+    # viser's own slider comes to the same time (it is set at about 10 Hz while playing)
+    wait_for(viewer.state, 10.0, 0.01, "viser's slider", until=lambda v: v["panel_t"] == pytest.approx(t[18]))
     # At twice the speed, a clock step is twice as long a replay step.
     viewer.set_speed(2.0)
     clock.t += (t[24] - t[18]) / 2

@@ -47,8 +47,8 @@ class ViewerState(BaseModel):
     error: str | None = Field(None, description="why the last live run failed, if it did")
     body_word: str = Field("body", description="what the shown replay shows, one word for labels "
                                                "(its model's; GET /api/models body_word)")
-    panel_t: float = Field(0.0, description="the value of the viewer's own time slider [s] (set from t with each "
-                                            "pose update)")
+    panel_t: float = Field(0.0, description="the value of the viewer's own time slider [s] (set from t: about 10 "
+                                            "times a second while playing, at once on play, pause and seek)")
 
 
 class ViewerInfo(BaseModel):
