@@ -148,7 +148,9 @@ def test_dashboard_loads_without_console_errors(tab, live_server):
     viewer.locator("canvas").first.wait_for()
     # Chromium does not animate a frame below the fold, and viser's panel mounts its controls
     # through animation frames: the panel shows once the view is on screen, as for a person.
+    # It starts minimised (the page has the controls); opened, it has its play button.
     tab.page.locator("#viewer-frame").scroll_into_view_if_needed()
+    viewer.locator("[aria-label='Expand panel']").first.click()
     viewer.get_by_role("button", name=re.compile(r"^(Play|Pause)$")).wait_for()
     assert tab.errors == []
     assert tab.dialogs == []

@@ -60,6 +60,9 @@ def test_a_10_s_walk_stays_framed_and_the_status_says_it_ended(tab, live_server)
     assert state["title"] == "MuJoCo dung beetle: f = 1.5 Hz"
     status = page.text_content("#viewer-status")
     assert "f = 1.5 Hz" in status and sim[:8] not in status
+    # viser's own panel starts minimised (the page has the controls): opened, it is titled too
+    page.locator("#viewer-frame").scroll_into_view_if_needed()
+    page.frame_locator("#viewer-frame").locator("[aria-label='Expand panel']").first.click()
     page.frame_locator("#viewer-frame").get_by_text("MuJoCo dung beetle: f = 1.5 Hz").first.wait_for()
 
     # t = 0: the client's camera, as it reports it, sees the beetle over at least a sixth of
