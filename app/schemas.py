@@ -218,6 +218,8 @@ class ModelOut(BaseModel):
     protocols: list[str] = Field(default_factory=list, description="the named stimulus protocols it takes")
     readings: list[str] = Field(default_factory=list,
                                 description="the readings without a parameter that concern its equations")
+    body_word: str = Field("body", description="what a replay of this model shows, one word for labels "
+                                               "('Follow the beetle', 'Frame the joint')")
 
 
 class StimulusOut(BaseModel):

@@ -306,6 +306,9 @@ class ModelSpec:
     run_example: dict = field(default_factory=dict)
     cell_cost_s: dict[int, float] = field(default_factory=dict)
     part_names: dict[str, str] = field(default_factory=dict)
+    #: What a reader calls the thing a replay of this model shows, one word for labels
+    #: ("Follow the beetle"; the locust model's replay shows a joint).
+    body_word: str = "body"
     run_seconds: Callable[[dict, float], float] | None = None
     #: (stimulus object, seconds, options object, flat params) -> (integrator steps of one run,
     #: how they multiply, in words), from the options, the stimulus and the parameters that set
@@ -429,4 +432,5 @@ class ModelSpec:
                 "physical_inputs": [i.public() for i in self.scale_inputs.values()],
                 "sweep_example": self.sweep_example, "part_names": self.part_names,
                 "fittable": self.fit is not None, "live": self.live is not None,
-                "protocols": list(self.protocols), "readings": list(self.readings)}
+                "protocols": list(self.protocols), "readings": list(self.readings),
+                "body_word": self.body_word}

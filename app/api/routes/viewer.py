@@ -46,6 +46,10 @@ class ViewerState(BaseModel):
     follow: bool = Field(description="the cameras follow the walking body")
     loop: bool = Field(description="the replay plays again from the start when it ends")
     error: str | None = Field(None, description="why the last live run failed, if it did")
+    body_word: str = Field("body", description="what the shown replay shows, one word for labels "
+                                               "(its model's; GET /api/models body_word)")
+    panel_t: float = Field(0.0, description="the value of the viewer's own time slider [s] (set from t: about 10 "
+                                            "times a second while playing, at once on play, pause and seek)")
 
 
 class ViewerInfo(BaseModel):
@@ -151,10 +155,16 @@ def _request(request: Request, simulation_id: str) -> dict | None:
     return json.loads(job["request"]) if isinstance(job["request"], str) else job["request"]
 
 
-def _title(request: Request, simulation_id: str) -> str | None:
+def _title(req: dict | None) -> str | None:
     """The panel's title of a simulation: its model and the parameters it was asked with."""
-    req = _request(request, simulation_id)
     return run_title(req.get("model", ""), req.get("params")) if req else None
+
+
+def _body_word(req: dict | None) -> str:
+    """What the simulation's replay shows, in one word (its model's ModelSpec.body_word)."""
+    from sim import models
+    name = (req or {}).get("model")
+    return models.MODELS[name].body_word if name in models.MODELS else "body"
 
 
 @router.post("/replay", response_model=ViewerState, responses={**NOT_FOUND, **INVALID, **DISABLED},
@@ -162,9 +172,10 @@ def _title(request: Request, simulation_id: str) -> str | None:
 def show_replay(body: ReplayRequest, request: Request) -> ViewerState:
     viewer = _viewer(request)
     replay = _replay(request, body.simulation_id)
+    req = _request(request, body.simulation_id)
     try:
-        return ViewerState(**viewer.show_replay(replay, body.simulation_id,
-                                                title=_title(request, body.simulation_id)))
+        return ViewerState(**viewer.show_replay(replay, body.simulation_id, title=_title(req),
+                                                body_word=_body_word(req)))
     except ValueError as exc:
         raise _invalid("simulation_id", f"replay cannot be shown: {exc}") from None
 
@@ -259,15 +270,15 @@ def standalone(request: Request, simulation_id: Annotated[str, Path(min_length=1
                ) -> Response:
     from app.viewer_scene import standalone_html
     replay = _replay(request, simulation_id)
+    req = _request(request, simulation_id)
     try:
         # Titled by its run (model and parameters), as the viewer's panel is; its id only when
         # the run is not in the store.
-        page = standalone_html(replay, _title(request, simulation_id) or f"Replay {simulation_id}", follow=follow)
+        page = standalone_html(replay, _title(req) or f"Replay {simulation_id}", follow=follow)
     except ValueError as exc:
         raise HTTPException(422, detail=[{"loc": ["path", "simulation_id"], "msg": f"replay cannot be shown: {exc}",
                                           "type": "value_error"}]) from None
     # Named as the run's bundle names it (model and parameters), its id only when unknown.
-    req = _request(request, simulation_id)
     name = (f"{run_stem(req)}-replay" if req else
             f"replay-{re.sub(r'[^A-Za-z0-9_.-]', '_', simulation_id)[:80] or 'replay'}")
     return Response(page, media_type="text/html", headers=attachment(f"{name}.html"))
