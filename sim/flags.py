@@ -31,7 +31,7 @@ FLAGS = (
     Flag(OK, "ok", "computed"),
     Flag(NONFINITE, "nonfinite", "the integration produced NaN or infinity, or MuJoCo reported the "
                                  "simulation unstable and reset it (numerically unstable)"),
-    Flag(UNBOUNDED, "unbounded", "the angle left the valid range [valid_min_deg, valid_max_deg]"),
+    Flag(UNBOUNDED, "unbounded", "the angle left its valid range (the run's lowest and highest valid angle)"),
     Flag(UNDEFINED, "undefined", "the metric's event never happened within the duration"),
     Flag(NOT_PERIODIC, "not_periodic", "the last two cycles differ; the response has not settled"),
     Flag(OVERFLOW, "overflow", "a parameter or stimulus value overflowed the engine (its step, torque or "
