@@ -195,7 +195,9 @@ def test_a_map_with_replicates_hovers_median_and_range_and_maps_the_spread(tab, 
     lo, hi = result["extra"]["forward_distance_cm_min"], result["extra"]["forward_distance_cm_max"]
     assert lo[1][0] < hi[1][0]  # the two replicates walked different distances
     assert page.is_visible("#spread-row")
-    # Hover the cell (f = 2 Hz, S_mass = 1): its median and range over the 2 replicates.
+    # Hover the cell (f = 2 Hz, S_mass = 1): its median and range over the 2 replicates. The map
+    # scrolled into the window first: the gallery above it now scrolls with the page.
+    page.locator("#map").scroll_into_view_if_needed()
     box = page.locator("#map .nsewdrag").first.bounding_box()
     page.mouse.move(box["x"] + 0.97 * box["width"], box["y"] + 0.97 * box["height"])
     hover = page.locator("#map .hovertext").first
