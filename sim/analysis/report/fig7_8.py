@@ -171,13 +171,17 @@ def _ours(key: str, w: dict) -> str:
     keys = {"eta_j02": turned, "eta_a5": turned, "alpha_drift": ("lateral_drift_cm",), "tripod": ("tripod_index",),
             "alpha": ("tripod_index", "heading_drift_deg")}.get(key, ("forward_distance_cm", "heading_drift_deg",
                                                                        "tripod_index"))
-    return "; ".join(f"{WORDS[n]} × {x:g}: " + ", ".join(f"{_LABEL[k]} {w[(n, x)][k].text(2)}" for k in keys)
+    return "; ".join(f"{WORDS[n]} × {x:g}: " + ", ".join(f"{_LABEL[k]} {w[(n, x)][k].text(_DIGITS[k])}" for k in keys)
                      for n in names for x in SCALES)
 
 
 _LABEL = {"forward_distance_cm": "d_fwd [cm]", "heading_drift_deg": "heading drift [deg]",
           "tripod_index": "tripod index", "max_tilt_deg": "largest tilt [deg]",
           "lateral_drift_cm": "lateral drift [cm]"}
+#: Decimals each quantity is written with: angles in whole degrees (a heading wound up over
+#: turns reaches thousands of degrees; a hundredth of one says nothing over 5 seeds).
+_DIGITS = {"forward_distance_cm": 2, "heading_drift_deg": 0, "tripod_index": 2, "max_tilt_deg": 0,
+           "lateral_drift_cm": 2}
 
 
 def fig7_8(small: bool, lengths=("rest", "printed")) -> tuple[Fig78, ...]:
