@@ -6,6 +6,7 @@ import re
 import pytest
 
 from sim.analysis import report as analysis
+from sim.analysis.report import fig7_8
 from sim.tools import bench, reproduce
 
 
@@ -97,7 +98,9 @@ def test_report_has_a_chapter_7_section_with_a_verdict_per_claim(report):
                       "C: more diagonal", "B-D: the default point", "D: the structure"):
             row = next(line for line in part.splitlines() if claim in line and f"[{lengths} lengths]" in line)
             assert row.rstrip(" |").endswith(("reproduced", "n/a")), row
-        assert part.count(f"| {lengths} | eta_j_scale × ") == part.count(f"| {lengths} | alpha × ") == 3
+        # Each condition's three scales, named as the thesis's caption names them (η_j, α).
+        words = fig7_8.WORDS
+        assert part.count(f"| {lengths} | {words['eta_j_scale']} × ") == part.count(f"| {lengths} | {words['alpha']} × ") == 3
         fig7_3 = part.split(f"### Fig. 7.3: regimes of FeTi motion under the optimised profiles ({lengths} lengths)")[1]
         fig7_3 = fig7_3.split("\n### ")[0]
         assert all(f"| {p} | " in fig7_3 for p in "ABCD") and "17° contour" in fig7_3
