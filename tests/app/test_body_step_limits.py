@@ -5,10 +5,10 @@ out the product; within them the run is accepted; the ETA scales with 1 / timest
 
 from __future__ import annotations
 
-import httpx
 import pytest
 
 from tests.app.live_server import running_server
+from tests.app.test_work_limits import refusal  # one reading of a single-error 422
 
 pytestmark = pytest.mark.slow
 
@@ -18,12 +18,6 @@ def server(tmp_path_factory):
     with running_server(tmp_path_factory.mktemp("steps"), env={"IJL_VIEWER": "false", "IJL_WORKERS": "1",
                                                                "IJL_PRECOMPUTE": "false"}) as s:
         yield s
-
-
-def refusal(r: httpx.Response) -> dict:
-    assert r.status_code == 422, r.text
-    (err,) = r.json()["detail"]
-    return err
 
 
 @pytest.mark.parametrize("body, product", [
